@@ -1,0 +1,14 @@
+# baker: photon tracing (Embree 3, TBB) and the volume builders. Embree is included by
+# src/caster_scene.cpp alone.
+add_library(caustica_baker STATIC
+  src/scene_parser.cpp
+  src/mesh_loader.cpp
+  src/caster_geometry.cpp
+  src/caster_scene.cpp
+  src/grid_deposit.cpp
+  src/shell_deposit.cpp
+  src/baker.cpp)
+target_include_directories(caustica_baker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(caustica_baker
+  PUBLIC caustica_runtime caustica_formats glm::glm TBB::tbb
+  PRIVATE embree nlohmann_json::nlohmann_json assimp::assimp)

@@ -1,0 +1,35 @@
+#pragma once
+// Grid volume: track-length estimator (DESIGN.md "Grid cells"),
+//   g_c += (Phi/E0) * l_c * max(0, -omega . n_c) / V_c,   n_c = normalize(O - centre_c),
+// with l_c the length of the segment inside cell c, walked with a 3D DDA (Amanatides & Woo 1987).
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "caustica/format/asset.h"
+
+namespace caustica {
+
+class GridDeposit {
+ public:
+  // Cube of half-width `half_width` around `centre`, n^3 cells; `flux_per_photon` = Phi/E0.
+  GridDeposit(const glm::vec3& centre, float half_width, std::uint32_t n, double flux_per_photon);
+
+  void segment(const glm::vec3& origin, const glm::vec3& dir, float length, const glm::vec3& weight);
+  void clear();
+  void add(const GridDeposit& other);
+  // g per cell and the mean propagation direction, in the asset's cell order (x fastest).
+  void finalize(std::vector<format::Cell>& cells) const;
+  [[nodiscard]] std::uint64_t cellUpdates() const noexcept { return updates_; }
+
+ private:
+  glm::vec3 centre_, lo_;
+  float h_, inv_h_;
+  std::uint32_t n_;
+  double deposit_scale_;  // (Phi/E0) / V_c
+  std::vector<std::int64_t> acc_;  // per cell: r, g, b, then the direction sum x, y, z
+  std::uint64_t updates_ = 0;
+};
+
+}  // namespace caustica

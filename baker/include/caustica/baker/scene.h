@@ -1,0 +1,65 @@
+#pragma once
+// Scene files (JSON): the caster, its material and the bake settings. Schema in README.md.
+#include <cstdint>
+#include <string>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "caustica/format/asset.h"
+
+namespace caustica {
+
+struct MaterialDesc {
+  format::MaterialType type = format::MaterialType::Dielectric;
+  glm::vec3 ior{1.5f};          // dielectric; per channel for dispersion
+  glm::vec3 absorption{0.0f};   // dielectric, Beer-Lambert coefficient per metre
+  glm::vec3 reflectance{0.9f};  // metal
+  [[nodiscard]] bool dispersive() const { return ior.x != ior.y || ior.y != ior.z; }
+};
+
+struct TransformDesc {
+  glm::vec3 translate{0.0f};
+  glm::vec3 rotate_deg{0.0f};  // applied X, then Y, then Z
+  float scale = 1.0f;
+  // worldFromMesh: scale, then rotate, then translate.
+  [[nodiscard]] glm::mat4 matrix() const;
+};
+
+struct CasterDesc {
+  enum class Shape { Sphere, Mesh };
+  Shape shape = Shape::Sphere;
+  float sphere_radius = 1.0f;
+  std::string mesh_path;  // resolved against the scene file's folder
+  TransformDesc transform;
+  MaterialDesc material;
+};
+
+struct VolumeDesc {
+  format::VolumeType type = format::VolumeType::Grid;
+  std::uint32_t resolution = 96;  // grid cells per axis
+  std::uint32_t shells = 48;      // shells
+  std::uint32_t level = 5;        // geodesic level of each shell
+  float radius = 3.0f;            // in units of the caster's bounding radius
+};
+
+struct BakeDesc {
+  std::uint32_t light_level = 2;
+  VolumeDesc volume;
+  std::uint64_t photons = 1000000;  // per light sample
+  std::uint32_t max_bounces = 8;    // specular events followed
+  bool fresnel = true;
+  std::uint64_t seed = 1;
+  std::string symmetry = "auto";
+};
+
+struct SceneDesc {
+  CasterDesc caster;
+  BakeDesc bake;
+};
+
+// Parse a scene file; throws InputError with a one-line message naming the problem.
+[[nodiscard]] SceneDesc loadScene(const std::string& path);
+[[nodiscard]] SceneDesc parseScene(const std::string& json_text, const std::string& base_dir);
+
+}  // namespace caustica

@@ -1,0 +1,47 @@
+#pragma once
+// Concentric shell volume: surface-crossing estimator (DESIGN.md "Shells"). A photon crossing
+// shell s outwards at q adds Phi/E0 to the three vertices of the shell triangle holding q, by
+// barycentric weight; each vertex then divides by its dual area on the sphere of radius r_s.
+// The result is exactly the irradiance on a surface facing O.
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "caustica/format/asset.h"
+#include "caustica/geodesic_sphere.h"
+
+namespace caustica {
+
+// Shell radii rule: geometric spacing from the caster's bounding radius r_b out to
+// radius = volume_radius * r_b, r_i = r_b * volume_radius^(i / (S - 1)). The ratio r_{i+1}/r_i is
+// constant, so shells are densest next to the caster, where focal lines of curved surfaces lie
+// and the caustic changes fastest, and sparse far out where it has spread and falls as 1/r^2.
+// When volume_radius <= 1 the shells span [volume_radius * r_b / 2, volume_radius * r_b].
+[[nodiscard]] std::vector<float> shellRadii(float bound_radius, float volume_radius, std::uint32_t shells);
+
+class ShellDeposit {
+ public:
+  // `radii` in object units; `photon_share` = (Phi/E0) / r_b^2 = pi / N (kept dimensionless).
+  ShellDeposit(const glm::vec3& centre, float bound_radius, std::vector<float> radii, const GeodesicSphere& sphere,
+               double photon_share);
+
+  void segment(const glm::vec3& origin, const glm::vec3& dir, float length, const glm::vec3& weight);
+  void clear();
+  void add(const ShellDeposit& other);
+  // g per vertex, shell after shell (innermost first), vertices in geodesic order.
+  void finalize(std::vector<format::Cell>& cells) const;
+  [[nodiscard]] std::uint64_t cellUpdates() const noexcept { return updates_; }
+
+ private:
+  glm::vec3 centre_;
+  float bound_radius_;
+  std::vector<float> radii_;
+  const GeodesicSphere& sphere_;
+  double share_;
+  std::size_t vertices_;
+  std::vector<std::int64_t> acc_;  // per (shell, vertex): r, g, b, direction x, y, z
+  std::uint64_t updates_ = 0;
+};
+
+}  // namespace caustica

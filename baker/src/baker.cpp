@@ -1,0 +1,291 @@
+#include "caustica/baker/baker.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <mutex>
+
+#include "caustica/baker/grid_deposit.h"
+#include "caustica/baker/input_error.h"
+#include "caustica/baker/shell_deposit.h"
+#include "caustica/format/asset_writer.h"
+#include "caustica/geodesic_sphere.h"
+
+namespace caustica {
+namespace {
+
+constexpr std::uint64_t kPhotonBlock = 2048;  // photons per task: the unit of progress
+
+struct NullSink {
+  void segment(const glm::vec3&, const glm::vec3&, float, const glm::vec3&) {}
+};
+
+// Records the segments that would be deposited (for the deposition-only benchmark).
+struct RecordingSink {
+  std::vector<RayRecord>* segments;
+  std::vector<float>* lengths;
+  void segment(const glm::vec3& o, const glm::vec3& d, float len, const glm::vec3&) {
+    segments->push_back(RayRecord{o, d});
+    lengths->push_back(len);
+  }
+};
+
+class Fnv1a {
+ public:
+  void bytes(const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h_ = (h_ ^ b[i]) * 0x100000001B3ull;
+  }
+  template <class T>
+  void value(const T& v) {
+    bytes(&v, sizeof v);
+  }
+  [[nodiscard]] std::uint64_t digest() const { return h_; }
+
+ private:
+  std::uint64_t h_ = 0xCBF29CE484222325ull;
+};
+
+// Traces photon `i` of `source` (three single-channel paths when the IOR is dispersive).
+template <class Sink>
+void tracePhoton(const CasterScene& scene, const PathSettings& path, const PhotonSource& source, std::uint64_t seed,
+                 std::uint32_t geodesic_index, std::uint64_t i, Sink& sink, PhotonStats& stats,
+                 std::vector<RayRecord>* rays = nullptr) {
+  glm::vec3 origin, dir;
+  source.photon(i, origin, dir);
+  Pcg32 rng(hashIds(seed, geodesic_index, i));
+  if (path.material.dispersive()) {
+    for (int c = 0; c < 3; ++c) {
+      glm::vec3 w(0.0f);
+      w[c] = 1.0f;
+      tracePhotonPath(scene, path, origin, dir, w, c, rng, sink, stats, rays);
+    }
+  } else {
+    tracePhotonPath(scene, path, origin, dir, glm::vec3(1.0f), 3, rng, sink, stats, rays);
+  }
+}
+
+}  // namespace
+
+std::uint64_t sceneHash(const CasterGeometry& caster, const SceneDesc& scene, std::uint64_t photons) {
+  Fnv1a h;
+  h.value(caster.analytic_sphere);
+  if (caster.analytic_sphere) {
+    h.value(caster.sphere_centre);
+    h.value(caster.sphere_radius);
+  } else {
+    h.bytes(caster.mesh.positions.data(), caster.mesh.positions.size() * sizeof(glm::vec3));
+    h.bytes(caster.mesh.normals.data(), caster.mesh.normals.size() * sizeof(glm::vec3));
+    h.bytes(caster.mesh.triangles.data(), caster.mesh.triangles.size() * sizeof(glm::uvec3));
+  }
+  const MaterialDesc& m = scene.caster.material;
+  h.value(m.type), h.value(m.ior), h.value(m.absorption), h.value(m.reflectance);
+  const VolumeDesc& v = scene.bake.volume;
+  h.value(v.type), h.value(v.radius);
+  if (v.type == format::VolumeType::Grid) h.value(v.resolution);
+  else h.value(v.shells), h.value(v.level);
+  h.value(photons), h.value(scene.bake.seed), h.value(scene.bake.max_bounces), h.value(scene.bake.fresnel);
+  return h.digest();
+}
+
+struct Baker::Accumulators {
+  std::unique_ptr<GeodesicSphere> shell_sphere;
+  std::unique_ptr<GridDeposit> grid_total;
+  std::unique_ptr<ShellDeposit> shell_total;
+  tbb::enumerable_thread_specific<std::unique_ptr<GridDeposit>> grid_local;
+  tbb::enumerable_thread_specific<std::unique_ptr<ShellDeposit>> shell_local;
+};
+
+Baker::Baker(const SceneDesc& scene, const BakeOptions& options)
+    : desc_(scene),
+      threads_(options.threads > 0 ? options.threads : tbb::info::default_concurrency()),
+      photons_(options.photons > 0 ? options.photons : scene.bake.photons),
+      caster_(buildCaster(scene.caster)),
+      acc_(std::make_unique<Accumulators>()) {
+  scene_ = std::make_unique<CasterScene>(caster_);
+  const float r_b = caster_.bound_radius;
+  const glm::vec3 O = caster_.bound_centre;
+
+  // Path settings: offsets scale with the scene so that 1e-3 m and 1e4 m scenes behave alike.
+  path_.material = scene.caster.material;
+  path_.fresnel = scene.bake.fresnel;
+  path_.max_bounces = scene.bake.max_bounces;
+  path_.ray_offset = 1e-5f * (r_b + std::max({std::fabs(O.x), std::fabs(O.y), std::fabs(O.z)}));
+
+  // Header: the caster's frame, material, light samples and volume.
+  format::AssetHeader& h = header_;
+  h.centre = {O.x, O.y, O.z};
+  h.bounding_radius = r_b;
+  h.material = scene.caster.material.type;
+  for (int c = 0; c < 3; ++c) {
+    h.ior[c] = scene.caster.material.ior[c];
+    h.absorption[c] = scene.caster.material.absorption[c];
+    h.reflectance[c] = scene.caster.material.reflectance[c];
+  }
+  h.geodesic_level = scene.bake.light_level;
+  h.volume_type = scene.bake.volume.type;
+  h.volume_radius = scene.bake.volume.radius * r_b;
+  if (h.volume_type == format::VolumeType::Grid) {
+    h.grid_resolution = scene.bake.volume.resolution;
+  } else {
+    h.shell_count = scene.bake.volume.shells;
+    h.shell_level = scene.bake.volume.level;
+    radii_ = caustica::shellRadii(r_b, scene.bake.volume.radius, h.shell_count);
+  }
+  h.photons_per_sample = photons_;
+  h.seed = scene.bake.seed;
+  h.max_bounces = scene.bake.max_bounces;
+  h.fresnel = scene.bake.fresnel ? 1u : 0u;
+  h.scene_hash = sceneHash(caster_, scene, photons_);
+
+  // Light samples: every vertex of the geodesic sphere (domain "sphere").
+  const GeodesicSphere lights(scene.bake.light_level);
+  for (std::uint32_t i = 0; i < lights.vertices().size(); ++i) {
+    const glm::vec3& d = lights.vertices()[i];
+    lights_.push_back(format::LightSample{i, {d.x, d.y, d.z}});
+  }
+
+  // Accumulators (thread-local ones are made on first use).
+  const double flux = M_PI * double(r_b) * r_b / double(photons_);
+  if (h.volume_type == format::VolumeType::Grid) {
+    acc_->grid_total = std::make_unique<GridDeposit>(O, h.volume_radius, h.grid_resolution, flux);
+  } else {
+    acc_->shell_sphere = std::make_unique<GeodesicSphere>(h.shell_level);
+    acc_->shell_total = std::make_unique<ShellDeposit>(O, r_b, radii_, *acc_->shell_sphere, M_PI / double(photons_));
+  }
+}
+
+Baker::~Baker() = default;
+
+template <class Deposit>
+void Baker::traceSample(std::uint32_t index, std::uint64_t count, Deposit& total, PhotonStats& stats,
+                        BakeObserver* observer, std::uint32_t samples_done) {
+  const format::LightSample& light = lights_[index];
+  const PhotonSource source(glm::vec3(light.direction[0], light.direction[1], light.direction[2]),
+                            caster_.bound_centre, caster_.bound_radius, photons_, desc_.bake.seed,
+                            light.geodesic_index);
+  auto& locals = [this]() -> auto& {
+    if constexpr (std::is_same_v<Deposit, GridDeposit>) return acc_->grid_local;
+    else return acc_->shell_local;
+  }();
+  for (auto& l : locals)
+    if (l) l->clear();
+
+  tbb::enumerable_thread_specific<PhotonStats> local_stats;
+  std::atomic<std::uint64_t> done{0};
+  tbb::task_arena arena(threads_);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::uint64_t>(0, count, kPhotonBlock), [&](const auto& r) {
+      if (cancelled_.load(std::memory_order_relaxed)) return;
+      std::unique_ptr<Deposit>& mine = locals.local();
+      if (!mine) mine = std::make_unique<Deposit>(total), mine->clear();
+      PhotonStats& st = local_stats.local();
+      for (std::uint64_t i = r.begin(); i != r.end(); ++i)
+        tracePhoton(*scene_, path_, source, desc_.bake.seed, light.geodesic_index, i, *mine, st);
+      const std::uint64_t now = done.fetch_add(r.size()) + r.size();
+      if (observer != nullptr &&
+          !observer->progress(std::uint64_t(samples_done) * photons_ + now, std::uint64_t(lights_.size()) * photons_,
+                              samples_done, std::uint32_t(lights_.size())))
+        cancelled_ = true;
+    });
+  });
+  if (cancelled_) throw BakeCancelled();
+  // Integer sums: the order of this reduction does not change a bit.
+  total.clear();
+  for (auto& l : locals)
+    if (l) total.add(*l);
+  for (const PhotonStats& s : local_stats) stats += s;
+}
+
+void Baker::bakeSample(std::uint32_t index, std::vector<format::Cell>& cells, PhotonStats& stats,
+                       std::uint64_t& cell_updates, BakeObserver* observer) {
+  if (acc_->grid_total) {
+    traceSample(index, photons_, *acc_->grid_total, stats, observer, index);
+    acc_->grid_total->finalize(cells);
+    cell_updates += acc_->grid_total->cellUpdates();
+  } else {
+    traceSample(index, photons_, *acc_->shell_total, stats, observer, index);
+    acc_->shell_total->finalize(cells);
+    cell_updates += acc_->shell_total->cellUpdates();
+  }
+}
+
+BakeSummary Baker::bakeToFile(const std::string& path, BakeObserver* observer) {
+  const auto start = std::chrono::steady_clock::now();
+  format::AssetWriter writer;
+  if (format::Status s = writer.open(path, header_, lights_, radii_); !s.ok()) throw InputError(s.message);
+  BakeSummary summary;
+  summary.samples = std::uint32_t(lights_.size());
+  summary.photons_per_sample = photons_;
+  std::vector<format::Cell> cells;
+  for (std::uint32_t i = 0; i < lights_.size(); ++i) {
+    bakeSample(i, cells, summary.stats, summary.cell_updates, observer);
+    if (format::Status s = writer.writeSample(i, cells.data(), cells.size()); !s.ok()) throw InputError(s.message);
+  }
+  if (format::Status s = writer.finish(); !s.ok()) throw InputError(s.message);
+  summary.bytes = writer.bytesWritten();
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+PhotonStats Baker::traceOnly(std::uint32_t index, std::uint64_t count, std::vector<RayRecord>* rays,
+                             std::vector<RayRecord>* deposit_segments, std::vector<float>* deposit_lengths) {
+  const format::LightSample& light = lights_[index];
+  const PhotonSource source(glm::vec3(light.direction[0], light.direction[1], light.direction[2]),
+                            caster_.bound_centre, caster_.bound_radius, photons_, desc_.bake.seed,
+                            light.geodesic_index);
+  if (rays != nullptr || deposit_segments != nullptr) {  // recording: one thread, in photon order
+    PhotonStats stats;
+    RecordingSink rec{deposit_segments, deposit_lengths};
+    NullSink null;
+    for (std::uint64_t i = 0; i < count; ++i) {
+      if (deposit_segments != nullptr)
+        tracePhoton(*scene_, path_, source, desc_.bake.seed, light.geodesic_index, i, rec, stats, rays);
+      else
+        tracePhoton(*scene_, path_, source, desc_.bake.seed, light.geodesic_index, i, null, stats, rays);
+    }
+    return stats;
+  }
+  tbb::enumerable_thread_specific<PhotonStats> local_stats;
+  tbb::task_arena arena(threads_);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::uint64_t>(0, count, kPhotonBlock), [&](const auto& r) {
+      NullSink null;
+      PhotonStats& st = local_stats.local();
+      for (std::uint64_t i = r.begin(); i != r.end(); ++i)
+        tracePhoton(*scene_, path_, source, desc_.bake.seed, light.geodesic_index, i, null, st);
+    });
+  });
+  PhotonStats stats;
+  for (const PhotonStats& s : local_stats) stats += s;
+  return stats;
+}
+
+std::uint64_t Baker::depositOnly(const std::vector<RayRecord>& segments, const std::vector<float>& lengths) {
+  auto run = [&](auto& total, auto& locals) {
+    for (auto& l : locals)
+      if (l) l->clear();
+    tbb::task_arena arena(threads_);
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, segments.size(), 4096), [&](const auto& r) {
+        auto& mine = locals.local();
+        if (!mine) mine = std::make_unique<std::remove_reference_t<decltype(total)>>(total), mine->clear();
+        for (std::size_t i = r.begin(); i != r.end(); ++i)
+          mine->segment(segments[i].origin, segments[i].direction, lengths[i], glm::vec3(1.0f));
+      });
+    });
+    std::uint64_t updates = 0;
+    for (auto& l : locals)
+      if (l) updates += l->cellUpdates();
+    return updates;
+  };
+  return acc_->grid_total ? run(*acc_->grid_total, acc_->grid_local) : run(*acc_->shell_total, acc_->shell_local);
+}
+
+}  // namespace caustica

@@ -1,0 +1,226 @@
+// Strict scene-file parser: every key is known, every value checked, every error names its key.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
+
+#include "caustica/baker/input_error.h"
+#include "caustica/baker/scene.h"
+
+namespace caustica {
+namespace {
+
+using nlohmann::json;
+
+// A JSON object with its dotted path, for messages like "bake.volume.radius must be > 0".
+struct Node {
+  const json& j;
+  std::string path;
+
+  [[noreturn]] void error(const std::string& what) const { throw InputError(path + " " + what); }
+
+  Node at(const std::string& key) const {
+    return Node{j.at(key), path.empty() ? key : path + "." + key};
+  }
+  bool has(const char* key) const { return j.contains(key); }
+
+  void onlyKeys(std::initializer_list<const char*> keys) const {
+    if (!j.is_object()) error("must be an object");
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      bool known = false;
+      for (const char* k : keys) known |= it.key() == k;
+      if (!known) throw InputError("unknown key '" + (path.empty() ? "" : path + ".") + it.key() + "'");
+    }
+  }
+
+  double number() const {
+    if (!j.is_number()) error("must be a number");
+    const double v = j.get<double>();
+    if (!std::isfinite(v)) error("must be finite");
+    return v;
+  }
+  double positive() const {
+    const double v = number();
+    if (!(v > 0)) error("must be > 0");
+    return v;
+  }
+  std::uint64_t count(std::uint64_t lo, std::uint64_t hi) const {
+    if (!j.is_number_integer()) error("must be an integer");
+    if (j.is_number_unsigned() ? false : j.get<std::int64_t>() < 0) error("must be >= " + std::to_string(lo));
+    const std::uint64_t v = j.get<std::uint64_t>();
+    if (v < lo || v > hi) error("must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v;
+  }
+  bool boolean() const {
+    if (!j.is_boolean()) error("must be true or false");
+    return j.get<bool>();
+  }
+  std::string string() const {
+    if (!j.is_string()) error("must be a string");
+    return j.get<std::string>();
+  }
+  // A number (all channels) or an array of three.
+  glm::vec3 rgb() const {
+    if (j.is_number()) {
+      const float v = float(number());
+      return glm::vec3(v);
+    }
+    return vec3();
+  }
+  glm::vec3 vec3() const {
+    if (!j.is_array() || j.size() != 3) error("must be an array of 3 numbers");
+    glm::vec3 v;
+    for (int i = 0; i < 3; ++i) v[i] = float(Node{j[i], path + "[" + std::to_string(i) + "]"}.number());
+    return v;
+  }
+};
+
+MaterialDesc parseMaterial(const Node& n) {
+  MaterialDesc m;
+  if (!n.has("type")) n.error("needs a 'type' (dielectric or metal)");
+  const std::string type = n.at("type").string();
+  if (type == "dielectric") {
+    n.onlyKeys({"type", "ior", "absorption"});
+    m.type = format::MaterialType::Dielectric;
+    if (n.has("ior")) m.ior = n.at("ior").rgb();
+    for (int c = 0; c < 3; ++c)
+      if (!(m.ior[c] > 0)) n.at("ior").error("must be > 0");
+    if (n.has("absorption")) m.absorption = n.at("absorption").rgb();
+    for (int c = 0; c < 3; ++c)
+      if (m.absorption[c] < 0) n.at("absorption").error("must be >= 0");
+  } else if (type == "metal") {
+    n.onlyKeys({"type", "reflectance"});
+    m.type = format::MaterialType::Metal;
+    if (n.has("reflectance")) m.reflectance = n.at("reflectance").rgb();
+    for (int c = 0; c < 3; ++c)
+      if (m.reflectance[c] < 0 || m.reflectance[c] > 1) n.at("reflectance").error("must be in [0, 1]");
+  } else {
+    n.at("type").error("must be 'dielectric' or 'metal', not '" + type + "'");
+  }
+  return m;
+}
+
+TransformDesc parseTransform(const Node& n) {
+  n.onlyKeys({"translate", "rotate_deg", "scale"});
+  TransformDesc t;
+  if (n.has("translate")) t.translate = n.at("translate").vec3();
+  if (n.has("rotate_deg")) t.rotate_deg = n.at("rotate_deg").vec3();
+  if (n.has("scale")) t.scale = float(n.at("scale").positive());
+  return t;
+}
+
+CasterDesc parseCaster(const Node& n, const std::string& base_dir) {
+  n.onlyKeys({"shape", "mesh", "transform", "material"});
+  CasterDesc c;
+  if (n.has("shape") == n.has("mesh")) n.error("needs exactly one of 'shape' and 'mesh'");
+  if (n.has("shape")) {
+    const Node s = n.at("shape");
+    s.onlyKeys({"type", "radius"});
+    if (!s.has("type") || s.at("type").string() != "sphere") s.error("type must be 'sphere'");
+    c.shape = CasterDesc::Shape::Sphere;
+    if (s.has("radius")) c.sphere_radius = float(s.at("radius").positive());
+  } else {
+    c.shape = CasterDesc::Shape::Mesh;
+    const std::string mesh = n.at("mesh").string();
+    if (mesh.empty()) n.at("mesh").error("is empty");
+    const std::filesystem::path p(mesh);
+    c.mesh_path = p.is_absolute() ? mesh : (std::filesystem::path(base_dir) / p).lexically_normal().string();
+  }
+  if (n.has("transform")) c.transform = parseTransform(n.at("transform"));
+  if (n.has("material")) c.material = parseMaterial(n.at("material"));
+  return c;
+}
+
+VolumeDesc parseVolume(const Node& n) {
+  VolumeDesc v;
+  if (!n.has("type")) n.error("needs a 'type' (grid or shells)");
+  const std::string type = n.at("type").string();
+  if (type == "grid") {
+    n.onlyKeys({"type", "resolution", "radius"});
+    v.type = format::VolumeType::Grid;
+    if (n.has("resolution")) v.resolution = std::uint32_t(n.at("resolution").count(1, 1024));
+  } else if (type == "shells") {
+    n.onlyKeys({"type", "shells", "level", "radius"});
+    v.type = format::VolumeType::Shells;
+    if (n.has("shells")) v.shells = std::uint32_t(n.at("shells").count(1, 1024));
+    if (n.has("level")) v.level = std::uint32_t(n.at("level").count(0, 8));
+  } else {
+    n.at("type").error("must be 'grid' or 'shells', not '" + type + "'");
+  }
+  if (n.has("radius")) {
+    v.radius = float(n.at("radius").positive());
+    if (v.radius > 1000) n.at("radius").error("must be <= 1000");
+  }
+  return v;
+}
+
+BakeDesc parseBake(const Node& n) {
+  n.onlyKeys({"lights", "volume", "photons", "max_bounces", "fresnel", "seed", "symmetry"});
+  BakeDesc b;
+  if (n.has("lights")) {
+    const Node l = n.at("lights");
+    l.onlyKeys({"level", "domain"});
+    if (l.has("level")) b.light_level = std::uint32_t(l.at("level").count(0, 6));
+    if (l.has("domain")) {
+      const Node d = l.at("domain");
+      d.onlyKeys({"type"});
+      if (!d.has("type") || d.at("type").string() != "sphere")
+        d.error("type must be 'sphere' (other domains are not supported yet)");
+    }
+  }
+  if (n.has("volume")) b.volume = parseVolume(n.at("volume"));
+  if (n.has("photons")) b.photons = n.at("photons").count(1, 100000000000ull);
+  if (n.has("max_bounces")) b.max_bounces = std::uint32_t(n.at("max_bounces").count(1, 1000));
+  if (n.has("fresnel")) b.fresnel = n.at("fresnel").boolean();
+  if (n.has("seed")) b.seed = n.at("seed").count(0, ~0ull);
+  if (n.has("symmetry")) {
+    b.symmetry = n.at("symmetry").string();
+    if (b.symmetry != "auto" && b.symmetry != "none") n.at("symmetry").error("must be 'auto' or 'none'");
+  }
+  return b;
+}
+
+}  // namespace
+
+glm::mat4 TransformDesc::matrix() const {
+  glm::mat4 m = glm::translate(glm::mat4(1.0f), translate);
+  m = glm::rotate(m, glm::radians(rotate_deg.z), glm::vec3(0, 0, 1));
+  m = glm::rotate(m, glm::radians(rotate_deg.y), glm::vec3(0, 1, 0));
+  m = glm::rotate(m, glm::radians(rotate_deg.x), glm::vec3(1, 0, 0));
+  return glm::scale(m, glm::vec3(scale));
+}
+
+SceneDesc parseScene(const std::string& json_text, const std::string& base_dir) {
+  json j;
+  try {
+    j = json::parse(json_text);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    throw InputError("malformed JSON: " + what.substr(what.find(']') + 2));
+  }
+  const Node root{j, ""};
+  root.onlyKeys({"caster", "bake"});
+  if (!root.has("caster")) throw InputError("scene needs a 'caster'");
+  SceneDesc scene;
+  scene.caster = parseCaster(root.at("caster"), base_dir);
+  if (root.has("bake")) scene.bake = parseBake(root.at("bake"));
+  return scene;
+}
+
+SceneDesc loadScene(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("cannot open scene file '" + path + "'");
+  std::stringstream text;
+  text << in.rdbuf();
+  try {
+    return parseScene(text.str(), std::filesystem::path(path).parent_path().string());
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
+}
+
+}  // namespace caustica

@@ -1,0 +1,97 @@
+#pragma once
+// Caustica asset format v1: the in-memory model of a baked caustic asset.
+// The byte layout is specified in formats/SPEC.md; asset_reader.h and asset_writer.h move it
+// between bytes and this model. Standard library only: a game engine links this.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace caustica::format {
+
+inline constexpr char kMagic[8] = {'C', 'A', 'U', 'S', 'T', 'I', 'C', 'A'};
+inline constexpr std::uint32_t kFormatVersion = 1;
+
+enum class MaterialType : std::uint32_t { Dielectric = 1, Metal = 2 };
+enum class VolumeType : std::uint32_t { Grid = 1, Shells = 2 };
+// Payload encodings. v1 has one: per cell or vertex, RGB float32 then an octahedral direction.
+enum class Encoding : std::uint32_t { Float32RgbOct16 = 1 };
+enum class Symmetry : std::uint32_t { None = 0 };
+
+// Section tags (four ASCII characters, little-endian).
+inline constexpr std::uint32_t fourcc(const char (&s)[5]) {
+  return std::uint32_t(std::uint8_t(s[0])) | std::uint32_t(std::uint8_t(s[1])) << 8 |
+         std::uint32_t(std::uint8_t(s[2])) << 16 | std::uint32_t(std::uint8_t(s[3])) << 24;
+}
+inline constexpr std::uint32_t kTagHeader = fourcc("HEAD");
+inline constexpr std::uint32_t kTagLights = fourcc("LDIR");
+inline constexpr std::uint32_t kTagRadii = fourcc("RADI");
+inline constexpr std::uint32_t kTagSample = fourcc("SMPL");
+
+// Everything needed to interpret the payloads. Object space = the caster's own coordinates.
+struct AssetHeader {
+  std::array<float, 3> centre{0, 0, 0};  // O, centre of the caster's bounding sphere
+  float bounding_radius = 1;             // r_b
+  float metres_per_unit = 1;             // units of object space
+  MaterialType material = MaterialType::Dielectric;
+  std::array<float, 3> ior{1.5f, 1.5f, 1.5f};
+  std::array<float, 3> absorption{0, 0, 0};  // per object unit
+  std::array<float, 3> reflectance{0, 0, 0};
+  std::uint32_t geodesic_level = 0;  // light samples are vertices of this geodesic sphere
+  VolumeType volume_type = VolumeType::Grid;
+  Encoding encoding = Encoding::Float32RgbOct16;
+  float volume_radius = 3;            // object units: grid half-width, or outermost shell radius
+  std::uint32_t grid_resolution = 0;  // cells per axis (grid)
+  std::uint32_t shell_count = 0;      // shells
+  std::uint32_t shell_level = 0;      // geodesic level of every shell
+  std::uint64_t photons_per_sample = 0;
+  std::uint64_t seed = 0;
+  std::uint32_t max_bounces = 0;
+  std::uint32_t fresnel = 0;  // 1: Fresnel splitting on, 0: ideal transmission
+  Symmetry symmetry = Symmetry::None;
+  std::uint64_t scene_hash = 0;  // hash of everything that affects one light sample's payload
+};
+
+// Serialized size of AssetHeader in v1 (SPEC.md, section HEAD).
+inline constexpr std::size_t kHeaderBytes = 128;
+
+struct LightSample {
+  std::uint32_t geodesic_index = 0;     // vertex index on the geodesic sphere of geodesic_level
+  std::array<float, 3> direction{0, 0, 1};  // unit vector towards the light, object space
+};
+inline constexpr std::size_t kLightSampleBytes = 16;
+
+// One stored value: g = E_spec / E0 per channel, and the mean propagation direction of the
+// deposited light (octahedral, runtime/octahedral.h). 16 bytes, no padding.
+struct Cell {
+  float rgb[3];
+  std::uint16_t dir[2];
+};
+static_assert(sizeof(Cell) == 16, "Cell must be 16 bytes");
+
+// Number of cells (grid) or vertices (all shells) one light sample stores.
+[[nodiscard]] std::uint64_t cellsPerSample(const AssetHeader& h) noexcept;
+// Number of vertices of a geodesic sphere of `level`: 10 * 4^level + 2.
+[[nodiscard]] constexpr std::uint64_t geodesicVertexCount(std::uint32_t level) noexcept {
+  return 10ull * (1ull << (2 * level)) + 2ull;
+}
+
+enum class ErrorCode : int {
+  Ok = 0,
+  IoError,
+  NotAnAsset,        // wrong magic: a foreign file
+  UnsupportedVersion,
+  Truncated,
+  Corrupted,         // checksum mismatch or inconsistent sizes
+  InvalidArgument,
+};
+
+struct Status {
+  ErrorCode code = ErrorCode::Ok;
+  std::string message;
+  [[nodiscard]] bool ok() const noexcept { return code == ErrorCode::Ok; }
+  static Status success() { return {}; }
+};
+
+}  // namespace caustica::format

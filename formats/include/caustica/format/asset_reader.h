@@ -1,0 +1,51 @@
+#pragma once
+// Validating reader for asset format v1 (formats/SPEC.md). It checks magic, version, bounds,
+// sizes, checksums and the header's consistency, and reports a Status; it never throws, never
+// aborts and never reads outside the buffer.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "caustica/format/asset.h"
+
+namespace caustica::format {
+
+// A validated view over an asset held in memory by someone else.
+class AssetView {
+ public:
+  [[nodiscard]] const AssetHeader& header() const noexcept { return header_; }
+  [[nodiscard]] const std::vector<LightSample>& lights() const noexcept { return lights_; }
+  [[nodiscard]] const std::vector<float>& shellRadii() const noexcept { return radii_; }
+  [[nodiscard]] std::size_t sampleCount() const noexcept { return lights_.size(); }
+  // The payload of light sample i: cellsPerSample(header()) cells.
+  [[nodiscard]] const Cell* payload(std::size_t i) const noexcept { return payloads_[i]; }
+  [[nodiscard]] std::uint64_t cellsPerSample() const noexcept { return cells_per_sample_; }
+  [[nodiscard]] std::size_t totalBytes() const noexcept { return total_bytes_; }
+
+ private:
+  friend Status parseAsset(const std::uint8_t*, std::size_t, AssetView&);
+  AssetHeader header_;
+  std::vector<LightSample> lights_;
+  std::vector<float> radii_;
+  std::vector<const Cell*> payloads_;
+  std::uint64_t cells_per_sample_ = 0;
+  std::size_t total_bytes_ = 0;
+};
+
+// Validates `data` (which must outlive `out`) and fills `out`. The buffer must be 4-byte aligned.
+[[nodiscard]] Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out);
+
+// An asset read whole from a file, owning its bytes.
+class AssetFile {
+ public:
+  [[nodiscard]] static Status open(const std::string& path, AssetFile& out);
+  [[nodiscard]] static Status fromBytes(std::vector<std::uint8_t> bytes, AssetFile& out);
+  [[nodiscard]] const AssetView& view() const noexcept { return view_; }
+
+ private:
+  std::vector<std::uint8_t> bytes_;
+  AssetView view_;
+};
+
+}  // namespace caustica::format

@@ -1,0 +1,188 @@
+#include "caustica/format/asset_reader.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+
+#include "caustica/format/byte_io.h"
+#include "caustica/format/crc32.h"
+
+namespace caustica::format {
+
+std::uint64_t cellsPerSample(const AssetHeader& h) noexcept {
+  switch (h.volume_type) {
+    case VolumeType::Grid: {
+      const std::uint64_t n = h.grid_resolution;
+      return n * n * n;
+    }
+    case VolumeType::Shells:
+      return std::uint64_t(h.shell_count) * geodesicVertexCount(h.shell_level);
+  }
+  return 0;
+}
+
+namespace {
+
+Status fail(ErrorCode code, std::string message) { return Status{code, std::move(message)}; }
+
+bool finitePositive(float v) { return std::isfinite(v) && v > 0.0f; }
+
+Status checkHeader(const AssetHeader& h) {
+  if (h.material != MaterialType::Dielectric && h.material != MaterialType::Metal)
+    return fail(ErrorCode::Corrupted, "unknown material type " + std::to_string(unsigned(h.material)));
+  if (h.encoding != Encoding::Float32RgbOct16)
+    return fail(ErrorCode::UnsupportedVersion,
+                "unknown payload encoding " + std::to_string(unsigned(h.encoding)));
+  if (!finitePositive(h.bounding_radius) || !finitePositive(h.volume_radius) ||
+      !finitePositive(h.metres_per_unit))
+    return fail(ErrorCode::Corrupted, "header has a non-positive or non-finite radius or unit");
+  for (float c : h.centre)
+    if (!std::isfinite(c)) return fail(ErrorCode::Corrupted, "header centre is not finite");
+  if (h.geodesic_level > 10) return fail(ErrorCode::Corrupted, "geodesic level above 10");
+  switch (h.volume_type) {
+    case VolumeType::Grid:
+      if (h.grid_resolution < 1 || h.grid_resolution > 4096)
+        return fail(ErrorCode::Corrupted, "grid resolution out of range [1, 4096]");
+      break;
+    case VolumeType::Shells:
+      if (h.shell_count < 1 || h.shell_count > 4096 || h.shell_level > 10)
+        return fail(ErrorCode::Corrupted, "shell count or level out of range");
+      break;
+    default:
+      return fail(ErrorCode::Corrupted, "unknown volume type " + std::to_string(unsigned(h.volume_type)));
+  }
+  return Status::success();
+}
+
+// True when [offset, offset + size) lies inside a buffer of `total` bytes, without overflow.
+bool inBounds(std::uint64_t offset, std::uint64_t size, std::uint64_t total) {
+  return offset <= total && size <= total - offset;
+}
+
+}  // namespace
+
+Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out) {
+  out = AssetView{};
+  if (data == nullptr) return fail(ErrorCode::InvalidArgument, "null buffer");
+  if (reinterpret_cast<std::uintptr_t>(data) % alignof(Cell) != 0)
+    return fail(ErrorCode::InvalidArgument, "asset buffer is not 4-byte aligned");
+
+  // 1. Preamble: magic, version, where the table of contents is.
+  if (size < 8 || std::memcmp(data, kMagic, 8) != 0)
+    return fail(ErrorCode::NotAnAsset, "not a Caustica asset (bad magic)");
+  if (size < kPreambleBytes) return fail(ErrorCode::Truncated, "truncated: preamble incomplete");
+  const std::uint32_t version = loadU32(data + 8);
+  if (version != kFormatVersion)
+    return fail(ErrorCode::UnsupportedVersion,
+                "unsupported format version " + std::to_string(version) + " (this reader reads 1)");
+  const std::uint64_t toc_offset = loadU64(data + 16);
+  const std::uint32_t toc_count = loadU32(data + 24);
+  const std::uint32_t toc_crc = loadU32(data + 28);
+  if (toc_count > size / kTocEntryBytes ||
+      !inBounds(toc_offset, std::uint64_t(toc_count) * kTocEntryBytes, size))
+    return fail(ErrorCode::Truncated, "truncated: table of contents lies outside the file");
+  if (crc32(data + toc_offset, toc_count * kTocEntryBytes) != toc_crc)
+    return fail(ErrorCode::Corrupted, "corrupted: table of contents checksum mismatch");
+
+  // 2. Table of contents: every section in bounds and matching its checksum.
+  std::vector<TocEntry> toc(toc_count);
+  const TocEntry* head = nullptr;
+  const TocEntry* ldir = nullptr;
+  const TocEntry* radi = nullptr;
+  for (std::uint32_t i = 0; i < toc_count; ++i) {
+    toc[i] = decodeTocEntry(data + toc_offset + std::uint64_t(i) * kTocEntryBytes);
+    const TocEntry& e = toc[i];
+    if (e.offset < kPreambleBytes || !inBounds(e.offset, e.size, size))
+      return fail(ErrorCode::Truncated, "truncated: section " + std::to_string(i) + " lies outside the file");
+    if (crc32(data + e.offset, e.size) != e.crc)
+      return fail(ErrorCode::Corrupted, "corrupted: checksum mismatch in section " + std::to_string(i));
+    const TocEntry** slot = e.tag == kTagHeader ? &head : e.tag == kTagLights ? &ldir
+                          : e.tag == kTagRadii  ? &radi : nullptr;
+    if (slot != nullptr) {
+      if (*slot != nullptr) return fail(ErrorCode::Corrupted, "corrupted: duplicate section");
+      *slot = &e;
+    } else if (e.tag != kTagSample) {
+      return fail(ErrorCode::Corrupted, "corrupted: unknown section tag");
+    }
+  }
+  if (head == nullptr || ldir == nullptr)
+    return fail(ErrorCode::Corrupted, "corrupted: header or light table missing");
+
+  // 3. Header and light samples.
+  if (head->size != kHeaderBytes) return fail(ErrorCode::Corrupted, "corrupted: header size");
+  out.header_ = decodeHeader(data + head->offset);
+  if (Status s = checkHeader(out.header_); !s.ok()) return s;
+  const AssetHeader& h = out.header_;
+  if (ldir->size == 0 || ldir->size % kLightSampleBytes != 0)
+    return fail(ErrorCode::Corrupted, "corrupted: light table size");
+  const std::size_t n_lights = ldir->size / kLightSampleBytes;
+  const std::uint64_t geodesic_vertices = geodesicVertexCount(h.geodesic_level);
+  out.lights_.resize(n_lights);
+  for (std::size_t i = 0; i < n_lights; ++i) {
+    LightSample s = decodeLightSample(data + ldir->offset + i * kLightSampleBytes);
+    const float len2 = s.direction[0] * s.direction[0] + s.direction[1] * s.direction[1] +
+                       s.direction[2] * s.direction[2];
+    if (s.geodesic_index >= geodesic_vertices || !(std::fabs(len2 - 1.0f) < 1e-3f))
+      return fail(ErrorCode::Corrupted, "corrupted: light sample " + std::to_string(i));
+    out.lights_[i] = s;
+  }
+
+  // 4. Shell radii: positive and strictly increasing, the last equal to volume_radius.
+  if (h.volume_type == VolumeType::Shells) {
+    if (radi == nullptr || radi->size != std::uint64_t(h.shell_count) * 4)
+      return fail(ErrorCode::Corrupted, "corrupted: shell radii missing or of the wrong size");
+    out.radii_.resize(h.shell_count);
+    for (std::uint32_t i = 0; i < h.shell_count; ++i) {
+      out.radii_[i] = loadF32(data + radi->offset + 4ull * i);
+      if (!finitePositive(out.radii_[i]) || (i > 0 && !(out.radii_[i] > out.radii_[i - 1])))
+        return fail(ErrorCode::Corrupted, "corrupted: shell radii not increasing");
+    }
+  } else if (radi != nullptr) {
+    return fail(ErrorCode::Corrupted, "corrupted: shell radii in a grid asset");
+  }
+
+  // 5. One payload per light sample, of exactly the expected size.
+  out.cells_per_sample_ = cellsPerSample(h);
+  out.payloads_.assign(n_lights, nullptr);
+  for (const TocEntry& e : toc) {
+    if (e.tag != kTagSample) continue;
+    if (e.index >= n_lights || out.payloads_[e.index] != nullptr)
+      return fail(ErrorCode::Corrupted, "corrupted: payload index");
+    if (out.cells_per_sample_ > std::numeric_limits<std::uint64_t>::max() / sizeof(Cell) ||
+        e.size != out.cells_per_sample_ * sizeof(Cell) || e.offset % alignof(Cell) != 0)
+      return fail(ErrorCode::Corrupted, "corrupted: payload " + std::to_string(e.index) + " size");
+    out.payloads_[e.index] = reinterpret_cast<const Cell*>(data + e.offset);
+  }
+  for (std::size_t i = 0; i < n_lights; ++i)
+    if (out.payloads_[i] == nullptr)
+      return fail(ErrorCode::Truncated, "truncated: payload of light sample " + std::to_string(i) + " missing");
+  out.total_bytes_ = size;
+  return Status::success();
+}
+
+Status AssetFile::fromBytes(std::vector<std::uint8_t> bytes, AssetFile& out) {
+  out.bytes_ = std::move(bytes);
+  return parseAsset(out.bytes_.data(), out.bytes_.size(), out.view_);
+}
+
+Status AssetFile::open(const std::string& path, AssetFile& out) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) return fail(ErrorCode::IoError, "cannot open '" + path + "'");
+  std::vector<std::uint8_t> bytes;
+  if (std::fseek(f, 0, SEEK_END) == 0) {
+    const long end = std::ftell(f);
+    if (end > 0) bytes.resize(std::size_t(end));
+    std::rewind(f);
+  }
+  const std::size_t got = bytes.empty() ? 0 : std::fread(bytes.data(), 1, bytes.size(), f);
+  bytes.resize(got);
+  const bool read_error = std::ferror(f) != 0;
+  std::fclose(f);
+  if (read_error) return fail(ErrorCode::IoError, "cannot read '" + path + "'");
+  Status s = fromBytes(std::move(bytes), out);
+  if (!s.ok()) s.message = path + ": " + s.message;
+  return s;
+}
+
+}  // namespace caustica::format

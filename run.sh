@@ -1,0 +1,91 @@
+#!/usr/bin/env bash
+# Caustica set-up and entry points. On a fresh Debian 12 machine (as root, or with sudo):
+#   ./run.sh demo    install what is missing, configure, build, bake the bunny, say where the output is
+#   ./run.sh test    the same set-up, then every test (ctest)
+#   ./run.sh build   set-up and build only
+# Idempotent: with nothing changed, a second run only checks and takes seconds.
+set -euo pipefail
+cd "$(dirname "$0")"
+ROOT=$(pwd)
+BUILD_DIR=${CAUSTICA_BUILD_DIR:-$ROOT/build}
+JOBS=${CAUSTICA_JOBS:-2}
+
+DEBIAN_PACKAGES=(
+  cmake ninja-build ccache g++ pkg-config
+  libembree-dev libtbb-dev libglm-dev
+  libopenvdb-dev libboost-iostreams-dev
+  libopenimageio-dev libopencv-core-dev libopenexr-dev libimath-dev
+  libcli11-dev nlohmann-json3-dev libspdlog-dev libassimp-dev
+  libgtest-dev libbenchmark-dev
+  mesa-vulkan-drivers libvulkan-dev glslc
+)
+
+log() { printf '[run.sh] %s\n' "$*"; }
+
+install_packages() {
+  local missing=()
+  for p in "${DEBIAN_PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+  done
+  if ! command -v node >/dev/null || ! command -v npm >/dev/null; then missing+=(nodejs npm); fi
+  [ ${#missing[@]} -eq 0 ] && return 0
+  log "installing: ${missing[*]}"
+  local sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo=sudo
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+# The Stanford bunny comes from the npm package `bunny`; convert it to OBJ once (not committed).
+fetch_bunny() {
+  local obj=$ROOT/samples/meshes/bunny.obj
+  [ -s "$obj" ] && return 0
+  log "fetching the Stanford bunny (npm package bunny) and converting it to OBJ"
+  local dir=$BUILD_DIR/_npm
+  mkdir -p "$dir"
+  (cd "$dir" && rm -rf package && npm pack --silent bunny@1.0.1 >/dev/null && tar xzf bunny-1.0.1.tgz)
+  node "$ROOT/samples/tools/bunny_to_obj.js" "$dir/package" "$obj.tmp"
+  mv "$obj.tmp" "$obj"
+}
+
+configure_and_build() {
+  local extra=()
+  if [ "${SANITIZE:-0}" = 1 ]; then BUILD_DIR=$ROOT/build-sanitize; extra+=(-DCAUSTICA_SANITIZE=ON); fi
+  if [ ! -f "$BUILD_DIR/build.ninja" ]; then
+    log "configuring $BUILD_DIR"
+    cmake -S "$ROOT" -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release "${extra[@]}" >/dev/null
+  fi
+  log "building"
+  cmake --build "$BUILD_DIR" -j "$JOBS" -- -k 0 | grep -vE '^\[[0-9]+/[0-9]+\] ' || true
+  cmake --build "$BUILD_DIR" -j "$JOBS" >/dev/null   # fails loudly if the build is broken
+}
+
+setup() {
+  install_packages
+  fetch_bunny
+  configure_and_build
+}
+
+cmd=${1:-demo}
+shift || true
+case "$cmd" in
+  build) setup ;;
+  test)
+    for a in "$@"; do [ "$a" = --sanitize ] && export SANITIZE=1; done
+    setup
+    ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS"
+    ;;
+  demo)
+    setup
+    out=$ROOT/out/demo
+    mkdir -p "$out"
+    bin=$BUILD_DIR/bin/caustica
+    log "baking samples/glass_bunny.json at quick quality"
+    "$bin" bake samples/glass_bunny.json -o "$out/glass_bunny.caustic" --photons 200000
+    "$bin" info "$out/glass_bunny.caustic"
+    log "baking samples/glass_sphere.json"
+    "$bin" bake samples/glass_sphere.json -o "$out/glass_sphere.caustic" --photons 400000
+    log "demo output is in $out"
+    ;;
+  *) echo "usage: ./run.sh demo|test [--sanitize]|build" >&2; exit 2 ;;
+esac

@@ -1,0 +1,5 @@
+# runtime: what a game links. Standard library, GLM and formats only.
+add_library(caustica_runtime STATIC
+  src/geodesic_sphere.cpp)
+target_include_directories(caustica_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(caustica_runtime PUBLIC caustica_formats glm::glm)

@@ -1,0 +1,51 @@
+#pragma once
+// Builds scenes in code and bakes single light samples in-process for the physics tests.
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "caustica/baker/baker.h"
+#include "caustica/baker/scene.h"
+#include "caustica/format/asset_reader.h"
+
+namespace caustica::testing {
+
+// R = 1 analytic glass sphere at the origin, IOR n, no Fresnel loss, grid volume.
+inline SceneDesc glassSphereScene(float ior = 1.5f, std::uint32_t resolution = 96, float radius = 3.0f) {
+  SceneDesc s;
+  s.caster.shape = CasterDesc::Shape::Sphere;
+  s.caster.sphere_radius = 1.0f;
+  s.caster.material.ior = glm::vec3(ior);
+  s.bake.light_level = 0;
+  s.bake.volume.type = format::VolumeType::Grid;
+  s.bake.volume.resolution = resolution;
+  s.bake.volume.radius = radius;
+  s.bake.fresnel = false;
+  s.bake.photons = 1000000;
+  return s;
+}
+
+inline std::string tempPath(const std::string& name) {
+  const char* dir = std::getenv("TMPDIR");
+  return std::string(dir ? dir : "/tmp") + "/caustica_test_" + std::to_string(::getpid()) + "_" + name;
+}
+
+// Bakes the whole scene to a file and reads it back.
+inline format::AssetFile bakeToAsset(const SceneDesc& scene, const BakeOptions& options, const std::string& name,
+                                     BakeSummary* summary = nullptr) {
+  Baker baker(scene, options);
+  const std::string path = tempPath(name);
+  BakeSummary s = baker.bakeToFile(path, nullptr);
+  if (summary) *summary = s;
+  format::AssetFile file;
+  const format::Status st = format::AssetFile::open(path, file);
+  std::remove(path.c_str());
+  if (!st.ok()) throw std::runtime_error(st.message);
+  return file;
+}
+
+}  // namespace caustica::testing

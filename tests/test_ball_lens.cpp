@@ -1,0 +1,93 @@
+// The analytic glass sphere (R = 1, IOR 1.5, fresnel off) against the closed-form ball lens.
+//
+// Beyond the paraxial focus f = nR/(2(n-1)) = 1.5 the on-axis irradiance is exactly
+// 1/(1 - d/f)^2. A baked cell, however, averages the irradiance over its volume, and near the
+// focus the exact profile falls off steeply away from the axis (spherical aberration: at d = 2,
+// E(rho = 0.0625)/E(0) = 0.84). So the test compares the baked trilinear value with the same
+// trilinear interpolation of exact cell averages (the zone sum of support/ball_lens.h), which
+// leaves only Monte-Carlo noise, and also states the raw deviation from the paraxial value.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "support/ball_lens.h"
+#include "support/bake_fixture.h"
+
+namespace caustica::testing {
+namespace {
+
+constexpr double kR = 1.0, kIor = 1.5;
+
+TEST(BallLens, ZoneSumMatchesParaxialOnAxis) {
+  // Two independent derivations of the same optics agree as rho -> 0 beyond the focus.
+  for (double d : {1.8, 2.0, 2.5, 3.0}) {
+    EXPECT_NEAR(ballLensExactE(1e-4, d, kR, kIor) / ballLensAxialE(d, kR, kIor), 1.0, 1e-4) << "d = " << d;
+  }
+}
+
+// Cell-centred trilinear weights of point p in an n^3 grid of half-width w around the origin.
+template <class CellValue>
+double trilinear(const glm::dvec3& p, int n, double w, CellValue&& value) {
+  const double cell = 2.0 * w / n;
+  const glm::dvec3 g = (p + w) / cell - 0.5;
+  const glm::ivec3 i0 = glm::ivec3(glm::floor(g));
+  const glm::dvec3 f = g - glm::dvec3(i0);
+  double v = 0;
+  for (int k = 0; k < 8; ++k) {
+    const glm::ivec3 o(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+    const double wt = (o.x ? f.x : 1 - f.x) * (o.y ? f.y : 1 - f.y) * (o.z ? f.z : 1 - f.z);
+    v += wt * value(i0 + o);
+  }
+  return v;
+}
+
+TEST(BallLens, GridAlongAxisMatchesClosedForm) {
+  const int n = 96;
+  const double w = 3.0;
+  const SceneDesc scene = glassSphereScene(float(kIor), n, float(w));
+  Baker baker(scene, BakeOptions{0, 1000000});
+  std::vector<format::Cell> cells;
+  PhotonStats stats;
+  std::uint64_t updates = 0;
+  baker.bakeSample(0, cells, stats, updates);
+  const format::LightSample& light = baker.lights()[0];
+  const glm::dvec3 L(light.direction[0], light.direction[1], light.direction[2]);
+  const double cell = 2.0 * w / n;
+
+  // Exact average over one cell of E on surfaces facing the centre (3^3 Gauss-Legendre points).
+  auto exactCellAverage = [&](const glm::ivec3& c) {
+    const double gl[3] = {-0.7745966692414834, 0.0, 0.7745966692414834}, gw[3] = {5.0 / 9, 8.0 / 9, 5.0 / 9};
+    double sum = 0;
+    for (int a = 0; a < 27; ++a) {
+      const glm::dvec3 q = glm::dvec3(c) + 0.5 + 0.5 * glm::dvec3(gl[a % 3], gl[(a / 3) % 3], gl[a / 9]);
+      const glm::dvec3 p = q * cell - w;
+      const double d = -glm::dot(p, L);
+      const double rho = glm::length(p + d * L);
+      sum += gw[a % 3] * gw[(a / 3) % 3] * gw[a / 9] / 8.0 * ballLensExactE(rho, d, kR, kIor);
+    }
+    return sum;
+  };
+
+  for (double d : {2.0, 2.2, 2.4, 2.6, 2.8}) {
+    const glm::dvec3 p = -d * L;
+    const double baked = trilinear(p, n, w, [&](const glm::ivec3& i) {
+      return double(cells[(std::size_t(i.z) * n + i.y) * n + i.x].rgb[0]);
+    });
+    const double expected = trilinear(p, n, w, exactCellAverage);
+    const double paraxial = ballLensAxialE(d, kR, kIor);
+    std::printf("d = %.1f  baked %.4f  exact cell average %.4f (ratio %.4f)  paraxial %.4f (ratio %.4f)\n", d,
+                baked, expected, baked / expected, paraxial, baked / paraxial);
+    // Tolerance 0.75 %: the Monte-Carlo noise of 1e6 photons. Near the axis a cell collects
+    // about 1e4 photon tracks, so independent photons would give ~1 % per cell and ~0.5 % for
+    // the trilinear blend of 8 cells; the stratified (Hammersley) photons measure 0.04-0.15 %.
+    // A 1 % bias in the estimator fails it. The cosine to the cell's fixed normal differs from
+    // the plane's by < 1e-3 here.
+    EXPECT_NEAR(baked / expected, 1.0, 0.0075) << "d = " << d;
+    // Far enough from the focus the cells' averaging bias is small and the paraxial closed form
+    // itself holds: within 2.5 % at d >= 2.6 (exact bias 1.7 % at 2.6, 1.1 % at 2.8, plus noise).
+    if (d >= 2.6) EXPECT_NEAR(baked / paraxial, 1.0, 0.025) << "d = " << d;
+  }
+}
+
+}  // namespace
+}  // namespace caustica::testing

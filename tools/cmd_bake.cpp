@@ -1,0 +1,69 @@
+// caustica bake SCENE.json -o ASSET.caustic [--threads N] [--photons N] [--quiet]
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+
+#include "caustica/baker/baker.h"
+#include "caustica/baker/input_error.h"
+#include "commands.h"
+#include "progress_bar.h"
+
+namespace caustica::cli {
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void onInterrupt(int) { g_interrupted = true; }
+
+// Cancels the bake on Ctrl-C / SIGTERM so that the temporary file is removed.
+class InterruptibleProgress : public ProgressBar {
+ public:
+  using ProgressBar::ProgressBar;
+  bool progress(std::uint64_t a, std::uint64_t b, std::uint32_t c, std::uint32_t d) override {
+    return !g_interrupted && ProgressBar::progress(a, b, c, d);
+  }
+};
+
+}  // namespace
+
+Run addBake(CLI::App& app) {
+  struct Options {
+    std::string scene, output;
+    int threads = 0;
+    std::uint64_t photons = 0;
+    bool quiet = false;
+  };
+  auto o = std::make_shared<Options>();
+  app.add_option("scene", o->scene, "scene file (JSON)")->required();
+  app.add_option("-o,--output", o->output, "asset to write (.caustic)")->required();
+  app.add_option("--threads", o->threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  app.add_option("--photons", o->photons, "photons per light sample (overrides the scene)")
+      ->check(CLI::Range(std::uint64_t(1), std::uint64_t(100000000000ull)));
+  app.add_flag("--quiet", o->quiet, "no progress output");
+  return [o]() {
+    const SceneDesc scene = loadScene(o->scene);
+    Baker baker(scene, BakeOptions{o->threads, o->photons});
+    std::signal(SIGINT, onInterrupt);
+    std::signal(SIGTERM, onInterrupt);
+    InterruptibleProgress progress(o->quiet);
+    BakeSummary s;
+    try {
+      s = baker.bakeToFile(o->output, &progress);
+    } catch (const BakeCancelled&) {
+      progress.finish();
+      throw InputError("bake interrupted; nothing was written to '" + o->output + "'");
+    }
+    progress.finish();
+    const double photons = double(s.stats.photons);
+    std::printf("baked %u light samples x %llu photons (%llu paths, %llu rays) in %.2f s, %.2f M photons/s\n",
+                s.samples, (unsigned long long)s.photons_per_sample, (unsigned long long)s.stats.photons,
+                (unsigned long long)s.stats.rays, s.seconds, photons / s.seconds * 1e-6);
+    std::printf("entered the caster: %.2f %% of photons; stopped by max_bounces: %llu; cell updates: %llu\n",
+                100.0 * double(s.stats.entered) / std::max(1.0, photons), (unsigned long long)s.stats.truncated,
+                (unsigned long long)s.cell_updates);
+    std::printf("wrote %s: %.2f MB, %.1f KB per light sample\n", o->output.c_str(), double(s.bytes) * 1e-6,
+                double(s.bytes) / s.samples * 1e-3);
+    return 0;
+  };
+}
+
+}  // namespace caustica::cli

@@ -1,0 +1,16 @@
+#pragma once
+// The `caustica` subcommands. Each registers its options on the CLI11 app and returns the
+// function that runs it; errors are thrown as InputError and become one line and exit code 2.
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace caustica::cli {
+
+using Run = std::function<int()>;
+
+Run addBake(CLI::App& app);
+Run addInfo(CLI::App& app);
+Run addBenchTrace(CLI::App& bench);
+
+}  // namespace caustica::cli

@@ -1,0 +1,47 @@
+// caustica: the command line. Bad input gives one line on stderr and exit code 2.
+#include <cstdio>
+#include <new>
+#include <utility>
+#include <vector>
+
+#include "caustica/baker/input_error.h"
+#include "commands.h"
+
+int main(int argc, char** argv) {
+  using caustica::cli::Run;
+  CLI::App app{"Caustica: bake, look up, trace live and measure caustics"};
+  app.require_subcommand(1);
+  std::vector<std::pair<CLI::App*, Run>> commands;
+  auto add = [&](CLI::App* parent, const char* name, const char* help, Run (*make)(CLI::App&)) {
+    CLI::App* sub = parent->add_subcommand(name, help);
+    commands.emplace_back(sub, make(*sub));
+  };
+  add(&app, "bake", "bake a scene's caustic volumes into an asset", caustica::cli::addBake);
+  add(&app, "info", "print an asset's header as one JSON object", caustica::cli::addInfo);
+  CLI::App* bench = app.add_subcommand("bench", "benchmarks (one JSON line each)");
+  bench->require_subcommand(1);
+  add(bench, "trace", "tracing and deposition throughput against Embree's raw rays/s", caustica::cli::addBenchTrace);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "caustica: error: %s\n", e.what());
+    return 2;
+  }
+  try {
+    for (auto& [sub, run] : commands)
+      if (sub->parsed()) return run();
+  } catch (const caustica::InputError& e) {
+    std::fprintf(stderr, "caustica: error: %s\n", e.what());
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "caustica: error: out of memory\n");
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "caustica: error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
