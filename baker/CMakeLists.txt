@@ -12,3 +12,5 @@ target_include_directories(caustica_baker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_link_libraries(caustica_baker
   PUBLIC caustica_runtime caustica_formats glm::glm TBB::tbb
   PRIVATE embree nlohmann_json::nlohmann_json assimp::assimp)
+# Lets llrint and sqrt compile to single instructions on the deposit path (no errno).
+target_compile_options(caustica_baker PRIVATE -fno-math-errno)

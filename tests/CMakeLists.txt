@@ -2,7 +2,7 @@ include(GoogleTest)
 
 function(caustica_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE caustica_baker caustica_runtime caustica_formats GTest::gtest_main TBB::tbb)
+  target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json caustica_baker caustica_runtime caustica_formats GTest::gtest_main TBB::tbb)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     CAUSTICA_CLI="$<TARGET_FILE:caustica>"

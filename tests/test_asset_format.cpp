@@ -1,2 +1,173 @@
+// Asset format v1: round trip, and rejection of truncated, corrupted and foreign files.
 #include <gtest/gtest.h>
-TEST(Placeholder, Empty) {}
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+#include "caustica/format/asset_reader.h"
+#include "caustica/format/asset_writer.h"
+#include "caustica/format/byte_io.h"
+#include "support/bake_fixture.h"
+
+namespace caustica::format {
+namespace {
+
+AssetHeader smallShellHeader() {
+  AssetHeader h;
+  h.centre = {0.5f, -1.0f, 2.0f};
+  h.bounding_radius = 1.25f;
+  h.material = MaterialType::Metal;
+  h.reflectance = {0.9f, 0.8f, 0.7f};
+  h.geodesic_level = 1;
+  h.volume_type = VolumeType::Shells;
+  h.volume_radius = 3.75f;
+  h.shell_count = 3;
+  h.shell_level = 1;
+  h.photons_per_sample = 12345;
+  h.seed = 99;
+  h.max_bounces = 5;
+  h.fresnel = 1;
+  h.scene_hash = 0x0123456789ABCDEFull;
+  return h;
+}
+
+std::vector<std::uint8_t> readAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in), {});
+}
+
+// Writes a 2-sample shell asset with recognisable payloads and returns its bytes.
+std::vector<std::uint8_t> writeSmallAsset(const std::string& path) {
+  const AssetHeader h = smallShellHeader();
+  std::vector<LightSample> lights = {{0, {0, 0, 1}}, {5, {1, 0, 0}}};
+  AssetWriter w;
+  EXPECT_TRUE(w.open(path, h, lights, {1.25f, 2.0f, 3.75f}).ok());
+  const std::uint64_t n = cellsPerSample(h);
+  for (std::uint32_t s : {1u, 0u}) {  // any order
+    std::vector<Cell> cells(n);
+    for (std::uint64_t i = 0; i < n; ++i) cells[i] = Cell{{float(i), float(s), 0.5f}, {std::uint16_t(i), 7}};
+    EXPECT_TRUE(w.writeSample(s, cells.data(), n).ok());
+  }
+  EXPECT_TRUE(w.finish().ok());
+  return readAll(path);
+}
+
+TEST(AssetFormat, HeaderIs128Bytes) {
+  std::vector<std::uint8_t> bytes;
+  encodeHeader(smallShellHeader(), bytes);
+  EXPECT_EQ(bytes.size(), kHeaderBytes);
+}
+
+TEST(AssetFormat, RoundTrip) {
+  const std::string path = testing::tempPath("roundtrip.caustic");
+  const auto bytes = writeSmallAsset(path);
+  std::remove(path.c_str());
+  AssetFile file;
+  const Status s = AssetFile::fromBytes(bytes, file);
+  ASSERT_TRUE(s.ok()) << s.message;
+  const AssetView& v = file.view();
+  const AssetHeader& h = v.header();
+  const AssetHeader e = smallShellHeader();
+  EXPECT_EQ(h.centre, e.centre);
+  EXPECT_EQ(h.bounding_radius, e.bounding_radius);
+  EXPECT_EQ(h.material, e.material);
+  EXPECT_EQ(h.reflectance, e.reflectance);
+  EXPECT_EQ(h.volume_type, e.volume_type);
+  EXPECT_EQ(h.shell_count, 3u);
+  EXPECT_EQ(h.photons_per_sample, e.photons_per_sample);
+  EXPECT_EQ(h.seed, e.seed);
+  EXPECT_EQ(h.scene_hash, e.scene_hash);
+  ASSERT_EQ(v.sampleCount(), 2u);
+  EXPECT_EQ(v.lights()[1].geodesic_index, 5u);
+  EXPECT_EQ(v.shellRadii(), (std::vector<float>{1.25f, 2.0f, 3.75f}));
+  EXPECT_EQ(v.cellsPerSample(), 3u * 42u);
+  for (std::size_t s2 = 0; s2 < 2; ++s2) {
+    EXPECT_EQ(v.payload(s2)[17].rgb[0], 17.0f);
+    EXPECT_EQ(v.payload(s2)[17].rgb[1], float(s2));
+    EXPECT_EQ(v.payload(s2)[17].dir[1], 7);
+  }
+}
+
+TEST(AssetFormat, RejectsEveryTruncation) {
+  const std::string path = testing::tempPath("trunc.caustic");
+  const auto bytes = writeSmallAsset(path);
+  std::remove(path.c_str());
+  // Every prefix is rejected (the TOC is at the end), with no crash and no read past the end
+  // (run under AddressSanitizer with ./run.sh test --sanitize).
+  for (std::size_t len = 0; len < bytes.size(); len += (len < 256 ? 1 : 97)) {
+    std::vector<std::uint8_t> cut(bytes.begin(), bytes.begin() + std::ptrdiff_t(len));
+    AssetFile f;
+    const Status s = AssetFile::fromBytes(cut, f);
+    EXPECT_FALSE(s.ok()) << "length " << len;
+    EXPECT_FALSE(s.message.empty());
+  }
+}
+
+TEST(AssetFormat, RejectsCorruptionAnywhere) {
+  const std::string path = testing::tempPath("corrupt.caustic");
+  const auto bytes = writeSmallAsset(path);
+  std::remove(path.c_str());
+  // Flip one bit at many offsets, skipping padding between sections (which no checksum covers).
+  std::size_t rejected = 0, tried = 0;
+  for (std::size_t at = 0; at < bytes.size(); at += 13) {
+    std::vector<std::uint8_t> bad = bytes;
+    bad[at] ^= 0x10;
+    AssetFile f;
+    ++tried;
+    rejected += !AssetFile::fromBytes(bad, f).ok();
+  }
+  // Only padding bytes (< 16 per section) can change unnoticed.
+  EXPECT_GE(double(rejected) / double(tried), 0.97) << rejected << " of " << tried;
+  // A flip inside a payload is a checksum error.
+  std::vector<std::uint8_t> bad = bytes;
+  bad[bytes.size() / 2] ^= 1;
+  AssetFile f;
+  const Status s = AssetFile::fromBytes(bad, f);
+  EXPECT_EQ(s.code, ErrorCode::Corrupted);
+}
+
+TEST(AssetFormat, RejectsForeignFilesAndOtherVersions) {
+  AssetFile f;
+  const std::string png = "\x89PNG\r\n\x1a\n and then some more bytes to look like a file";
+  EXPECT_EQ(AssetFile::fromBytes(std::vector<std::uint8_t>(png.begin(), png.end()), f).code, ErrorCode::NotAnAsset);
+  EXPECT_EQ(AssetFile::fromBytes({}, f).code, ErrorCode::NotAnAsset);
+  const std::string path = testing::tempPath("version.caustic");
+  auto bytes = writeSmallAsset(path);
+  std::remove(path.c_str());
+  bytes[8] = 2;  // format version 2
+  EXPECT_EQ(AssetFile::fromBytes(bytes, f).code, ErrorCode::UnsupportedVersion);
+  EXPECT_EQ(AssetFile::open("/nonexistent/dir/x.caustic", f).code, ErrorCode::IoError);
+}
+
+TEST(AssetWriter, NothingUnderTheFinalNameUntilFinished) {
+  const std::string path = testing::tempPath("atomic.caustic");
+  std::remove(path.c_str());
+  {
+    AssetWriter w;
+    ASSERT_TRUE(w.open(path, smallShellHeader(), {{0, {0, 0, 1}}}, {1.25f, 2.0f, 3.75f}).ok());
+    std::ifstream probe(path);
+    EXPECT_FALSE(probe.good()) << "final name exists before finish()";
+    EXPECT_FALSE(w.finish().ok()) << "finish() must refuse a missing payload";
+  }  // abandoned: the temporary file is removed
+  std::ifstream partial(path + ".partial");
+  EXPECT_FALSE(partial.good());
+  std::ifstream final_file(path);
+  EXPECT_FALSE(final_file.good());
+}
+
+TEST(AssetWriter, RefusesNonFiniteValues) {
+  const std::string path = testing::tempPath("nan.caustic");
+  AssetWriter w;
+  const AssetHeader h = smallShellHeader();
+  ASSERT_TRUE(w.open(path, h, {{0, {0, 0, 1}}}, {1.25f, 2.0f, 3.75f}).ok());
+  std::vector<Cell> cells(cellsPerSample(h), Cell{{0, 0, 0}, {0, 0}});
+  cells[3].rgb[1] = NAN;
+  EXPECT_FALSE(w.writeSample(0, cells.data(), cells.size()).ok());
+  cells[3].rgb[1] = INFINITY;
+  EXPECT_FALSE(w.writeSample(0, cells.data(), cells.size()).ok());
+}
+
+}  // namespace
+}  // namespace caustica::format

@@ -1,2 +1,125 @@
+// The command line on bad input: one line on stderr naming the problem, exit code 2, no crash
+// and no output file. And the happy path: bake, info, byte-identical thread counts.
 #include <gtest/gtest.h>
-TEST(Placeholder, Empty) {}
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("caustica_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return (dir_ / name).string();
+  }
+  static std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }
+  Result run(const std::string& args) {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const std::string cmd = std::string(CAUSTICA_CLI) + " " + args + " >" + out.string() + " 2>" + err.string();
+    const int status = std::system(cmd.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(out), slurp(err)};
+  }
+  // A bad scene: exit 2, exactly one line on stderr that contains `needle`, no asset written.
+  void expectRejected(const std::string& scene_json, const std::string& needle, const std::string& extra = "") {
+    const std::string scene = write("scene.json", scene_json);
+    const fs::path asset = dir_ / "out.caustic";
+    const Result r = run("bake " + scene + " -o " + asset.string() + " --quiet " + extra);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.err.rfind("caustica: error: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << "expected '" << needle << "' in: " << r.err;
+    EXPECT_FALSE(fs::exists(asset));
+    EXPECT_FALSE(fs::exists(asset.string() + ".partial"));
+  }
+
+  fs::path dir_;
+};
+
+const char* kSphere = R"("caster": {"shape": {"type": "sphere", "radius": 1}})";
+std::string sphereWith(const std::string& bake) { return std::string("{") + kSphere + ", \"bake\": " + bake + "}"; }
+
+TEST_F(Cli, RejectsBadScenes) {
+  expectRejected("{ \"caster\": {", "malformed JSON");
+  expectRejected(sphereWith(R"({"photon": 10})"), "unknown key 'bake.photon'");
+  expectRejected(R"({"caster": {"mesh": "missing.obj"}})", "not found");
+  write("empty.obj", "# no geometry\n");
+  expectRejected(R"({"caster": {"mesh": "empty.obj"}})", "empty.obj");
+  write("nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  expectRejected(R"({"caster": {"mesh": "nan.obj"}})", "non-finite vertex");
+  write("lines.obj", "v 0 0 0\nv 1 0 0\nl 1 2\n");
+  expectRejected(R"({"caster": {"mesh": "lines.obj"}})", "lines.obj");
+  expectRejected(R"({"caster": {"shape": {"type": "sphere"}, "material": {"type": "dielectric", "ior": -1.5}}})",
+                 "ior must be > 0");
+  expectRejected(sphereWith(R"({"photons": 0})"), "bake.photons");
+  expectRejected(sphereWith(R"({"volume": {"type": "grid", "radius": 0}})"), "bake.volume.radius must be > 0");
+  expectRejected(sphereWith(R"({"volume": {"type": "grid", "resolution": 0}})"), "bake.volume.resolution");
+  expectRejected(R"({"caster": {"shape": {"type": "sphere", "radius": 0}}})", "caster.shape.radius must be > 0");
+  expectRejected(sphereWith(R"({"lights": {"level": 0}, "photons": 100})"), "photons", "--photons 0");
+}
+
+TEST_F(Cli, RejectsMissingSceneAndBadAssets) {
+  Result r = run("bake " + (dir_ / "nope.json").string() + " -o " + (dir_ / "a.caustic").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("cannot open scene file"), std::string::npos);
+  write("junk.caustic", "this is not an asset at all, just some text");
+  r = run("info " + (dir_ / "junk.caustic").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("not a Caustica asset"), std::string::npos);
+  r = run("bake");
+  EXPECT_EQ(r.code, 2);
+}
+
+TEST_F(Cli, BakeInfoAndThreadIndependence) {
+  const std::string scene = write("s.json", sphereWith(R"({"lights": {"level": 0}, "photons": 20000,
+      "volume": {"type": "grid", "resolution": 16, "radius": 3}, "fresnel": true})"));
+  const fs::path a1 = dir_ / "t1.caustic", a2 = dir_ / "t2.caustic";
+  Result r = run("bake " + scene + " -o " + a1.string() + " --threads 1 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("12 light samples"), std::string::npos) << r.out;
+  r = run("bake " + scene + " -o " + a2.string() + " --threads 2 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(slurp(a1), slurp(a2)) << "--threads 1 and --threads 2 differ";
+
+  r = run("info " + a1.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["format_version"], 1);
+  EXPECT_EQ(j["light_samples"], 12);
+  EXPECT_EQ(j["geodesic_level"], 0);
+  EXPECT_EQ(j["volume_type"], "grid");
+  EXPECT_EQ(j["bytes"], fs::file_size(a1));
+  EXPECT_EQ(j["bytes_per_sample"], 16 * 16 * 16 * 16);
+
+  // Truncated asset: error, no crash.
+  const std::string bytes = slurp(a1);
+  write("cut.caustic", bytes.substr(0, bytes.size() / 2));
+  r = run("info " + (dir_ / "cut.caustic").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("truncated"), std::string::npos) << r.err;
+}
+
+}  // namespace

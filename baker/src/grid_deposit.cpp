@@ -17,7 +17,15 @@ GridDeposit::GridDeposit(const glm::vec3& centre, float half_width, std::uint32_
       inv_h_(float(n) / (2.0f * half_width)),
       n_(n),
       deposit_scale_(flux_per_photon / (double(h_) * h_ * h_)),
-      acc_(std::size_t(n) * n * n * 6, 0) {}
+      bricks_((n + kBrick - 1) / kBrick),
+      acc_(std::size_t(bricks_) * bricks_ * bricks_ * kBrick * kBrick * kBrick * 6, 0) {}
+
+// Accumulators are stored in 4^3-cell bricks: the cells a ray walks through in a row mostly
+// share a brick (3 KB), so the walk touches far fewer cache lines than in x-fastest order.
+std::size_t GridDeposit::slot(int x, int y, int z) const noexcept {
+  const std::size_t brick = (std::size_t(z / kBrick) * bricks_ + std::size_t(y / kBrick)) * bricks_ + std::size_t(x / kBrick);
+  return brick * (kBrick * kBrick * kBrick) + std::size_t(((z % kBrick) * kBrick + (y % kBrick)) * kBrick + (x % kBrick));
+}
 
 void GridDeposit::clear() {
   std::fill(acc_.begin(), acc_.end(), 0);
@@ -68,52 +76,55 @@ void GridDeposit::segment(const glm::vec3& origin, const glm::vec3& dir, float l
     }
   }
 
-  // 3. Walk the cells; each gets its track length times the cosine to its fixed normal.
-  const glm::dvec3 w = glm::dvec3(weight) * deposit_scale_;
+  // 3. Walk the cells; each gets its track length times the cosine to its fixed normal,
+  //    n_c = normalize(O - c), so -omega . n_c = omega . (c - O) / |c - O|. The cell centre
+  //    relative to O is updated incrementally along the walk.
+  const glm::vec3 w = weight * float(deposit_scale_);
+  const float lum_w = (w.x + w.y + w.z) * (1.0f / 3.0f);
+  glm::vec3 rc = lo_ + (glm::vec3(idx[0], idx[1], idx[2]) + 0.5f) * h_ - centre_;
+  const float step_h[3] = {float(step[0]) * h_, float(step[1]) * h_, float(step[2]) * h_};
   float t = t_enter;
   for (;;) {
     const int axis = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
     const float t_next = std::min(t_max[axis], t_exit);
     const float len = t_next - t;
-    if (len > 0.0f) {
-      // n_c = normalize(O - c): -omega . n_c = omega . (c - O) / |c - O|.
-      const glm::vec3 c = lo_ + (glm::vec3(idx[0], idx[1], idx[2]) + 0.5f) * h_;
-      const glm::vec3 rc = c - centre_;
+    const float along = glm::dot(dir, rc);
+    if (len > 0.0f && along > 0.0f) {
       const float r2 = glm::dot(rc, rc);
-      const float cos_fixed = r2 > 0.0f ? std::max(0.0f, glm::dot(dir, rc)) / std::sqrt(r2) : 1.0f;
-      if (cos_fixed > 0.0f) {
-        const double k = double(len) * cos_fixed;
-        std::int64_t* cell = &acc_[6 * ((std::size_t(idx[2]) * n_ + idx[1]) * n_ + idx[0])];
-        const glm::dvec3 v = w * k;
-        cell[0] += toFixed(v.x);
-        cell[1] += toFixed(v.y);
-        cell[2] += toFixed(v.z);
-        const double lum = (v.x + v.y + v.z) * (1.0 / 3.0);
-        cell[3] += toFixed(lum * dir.x);
-        cell[4] += toFixed(lum * dir.y);
-        cell[5] += toFixed(lum * dir.z);
-        ++updates_;
-      }
+      const float k = len * along / std::sqrt(r2);
+      std::int64_t* cell = &acc_[6 * slot(idx[0], idx[1], idx[2])];
+      cell[0] += toFixed(w.x * k);
+      cell[1] += toFixed(w.y * k);
+      cell[2] += toFixed(w.z * k);
+      const float lk = lum_w * k;
+      cell[3] += toFixed(lk * dir.x);
+      cell[4] += toFixed(lk * dir.y);
+      cell[5] += toFixed(lk * dir.z);
+      ++updates_;
     }
     if (t_next >= t_exit) break;
     t = t_next;
     idx[axis] += step[axis];
     if (idx[axis] < 0 || idx[axis] >= int(n_)) break;
     t_max[axis] += t_delta[axis];
+    rc[axis] += step_h[axis];
   }
 }
 
 void GridDeposit::finalize(std::vector<format::Cell>& cells) const {
-  const std::size_t count = acc_.size() / 6;
-  cells.resize(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    const std::int64_t* a = &acc_[6 * i];
-    format::Cell& c = cells[i];
-    for (int k = 0; k < 3; ++k) c.rgb[k] = float(fromFixed(a[k]));
-    const glm::u16vec2 e = encodeOctahedral(glm::vec3(float(fromFixed(a[3])), float(fromFixed(a[4])), float(fromFixed(a[5]))));
-    c.dir[0] = e.x;
-    c.dir[1] = e.y;
-  }
+  cells.resize(std::size_t(n_) * n_ * n_);
+  std::size_t i = 0;
+  for (int z = 0; z < int(n_); ++z)
+    for (int y = 0; y < int(n_); ++y)
+      for (int x = 0; x < int(n_); ++x, ++i) {
+        const std::int64_t* a = &acc_[6 * slot(x, y, z)];
+        format::Cell& c = cells[i];
+        for (int k = 0; k < 3; ++k) c.rgb[k] = float(fromFixed(a[k]));
+        const glm::u16vec2 e =
+            encodeOctahedral(glm::vec3(float(fromFixed(a[3])), float(fromFixed(a[4])), float(fromFixed(a[5]))));
+        c.dir[0] = e.x;
+        c.dir[1] = e.y;
+      }
 }
 
 }  // namespace caustica

@@ -64,6 +64,7 @@ bool inBounds(std::uint64_t offset, std::uint64_t size, std::uint64_t total) {
 
 Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out) {
   out = AssetView{};
+  if (size == 0) return fail(ErrorCode::NotAnAsset, "not a Caustica asset (empty)");
   if (data == nullptr) return fail(ErrorCode::InvalidArgument, "null buffer");
   if (reinterpret_cast<std::uintptr_t>(data) % alignof(Cell) != 0)
     return fail(ErrorCode::InvalidArgument, "asset buffer is not 4-byte aligned");

@@ -13,6 +13,7 @@ namespace caustica {
 inline constexpr double kFixedScale = 68719476736.0;
 
 [[nodiscard]] inline std::int64_t toFixed(double v) noexcept { return std::int64_t(std::llrint(v * kFixedScale)); }
+[[nodiscard]] inline std::int64_t toFixed(float v) noexcept { return std::int64_t(std::llrint(double(v) * kFixedScale)); }
 [[nodiscard]] inline double fromFixed(std::int64_t v) noexcept { return double(v) / kFixedScale; }
 
 }  // namespace caustica

@@ -28,7 +28,10 @@ class GridDeposit {
   float h_, inv_h_;
   std::uint32_t n_;
   double deposit_scale_;  // (Phi/E0) / V_c
-  std::vector<std::int64_t> acc_;  // per cell: r, g, b, then the direction sum x, y, z
+  static constexpr int kBrick = 4;
+  [[nodiscard]] std::size_t slot(int x, int y, int z) const noexcept;
+  std::uint32_t bricks_;           // bricks per axis
+  std::vector<std::int64_t> acc_;  // per cell, brick-major: r, g, b, then the direction sum x, y, z
   std::uint64_t updates_ = 0;
 };
 
