@@ -10,6 +10,7 @@
 
 #include <cstdio>
 
+#include "caustica/geodesic_sphere.h"
 #include "support/ball_lens.h"
 #include "support/bake_fixture.h"
 
@@ -86,6 +87,80 @@ TEST(BallLens, GridAlongAxisMatchesClosedForm) {
     // Far enough from the focus the cells' averaging bias is small and the paraxial closed form
     // itself holds: within 2.5 % at d >= 2.6 (exact bias 1.7 % at 2.6, 1.1 % at 2.8, plus noise).
     if (d >= 2.6) EXPECT_NEAR(baked / paraxial, 1.0, 0.025) << "d = " << d;
+  }
+}
+
+}  // namespace
+}  // namespace caustica::testing
+
+namespace caustica::testing {
+namespace {
+
+// The shell estimator: the vertex of each shell on the axis holds the hat-weighted average of
+// the irradiance over its triangles (the barycentric deposit weights, divided by the dual area).
+// The exact expectation integrates the zone-sum irradiance against the same hat function over
+// the gnomonic parametrisation of each triangle (dOmega = h dA_plane / |P|^3).
+TEST(BallLens, ShellsAlongAxisMatchClosedForm) {
+  SceneDesc scene = glassSphereScene(float(kIor));
+  scene.bake.volume.type = format::VolumeType::Shells;
+  scene.bake.volume.shells = 9;  // radii 3^(i/8): 1.99, 2.28, 2.62, 3.0 beyond the focus
+  scene.bake.volume.level = 5;
+  Baker baker(scene, BakeOptions{0, 1000000});
+  std::vector<format::Cell> cells;
+  PhotonStats stats;
+  std::uint64_t updates = 0;
+  baker.bakeSample(0, cells, stats, updates);
+  const format::LightSample& light = baker.lights()[0];
+  const glm::dvec3 L(light.direction[0], light.direction[1], light.direction[2]);
+
+  const GeodesicSphere sphere(5);
+  const std::vector<double> dual = sphere.dualAreas();
+  // The antipode of an icosahedron vertex is a vertex: the one on the axis behind the ball.
+  std::uint32_t axis_vertex = 0;
+  for (std::uint32_t v = 0; v < sphere.vertices().size(); ++v)
+    if (glm::dot(glm::dvec3(sphere.vertices()[v]), -L) > glm::dot(glm::dvec3(sphere.vertices()[axis_vertex]), -L))
+      axis_vertex = v;
+  ASSERT_GT(glm::dot(glm::dvec3(sphere.vertices()[axis_vertex]), -L), 1.0 - 1e-6);
+
+  for (std::size_t s = 5; s < baker.shellRadii().size(); ++s) {
+    const double r = baker.shellRadii()[s];
+    double integral = 0.0;  // of hat * E over the unit-sphere solid angle
+    for (const auto& f : sphere.faces()) {
+      int corner = -1;
+      for (int k = 0; k < 3; ++k)
+        if (f[k] == axis_vertex) corner = k;
+      if (corner < 0) continue;
+      const glm::dvec3 a(sphere.vertices()[f[corner]]), b(sphere.vertices()[f[(corner + 1) % 3]]),
+          c(sphere.vertices()[f[(corner + 2) % 3]]);
+      const glm::dvec3 nrm = glm::cross(b - a, c - a);
+      const double area_plane = 0.5 * glm::length(nrm);
+      const double h = glm::dot(a, glm::normalize(nrm));
+      const int m = 12;  // m^2 sub-triangles, midpoint rule
+      for (int i = 0; i < m; ++i)
+        for (int j = 0; j < m - i; ++j)
+          for (int up = 0; up < (j < m - i - 1 ? 2 : 1); ++up) {
+            const double bi = up ? (i + 2.0 / 3.0) / m : (i + 1.0 / 3.0) / m;
+            const double bj = up ? (j + 2.0 / 3.0) / m : (j + 1.0 / 3.0) / m;
+            const double alpha = 1.0 - bi - bj;  // weight of the axis vertex
+            const glm::dvec3 P = alpha * a + bi * b + bj * c;
+            const double len = glm::length(P);
+            const glm::dvec3 q = r * P / len;
+            const double d = -glm::dot(q, L);
+            const double rho = glm::length(q + d * L);
+            integral += alpha * ballLensExactE(rho, d, kR, kIor, 200) * h / (len * len * len) * area_plane / (m * m);
+          }
+    }
+    const double expected = integral / dual[axis_vertex];
+    const double baked = cells[s * sphere.vertices().size() + axis_vertex].rgb[0];
+    const double paraxial = ballLensAxialE(r, kR, kIor);
+    std::printf("shell r = %.3f  baked %.4f  exact hat average %.4f (ratio %.4f)  paraxial %.4f (ratio %.4f)\n", r,
+                baked, expected, baked / expected, paraxial, baked / paraxial);
+    // Tolerance 0.75 %: one vertex collects ~1.4e4 photons here (dual area 4.9e-3 r^2 at
+    // E/E0 ~ 9 down to 1), so independent photons would give 0.8-1.5 %; the stratified photons
+    // measure 0.04-0.11 %. The hat integral's quadrature error is < 1e-3 and the obliquity of
+    // the rays to the sphere (< 1e-3) is neglected. A wrong dual-area normalisation or
+    // barycentric weight fails by > 5 %.
+    EXPECT_NEAR(baked / expected, 1.0, 0.0075) << "r = " << r;
   }
 }
 
