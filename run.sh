@@ -14,7 +14,7 @@ DEBIAN_PACKAGES=(
   cmake ninja-build ccache g++ pkg-config
   libembree-dev libtbb-dev libglm-dev
   libopenvdb-dev libboost-iostreams-dev
-  libopenimageio-dev libopencv-core-dev libopenexr-dev libimath-dev
+  libopenimageio-dev openimageio-tools libopencv-core-dev libopenexr-dev libimath-dev
   libcli11-dev nlohmann-json3-dev libspdlog-dev libassimp-dev
   libgtest-dev libbenchmark-dev
   mesa-vulkan-drivers libvulkan-dev glslc

@@ -1,8 +1,16 @@
+find_package(OpenImageIO CONFIG REQUIRED)
+
 add_executable(caustica
   main.cpp
   progress_bar.cpp
+  receiver_options.cpp
+  image_io.cpp
   cmd_bake.cpp
   cmd_info.cpp
-  cmd_bench_trace.cpp)
+  cmd_lookup.cpp
+  cmd_reference.cpp
+  cmd_compare.cpp
+  cmd_bench_trace.cpp
+  cmd_bench_lookup.cpp)
 target_link_libraries(caustica PRIVATE caustica_baker caustica_runtime caustica_formats
-  CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json TBB::tbb)
+  CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json TBB::tbb OpenImageIO::OpenImageIO)

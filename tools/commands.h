@@ -11,6 +11,11 @@ using Run = std::function<int()>;
 
 Run addBake(CLI::App& app);
 Run addInfo(CLI::App& app);
+Run addQuery(CLI::App& app);
+Run addRender(CLI::App& app);
+Run addReference(CLI::App& app);
+Run addCompare(CLI::App& app);
 Run addBenchTrace(CLI::App& bench);
+Run addBenchLookup(CLI::App& bench);
 
 }  // namespace caustica::cli

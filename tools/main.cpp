@@ -18,9 +18,14 @@ int main(int argc, char** argv) {
   };
   add(&app, "bake", "bake a scene's caustic volumes into an asset", caustica::cli::addBake);
   add(&app, "info", "print an asset's header as one JSON object", caustica::cli::addInfo);
+  add(&app, "query", "look up receiver points read from stdin ('px py pz nx ny nz' per line)", caustica::cli::addQuery);
+  add(&app, "render", "look up the caustic on a receiver square", caustica::cli::addRender);
+  add(&app, "reference", "brute-force photon tracing onto a receiver square (ground truth)", caustica::cli::addReference);
+  add(&app, "compare", "error of image A against reference B, one JSON line", caustica::cli::addCompare);
   CLI::App* bench = app.add_subcommand("bench", "benchmarks (one JSON line each)");
   bench->require_subcommand(1);
   add(bench, "trace", "tracing and deposition throughput against Embree's raw rays/s", caustica::cli::addBenchTrace);
+  add(bench, "lookup", "runtime lookups per second against a plain trilinear fetch", caustica::cli::addBenchLookup);
 
   try {
     app.parse(argc, argv);

@@ -6,6 +6,7 @@
 // straight segment it travels outside the caster to a deposit sink.
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -70,7 +71,8 @@ class PhotonSource {
 // Traces one path. `weight` is the per-channel throughput (1,1,1 or one channel for dispersion);
 // `channel` < 3 selects that channel's IOR, 3 uses channel 0's for all. Sink must provide
 //   void segment(const glm::vec3& origin, const glm::vec3& dir, float length, const glm::vec3& weight)
-// with length = +inf for a segment that leaves to infinity.
+// (or return bool: false absorbs the photon), with length = +inf for a segment that leaves to
+// infinity.
 template <class Sink>
 void tracePhotonPath(const CasterScene& scene, const PathSettings& s, glm::vec3 origin, glm::vec3 dir,
                      glm::vec3 weight, int channel, Pcg32& rng, Sink& sink, PhotonStats& stats,
@@ -90,7 +92,13 @@ void tracePhotonPath(const CasterScene& scene, const PathSettings& s, glm::vec3 
     // 2. A segment outside the caster after the first event carries caustic light.
     if (events > 0 && !inside) {
       ++stats.deposited;
-      sink.segment(origin, dir, found ? hit.t : std::numeric_limits<float>::infinity(), weight);
+      const float length = found ? hit.t : std::numeric_limits<float>::infinity();
+      // A sink returning bool may absorb the photon (an opaque receiver); false ends the path.
+      if constexpr (std::is_same_v<decltype(sink.segment(origin, dir, length, weight)), bool>) {
+        if (!sink.segment(origin, dir, length, weight)) return;
+      } else {
+        sink.segment(origin, dir, length, weight);
+      }
     }
     if (!found) {
       stats.escaped_inside += inside;

@@ -1,0 +1,28 @@
+#pragma once
+// The ground truth by brute force (`caustica reference`): photons from the light through the
+// caster, with the baker's physics, binned on an explicit opaque receiver square. Each pixel
+// holds its area-averaged E_spec/E0: the flux of the photons that cross the plane from its front
+// side after at least one specular event, over the pixel's area.
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "caustica/baker/baker.h"
+#include "caustica/receiver_plane.h"
+
+namespace caustica {
+
+struct ReferenceImage {
+  std::vector<glm::vec3> pixels;  // res x res, row by row from the top
+  PhotonStats stats;
+  std::uint64_t photons_on_receiver = 0;
+};
+
+// `light_object` (towards the light) and `plane_object` in the caster's object space. Photons
+// cover the caster's bounding disk; deterministic for any thread count.
+[[nodiscard]] ReferenceImage traceReference(const Baker& baker, const glm::vec3& light_object,
+                                            const ReceiverPlane& plane_object, std::uint64_t photons,
+                                            std::uint64_t seed, BakeObserver* observer = nullptr);
+
+}  // namespace caustica

@@ -1,0 +1,98 @@
+#include "caustica/baker/receiver_reference.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <atomic>
+
+#include "caustica/baker/fixed_point.h"
+
+namespace caustica {
+namespace {
+
+// Bins each post-event segment's crossing of the receiver's front side and absorbs the photon.
+struct ReceiverSink {
+  const ReceiverPlane& plane;
+  double scale;                     // (Phi/E0) / pixel area
+  std::vector<std::int64_t>& acc;   // res^2 x 3, fixed point
+  std::uint64_t hits = 0;
+
+  bool segment(const glm::vec3& o, const glm::vec3& d, float length, const glm::vec3& w) {
+    const float denom = glm::dot(d, plane.normal);
+    if (!(denom < 0.0f)) return true;  // travelling away from the front side
+    const float t = glm::dot(plane.centre - o, plane.normal) / denom;
+    if (!(t >= 0.0f && t < length)) return true;
+    int i, j;
+    if (!plane.pixelOf(o + t * d, i, j)) return true;  // beside the square: the photon goes on
+    std::int64_t* px = &acc[3 * (std::size_t(j) * plane.res + i)];
+    px[0] += toFixed(scale * w.x);
+    px[1] += toFixed(scale * w.y);
+    px[2] += toFixed(scale * w.z);
+    ++hits;
+    return false;
+  }
+};
+
+}  // namespace
+
+ReferenceImage traceReference(const Baker& baker, const glm::vec3& light_object, const ReceiverPlane& plane,
+                              std::uint64_t photons, std::uint64_t seed, BakeObserver* observer) {
+  const CasterGeometry& caster = baker.caster();
+  const PathSettings& path = baker.pathSettings();
+  const PhotonSource source(light_object, caster.bound_centre, caster.bound_radius, photons, seed, 0xFFFFFFFFull);
+  const double scale = source.fluxPerPhoton() / double(plane.pixelArea());
+  const std::size_t n_acc = std::size_t(plane.res) * plane.res * 3;
+
+  struct Local {
+    std::vector<std::int64_t> acc;
+    PhotonStats stats;
+    std::uint64_t hits = 0;
+  };
+  tbb::enumerable_thread_specific<Local> locals([&] { return Local{std::vector<std::int64_t>(n_acc, 0), {}, 0}; });
+  std::atomic<std::uint64_t> done{0};
+  std::atomic<bool> cancelled{false};
+  tbb::task_arena arena(baker.threads());
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::uint64_t>(0, photons, 4096), [&](const auto& r) {
+      if (cancelled) return;
+      Local& local = locals.local();
+      ReceiverSink sink{plane, scale, local.acc};
+      for (std::uint64_t i = r.begin(); i != r.end(); ++i) {
+        glm::vec3 origin, dir;
+        source.photon(i, origin, dir);
+        Pcg32 rng(hashIds(seed, 0xFFFFFFFFull, i));
+        if (path.material.dispersive()) {
+          for (int c = 0; c < 3; ++c) {
+            glm::vec3 w(0.0f);
+            w[c] = 1.0f;
+            tracePhotonPath(baker.scene(), path, origin, dir, w, c, rng, sink, local.stats);
+          }
+        } else {
+          tracePhotonPath(baker.scene(), path, origin, dir, glm::vec3(1.0f), 3, rng, sink, local.stats);
+        }
+      }
+      local.hits += sink.hits;
+      const std::uint64_t now = done.fetch_add(r.size()) + r.size();
+      if (observer != nullptr && !observer->progress(now, photons, 0, 1)) cancelled = true;
+    });
+  });
+  if (cancelled) throw BakeCancelled();
+
+  // Integer sums: thread order does not matter.
+  std::vector<std::int64_t> total(n_acc, 0);
+  ReferenceImage image;
+  for (const Local& l : locals) {
+    for (std::size_t k = 0; k < n_acc; ++k) total[k] += l.acc[k];
+    image.stats += l.stats;
+    image.photons_on_receiver += l.hits;
+  }
+  image.pixels.resize(std::size_t(plane.res) * plane.res);
+  for (std::size_t p = 0; p < image.pixels.size(); ++p)
+    image.pixels[p] = glm::vec3(float(fromFixed(total[3 * p])), float(fromFixed(total[3 * p + 1])),
+                                float(fromFixed(total[3 * p + 2])));
+  return image;
+}
+
+}  // namespace caustica

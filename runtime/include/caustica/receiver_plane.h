@@ -1,0 +1,74 @@
+#pragma once
+// The square receiver of `caustica render`, `reference` and `live`: centre C, unit normal N
+// facing the light, right = normalize(up x N), up made orthogonal to N, half-width E, N x N
+// pixels. Pixel (i, j), column i from the left and row j from the top, has centre
+//   C + ((2i + 1)/res - 1) E right + (1 - (2j + 1)/res) E up.
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/matrix.hpp>
+#include <glm/vec3.hpp>
+
+namespace caustica {
+
+struct ReceiverPlane {
+  glm::vec3 centre{0.0f};
+  glm::vec3 normal{0.0f, 0.0f, 1.0f};
+  glm::vec3 right{1.0f, 0.0f, 0.0f};
+  glm::vec3 up{0.0f, 1.0f, 0.0f};
+  float extent = 1.0f;
+  int res = 1;
+
+  // False when the normal or up vector is degenerate or parallel.
+  [[nodiscard]] static bool make(const glm::vec3& c, const glm::vec3& n, const glm::vec3& up_hint, float extent,
+                                 int res, ReceiverPlane& out) {
+    const float ln = glm::length(n);
+    if (!(ln > 0.0f) || !(extent > 0.0f) || res < 1 || !std::isfinite(extent)) return false;
+    out.centre = c;
+    out.normal = n / ln;
+    const glm::vec3 r = glm::cross(up_hint, out.normal);
+    const float lr = glm::length(r);
+    if (!(lr > 1e-6f * glm::length(up_hint))) return false;
+    out.right = r / lr;
+    out.up = glm::cross(out.normal, out.right);
+    out.extent = extent;
+    out.res = res;
+    return true;
+  }
+
+  [[nodiscard]] glm::vec3 pixelCentre(int i, int j) const {
+    const float u = (2.0f * float(i) + 1.0f) / float(res) - 1.0f;
+    const float v = 1.0f - (2.0f * float(j) + 1.0f) / float(res);
+    return centre + extent * (u * right + v * up);
+  }
+
+  // The pixel holding a point of the plane; false outside the square.
+  [[nodiscard]] bool pixelOf(const glm::vec3& q, int& i, int& j) const {
+    const glm::vec3 d = q - centre;
+    const float u = glm::dot(d, right) / extent, v = glm::dot(d, up) / extent;
+    if (!(u >= -1.0f && u < 1.0f && v > -1.0f && v <= 1.0f)) return false;
+    i = std::min(res - 1, int((u + 1.0f) * 0.5f * float(res)));
+    j = std::min(res - 1, int((1.0f - v) * 0.5f * float(res)));
+    return true;
+  }
+
+  [[nodiscard]] float pixelArea() const { return (2.0f * extent / float(res)) * (2.0f * extent / float(res)); }
+
+  // The same plane moved by an affine map with uniform scale (e.g. world to object).
+  [[nodiscard]] ReceiverPlane transformed(const glm::mat4& m) const {
+    ReceiverPlane p = *this;
+    const glm::mat3 a(m);
+    const float s = std::cbrt(std::fabs(glm::determinant(a)));
+    p.centre = glm::vec3(m * glm::vec4(centre, 1.0f));
+    p.normal = glm::normalize(a * normal);
+    p.right = glm::normalize(a * right);
+    p.up = glm::normalize(a * up);
+    p.extent = extent * s;
+    return p;
+  }
+};
+
+}  // namespace caustica

@@ -1,0 +1,97 @@
+#pragma once
+// The Caustica runtime: what a game links to light its receivers with a baked caustic.
+//
+//   caustica::CausticAsset asset;
+//   if (!asset.openFile("glass.caustic").ok()) ...            // or openMemory(bytes, size)
+//   caustica::LookupOptions opt;                                 // rotated + direction by default
+//   caustica::CausticFrame frame = asset.prepare(light_dir_world, object_to_world, opt);  // per frame
+//   glm::vec3 rgb = asset.lookup(frame, p_world, n_world);       // per receiver point, any thread
+//
+// The result is E_spec / E0 per channel: multiply by the light's irradiance E0 (and the
+// receiver's albedo / pi for outgoing radiance). Points outside the baked volume get zero.
+// No exception crosses this API, nothing aborts, and lookup() neither allocates nor locks.
+// Depends on the standard library, GLM and formats/ only.
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "caustica/format/asset_reader.h"
+#include "caustica/geodesic_sphere.h"
+
+namespace caustica {
+
+using format::Status;
+
+// How the three light samples around the light direction are combined (paper 003 §5.2).
+enum class LookupMethod : std::uint32_t {
+  Nearest = 0,  // the closest light sample alone (step 1 of §5.1): pops as the light moves
+  Blend = 1,    // the three samples, barycentric weights, no rotation: ghosting (Figure 7)
+  Rotated = 2,  // rotation-aligned barycentric blend, steps A-G: the default
+};
+
+// How the stored irradiance (on a surface facing the object's centre) is carried to the
+// receiver's real normal (DESIGN.md "Conventions").
+enum class NormalMode : std::uint32_t {
+  Cosine = 0,     // paper 003: g * max(0, n . n_fixed)
+  Direction = 1,  // stored mean direction w: g * max(0, -w . n) / max(delta, -w . n_fixed)
+};
+
+struct LookupOptions {
+  LookupMethod method = LookupMethod::Rotated;
+  NormalMode normal = NormalMode::Direction;
+  float delta = 0.05f;  // lower bound of -w . n_fixed in the Direction mode
+};
+
+// Everything a lookup needs for one light direction and pose, computed once per frame by
+// prepare(). Plain data: copy it freely, share it between threads.
+struct CausticFrame {
+  static constexpr int kMaxSamples = 3;
+  int count = 0;                      // samples used (0: no light sample, lookups return zero)
+  std::uint32_t sample[kMaxSamples];  // payload indices
+  float weight[kMaxSamples];          // barycentric weights, summing to 1
+  glm::mat3 point[kMaxSamples];       // volume coordinates from world: v = point * p + offset
+  glm::vec3 offset[kMaxSamples];      //   (grid: in cells; shells: relative to O, object units)
+  glm::mat3 normal[kMaxSamples];      // sample-frame normal from world normal
+  LookupOptions options;
+  bool valid = false;
+};
+
+class CausticAsset {
+ public:
+  CausticAsset();
+  ~CausticAsset();
+  CausticAsset(CausticAsset&&) noexcept;
+  CausticAsset& operator=(CausticAsset&&) noexcept;
+
+  [[nodiscard]] Status openFile(const std::string& path) noexcept;
+  [[nodiscard]] Status openMemory(const void* data, std::size_t size) noexcept;  // copies the bytes
+  [[nodiscard]] bool isOpen() const noexcept;
+  [[nodiscard]] const format::AssetView& view() const noexcept;
+
+  // Per frame: `light_dir_world` points towards the light; `object_to_world` is affine with a
+  // uniform scale. Picks the light samples and their rotations (paper 003 step 1 and B-D).
+  [[nodiscard]] CausticFrame prepare(const glm::vec3& light_dir_world, const glm::mat4& object_to_world,
+                                     const LookupOptions& options = {}) const noexcept;
+
+  // E_spec/E0 at world point p on a receiver with unit world normal n (steps E-G).
+  [[nodiscard]] glm::vec3 lookup(const CausticFrame& frame, const glm::vec3& p, const glm::vec3& n) const noexcept;
+  void lookupBatch(const CausticFrame& frame, const glm::vec3* p, const glm::vec3* n, glm::vec3* rgb,
+                   std::size_t count) const noexcept;
+
+  // One light sample's value in its own frame (object space), with the receiver normal n: the
+  // building block of lookup(), exposed for tests and tools.
+  [[nodiscard]] glm::vec3 sampleValue(std::uint32_t sample, const glm::vec3& p_object, const glm::vec3& n_object,
+                                      const LookupOptions& options) const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace caustica

@@ -1,0 +1,256 @@
+// The runtime lookup (paper 003 §5): per-frame sample selection and rotations, per-point fetch.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <new>
+
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+
+#include "caustica/octahedral.h"
+#include "caustica/runtime.h"
+
+namespace caustica {
+namespace {
+
+// Rotation about unit axis k taking unit vector a onto unit vector b (Rodrigues), identity when
+// they coincide. cos and sin come from the dot and cross products, no acos needed.
+glm::mat3 rotationBetween(const glm::vec3& a, const glm::vec3& b) {
+  const glm::vec3 axis = glm::cross(a, b);
+  const float s = glm::length(axis), c = glm::dot(a, b);
+  if (s < 1e-7f) return glm::mat3(1.0f);  // theta ~ 0 (antipodes never share a triangle)
+  const glm::vec3 k = axis / s;
+  const glm::mat3 K(0, k.z, -k.y, -k.z, 0, k.x, k.y, -k.x, 0);  // column-major [k]x
+  return glm::mat3(1.0f) + s * K + (1.0f - c) * (K * K);
+}
+
+float luminance(const float rgb[3]) { return (rgb[0] + rgb[1] + rgb[2]) * (1.0f / 3.0f); }
+
+}  // namespace
+
+struct CausticAsset::Impl {
+  format::AssetFile file;
+  std::unique_ptr<GeodesicSphere> lights;  // the geodesic sphere the samples come from
+  std::vector<std::int32_t> sample_of_vertex;
+  std::unique_ptr<GeodesicSphere> shell_sphere;
+  glm::vec3 centre{0.0f};
+  float cell = 1.0f;      // grid cell size
+  glm::vec3 lo{0.0f};     // grid corner
+  int n = 0;              // grid resolution
+  std::size_t shell_vertices = 0;
+
+  Status init() {
+    const format::AssetView& v = file.view();
+    const format::AssetHeader& h = v.header();
+    centre = glm::vec3(h.centre[0], h.centre[1], h.centre[2]);
+    lights = std::make_unique<GeodesicSphere>(h.geodesic_level);
+    sample_of_vertex.assign(lights->vertices().size(), -1);
+    for (std::size_t i = 0; i < v.sampleCount(); ++i) sample_of_vertex[v.lights()[i].geodesic_index] = std::int32_t(i);
+    if (h.volume_type == format::VolumeType::Grid) {
+      n = int(h.grid_resolution);
+      cell = 2.0f * h.volume_radius / float(n);
+      lo = centre - glm::vec3(h.volume_radius);
+    } else {
+      shell_sphere = std::make_unique<GeodesicSphere>(h.shell_level);
+      shell_vertices = shell_sphere->vertices().size();
+    }
+    return Status::success();
+  }
+
+  // Receiver-normal factor (DESIGN.md): `rel` = p' - O in the sample's frame, `n` the normal
+  // there, `dir` the interpolated mean propagation direction (unnormalised, may be zero).
+  static float normalFactor(const glm::vec3& rel, const glm::vec3& n, const glm::vec3& dir, const LookupOptions& o) {
+    const float r = glm::length(rel);
+    if (!(r > 0.0f)) return 0.0f;
+    const glm::vec3 n_fixed = -rel / r;
+    if (o.normal == NormalMode::Cosine) return std::max(0.0f, glm::dot(n, n_fixed));
+    const float dl = glm::length(dir);
+    if (!(dl > 0.0f)) return 0.0f;
+    const glm::vec3 w = dir / dl;
+    return std::max(0.0f, -glm::dot(w, n)) / std::max(o.delta, -glm::dot(w, n_fixed));
+  }
+
+  // Grid: trilinear on cell centres; v in cell units with centres on integers.
+  glm::vec3 gridValue(std::uint32_t s, const glm::vec3& v, const glm::vec3& n_s, const LookupOptions& o) const {
+    const float hi = float(n) - 0.5f;
+    if (!(v.x >= -0.5f && v.y >= -0.5f && v.z >= -0.5f && v.x <= hi && v.y <= hi && v.z <= hi)) return glm::vec3(0.0f);
+    const format::Cell* cells = file.view().payload(s);
+    const glm::vec3 f0 = glm::floor(v);
+    const glm::vec3 f = v - f0;
+    const int x0 = int(f0.x), y0 = int(f0.y), z0 = int(f0.z);
+    glm::vec3 rgb(0.0f), dir(0.0f);
+    for (int k = 0; k < 8; ++k) {
+      const int dx = k & 1, dy = (k >> 1) & 1, dz = (k >> 2) & 1;
+      const float w = (dx ? f.x : 1 - f.x) * (dy ? f.y : 1 - f.y) * (dz ? f.z : 1 - f.z);
+      if (w == 0.0f) continue;
+      const int x = std::clamp(x0 + dx, 0, n - 1), y = std::clamp(y0 + dy, 0, n - 1), z = std::clamp(z0 + dz, 0, n - 1);
+      const format::Cell& c = cells[(std::size_t(z) * n + y) * n + x];
+      rgb += w * glm::vec3(c.rgb[0], c.rgb[1], c.rgb[2]);
+      const float lum = luminance(c.rgb);
+      if (lum > 0.0f) dir += (w * lum) * decodeOctahedral(c.dir[0], c.dir[1]);
+    }
+    const glm::vec3 rel = lo + (v + 0.5f) * cell - centre;
+    return rgb * normalFactor(rel, n_s, dir, o);
+  }
+
+  // Shells: linear in radius between the two shells around |rel|, barycentric on the geodesic
+  // triangle holding its direction (hierarchical descent).
+  glm::vec3 shellValue(std::uint32_t s, const glm::vec3& rel, const glm::vec3& n_s, const LookupOptions& o) const {
+    const std::vector<float>& radii = file.view().shellRadii();
+    const float r = glm::length(rel);
+    if (!(r >= radii.front() && r <= radii.back())) return glm::vec3(0.0f);
+    std::size_t i = std::size_t(std::upper_bound(radii.begin(), radii.end(), r) - radii.begin());
+    i = std::min(std::max<std::size_t>(i, 1), radii.size() - 1) - 1;  // radii[i] <= r <= radii[i+1]
+    const std::size_t i1 = std::min(i + 1, radii.size() - 1);
+    const float t = i1 > i ? (r - radii[i]) / (radii[i1] - radii[i]) : 0.0f;
+    const GeodesicSphere::Location loc = shell_sphere->locate(rel);
+    const format::Cell* cells = file.view().payload(s);
+    glm::vec3 rgb(0.0f), dir(0.0f);
+    for (int k = 0; k < 3; ++k) {
+      for (int side = 0; side < 2; ++side) {
+        const float w = loc.weight[k] * (side ? t : 1.0f - t);
+        if (w == 0.0f) continue;
+        const format::Cell& c = cells[(side ? i1 : i) * shell_vertices + loc.vertex[k]];
+        rgb += w * glm::vec3(c.rgb[0], c.rgb[1], c.rgb[2]);
+        const float lum = luminance(c.rgb);
+        if (lum > 0.0f) dir += (w * lum) * decodeOctahedral(c.dir[0], c.dir[1]);
+      }
+    }
+    return rgb * normalFactor(rel, n_s, dir, o);
+  }
+};
+
+CausticAsset::CausticAsset() = default;
+CausticAsset::~CausticAsset() = default;
+CausticAsset::CausticAsset(CausticAsset&&) noexcept = default;
+CausticAsset& CausticAsset::operator=(CausticAsset&&) noexcept = default;
+
+Status CausticAsset::openFile(const std::string& path) noexcept {
+  try {
+    auto impl = std::make_unique<Impl>();
+    Status s = format::AssetFile::open(path, impl->file);
+    if (!s.ok()) return s;
+    if (s = impl->init(); !s.ok()) return s;
+    impl_ = std::move(impl);
+    return s;
+  } catch (const std::bad_alloc&) {
+    return Status{format::ErrorCode::IoError, "out of memory opening '" + path + "'"};
+  } catch (...) {
+    return Status{format::ErrorCode::IoError, "cannot open '" + path + "'"};
+  }
+}
+
+Status CausticAsset::openMemory(const void* data, std::size_t size) noexcept {
+  try {
+    if (data == nullptr && size > 0) return Status{format::ErrorCode::InvalidArgument, "null buffer"};
+    auto impl = std::make_unique<Impl>();
+    const auto* bytes = static_cast<const std::uint8_t*>(data);
+    Status s = format::AssetFile::fromBytes(std::vector<std::uint8_t>(bytes, bytes + size), impl->file);
+    if (!s.ok()) return s;
+    if (s = impl->init(); !s.ok()) return s;
+    impl_ = std::move(impl);
+    return s;
+  } catch (...) {
+    return Status{format::ErrorCode::IoError, "out of memory reading an asset buffer"};
+  }
+}
+
+bool CausticAsset::isOpen() const noexcept { return impl_ != nullptr; }
+
+const format::AssetView& CausticAsset::view() const noexcept { return impl_->file.view(); }
+
+CausticFrame CausticAsset::prepare(const glm::vec3& light_dir_world, const glm::mat4& object_to_world,
+                                   const LookupOptions& options) const noexcept {
+  CausticFrame frame;
+  frame.options = options;
+  if (!impl_) return frame;
+  const Impl& I = *impl_;
+  // 1. World to object: uniform scale s, rotation R, translation t.
+  const glm::mat3 A(object_to_world);
+  const float scale = std::cbrt(std::fabs(glm::determinant(A)));
+  if (!(scale > 0.0f) || !std::isfinite(scale)) return frame;
+  const glm::mat3 R = A / scale;
+  const glm::mat3 Rt = glm::transpose(R);
+  const glm::vec3 t(object_to_world[3]);
+  const float llen = glm::length(light_dir_world);
+  if (!(llen > 0.0f) || !std::isfinite(llen)) return frame;
+  const glm::vec3 L = glm::normalize(Rt * (light_dir_world / llen));
+
+  // 2. The geodesic triangle holding L and its barycentric weights (paper 003 step B).
+  const GeodesicSphere::Location loc = I.lights->locate(L);
+  struct Pick {
+    std::uint32_t sample;
+    float weight;
+    glm::vec3 dir;
+  } picks[3];
+  int count = 0;
+  float total = 0.0f;
+  for (int k = 0; k < 3; ++k) {
+    const std::int32_t s = I.sample_of_vertex[loc.vertex[k]];
+    if (s < 0 || loc.weight[k] <= 0.0f) continue;
+    const auto& d = view().lights()[std::size_t(s)].direction;
+    picks[count++] = Pick{std::uint32_t(s), loc.weight[k], glm::vec3(d[0], d[1], d[2])};
+    total += loc.weight[k];
+  }
+  if (count == 0) return frame;
+  if (options.method == LookupMethod::Nearest) {
+    int best = 0;
+    for (int k = 1; k < count; ++k)
+      if (glm::dot(L, picks[k].dir) > glm::dot(L, picks[best].dir)) best = k;
+    picks[0] = picks[best];
+    picks[0].weight = total = 1.0f;
+    count = 1;
+  }
+
+  // 3. Per sample: the rotation taking L onto L_m about L x L_m (steps C-E; identity for the
+  //    blend and nearest baselines), composed with world-to-object into one affine map.
+  const glm::vec3 O = I.centre;
+  for (int k = 0; k < count; ++k) {
+    const glm::mat3 rot = options.method == LookupMethod::Rotated ? rotationBetween(L, picks[k].dir) : glm::mat3(1.0f);
+    const glm::mat3 sampleFromWorld = rot * Rt / scale;
+    // rel = p' - O = rot (p_object - O), p_object = Rt (p - t) / s.
+    glm::mat3 M = sampleFromWorld;
+    glm::vec3 b = -(sampleFromWorld * t) - rot * O;
+    if (view().header().volume_type == format::VolumeType::Grid) {
+      // Cell coordinates with centres on integers: v = (O + rel - lo) / h - 1/2.
+      M = M / I.cell;
+      b = (b + O - I.lo) / I.cell - 0.5f;
+    }
+    frame.sample[k] = picks[k].sample;
+    frame.weight[k] = picks[k].weight / total;
+    frame.point[k] = M;
+    frame.offset[k] = b;
+    frame.normal[k] = rot * Rt;
+  }
+  frame.count = count;
+  frame.valid = true;
+  return frame;
+}
+
+glm::vec3 CausticAsset::sampleValue(std::uint32_t sample, const glm::vec3& p_object, const glm::vec3& n_object,
+                                    const LookupOptions& options) const noexcept {
+  if (!impl_ || sample >= view().sampleCount()) return glm::vec3(0.0f);
+  const Impl& I = *impl_;
+  if (I.n > 0) return I.gridValue(sample, (p_object - I.lo) / I.cell - 0.5f, n_object, options);
+  return I.shellValue(sample, p_object - I.centre, n_object, options);
+}
+
+glm::vec3 CausticAsset::lookup(const CausticFrame& frame, const glm::vec3& p, const glm::vec3& n) const noexcept {
+  if (!frame.valid || !impl_) return glm::vec3(0.0f);
+  const Impl& I = *impl_;
+  glm::vec3 sum(0.0f);
+  for (int k = 0; k < frame.count; ++k) {
+    const glm::vec3 v = frame.point[k] * p + frame.offset[k];
+    const glm::vec3 n_s = frame.normal[k] * n;
+    sum += frame.weight[k] * (I.n > 0 ? I.gridValue(frame.sample[k], v, n_s, frame.options)
+                                      : I.shellValue(frame.sample[k], v, n_s, frame.options));
+  }
+  return sum;
+}
+
+void CausticAsset::lookupBatch(const CausticFrame& frame, const glm::vec3* p, const glm::vec3* n, glm::vec3* rgb,
+                               std::size_t count) const noexcept {
+  for (std::size_t i = 0; i < count; ++i) rgb[i] = lookup(frame, p[i], n[i]);
+}
+
+}  // namespace caustica

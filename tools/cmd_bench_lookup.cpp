@@ -1,0 +1,142 @@
+// caustica bench lookup ASSET: single-thread lookups per second, one JSON line, all in one run
+// on the same random points inside the volume:
+//   dense_trilinear_per_s  a plain trilinear fetch of all channels (value and direction) of one
+//                          payload, no light blending, no transform: the baseline
+//   rotated_per_s, blend_per_s, nearest_per_s   the runtime's methods (direction normals)
+// `rotated` fetches three samples, so its physical limit is a third of the baseline.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
+
+#include "caustica/baker/input_error.h"
+#include "caustica/octahedral.h"
+#include "caustica/runtime.h"
+#include "commands.h"
+
+namespace caustica::cli {
+namespace {
+
+template <class F>
+double medianRate(int repeats, std::size_t n, F&& f) {
+  std::vector<double> rates;
+  for (int r = 0; r < repeats; ++r) {
+    const auto a = std::chrono::steady_clock::now();
+    f();
+    rates.push_back(double(n) / std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+  }
+  std::sort(rates.begin(), rates.end());
+  return rates[rates.size() / 2];
+}
+
+// The baseline: trilinear interpolation of RGB and the decoded direction of one dense grid.
+glm::vec3 trilinear(const format::Cell* cells, int n, const glm::vec3& v, glm::vec3& dir) {
+  const glm::vec3 f0 = glm::floor(v), f = v - f0;
+  const int x0 = int(f0.x), y0 = int(f0.y), z0 = int(f0.z);
+  glm::vec3 rgb(0.0f);
+  dir = glm::vec3(0.0f);
+  for (int k = 0; k < 8; ++k) {
+    const int dx = k & 1, dy = (k >> 1) & 1, dz = (k >> 2) & 1;
+    const float w = (dx ? f.x : 1 - f.x) * (dy ? f.y : 1 - f.y) * (dz ? f.z : 1 - f.z);
+    const int x = std::min(x0 + dx, n - 1), y = std::min(y0 + dy, n - 1), z = std::min(z0 + dz, n - 1);
+    const format::Cell& c = cells[(std::size_t(z) * n + y) * n + x];
+    rgb += w * glm::vec3(c.rgb[0], c.rgb[1], c.rgb[2]);
+    dir += w * decodeOctahedral(c.dir[0], c.dir[1]);
+  }
+  return rgb;
+}
+
+}  // namespace
+
+Run addBenchLookup(CLI::App& app) {
+  struct Options {
+    std::string asset;
+    std::size_t points = 1 << 20;
+    int repeats = 5;
+    std::string light = "0.3,0.5,0.8";
+  };
+  auto o = std::make_shared<Options>();
+  app.add_option("asset", o->asset, "asset file (.caustic)")->required();
+  app.add_option("--points", o->points, "lookups per run")->check(CLI::Range(std::size_t(1000), std::size_t(1) << 28));
+  app.add_option("--repeats", o->repeats, "runs per figure (the median is reported)")->check(CLI::Range(1, 100));
+  app.add_option("--light", o->light, "light direction for the runtime methods");
+  return [o]() {
+    CausticAsset asset;
+    if (Status s = asset.openFile(o->asset); !s.ok()) throw InputError(s.message);
+    const format::AssetHeader& h = asset.view().header();
+    const glm::vec3 O(h.centre[0], h.centre[1], h.centre[2]);
+    const float R = h.volume_radius;
+
+    // Random points inside the volume (cube for grids, ball for shells), random unit normals.
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    std::vector<glm::vec3> p(o->points), n(o->points), out(o->points);
+    for (std::size_t i = 0; i < o->points; ++i) {
+      glm::vec3 q;
+      do q = glm::vec3(u(rng), u(rng), u(rng));
+      while (h.volume_type == format::VolumeType::Shells && glm::dot(q, q) > 1.0f);
+      p[i] = O + 0.999f * R * q;
+      glm::vec3 d;
+      do d = glm::vec3(u(rng), u(rng), u(rng));
+      while (glm::dot(d, d) > 1.0f || glm::dot(d, d) < 1e-4f);
+      n[i] = glm::normalize(d);
+    }
+
+    // Baseline grid: the asset's own payload 0 for grids; for shells a dense grid of as many cells.
+    int gn = int(h.grid_resolution);
+    std::vector<format::Cell> stand_in;
+    const format::Cell* grid = asset.view().payload(0);
+    if (h.volume_type != format::VolumeType::Grid) {
+      gn = std::max(2, int(std::cbrt(double(asset.view().cellsPerSample()))));
+      stand_in.assign(asset.view().payload(0), asset.view().payload(0) + std::size_t(gn) * gn * gn);
+      grid = stand_in.data();
+    }
+    std::vector<glm::vec3> v(o->points);
+    for (std::size_t i = 0; i < o->points; ++i) v[i] = glm::clamp((p[i] - O + R) / (2.0f * R) * float(gn) - 0.5f, 0.0f, float(gn - 1));
+    float guard = 0.0f;  // keeps the loops from being optimised away
+    const double dense = medianRate(o->repeats, o->points, [&] {
+      for (std::size_t i = 0; i < o->points; ++i) {
+        glm::vec3 dir;
+        const glm::vec3 rgb = trilinear(grid, gn, v[i], dir);
+        guard += rgb.x + dir.y;
+      }
+    });
+
+    const std::vector<float> l = [&] {
+      std::vector<float> r;
+      std::sscanf(o->light.c_str(), "%f,%f,%f", &(r.emplace_back(0)), &(r.emplace_back(0)), &(r.emplace_back(0)));
+      return r;
+    }();
+    auto rate = [&](LookupMethod m) {
+      LookupOptions opt;
+      opt.method = m;
+      const CausticFrame frame = asset.prepare(glm::vec3(l[0], l[1], l[2]), glm::mat4(1.0f), opt);
+      return medianRate(o->repeats, o->points, [&] {
+        asset.lookupBatch(frame, p.data(), n.data(), out.data(), o->points);
+        guard += out[o->points / 2].x;
+      });
+    };
+    const double rotated = rate(LookupMethod::Rotated), blend = rate(LookupMethod::Blend),
+                 nearest = rate(LookupMethod::Nearest);
+
+    nlohmann::ordered_json j;
+    j["asset"] = o->asset;
+    j["volume_type"] = h.volume_type == format::VolumeType::Grid ? "grid" : "shells";
+    j["points"] = o->points;
+    j["dense_trilinear_per_s"] = dense;
+    j["rotated_per_s"] = rotated;
+    j["blend_per_s"] = blend;
+    j["nearest_per_s"] = nearest;
+    j["rotated_vs_dense"] = rotated / dense;
+    j["bytes_per_sample"] = asset.view().cellsPerSample() * sizeof(format::Cell);
+    j["guard"] = guard != 0.0f ? 1 : 0;
+    std::printf("%s\n", j.dump().c_str());
+    return 0;
+  };
+}
+
+}  // namespace caustica::cli

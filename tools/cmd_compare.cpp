@@ -1,0 +1,51 @@
+// caustica compare A B [-o diff.png]: error metrics of A against the reference B, one JSON line.
+#include <cmath>
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+#include "caustica/baker/input_error.h"
+#include "commands.h"
+#include "image_io.h"
+
+namespace caustica::cli {
+
+Run addCompare(CLI::App& app) {
+  struct Options {
+    std::string a, b, output;
+  };
+  auto o = std::make_shared<Options>();
+  app.add_option("a", o->a, "image to measure (.exr or .csv)")->required();
+  app.add_option("b", o->b, "reference image (.exr or .csv)")->required();
+  app.add_option("-o,--output", o->output, "side-by-side picture A | B | signed error (.png)");
+  return [o]() {
+    const Image A = readImage(o->a), B = readImage(o->b);
+    if (A.width != B.width || A.height != B.height)
+      throw InputError("images differ in size: " + std::to_string(A.width) + "x" + std::to_string(A.height) + " and " +
+                       std::to_string(B.width) + "x" + std::to_string(B.height));
+    // Over every pixel and channel: rel_l1 = sum|a-b| / sum|b|, rel_l2 = ||a-b|| / ||b||,
+    // psnr against the reference's peak, energy_ratio = sum a / sum b.
+    double l1 = 0, l2 = 0, b1 = 0, b2 = 0, sa = 0, sb = 0, max_abs = 0, peak = 0;
+    Image err = A;
+    for (std::size_t p = 0; p < A.pixels.size(); ++p)
+      for (int c = 0; c < 3; ++c) {
+        const double a = A.pixels[p][c], b = B.pixels[p][c], d = a - b;
+        l1 += std::fabs(d), l2 += d * d, b1 += std::fabs(b), b2 += b * b, sa += a, sb += b;
+        max_abs = std::max(max_abs, std::fabs(d));
+        peak = std::max(peak, std::fabs(b));
+        err.pixels[p][c] = float(d);
+      }
+    const double n = double(A.pixels.size()) * 3.0;
+    nlohmann::ordered_json j;
+    j["rel_l1"] = b1 > 0 ? l1 / b1 : (l1 > 0 ? INFINITY : 0.0);
+    j["rel_l2"] = b2 > 0 ? std::sqrt(l2 / b2) : (l2 > 0 ? INFINITY : 0.0);
+    j["max_abs"] = max_abs;
+    j["psnr"] = l2 > 0 && peak > 0 ? 10.0 * std::log10(peak * peak / (l2 / n)) : INFINITY;
+    j["energy_ratio"] = sb != 0 ? sa / sb : (sa == 0 ? 1.0 : INFINITY);
+    std::printf("%s\n", j.dump().c_str());
+    if (!o->output.empty()) writeComparison(o->output, {A, B}, &err);
+    return 0;
+  };
+}
+
+}  // namespace caustica::cli

@@ -1,0 +1,82 @@
+#include "receiver_options.h"
+
+#include <cmath>
+#include <sstream>
+
+#include <glm/geometric.hpp>
+
+#include "caustica/baker/input_error.h"
+#include "caustica/baker/scene.h"
+
+namespace caustica::cli {
+
+std::vector<float> parseNumbers(const std::string& text, std::size_t count, const std::string& what) {
+  std::vector<float> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    char* end = nullptr;
+    const float f = std::strtof(item.c_str(), &end);
+    if (end == item.c_str() || *end != '\0' || !std::isfinite(f))
+      throw InputError(what + " must be " + std::to_string(count) + " comma-separated numbers, got '" + text + "'");
+    v.push_back(f);
+  }
+  if (v.size() != count)
+    throw InputError(what + " must be " + std::to_string(count) + " comma-separated numbers, got '" + text + "'");
+  return v;
+}
+
+void addPoseOption(CLI::App& app, std::string& pose) {
+  app.add_option("--pose", pose, "object pose in the world: TX,TY,TZ,RX,RY,RZ,S (translate, rotate XYZ degrees, scale)");
+}
+
+glm::mat4 parsePose(const std::string& pose) {
+  if (pose.empty()) return glm::mat4(1.0f);
+  const std::vector<float> v = parseNumbers(pose, 7, "--pose");
+  if (!(v[6] > 0.0f)) throw InputError("--pose scale must be > 0");
+  TransformDesc t;
+  t.translate = glm::vec3(v[0], v[1], v[2]);
+  t.rotate_deg = glm::vec3(v[3], v[4], v[5]);
+  t.scale = v[6];
+  return t.matrix();
+}
+
+void ReceiverOptions::add(CLI::App& app, bool with_plane) {
+  app.add_option("--light", light, "direction towards the light, world space: X,Y,Z")->required();
+  if (with_plane) {
+    app.add_option("--plane", plane, "receiver centre and normal (facing the light): CX,CY,CZ,NX,NY,NZ")->required();
+    app.add_option("--up", up, "receiver up direction: UX,UY,UZ");
+    app.add_option("--extent", extent, "receiver half-width")->required();
+    app.add_option("--res", res, "pixels per side")->check(CLI::Range(1, 8192));
+  }
+  app.add_option("-o,--output", output, "output image: .exr, .png or .csv")->required();
+  addPoseOption(app, pose);
+}
+
+glm::vec3 ReceiverOptions::lightDirection() const {
+  const std::vector<float> v = parseNumbers(light, 3, "--light");
+  const glm::vec3 d(v[0], v[1], v[2]);
+  if (!(glm::length(d) > 0.0f)) throw InputError("--light must not be zero");
+  return glm::normalize(d);
+}
+
+ReceiverPlane ReceiverOptions::receiver() const {
+  const std::vector<float> p = parseNumbers(plane, 6, "--plane");
+  const std::vector<float> u = parseNumbers(up, 3, "--up");
+  if (!(extent > 0.0f) || !std::isfinite(extent)) throw InputError("--extent must be > 0");
+  ReceiverPlane r;
+  if (!ReceiverPlane::make(glm::vec3(p[0], p[1], p[2]), glm::vec3(p[3], p[4], p[5]), glm::vec3(u[0], u[1], u[2]), extent,
+                           res, r))
+    throw InputError("--plane normal must be non-zero and --up not parallel to it");
+  return r;
+}
+
+glm::mat4 ReceiverOptions::objectToWorld() const { return parsePose(pose); }
+
+std::string ReceiverOptions::describePlane() const {
+  std::ostringstream s;
+  s << "plane " << plane << " up " << up << " extent " << extent << " res " << res;
+  return s.str();
+}
+
+}  // namespace caustica::cli

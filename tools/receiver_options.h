@@ -1,0 +1,34 @@
+#pragma once
+// Options shared by render, reference, live and view: the light, the receiver square and the
+// object's pose, parsed from "X,Y,Z" style arguments.
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "caustica/receiver_plane.h"
+
+namespace caustica::cli {
+
+struct ReceiverOptions {
+  std::string light = "0,0,1", plane, up = "0,1,0", pose;
+  float extent = 0.0f;
+  int res = 256;
+  std::string output;
+
+  // Registers --light, --plane, --up, --extent, --res, -o, --pose on `app`.
+  void add(CLI::App& app, bool with_plane = true);
+  [[nodiscard]] glm::vec3 lightDirection() const;  // unit, world space
+  [[nodiscard]] ReceiverPlane receiver() const;   // world space
+  [[nodiscard]] glm::mat4 objectToWorld() const;  // from --pose, identity by default
+  [[nodiscard]] std::string describePlane() const;
+};
+
+// "X,Y,Z[,...]" with exactly `count` finite numbers; throws InputError naming `what`.
+[[nodiscard]] std::vector<float> parseNumbers(const std::string& text, std::size_t count, const std::string& what);
+void addPoseOption(CLI::App& app, std::string& pose);
+[[nodiscard]] glm::mat4 parsePose(const std::string& pose);
+
+}  // namespace caustica::cli
