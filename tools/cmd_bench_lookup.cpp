@@ -17,6 +17,7 @@
 #include "caustica/octahedral.h"
 #include "caustica/runtime.h"
 #include "commands.h"
+#include "receiver_options.h"
 
 namespace caustica::cli {
 namespace {
@@ -58,12 +59,14 @@ Run addBenchLookup(CLI::App& app) {
     std::size_t points = 1 << 20;
     int repeats = 5;
     std::string light = "0.3,0.5,0.8";
+    std::string normal = "direction";
   };
   auto o = std::make_shared<Options>();
   app.add_option("asset", o->asset, "asset file (.caustic)")->required();
   app.add_option("--points", o->points, "lookups per run")->check(CLI::Range(std::size_t(1000), std::size_t(1) << 28));
   app.add_option("--repeats", o->repeats, "runs per figure (the median is reported)")->check(CLI::Range(1, 100));
   app.add_option("--light", o->light, "light direction for the runtime methods");
+  app.add_option("--normal", o->normal, "receiver normals: direction or cosine")->check(CLI::IsMember({"direction", "cosine"}));
   return [o]() {
     CausticAsset asset;
     if (Status s = asset.openFile(o->asset); !s.ok()) throw InputError(s.message);
@@ -106,14 +109,11 @@ Run addBenchLookup(CLI::App& app) {
       }
     });
 
-    const std::vector<float> l = [&] {
-      std::vector<float> r;
-      std::sscanf(o->light.c_str(), "%f,%f,%f", &(r.emplace_back(0)), &(r.emplace_back(0)), &(r.emplace_back(0)));
-      return r;
-    }();
+    const std::vector<float> l = parseNumbers(o->light, 3, "--light");
     auto rate = [&](LookupMethod m) {
       LookupOptions opt;
       opt.method = m;
+      opt.normal = o->normal == "cosine" ? NormalMode::Cosine : NormalMode::Direction;
       const CausticFrame frame = asset.prepare(glm::vec3(l[0], l[1], l[2]), glm::mat4(1.0f), opt);
       return medianRate(o->repeats, o->points, [&] {
         asset.lookupBatch(frame, p.data(), n.data(), out.data(), o->points);
@@ -127,6 +127,7 @@ Run addBenchLookup(CLI::App& app) {
     j["asset"] = o->asset;
     j["volume_type"] = h.volume_type == format::VolumeType::Grid ? "grid" : "shells";
     j["points"] = o->points;
+    j["normal"] = o->normal;
     j["dense_trilinear_per_s"] = dense;
     j["rotated_per_s"] = rotated;
     j["blend_per_s"] = blend;

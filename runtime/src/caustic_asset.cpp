@@ -81,16 +81,31 @@ struct CausticAsset::Impl {
     glm::vec3 rgb(0.0f), dir(0.0f);
     for (int k = 0; k < 8; ++k) {
       const int dx = k & 1, dy = (k >> 1) & 1, dz = (k >> 2) & 1;
+      // Straight-line code: on random points a data-dependent branch mispredicts half the time.
       const float w = (dx ? f.x : 1 - f.x) * (dy ? f.y : 1 - f.y) * (dz ? f.z : 1 - f.z);
-      if (w == 0.0f) continue;
       const int x = std::clamp(x0 + dx, 0, n - 1), y = std::clamp(y0 + dy, 0, n - 1), z = std::clamp(z0 + dz, 0, n - 1);
       const format::Cell& c = cells[(std::size_t(z) * n + y) * n + x];
       rgb += w * glm::vec3(c.rgb[0], c.rgb[1], c.rgb[2]);
-      const float lum = luminance(c.rgb);
-      if (lum > 0.0f) dir += (w * lum) * decodeOctahedral(c.dir[0], c.dir[1]);
+      dir += (w * luminance(c.rgb)) * decodeOctahedralFast(c.dir[0], c.dir[1]);
     }
     const glm::vec3 rel = lo + (v + 0.5f) * cell - centre;
     return rgb * normalFactor(rel, n_s, dir, o);
+  }
+
+  // Touches the four cache lines (y, z pairs; x pairs share one) that gridValue() will read.
+  void prefetchGrid(std::uint32_t s, const glm::vec3& v) const {
+#if defined(__GNUC__)
+    const float hi = float(n) - 0.5f;
+    if (!(v.x >= -0.5f && v.y >= -0.5f && v.z >= -0.5f && v.x <= hi && v.y <= hi && v.z <= hi)) return;
+    const format::Cell* cells = file.view().payload(s);
+    const int x = std::clamp(int(std::floor(v.x)), 0, n - 1), y = int(std::floor(v.y)), z = int(std::floor(v.z));
+    for (int k = 0; k < 4; ++k) {
+      const int yy = std::clamp(y + (k & 1), 0, n - 1), zz = std::clamp(z + (k >> 1), 0, n - 1);
+      __builtin_prefetch(&cells[(std::size_t(zz) * n + yy) * n + x]);
+    }
+#else
+    (void)s, (void)v;
+#endif
   }
 
   // Shells: linear in radius between the two shells around |rel|, barycentric on the geodesic
@@ -109,11 +124,9 @@ struct CausticAsset::Impl {
     for (int k = 0; k < 3; ++k) {
       for (int side = 0; side < 2; ++side) {
         const float w = loc.weight[k] * (side ? t : 1.0f - t);
-        if (w == 0.0f) continue;
         const format::Cell& c = cells[(side ? i1 : i) * shell_vertices + loc.vertex[k]];
         rgb += w * glm::vec3(c.rgb[0], c.rgb[1], c.rgb[2]);
-        const float lum = luminance(c.rgb);
-        if (lum > 0.0f) dir += (w * lum) * decodeOctahedral(c.dir[0], c.dir[1]);
+        dir += (w * luminance(c.rgb)) * decodeOctahedralFast(c.dir[0], c.dir[1]);
       }
     }
     return rgb * normalFactor(rel, n_s, dir, o);
@@ -238,12 +251,16 @@ glm::vec3 CausticAsset::sampleValue(std::uint32_t sample, const glm::vec3& p_obj
 glm::vec3 CausticAsset::lookup(const CausticFrame& frame, const glm::vec3& p, const glm::vec3& n) const noexcept {
   if (!frame.valid || !impl_) return glm::vec3(0.0f);
   const Impl& I = *impl_;
+  glm::vec3 v[CausticFrame::kMaxSamples];
+  for (int k = 0; k < frame.count; ++k) v[k] = frame.point[k] * p + frame.offset[k];
+  // The three fetches are independent: start all their cache misses before using any of them.
+  if (I.n > 0)
+    for (int k = 0; k < frame.count; ++k) I.prefetchGrid(frame.sample[k], v[k]);
   glm::vec3 sum(0.0f);
   for (int k = 0; k < frame.count; ++k) {
-    const glm::vec3 v = frame.point[k] * p + frame.offset[k];
     const glm::vec3 n_s = frame.normal[k] * n;
-    sum += frame.weight[k] * (I.n > 0 ? I.gridValue(frame.sample[k], v, n_s, frame.options)
-                                      : I.shellValue(frame.sample[k], v, n_s, frame.options));
+    sum += frame.weight[k] * (I.n > 0 ? I.gridValue(frame.sample[k], v[k], n_s, frame.options)
+                                      : I.shellValue(frame.sample[k], v[k], n_s, frame.options));
   }
   return sum;
 }

@@ -41,4 +41,14 @@ namespace caustica {
   return glm::normalize(d);
 }
 
+// The same decoding without branches (for the lookup's inner loop on random data).
+[[nodiscard]] inline glm::vec3 decodeOctahedralFast(std::uint16_t ex, std::uint16_t ey) noexcept {
+  const float x = float(ex) * (2.0f / 65535.0f) - 1.0f;
+  const float y = float(ey) * (2.0f / 65535.0f) - 1.0f;
+  const float z = 1.0f - std::fabs(x) - std::fabs(y);
+  const float t = std::fmax(-z, 0.0f);  // fold the lower hemisphere back (Cigolle et al. 2014)
+  const glm::vec3 d(x - std::copysign(t, x), y - std::copysign(t, y), z);
+  return d * (1.0f / std::sqrt(glm::dot(d, d)));
+}
+
 }  // namespace caustica
