@@ -20,3 +20,14 @@ caustica_test(test_determinism test_determinism.cpp)
 caustica_test(test_cli test_cli.cpp)
 add_dependencies(test_cli caustica)
 caustica_test(test_mesh_loader test_mesh_loader.cpp)
+caustica_test(test_runtime test_runtime.cpp)
+
+# The C interface, compiled as C99 against caustica_runtime.h alone, on an asset baked by the CLI.
+add_executable(test_c_api test_c_api.c)
+set_target_properties(test_c_api PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON LINKER_LANGUAGE CXX)
+target_link_libraries(test_c_api PRIVATE caustica_runtime m)
+add_test(NAME c_api.bake_fixture
+  COMMAND caustica bake ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_sphere.json -o ${CMAKE_CURRENT_BINARY_DIR}/tiny_sphere.caustic --quiet)
+set_tests_properties(c_api.bake_fixture PROPERTIES FIXTURES_SETUP tiny_asset)
+add_test(NAME c_api.runtime COMMAND test_c_api ${CMAKE_CURRENT_BINARY_DIR}/tiny_sphere.caustic)
+set_tests_properties(c_api.runtime PROPERTIES FIXTURES_REQUIRED tiny_asset)

@@ -12,6 +12,7 @@
 // z = -d at signed radius x(h). Flux conservation over rings gives E/E0 = sum h / (rho |x'(h)|).
 #include <cmath>
 #include <algorithm>
+#include <vector>
 
 namespace caustica::testing {
 
@@ -69,5 +70,30 @@ namespace caustica::testing {
   }
   return e;
 }
+
+}  // namespace caustica::testing
+
+namespace caustica::testing {
+
+// E/E0(rho) on one plane z = -d behind the ball, tabulated once and interpolated linearly in rho
+// (the zone sum costs ~1 ms a point; images need thousands).
+class BallLensProfile {
+ public:
+  BallLensProfile(double d, double rho_max, int samples = 1500, double R = 1.0, double n = 1.5)
+      : step_(rho_max / (samples - 1)), table_(std::size_t(samples)) {
+    for (int i = 0; i < samples; ++i) table_[std::size_t(i)] = ballLensExactE(i * step_, d, R, n);
+  }
+  [[nodiscard]] double at(double rho) const {
+    const double x = rho / step_;
+    const std::size_t i = std::size_t(x);
+    if (i + 1 >= table_.size()) return table_.back();
+    const double f = x - double(i);
+    return (1.0 - f) * table_[i] + f * table_[i + 1];
+  }
+
+ private:
+  double step_;
+  std::vector<double> table_;
+};
 
 }  // namespace caustica::testing

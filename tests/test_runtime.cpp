@@ -1,0 +1,257 @@
+// The runtime lookup (paper 003 §5) against truth: exactness at sample directions, pose
+// invariance, and the analytic glass ball between light samples against the closed form and the
+// brute-force reference, for grid and shells and both receiver-normal modes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "caustica/baker/receiver_reference.h"
+#include "caustica/receiver_plane.h"
+#include "support/ball_lens.h"
+#include "support/sphere_assets.h"
+
+namespace caustica::testing {
+namespace {
+
+// A glass cube seen askew: no symmetry, so every light sample differs.
+SceneDesc cubeScene() {
+  SceneDesc s;
+  s.caster.shape = CasterDesc::Shape::Mesh;
+  s.caster.mesh_path = std::string(CAUSTICA_SAMPLES) + "/meshes/cube.obj";
+  s.caster.transform.rotate_deg = glm::vec3(20, 35, 10);
+  s.bake.light_level = 1;
+  s.bake.photons = 20000;
+  s.bake.volume.resolution = 24;
+  s.bake.fresnel = true;
+  return s;
+}
+
+const CausticAsset& cubeAsset() {
+  static const CausticAsset asset = bakeRuntimeAsset(cubeScene(), "runtime_cube.caustic");
+  return asset;
+}
+
+std::vector<glm::vec3> randomPoints(std::mt19937& rng, int count, float radius) {
+  std::uniform_real_distribution<float> u(-radius, radius);
+  std::vector<glm::vec3> p(static_cast<std::size_t>(count));
+  for (auto& q : p) q = glm::vec3(u(rng), u(rng), u(rng));
+  return p;
+}
+
+glm::vec3 randomUnit(std::mt19937& rng) {
+  std::normal_distribution<float> g;
+  return glm::normalize(glm::vec3(g(rng), g(rng), g(rng)));
+}
+
+TEST(Runtime, ExactAtSampleDirections) {
+  // With L on a sample, every method returns that sample's own value (weight 1, no rotation).
+  const CausticAsset& asset = cubeAsset();
+  std::mt19937 rng(5);
+  const auto points = randomPoints(rng, 300, 2.0f);
+  int nonzero = 0;
+  for (std::uint32_t s = 0; s < asset.view().sampleCount(); s += 5) {
+    const auto& d = asset.view().lights()[s].direction;
+    for (LookupMethod m : {LookupMethod::Nearest, LookupMethod::Blend, LookupMethod::Rotated}) {
+      LookupOptions opt;
+      opt.method = m;
+      const CausticFrame frame = asset.prepare(glm::vec3(d[0], d[1], d[2]), glm::mat4(1.0f), opt);
+      ASSERT_TRUE(frame.valid);
+      for (const glm::vec3& p : points) {
+        const glm::vec3 n = randomUnit(rng);
+        const glm::vec3 got = asset.lookup(frame, p, n), want = asset.sampleValue(s, p, n, opt);
+        // float rounding of the composed transform moves the trilinear coordinate by ~1e-6 cells.
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], want[c], 1e-4f * (1.0f + std::fabs(want[c])));
+        nonzero += want.x > 0.0f;
+      }
+    }
+  }
+  EXPECT_GT(nonzero, 50) << "the test must look at lit points";
+}
+
+TEST(Runtime, PoseInvariance) {
+  // Rotating, moving and scaling object, light and receiver together changes nothing.
+  const CausticAsset& asset = cubeAsset();
+  std::mt19937 rng(11);
+  const auto points = randomPoints(rng, 2000, 2.5f);
+  for (int trial = 0; trial < 4; ++trial) {
+    const glm::vec3 L = randomUnit(rng);
+    glm::mat4 pose = glm::translate(glm::mat4(1.0f), 5.0f * randomUnit(rng));
+    pose = glm::rotate(pose, 2.0f * float(trial) + 0.3f, randomUnit(rng));
+    pose = glm::scale(pose, glm::vec3(trial == 3 ? 1e3f : 0.37f + float(trial)));
+    const glm::mat3 rot = glm::mat3(pose) / std::cbrt(glm::determinant(glm::mat3(pose)));
+    for (LookupMethod m : {LookupMethod::Nearest, LookupMethod::Blend, LookupMethod::Rotated}) {
+      LookupOptions opt;
+      opt.method = m;
+      const CausticFrame base = asset.prepare(L, glm::mat4(1.0f), opt);
+      const CausticFrame moved = asset.prepare(rot * L, pose, opt);
+      double diff = 0, sum = 0;
+      for (const glm::vec3& p : points) {
+        const glm::vec3 n = randomUnit(rng);
+        const glm::vec3 a = asset.lookup(base, p, n);
+        const glm::vec3 b = asset.lookup(moved, glm::vec3(pose * glm::vec4(p, 1.0f)), rot * n);
+        diff += std::fabs(a.x - b.x), sum += a.x;
+      }
+      ASSERT_GT(sum, 0.0);
+      // Only float rounding differs (trilinear coordinates to ~1e-5 cells at scale 1e3).
+      EXPECT_LT(diff / sum, 1e-4) << "trial " << trial << " method " << int(m);
+    }
+  }
+}
+
+TEST(Runtime, OutsideTheVolumeIsZero) {
+  const CausticAsset& asset = cubeAsset();
+  const CausticFrame frame = asset.prepare(glm::vec3(0, 0, 1), glm::mat4(1.0f));
+  const float R = asset.view().header().volume_radius;
+  for (const glm::vec3& p : {glm::vec3(1.01f * R, 0, 0), glm::vec3(0, -1.2f * R, 0), glm::vec3(0, 0, -5 * R)})
+    EXPECT_EQ(asset.lookup(frame, p, glm::vec3(0, 0, 1)), glm::vec3(0.0f));
+  EXPECT_EQ(asset.lookup(CausticFrame{}, glm::vec3(0), glm::vec3(0, 0, 1)), glm::vec3(0.0f));  // invalid frame
+}
+
+// --- The analytic ball between light samples ------------------------------------------------
+
+// The light direction farthest from every level-0 sample: a face centroid of the icosahedron.
+glm::vec3 betweenSamples() {
+  const GeodesicSphere g(0);
+  const auto& f = g.faces()[0];
+  return glm::normalize(g.vertices()[f[0]] + g.vertices()[f[1]] + g.vertices()[f[2]]);
+}
+
+constexpr double kPlaneDistance = 2.5;  // beyond the paraxial focus 1.5: no caustic singularity
+constexpr float kExtent = 0.6f;
+constexpr int kRes = 48;
+
+ReceiverPlane planeBehind(const glm::vec3& L) {
+  ReceiverPlane plane;
+  const glm::vec3 up = std::fabs(L.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+  EXPECT_TRUE(ReceiverPlane::make(-float(kPlaneDistance) * L, L, up, kExtent, kRes, plane));
+  return plane;
+}
+
+struct Errors {
+  double rel_l1;
+  double peak_ratio;
+};
+
+template <class Value>
+Errors againstClosedForm(const ReceiverPlane& plane, Value&& value) {
+  static const BallLensProfile profile(kPlaneDistance, 1.0);
+  double l1 = 0, ref = 0, peak = 0, peak_ref = 0;
+  for (int j = 0; j < plane.res; ++j)
+    for (int i = 0; i < plane.res; ++i) {
+      const glm::vec3 q = plane.pixelCentre(i, j);
+      const double exact = profile.at(glm::length(q - plane.centre));
+      const double v = value(i, j, q);
+      l1 += std::fabs(v - exact), ref += exact;
+      peak = std::max(peak, v), peak_ref = std::max(peak_ref, exact);
+    }
+  return {l1 / ref, peak / peak_ref};
+}
+
+Errors renderError(const CausticAsset& asset, const glm::vec3& L, LookupMethod m, NormalMode nm) {
+  const ReceiverPlane plane = planeBehind(L);
+  LookupOptions opt;
+  opt.method = m;
+  opt.normal = nm;
+  const CausticFrame frame = asset.prepare(L, glm::mat4(1.0f), opt);
+  return againstClosedForm(plane, [&](int, int, const glm::vec3& q) { return asset.lookup(frame, q, plane.normal).x; });
+}
+
+TEST(RuntimeSphere, RotatedMatchesClosedFormBetweenSamplesAndBlendGhosts) {
+  const glm::vec3 L = betweenSamples();
+  for (format::VolumeType type : {format::VolumeType::Grid, format::VolumeType::Shells}) {
+    const CausticAsset asset = bakeRuntimeAsset(sphereAssetScene(type), "runtime_sphere.caustic");
+    const char* name = type == format::VolumeType::Grid ? "grid" : "shells";
+    const Errors rot_dir = renderError(asset, L, LookupMethod::Rotated, NormalMode::Direction);
+    const Errors rot_cos = renderError(asset, L, LookupMethod::Rotated, NormalMode::Cosine);
+    const Errors blend = renderError(asset, L, LookupMethod::Blend, NormalMode::Direction);
+    const Errors nearest = renderError(asset, L, LookupMethod::Nearest, NormalMode::Direction);
+    std::printf("%s: rel L1 vs closed form: rotated+direction %.4f, rotated+cosine %.4f, blend %.4f (peak %.2f), "
+                "nearest %.4f\n", name, rot_dir.rel_l1, rot_cos.rel_l1, blend.rel_l1, blend.peak_ratio, nearest.rel_l1);
+    // Rotated + direction: the interpolation of the volume and photon noise only. Measured
+    // 0.63 % (grid 64^3) and 0.48 % (24 shells of level 5) at 3e5 photons per sample; bound
+    // 1.5 % (the noise of 3e5 independent photons over this plane would be ~1 %; a sample
+    // misaligned by one cell gives > 10 %).
+    EXPECT_LT(rot_dir.rel_l1, 0.015) << name;
+    // Cosine rule (paper 003): biased where light does not arrive radially; measured 3.3 % on
+    // this plane for both volumes (DESIGN.md quotes ~7 % for a larger plane). Bound 5 %, and it
+    // must be clearly worse than the stored direction.
+    EXPECT_LT(rot_cos.rel_l1, 0.05) << name;
+    EXPECT_GT(rot_cos.rel_l1, 2.0 * rot_dir.rel_l1) << name;
+    // Blend: three faint offset copies of the caustic (paper 003 Figure 7): the peak falls
+    // below half and the error is many times the rotated one.
+    EXPECT_LT(blend.peak_ratio, 0.5) << name;
+    EXPECT_GT(blend.rel_l1, 10.0 * rot_dir.rel_l1) << name;
+    EXPECT_GT(nearest.rel_l1, 10.0 * rot_dir.rel_l1) << name;
+  }
+}
+
+TEST(RuntimeSphere, RenderMatchesBruteForceReference) {
+  const glm::vec3 L = betweenSamples();
+  const CausticAsset asset = bakeRuntimeAsset(sphereAssetScene(format::VolumeType::Grid), "runtime_sphere_ref.caustic");
+  const ReceiverPlane plane = planeBehind(L);
+  Baker baker(glassSphereScene(), BakeOptions{0, 1});
+  const ReferenceImage ref = traceReference(baker, L, plane, 2000000, 1);
+  const CausticFrame frame = asset.prepare(L, glm::mat4(1.0f));
+  double l1 = 0, sum = 0;
+  for (int j = 0; j < plane.res; ++j)
+    for (int i = 0; i < plane.res; ++i) {
+      const double r = ref.pixels[std::size_t(j) * plane.res + i].x;
+      l1 += std::fabs(asset.lookup(frame, plane.pixelCentre(i, j), plane.normal).x - r), sum += r;
+    }
+  std::printf("render vs reference (2e6 photons): rel L1 %.4f\n", l1 / sum);
+  // Measured 0.9 %: the render's own 0.6 % against the closed form plus the reference's noise
+  // (2e6 stratified photons, ~0.3 %). Bound 2 %.
+  EXPECT_LT(l1 / sum, 0.02);
+}
+
+TEST(Reference, ConvergesToClosedFormAtMonteCarloRate) {
+  const glm::vec3 L(0.0f, 0.0f, 1.0f);
+  ReceiverPlane plane;
+  ASSERT_TRUE(ReceiverPlane::make(glm::vec3(0, 0, -float(kPlaneDistance)), L, glm::vec3(0, 1, 0), kExtent, 24, plane));
+  const BallLensProfile profile(kPlaneDistance, 1.0);
+  // Exact pixel averages (8 x 8 sub-samples of the exact profile).
+  std::vector<double> exact(std::size_t(plane.res) * plane.res);
+  for (int j = 0; j < plane.res; ++j)
+    for (int i = 0; i < plane.res; ++i) {
+      double s = 0;
+      for (int b = 0; b < 64; ++b) {
+        const float du = ((b % 8) + 0.5f) / 8.0f - 0.5f, dv = ((b / 8) + 0.5f) / 8.0f - 0.5f;
+        const glm::vec3 q = plane.pixelCentre(i, j) + (2.0f * kExtent / plane.res) * (du * plane.right + dv * plane.up);
+        s += profile.at(glm::length(q - plane.centre));
+      }
+      exact[std::size_t(j) * plane.res + i] = s / 64.0;
+    }
+  Baker baker(glassSphereScene(), BakeOptions{0, 1});
+  auto error = [&](std::uint64_t photons, std::uint64_t seed, double& predicted) {
+    const ReferenceImage ref = traceReference(baker, L, plane, photons, seed);
+    double l1 = 0, sum = 0, poisson = 0;
+    const double photons_per_unit = double(photons) / M_PI * plane.pixelArea();  // per pixel at E/E0 = 1
+    for (std::size_t p = 0; p < exact.size(); ++p) {
+      l1 += std::fabs(ref.pixels[p].x - exact[p]), sum += exact[p];
+      const double lambda = exact[p] * photons_per_unit;            // expected photons in the pixel
+      poisson += std::sqrt(2.0 * lambda / M_PI) / photons_per_unit;  // E|X - lambda| for Poisson X
+    }
+    predicted = poisson / sum;
+    return l1 / sum;
+  };
+  double pred1, pred4;
+  const double e1 = error(100000, 3, pred1), e4 = error(400000, 3, pred4);
+  std::printf("reference rel L1: %.5f at 1e5 photons (Poisson %.5f), %.5f at 4e5 (Poisson %.5f), ratio %.3f\n", e1,
+              pred1, e4, pred4, e4 / e1);
+  // Four times the photons: independent photons halve the error (Poisson prediction printed).
+  // The stratified (Hammersley) photons do better: measured 0.0165 -> 0.0062, ratio 0.38, and
+  // 5-7 times below the Poisson error. The test holds the ratio to the Monte-Carlo rate or
+  // faster (0.5 + 20 % slack for the noise of the error estimate itself) and the error below
+  // the Poisson prediction; a bias would show as a ratio near 1.
+  EXPECT_LT(e4 / e1, 0.6);
+  EXPECT_LT(e1, 1.2 * pred1);
+  EXPECT_LT(e4, 1.2 * pred4);
+}
+
+}  // namespace
+}  // namespace caustica::testing
