@@ -80,12 +80,21 @@ case "$cmd" in
     out=$ROOT/out/demo
     mkdir -p "$out"
     bin=$BUILD_DIR/bin/caustica
-    log "baking samples/glass_bunny.json at quick quality"
+    light=-1,1.1,-0.7                               # towards the light, y up
+    floor=(--plane 0,0,0.04,0,1,0 --up 0,0,-1 --extent 12 --res 160)   # the floor under the bunny
+    log "baking samples/glass_bunny.json at quick quality (2e5 photons per light sample)"
     "$bin" bake samples/glass_bunny.json -o "$out/glass_bunny.caustic" --photons 200000
     "$bin" info "$out/glass_bunny.caustic"
+    log "runtime lookup on the floor, brute-force reference, and their comparison"
+    "$bin" render "$out/glass_bunny.caustic" --light $light "${floor[@]}" -o "$out/bunny_render.exr"
+    "$bin" reference samples/glass_bunny.json --light $light "${floor[@]}" --photons 4000000 -o "$out/bunny_reference.exr" --quiet
+    "$bin" compare "$out/bunny_render.exr" "$out/bunny_reference.exr" -o "$out/bunny_render_reference_error.png"
+    "$bin" view samples/glass_bunny.json "$out/glass_bunny.caustic" --light $light -o "$out/bunny_view.png"
     log "baking samples/glass_sphere.json"
-    "$bin" bake samples/glass_sphere.json -o "$out/glass_sphere.caustic" --photons 400000
-    log "demo output is in $out"
+    "$bin" bake samples/glass_sphere.json -o "$out/glass_sphere.caustic" --photons 400000 --quiet
+    "$bin" view samples/glass_sphere.json "$out/glass_sphere.caustic" --light $light -o "$out/sphere_view.png"
+    log "pictures: $out/bunny_view.png (what a player sees), $out/bunny_render_reference_error.png"
+    log "          (render | reference | signed error), $out/sphere_view.png"
     ;;
   *) echo "usage: ./run.sh demo|test [--sanitize]|build" >&2; exit 2 ;;
 esac

@@ -10,6 +10,7 @@ add_executable(caustica
   cmd_lookup.cpp
   cmd_reference.cpp
   cmd_compare.cpp
+  cmd_view.cpp
   cmd_bench_trace.cpp
   cmd_bench_lookup.cpp)
 target_link_libraries(caustica PRIVATE caustica_baker caustica_runtime caustica_formats

@@ -15,6 +15,7 @@ Run addQuery(CLI::App& app);
 Run addRender(CLI::App& app);
 Run addReference(CLI::App& app);
 Run addCompare(CLI::App& app);
+Run addView(CLI::App& app);
 Run addBenchTrace(CLI::App& bench);
 Run addBenchLookup(CLI::App& bench);
 

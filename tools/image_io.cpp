@@ -165,6 +165,14 @@ Image readImage(const std::string& path) {
   return im;
 }
 
+void writePicture(const std::string& path, const Image& image) {
+  if (extensionOf(path) == ".png") {
+    writeBuffer(path, previewBuffer(image, 1.0f, false));
+  } else {
+    writeImage(path, image);
+  }
+}
+
 void writeComparison(const std::string& path, const std::vector<Image>& scaled, const Image* signed_error) {
   std::vector<const Image*> all;
   for (const Image& im : scaled) all.push_back(&im);

@@ -23,6 +23,10 @@ void writeImage(const std::string& path, const Image& image, const std::map<std:
 // Reads .exr or .csv (linear values). Throws InputError.
 [[nodiscard]] Image readImage(const std::string& path);
 
+// Writes a display picture: linear values clamped to [0, 1] and sRGB encoded (.png), or linear
+// (.exr). No tone mapping, no colour bar.
+void writePicture(const std::string& path, const Image& image);
+
 // Writes a PNG of several linear images side by side: `scaled` ones share one tone map, the
 // `signed_error` one (if any) uses a blue-white-red map symmetric about zero.
 void writeComparison(const std::string& path, const std::vector<Image>& scaled, const Image* signed_error);

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   add(&app, "render", "look up the caustic on a receiver square", caustica::cli::addRender);
   add(&app, "reference", "brute-force photon tracing onto a receiver square (ground truth)", caustica::cli::addReference);
   add(&app, "compare", "error of image A against reference B, one JSON line", caustica::cli::addCompare);
+  add(&app, "view", "what a player sees: caster, checkered floor, shadow and the looked-up caustic", caustica::cli::addView);
   CLI::App* bench = app.add_subcommand("bench", "benchmarks (one JSON line each)");
   bench->require_subcommand(1);
   add(bench, "trace", "tracing and deposition throughput against Embree's raw rays/s", caustica::cli::addBenchTrace);
