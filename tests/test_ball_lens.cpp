@@ -86,7 +86,9 @@ TEST(BallLens, GridAlongAxisMatchesClosedForm) {
     EXPECT_NEAR(baked / expected, 1.0, 0.0075) << "d = " << d;
     // Far enough from the focus the cells' averaging bias is small and the paraxial closed form
     // itself holds: within 2.5 % at d >= 2.6 (exact bias 1.7 % at 2.6, 1.1 % at 2.8, plus noise).
-    if (d >= 2.6) EXPECT_NEAR(baked / paraxial, 1.0, 0.025) << "d = " << d;
+    if (d >= 2.6) {
+      EXPECT_NEAR(baked / paraxial, 1.0, 0.025) << "d = " << d;
+    }
   }
 }
 

@@ -11,7 +11,8 @@ add_executable(caustica
   cmd_reference.cpp
   cmd_compare.cpp
   cmd_view.cpp
+  cmd_live.cpp
   cmd_bench_trace.cpp
   cmd_bench_lookup.cpp)
-target_link_libraries(caustica PRIVATE caustica_baker caustica_runtime caustica_formats
+target_link_libraries(caustica PRIVATE caustica_live caustica_baker caustica_runtime caustica_formats
   CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json TBB::tbb OpenImageIO::OpenImageIO)

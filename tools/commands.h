@@ -16,6 +16,8 @@ Run addRender(CLI::App& app);
 Run addReference(CLI::App& app);
 Run addCompare(CLI::App& app);
 Run addView(CLI::App& app);
+Run addLive(CLI::App& app);
+Run addBenchLive(CLI::App& bench);
 Run addBenchTrace(CLI::App& bench);
 Run addBenchLookup(CLI::App& bench);
 

@@ -23,10 +23,12 @@ int main(int argc, char** argv) {
   add(&app, "reference", "brute-force photon tracing onto a receiver square (ground truth)", caustica::cli::addReference);
   add(&app, "compare", "error of image A against reference B, one JSON line", caustica::cli::addCompare);
   add(&app, "view", "what a player sees: caster, checkered floor, shadow and the looked-up caustic", caustica::cli::addView);
+  add(&app, "live", "the caustic from the ray characteristic equation, this frame (CPU or Vulkan)", caustica::cli::addLive);
   CLI::App* bench = app.add_subcommand("bench", "benchmarks (one JSON line each)");
   bench->require_subcommand(1);
   add(bench, "trace", "tracing and deposition throughput against Embree's raw rays/s", caustica::cli::addBenchTrace);
   add(bench, "lookup", "runtime lookups per second against a plain trilinear fetch", caustica::cli::addBenchLookup);
+  add(bench, "live", "live-mode frames per second per device and ray count", caustica::cli::addBenchLive);
 
   try {
     app.parse(argc, argv);

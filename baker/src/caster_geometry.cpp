@@ -76,7 +76,21 @@ CasterGeometry buildCaster(const CasterDesc& desc) {
     for (glm::uvec3& t : m.triangles) std::swap(t.y, t.z);
   }
 
-  // 4. Bounding sphere: centre of the bounding box, radius to the farthest vertex.
+  // 4. Smooth patches: connected components of triangles over shared vertices (union-find).
+  std::vector<std::uint32_t> parent(m.positions.size());
+  for (std::uint32_t v = 0; v < parent.size(); ++v) parent[v] = v;
+  auto root = [&](std::uint32_t v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (const glm::uvec3& t : m.triangles) {
+    parent[root(t.y)] = root(t.x);
+    parent[root(t.z)] = root(t.x);
+  }
+  m.patch.resize(m.triangles.size());
+  for (std::size_t i = 0; i < m.triangles.size(); ++i) m.patch[i] = root(m.triangles[i].x);
+
+  // 5. Bounding sphere: centre of the bounding box, radius to the farthest vertex.
   glm::vec3 lo(INFINITY), hi(-INFINITY);
   for (const glm::uvec3& t : m.triangles)
     for (int k = 0; k < 3; ++k) lo = glm::min(lo, m.positions[t[k]]), hi = glm::max(hi, m.positions[t[k]]);

@@ -172,6 +172,7 @@ bool CasterScene::intersect(const glm::vec3& origin, const glm::vec3& direction,
   if (glm::dot(ns, ng) < 0.0f) ns = -ns;  // shading normal on the geometric side
   out.geometric_normal = ng;
   out.shading_normal = ns;
+  out.patch = I.mesh->patch[rh.hit.primID];
   return true;
 }
 

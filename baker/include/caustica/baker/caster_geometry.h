@@ -14,6 +14,9 @@ struct TriangleMesh {
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;  // per vertex, unit
   std::vector<glm::uvec3> triangles;
+  // Smooth patch of each triangle: triangles sharing a vertex share a patch, so a cube with
+  // split normals has six and a smooth bunny one. The live mode keeps beams within a patch.
+  std::vector<std::uint32_t> patch;
 };
 
 struct CasterGeometry {

@@ -16,6 +16,7 @@ struct SurfaceHit {
   float t = 0.0f;
   glm::vec3 geometric_normal{0.0f};  // unit, pointing out of the material
   glm::vec3 shading_normal{0.0f};    // unit, interpolated, on the same side as geometric_normal
+  std::uint32_t patch = 0;           // smooth patch of the surface hit (TriangleMesh::patch)
 };
 
 struct RayRecord {

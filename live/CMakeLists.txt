@@ -1,0 +1,30 @@
+# live: the ray characteristic equation each frame (paper 000), on the CPU and in Vulkan compute.
+find_package(Vulkan REQUIRED)
+find_program(GLSLC glslc REQUIRED)
+
+# GLSL compute shaders -> SPIR-V words (glslc -mfmt=num), included by src/vulkan_live.cpp.
+set(CAUSTICA_SHADERS trace intensity splat)
+set(spirv_includes)
+foreach(shader ${CAUSTICA_SHADERS})
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/shaders/${shader}.spv.inc)
+  add_custom_command(OUTPUT ${out}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/shaders
+    COMMAND ${GLSLC} --target-env=vulkan1.2 -O -mfmt=num -I ${CMAKE_CURRENT_SOURCE_DIR}/shaders
+            ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${shader}.comp -o ${out}
+    DEPENDS shaders/${shader}.comp shaders/common.glsl shaders/receiver.glsl
+    COMMENT "glslc ${shader}.comp")
+  list(APPEND spirv_includes ${out})
+endforeach()
+add_custom_target(caustica_shaders DEPENDS ${spirv_includes})
+
+add_library(caustica_live STATIC
+  src/cpu_tracer.cpp
+  src/splat.cpp
+  src/gpu_bvh.cpp
+  src/vulkan_live.cpp)
+add_dependencies(caustica_live caustica_shaders)
+target_include_directories(caustica_live PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/shaders)
+# Vulkan structs are initialised as {sType} with the rest zero, on purpose.
+set_source_files_properties(src/vulkan_live.cpp PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)
+target_link_libraries(caustica_live PUBLIC caustica_baker caustica_runtime glm::glm TBB::tbb PRIVATE Vulkan::Vulkan)

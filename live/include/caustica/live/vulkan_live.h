@@ -1,0 +1,39 @@
+#pragma once
+// The live mode in Vulkan compute (Vulkan 1.2 + VK_EXT_shader_atomic_float): Mesa's lavapipe on
+// machines without a GPU, NVIDIA's driver where there is one. The GPU traverses a BVH built on
+// the CPU (no ray-tracing extensions needed) and runs the same characteristic-equation splat as
+// the CPU path (live/shaders/*.comp). Vulkan headers stay in src/vulkan_live.cpp.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "caustica/baker/baker.h"
+#include "caustica/live/live_frame.h"
+
+namespace caustica::live {
+
+class VulkanLive {
+ public:
+  VulkanLive();
+  ~VulkanLive();
+  VulkanLive(const VulkanLive&) = delete;
+  VulkanLive& operator=(const VulkanLive&) = delete;
+
+  // Creates the device and uploads the caster; returns an empty string on success, else why
+  // not (no Vulkan loader, no device, no float atomics). The baker must outlive this object.
+  [[nodiscard]] std::string init(const Baker& baker);
+  [[nodiscard]] std::string deviceName() const;
+
+  // One frame onto the receiver (object space); on failure `error` says why and the map is empty.
+  [[nodiscard]] std::vector<glm::vec3> render(const glm::vec3& light_object, const ReceiverPlane& plane_object,
+                                              const LiveSettings& settings, std::string& error);
+  // Only the ray tracing, returning the exit rays (to compare with traceRayGridCpu).
+  [[nodiscard]] RayGrid traceOnly(const glm::vec3& light_object, const LiveSettings& settings, std::string& error,
+                                  int channel = 3);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace caustica::live

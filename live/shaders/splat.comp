@@ -1,0 +1,103 @@
+#version 450
+#extension GL_EXT_shader_atomic_float : require
+// One invocation per ray-grid triangle: a beam (three rays of one signature on the receiver)
+// is splatted by vertex interpolation or by its exact flux footprint; anything else is put down
+// as three photons. As splatRayGrid() in live/src/splat.cpp.
+layout(local_size_x = 64) in;
+#include "common.glsl"
+layout(std430, binding = 2) readonly buffer Rays { Ray rays[]; };
+layout(std430, binding = 4) readonly buffer Hits { vec4 hits[]; };
+layout(std430, binding = 5) readonly buffer Intensity { vec4 intensity[]; };
+layout(std430, binding = 6) buffer Image { float image[]; };
+
+int RES;
+float PIXEL_AREA;
+
+void addPixel(int x, int y, vec3 v) {
+  if (x < 0 || y < 0 || x >= RES || y >= RES) return;
+  int p = 3 * (y * RES + x);
+  atomicAdd(image[p], v.x);
+  atomicAdd(image[p + 1], v.y);
+  atomicAdd(image[p + 2], v.z);
+}
+
+// Area of triangle t inside the unit pixel square at (x0, y0) (Sutherland-Hodgman + shoelace).
+float clippedArea(vec2 t0, vec2 t1, vec2 t2, float x0, float y0) {
+  vec2 poly[9], next[9];
+  poly[0] = t0; poly[1] = t1; poly[2] = t2;
+  int n = 3;
+  for (int side = 0; side < 4 && n > 0; ++side) {
+    int axis = side / 2;
+    bool keep_greater = side % 2 == 0;
+    float b = side == 0 ? x0 : side == 1 ? x0 + 1.0 : side == 2 ? y0 : y0 + 1.0;
+    int m = 0;
+    for (int k = 0; k < n; ++k) {
+      vec2 p = poly[k], q = poly[(k + 1) % n];
+      bool pin = keep_greater ? p[axis] >= b : p[axis] <= b;
+      bool qin = keep_greater ? q[axis] >= b : q[axis] <= b;
+      if (pin) next[m++] = p;
+      if (pin != qin) next[m++] = p + (b - p[axis]) / (q[axis] - p[axis]) * (q - p);
+    }
+    for (int k = 0; k < m; ++k) poly[k] = next[k];
+    n = m;
+  }
+  float area = 0.0;
+  for (int k = 0; k < n; ++k) { vec2 p = poly[k], q = poly[(k + 1) % n]; area += p.x * q.y - q.x * p.y; }
+  return 0.5 * abs(area);
+}
+
+void main() {
+  int m = P.grid.x;
+  RES = int(P.plane_normal.w);
+  float pix = 2.0 * P.plane_centre.w / float(RES);
+  PIXEL_AREA = pix * pix;
+  uint id = gl_GlobalInvocationID.x;
+  if (id >= uint((m - 1) * (m - 1) * 2)) return;
+  int cell = int(id) / 2, which = int(id) % 2;
+  int i = cell % (m - 1), j = cell / (m - 1);
+  int c[3];
+  c[0] = j * m + i;
+  c[1] = which == 0 ? j * m + i + 1 : (j + 1) * m + i + 1;
+  c[2] = which == 0 ? (j + 1) * m + i + 1 : (j + 1) * m + i;
+  Ray ra = rays[c[0]], rb = rays[c[1]], rc = rays[c[2]];
+  vec4 ha = hits[c[0]], hb = hits[c[1]], hc = hits[c[2]];
+  uint sa = floatBitsToUint(ra.origin.w);
+  bool beam = sa != 0u && sa == floatBitsToUint(rb.origin.w) && sa == floatBitsToUint(rc.origin.w) &&
+              ha.w > 0.0 && hb.w > 0.0 && hc.w > 0.0;
+  float tri_flux = 0.5 * P.misc.x * P.misc.x;
+  if (!beam) {
+    if (ha.w > 0.0) addPixel(int(floor(ha.x)), int(floor(ha.y)), ra.T.xyz * (tri_flux / 3.0) / PIXEL_AREA);
+    if (hb.w > 0.0) addPixel(int(floor(hb.x)), int(floor(hb.y)), rb.T.xyz * (tri_flux / 3.0) / PIXEL_AREA);
+    if (hc.w > 0.0) addPixel(int(floor(hc.x)), int(floor(hc.y)), rc.T.xyz * (tri_flux / 3.0) / PIXEL_AREA);
+    return;
+  }
+  vec2 p0 = ha.xy, p1 = hb.xy, p2 = hc.xy;
+  float area2 = (p1.x - p0.x) * (p2.y - p0.y) - (p2.x - p0.x) * (p1.y - p0.y);
+  int x0 = max(0, int(floor(min(p0.x, min(p1.x, p2.x))))), x1 = min(RES - 1, int(floor(max(p0.x, max(p1.x, p2.x)))));
+  int y0 = max(0, int(floor(min(p0.y, min(p1.y, p2.y))))), y1 = min(RES - 1, int(floor(max(p0.y, max(p1.y, p2.y)))));
+  if (P.misc.w != 0.0) {  // flux
+    vec3 flux = tri_flux * (ra.T.xyz + rb.T.xyz + rc.T.xyz) / 3.0;
+    float footprint = 0.5 * abs(area2);
+    if (!(footprint > 1e-6)) {
+      vec2 g = (p0 + p1 + p2) / 3.0;
+      addPixel(int(floor(g.x)), int(floor(g.y)), flux / PIXEL_AREA);
+      return;
+    }
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        float overlap = clippedArea(p0, p1, p2, float(x), float(y));
+        if (overlap > 0.0) addPixel(x, y, flux * (overlap / footprint) / PIXEL_AREA);
+      }
+  } else {  // vertex
+    if (area2 == 0.0) return;
+    vec3 ia = intensity[c[0]].xyz, ib = intensity[c[1]].xyz, ic = intensity[c[2]].xyz;
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        float px = float(x) + 0.5, py = float(y) + 0.5;
+        float wb = ((px - p0.x) * (p2.y - p0.y) - (p2.x - p0.x) * (py - p0.y)) / area2;
+        float wc = ((p1.x - p0.x) * (py - p0.y) - (px - p0.x) * (p1.y - p0.y)) / area2;
+        float wa = 1.0 - wb - wc;
+        if (wa >= 0.0 && wb >= 0.0 && wc >= 0.0) addPixel(x, y, wa * ia + wb * ib + wc * ic);
+      }
+  }
+}

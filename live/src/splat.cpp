@@ -1,0 +1,184 @@
+// The characteristic-equation splat (paper 000 §5, eq. 8-10; DESIGN.md) on the CPU.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <glm/vec2.hpp>
+#include <cmath>
+
+#include "caustica/live/characteristic.h"
+#include "caustica/live/live_frame.h"
+
+namespace caustica::live {
+namespace {
+
+// Where a ray meets the receiver: continuous pixel coordinates (x right, y down; pixel (i, j)
+// spans [i, i+1) x [j, j+1)) and the distance lambda_R along the ray.
+struct ReceiverHit {
+  bool ok = false;
+  float x = 0, y = 0, lambda = 0;
+};
+
+ReceiverHit hitReceiver(const ExitRay& r, const ReceiverPlane& plane) {
+  ReceiverHit h;
+  if (r.signature == 0) return h;
+  const float denom = glm::dot(r.direction, plane.normal);
+  if (!(denom < 0.0f)) return h;  // receivers are lit from their front side
+  const float lambda = glm::dot(plane.centre - r.origin, plane.normal) / denom;
+  if (!(lambda > 0.0f)) return h;
+  const glm::vec3 q = r.origin + lambda * r.direction - plane.centre;
+  h.x = (glm::dot(q, plane.right) / plane.extent + 1.0f) * 0.5f * float(plane.res);
+  h.y = (1.0f - glm::dot(q, plane.up) / plane.extent) * 0.5f * float(plane.res);
+  h.lambda = lambda;
+  h.ok = std::isfinite(h.x) && std::isfinite(h.y);
+  return h;
+}
+
+// Area of the triangle (a, b, c) inside the pixel square [x0, x0+1] x [y0, y0+1]
+// (Sutherland-Hodgman clipping against the four sides, then the shoelace formula).
+float clippedArea(const glm::vec2 tri[3], float x0, float y0) {
+  std::array<glm::vec2, 9> poly{}, next{};
+  int n = 3;
+  for (int k = 0; k < 3; ++k) poly[std::size_t(k)] = tri[k];
+  const float bounds[4] = {x0, x0 + 1.0f, y0, y0 + 1.0f};
+  for (int side = 0; side < 4 && n > 0; ++side) {
+    const int axis = side / 2;
+    const bool keep_greater = side % 2 == 0;
+    const float b = bounds[side];
+    auto inside = [&](const glm::vec2& p) { return keep_greater ? p[axis] >= b : p[axis] <= b; };
+    int m = 0;
+    for (int k = 0; k < n; ++k) {
+      const glm::vec2& p = poly[std::size_t(k)];
+      const glm::vec2& q = poly[std::size_t((k + 1) % n)];
+      const bool pin = inside(p), qin = inside(q);
+      if (pin) next[std::size_t(m++)] = p;
+      if (pin != qin) {
+        const float t = (b - p[axis]) / (q[axis] - p[axis]);
+        next[std::size_t(m++)] = p + t * (q - p);
+      }
+    }
+    poly = next;
+    n = m;
+  }
+  float area = 0.0f;
+  for (int k = 0; k < n; ++k) {
+    const glm::vec2& p = poly[std::size_t(k)];
+    const glm::vec2& q = poly[std::size_t((k + 1) % n)];
+    area += p.x * q.y - q.x * p.y;
+  }
+  return 0.5f * std::fabs(area);
+}
+
+}  // namespace
+
+glm::vec3 rayIntensity(const RayGrid& grid, int i, int j, const ReceiverPlane& plane, float epsilon) {
+  const ExitRay& r = grid.at(i, j);
+  const ReceiverHit h = hitReceiver(r, plane);
+  if (!h.ok) return glm::vec3(0.0f);
+  const float c_in = grid.spacing * grid.spacing;  // twice the area of a triplet on the light grid
+  const float cos_receiver = std::fabs(glm::dot(r.direction, plane.normal));
+  // The four triplets around r, counter-clockwise on the light grid.
+  const int di[4][4] = {{1, 0, 0, 1}, {0, 1, -1, 0}, {-1, 0, 0, -1}, {0, -1, 1, 0}};
+  float sum = 0.0f;
+  int count = 0;
+  for (const auto& t : di) {
+    const int i1 = i + t[0], j1 = j + t[1], i2 = i + t[2], j2 = j + t[3];
+    if (i1 < 0 || j1 < 0 || i2 < 0 || j2 < 0 || i1 >= grid.m || j1 >= grid.m || i2 >= grid.m || j2 >= grid.m) continue;
+    const ExitRay& r1 = grid.at(i1, j1);
+    const ExitRay& r2 = grid.at(i2, j2);
+    if (r1.signature != r.signature || r2.signature != r.signature) continue;
+    const Characteristic<float> c =
+        tripletCharacteristic(r.origin, r.direction, r1.origin, r1.direction, r2.origin, r2.direction);
+    if (!c.valid) continue;
+    // E/E0 = T C_in |d.N| / (|a(lambda_R)| + eps)   (paper 000, eq. 8-10)
+    sum += c_in * cos_receiver / (std::fabs(c.area2(h.lambda)) + epsilon * c_in);
+    ++count;
+  }
+  return count > 0 ? r.transmittance * (sum / float(count)) : glm::vec3(0.0f);
+}
+
+std::vector<glm::vec3> splatRayGrid(const RayGrid& grid, const ReceiverPlane& plane, const LiveSettings& settings) {
+  const int m = grid.m, res = plane.res;
+  std::vector<ReceiverHit> hits(grid.rays.size());
+  std::vector<glm::vec3> intensity(grid.rays.size(), glm::vec3(0.0f));
+  tbb::parallel_for(tbb::blocked_range<int>(0, m), [&](const tbb::blocked_range<int>& rows) {
+    for (int j = rows.begin(); j != rows.end(); ++j)
+      for (int i = 0; i < m; ++i) {
+        hits[std::size_t(j) * m + i] = hitReceiver(grid.at(i, j), plane);
+        if (settings.splat == Splat::Vertex) intensity[std::size_t(j) * m + i] = rayIntensity(grid, i, j, plane, settings.epsilon);
+      }
+  });
+
+  // Fixed row chunks, each with its own image, summed in chunk order: the same bits for any
+  // thread count.
+  constexpr int kChunks = 16;
+  const float tri_flux = 0.5f * grid.spacing * grid.spacing;  // Phi/E0 of a half cell of the ray grid
+  const float pixel_area = plane.pixelArea();
+  std::vector<std::vector<glm::vec3>> images(kChunks);
+  tbb::parallel_for(0, kChunks, [&](int chunk) {
+    std::vector<glm::vec3>& img = images[std::size_t(chunk)];
+    img.assign(std::size_t(res) * res, glm::vec3(0.0f));
+    auto photon = [&](const ReceiverHit& h, const glm::vec3& flux) {
+      const int x = int(std::floor(h.x)), y = int(std::floor(h.y));
+      if (x >= 0 && y >= 0 && x < res && y < res) img[std::size_t(y) * res + x] += flux / pixel_area;
+    };
+    const int j_begin = (m - 1) * chunk / kChunks, j_end = (m - 1) * (chunk + 1) / kChunks;
+    for (int j = j_begin; j < j_end; ++j)
+      for (int i = 0; i + 1 < m; ++i) {
+        const std::size_t corner[2][3] = {{std::size_t(j) * m + i, std::size_t(j) * m + i + 1, std::size_t(j + 1) * m + i + 1},
+                                          {std::size_t(j) * m + i, std::size_t(j + 1) * m + i + 1, std::size_t(j + 1) * m + i}};
+        for (const auto& tri : corner) {
+          const ExitRay *a = &grid.rays[tri[0]], *b = &grid.rays[tri[1]], *c = &grid.rays[tri[2]];
+          const ReceiverHit *ha = &hits[tri[0]], *hb = &hits[tri[1]], *hc = &hits[tri[2]];
+          const bool beam = a->signature != 0 && a->signature == b->signature && a->signature == c->signature &&
+                            ha->ok && hb->ok && hc->ok;
+          if (!beam) {
+            // Not one beam: each ray carries a third of the triangle's flux as a photon.
+            const ExitRay* r[3] = {a, b, c};
+            const ReceiverHit* h[3] = {ha, hb, hc};
+            for (int k = 0; k < 3; ++k)
+              if (h[k]->ok) photon(*h[k], r[k]->transmittance * (tri_flux / 3.0f));
+            continue;
+          }
+          const glm::vec2 p[3] = {{ha->x, ha->y}, {hb->x, hb->y}, {hc->x, hc->y}};
+          const float area2 = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (p[1].y - p[0].y);
+          const int x0 = std::max(0, int(std::floor(std::min({p[0].x, p[1].x, p[2].x})))),
+                    x1 = std::min(res - 1, int(std::floor(std::max({p[0].x, p[1].x, p[2].x})))),
+                    y0 = std::max(0, int(std::floor(std::min({p[0].y, p[1].y, p[2].y})))),
+                    y1 = std::min(res - 1, int(std::floor(std::max({p[0].y, p[1].y, p[2].y}))));
+          if (settings.splat == Splat::Flux) {
+            const glm::vec3 flux = tri_flux * (a->transmittance + b->transmittance + c->transmittance) / 3.0f;
+            const float footprint = 0.5f * std::fabs(area2);  // pixels
+            if (!(footprint > 1e-6f)) {  // collapsed onto a caustic point: all of it in one pixel
+              photon(ReceiverHit{true, (p[0].x + p[1].x + p[2].x) / 3.0f, (p[0].y + p[1].y + p[2].y) / 3.0f, 0}, flux);
+              continue;
+            }
+            for (int y = y0; y <= y1; ++y)
+              for (int x = x0; x <= x1; ++x) {
+                const float overlap = clippedArea(p, float(x), float(y));
+                if (overlap > 0.0f) img[std::size_t(y) * res + x] += flux * (overlap / footprint) / pixel_area;
+              }
+          } else {
+            if (area2 == 0.0f) continue;
+            const glm::vec3 &ia = intensity[tri[0]], &ib = intensity[tri[1]], &ic = intensity[tri[2]];
+            for (int y = y0; y <= y1; ++y)
+              for (int x = x0; x <= x1; ++x) {
+                // Barycentric coordinates of the pixel centre; every layer of a fold adds.
+                const float px = float(x) + 0.5f, py = float(y) + 0.5f;
+                const float wb = ((px - p[0].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (py - p[0].y)) / area2;
+                const float wc = ((p[1].x - p[0].x) * (py - p[0].y) - (px - p[0].x) * (p[1].y - p[0].y)) / area2;
+                const float wa = 1.0f - wb - wc;
+                if (wa >= 0.0f && wb >= 0.0f && wc >= 0.0f) img[std::size_t(y) * res + x] += wa * ia + wb * ib + wc * ic;
+              }
+          }
+        }
+      }
+  });
+  std::vector<glm::vec3> out(std::size_t(res) * res, glm::vec3(0.0f));
+  for (const auto& img : images)
+    for (std::size_t p = 0; p < out.size(); ++p) out[p] += img[p];
+  return out;
+}
+
+}  // namespace caustica::live

@@ -1,0 +1,388 @@
+#include "caustica/live/vulkan_live.h"
+
+#include <vulkan/vulkan.h>
+
+#include <algorithm>
+#include <cstring>
+
+#include <glm/vec4.hpp>
+
+#include "caustica/baker/sampling.h"
+#include "caustica/live/gpu_bvh.h"
+
+namespace caustica::live {
+namespace {
+
+// SPIR-V compiled by glslc at build time (live/CMakeLists.txt).
+const std::uint32_t kTraceSpv[] = {
+#include "trace.spv.inc"
+};
+const std::uint32_t kIntensitySpv[] = {
+#include "intensity.spv.inc"
+};
+const std::uint32_t kSplatSpv[] = {
+#include "splat.spv.inc"
+};
+
+// std140 mirror of `Params` in live/shaders/common.glsl.
+struct GpuParams {
+  glm::vec4 light, basis_u, basis_v, centre, sphere, absorption, reflectance;
+  glm::ivec4 grid;
+  glm::vec4 misc, plane_centre, plane_normal, plane_right, plane_up;
+};
+struct GpuRay {
+  glm::vec4 origin, dir, T;
+};
+static_assert(sizeof(GpuParams) == 13 * 16, "GpuParams must match common.glsl");
+static_assert(sizeof(GpuRay) == 48, "GpuRay must match common.glsl");
+
+const char* resultName(VkResult r) {
+  switch (r) {
+    case VK_ERROR_OUT_OF_HOST_MEMORY: return "out of host memory";
+    case VK_ERROR_OUT_OF_DEVICE_MEMORY: return "out of device memory";
+    case VK_ERROR_INITIALIZATION_FAILED: return "initialization failed";
+    case VK_ERROR_DEVICE_LOST: return "device lost";
+    case VK_ERROR_EXTENSION_NOT_PRESENT: return "extension not present";
+    case VK_ERROR_FEATURE_NOT_PRESENT: return "feature not present";
+    case VK_ERROR_INCOMPATIBLE_DRIVER: return "incompatible driver (no Vulkan 1.2 ICD)";
+    default: return "error";
+  }
+}
+
+struct Buffer {
+  VkBuffer buffer = VK_NULL_HANDLE;
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  void* mapped = nullptr;
+  VkDeviceSize size = 0;
+};
+
+}  // namespace
+
+struct VulkanLive::Impl {
+  VkInstance instance = VK_NULL_HANDLE;
+  VkPhysicalDevice physical = VK_NULL_HANDLE;
+  VkDevice device = VK_NULL_HANDLE;
+  VkQueue queue = VK_NULL_HANDLE;
+  std::uint32_t family = 0;
+  std::string name;
+  VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
+  VkPipelineLayout layout = VK_NULL_HANDLE;
+  VkPipeline trace = VK_NULL_HANDLE, intensity = VK_NULL_HANDLE, splat = VK_NULL_HANDLE;
+  VkDescriptorPool pool = VK_NULL_HANDLE;
+  VkDescriptorSet set = VK_NULL_HANDLE;
+  VkCommandPool command_pool = VK_NULL_HANDLE;
+  VkCommandBuffer commands = VK_NULL_HANDLE;
+  VkFence fence = VK_NULL_HANDLE;
+  Buffer nodes, tris, rays, params, hits, intensity_buf, image;
+  const Baker* baker = nullptr;
+
+  ~Impl() {
+    if (device) {
+      vkDeviceWaitIdle(device);
+      for (Buffer* b : {&nodes, &tris, &rays, &params, &hits, &intensity_buf, &image}) release(*b);
+      vkDestroyFence(device, fence, nullptr);
+      vkDestroyCommandPool(device, command_pool, nullptr);
+      vkDestroyDescriptorPool(device, pool, nullptr);
+      for (VkPipeline p : {trace, intensity, splat}) vkDestroyPipeline(device, p, nullptr);
+      vkDestroyPipelineLayout(device, layout, nullptr);
+      vkDestroyDescriptorSetLayout(device, set_layout, nullptr);
+      vkDestroyDevice(device, nullptr);
+    }
+    if (instance) vkDestroyInstance(instance, nullptr);
+  }
+
+  void release(Buffer& b) {
+    if (b.memory) vkUnmapMemory(device, b.memory);
+    if (b.buffer) vkDestroyBuffer(device, b.buffer, nullptr);
+    if (b.memory) vkFreeMemory(device, b.memory, nullptr);
+    b = Buffer{};
+  }
+
+  // Host-visible, coherent storage: simple, and what a CPU device (lavapipe) wants anyway.
+  std::string ensure(Buffer& b, VkDeviceSize size, VkBufferUsageFlags usage) {
+    size = std::max<VkDeviceSize>(size, 16);
+    if (b.buffer && b.size >= size) return {};
+    release(b);
+    VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    bi.size = size;
+    bi.usage = usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    bi.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+    if (VkResult r = vkCreateBuffer(device, &bi, nullptr, &b.buffer); r != VK_SUCCESS) return resultName(r);
+    VkMemoryRequirements req;
+    vkGetBufferMemoryRequirements(device, b.buffer, &req);
+    VkPhysicalDeviceMemoryProperties mem;
+    vkGetPhysicalDeviceMemoryProperties(physical, &mem);
+    const VkMemoryPropertyFlags want = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+    std::uint32_t type = UINT32_MAX;
+    for (std::uint32_t t = 0; t < mem.memoryTypeCount && type == UINT32_MAX; ++t)
+      if ((req.memoryTypeBits & (1u << t)) && (mem.memoryTypes[t].propertyFlags & want) == want) type = t;
+    if (type == UINT32_MAX) return "no host-visible memory type";
+    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    ai.allocationSize = req.size;
+    ai.memoryTypeIndex = type;
+    if (VkResult r = vkAllocateMemory(device, &ai, nullptr, &b.memory); r != VK_SUCCESS) return resultName(r);
+    vkBindBufferMemory(device, b.buffer, b.memory, 0);
+    if (VkResult r = vkMapMemory(device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped); r != VK_SUCCESS) return resultName(r);
+    b.size = size;
+    return {};
+  }
+
+  std::string pipeline(const std::uint32_t* code, std::size_t bytes, VkPipeline& out) {
+    VkShaderModuleCreateInfo mi{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    mi.codeSize = bytes;
+    mi.pCode = code;
+    VkShaderModule module;
+    if (VkResult r = vkCreateShaderModule(device, &mi, nullptr, &module); r != VK_SUCCESS) return resultName(r);
+    VkComputePipelineCreateInfo pi{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+    pi.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+    pi.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+    pi.stage.module = module;
+    pi.stage.pName = "main";
+    pi.layout = layout;
+    const VkResult r = vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &pi, nullptr, &out);
+    vkDestroyShaderModule(device, module, nullptr);
+    return r == VK_SUCCESS ? std::string() : resultName(r);
+  }
+
+  void bindAll() {
+    Buffer* bufs[7] = {&nodes, &tris, &rays, &params, &hits, &intensity_buf, &image};
+    VkDescriptorBufferInfo info[7];
+    VkWriteDescriptorSet writes[7];
+    for (std::uint32_t b = 0; b < 7; ++b) {
+      info[b] = VkDescriptorBufferInfo{bufs[b]->buffer, 0, VK_WHOLE_SIZE};
+      writes[b] = VkWriteDescriptorSet{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+      writes[b].dstSet = set;
+      writes[b].dstBinding = b;
+      writes[b].descriptorCount = 1;
+      writes[b].descriptorType = b == 3 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+      writes[b].pBufferInfo = &info[b];
+    }
+    vkUpdateDescriptorSets(device, 7, writes, 0, nullptr);
+  }
+
+  std::string init(const Baker& b) {
+    baker = &b;
+    // 1. Instance and a device with compute and float atomics; discrete GPUs first.
+    VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+    app.pApplicationName = "caustica";
+    app.apiVersion = VK_API_VERSION_1_2;
+    VkInstanceCreateInfo ici{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+    ici.pApplicationInfo = &app;
+    if (VkResult r = vkCreateInstance(&ici, nullptr, &instance); r != VK_SUCCESS)
+      return std::string("cannot create a Vulkan instance: ") + resultName(r);
+    std::uint32_t count = 0;
+    vkEnumeratePhysicalDevices(instance, &count, nullptr);
+    std::vector<VkPhysicalDevice> devices(count);
+    vkEnumeratePhysicalDevices(instance, &count, devices.data());
+    int best_rank = -1;
+    for (VkPhysicalDevice d : devices) {
+      VkPhysicalDeviceProperties props;
+      vkGetPhysicalDeviceProperties(d, &props);
+      if (props.apiVersion < VK_API_VERSION_1_2) continue;
+      VkPhysicalDeviceShaderAtomicFloatFeaturesEXT atomics{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SHADER_ATOMIC_FLOAT_FEATURES_EXT};
+      VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+      f2.pNext = &atomics;
+      vkGetPhysicalDeviceFeatures2(d, &f2);
+      if (!atomics.shaderBufferFloat32AtomicAdd) continue;
+      std::uint32_t qn = 0;
+      vkGetPhysicalDeviceQueueFamilyProperties(d, &qn, nullptr);
+      std::vector<VkQueueFamilyProperties> qs(qn);
+      vkGetPhysicalDeviceQueueFamilyProperties(d, &qn, qs.data());
+      for (std::uint32_t q = 0; q < qn; ++q) {
+        if (!(qs[q].queueFlags & VK_QUEUE_COMPUTE_BIT)) continue;
+        const int rank = props.deviceType == VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU ? 4
+                       : props.deviceType == VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU ? 3
+                       : props.deviceType == VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU ? 2 : 1;
+        if (rank > best_rank) best_rank = rank, physical = d, family = q, name = props.deviceName;
+        break;
+      }
+    }
+    if (physical == VK_NULL_HANDLE)
+      return count == 0 ? "no Vulkan device (install mesa-vulkan-drivers for lavapipe)"
+                        : "no Vulkan 1.2 device with shaderBufferFloat32AtomicAdd";
+    const float priority = 1.0f;
+    VkDeviceQueueCreateInfo qi{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
+    qi.queueFamilyIndex = family;
+    qi.queueCount = 1;
+    qi.pQueuePriorities = &priority;
+    VkPhysicalDeviceShaderAtomicFloatFeaturesEXT atomics{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SHADER_ATOMIC_FLOAT_FEATURES_EXT};
+    atomics.shaderBufferFloat32AtomicAdd = VK_TRUE;
+    const char* ext = VK_EXT_SHADER_ATOMIC_FLOAT_EXTENSION_NAME;
+    VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
+    dci.pNext = &atomics;
+    dci.queueCreateInfoCount = 1;
+    dci.pQueueCreateInfos = &qi;
+    dci.enabledExtensionCount = 1;
+    dci.ppEnabledExtensionNames = &ext;
+    if (VkResult r = vkCreateDevice(physical, &dci, nullptr, &device); r != VK_SUCCESS)
+      return std::string("cannot create the device: ") + resultName(r);
+    vkGetDeviceQueue(device, family, 0, &queue);
+
+    // 2. One descriptor layout for the three pipelines (bindings of common.glsl).
+    VkDescriptorSetLayoutBinding bindings[7];
+    for (std::uint32_t k = 0; k < 7; ++k)
+      bindings[k] = VkDescriptorSetLayoutBinding{k, k == 3 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                                 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+    VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    li.bindingCount = 7;
+    li.pBindings = bindings;
+    vkCreateDescriptorSetLayout(device, &li, nullptr, &set_layout);
+    VkPipelineLayoutCreateInfo pli{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    pli.setLayoutCount = 1;
+    pli.pSetLayouts = &set_layout;
+    vkCreatePipelineLayout(device, &pli, nullptr, &layout);
+    for (auto [code, bytes, out] : {std::tuple{kTraceSpv, sizeof kTraceSpv, &trace},
+                                    std::tuple{kIntensitySpv, sizeof kIntensitySpv, &intensity},
+                                    std::tuple{kSplatSpv, sizeof kSplatSpv, &splat}})
+      if (std::string e = pipeline(code, bytes, *out); !e.empty()) return "cannot create a pipeline: " + e;
+    const VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 6}, {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}};
+    VkDescriptorPoolCreateInfo dpi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    dpi.maxSets = 1;
+    dpi.poolSizeCount = 2;
+    dpi.pPoolSizes = sizes;
+    vkCreateDescriptorPool(device, &dpi, nullptr, &pool);
+    VkDescriptorSetAllocateInfo dai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    dai.descriptorPool = pool;
+    dai.descriptorSetCount = 1;
+    dai.pSetLayouts = &set_layout;
+    vkAllocateDescriptorSets(device, &dai, &set);
+    VkCommandPoolCreateInfo cpi{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    cpi.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    cpi.queueFamilyIndex = family;
+    vkCreateCommandPool(device, &cpi, nullptr, &command_pool);
+    VkCommandBufferAllocateInfo cai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    cai.commandPool = command_pool;
+    cai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    cai.commandBufferCount = 1;
+    vkAllocateCommandBuffers(device, &cai, &commands);
+    VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    vkCreateFence(device, &fi, nullptr, &fence);
+
+    // 3. The caster: BVH nodes and triangles (one dummy element each for the analytic sphere).
+    const CasterGeometry& g = b.caster();
+    GpuBvh bvh;
+    if (!g.analytic_sphere) bvh = buildGpuBvh(g.mesh);
+    const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    for (auto [buf, bytes] : {std::pair{&nodes, bvh.nodes.size() * sizeof(GpuNode)},
+                              std::pair{&tris, bvh.triangles.size() * sizeof(GpuTriangle)}})
+      if (std::string e = ensure(*buf, bytes, storage); !e.empty()) return e;
+    if (!bvh.nodes.empty()) std::memcpy(nodes.mapped, bvh.nodes.data(), bvh.nodes.size() * sizeof(GpuNode));
+    if (!bvh.triangles.empty()) std::memcpy(tris.mapped, bvh.triangles.data(), bvh.triangles.size() * sizeof(GpuTriangle));
+    return ensure(params, sizeof(GpuParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+  }
+
+  // Records and runs one frame: trace; then (when `plane` is set) intensities and the splat.
+  std::string run(const glm::vec3& light, const ReceiverPlane* plane, const LiveSettings& s, int channel) {
+    const CasterGeometry& g = baker->caster();
+    const PathSettings& path = baker->pathSettings();
+    const std::size_t n_rays = std::size_t(s.rays) * s.rays;
+    const int res = plane ? plane->res : 1;
+    const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    for (auto [buf, bytes] : {std::pair{&rays, n_rays * sizeof(GpuRay)}, std::pair{&hits, n_rays * 16},
+                              std::pair{&intensity_buf, n_rays * 16}, std::pair{&image, std::size_t(res) * res * 12}})
+      if (std::string e = ensure(*buf, bytes, storage); !e.empty()) return e;
+    bindAll();
+
+    GpuParams p{};
+    const glm::vec3 L = glm::normalize(light);
+    glm::vec3 u, v;
+    orthonormalBasis(L, u, v);
+    p.light = glm::vec4(L, 0);
+    p.basis_u = glm::vec4(u, 0);
+    p.basis_v = glm::vec4(v, 0);
+    p.centre = glm::vec4(g.bound_centre, g.bound_radius);
+    p.sphere = g.analytic_sphere ? glm::vec4(g.sphere_centre, g.sphere_radius) : glm::vec4(0.0f);
+    p.absorption = glm::vec4(path.material.absorption, path.material.ior[channel < 3 ? channel : 0]);
+    p.reflectance = glm::vec4(path.material.reflectance, path.material.type == format::MaterialType::Metal ? 1.0f : 0.0f);
+    p.grid = glm::ivec4(s.rays, int(s.max_bounces), s.fresnel ? 1 : 0, int(g.mesh.triangles.size()));
+    p.misc = glm::vec4(2.0f * g.bound_radius / float(s.rays), path.ray_offset, s.epsilon, s.splat == Splat::Flux ? 1.0f : 0.0f);
+    if (plane) {
+      p.plane_centre = glm::vec4(plane->centre, plane->extent);
+      p.plane_normal = glm::vec4(plane->normal, float(plane->res));
+      p.plane_right = glm::vec4(plane->right, 0);
+      p.plane_up = glm::vec4(plane->up, 0);
+    }
+    std::memcpy(params.mapped, &p, sizeof p);
+
+    vkResetCommandBuffer(commands, 0);
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    vkBeginCommandBuffer(commands, &begin);
+    vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &set, 0, nullptr);
+    auto barrier = [&] {
+      VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+      mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+      mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_HOST_READ_BIT;
+      vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                           VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
+    };
+    auto groups = [](std::size_t n) { return std::uint32_t((n + 63) / 64); };
+    vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, trace);
+    vkCmdDispatch(commands, groups(n_rays), 1, 1);
+    if (plane) {
+      vkCmdFillBuffer(commands, image.buffer, 0, VK_WHOLE_SIZE, 0);
+      barrier();
+      vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, intensity);
+      vkCmdDispatch(commands, groups(n_rays), 1, 1);
+      barrier();
+      vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, splat);
+      vkCmdDispatch(commands, groups(std::size_t(s.rays - 1) * (s.rays - 1) * 2), 1, 1);
+    }
+    barrier();
+    vkEndCommandBuffer(commands);
+    VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    si.commandBufferCount = 1;
+    si.pCommandBuffers = &commands;
+    vkResetFences(device, 1, &fence);
+    if (VkResult r = vkQueueSubmit(queue, 1, &si, fence); r != VK_SUCCESS) return resultName(r);
+    if (VkResult r = vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX); r != VK_SUCCESS) return resultName(r);
+    return {};
+  }
+};
+
+VulkanLive::VulkanLive() = default;
+VulkanLive::~VulkanLive() = default;
+
+std::string VulkanLive::init(const Baker& baker) {
+  impl_ = std::make_unique<Impl>();
+  std::string e = impl_->init(baker);
+  if (!e.empty()) impl_.reset();
+  return e;
+}
+
+std::string VulkanLive::deviceName() const { return impl_ ? impl_->name : std::string(); }
+
+std::vector<glm::vec3> VulkanLive::render(const glm::vec3& light, const ReceiverPlane& plane, const LiveSettings& s,
+                                          std::string& error) {
+  if (!impl_) return error = "not initialised", std::vector<glm::vec3>{};
+  const bool dispersive = impl_->baker->pathSettings().material.dispersive();
+  std::vector<glm::vec3> out(std::size_t(plane.res) * plane.res, glm::vec3(0.0f));
+  for (int c = dispersive ? 0 : 3; c < (dispersive ? 3 : 4); ++c) {
+    error = impl_->run(light, &plane, s, c);
+    if (!error.empty()) return {};
+    const auto* px = static_cast<const float*>(impl_->image.mapped);
+    for (std::size_t p = 0; p < out.size(); ++p)
+      for (int k = 0; k < 3; ++k)
+        if (c == 3 || c == k) out[p][k] = px[3 * p + std::size_t(k)];
+  }
+  return out;
+}
+
+RayGrid VulkanLive::traceOnly(const glm::vec3& light, const LiveSettings& s, std::string& error, int channel) {
+  RayGrid grid;
+  if (!impl_) return error = "not initialised", grid;
+  error = impl_->run(light, nullptr, s, channel);
+  if (!error.empty()) return grid;
+  grid.m = s.rays;
+  grid.spacing = 2.0f * impl_->baker->caster().bound_radius / float(s.rays);
+  grid.rays.resize(std::size_t(s.rays) * s.rays);
+  const auto* rays = static_cast<const GpuRay*>(impl_->rays.mapped);
+  for (std::size_t k = 0; k < grid.rays.size(); ++k) {
+    std::uint32_t sig;
+    std::memcpy(&sig, &rays[k].origin.w, 4);
+    grid.rays[k] = ExitRay{glm::vec3(rays[k].origin), glm::vec3(rays[k].dir), glm::vec3(rays[k].T), sig};
+  }
+  return grid;
+}
+
+}  // namespace caustica::live

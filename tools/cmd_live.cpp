@@ -1,0 +1,159 @@
+// caustica live SCENE.json --light ... --plane ... --up ... --extent ... --res N --rays M
+//               [--device cpu|vulkan] [--splat vertex|flux] [--epsilon E] -o OUT
+// caustica bench live SCENE.json --rays M [--device cpu|vulkan]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+
+#include <glm/matrix.hpp>
+#include <nlohmann/json.hpp>
+
+#include "caustica/baker/input_error.h"
+#include "caustica/live/cpu_tracer.h"
+#include "caustica/live/vulkan_live.h"
+#include "commands.h"
+#include "image_io.h"
+#include "receiver_options.h"
+
+namespace caustica::cli {
+namespace {
+
+struct LiveChoice {
+  std::string device = "cpu", splat = "flux";
+  float epsilon = 1e-3f;
+  int rays = 256;
+  void add(CLI::App& app) {
+    app.add_option("--rays", rays, "rays per side of the light grid (M)")->check(CLI::Range(2, 8192));
+    app.add_option("--device", device, "cpu or vulkan")->check(CLI::IsMember({"cpu", "vulkan"}));
+    app.add_option("--splat", splat, "vertex (interpolated intensity) or flux (energy-conserving)")
+        ->check(CLI::IsMember({"vertex", "flux"}));
+    app.add_option("--epsilon", epsilon, "bound of the vertex splat's singularity, relative to delta^2")
+        ->check(CLI::PositiveNumber);
+  }
+  live::LiveSettings settings(const SceneDesc& scene) const {
+    live::LiveSettings s;
+    s.rays = rays;
+    s.splat = splat == "vertex" ? live::Splat::Vertex : live::Splat::Flux;
+    s.epsilon = epsilon;
+    s.max_bounces = scene.bake.max_bounces;
+    s.fresnel = scene.bake.fresnel;
+    return s;
+  }
+};
+
+}  // namespace
+
+Run addLive(CLI::App& app) {
+  struct Options {
+    std::string scene;
+    ReceiverOptions receiver;
+    LiveChoice live;
+  };
+  auto o = std::make_shared<Options>();
+  app.add_option("scene", o->scene, "scene file (JSON)")->required();
+  o->receiver.add(app);
+  o->live.add(app);
+  return [o]() {
+    const SceneDesc scene = loadScene(o->scene);
+    Baker baker(scene, BakeOptions{0, 1});
+    const glm::mat4 world_to_object = glm::inverse(o->receiver.objectToWorld());
+    const glm::vec3 light = glm::normalize(glm::mat3(world_to_object) * o->receiver.lightDirection());
+    const ReceiverPlane plane = o->receiver.receiver().transformed(world_to_object);
+    const live::LiveSettings settings = o->live.settings(scene);
+    Image image;
+    image.width = image.height = plane.res;
+    if (o->live.device == "cpu") {
+      image.pixels = live::renderLiveCpu(baker, light, plane, settings);
+    } else {
+      live::VulkanLive gpu;
+      if (std::string err = gpu.init(baker); !err.empty()) throw InputError("vulkan: " + err);
+      std::string err;
+      image.pixels = gpu.render(light, plane, settings, err);
+      if (!err.empty()) throw InputError("vulkan: " + err);
+    }
+    writeImage(o->receiver.output, image,
+               {{"source", o->scene}, {"command", "live"}, {"device", o->live.device}, {"splat", o->live.splat},
+                {"rays", std::to_string(o->live.rays)}, {"light", o->receiver.light},
+                {"pose", o->receiver.pose.empty() ? "identity" : o->receiver.pose},
+                {"receiver", o->receiver.describePlane()}});
+    return 0;
+  };
+}
+
+Run addBenchLive(CLI::App& app) {
+  struct Options {
+    std::string scene, light = "0.3,0.8,0.5";
+    std::vector<int> rays{128, 256, 512};
+    std::vector<std::string> devices{"cpu", "vulkan"};
+    int res = 256, repeats = 5;
+    std::string splat = "flux";
+  };
+  auto o = std::make_shared<Options>();
+  app.add_option("scene", o->scene, "scene file (JSON)")->required();
+  app.add_option("--rays", o->rays, "M values (several allowed)");
+  app.add_option("--device", o->devices, "cpu and/or vulkan");
+  app.add_option("--res", o->res, "receiver pixels per side");
+  app.add_option("--repeats", o->repeats, "frames per figure (the median is reported)")->check(CLI::Range(1, 1000));
+  app.add_option("--splat", o->splat, "vertex or flux")->check(CLI::IsMember({"vertex", "flux"}));
+  return [o]() {
+    const SceneDesc scene = loadScene(o->scene);
+    Baker baker(scene, BakeOptions{0, 1});
+    const std::vector<float> lv = parseNumbers(o->light, 3, "--light");
+    const glm::vec3 L = glm::normalize(glm::vec3(lv[0], lv[1], lv[2]));
+    const CasterGeometry& g = baker.caster();
+    ReceiverPlane plane;
+    const glm::vec3 up = std::fabs(L.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+    (void)ReceiverPlane::make(g.bound_centre - 2.5f * g.bound_radius * L, L, up, 1.5f * g.bound_radius, o->res, plane);
+    auto median = [&](auto&& f) {
+      std::vector<double> t;
+      for (int r = 0; r < o->repeats; ++r) {
+        const auto a = std::chrono::steady_clock::now();
+        f();
+        t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+      }
+      std::sort(t.begin(), t.end());
+      return t[t.size() / 2];
+    };
+    for (const std::string& device : o->devices) {
+      live::VulkanLive gpu;
+      if (device == "vulkan") {
+        if (std::string err = gpu.init(baker); !err.empty()) {
+          std::fprintf(stderr, "bench live: no Vulkan device (%s); skipped\n", err.c_str());
+          continue;
+        }
+      } else if (device != "cpu") {
+        throw InputError("--device must be cpu or vulkan");
+      }
+      for (int m : o->rays) {
+        live::LiveSettings s;
+        s.rays = m;
+        s.splat = o->splat == "vertex" ? live::Splat::Vertex : live::Splat::Flux;
+        s.max_bounces = scene.bake.max_bounces;
+        s.fresnel = scene.bake.fresnel;
+        std::string err;
+        double frame, trace;
+        if (device == "cpu") {
+          frame = median([&] { (void)live::renderLiveCpu(baker, L, plane, s); });
+          trace = median([&] { (void)live::traceRayGridCpu(baker, L, s); });
+        } else {
+          frame = median([&] { (void)gpu.render(L, plane, s, err); });
+          trace = median([&] { (void)gpu.traceOnly(L, s, err); });
+          if (!err.empty()) throw InputError("vulkan: " + err);
+        }
+        nlohmann::ordered_json j;
+        j["device"] = device == "cpu" ? "cpu" : "vulkan:" + gpu.deviceName();
+        j["rays"] = m;
+        j["res"] = o->res;
+        j["splat"] = o->splat;
+        j["frames_per_s"] = 1.0 / frame;
+        j["trace_only_per_s"] = 1.0 / trace;
+        j["triangles"] = g.analytic_sphere ? 0 : g.mesh.triangles.size();
+        std::printf("%s\n", j.dump().c_str());
+        std::fflush(stdout);
+      }
+    }
+    return 0;
+  };
+}
+
+}  // namespace caustica::cli
