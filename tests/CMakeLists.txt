@@ -31,3 +31,7 @@ add_test(NAME c_api.bake_fixture
 set_tests_properties(c_api.bake_fixture PROPERTIES FIXTURES_SETUP tiny_asset)
 add_test(NAME c_api.runtime COMMAND test_c_api ${CMAKE_CURRENT_BINARY_DIR}/tiny_sphere.caustic)
 set_tests_properties(c_api.runtime PROPERTIES FIXTURES_REQUIRED tiny_asset)
+caustica_test(test_characteristic test_characteristic.cpp)
+target_link_libraries(test_characteristic PRIVATE caustica_live)
+caustica_test(test_live test_live.cpp)
+target_link_libraries(test_live PRIVATE caustica_live)

@@ -24,7 +24,9 @@ void addPixel(int x, int y, vec3 v) {
 // Area of triangle t inside the unit pixel square at (x0, y0) (Sutherland-Hodgman + shoelace).
 float clippedArea(vec2 t0, vec2 t1, vec2 t2, float x0, float y0) {
   vec2 poly[9], next[9];
-  poly[0] = t0; poly[1] = t1; poly[2] = t2;
+  vec2 origin = vec2(x0, y0);  // in the pixel's own coordinates (see splat.cpp)
+  poly[0] = t0 - origin; poly[1] = t1 - origin; poly[2] = t2 - origin;
+  x0 = 0.0; y0 = 0.0;
   int n = 3;
   for (int side = 0; side < 4 && n > 0; ++side) {
     int axis = side / 2;
@@ -62,8 +64,11 @@ void main() {
   Ray ra = rays[c[0]], rb = rays[c[1]], rc = rays[c[2]];
   vec4 ha = hits[c[0]], hb = hits[c[1]], hc = hits[c[2]];
   uint sa = floatBitsToUint(ra.origin.w);
-  bool beam = sa != 0u && sa == floatBitsToUint(rb.origin.w) && sa == floatBitsToUint(rc.origin.w) &&
-              ha.w > 0.0 && hb.w > 0.0 && hc.w > 0.0;
+  float lo = -float(RES), hi = 2.0 * float(RES);  // grazing footprints fall back to photons (as on the CPU)
+  bool near_a = ha.w > 0.0 && ha.x > lo && ha.x < hi && ha.y > lo && ha.y < hi;
+  bool near_b = hb.w > 0.0 && hb.x > lo && hb.x < hi && hb.y > lo && hb.y < hi;
+  bool near_c = hc.w > 0.0 && hc.x > lo && hc.x < hi && hc.y > lo && hc.y < hi;
+  bool beam = sa != 0u && sa == floatBitsToUint(rb.origin.w) && sa == floatBitsToUint(rc.origin.w) && near_a && near_b && near_c;
   float tri_flux = 0.5 * P.misc.x * P.misc.x;
   if (!beam) {
     if (ha.w > 0.0) addPixel(int(floor(ha.x)), int(floor(ha.y)), ra.T.xyz * (tri_flux / 3.0) / PIXEL_AREA);
@@ -83,6 +88,8 @@ void main() {
       addPixel(int(floor(g.x)), int(floor(g.y)), flux / PIXEL_AREA);
       return;
     }
+    vec2 bmin = floor(min(p0, min(p1, p2))), bmax = floor(max(p0, max(p1, p2)));
+    if (bmin == bmax) { addPixel(int(bmin.x), int(bmin.y), flux / PIXEL_AREA); return; }  // inside one pixel
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) {
         float overlap = clippedArea(p0, p1, p2, float(x), float(y));
@@ -90,14 +97,24 @@ void main() {
       }
   } else {  // vertex
     if (area2 == 0.0) return;
-    vec3 ia = intensity[c[0]].xyz, ib = intensity[c[1]].xyz, ic = intensity[c[2]].xyz;
+    // Edge functions with a top-left rule (as the CPU splat): shared edges count once.
+    vec2 q[3] = vec2[3](p0, p1, p2);
+    vec3 iv[3] = vec3[3](intensity[c[0]].xyz, intensity[c[1]].xyz, intensity[c[2]].xyz);
+    if (area2 < 0.0) { vec2 t = q[1]; q[1] = q[2]; q[2] = t; vec3 s3 = iv[1]; iv[1] = iv[2]; iv[2] = s3; }
+    float area = abs(area2);
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) {
-        float px = float(x) + 0.5, py = float(y) + 0.5;
-        float wb = ((px - p0.x) * (p2.y - p0.y) - (p2.x - p0.x) * (py - p0.y)) / area2;
-        float wc = ((p1.x - p0.x) * (py - p0.y) - (px - p0.x) * (p1.y - p0.y)) / area2;
-        float wa = 1.0 - wb - wc;
-        if (wa >= 0.0 && wb >= 0.0 && wc >= 0.0) addPixel(x, y, wa * ia + wb * ib + wc * ic);
+        vec2 cc = vec2(float(x) + 0.5, float(y) + 0.5);
+        float w[3];
+        bool inside = true;
+        for (int k = 0; k < 3; ++k) {
+          vec2 a = q[(k + 1) % 3], b = q[(k + 2) % 3];
+          float e = (b.x - a.x) * (cc.y - a.y) - (b.y - a.y) * (cc.x - a.x);
+          bool top_left = (b.y - a.y) > 0.0 || ((b.y - a.y) == 0.0 && (b.x - a.x) > 0.0);
+          inside = inside && (e > 0.0 || (e == 0.0 && top_left));
+          w[k] = e / area;
+        }
+        if (inside) addPixel(x, y, w[0] * iv[0] + w[1] * iv[1] + w[2] * iv[2]);
       }
   }
 }

@@ -36,12 +36,14 @@ ReceiverHit hitReceiver(const ExitRay& r, const ReceiverPlane& plane) {
 }
 
 // Area of the triangle (a, b, c) inside the pixel square [x0, x0+1] x [y0, y0+1]
-// (Sutherland-Hodgman clipping against the four sides, then the shoelace formula).
+// (Sutherland-Hodgman clipping against the four sides, then the shoelace formula), computed in
+// the pixel's own coordinates: near a caustic footprints shrink to 1e-5 pixels, and the shoelace
+// sum in absolute coordinates would lose them to rounding.
 float clippedArea(const glm::vec2 tri[3], float x0, float y0) {
   std::array<glm::vec2, 9> poly{}, next{};
   int n = 3;
-  for (int k = 0; k < 3; ++k) poly[std::size_t(k)] = tri[k];
-  const float bounds[4] = {x0, x0 + 1.0f, y0, y0 + 1.0f};
+  for (int k = 0; k < 3; ++k) poly[std::size_t(k)] = tri[k] - glm::vec2(x0, y0);
+  const float bounds[4] = {0.0f, 1.0f, 0.0f, 1.0f};
   for (int side = 0; side < 4 && n > 0; ++side) {
     const int axis = side / 2;
     const bool keep_greater = side % 2 == 0;
@@ -131,8 +133,13 @@ std::vector<glm::vec3> splatRayGrid(const RayGrid& grid, const ReceiverPlane& pl
         for (const auto& tri : corner) {
           const ExitRay *a = &grid.rays[tri[0]], *b = &grid.rays[tri[1]], *c = &grid.rays[tri[2]];
           const ReceiverHit *ha = &hits[tri[0]], *hb = &hits[tri[1]], *hc = &hits[tri[2]];
+          // A beam: one signature, all three on the receiver's plane, and not grazing it so far
+          // out that float clipping of its footprint would lose the flux (then photons).
+          auto near = [&](const ReceiverHit* h) {
+            return h->ok && h->x > -float(res) && h->x < 2.0f * float(res) && h->y > -float(res) && h->y < 2.0f * float(res);
+          };
           const bool beam = a->signature != 0 && a->signature == b->signature && a->signature == c->signature &&
-                            ha->ok && hb->ok && hc->ok;
+                            near(ha) && near(hb) && near(hc);
           if (!beam) {
             // Not one beam: each ray carries a third of the triangle's flux as a photon.
             const ExitRay* r[3] = {a, b, c};
@@ -154,6 +161,12 @@ std::vector<glm::vec3> splatRayGrid(const RayGrid& grid, const ReceiverPlane& pl
               photon(ReceiverHit{true, (p[0].x + p[1].x + p[2].x) / 3.0f, (p[0].y + p[1].y + p[2].y) / 3.0f, 0}, flux);
               continue;
             }
+            if (std::floor(std::min({p[0].x, p[1].x, p[2].x})) == std::floor(std::max({p[0].x, p[1].x, p[2].x})) &&
+                std::floor(std::min({p[0].y, p[1].y, p[2].y})) == std::floor(std::max({p[0].y, p[1].y, p[2].y})) &&
+                x0 == x1 && y0 == y1) {  // inside one pixel of the receiver: all of it there
+              img[std::size_t(y0) * res + x0] += flux / pixel_area;
+              continue;
+            }
             for (int y = y0; y <= y1; ++y)
               for (int x = x0; x <= x1; ++x) {
                 const float overlap = clippedArea(p, float(x), float(y));
@@ -161,15 +174,27 @@ std::vector<glm::vec3> splatRayGrid(const RayGrid& grid, const ReceiverPlane& pl
               }
           } else {
             if (area2 == 0.0f) continue;
-            const glm::vec3 &ia = intensity[tri[0]], &ib = intensity[tri[1]], &ic = intensity[tri[2]];
+            // Edge functions with a top-left rule: a pixel centre on an edge shared by two
+            // triangles belongs to exactly one of them. Orient counter-clockwise first.
+            glm::vec2 q[3] = {p[0], p[1], p[2]};
+            glm::vec3 iv[3] = {intensity[tri[0]], intensity[tri[1]], intensity[tri[2]]};
+            if (area2 < 0.0f) std::swap(q[1], q[2]), std::swap(iv[1], iv[2]);
+            const float area = std::fabs(area2);
             for (int y = y0; y <= y1; ++y)
               for (int x = x0; x <= x1; ++x) {
-                // Barycentric coordinates of the pixel centre; every layer of a fold adds.
-                const float px = float(x) + 0.5f, py = float(y) + 0.5f;
-                const float wb = ((px - p[0].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (py - p[0].y)) / area2;
-                const float wc = ((p[1].x - p[0].x) * (py - p[0].y) - (px - p[0].x) * (p[1].y - p[0].y)) / area2;
-                const float wa = 1.0f - wb - wc;
-                if (wa >= 0.0f && wb >= 0.0f && wc >= 0.0f) img[std::size_t(y) * res + x] += wa * ia + wb * ib + wc * ic;
+                const glm::vec2 c(float(x) + 0.5f, float(y) + 0.5f);
+                float w[3];
+                bool inside = true;
+                for (int k = 0; k < 3; ++k) {
+                  const glm::vec2& a = q[(k + 1) % 3];
+                  const glm::vec2& b = q[(k + 2) % 3];
+                  const float e = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+                  const bool top_left = (b.y - a.y) > 0.0f || ((b.y - a.y) == 0.0f && (b.x - a.x) > 0.0f);
+                  inside = inside && (e > 0.0f || (e == 0.0f && top_left));
+                  w[k] = e / area;
+                }
+                // Every layer of a fold adds.
+                if (inside) img[std::size_t(y) * res + x] += w[0] * iv[0] + w[1] * iv[1] + w[2] * iv[2];
               }
           }
         }

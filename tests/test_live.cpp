@@ -1,0 +1,227 @@
+// The live mode against truth: the closed-form ball lens, the brute-force reference, the bake,
+// energy conservation of the flux splat, and CPU against Vulkan on the same frame.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "caustica/baker/receiver_reference.h"
+#include "caustica/live/cpu_tracer.h"
+#include "caustica/live/vulkan_live.h"
+#include "support/ball_lens.h"
+#include "support/sphere_assets.h"
+
+namespace caustica::testing {
+namespace {
+
+constexpr double kD = 2.5;  // receiver distance behind the ball's centre (beyond the focus 1.5)
+
+ReceiverPlane planeBehind(const glm::vec3& L, float extent, int res, double d = kD) {
+  ReceiverPlane p;
+  const glm::vec3 up = std::fabs(L.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+  EXPECT_TRUE(ReceiverPlane::make(-float(d) * L, L, up, extent, res, p));
+  return p;
+}
+
+double relL1(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b) {
+  double l1 = 0, s = 0;
+  for (std::size_t p = 0; p < a.size(); ++p)
+    for (int c = 0; c < 3; ++c) l1 += std::fabs(a[p][c] - b[p][c]), s += std::fabs(b[p][c]);
+  return l1 / s;
+}
+
+// The exact image: pixel averages (flux splat) or pixel-centre values (vertex splat).
+std::vector<glm::vec3> exactImage(const ReceiverPlane& plane, bool averaged) {
+  static const BallLensProfile profile(kD, 1.2);
+  std::vector<glm::vec3> img(std::size_t(plane.res) * plane.res);
+  const int sub = averaged ? 8 : 1;
+  for (int j = 0; j < plane.res; ++j)
+    for (int i = 0; i < plane.res; ++i) {
+      double s = 0;
+      for (int b = 0; b < sub * sub; ++b) {
+        const float du = averaged ? ((b % sub) + 0.5f) / sub - 0.5f : 0.0f, dv = averaged ? ((b / sub) + 0.5f) / sub - 0.5f : 0.0f;
+        const glm::vec3 q = plane.pixelCentre(i, j) + (2.0f * plane.extent / plane.res) * (du * plane.right + dv * plane.up);
+        s += profile.at(glm::length(q - plane.centre));
+      }
+      img[std::size_t(j) * plane.res + i] = glm::vec3(float(s / (sub * sub)));
+    }
+  return img;
+}
+
+TEST(LiveSphere, AgainstTheClosedForm) {
+  Baker baker(glassSphereScene(), BakeOptions{0, 1});
+  const glm::vec3 L(0.0f, 0.0f, 1.0f);
+  const ReceiverPlane plane = planeBehind(L, 0.6f, 48);
+  const std::vector<glm::vec3> exact_avg = exactImage(plane, true), exact_point = exactImage(plane, false);
+  double previous[2] = {1, 1};
+  for (int m : {128, 256, 512}) {
+    for (live::Splat splat : {live::Splat::Vertex, live::Splat::Flux}) {
+      live::LiveSettings s;
+      s.rays = m;
+      s.splat = splat;
+      s.fresnel = false;
+      const bool flux = splat == live::Splat::Flux;
+      const double e = relL1(live::renderLiveCpu(baker, L, plane, s), flux ? exact_avg : exact_point);
+      std::printf("live M = %d, %s splat: rel L1 against the closed form %.5f\n", m, flux ? "flux" : "vertex", e);
+      // Measured (M = 128 / 256 / 512): flux 1.0e-3 / 2.0e-4 / 4e-5 (the ray grid's
+      // discretisation, no noise: it must shrink with M); vertex 1.45e-3 / 1.23e-3 / 1.19e-3,
+      // which levels off at the bias of eps = 1e-3 C_in against |a| ~ C_in / 9 at the peak.
+      // Bound 0.5 % (a wrong C_in, |d.N| or lambda_R would be off by > 5 %).
+      EXPECT_LT(e, 0.005) << "M = " << m;
+      EXPECT_LT(e, previous[flux] * (flux ? 0.7 : 1.0)) << "M = " << m << ": no convergence";
+      previous[flux] = e;
+    }
+  }
+}
+
+TEST(LiveSphere, FluxSplatConservesEnergy) {
+  Baker baker(glassSphereScene(), BakeOptions{0, 1});
+  const glm::vec3 L(0.0f, 0.0f, 1.0f);
+  const ReceiverPlane plane = planeBehind(L, 2.0f, 64, 1.2);  // close behind: nearly all light lands on it
+  live::LiveSettings s;
+  s.rays = 200;
+  s.fresnel = false;
+  const live::RayGrid grid = live::traceRayGridCpu(baker, L, s);
+  const std::vector<glm::vec3> img = live::splatRayGrid(grid, plane, s);
+  double on_plane = 0.0;
+  for (const glm::vec3& p : img) on_plane += p.x * plane.pixelArea();
+  // Each ray carries delta^2 of flux; count those that reach the square.
+  double expected = 0.0;
+  for (const live::ExitRay& r : grid.rays) {
+    if (r.signature == 0) continue;
+    const float den = glm::dot(r.direction, plane.normal);
+    if (!(den < 0.0f)) continue;
+    const glm::vec3 q = r.origin + glm::dot(plane.centre - r.origin, plane.normal) / den * r.direction;
+    int i, j;
+    if (plane.pixelOf(q, i, j)) expected += r.transmittance.x * grid.spacing * grid.spacing;
+  }
+  // Exact but for triangles straddling the square's border or leaving it (< 0.3 % here).
+  EXPECT_NEAR(on_plane / expected, 1.0, 3e-3);
+}
+
+TEST(LiveSphere, AgainstReferenceAndBake) {
+  const glm::vec3 L = glm::normalize(glm::vec3(0.3f, -0.5f, 0.8f));
+  const ReceiverPlane plane = planeBehind(L, 0.6f, 48);
+  Baker baker(glassSphereScene(), BakeOptions{0, 1});
+  live::LiveSettings s;
+  s.rays = 384;
+  s.fresnel = false;
+  const std::vector<glm::vec3> live_map = live::renderLiveCpu(baker, L, plane, s);
+  const ReferenceImage ref = traceReference(baker, L, plane, 2000000, 7);
+  const double e_ref = relL1(live_map, ref.pixels);
+  const CausticAsset asset = bakeRuntimeAsset(sphereAssetScene(format::VolumeType::Grid), "live_vs_bake.caustic");
+  const CausticFrame frame = asset.prepare(L, glm::mat4(1.0f));
+  std::vector<glm::vec3> baked(live_map.size());
+  for (int j = 0; j < plane.res; ++j)
+    for (int i = 0; i < plane.res; ++i) baked[std::size_t(j) * plane.res + i] = asset.lookup(frame, plane.pixelCentre(i, j), plane.normal);
+  const double e_bake = relL1(baked, live_map);
+  std::printf("live (M = 384, flux) against reference (2e6 photons): %.4f; bake (64^3 grid) against live: %.4f\n", e_ref, e_bake);
+  // Reference noise dominates (measured 0.3 %); the bake's 64^3 grid smooths the peak (0.6-0.8 %).
+  EXPECT_LT(e_ref, 0.01);
+  EXPECT_LT(e_bake, 0.015);
+}
+
+SceneDesc meshScene(const char* mesh, bool metal) {
+  SceneDesc s;
+  s.caster.shape = CasterDesc::Shape::Mesh;
+  s.caster.mesh_path = std::string(CAUSTICA_SAMPLES) + "/meshes/" + mesh;
+  if (metal) {
+    s.caster.material.type = format::MaterialType::Metal;
+    s.caster.material.reflectance = glm::vec3(0.95f, 0.8f, 0.5f);
+  }
+  s.bake.fresnel = false;  // the reference then follows the live mode's paths exactly
+  return s;
+}
+
+TEST(LiveMesh, BunnyAndRingAgainstReference) {
+  struct Case {
+    const char* name;
+    SceneDesc scene;
+    glm::vec3 light;
+    glm::vec3 centre, normal, up;
+    float extent;
+    double bound;
+  };
+  // The bunny on its floor lit from above at an angle; the ring's cardioid on the plane of its
+  // base, lit from the side (papers 001 and 003).
+  const Case cases[] = {
+      {"bunny", meshScene("bunny.obj", false), glm::normalize(glm::vec3(-1.0f, 1.1f, -0.7f)), glm::vec3(2, 0, 2),
+       glm::vec3(0, 1, 0), glm::vec3(0, 0, -1), 7.0f, 0.08},
+      {"ring", meshScene("ring.obj", true), glm::normalize(glm::vec3(1.0f, 0.0f, 0.45f)), glm::vec3(0, 0, -0.25f),
+       glm::vec3(0, 0, 1), glm::vec3(0, 1, 0), 1.1f, 0.015},
+  };
+  for (const Case& c : cases) {
+    Baker baker(c.scene, BakeOptions{0, 1});
+    ReceiverPlane plane;
+    ASSERT_TRUE(ReceiverPlane::make(c.centre, c.normal, c.up, c.extent, 64, plane));
+    live::LiveSettings s;
+    s.rays = 768;
+    s.fresnel = false;
+    const std::vector<glm::vec3> live_map = live::renderLiveCpu(baker, c.light, plane, s);
+    const ReferenceImage ref = traceReference(baker, c.light, plane, 4000000, 3);
+    const double e = relL1(live_map, ref.pixels);
+    double sl = 0, sr = 0;
+    for (std::size_t p = 0; p < live_map.size(); ++p) sl += live_map[p].x, sr += ref.pixels[p].x;
+    std::printf("%s: live (M = 768, flux) against reference (4e6 photons): rel L1 %.4f, energy ratio %.4f\n", c.name, e,
+                sl / sr);
+    EXPECT_GT(sr, 0.0) << c.name << ": the receiver must see caustic light";
+    // Without Fresnel both follow the same paths, so they estimate the same irradiance: energy
+    // measured 0.9998 (bunny) and 1.0005 (ring), bound 1 %. (With Fresnel the live mode keeps
+    // 1 - F and drops the reflected branches: 0.88 of the reference on the bunny's floor.)
+    // Per pixel, measured 5.5 % (bunny: the reference's noise on its sharp caustics and beams
+    // split at the many silhouettes) and 0.5 % (ring); bounds 8 % and 1.5 %.
+    EXPECT_NEAR(sl / sr, 1.0, 0.01) << c.name;
+    EXPECT_LT(e, c.bound) << c.name;
+  }
+}
+
+TEST(LiveVulkan, MatchesCpuOnTheSameFrame) {
+  struct Case {
+    const char* name;
+    SceneDesc scene;
+    glm::vec3 light;
+  };
+  const Case cases[] = {{"sphere", glassSphereScene(), glm::normalize(glm::vec3(0.2f, 0.1f, 1.0f))},
+                        {"bunny", meshScene("bunny.obj", false), glm::normalize(glm::vec3(-1.0f, 1.1f, -0.7f))}};
+  for (const Case& c : cases) {
+    Baker baker(c.scene, BakeOptions{0, 1});
+    live::VulkanLive gpu;
+    const std::string why = gpu.init(baker);
+    if (!why.empty()) GTEST_SKIP() << "NO VULKAN DEVICE, CPU-against-Vulkan check NOT RUN: " << why;
+    std::printf("Vulkan device: %s\n", gpu.deviceName().c_str());
+    const CasterGeometry& g = baker.caster();
+    ReceiverPlane plane;
+    ASSERT_TRUE(ReceiverPlane::make(g.bound_centre - 2.5f * g.bound_radius * c.light, c.light, glm::vec3(0, 1, 0),
+                                    1.5f * g.bound_radius, 96, plane));
+    for (live::Splat splat : {live::Splat::Vertex, live::Splat::Flux}) {
+      live::LiveSettings s;
+      s.rays = 256;
+      s.splat = splat;
+      std::string err;
+      const std::vector<glm::vec3> on_gpu = gpu.render(c.light, plane, s, err);
+      ASSERT_TRUE(err.empty()) << err;
+      const std::vector<glm::vec3> on_cpu = live::renderLiveCpu(baker, c.light, plane, s);
+      const double e = relL1(on_gpu, on_cpu);
+      std::printf("%s, %s splat: Vulkan against CPU rel L1 %.2e\n", c.name, splat == live::Splat::Flux ? "flux" : "vertex", e);
+      // Same algorithm in float on both sides; they differ by the triangle intersector (Embree's
+      // against the shader's Moller-Trumbore, hit points ~1e-6 apart) and the summation order.
+      // Measured: sphere 4e-6 (both splats); bunny 1.7e-3 (flux) and 6.2e-3 (vertex, whose
+      // 1/|a| amplifies position differences near its many caustics). Bounds: 1e-4 for the
+      // sphere, 5e-3 (flux) and 1.5e-2 (vertex) for the bunny.
+      const bool sphere = std::string(c.name) == "sphere";
+      EXPECT_LT(e, sphere ? 1e-4 : splat == live::Splat::Flux ? 5e-3 : 1.5e-2) << c.name;
+    }
+    std::string err;
+    live::LiveSettings s;
+    s.rays = 64;
+    const live::RayGrid a = gpu.traceOnly(c.light, s, err), b = live::traceRayGridCpu(baker, c.light, s);
+    ASSERT_TRUE(err.empty()) << err;
+    int same_signature = 0;
+    for (std::size_t k = 0; k < a.rays.size(); ++k) same_signature += (a.rays[k].signature == b.rays[k].signature);
+    std::printf("%s: %d of %zu exit rays with the same signature on both devices\n", c.name, same_signature, a.rays.size());
+    EXPECT_GE(same_signature, int(a.rays.size()) - 2) << c.name << ": exit rays classified differently";
+  }
+}
+
+}  // namespace
+}  // namespace caustica::testing
