@@ -8,7 +8,8 @@ add_library(caustica_baker STATIC
   src/grid_deposit.cpp
   src/shell_deposit.cpp
   src/baker.cpp
-  src/receiver_reference.cpp)
+  src/receiver_reference.cpp
+  src/obj_reader.cpp)
 target_include_directories(caustica_baker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(caustica_baker
   PUBLIC caustica_runtime caustica_formats glm::glm TBB::tbb

@@ -21,6 +21,7 @@ add_library(caustica_live STATIC
   src/cpu_tracer.cpp
   src/splat.cpp
   src/gpu_bvh.cpp
+  src/curvature.cpp
   src/vulkan_live.cpp)
 add_dependencies(caustica_live caustica_shaders)
 target_include_directories(caustica_live PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -12,6 +12,7 @@ add_executable(caustica
   cmd_compare.cpp
   cmd_view.cpp
   cmd_live.cpp
+  cmd_curvature.cpp
   cmd_bench_trace.cpp
   cmd_bench_lookup.cpp)
 target_link_libraries(caustica PRIVATE caustica_live caustica_baker caustica_runtime caustica_formats

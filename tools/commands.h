@@ -17,6 +17,7 @@ Run addReference(CLI::App& app);
 Run addCompare(CLI::App& app);
 Run addView(CLI::App& app);
 Run addLive(CLI::App& app);
+Run addCurvature(CLI::App& app);
 Run addBenchLive(CLI::App& bench);
 Run addBenchTrace(CLI::App& bench);
 Run addBenchLookup(CLI::App& bench);
