@@ -3,7 +3,7 @@ find_package(Vulkan REQUIRED)
 find_program(GLSLC glslc REQUIRED)
 
 # GLSL compute shaders -> SPIR-V words (glslc -mfmt=num), included by src/vulkan_live.cpp.
-set(CAUSTICA_SHADERS trace intensity splat)
+set(CAUSTICA_SHADERS trace intensity splat curvature)
 set(spirv_includes)
 foreach(shader ${CAUSTICA_SHADERS})
   set(out ${CMAKE_CURRENT_BINARY_DIR}/shaders/${shader}.spv.inc)
@@ -11,7 +11,7 @@ foreach(shader ${CAUSTICA_SHADERS})
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/shaders
     COMMAND ${GLSLC} --target-env=vulkan1.2 -O -mfmt=num -I ${CMAKE_CURRENT_SOURCE_DIR}/shaders
             ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${shader}.comp -o ${out}
-    DEPENDS shaders/${shader}.comp shaders/common.glsl shaders/receiver.glsl
+    DEPENDS shaders/${shader}.comp shaders/common.glsl shaders/geometry.glsl shaders/bvh.glsl shaders/receiver.glsl
     COMMENT "glslc ${shader}.comp")
   list(APPEND spirv_includes ${out})
 endforeach()

@@ -1,10 +1,5 @@
-// Shared definitions of the live-mode compute shaders. The layouts mirror
-// live/src/vulkan_live.cpp (GpuNode, GpuTriangle, GpuRay, GpuParams); a test keeps them in sync.
-// BVH node: bounds lo.xyz, hi.xyz; a = bits of lo.w, b = bits of hi.w: interior when b >= 0
-// (children a and b), else a leaf of triangles [a, a - b).
-struct Node { vec4 lo; vec4 hi; };
-struct Tri { vec4 p0, p1, p2, n0, n1, n2; }; // p0.w: smooth patch id (uint bits)
-struct Ray { vec4 origin; vec4 dir; vec4 T; };  // origin.w: signature (uint bits, 0 = no caustic light)
+// The live mode's parameters (GpuParams in live/src/vulkan_live.cpp).
+#include "geometry.glsl"
 
 layout(std140, binding = 3) uniform Params {
   vec4 light;        // xyz: unit direction towards the light (object space)

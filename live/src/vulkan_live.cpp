@@ -3,6 +3,7 @@
 #include <vulkan/vulkan.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include <glm/vec4.hpp>
@@ -22,6 +23,14 @@ const std::uint32_t kIntensitySpv[] = {
 };
 const std::uint32_t kSplatSpv[] = {
 #include "splat.spv.inc"
+};
+const std::uint32_t kCurvatureSpv[] = {
+#include "curvature.spv.inc"
+};
+
+// std140 mirror of `Camera` in live/shaders/curvature.comp.
+struct GpuCamera {
+  glm::vec4 eye, forward, right, up;
 };
 
 // std140 mirror of `Params` in live/shaders/common.glsl.
@@ -67,14 +76,15 @@ struct VulkanLive::Impl {
   std::string name;
   VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
   VkPipelineLayout layout = VK_NULL_HANDLE;
-  VkPipeline trace = VK_NULL_HANDLE, intensity = VK_NULL_HANDLE, splat = VK_NULL_HANDLE;
+  VkPipeline trace = VK_NULL_HANDLE, intensity = VK_NULL_HANDLE, splat = VK_NULL_HANDLE, curvature = VK_NULL_HANDLE;
   VkDescriptorPool pool = VK_NULL_HANDLE;
   VkDescriptorSet set = VK_NULL_HANDLE;
   VkCommandPool command_pool = VK_NULL_HANDLE;
   VkCommandBuffer commands = VK_NULL_HANDLE;
   VkFence fence = VK_NULL_HANDLE;
   Buffer nodes, tris, rays, params, hits, intensity_buf, image;
-  const Baker* baker = nullptr;
+  const CasterGeometry* caster = nullptr;
+  const PathSettings* path = nullptr;  // null when only curvature images are made
 
   ~Impl() {
     if (device) {
@@ -83,7 +93,7 @@ struct VulkanLive::Impl {
       vkDestroyFence(device, fence, nullptr);
       vkDestroyCommandPool(device, command_pool, nullptr);
       vkDestroyDescriptorPool(device, pool, nullptr);
-      for (VkPipeline p : {trace, intensity, splat}) vkDestroyPipeline(device, p, nullptr);
+      for (VkPipeline p : {trace, intensity, splat, curvature}) vkDestroyPipeline(device, p, nullptr);
       vkDestroyPipelineLayout(device, layout, nullptr);
       vkDestroyDescriptorSetLayout(device, set_layout, nullptr);
       vkDestroyDevice(device, nullptr);
@@ -160,8 +170,9 @@ struct VulkanLive::Impl {
     vkUpdateDescriptorSets(device, 7, writes, 0, nullptr);
   }
 
-  std::string init(const Baker& b) {
-    baker = &b;
+  std::string init(const CasterGeometry& g, const PathSettings* p) {
+    caster = &g;
+    path = p;
     // 1. Instance and a device with compute and float atomics; discrete GPUs first.
     VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
     app.pApplicationName = "caustica";
@@ -233,7 +244,8 @@ struct VulkanLive::Impl {
     vkCreatePipelineLayout(device, &pli, nullptr, &layout);
     for (auto [code, bytes, out] : {std::tuple{kTraceSpv, sizeof kTraceSpv, &trace},
                                     std::tuple{kIntensitySpv, sizeof kIntensitySpv, &intensity},
-                                    std::tuple{kSplatSpv, sizeof kSplatSpv, &splat}})
+                                    std::tuple{kSplatSpv, sizeof kSplatSpv, &splat},
+                                    std::tuple{kCurvatureSpv, sizeof kCurvatureSpv, &curvature}})
       if (std::string e = pipeline(code, bytes, *out); !e.empty()) return "cannot create a pipeline: " + e;
     const VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 6}, {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}};
     VkDescriptorPoolCreateInfo dpi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
@@ -259,7 +271,6 @@ struct VulkanLive::Impl {
     vkCreateFence(device, &fi, nullptr, &fence);
 
     // 3. The caster: BVH nodes and triangles (one dummy element each for the analytic sphere).
-    const CasterGeometry& g = b.caster();
     GpuBvh bvh;
     if (!g.analytic_sphere) bvh = buildGpuBvh(g.mesh);
     const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
@@ -273,8 +284,9 @@ struct VulkanLive::Impl {
 
   // Records and runs one frame: trace; then (when `plane` is set) intensities and the splat.
   std::string run(const glm::vec3& light, const ReceiverPlane* plane, const LiveSettings& s, int channel) {
-    const CasterGeometry& g = baker->caster();
-    const PathSettings& path = baker->pathSettings();
+    if (path == nullptr) return "no material: initialised for curvature images only";
+    const CasterGeometry& g = *caster;
+    const PathSettings& path = *this->path;
     const std::size_t n_rays = std::size_t(s.rays) * s.rays;
     const int res = plane ? plane->res : 1;
     const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
@@ -338,6 +350,51 @@ struct VulkanLive::Impl {
     if (VkResult r = vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX); r != VK_SUCCESS) return resultName(r);
     return {};
   }
+
+std::string curvatureImage(const glm::vec3& eye, const glm::vec3& target, float fov_deg, int width, int height,
+                           std::vector<glm::vec3>& out) {
+  Impl& I = *this;
+  if (caster->analytic_sphere) return "curvature images need a triangle mesh";
+  const std::size_t n = std::size_t(width) * height;
+  for (auto [buf, bytes] : {std::pair{&rays, n * sizeof(GpuRay)}, std::pair{&hits, std::size_t(16)},
+                            std::pair{&intensity_buf, std::size_t(16)}, std::pair{&image, n * 12}})
+    if (std::string e = ensure(*buf, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT); !e.empty()) return e;
+  if (std::string e = ensure(params, sizeof(GpuParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT); !e.empty()) return e;
+  bindAll();
+  const glm::vec3 fwd = glm::normalize(target - eye);
+  glm::vec3 right = glm::cross(fwd, glm::vec3(0, 1, 0));
+  if (glm::length(right) < 1e-6f) right = glm::cross(fwd, glm::vec3(1, 0, 0));
+  right = glm::normalize(right);
+  const glm::vec3 up = glm::cross(right, fwd);
+  for (int mode = 0; mode < 2; ++mode) {
+    GpuCamera cam{glm::vec4(eye, float(mode)), glm::vec4(fwd, std::tan(fov_deg * 0.5f * 3.14159265f / 180.0f)),
+                  glm::vec4(right, float(width)), glm::vec4(up, float(height))};
+    std::memcpy(params.mapped, &cam, sizeof cam);
+    vkResetCommandBuffer(commands, 0);
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    vkBeginCommandBuffer(commands, &begin);
+    vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &set, 0, nullptr);
+    vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, I.curvature);
+    vkCmdDispatch(commands, std::uint32_t((n + 63) / 64), 1, 1);
+    VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+    mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT | VK_ACCESS_SHADER_READ_BIT;
+    vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                         VK_PIPELINE_STAGE_HOST_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
+    vkEndCommandBuffer(commands);
+    VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    si.commandBufferCount = 1;
+    si.pCommandBuffers = &commands;
+    vkResetFences(device, 1, &fence);
+    if (VkResult r = vkQueueSubmit(queue, 1, &si, fence); r != VK_SUCCESS) return resultName(r);
+    if (VkResult r = vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX); r != VK_SUCCESS) return resultName(r);
+  }
+  out.resize(n);
+  const auto* px = static_cast<const float*>(image.mapped);
+  for (std::size_t p = 0; p < n; ++p) out[p] = glm::vec3(px[3 * p], px[3 * p + 1], px[3 * p + 2]);
+  return {};
+}
 };
 
 VulkanLive::VulkanLive() = default;
@@ -345,9 +402,24 @@ VulkanLive::~VulkanLive() = default;
 
 std::string VulkanLive::init(const Baker& baker) {
   impl_ = std::make_unique<Impl>();
-  std::string e = impl_->init(baker);
+  std::string e = impl_->init(baker.caster(), &baker.pathSettings());
   if (!e.empty()) impl_.reset();
   return e;
+}
+
+std::string VulkanLive::initMesh(const CasterGeometry& mesh) {
+  impl_ = std::make_unique<Impl>();
+  std::string e = impl_->init(mesh, nullptr);
+  if (!e.empty()) impl_.reset();
+  return e;
+}
+
+std::vector<glm::vec3> VulkanLive::curvatureImage(const glm::vec3& eye, const glm::vec3& target, float fov_deg, int width,
+                                                  int height, std::string& error) {
+  std::vector<glm::vec3> out;
+  if (!impl_) return error = "not initialised", out;
+  error = impl_->curvatureImage(eye, target, fov_deg, width, height, out);
+  return out;
 }
 
 std::string VulkanLive::deviceName() const { return impl_ ? impl_->name : std::string(); }
@@ -355,7 +427,8 @@ std::string VulkanLive::deviceName() const { return impl_ ? impl_->name : std::s
 std::vector<glm::vec3> VulkanLive::render(const glm::vec3& light, const ReceiverPlane& plane, const LiveSettings& s,
                                           std::string& error) {
   if (!impl_) return error = "not initialised", std::vector<glm::vec3>{};
-  const bool dispersive = impl_->baker->pathSettings().material.dispersive();
+  if (!impl_->path) return error = "initialised for curvature images only", std::vector<glm::vec3>{};
+  const bool dispersive = impl_->path->material.dispersive();
   std::vector<glm::vec3> out(std::size_t(plane.res) * plane.res, glm::vec3(0.0f));
   for (int c = dispersive ? 0 : 3; c < (dispersive ? 3 : 4); ++c) {
     error = impl_->run(light, &plane, s, c);
@@ -374,7 +447,7 @@ RayGrid VulkanLive::traceOnly(const glm::vec3& light, const LiveSettings& s, std
   error = impl_->run(light, nullptr, s, channel);
   if (!error.empty()) return grid;
   grid.m = s.rays;
-  grid.spacing = 2.0f * impl_->baker->caster().bound_radius / float(s.rays);
+  grid.spacing = 2.0f * impl_->caster->bound_radius / float(s.rays);
   grid.rays.resize(std::size_t(s.rays) * s.rays);
   const auto* rays = static_cast<const GpuRay*>(impl_->rays.mapped);
   for (std::size_t k = 0; k < grid.rays.size(); ++k) {

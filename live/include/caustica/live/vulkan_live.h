@@ -22,7 +22,15 @@ class VulkanLive {
   // Creates the device and uploads the caster; returns an empty string on success, else why
   // not (no Vulkan loader, no device, no float atomics). The baker must outlive this object.
   [[nodiscard]] std::string init(const Baker& baker);
+  // For image-space curvature only: uploads a triangle mesh (which must outlive this object).
+  [[nodiscard]] std::string initMesh(const CasterGeometry& mesh);
   [[nodiscard]] std::string deviceName() const;
+
+  // Image-space mean and Gaussian curvature (paper 000 §6): per pixel (H, K, 1) from the normal
+  // rays of the pixel and its right and lower neighbours, (0, 0, 0) off the mesh or at a patch
+  // boundary; row by row from the top. Camera: eye, target, vertical field of view; y up.
+  [[nodiscard]] std::vector<glm::vec3> curvatureImage(const glm::vec3& eye, const glm::vec3& target, float fov_deg,
+                                                      int width, int height, std::string& error);
 
   // One frame onto the receiver (object space); on failure `error` says why and the map is empty.
   [[nodiscard]] std::vector<glm::vec3> render(const glm::vec3& light_object, const ReceiverPlane& plane_object,
