@@ -7,6 +7,7 @@
 
 #include "caustica/baker/receiver_reference.h"
 #include "caustica/live/cpu_tracer.h"
+#include "caustica/baker/sampling.h"
 #include "caustica/live/vulkan_live.h"
 #include "support/ball_lens.h"
 #include "support/sphere_assets.h"
@@ -273,6 +274,50 @@ TEST(LiveVulkan, ImageSpaceCurvatureOfASphere) {
   // 1/R up to float: measured 0.04 % (H) and 0.08 % (K). Bounds 0.5 %.
   EXPECT_LT(eh / n, 0.005);
   EXPECT_LT(ek / n, 0.005);
+}
+
+}  // namespace
+}  // namespace caustica::testing
+
+namespace caustica::testing {
+namespace {
+
+TEST(LiveSphere, ArbitraryReceiverPointsMatchTheClosedForm) {
+  Baker baker(glassSphereScene(), BakeOptions{0, 1});
+  const glm::vec3 L = glm::normalize(glm::vec3(0.4f, 0.2f, 1.0f));
+  live::LiveSettings s;
+  s.rays = 512;
+  s.fresnel = false;
+  const live::RayGrid grid = live::traceRayGridCpu(baker, L, s);
+  std::vector<glm::vec3> p, n;
+  std::vector<double> exact;
+  glm::vec3 u, v;
+  orthonormalBasis(L, u, v);
+  for (double d : {2.0, 2.5, 3.0}) {
+    const BallLensProfile profile(d, 0.5);
+    for (int k = 0; k < 5; ++k) {
+      const float rho = 0.08f * float(k) + (k == 0 ? 0.0f : 0.013f), phi = 0.7f * float(k);
+      p.push_back(-float(d) * L + rho * (std::cos(phi) * u + std::sin(phi) * v));
+      n.push_back(L);  // a receiver facing the light, perpendicular to it
+      exact.push_back(profile.at(rho));
+    }
+  }
+  for (live::Splat splat : {live::Splat::Flux, live::Splat::Vertex}) {
+    s.splat = splat;
+    const std::vector<glm::vec3> got = live::evaluatePoints(grid, p, n, s);
+    double worst = 0;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      worst = std::max(worst, std::fabs(got[k].x / exact[k] - 1.0));
+      if (std::getenv("CAUSTICA_VERBOSE")) std::printf("  point %zu: %.5f against %.5f\n", k, got[k].x, exact[k]);
+    }
+    std::printf("live points (M = 512, %s): worst relative error %.5f\n", splat == live::Splat::Flux ? "flux" : "vertex", worst);
+    // The flux splat at a point is the beam triangle's mean flux density: first order in the
+    // triangle's size (here ~2.6e-3 wide where E falls by 3.3 per unit), so up to ~0.4 %;
+    // measured 0.29 % worst over these points (on the axis, where E is flat, 0.014 %). The
+    // vertex splat interpolates ray intensities (second order) but carries its eps bias
+    // (1e-3 C_in against |a| ~ C_in / 9 on the axis at d = 2): measured 0.9 %. Bounds 1 % / 1.5 %.
+    EXPECT_LT(worst, splat == live::Splat::Flux ? 0.01 : 0.015);
+  }
 }
 
 }  // namespace

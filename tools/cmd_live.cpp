@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <iostream>
+#include <sstream>
 
 #include <glm/matrix.hpp>
 #include <nlohmann/json.hpp>
@@ -48,16 +50,53 @@ Run addLive(CLI::App& app) {
     std::string scene;
     ReceiverOptions receiver;
     LiveChoice live;
+    bool points = false;
   };
   auto o = std::make_shared<Options>();
   app.add_option("scene", o->scene, "scene file (JSON)")->required();
-  o->receiver.add(app);
+  o->receiver.add(app, true, false);
   o->live.add(app);
+  app.add_flag("--points", o->points,
+               "arbitrary receivers instead of the plane: 'px py pz nx ny nz' lines on stdin, 'r g b' lines out (CPU)");
   return [o]() {
     const SceneDesc scene = loadScene(o->scene);
     Baker baker(scene, BakeOptions{0, 1});
     const glm::mat4 world_to_object = glm::inverse(o->receiver.objectToWorld());
     const glm::vec3 light = glm::normalize(glm::mat3(world_to_object) * o->receiver.lightDirection());
+    if (o->points) {
+      std::vector<glm::vec3> p, n;
+      std::string line;
+      std::size_t number = 0;
+      while (std::getline(std::cin, line)) {
+        ++number;
+        std::istringstream in(line);
+        float v[6];
+        int k = 0;
+        while (k < 6 && in >> v[k]) ++k;
+        std::string rest;
+        if (k == 0 && !(in.clear(), in >> rest)) continue;
+        if (k != 6 || (in >> rest)) throw InputError("stdin line " + std::to_string(number) + ": expected 'px py pz nx ny nz'");
+        const glm::vec3 nw(v[3], v[4], v[5]);
+        if (!(glm::length(nw) > 0.0f)) throw InputError("stdin line " + std::to_string(number) + ": zero normal");
+        p.emplace_back(world_to_object * glm::vec4(v[0], v[1], v[2], 1.0f));
+        n.push_back(glm::normalize(glm::mat3(world_to_object) * nw));
+      }
+      const live::LiveSettings settings = o->live.settings(scene);
+      std::vector<glm::vec3> rgb;
+      if (!baker.pathSettings().material.dispersive()) {
+        rgb = live::evaluatePoints(live::traceRayGridCpu(baker, light, settings), p, n, settings);
+      } else {
+        rgb.assign(p.size(), glm::vec3(0.0f));
+        for (int c = 0; c < 3; ++c) {
+          const auto one = live::evaluatePoints(live::traceRayGridCpu(baker, light, settings, c), p, n, settings);
+          for (std::size_t k = 0; k < p.size(); ++k) rgb[k][c] = one[k][c];
+        }
+      }
+      for (const glm::vec3& v : rgb) std::printf("%.9g %.9g %.9g\n", v.x, v.y, v.z);
+      return 0;
+    }
+    if (o->receiver.plane.empty() || o->receiver.output.empty() || !(o->receiver.extent > 0.0f))
+      throw InputError("live needs --plane, --extent and -o (or --points)");
     const ReceiverPlane plane = o->receiver.receiver().transformed(world_to_object);
     const live::LiveSettings settings = o->live.settings(scene);
     Image image;

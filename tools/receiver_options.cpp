@@ -41,15 +41,16 @@ glm::mat4 parsePose(const std::string& pose) {
   return t.matrix();
 }
 
-void ReceiverOptions::add(CLI::App& app, bool with_plane) {
+void ReceiverOptions::add(CLI::App& app, bool with_plane, bool plane_required) {
   app.add_option("--light", light, "direction towards the light, world space: X,Y,Z")->required();
   if (with_plane) {
-    app.add_option("--plane", plane, "receiver centre and normal (facing the light): CX,CY,CZ,NX,NY,NZ")->required();
+    app.add_option("--plane", plane, "receiver centre and normal (facing the light): CX,CY,CZ,NX,NY,NZ")
+        ->required(plane_required);
     app.add_option("--up", up, "receiver up direction: UX,UY,UZ");
-    app.add_option("--extent", extent, "receiver half-width")->required();
+    app.add_option("--extent", extent, "receiver half-width")->required(plane_required);
     app.add_option("--res", res, "pixels per side")->check(CLI::Range(1, 8192));
   }
-  app.add_option("-o,--output", output, "output image: .exr, .png or .csv")->required();
+  app.add_option("-o,--output", output, "output image: .exr, .png or .csv")->required(plane_required);
   addPoseOption(app, pose);
 }
 

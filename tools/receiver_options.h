@@ -19,7 +19,7 @@ struct ReceiverOptions {
   std::string output;
 
   // Registers --light, --plane, --up, --extent, --res, -o, --pose on `app`.
-  void add(CLI::App& app, bool with_plane = true);
+  void add(CLI::App& app, bool with_plane = true, bool plane_required = true);
   [[nodiscard]] glm::vec3 lightDirection() const;  // unit, world space
   [[nodiscard]] ReceiverPlane receiver() const;   // world space
   [[nodiscard]] glm::mat4 objectToWorld() const;  // from --pose, identity by default

@@ -206,4 +206,71 @@ std::vector<glm::vec3> splatRayGrid(const RayGrid& grid, const ReceiverPlane& pl
   return out;
 }
 
+std::vector<glm::vec3> evaluatePoints(const RayGrid& grid, const std::vector<glm::vec3>& points,
+                                      const std::vector<glm::vec3>& normals, const LiveSettings& settings) {
+  std::vector<glm::vec3> out(points.size(), glm::vec3(0.0f));
+  const int m = grid.m;
+  const float tri_flux = 0.5f * grid.spacing * grid.spacing;
+  tbb::parallel_for(std::size_t(0), points.size(), [&](std::size_t k) {
+    // A tiny receiver square through the point, facing along its normal, for the ray helpers.
+    ReceiverPlane plane;
+    const glm::vec3 n = normals[k];
+    const glm::vec3 up_hint = std::fabs(n.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+    if (!ReceiverPlane::make(points[k], n, up_hint, 1.0f, 1, plane)) return;
+    auto local = [&](const ExitRay& r, glm::vec2& q) {
+      if (r.signature == 0) return false;
+      const float den = glm::dot(r.direction, plane.normal);
+      if (!(den < 0.0f)) return false;
+      const float lambda = glm::dot(plane.centre - r.origin, plane.normal) / den;
+      if (!(lambda > 0.0f)) return false;
+      const glm::vec3 d = r.origin + lambda * r.direction - plane.centre;
+      q = glm::vec2(glm::dot(d, plane.right), glm::dot(d, plane.up));
+      return true;
+    };
+    glm::vec3 sum(0.0f);
+    for (int j = 0; j + 1 < m; ++j)
+      for (int i = 0; i + 1 < m; ++i) {
+        const int corner[2][3][2] = {{{0, 0}, {1, 0}, {1, 1}}, {{0, 0}, {1, 1}, {0, 1}}};
+        for (const auto& tri : corner) {
+          const ExitRay* r[3];
+          glm::vec2 q[3];
+          bool ok = true;
+          for (int c = 0; c < 3 && ok; ++c) {
+            r[c] = &grid.at(i + tri[c][0], j + tri[c][1]);
+            ok = r[c]->signature != 0 && r[c]->signature == grid.at(i, j).signature && local(*r[c], q[c]);
+          }
+          if (!ok) continue;
+          // Barycentric coordinates of the point (the origin of the plane's frame), with the
+          // top-left rule of the vertex splat so that a point on a shared edge counts once.
+          const float area2 = (q[1].x - q[0].x) * (q[2].y - q[0].y) - (q[2].x - q[0].x) * (q[1].y - q[0].y);
+          if (area2 == 0.0f) continue;
+          int order[3] = {0, 1, 2};
+          if (area2 < 0.0f) std::swap(order[1], order[2]);
+          float w[3];
+          bool inside = true;
+          for (int e = 0; e < 3; ++e) {
+            const glm::vec2& a = q[order[(e + 1) % 3]];
+            const glm::vec2& b = q[order[(e + 2) % 3]];
+            const float f = (b.x - a.x) * (0.0f - a.y) - (b.y - a.y) * (0.0f - a.x);
+            const bool top_left = (b.y - a.y) > 0.0f || ((b.y - a.y) == 0.0f && (b.x - a.x) > 0.0f);
+            inside = inside && (f > 0.0f || (f == 0.0f && top_left));
+            w[order[e]] = f / std::fabs(area2);
+          }
+          if (!inside) continue;
+          const float w0 = w[0], w1 = w[1], w2 = w[2];
+          if (settings.splat == Splat::Flux) {
+            const glm::vec3 flux = tri_flux * (r[0]->transmittance + r[1]->transmittance + r[2]->transmittance) / 3.0f;
+            sum += flux / (0.5f * std::fabs(area2));
+          } else {
+            sum += w0 * rayIntensity(grid, i + tri[0][0], j + tri[0][1], plane, settings.epsilon) +
+                   w1 * rayIntensity(grid, i + tri[1][0], j + tri[1][1], plane, settings.epsilon) +
+                   w2 * rayIntensity(grid, i + tri[2][0], j + tri[2][1], plane, settings.epsilon);
+          }
+        }
+      }
+    out[k] = sum;
+  });
+  return out;
+}
+
 }  // namespace caustica::live

@@ -47,6 +47,13 @@ struct RayGrid {
 [[nodiscard]] std::vector<glm::vec3> splatRayGrid(const RayGrid& grid, const ReceiverPlane& plane,
                                                   const LiveSettings& settings);
 
+// E/E0 at arbitrary receiver points (unit normals n, lit from the side n faces), as the splats
+// define it on a plane through each point with its normal: the flux splat's flux density of
+// every beam whose footprint holds the point, or the vertex splat's interpolated intensity.
+// Beams only (no photon fallback: a point has no area to collect photons on). O(M^2) a point.
+[[nodiscard]] std::vector<glm::vec3> evaluatePoints(const RayGrid& grid, const std::vector<glm::vec3>& points,
+                                                    const std::vector<glm::vec3>& normals, const LiveSettings& settings);
+
 // E/E0 that the vertex splat assigns to ray (i, j): the average over its four triplets.
 [[nodiscard]] glm::vec3 rayIntensity(const RayGrid& grid, int i, int j, const ReceiverPlane& plane, float epsilon);
 
