@@ -90,9 +90,21 @@ void main() {
     }
     vec2 bmin = floor(min(p0, min(p1, p2))), bmax = floor(max(p0, max(p1, p2)));
     if (bmin == bmax) { addPixel(int(bmin.x), int(bmin.y), flux / PIXEL_AREA); return; }  // inside one pixel
+    // Whole pixels inside take a full share, pixels outside an edge none; edge pixels are clipped.
+    float orient = area2 > 0.0 ? 1.0 : -1.0;
+    vec2 tp[3] = vec2[3](p0, p1, p2);
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) {
-        float overlap = clippedArea(p0, p1, p2, float(x), float(y));
+        bool all_in = true, all_out = false;
+        for (int k = 0; k < 3 && !all_out; ++k) {
+          vec2 a = tp[(k + 1) % 3], b = tp[(k + 2) % 3];
+          vec4 cx = vec4(x, x + 1, x, x + 1), cy = vec4(y, y, y + 1, y + 1);
+          vec4 e = orient * ((b.x - a.x) * (cy - a.y) - (b.y - a.y) * (cx - a.x));
+          all_in = all_in && all(greaterThanEqual(e, vec4(0.0)));
+          all_out = all(lessThan(e, vec4(0.0)));
+        }
+        if (all_out) continue;
+        float overlap = all_in ? 1.0 : clippedArea(p0, p1, p2, float(x), float(y));
         if (overlap > 0.0) addPixel(x, y, flux * (overlap / footprint) / PIXEL_AREA);
       }
   } else {  // vertex

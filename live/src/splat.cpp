@@ -167,9 +167,25 @@ std::vector<glm::vec3> splatRayGrid(const RayGrid& grid, const ReceiverPlane& pl
               img[std::size_t(y0) * res + x0] += flux / pixel_area;
               continue;
             }
+            // Pixels wholly inside the footprint take a full share, wholly outside one edge none;
+            // only the pixels its edges cross are clipped.
+            const float orient = area2 > 0.0f ? 1.0f : -1.0f;
+            auto edge = [&](int k, float x, float y) {
+              const glm::vec2& a = p[(k + 1) % 3];
+              const glm::vec2& b = p[(k + 2) % 3];
+              return orient * ((b.x - a.x) * (y - a.y) - (b.y - a.y) * (x - a.x));
+            };
             for (int y = y0; y <= y1; ++y)
               for (int x = x0; x <= x1; ++x) {
-                const float overlap = clippedArea(p, float(x), float(y));
+                bool all_in = true, all_out = false;
+                for (int k = 0; k < 3 && !all_out; ++k) {
+                  const float e00 = edge(k, float(x), float(y)), e10 = edge(k, float(x + 1), float(y));
+                  const float e01 = edge(k, float(x), float(y + 1)), e11 = edge(k, float(x + 1), float(y + 1));
+                  all_in = all_in && e00 >= 0.0f && e10 >= 0.0f && e01 >= 0.0f && e11 >= 0.0f;
+                  all_out = e00 < 0.0f && e10 < 0.0f && e01 < 0.0f && e11 < 0.0f;
+                }
+                if (all_out) continue;
+                const float overlap = all_in ? 1.0f : clippedArea(p, float(x), float(y));
                 if (overlap > 0.0f) img[std::size_t(y) * res + x] += flux * (overlap / footprint) / pixel_area;
               }
           } else {
