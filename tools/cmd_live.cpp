@@ -65,21 +65,10 @@ Run addLive(CLI::App& app) {
     const glm::vec3 light = glm::normalize(glm::mat3(world_to_object) * o->receiver.lightDirection());
     if (o->points) {
       std::vector<glm::vec3> p, n;
-      std::string line;
-      std::size_t number = 0;
-      while (std::getline(std::cin, line)) {
-        ++number;
-        std::istringstream in(line);
-        float v[6];
-        int k = 0;
-        while (k < 6 && in >> v[k]) ++k;
-        std::string rest;
-        if (k == 0 && !(in.clear(), in >> rest)) continue;
-        if (k != 6 || (in >> rest)) throw InputError("stdin line " + std::to_string(number) + ": expected 'px py pz nx ny nz'");
-        const glm::vec3 nw(v[3], v[4], v[5]);
-        if (!(glm::length(nw) > 0.0f)) throw InputError("stdin line " + std::to_string(number) + ": zero normal");
-        p.emplace_back(world_to_object * glm::vec4(v[0], v[1], v[2], 1.0f));
-        n.push_back(glm::normalize(glm::mat3(world_to_object) * nw));
+      readReceiverPoints(std::cin, p, n);
+      for (std::size_t k = 0; k < p.size(); ++k) {
+        p[k] = glm::vec3(world_to_object * glm::vec4(p[k], 1.0f));
+        n[k] = glm::normalize(glm::mat3(world_to_object) * n[k]);
       }
       const live::LiveSettings settings = o->live.settings(scene);
       std::vector<glm::vec3> rgb;

@@ -40,20 +40,10 @@ Run addQuery(CLI::App& app) {
     const std::vector<float> l = parseNumbers(o->light, 3, "--light");
     const CausticFrame frame = asset.prepare(glm::vec3(l[0], l[1], l[2]), parsePose(o->pose), o->lookup.options());
     if (!frame.valid) throw InputError("--light must be a non-zero direction");
-    std::string line;
-    std::size_t number = 0;
-    while (std::getline(std::cin, line)) {
-      ++number;
-      std::istringstream in(line);
-      float v[6];
-      int k = 0;
-      while (k < 6 && in >> v[k]) ++k;
-      std::string rest;
-      if (k == 0 && !(in.clear(), in >> rest)) continue;  // blank line
-      if (k != 6 || (in >> rest))
-        throw InputError("stdin line " + std::to_string(number) + ": expected 'px py pz nx ny nz'");
-      const glm::vec3 n = glm::vec3(v[3], v[4], v[5]);
-      const glm::vec3 rgb = asset.lookup(frame, glm::vec3(v[0], v[1], v[2]), glm::length(n) > 0 ? glm::normalize(n) : n);
+    std::vector<glm::vec3> p, n;
+    readReceiverPoints(std::cin, p, n);
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      const glm::vec3 rgb = asset.lookup(frame, p[k], n[k]);
       std::printf("%.9g %.9g %.9g\n", rgb.x, rgb.y, rgb.z);
     }
     return 0;

@@ -26,6 +26,26 @@ std::vector<float> parseNumbers(const std::string& text, std::size_t count, cons
   return v;
 }
 
+void readReceiverPoints(std::istream& input, std::vector<glm::vec3>& points, std::vector<glm::vec3>& normals) {
+  std::string line;
+  std::size_t number = 0;
+  while (std::getline(input, line)) {
+    ++number;
+    std::istringstream in(line);
+    float v[6];
+    int k = 0;
+    while (k < 6 && in >> v[k]) ++k;
+    std::string rest;
+    if (k == 0 && !(in.clear(), in >> rest)) continue;  // blank line
+    if (k != 6 || (in >> rest) || !std::isfinite(v[0] + v[1] + v[2] + v[3] + v[4] + v[5]))
+      throw InputError("stdin line " + std::to_string(number) + ": expected 'px py pz nx ny nz'");
+    const glm::vec3 n(v[3], v[4], v[5]);
+    if (!(glm::length(n) > 0.0f)) throw InputError("stdin line " + std::to_string(number) + ": zero normal");
+    points.emplace_back(v[0], v[1], v[2]);
+    normals.push_back(glm::normalize(n));
+  }
+}
+
 void addPoseOption(CLI::App& app, std::string& pose) {
   app.add_option("--pose", pose, "object pose in the world: TX,TY,TZ,RX,RY,RZ,S (translate, rotate XYZ degrees, scale)");
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Options shared by render, reference, live and view: the light, the receiver square and the
 // object's pose, parsed from "X,Y,Z" style arguments.
+#include <istream>
 #include <memory>
 #include <string>
 
@@ -29,6 +30,10 @@ struct ReceiverOptions {
 // "X,Y,Z[,...]" with exactly `count` finite numbers; throws InputError naming `what`.
 [[nodiscard]] std::vector<float> parseNumbers(const std::string& text, std::size_t count, const std::string& what);
 void addPoseOption(CLI::App& app, std::string& pose);
+
+// Receiver points from lines "px py pz nx ny nz" (blank lines skipped; normals made unit).
+// Throws InputError naming the line of a malformed entry or a zero normal.
+void readReceiverPoints(std::istream& in, std::vector<glm::vec3>& points, std::vector<glm::vec3>& normals);
 [[nodiscard]] glm::mat4 parsePose(const std::string& pose);
 
 }  // namespace caustica::cli

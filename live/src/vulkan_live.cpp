@@ -282,6 +282,33 @@ struct VulkanLive::Impl {
     return ensure(params, sizeof(GpuParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
   }
 
+  // Command recording: begin with the descriptor set bound, a full compute/transfer -> compute/host
+  // barrier between passes, and a blocking submit.
+  void beginCommands() {
+    vkResetCommandBuffer(commands, 0);
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    vkBeginCommandBuffer(commands, &begin);
+    vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &set, 0, nullptr);
+  }
+  void barrier() {
+    VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+    mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_HOST_READ_BIT;
+    vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                         VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
+  }
+  std::string submitAndWait() {
+    vkEndCommandBuffer(commands);
+    VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    si.commandBufferCount = 1;
+    si.pCommandBuffers = &commands;
+    vkResetFences(device, 1, &fence);
+    if (VkResult r = vkQueueSubmit(queue, 1, &si, fence); r != VK_SUCCESS) return resultName(r);
+    if (VkResult r = vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX); r != VK_SUCCESS) return resultName(r);
+    return {};
+  }
+
   // Records and runs one frame: trace; then (when `plane` is set) intensities and the splat.
   std::string run(const glm::vec3& light, const ReceiverPlane* plane, const LiveSettings& s, int channel) {
     if (path == nullptr) return "no material: initialised for curvature images only";
@@ -316,18 +343,7 @@ struct VulkanLive::Impl {
     }
     std::memcpy(params.mapped, &p, sizeof p);
 
-    vkResetCommandBuffer(commands, 0);
-    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    vkBeginCommandBuffer(commands, &begin);
-    vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &set, 0, nullptr);
-    auto barrier = [&] {
-      VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-      mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
-      mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_HOST_READ_BIT;
-      vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
-                           VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
-    };
+    beginCommands();
     auto groups = [](std::size_t n) { return std::uint32_t((n + 63) / 64); };
     vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, trace);
     vkCmdDispatch(commands, groups(n_rays), 1, 1);
@@ -341,14 +357,7 @@ struct VulkanLive::Impl {
       vkCmdDispatch(commands, groups(std::size_t(s.rays - 1) * (s.rays - 1) * 2), 1, 1);
     }
     barrier();
-    vkEndCommandBuffer(commands);
-    VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-    si.commandBufferCount = 1;
-    si.pCommandBuffers = &commands;
-    vkResetFences(device, 1, &fence);
-    if (VkResult r = vkQueueSubmit(queue, 1, &si, fence); r != VK_SUCCESS) return resultName(r);
-    if (VkResult r = vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX); r != VK_SUCCESS) return resultName(r);
-    return {};
+    return submitAndWait();
   }
 
 std::string curvatureImage(const glm::vec3& eye, const glm::vec3& target, float fov_deg, int width, int height,
@@ -370,25 +379,11 @@ std::string curvatureImage(const glm::vec3& eye, const glm::vec3& target, float 
     GpuCamera cam{glm::vec4(eye, float(mode)), glm::vec4(fwd, std::tan(fov_deg * 0.5f * 3.14159265f / 180.0f)),
                   glm::vec4(right, float(width)), glm::vec4(up, float(height))};
     std::memcpy(params.mapped, &cam, sizeof cam);
-    vkResetCommandBuffer(commands, 0);
-    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    vkBeginCommandBuffer(commands, &begin);
-    vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &set, 0, nullptr);
+    beginCommands();
     vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, I.curvature);
     vkCmdDispatch(commands, std::uint32_t((n + 63) / 64), 1, 1);
-    VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-    mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-    mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT | VK_ACCESS_SHADER_READ_BIT;
-    vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                         VK_PIPELINE_STAGE_HOST_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
-    vkEndCommandBuffer(commands);
-    VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-    si.commandBufferCount = 1;
-    si.pCommandBuffers = &commands;
-    vkResetFences(device, 1, &fence);
-    if (VkResult r = vkQueueSubmit(queue, 1, &si, fence); r != VK_SUCCESS) return resultName(r);
-    if (VkResult r = vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX); r != VK_SUCCESS) return resultName(r);
+    barrier();
+    if (std::string e = submitAndWait(); !e.empty()) return e;
   }
   out.resize(n);
   const auto* px = static_cast<const float*>(image.mapped);
