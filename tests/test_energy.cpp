@@ -93,6 +93,24 @@ TEST(Energy, AbsorptionFallsAsBeerLambertPredicts) {
   }
 }
 
+TEST(Energy, RussianRouletteStaysUnbiased) {
+  // Strong absorption (K = 3 per unit: throughput 0.0025-0.011 after the chord) puts most paths
+  // below the roulette threshold (0.01); survivors carry weight / p, so the flux through the
+  // shell must still match the Beer-Lambert closed form.
+  SceneDesc scene = glassSphereScene();
+  scene.bake.photons = 400000;
+  scene.caster.material.absorption = glm::vec3(3.0f);
+  const ShellBake b = bakeShells(scene);
+  EXPECT_GT(b.stats.roulette, b.stats.photons / 10) << "roulette must be exercised";
+  const double n = 1.5, R = 1.0, s1 = R * std::sqrt(1.0 - 1.0 / (n * n)), a = 6.0;
+  auto F = [a](double s) { return -std::exp(-a * s) * (a * s + 1.0) / (a * a); };
+  const double expected = 2.0 * M_PI * n * n * (F(R) - F(s1));
+  const double got = shellFlux(b, b.radii.size() - 1).x;
+  // Survival probability >= 0.25, so the relative noise is below sqrt(3 / 4e5) = 0.3 %;
+  // bound 1.5 % (5 sigma). Dropping the 1/p reweighting would lose ~50 %.
+  EXPECT_NEAR(got / expected, 1.0, 0.015);
+}
+
 TEST(Energy, ConvexMeshConservesFluxLessTrappedPaths) {
   // A glass cube, rotated so that no face is aligned with the light: what enters and is not
   // stopped by max_bounces (light trapped by total internal reflection) crosses the outer shell.

@@ -57,9 +57,10 @@ Run addBake(CLI::App& app) {
     std::printf("baked %u light samples x %llu photons (%llu paths, %llu rays) in %.2f s, %.2f M photons/s\n",
                 s.samples, (unsigned long long)s.photons_per_sample, (unsigned long long)s.stats.photons,
                 (unsigned long long)s.stats.rays, s.seconds, photons / s.seconds * 1e-6);
-    std::printf("entered the caster: %.2f %% of photons; stopped by max_bounces: %llu; cell updates: %llu\n",
+    std::printf("entered the caster: %.2f %% of photons; stopped by max_bounces: %llu, by Russian roulette: %llu; "
+                "cell updates: %llu\n",
                 100.0 * double(s.stats.entered) / std::max(1.0, photons), (unsigned long long)s.stats.truncated,
-                (unsigned long long)s.cell_updates);
+                (unsigned long long)s.stats.roulette, (unsigned long long)s.cell_updates);
     std::printf("wrote %s: %.2f MB, %.1f KB per light sample\n", o->output.c_str(), double(s.bytes) * 1e-6,
                 double(s.bytes) / s.samples * 1e-3);
     return 0;

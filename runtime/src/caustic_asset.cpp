@@ -74,6 +74,8 @@ struct CausticAsset::Impl {
   glm::vec3 gridValue(std::uint32_t s, const glm::vec3& v, const glm::vec3& n_s, const LookupOptions& o) const {
     const float hi = float(n) - 0.5f;
     if (!(v.x >= -0.5f && v.y >= -0.5f && v.z >= -0.5f && v.x <= hi && v.y <= hi && v.z <= hi)) return glm::vec3(0.0f);
+    const glm::vec3 rel = lo + (v + 0.5f) * cell - centre;
+    if (o.normal == NormalMode::Cosine && !(glm::dot(n_s, rel) < 0.0f)) return glm::vec3(0.0f);  // faces away: no fetch
     const format::Cell* cells = file.view().payload(s);
     const glm::vec3 f0 = glm::floor(v);
     const glm::vec3 f = v - f0;
@@ -88,7 +90,6 @@ struct CausticAsset::Impl {
       rgb += w * glm::vec3(c.rgb[0], c.rgb[1], c.rgb[2]);
       dir += (w * luminance(c.rgb)) * decodeOctahedralFast(c.dir[0], c.dir[1]);
     }
-    const glm::vec3 rel = lo + (v + 0.5f) * cell - centre;
     return rgb * normalFactor(rel, n_s, dir, o);
   }
 
@@ -118,6 +119,7 @@ struct CausticAsset::Impl {
     i = std::min(std::max<std::size_t>(i, 1), radii.size() - 1) - 1;  // radii[i] <= r <= radii[i+1]
     const std::size_t i1 = std::min(i + 1, radii.size() - 1);
     const float t = i1 > i ? (r - radii[i]) / (radii[i1] - radii[i]) : 0.0f;
+    if (o.normal == NormalMode::Cosine && !(glm::dot(n_s, rel) < 0.0f)) return glm::vec3(0.0f);  // faces away: no fetch
     const GeodesicSphere::Location loc = shell_sphere->locate(rel);
     const format::Cell* cells = file.view().payload(s);
     glm::vec3 rgb(0.0f), dir(0.0f);
@@ -255,7 +257,8 @@ glm::vec3 CausticAsset::lookup(const CausticFrame& frame, const glm::vec3& p, co
   for (int k = 0; k < frame.count; ++k) v[k] = frame.point[k] * p + frame.offset[k];
   // The three fetches are independent: start all their cache misses before using any of them.
   if (I.n > 0)
-    for (int k = 0; k < frame.count; ++k) I.prefetchGrid(frame.sample[k], v[k]);
+    for (int k = 0; k < frame.count; ++k)
+      if (frame.weight[k] > 0.0f) I.prefetchGrid(frame.sample[k], v[k]);
   glm::vec3 sum(0.0f);
   for (int k = 0; k < frame.count; ++k) {
     const glm::vec3 n_s = frame.normal[k] * n;

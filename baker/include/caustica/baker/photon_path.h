@@ -4,6 +4,7 @@
 // refraction (total internal reflection included), Beer-Lambert absorption inside dielectrics,
 // per-channel reflectance for metals. After its first specular event the photon hands every
 // straight segment it travels outside the caster to a deposit sink.
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <type_traits>
@@ -26,10 +27,11 @@ struct PhotonStats {
   std::uint64_t deposited = 0;      // segments handed to the sink
   std::uint64_t truncated = 0;      // paths stopped by max_bounces
   std::uint64_t escaped_inside = 0; // paths that left an open mesh from the inside (lost)
+  std::uint64_t roulette = 0;       // paths ended by Russian roulette on a negligible weight
 
   PhotonStats& operator+=(const PhotonStats& o) {
     photons += o.photons, entered += o.entered, rays += o.rays, deposited += o.deposited;
-    truncated += o.truncated, escaped_inside += o.escaped_inside;
+    truncated += o.truncated, escaped_inside += o.escaped_inside, roulette += o.roulette;
     return *this;
   }
 };
@@ -39,6 +41,9 @@ struct PathSettings {
   bool fresnel = true;
   std::uint32_t max_bounces = 8;
   float ray_offset = 1e-5f;  // origin offset along the normal after an event, object units
+  // Russian roulette below this throughput (largest channel): survive with probability
+  // weight / threshold and carry weight / p, so the estimate stays unbiased. 0 disables it.
+  float roulette_threshold = 0.01f;
 };
 
 // The photons of one light sample: point i of n of a shifted Hammersley set on the disk.
@@ -151,6 +156,16 @@ void tracePhotonPath(const CasterScene& scene, const PathSettings& s, glm::vec3 
         next = reflect(dir, gn);
         transmitted = false;
       }
+    }
+    // 6. Russian roulette on a negligible throughput (absorbed, or a dim metal's many bounces).
+    const float w_max = std::max(weight.x, std::max(weight.y, weight.z));
+    if (w_max < s.roulette_threshold) {
+      const float survive = w_max / s.roulette_threshold;
+      if (!(rng.uniform() < survive)) {
+        ++stats.roulette;
+        return;
+      }
+      weight /= survive;
     }
     dir = glm::normalize(next);
     // A metal is opaque: its photons are always outside. In a dielectric the photon is inside
