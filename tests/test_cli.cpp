@@ -122,4 +122,25 @@ TEST_F(Cli, BakeInfoAndThreadIndependence) {
   EXPECT_NE(r.err.find("truncated"), std::string::npos) << r.err;
 }
 
+TEST_F(Cli, IncrementalBakeIsByteIdenticalAndRefusesOtherScenes) {
+  auto scene = [&](int level, int photons) {
+    return write("s" + std::to_string(level) + "_" + std::to_string(photons) + ".json",
+                 sphereWith(R"({"lights": {"level": )" + std::to_string(level) + R"(}, "photons": )" +
+                            std::to_string(photons) + R"(, "volume": {"type": "grid", "resolution": 12}})"));
+  };
+  const std::string old = (dir_ / "old.caustic").string(), fresh = (dir_ / "fresh.caustic").string(),
+                    reused = (dir_ / "reused.caustic").string();
+  ASSERT_EQ(run("bake " + scene(0, 5000) + " -o " + old + " --quiet").code, 0);
+  ASSERT_EQ(run("bake " + scene(1, 5000) + " -o " + fresh + " --quiet").code, 0);
+  const Result r = run("bake " + scene(1, 5000) + " --reuse " + old + " -o " + reused + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("reused 12 of 42"), std::string::npos) << r.out;
+  EXPECT_EQ(slurp(fresh), slurp(reused)) << "a reused bake must equal a bake from scratch";
+  // Another photon count changes every sample: refused with a message, nothing written.
+  const Result bad = run("bake " + scene(1, 6000) + " --reuse " + old + " -o " + (dir_ / "bad.caustic").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--reuse"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "bad.caustic"));
+}
+
 }  // namespace

@@ -255,3 +255,47 @@ TEST(Reference, ConvergesToClosedFormAtMonteCarloRate) {
 
 }  // namespace
 }  // namespace caustica::testing
+
+namespace caustica::testing {
+namespace {
+
+TEST(LightDomain, BakesOnlyWhatTheDomainNeedsAndClampsOutside) {
+  SceneDesc full = cubeScene();
+  SceneDesc hemi = full;
+  hemi.bake.domain.type = format::DomainType::Cone;
+  hemi.bake.domain.axis = {0, 0, 1};
+  hemi.bake.domain.cos_angle = 0.0f;  // the upper hemisphere
+  SceneDesc list = full;
+  list.bake.domain.type = format::DomainType::List;
+  list.bake.domain.directions = {{0.0f, 0.6f, 0.8f}};
+  const CausticAsset& a_full = cubeAsset();
+  const CausticAsset a_hemi = bakeRuntimeAsset(hemi, "domain_hemi.caustic");
+  const CausticAsset a_list = bakeRuntimeAsset(list, "domain_list.caustic");
+  EXPECT_EQ(a_full.view().sampleCount(), 42u);
+  EXPECT_LT(a_hemi.view().sampleCount(), 42u);
+  EXPECT_EQ(a_list.view().sampleCount(), 3u);  // the three vertices of the triangle holding it
+  // Inside the domain the subset asset holds exactly the same samples (a sample's photons
+  // depend only on its geodesic index), so lookups agree bit for bit.
+  std::mt19937 rng(2);
+  const auto points = randomPoints(rng, 500, 2.0f);
+  for (const glm::vec3& L : {glm::normalize(glm::vec3(0.3f, -0.2f, 0.9f)), glm::normalize(glm::vec3(0.9f, 0.1f, 0.05f))}) {
+    const CausticFrame f_full = a_full.prepare(L, glm::mat4(1.0f)), f_hemi = a_hemi.prepare(L, glm::mat4(1.0f));
+    EXPECT_FALSE(f_hemi.clamped);
+    for (const glm::vec3& p : points) {
+      const glm::vec3 n = randomUnit(rng);
+      EXPECT_EQ(a_full.lookup(f_full, p, n), a_hemi.lookup(f_hemi, p, n));
+    }
+  }
+  // Below the horizon: clamped to the edge, i.e. to the lowest direction of the domain.
+  const glm::vec3 below = glm::normalize(glm::vec3(0.5f, 0.0f, -0.7f));
+  const CausticFrame clamped = a_hemi.prepare(below, glm::mat4(1.0f));
+  EXPECT_TRUE(clamped.clamped);
+  const CausticFrame edge = a_full.prepare(glm::vec3(1.0f, 0.0f, 0.0f), glm::mat4(1.0f));
+  for (const glm::vec3& p : points) EXPECT_EQ(a_hemi.lookup(clamped, p, glm::vec3(0, 0, 1)), a_full.lookup(edge, p, glm::vec3(0, 0, 1)));
+  const CausticFrame l = a_list.prepare(glm::vec3(0.0f, 0.6f, 0.8f), glm::mat4(1.0f));
+  EXPECT_FALSE(l.clamped);
+  EXPECT_TRUE(a_list.prepare(glm::vec3(1.0f, 0.0f, 0.0f), glm::mat4(1.0f)).clamped);
+}
+
+}  // namespace
+}  // namespace caustica::testing

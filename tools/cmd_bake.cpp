@@ -5,6 +5,7 @@
 
 #include "caustica/baker/baker.h"
 #include "caustica/baker/input_error.h"
+#include "caustica/format/asset_reader.h"
 #include "commands.h"
 #include "progress_bar.h"
 
@@ -31,6 +32,7 @@ Run addBake(CLI::App& app) {
     int threads = 0;
     std::uint64_t photons = 0;
     bool quiet = false;
+    std::string reuse;
   };
   auto o = std::make_shared<Options>();
   app.add_option("scene", o->scene, "scene file (JSON)")->required();
@@ -39,21 +41,27 @@ Run addBake(CLI::App& app) {
   app.add_option("--photons", o->photons, "photons per light sample (overrides the scene)")
       ->check(CLI::Range(std::uint64_t(1), std::uint64_t(100000000000ull)));
   app.add_flag("--quiet", o->quiet, "no progress output");
+  app.add_option("--reuse", o->reuse, "copy the light samples an earlier asset of the same scene already holds");
   return [o]() {
     const SceneDesc scene = loadScene(o->scene);
     Baker baker(scene, BakeOptions{o->threads, o->photons});
     std::signal(SIGINT, onInterrupt);
     std::signal(SIGTERM, onInterrupt);
     InterruptibleProgress progress(o->quiet);
+    format::AssetFile old;
+    if (!o->reuse.empty()) {
+      if (format::Status st = format::AssetFile::open(o->reuse, old); !st.ok()) throw InputError("--reuse: " + st.message);
+    }
     BakeSummary s;
     try {
-      s = baker.bakeToFile(o->output, &progress);
+      s = baker.bakeToFile(o->output, &progress, o->reuse.empty() ? nullptr : &old.view());
     } catch (const BakeCancelled&) {
       progress.finish();
       throw InputError("bake interrupted; nothing was written to '" + o->output + "'");
     }
     progress.finish();
     const double photons = double(s.stats.photons);
+    if (s.reused > 0) std::printf("reused %u of %u light samples from %s\n", s.reused, s.samples, o->reuse.c_str());
     std::printf("baked %u light samples x %llu photons (%llu paths, %llu rays) in %.2f s, %.2f M photons/s\n",
                 s.samples, (unsigned long long)s.photons_per_sample, (unsigned long long)s.stats.photons,
                 (unsigned long long)s.stats.rays, s.seconds, photons / s.seconds * 1e-6);

@@ -1,4 +1,6 @@
 // caustica info ASSET: the header as one JSON object.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include <nlohmann/json.hpp>
@@ -48,6 +50,16 @@ Run addInfo(CLI::App& app) {
     j["max_bounces"] = h.max_bounces;
     j["fresnel"] = h.fresnel != 0;
     j["symmetry"] = "none";
+    const format::LightDomain& dom = v.domain();
+    nlohmann::ordered_json d;
+    d["type"] = dom.type == format::DomainType::Sphere ? "sphere" : dom.type == format::DomainType::Cone ? "cone" : "list";
+    if (dom.type == format::DomainType::Cone) {
+      d["axis"] = dom.axis;
+      d["angle_deg"] = std::acos(std::clamp(dom.cos_angle, -1.0f, 1.0f)) * 180.0 / M_PI;
+    } else if (dom.type == format::DomainType::List) {
+      d["directions"] = dom.directions;
+    }
+    j["light_domain"] = d;
     char hash[17];
     std::snprintf(hash, sizeof hash, "%016llx", (unsigned long long)h.scene_hash);
     j["scene_hash"] = hash;

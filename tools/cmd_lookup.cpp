@@ -25,6 +25,11 @@ CausticAsset openAsset(const std::string& path) {
 
 }  // namespace
 
+void warnIfClamped(const CausticFrame& frame) {
+  if (frame.clamped)
+    std::fprintf(stderr, "caustica: warning: the light direction is outside the asset's light domain; clamped to its edge\n");
+}
+
 Run addQuery(CLI::App& app) {
   struct Options {
     std::string asset, light, pose;
@@ -40,6 +45,7 @@ Run addQuery(CLI::App& app) {
     const std::vector<float> l = parseNumbers(o->light, 3, "--light");
     const CausticFrame frame = asset.prepare(glm::vec3(l[0], l[1], l[2]), parsePose(o->pose), o->lookup.options());
     if (!frame.valid) throw InputError("--light must be a non-zero direction");
+    warnIfClamped(frame);
     std::vector<glm::vec3> p, n;
     readReceiverPoints(std::cin, p, n);
     for (std::size_t k = 0; k < p.size(); ++k) {
@@ -65,6 +71,7 @@ Run addRender(CLI::App& app) {
     const ReceiverPlane plane = o->receiver.receiver();
     const CausticFrame frame =
         asset.prepare(o->receiver.lightDirection(), o->receiver.objectToWorld(), o->lookup.options());
+    warnIfClamped(frame);
     Image image;
     image.width = image.height = plane.res;
     image.pixels.resize(std::size_t(plane.res) * plane.res);

@@ -135,6 +135,7 @@ Run addView(CLI::App& app) {
     }
     ViewScene s{baker.scene(), scene.caster.material, asset, asset.prepare(light, pose, o->lookup.options()),
                 pose, glm::inverse(pose), light, lowest, 0.5f * r, 1e-4f * r};
+    warnIfClamped(s.frame);
     glm::vec3 eye = O + r * glm::vec3(2.6f, 2.0f, 3.4f), target = O - glm::vec3(0, 0.35f * r, 0);
     float fov = 40.0f;
     if (!o->camera.empty()) {

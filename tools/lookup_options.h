@@ -24,4 +24,7 @@ struct LookupChoice {
   }
 };
 
+// Says on stderr that a frame's light direction was clamped to the asset's light domain.
+void warnIfClamped(const CausticFrame& frame);
+
 }  // namespace caustica::cli

@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <mutex>
 
@@ -16,6 +17,7 @@
 #include "caustica/baker/shell_deposit.h"
 #include "caustica/format/asset_writer.h"
 #include "caustica/geodesic_sphere.h"
+#include "caustica/light_domain.h"
 
 namespace caustica {
 namespace {
@@ -144,9 +146,16 @@ Baker::Baker(const SceneDesc& scene, const BakeOptions& options)
   h.fresnel = scene.bake.fresnel ? 1u : 0u;
   h.scene_hash = sceneHash(caster_, scene, photons_);
 
-  // Light samples: every vertex of the geodesic sphere (domain "sphere").
+  // Light samples: the vertices of the geodesic triangles that touch the light domain (all of
+  // them for the whole sphere), in geodesic order.
   const GeodesicSphere lights(scene.bake.light_level);
+  std::vector<bool> keep(lights.vertices().size(), scene.bake.domain.type == format::DomainType::Sphere);
+  for (const GeodesicSphere::Face& f : lights.faces())
+    if (!keep[f[0]] || !keep[f[1]] || !keep[f[2]])
+      if (triangleTouchesDomain(scene.bake.domain, lights.vertices()[f[0]], lights.vertices()[f[1]], lights.vertices()[f[2]]))
+        keep[f[0]] = keep[f[1]] = keep[f[2]] = true;
   for (std::uint32_t i = 0; i < lights.vertices().size(); ++i) {
+    if (!keep[i]) continue;
     const glm::vec3& d = lights.vertices()[i];
     lights_.push_back(format::LightSample{i, {d.x, d.y, d.z}});
   }
@@ -216,15 +225,39 @@ void Baker::bakeSample(std::uint32_t index, std::vector<format::Cell>& cells, Ph
   }
 }
 
-BakeSummary Baker::bakeToFile(const std::string& path, BakeObserver* observer) {
+BakeSummary Baker::bakeToFile(const std::string& path, BakeObserver* observer, const format::AssetView* reuse) {
   const auto start = std::chrono::steady_clock::now();
+  // Samples of the old asset by geodesic index: the vertices of level k are the first vertices
+  // of level k+1 (paper 003 §4.1), and a sample's photons depend only on its index.
+  std::vector<const format::Cell*> reusable(lights_.size(), nullptr);
+  if (reuse != nullptr) {
+    const format::AssetHeader& old = reuse->header();
+    if (old.scene_hash != header_.scene_hash || old.volume_type != header_.volume_type ||
+        cellsPerSample(old) != cellsPerSample(header_)) {
+      char msg[200];
+      std::snprintf(msg, sizeof msg,
+                    "--reuse: the old asset was baked with a different caster, material, volume, photon count or seed "
+                    "(scene hash %016llx, this bake %016llx); bake from scratch",
+                    (unsigned long long)old.scene_hash, (unsigned long long)header_.scene_hash);
+      throw InputError(msg);
+    }
+    for (std::size_t k = 0; k < reuse->sampleCount(); ++k)
+      for (std::size_t i = 0; i < lights_.size(); ++i)
+        if (lights_[i].geodesic_index == reuse->lights()[k].geodesic_index && lights_[i].direction == reuse->lights()[k].direction)
+          reusable[i] = reuse->payload(k);
+  }
   format::AssetWriter writer;
-  if (format::Status s = writer.open(path, header_, lights_, radii_); !s.ok()) throw InputError(s.message);
+  if (format::Status s = writer.open(path, header_, lights_, radii_, desc_.bake.domain); !s.ok()) throw InputError(s.message);
   BakeSummary summary;
   summary.samples = std::uint32_t(lights_.size());
   summary.photons_per_sample = photons_;
   std::vector<format::Cell> cells;
   for (std::uint32_t i = 0; i < lights_.size(); ++i) {
+    if (reusable[i] != nullptr) {
+      ++summary.reused;
+      if (format::Status s = writer.writeSample(i, reusable[i], cellsPerSample(header_)); !s.ok()) throw InputError(s.message);
+      continue;
+    }
     bakeSample(i, cells, summary.stats, summary.cell_updates, observer);
     if (format::Status s = writer.writeSample(i, cells.data(), cells.size()); !s.ok()) throw InputError(s.message);
   }

@@ -5,6 +5,7 @@
 #include <initializer_list>
 #include <sstream>
 
+#include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
@@ -158,6 +159,47 @@ VolumeDesc parseVolume(const Node& n) {
   return v;
 }
 
+std::array<float, 3> unitVector(const Node& n) {
+  const glm::vec3 v = n.vec3();
+  const float len = glm::length(v);
+  if (!(len > 0.0f)) n.error("must be a non-zero vector");
+  return {v.x / len, v.y / len, v.z / len};
+}
+
+// sphere | hemisphere {up} | cone {axis, angle_deg} | list {directions}.
+format::LightDomain parseDomain(const Node& d) {
+  format::LightDomain dom;
+  if (!d.has("type")) d.error("needs a 'type' (sphere, hemisphere, cone or list)");
+  const std::string type = d.at("type").string();
+  if (type == "sphere") {
+    d.onlyKeys({"type"});
+  } else if (type == "hemisphere") {
+    d.onlyKeys({"type", "up"});
+    dom.type = format::DomainType::Cone;
+    dom.axis = d.has("up") ? unitVector(d.at("up")) : std::array<float, 3>{0, 0, 1};
+    dom.cos_angle = 0.0f;
+  } else if (type == "cone") {
+    d.onlyKeys({"type", "axis", "angle_deg"});
+    if (!d.has("axis") || !d.has("angle_deg")) d.error("needs 'axis' and 'angle_deg'");
+    dom.type = format::DomainType::Cone;
+    dom.axis = unitVector(d.at("axis"));
+    const double angle = d.at("angle_deg").positive();
+    if (angle > 180.0) d.at("angle_deg").error("must be in (0, 180]");
+    dom.cos_angle = float(std::cos(angle * M_PI / 180.0));
+  } else if (type == "list") {
+    d.onlyKeys({"type", "directions"});
+    if (!d.has("directions") || !d.at("directions").j.is_array() || d.at("directions").j.empty())
+      d.error("needs a non-empty 'directions' array");
+    dom.type = format::DomainType::List;
+    const Node list = d.at("directions");
+    for (std::size_t k = 0; k < list.j.size(); ++k)
+      dom.directions.push_back(unitVector(Node{list.j[k], list.path + "[" + std::to_string(k) + "]"}));
+  } else {
+    d.at("type").error("must be sphere, hemisphere, cone or list, not '" + type + "'");
+  }
+  return dom;
+}
+
 BakeDesc parseBake(const Node& n) {
   n.onlyKeys({"lights", "volume", "photons", "max_bounces", "fresnel", "seed", "symmetry"});
   BakeDesc b;
@@ -165,12 +207,7 @@ BakeDesc parseBake(const Node& n) {
     const Node l = n.at("lights");
     l.onlyKeys({"level", "domain"});
     if (l.has("level")) b.light_level = std::uint32_t(l.at("level").count(0, 6));
-    if (l.has("domain")) {
-      const Node d = l.at("domain");
-      d.onlyKeys({"type"});
-      if (!d.has("type") || d.at("type").string() != "sphere")
-        d.error("type must be 'sphere' (other domains are not supported yet)");
-    }
+    if (l.has("domain")) b.domain = parseDomain(l.at("domain"));
   }
   if (n.has("volume")) b.volume = parseVolume(n.at("volume"));
   if (n.has("photons")) b.photons = n.at("photons").count(1, 100000000000ull);

@@ -91,6 +91,7 @@ Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out) {
   const TocEntry* head = nullptr;
   const TocEntry* ldir = nullptr;
   const TocEntry* radi = nullptr;
+  const TocEntry* domn = nullptr;
   for (std::uint32_t i = 0; i < toc_count; ++i) {
     toc[i] = decodeTocEntry(data + toc_offset + std::uint64_t(i) * kTocEntryBytes);
     const TocEntry& e = toc[i];
@@ -99,7 +100,7 @@ Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out) {
     if (crc32(data + e.offset, e.size) != e.crc)
       return fail(ErrorCode::Corrupted, "corrupted: checksum mismatch in section " + std::to_string(i));
     const TocEntry** slot = e.tag == kTagHeader ? &head : e.tag == kTagLights ? &ldir
-                          : e.tag == kTagRadii  ? &radi : nullptr;
+                          : e.tag == kTagRadii  ? &radi : e.tag == kTagDomain ? &domn : nullptr;
     if (slot != nullptr) {
       if (*slot != nullptr) return fail(ErrorCode::Corrupted, "corrupted: duplicate section");
       *slot = &e;
@@ -143,7 +144,28 @@ Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out) {
     return fail(ErrorCode::Corrupted, "corrupted: shell radii in a grid asset");
   }
 
-  // 5. One payload per light sample, of exactly the expected size.
+  // 5. Light domain (optional; absent means the whole sphere).
+  if (domn != nullptr) {
+    const std::uint8_t* d = data + domn->offset;
+    if (domn->size < 24) return fail(ErrorCode::Corrupted, "corrupted: light domain size");
+    LightDomain& dom = out.domain_;
+    dom.type = DomainType(loadU32(d));
+    dom.axis = {loadF32(d + 4), loadF32(d + 8), loadF32(d + 12)};
+    dom.cos_angle = loadF32(d + 16);
+    const std::uint32_t count = loadU32(d + 20);
+    if ((dom.type != DomainType::Cone && dom.type != DomainType::List) || domn->size != 24 + 12ull * count ||
+        !std::isfinite(dom.cos_angle) || dom.cos_angle < -1.0f || dom.cos_angle > 1.0f)
+      return fail(ErrorCode::Corrupted, "corrupted: light domain");
+    for (std::uint32_t k = 0; k < count; ++k)
+      dom.directions.push_back({loadF32(d + 24 + 12 * k), loadF32(d + 28 + 12 * k), loadF32(d + 32 + 12 * k)});
+    for (const auto& v : dom.directions)
+      if (!(std::fabs(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] - 1.0f) < 1e-3f)) return fail(ErrorCode::Corrupted, "corrupted: light domain");
+    const auto& a = dom.axis;
+    if (!(std::fabs(a[0] * a[0] + a[1] * a[1] + a[2] * a[2] - 1.0f) < 1e-3f) || (dom.type == DomainType::List && count == 0))
+      return fail(ErrorCode::Corrupted, "corrupted: light domain");
+  }
+
+  // 6. One payload per light sample, of exactly the expected size.
   out.cells_per_sample_ = cellsPerSample(h);
   out.payloads_.assign(n_lights, nullptr);
   for (const TocEntry& e : toc) {

@@ -41,7 +41,7 @@ Status AssetWriter::writeSection(std::uint32_t tag, std::uint32_t index, const v
 
 Status AssetWriter::open(const std::string& path, const AssetHeader& header,
                          const std::vector<LightSample>& lights,
-                         const std::vector<float>& shell_radii) {
+                         const std::vector<float>& shell_radii, const LightDomain& domain) {
   abandon();
   if (lights.empty()) return Status{ErrorCode::InvalidArgument, "an asset needs at least one light sample"};
   if ((header.volume_type == VolumeType::Shells) != !shell_radii.empty() ||
@@ -73,6 +73,22 @@ Status AssetWriter::open(const std::string& path, const AssetHeader& header,
       for (int i = 0; i < 4; ++i) bytes.push_back(std::uint8_t(v >> (8 * i)));
     }
     if (Status s = writeSection(kTagRadii, 0, bytes.data(), bytes.size()); !s.ok()) return s;
+  }
+  if (domain.type != DomainType::Sphere) {
+    bytes.clear();
+    auto put = [&](const void* v) {
+      std::uint32_t u;
+      std::memcpy(&u, v, 4);
+      for (int i = 0; i < 4; ++i) bytes.push_back(std::uint8_t(u >> (8 * i)));
+    };
+    const std::uint32_t type = std::uint32_t(domain.type), count = std::uint32_t(domain.directions.size());
+    put(&type);
+    for (float f : domain.axis) put(&f);
+    put(&domain.cos_angle);
+    put(&count);
+    for (const auto& d : domain.directions)
+      for (float f : d) put(&f);
+    if (Status s = writeSection(kTagDomain, 0, bytes.data(), bytes.size()); !s.ok()) return s;
   }
   return Status::success();
 }

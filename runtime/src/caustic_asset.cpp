@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
+#include "caustica/light_domain.h"
 #include "caustica/octahedral.h"
 #include "caustica/runtime.h"
 
@@ -189,7 +190,12 @@ CausticFrame CausticAsset::prepare(const glm::vec3& light_dir_world, const glm::
   const glm::vec3 t(object_to_world[3]);
   const float llen = glm::length(light_dir_world);
   if (!(llen > 0.0f) || !std::isfinite(llen)) return frame;
-  const glm::vec3 L = glm::normalize(Rt * (light_dir_world / llen));
+  glm::vec3 L = glm::normalize(Rt * (light_dir_world / llen));
+  // 2a. Outside the baked light domain: clamp to its edge (the frame says so).
+  if (!insideDomain(view().domain(), L)) {
+    L = clampToDomain(view().domain(), L);
+    frame.clamped = true;
+  }
 
   // 2. The geodesic triangle holding L and its barycentric weights (paper 003 step B).
   const GeodesicSphere::Location loc = I.lights->locate(L);

@@ -60,6 +60,7 @@ struct CausticFrame {
   glm::mat3 normal[kMaxSamples];      // sample-frame normal from world normal
   LookupOptions options;
   bool valid = false;
+  bool clamped = false;  // the light was outside the asset's light domain and moved to its edge
 };
 
 class CausticAsset {

@@ -14,6 +14,7 @@
 #include "caustica/baker/photon_path.h"
 #include "caustica/baker/scene.h"
 #include "caustica/format/asset.h"
+#include "caustica/format/asset_reader.h"
 
 namespace caustica {
 
@@ -38,6 +39,7 @@ struct BakeOptions {
 
 struct BakeSummary {
   std::uint32_t samples = 0;
+  std::uint32_t reused = 0;  // samples copied from a previous asset (--reuse)
   std::uint64_t photons_per_sample = 0;
   PhotonStats stats;
   double seconds = 0.0;
@@ -61,7 +63,11 @@ class Baker {
 
   // Bakes every light sample into an asset at `path` (written atomically). Throws InputError on
   // I/O errors and BakeCancelled when the observer cancels; no file is left under `path` then.
-  BakeSummary bakeToFile(const std::string& path, BakeObserver* observer = nullptr);
+  // With `reuse`, light samples that asset already holds are copied instead of traced, when its
+  // scene hash (everything that affects one sample's payload) equals this bake's; otherwise
+  // InputError. The result is byte-identical to a bake from scratch.
+  BakeSummary bakeToFile(const std::string& path, BakeObserver* observer = nullptr,
+                         const format::AssetView* reuse = nullptr);
 
   // Bakes light sample `index` (into lights()) into its payload.
   void bakeSample(std::uint32_t index, std::vector<format::Cell>& cells, PhotonStats& stats,

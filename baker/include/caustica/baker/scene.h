@@ -45,6 +45,7 @@ struct VolumeDesc {
 
 struct BakeDesc {
   std::uint32_t light_level = 2;
+  format::LightDomain domain;  // which light directions to bake
   VolumeDesc volume;
   std::uint64_t photons = 1000000;  // per light sample
   std::uint32_t max_bounces = 8;    // specular events followed

@@ -28,6 +28,17 @@ inline constexpr std::uint32_t kTagHeader = fourcc("HEAD");
 inline constexpr std::uint32_t kTagLights = fourcc("LDIR");
 inline constexpr std::uint32_t kTagRadii = fourcc("RADI");
 inline constexpr std::uint32_t kTagSample = fourcc("SMPL");
+inline constexpr std::uint32_t kTagDomain = fourcc("DOMN");
+
+// The set of light directions an asset was baked for (scene key bake.lights.domain). Lookups
+// outside it clamp to its edge. A hemisphere is a cone of 90 degrees.
+enum class DomainType : std::uint32_t { Sphere = 0, Cone = 1, List = 2 };
+struct LightDomain {
+  DomainType type = DomainType::Sphere;
+  std::array<float, 3> axis{0, 0, 1};  // cone: unit axis
+  float cos_angle = -1.0f;             // cone: cosine of the half-angle
+  std::vector<std::array<float, 3>> directions;  // list: unit directions
+};
 
 // Everything needed to interpret the payloads. Object space = the caster's own coordinates.
 struct AssetHeader {
