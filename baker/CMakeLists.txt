@@ -9,7 +9,8 @@ add_library(caustica_baker STATIC
   src/shell_deposit.cpp
   src/baker.cpp
   src/receiver_reference.cpp
-  src/obj_reader.cpp)
+  src/obj_reader.cpp
+  src/symmetry.cpp)
 target_include_directories(caustica_baker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(caustica_baker
   PUBLIC caustica_runtime caustica_formats glm::glm TBB::tbb

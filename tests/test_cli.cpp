@@ -94,7 +94,7 @@ TEST_F(Cli, RejectsMissingSceneAndBadAssets) {
 }
 
 TEST_F(Cli, BakeInfoAndThreadIndependence) {
-  const std::string scene = write("s.json", sphereWith(R"({"lights": {"level": 0}, "photons": 20000,
+  const std::string scene = write("s.json", sphereWith(R"({"lights": {"level": 0}, "photons": 20000, "symmetry": "none",
       "volume": {"type": "grid", "resolution": 16, "radius": 3}, "fresnel": true})"));
   const fs::path a1 = dir_ / "t1.caustic", a2 = dir_ / "t2.caustic";
   Result r = run("bake " + scene + " -o " + a1.string() + " --threads 1 --quiet");
@@ -126,7 +126,7 @@ TEST_F(Cli, IncrementalBakeIsByteIdenticalAndRefusesOtherScenes) {
   auto scene = [&](int level, int photons) {
     return write("s" + std::to_string(level) + "_" + std::to_string(photons) + ".json",
                  sphereWith(R"({"lights": {"level": )" + std::to_string(level) + R"(}, "photons": )" +
-                            std::to_string(photons) + R"(, "volume": {"type": "grid", "resolution": 12}})"));
+                            std::to_string(photons) + R"(, "symmetry": "none", "volume": {"type": "grid", "resolution": 12}})"));
   };
   const std::string old = (dir_ / "old.caustic").string(), fresh = (dir_ / "fresh.caustic").string(),
                     reused = (dir_ / "reused.caustic").string();

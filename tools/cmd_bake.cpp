@@ -69,6 +69,9 @@ Run addBake(CLI::App& app) {
                 "cell updates: %llu\n",
                 100.0 * double(s.stats.entered) / std::max(1.0, photons), (unsigned long long)s.stats.truncated,
                 (unsigned long long)s.stats.roulette, (unsigned long long)s.cell_updates);
+    if (baker.header().symmetry != format::Symmetry::None)
+      std::printf("symmetry: %s, so %u light samples stand for every direction\n",
+                  baker.header().symmetry == format::Symmetry::Sphere ? "sphere" : "axial", s.samples);
     std::printf("wrote %s: %.2f MB, %.1f KB per light sample\n", o->output.c_str(), double(s.bytes) * 1e-6,
                 double(s.bytes) / s.samples * 1e-3);
     return 0;

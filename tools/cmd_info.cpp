@@ -49,7 +49,11 @@ Run addInfo(CLI::App& app) {
     j["seed"] = h.seed;
     j["max_bounces"] = h.max_bounces;
     j["fresnel"] = h.fresnel != 0;
-    j["symmetry"] = "none";
+    j["symmetry"] = h.symmetry == format::Symmetry::Sphere ? "sphere" : h.symmetry == format::Symmetry::Axial ? "axial" : "none";
+    if (h.symmetry == format::Symmetry::Axial) {
+      j["symmetry_axis"] = v.symmetryAxis().axis;
+      j["symmetry_reference"] = v.symmetryAxis().reference;
+    }
     const format::LightDomain& dom = v.domain();
     nlohmann::ordered_json d;
     d["type"] = dom.type == format::DomainType::Sphere ? "sphere" : dom.type == format::DomainType::Cone ? "cone" : "list";

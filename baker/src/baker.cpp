@@ -15,6 +15,7 @@
 #include "caustica/baker/grid_deposit.h"
 #include "caustica/baker/input_error.h"
 #include "caustica/baker/shell_deposit.h"
+#include "caustica/baker/symmetry.h"
 #include "caustica/format/asset_writer.h"
 #include "caustica/geodesic_sphere.h"
 #include "caustica/light_domain.h"
@@ -111,6 +112,28 @@ Baker::Baker(const SceneDesc& scene, const BakeOptions& options)
       caster_(buildCaster(scene.caster)),
       acc_(std::make_unique<Accumulators>()) {
   scene_ = std::make_unique<CasterScene>(caster_);
+  // Symmetry: detected ("auto") or taken from the scene (symmetry.h states the rules).
+  DetectedSymmetry sym;
+  if (scene.bake.symmetry == "sphere") {
+    sym.type = format::Symmetry::Sphere;
+  } else if (scene.bake.symmetry == "auto" || scene.bake.symmetry == "axial") {
+    sym = detectSymmetry(caster_);
+    if (scene.bake.symmetry == "axial" && sym.type == format::Symmetry::Sphere) sym.type = format::Symmetry::Axial;
+    if (scene.bake.symmetry == "axial" && sym.type != format::Symmetry::Axial)
+      throw InputError("bake.symmetry is 'axial' but the caster has no symmetry axis (rings of >= 16 vertices within 1e-4 r_b)");
+  }
+  // A symmetric caster's frame is centred on its symmetry centre (on the axis), so that the
+  // lookup's rotations about it are exact.
+  if (sym.type != format::Symmetry::None && !caster_.analytic_sphere) {
+    caster_.bound_centre = sym.centre;
+    float r2 = 0.0f;
+    for (const glm::uvec3& t : caster_.mesh.triangles)
+      for (int k = 0; k < 3; ++k) {
+        const glm::vec3 d = caster_.mesh.positions[t[k]] - sym.centre;
+        r2 = std::max(r2, glm::dot(d, d));
+      }
+    caster_.bound_radius = std::sqrt(r2);
+  }
   const float r_b = caster_.bound_radius;
   const glm::vec3 O = caster_.bound_centre;
 
@@ -146,6 +169,33 @@ Baker::Baker(const SceneDesc& scene, const BakeOptions& options)
   h.fresnel = scene.bake.fresnel ? 1u : 0u;
   h.scene_hash = sceneHash(caster_, scene, photons_);
 
+  // Accumulators (thread-local ones are made on first use).
+  const double flux = M_PI * double(r_b) * r_b / double(photons_);
+  if (h.volume_type == format::VolumeType::Grid) {
+    acc_->grid_total = std::make_unique<GridDeposit>(O, h.volume_radius, h.grid_resolution, flux);
+  } else {
+    acc_->shell_sphere = std::make_unique<GeodesicSphere>(h.shell_level);
+    acc_->shell_total = std::make_unique<ShellDeposit>(O, r_b, radii_, *acc_->shell_sphere, M_PI / double(photons_));
+  }
+
+  h.symmetry = sym.type;
+  if (sym.type == format::Symmetry::Sphere) {
+    // One sample serves every light direction: the lookup rotates onto it exactly.
+    lights_.push_back(format::LightSample{0, {0.0f, 0.0f, 1.0f}});
+  } else if (sym.type == format::Symmetry::Axial) {
+    // Polar angles in the half-plane of (axis, reference); the lookup rotates about the axis.
+    const glm::vec3 a = glm::normalize(sym.axis);
+    const glm::vec3 e = glm::normalize(std::fabs(a.x) < 0.9f ? glm::cross(a, glm::vec3(1, 0, 0)) : glm::cross(a, glm::vec3(0, 1, 0)));
+    axis_ = format::SymmetryAxis{{a.x, a.y, a.z}, {e.x, e.y, e.z}};
+    const std::uint32_t K = axialSampleCount(scene.bake.light_level);
+    for (std::uint32_t k = 0; k < K; ++k) {
+      const double theta = M_PI * double(k) / double(K - 1);
+      const glm::vec3 d = glm::normalize(float(std::cos(theta)) * a + float(std::sin(theta)) * e);
+      lights_.push_back(format::LightSample{k, {d.x, d.y, d.z}});
+    }
+  }
+  if (sym.type != format::Symmetry::None) return;
+
   // Light samples: the vertices of the geodesic triangles that touch the light domain (all of
   // them for the whole sphere), in geodesic order.
   const GeodesicSphere lights(scene.bake.light_level);
@@ -160,14 +210,6 @@ Baker::Baker(const SceneDesc& scene, const BakeOptions& options)
     lights_.push_back(format::LightSample{i, {d.x, d.y, d.z}});
   }
 
-  // Accumulators (thread-local ones are made on first use).
-  const double flux = M_PI * double(r_b) * r_b / double(photons_);
-  if (h.volume_type == format::VolumeType::Grid) {
-    acc_->grid_total = std::make_unique<GridDeposit>(O, h.volume_radius, h.grid_resolution, flux);
-  } else {
-    acc_->shell_sphere = std::make_unique<GeodesicSphere>(h.shell_level);
-    acc_->shell_total = std::make_unique<ShellDeposit>(O, r_b, radii_, *acc_->shell_sphere, M_PI / double(photons_));
-  }
 }
 
 Baker::~Baker() = default;
@@ -247,7 +289,11 @@ BakeSummary Baker::bakeToFile(const std::string& path, BakeObserver* observer, c
           reusable[i] = reuse->payload(k);
   }
   format::AssetWriter writer;
-  if (format::Status s = writer.open(path, header_, lights_, radii_, desc_.bake.domain); !s.ok()) throw InputError(s.message);
+  if (format::Status s = writer.open(path, header_, lights_, radii_,
+                                     header_.symmetry == format::Symmetry::None ? desc_.bake.domain : format::LightDomain{},
+                                     axis_);
+      !s.ok())
+    throw InputError(s.message);
   BakeSummary summary;
   summary.samples = std::uint32_t(lights_.size());
   summary.photons_per_sample = photons_;

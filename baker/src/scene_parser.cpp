@@ -216,7 +216,8 @@ BakeDesc parseBake(const Node& n) {
   if (n.has("seed")) b.seed = n.at("seed").count(0, ~0ull);
   if (n.has("symmetry")) {
     b.symmetry = n.at("symmetry").string();
-    if (b.symmetry != "auto" && b.symmetry != "none") n.at("symmetry").error("must be 'auto' or 'none'");
+    if (b.symmetry != "auto" && b.symmetry != "none" && b.symmetry != "sphere" && b.symmetry != "axial")
+      n.at("symmetry").error("must be 'auto', 'sphere', 'axial' or 'none'");
   }
   return b;
 }

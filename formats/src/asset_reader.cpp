@@ -92,6 +92,7 @@ Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out) {
   const TocEntry* ldir = nullptr;
   const TocEntry* radi = nullptr;
   const TocEntry* domn = nullptr;
+  const TocEntry* axis = nullptr;
   for (std::uint32_t i = 0; i < toc_count; ++i) {
     toc[i] = decodeTocEntry(data + toc_offset + std::uint64_t(i) * kTocEntryBytes);
     const TocEntry& e = toc[i];
@@ -100,7 +101,7 @@ Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out) {
     if (crc32(data + e.offset, e.size) != e.crc)
       return fail(ErrorCode::Corrupted, "corrupted: checksum mismatch in section " + std::to_string(i));
     const TocEntry** slot = e.tag == kTagHeader ? &head : e.tag == kTagLights ? &ldir
-                          : e.tag == kTagRadii  ? &radi : e.tag == kTagDomain ? &domn : nullptr;
+                          : e.tag == kTagRadii  ? &radi : e.tag == kTagDomain ? &domn : e.tag == kTagAxis ? &axis : nullptr;
     if (slot != nullptr) {
       if (*slot != nullptr) return fail(ErrorCode::Corrupted, "corrupted: duplicate section");
       *slot = &e;
@@ -165,7 +166,24 @@ Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out) {
       return fail(ErrorCode::Corrupted, "corrupted: light domain");
   }
 
-  // 6. One payload per light sample, of exactly the expected size.
+  // 6. Symmetry: an axial asset names its axis and reference direction.
+  if (h.symmetry != Symmetry::None && h.symmetry != Symmetry::Sphere && h.symmetry != Symmetry::Axial)
+    return fail(ErrorCode::Corrupted, "corrupted: unknown symmetry");
+  if ((h.symmetry == Symmetry::Axial) != (axis != nullptr) || (axis != nullptr && axis->size != 24))
+    return fail(ErrorCode::Corrupted, "corrupted: symmetry axis missing or misplaced");
+  if (axis != nullptr) {
+    const std::uint8_t* d = data + axis->offset;
+    out.axis_.axis = {loadF32(d), loadF32(d + 4), loadF32(d + 8)};
+    out.axis_.reference = {loadF32(d + 12), loadF32(d + 16), loadF32(d + 20)};
+    const auto& a = out.axis_.axis;
+    const auto& r = out.axis_.reference;
+    if (!(std::fabs(a[0] * a[0] + a[1] * a[1] + a[2] * a[2] - 1.0f) < 1e-3f) ||
+        !(std::fabs(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] - 1.0f) < 1e-3f) ||
+        !(std::fabs(a[0] * r[0] + a[1] * r[1] + a[2] * r[2]) < 1e-3f))
+      return fail(ErrorCode::Corrupted, "corrupted: symmetry axis");
+  }
+
+  // 7. One payload per light sample, of exactly the expected size.
   out.cells_per_sample_ = cellsPerSample(h);
   out.payloads_.assign(n_lights, nullptr);
   for (const TocEntry& e : toc) {

@@ -41,7 +41,8 @@ Status AssetWriter::writeSection(std::uint32_t tag, std::uint32_t index, const v
 
 Status AssetWriter::open(const std::string& path, const AssetHeader& header,
                          const std::vector<LightSample>& lights,
-                         const std::vector<float>& shell_radii, const LightDomain& domain) {
+                         const std::vector<float>& shell_radii, const LightDomain& domain,
+                         const SymmetryAxis& axis) {
   abandon();
   if (lights.empty()) return Status{ErrorCode::InvalidArgument, "an asset needs at least one light sample"};
   if ((header.volume_type == VolumeType::Shells) != !shell_radii.empty() ||
@@ -89,6 +90,10 @@ Status AssetWriter::open(const std::string& path, const AssetHeader& header,
     for (const auto& d : domain.directions)
       for (float f : d) put(&f);
     if (Status s = writeSection(kTagDomain, 0, bytes.data(), bytes.size()); !s.ok()) return s;
+  }
+  if (header.symmetry == Symmetry::Axial) {
+    float v[6] = {axis.axis[0], axis.axis[1], axis.axis[2], axis.reference[0], axis.reference[1], axis.reference[2]};
+    if (Status s = writeSection(kTagAxis, 0, v, sizeof v); !s.ok()) return s;
   }
   return Status::success();
 }

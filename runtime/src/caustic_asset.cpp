@@ -6,6 +6,7 @@
 
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
+#include <glm/gtc/matrix_access.hpp>
 
 #include "caustica/light_domain.h"
 #include "caustica/octahedral.h"
@@ -19,7 +20,12 @@ namespace {
 glm::mat3 rotationBetween(const glm::vec3& a, const glm::vec3& b) {
   const glm::vec3 axis = glm::cross(a, b);
   const float s = glm::length(axis), c = glm::dot(a, b);
-  if (s < 1e-7f) return glm::mat3(1.0f);  // theta ~ 0 (antipodes never share a triangle)
+  if (s < 1e-7f) {
+    if (c > 0.0f) return glm::mat3(1.0f);  // theta ~ 0
+    // Antipodes (a symmetric caster's one sample): half a turn about any perpendicular axis.
+    const glm::vec3 k = glm::normalize(glm::cross(a, std::fabs(a.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0)));
+    return 2.0f * glm::outerProduct(k, k) - glm::mat3(1.0f);
+  }
   const glm::vec3 k = axis / s;
   const glm::mat3 K(0, k.z, -k.y, -k.z, 0, k.x, k.y, -k.x, 0);  // column-major [k]x
   return glm::mat3(1.0f) + s * K + (1.0f - c) * (K * K);
@@ -28,6 +34,19 @@ glm::mat3 rotationBetween(const glm::vec3& a, const glm::vec3& b) {
 float luminance(const float rgb[3]) { return (rgb[0] + rgb[1] + rgb[2]) * (1.0f / 3.0f); }
 
 }  // namespace
+
+struct Pick {
+  std::uint32_t sample = 0;
+  float weight = 0.0f;        // normalised: the picks' weights sum to 1
+  glm::mat3 rotation{1.0f};   // object frame -> the sample's frame
+};
+
+// The rotation about unit `axis` taking u onto v (both perpendicular to it), angle pi included.
+glm::mat3 rotationAbout(const glm::vec3& axis, const glm::vec3& u, const glm::vec3& v) {
+  const float c = glm::dot(u, v), s = glm::dot(glm::cross(u, v), axis);
+  const glm::mat3 K(0, axis.z, -axis.y, -axis.z, 0, axis.x, axis.y, -axis.x, 0);
+  return glm::mat3(1.0f) + s * K + (1.0f - c) * (K * K);
+}
 
 struct CausticAsset::Impl {
   format::AssetFile file;
@@ -39,6 +58,74 @@ struct CausticAsset::Impl {
   glm::vec3 lo{0.0f};     // grid corner
   int n = 0;              // grid resolution
   std::size_t shell_vertices = 0;
+
+  // Geodesic samples: the triangle holding L, barycentric weights (paper 003 §5.2).
+  int pickGeodesic(const glm::vec3& L, LookupMethod method, Pick* picks) const {
+    const GeodesicSphere::Location loc = lights->locate(L);
+    int count = 0;
+    float total = 0.0f;
+    glm::vec3 dirs[3];
+    for (int k = 0; k < 3; ++k) {
+      const std::int32_t s = sample_of_vertex[loc.vertex[k]];
+      if (s < 0 || loc.weight[k] <= 0.0f) continue;  // zero weights cost no fetch
+      const auto& d = file.view().lights()[std::size_t(s)].direction;
+      dirs[count] = glm::vec3(d[0], d[1], d[2]);
+      picks[count++] = Pick{std::uint32_t(s), loc.weight[k], glm::mat3(1.0f)};
+      total += loc.weight[k];
+    }
+    if (count == 0) return 0;
+    if (method == LookupMethod::Nearest) {
+      int best = 0;
+      for (int k = 1; k < count; ++k)
+        if (glm::dot(L, dirs[k]) > glm::dot(L, dirs[best])) best = k;
+      picks[0] = picks[best];
+      dirs[0] = dirs[best];
+      picks[0].weight = total = 1.0f;
+      count = 1;
+    }
+    for (int k = 0; k < count; ++k) {
+      picks[k].weight /= total;
+      if (method == LookupMethod::Rotated) picks[k].rotation = rotationBetween(L, dirs[k]);
+    }
+    return count;
+  }
+
+  // A spherical caster: its one sample, rotated onto exactly (every method: symmetry is exact).
+  int pickSphere(const glm::vec3& L, Pick* picks) const {
+    const auto& d = file.view().lights()[0].direction;
+    picks[0] = Pick{0, 1.0f, rotationBetween(L, glm::vec3(d[0], d[1], d[2]))};
+    return 1;
+  }
+
+  // An axially symmetric caster: rotate L about the axis into the samples' half-plane (exact),
+  // then blend the two polar samples around its polar angle like the geodesic triangle's three.
+  int pickAxial(const glm::vec3& L, LookupMethod method, Pick* picks) const {
+    const format::SymmetryAxis& sa = file.view().symmetryAxis();
+    const glm::vec3 a(sa.axis[0], sa.axis[1], sa.axis[2]), e(sa.reference[0], sa.reference[1], sa.reference[2]);
+    const float c = std::clamp(glm::dot(L, a), -1.0f, 1.0f);
+    const glm::vec3 perp = L - c * a;
+    const float lp = glm::length(perp);
+    const glm::mat3 about = lp > 1e-6f ? rotationAbout(a, perp / lp, e) : glm::mat3(1.0f);
+    const glm::vec3 Lh = about * L;
+    const std::size_t K = file.view().sampleCount();
+    const float t = std::acos(c) / float(M_PI) * float(K - 1);
+    const std::size_t k0 = std::min<std::size_t>(std::size_t(t), K - 2);
+    const float w1 = std::clamp(t - float(k0), 0.0f, 1.0f);
+    int count = 0;
+    for (std::size_t k : {k0, k0 + 1}) {
+      const float w = k == k0 ? 1.0f - w1 : w1;
+      if (w <= 0.0f) continue;
+      const auto& d = file.view().lights()[k].direction;
+      const glm::mat3 align = method == LookupMethod::Rotated ? rotationBetween(Lh, glm::vec3(d[0], d[1], d[2])) : glm::mat3(1.0f);
+      picks[count++] = Pick{std::uint32_t(k), w, align * about};
+    }
+    if (method == LookupMethod::Nearest && count == 2) {
+      if (picks[1].weight > picks[0].weight) picks[0] = picks[1];
+      picks[0].weight = 1.0f;
+      count = 1;
+    }
+    return count;
+  }
 
   Status init() {
     const format::AssetView& v = file.view();
@@ -197,37 +284,21 @@ CausticFrame CausticAsset::prepare(const glm::vec3& light_dir_world, const glm::
     frame.clamped = true;
   }
 
-  // 2. The geodesic triangle holding L and its barycentric weights (paper 003 step B).
-  const GeodesicSphere::Location loc = I.lights->locate(L);
-  struct Pick {
-    std::uint32_t sample;
-    float weight;
-    glm::vec3 dir;
-  } picks[3];
+  // 2. The samples to blend, their weights, and the rotation that maps the current light's
+  //    configuration onto each sample's (paper 003 steps B-E).
+  Pick picks[3];
   int count = 0;
-  float total = 0.0f;
-  for (int k = 0; k < 3; ++k) {
-    const std::int32_t s = I.sample_of_vertex[loc.vertex[k]];
-    if (s < 0 || loc.weight[k] <= 0.0f) continue;
-    const auto& d = view().lights()[std::size_t(s)].direction;
-    picks[count++] = Pick{std::uint32_t(s), loc.weight[k], glm::vec3(d[0], d[1], d[2])};
-    total += loc.weight[k];
+  switch (view().header().symmetry) {
+    case format::Symmetry::Sphere: count = I.pickSphere(L, picks); break;
+    case format::Symmetry::Axial: count = I.pickAxial(L, options.method, picks); break;
+    default: count = I.pickGeodesic(L, options.method, picks); break;
   }
   if (count == 0) return frame;
-  if (options.method == LookupMethod::Nearest) {
-    int best = 0;
-    for (int k = 1; k < count; ++k)
-      if (glm::dot(L, picks[k].dir) > glm::dot(L, picks[best].dir)) best = k;
-    picks[0] = picks[best];
-    picks[0].weight = total = 1.0f;
-    count = 1;
-  }
 
-  // 3. Per sample: the rotation taking L onto L_m about L x L_m (steps C-E; identity for the
-  //    blend and nearest baselines), composed with world-to-object into one affine map.
+  // 3. Per sample, compose the rotation with world-to-object into one affine map.
   const glm::vec3 O = I.centre;
   for (int k = 0; k < count; ++k) {
-    const glm::mat3 rot = options.method == LookupMethod::Rotated ? rotationBetween(L, picks[k].dir) : glm::mat3(1.0f);
+    const glm::mat3& rot = picks[k].rotation;
     const glm::mat3 sampleFromWorld = rot * Rt / scale;
     // rel = p' - O = rot (p_object - O), p_object = Rt (p - t) / s.
     glm::mat3 M = sampleFromWorld;
@@ -238,7 +309,7 @@ CausticFrame CausticAsset::prepare(const glm::vec3& light_dir_world, const glm::
       b = (b + O - I.lo) / I.cell - 0.5f;
     }
     frame.sample[k] = picks[k].sample;
-    frame.weight[k] = picks[k].weight / total;
+    frame.weight[k] = picks[k].weight;
     frame.point[k] = M;
     frame.offset[k] = b;
     frame.normal[k] = rot * Rt;

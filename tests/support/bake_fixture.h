@@ -26,6 +26,7 @@ inline SceneDesc glassSphereScene(float ior = 1.5f, std::uint32_t resolution = 9
   s.bake.volume.radius = radius;
   s.bake.fresnel = false;
   s.bake.photons = 1000000;
+  s.bake.symmetry = "none";  // twelve real samples: the tests measure the interpolation between them
   return s;
 }
 

@@ -56,6 +56,7 @@ class Baker {
   [[nodiscard]] const format::AssetHeader& header() const noexcept { return header_; }
   [[nodiscard]] const std::vector<format::LightSample>& lights() const noexcept { return lights_; }
   [[nodiscard]] const std::vector<float>& shellRadii() const noexcept { return radii_; }
+  [[nodiscard]] const format::SymmetryAxis& symmetryAxis() const noexcept { return axis_; }
   [[nodiscard]] const CasterGeometry& caster() const noexcept { return caster_; }
   [[nodiscard]] const CasterScene& scene() const noexcept { return *scene_; }
   [[nodiscard]] const PathSettings& pathSettings() const noexcept { return path_; }
@@ -94,6 +95,7 @@ class Baker {
   format::AssetHeader header_;
   std::vector<format::LightSample> lights_;
   std::vector<float> radii_;
+  format::SymmetryAxis axis_;
   std::unique_ptr<Accumulators> acc_;
   std::atomic<bool> cancelled_{false};
 };

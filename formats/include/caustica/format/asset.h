@@ -17,7 +17,10 @@ enum class MaterialType : std::uint32_t { Dielectric = 1, Metal = 2 };
 enum class VolumeType : std::uint32_t { Grid = 1, Shells = 2 };
 // Payload encodings. v1 has one: per cell or vertex, RGB float32 then an octahedral direction.
 enum class Encoding : std::uint32_t { Float32RgbOct16 = 1 };
-enum class Symmetry : std::uint32_t { None = 0 };
+// Caster symmetry (scene key bake.symmetry). Sphere: one light sample serves every direction.
+// Axial: samples at polar angles theta_k = pi k / (K - 1) in the half-plane spanned by the axis
+// and a reference direction (section AXIS); the lookup rotates about the axis exactly.
+enum class Symmetry : std::uint32_t { None = 0, Sphere = 1, Axial = 2 };
 
 // Section tags (four ASCII characters, little-endian).
 inline constexpr std::uint32_t fourcc(const char (&s)[5]) {
@@ -29,6 +32,13 @@ inline constexpr std::uint32_t kTagLights = fourcc("LDIR");
 inline constexpr std::uint32_t kTagRadii = fourcc("RADI");
 inline constexpr std::uint32_t kTagSample = fourcc("SMPL");
 inline constexpr std::uint32_t kTagDomain = fourcc("DOMN");
+inline constexpr std::uint32_t kTagAxis = fourcc("AXIS");
+
+struct SymmetryAxis {
+  std::array<float, 3> axis{0, 0, 1};       // unit
+  std::array<float, 3> reference{1, 0, 0};  // unit, perpendicular to the axis: theta is measured
+                                            // from the axis towards it (samples' half-plane)
+};
 
 // The set of light directions an asset was baked for (scene key bake.lights.domain). Lookups
 // outside it clamp to its edge. A hemisphere is a cone of 90 degrees.

@@ -18,6 +18,7 @@ class AssetView {
   [[nodiscard]] const std::vector<LightSample>& lights() const noexcept { return lights_; }
   [[nodiscard]] const std::vector<float>& shellRadii() const noexcept { return radii_; }
   [[nodiscard]] const LightDomain& domain() const noexcept { return domain_; }
+  [[nodiscard]] const SymmetryAxis& symmetryAxis() const noexcept { return axis_; }
   [[nodiscard]] std::size_t sampleCount() const noexcept { return lights_.size(); }
   // The payload of light sample i: cellsPerSample(header()) cells.
   [[nodiscard]] const Cell* payload(std::size_t i) const noexcept { return payloads_[i]; }
@@ -30,6 +31,7 @@ class AssetView {
   std::vector<LightSample> lights_;
   std::vector<float> radii_;
   LightDomain domain_;
+  SymmetryAxis axis_;
   std::vector<const Cell*> payloads_;
   std::uint64_t cells_per_sample_ = 0;
   std::size_t total_bytes_ = 0;

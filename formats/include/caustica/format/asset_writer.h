@@ -21,7 +21,8 @@ class AssetWriter {
 
   [[nodiscard]] Status open(const std::string& path, const AssetHeader& header,
                             const std::vector<LightSample>& lights,
-                            const std::vector<float>& shell_radii, const LightDomain& domain = {});
+                            const std::vector<float>& shell_radii, const LightDomain& domain = {},
+                            const SymmetryAxis& axis = {});
   [[nodiscard]] Status writeSample(std::uint32_t index, const Cell* cells, std::uint64_t count);
   [[nodiscard]] Status finish();
   [[nodiscard]] std::uint64_t bytesWritten() const noexcept { return offset_; }
