@@ -46,7 +46,7 @@ glm::vec3 trilinear(const format::Cell* cells, int n, const glm::vec3& v, glm::v
     const int x = std::min(x0 + dx, n - 1), y = std::min(y0 + dy, n - 1), z = std::min(z0 + dz, n - 1);
     const format::Cell& c = cells[(std::size_t(z) * n + y) * n + x];
     rgb += w * glm::vec3(c.rgb[0], c.rgb[1], c.rgb[2]);
-    dir += w * decodeOctahedral(c.dir[0], c.dir[1]);
+    dir += w * decodeOctahedralFast(c.dir[0], c.dir[1]);  // the same decoder as the runtime
   }
   return rgb;
 }
@@ -101,27 +101,38 @@ Run addBenchLookup(CLI::App& app) {
     std::vector<glm::vec3> v(o->points);
     for (std::size_t i = 0; i < o->points; ++i) v[i] = glm::clamp((p[i] - O + R) / (2.0f * R) * float(gn) - 0.5f, 0.0f, float(gn - 1));
     float guard = 0.0f;  // keeps the loops from being optimised away
-    const double dense = medianRate(o->repeats, o->points, [&] {
+    auto dense_run = [&] {
       for (std::size_t i = 0; i < o->points; ++i) {
         glm::vec3 dir;
         const glm::vec3 rgb = trilinear(grid, gn, v[i], dir);
         guard += rgb.x + dir.y;
       }
-    });
-
-    const std::vector<float> l = parseNumbers(o->light, 3, "--light");
-    auto rate = [&](LookupMethod m) {
-      LookupOptions opt;
-      opt.method = m;
-      opt.normal = o->normal == "cosine" ? NormalMode::Cosine : NormalMode::Direction;
-      const CausticFrame frame = asset.prepare(glm::vec3(l[0], l[1], l[2]), glm::mat4(1.0f), opt);
-      return medianRate(o->repeats, o->points, [&] {
-        asset.lookupBatch(frame, p.data(), n.data(), out.data(), o->points);
-        guard += out[o->points / 2].x;
-      });
     };
-    const double rotated = rate(LookupMethod::Rotated), blend = rate(LookupMethod::Blend),
-                 nearest = rate(LookupMethod::Nearest);
+    const std::vector<float> l = parseNumbers(o->light, 3, "--light");
+    CausticFrame frames[3];
+    const LookupMethod methods[3] = {LookupMethod::Rotated, LookupMethod::Blend, LookupMethod::Nearest};
+    for (int m = 0; m < 3; ++m) {
+      LookupOptions opt;
+      opt.method = methods[m];
+      opt.normal = o->normal == "cosine" ? NormalMode::Cosine : NormalMode::Direction;
+      frames[m] = asset.prepare(glm::vec3(l[0], l[1], l[2]), glm::mat4(1.0f), opt);
+    }
+    // Rounds interleave the four measurements, so that a shared machine's drift hits them alike;
+    // each figure is the median over the rounds.
+    std::vector<double> rates[4];
+    for (int r = 0; r < o->repeats; ++r) {
+      rates[0].push_back(medianRate(1, o->points, dense_run));
+      for (int m = 0; m < 3; ++m)
+        rates[m + 1].push_back(medianRate(1, o->points, [&] {
+          asset.lookupBatch(frames[m], p.data(), n.data(), out.data(), o->points);
+          guard += out[o->points / 2].x;
+        }));
+    }
+    auto median = [](std::vector<double> x) {
+      std::sort(x.begin(), x.end());
+      return x[x.size() / 2];
+    };
+    const double dense = median(rates[0]), rotated = median(rates[1]), blend = median(rates[2]), nearest = median(rates[3]);
 
     nlohmann::ordered_json j;
     j["asset"] = o->asset;

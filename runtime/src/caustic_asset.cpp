@@ -165,18 +165,24 @@ struct CausticAsset::Impl {
     const glm::vec3 rel = lo + (v + 0.5f) * cell - centre;
     if (o.normal == NormalMode::Cosine && !(glm::dot(n_s, rel) < 0.0f)) return glm::vec3(0.0f);  // faces away: no fetch
     const format::Cell* cells = file.view().payload(s);
+    // The two cells per axis (clamped at the border) and their linear weights.
     const glm::vec3 f0 = glm::floor(v);
     const glm::vec3 f = v - f0;
-    const int x0 = int(f0.x), y0 = int(f0.y), z0 = int(f0.z);
+    std::size_t xs[2], ys[2], zs[2];
+    for (int k = 0; k < 2; ++k) {
+      xs[k] = std::size_t(std::clamp(int(f0.x) + k, 0, n - 1));
+      ys[k] = std::size_t(std::clamp(int(f0.y) + k, 0, n - 1)) * std::size_t(n);
+      zs[k] = std::size_t(std::clamp(int(f0.z) + k, 0, n - 1)) * std::size_t(n) * std::size_t(n);
+    }
+    const float wx[2] = {1 - f.x, f.x}, wy[2] = {1 - f.y, f.y}, wz[2] = {1 - f.z, f.z};
     glm::vec3 rgb(0.0f), dir(0.0f);
     for (int k = 0; k < 8; ++k) {
-      const int dx = k & 1, dy = (k >> 1) & 1, dz = (k >> 2) & 1;
       // Straight-line code: on random points a data-dependent branch mispredicts half the time.
-      const float w = (dx ? f.x : 1 - f.x) * (dy ? f.y : 1 - f.y) * (dz ? f.z : 1 - f.z);
-      const int x = std::clamp(x0 + dx, 0, n - 1), y = std::clamp(y0 + dy, 0, n - 1), z = std::clamp(z0 + dz, 0, n - 1);
-      const format::Cell& c = cells[(std::size_t(z) * n + y) * n + x];
+      const int dx = k & 1, dy = (k >> 1) & 1, dz = (k >> 2) & 1;
+      const float w = wx[dx] * wy[dy] * wz[dz];
+      const format::Cell& c = cells[zs[dz] + ys[dy] + xs[dx]];
       rgb += w * glm::vec3(c.rgb[0], c.rgb[1], c.rgb[2]);
-      dir += (w * luminance(c.rgb)) * decodeOctahedralFast(c.dir[0], c.dir[1]);
+      dir += (w * luminance(c.rgb)) * decodeOctahedralUnnormalized(c.dir[0], c.dir[1]);
     }
     return rgb * normalFactor(rel, n_s, dir, o);
   }
@@ -216,7 +222,7 @@ struct CausticAsset::Impl {
         const float w = loc.weight[k] * (side ? t : 1.0f - t);
         const format::Cell& c = cells[(side ? i1 : i) * shell_vertices + loc.vertex[k]];
         rgb += w * glm::vec3(c.rgb[0], c.rgb[1], c.rgb[2]);
-        dir += (w * luminance(c.rgb)) * decodeOctahedralFast(c.dir[0], c.dir[1]);
+        dir += (w * luminance(c.rgb)) * decodeOctahedralUnnormalized(c.dir[0], c.dir[1]);
       }
     }
     return rgb * normalFactor(rel, n_s, dir, o);

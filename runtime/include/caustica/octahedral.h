@@ -41,7 +41,19 @@ namespace caustica {
   return glm::normalize(d);
 }
 
-// The same decoding without branches (for the lookup's inner loop on random data).
+// The decoded direction before normalisation (length in [1/sqrt(3), 1]). The lookup blends these
+// and normalises the sum once: where the blended directions agree (inside a caustic) the sum
+// points the same way whatever the lengths, and where they differ by an angle a the result moves
+// by O(a * 0.1 a), far below what the receiver's cosine can see.
+[[nodiscard]] inline glm::vec3 decodeOctahedralUnnormalized(std::uint16_t ex, std::uint16_t ey) noexcept {
+  const float x = float(ex) * (2.0f / 65535.0f) - 1.0f;
+  const float y = float(ey) * (2.0f / 65535.0f) - 1.0f;
+  const float z = 1.0f - std::fabs(x) - std::fabs(y);
+  const float t = std::fmax(-z, 0.0f);
+  return glm::vec3(x - std::copysign(t, x), y - std::copysign(t, y), z);
+}
+
+// The same decoding without branches (for inner loops on random data).
 [[nodiscard]] inline glm::vec3 decodeOctahedralFast(std::uint16_t ex, std::uint16_t ey) noexcept {
   const float x = float(ex) * (2.0f / 65535.0f) - 1.0f;
   const float y = float(ey) * (2.0f / 65535.0f) - 1.0f;
