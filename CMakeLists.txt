@@ -36,6 +36,12 @@ find_package(spdlog REQUIRED)
 find_package(assimp REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(OpenImageIO CONFIG REQUIRED)   # needs openimageio-tools: its targets name /usr/bin/iconvert
+# OpenVDB (Debian 12): its FindOpenVDB.cmake wants TBB and OpenEXR found by their CONFIG files
+# first, and Boost iostreams installed (libboost-iostreams-dev, which the package does not pull).
+find_package(OpenEXR CONFIG REQUIRED)
+list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
+find_package(OpenVDB REQUIRED)
 
 enable_testing()
 

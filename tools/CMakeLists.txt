@@ -1,4 +1,4 @@
-find_package(OpenImageIO CONFIG REQUIRED)
+
 
 add_executable(caustica
   main.cpp
@@ -13,7 +13,8 @@ add_executable(caustica
   cmd_view.cpp
   cmd_live.cpp
   cmd_curvature.cpp
+  cmd_export.cpp
   cmd_bench_trace.cpp
   cmd_bench_lookup.cpp)
 target_link_libraries(caustica PRIVATE caustica_live caustica_baker caustica_runtime caustica_formats
-  CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json TBB::tbb OpenImageIO::OpenImageIO)
+  CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json TBB::tbb OpenImageIO::OpenImageIO OpenVDB::openvdb)

@@ -18,6 +18,7 @@ Run addCompare(CLI::App& app);
 Run addView(CLI::App& app);
 Run addLive(CLI::App& app);
 Run addCurvature(CLI::App& app);
+Run addExport(CLI::App& app);
 Run addBenchLive(CLI::App& bench);
 Run addBenchTrace(CLI::App& bench);
 Run addBenchLookup(CLI::App& bench);

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   add(&app, "view", "what a player sees: caster, checkered floor, shadow and the looked-up caustic", caustica::cli::addView);
   add(&app, "live", "the caustic from the ray characteristic equation, this frame (CPU or Vulkan)", caustica::cli::addLive);
   add(&app, "curvature", "mean and Gaussian curvature per vertex from normal rays", caustica::cli::addCurvature);
+  add(&app, "export", "write an asset's light samples as OpenVDB grids (and EXR slices)", caustica::cli::addExport);
   CLI::App* bench = app.add_subcommand("bench", "benchmarks (one JSON line each)");
   bench->require_subcommand(1);
   add(bench, "trace", "tracing and deposition throughput against Embree's raw rays/s", caustica::cli::addBenchTrace);

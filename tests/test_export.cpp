@@ -1,0 +1,65 @@
+// caustica export: the .vdb read back with OpenVDB holds every sample's grids, values and metadata.
+#include <gtest/gtest.h>
+#include <openvdb/openvdb.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "caustica/format/asset_reader.h"
+
+namespace {
+
+TEST(Export, VdbReadsBackWithOpenVdb) {
+  const std::string dir = "/tmp/caustica_export_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  const std::string scene = dir + "/s.json", asset = dir + "/a.caustic", vdb = dir + "/a.vdb";
+  {
+    FILE* f = std::fopen(scene.c_str(), "w");
+    std::fputs(R"({"caster": {"shape": {"type": "sphere", "radius": 1}}, "bake": {"lights": {"level": 0},
+      "photons": 20000, "symmetry": "none", "volume": {"type": "grid", "resolution": 12}}})", f);
+    std::fclose(f);
+  }
+  const std::string cli = CAUSTICA_CLI;
+  ASSERT_EQ(std::system((cli + " bake " + scene + " -o " + asset + " --quiet > /dev/null").c_str()), 0);
+  ASSERT_EQ(std::system((cli + " export " + asset + " -o " + vdb + " --slices " + dir + "/slices").c_str()), 0);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/slices/sample_11_yz.exr"));
+
+  caustica::format::AssetFile file;
+  ASSERT_TRUE(caustica::format::AssetFile::open(asset, file).ok());
+  const auto& v = file.view();
+  openvdb::initialize();
+  openvdb::io::File in(vdb);
+  in.open();
+  openvdb::GridPtrVecPtr grids = in.getGrids();
+  in.close();
+  ASSERT_EQ(grids->size(), 2 * v.sampleCount());
+  const int n = int(v.header().grid_resolution);
+  for (std::size_t s = 0; s < v.sampleCount(); ++s) {
+    auto g = openvdb::gridPtrCast<openvdb::Vec3SGrid>(openvdb::findGridByName(*grids, "caustic_" + std::to_string(s)));
+    auto d = openvdb::gridPtrCast<openvdb::Vec3SGrid>(openvdb::findGridByName(*grids, "direction_" + std::to_string(s)));
+    ASSERT_TRUE(g && d) << "sample " << s;
+    const openvdb::Vec3s L = g->metaValue<openvdb::Vec3s>("light_direction");
+    EXPECT_EQ(L, openvdb::Vec3s(v.lights()[s].direction[0], v.lights()[s].direction[1], v.lights()[s].direction[2]));
+    EXPECT_EQ(g->metaValue<openvdb::Int32>("geodesic_index"), std::int32_t(v.lights()[s].geodesic_index));
+    EXPECT_FLOAT_EQ(g->metaValue<float>("caster_radius"), v.header().bounding_radius);
+    // Every cell's value, at the voxel whose centre is the cell's centre in world space.
+    const auto acc = g->getConstAccessor();
+    int lit = 0;
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          const auto& c = v.payload(s)[(std::size_t(k) * n + j) * n + i];
+          const openvdb::Vec3s got = acc.getValue(openvdb::Coord(i, j, k));
+          ASSERT_EQ(got, openvdb::Vec3s(c.rgb[0], c.rgb[1], c.rgb[2]));
+          lit += c.rgb[0] > 0;
+        }
+    EXPECT_GT(lit, 10);
+    const float h = 2.0f * v.header().volume_radius / float(n);
+    const openvdb::Vec3d w = g->transform().indexToWorld(openvdb::Coord(0, 0, 0));
+    EXPECT_NEAR(w.x(), v.header().centre[0] - v.header().volume_radius + 0.5 * h, 1e-5);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
