@@ -33,6 +33,7 @@ Run addBake(CLI::App& app) {
     std::uint64_t photons = 0;
     bool quiet = false;
     std::string reuse;
+    bool no_roulette = false;
   };
   auto o = std::make_shared<Options>();
   app.add_option("scene", o->scene, "scene file (JSON)")->required();
@@ -41,10 +42,13 @@ Run addBake(CLI::App& app) {
   app.add_option("--photons", o->photons, "photons per light sample (overrides the scene)")
       ->check(CLI::Range(std::uint64_t(1), std::uint64_t(100000000000ull)));
   app.add_flag("--quiet", o->quiet, "no progress output");
+  app.add_flag("--no-roulette", o->no_roulette, "trace negligible paths to the end (to measure what roulette saves)");
   app.add_option("--reuse", o->reuse, "copy the light samples an earlier asset of the same scene already holds");
   return [o]() {
     const SceneDesc scene = loadScene(o->scene);
-    Baker baker(scene, BakeOptions{o->threads, o->photons});
+    BakeOptions options{o->threads, o->photons};
+    options.roulette = !o->no_roulette;
+    Baker baker(scene, options);
     std::signal(SIGINT, onInterrupt);
     std::signal(SIGTERM, onInterrupt);
     InterruptibleProgress progress(o->quiet);

@@ -76,7 +76,7 @@ void tracePhoton(const CasterScene& scene, const PathSettings& path, const Photo
 
 }  // namespace
 
-std::uint64_t sceneHash(const CasterGeometry& caster, const SceneDesc& scene, std::uint64_t photons) {
+std::uint64_t sceneHash(const CasterGeometry& caster, const SceneDesc& scene, std::uint64_t photons, float roulette) {
   Fnv1a h;
   h.value(caster.analytic_sphere);
   if (caster.analytic_sphere) {
@@ -94,6 +94,7 @@ std::uint64_t sceneHash(const CasterGeometry& caster, const SceneDesc& scene, st
   if (v.type == format::VolumeType::Grid) h.value(v.resolution);
   else h.value(v.shells), h.value(v.level);
   h.value(photons), h.value(scene.bake.seed), h.value(scene.bake.max_bounces), h.value(scene.bake.fresnel);
+  h.value(roulette);
   return h.digest();
 }
 
@@ -141,6 +142,7 @@ Baker::Baker(const SceneDesc& scene, const BakeOptions& options)
   path_.material = scene.caster.material;
   path_.fresnel = scene.bake.fresnel;
   path_.max_bounces = scene.bake.max_bounces;
+  if (!options.roulette) path_.roulette_threshold = 0.0f;
   path_.ray_offset = 1e-5f * (r_b + std::max({std::fabs(O.x), std::fabs(O.y), std::fabs(O.z)}));
 
   // Header: the caster's frame, material, light samples and volume.
@@ -167,7 +169,7 @@ Baker::Baker(const SceneDesc& scene, const BakeOptions& options)
   h.seed = scene.bake.seed;
   h.max_bounces = scene.bake.max_bounces;
   h.fresnel = scene.bake.fresnel ? 1u : 0u;
-  h.scene_hash = sceneHash(caster_, scene, photons_);
+  h.scene_hash = sceneHash(caster_, scene, photons_, path_.roulette_threshold);
 
   // Accumulators (thread-local ones are made on first use).
   const double flux = M_PI * double(r_b) * r_b / double(photons_);

@@ -35,6 +35,7 @@ class BakeCancelled : public std::exception {
 struct BakeOptions {
   int threads = 0;                 // 0: all cores
   std::uint64_t photons = 0;       // 0: the scene's count
+  bool roulette = true;            // Russian roulette on negligible throughput
 };
 
 struct BakeSummary {
@@ -101,7 +102,8 @@ class Baker {
 };
 
 // FNV-1a 64 over everything that affects one light sample's payload (caster, material, volume,
-// photons, seed, bounces, Fresnel); stored in the header for incremental bakes.
-[[nodiscard]] std::uint64_t sceneHash(const CasterGeometry& caster, const SceneDesc& scene, std::uint64_t photons);
+// photons, seed, bounces, Fresnel, roulette); stored in the header for incremental bakes.
+[[nodiscard]] std::uint64_t sceneHash(const CasterGeometry& caster, const SceneDesc& scene, std::uint64_t photons,
+                                      float roulette);
 
 }  // namespace caustica
