@@ -1,6 +1,8 @@
 // Asset format v1: round trip, and rejection of truncated, corrupted and foreign files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -9,6 +11,7 @@
 #include "caustica/format/asset_reader.h"
 #include "caustica/format/asset_writer.h"
 #include "caustica/format/byte_io.h"
+#include "caustica/format/cell_encoding.h"
 #include "support/bake_fixture.h"
 
 namespace caustica::format {
@@ -167,6 +170,56 @@ TEST(AssetWriter, RefusesNonFiniteValues) {
   EXPECT_FALSE(w.writeSample(0, cells.data(), cells.size()).ok());
   cells[3].rgb[1] = INFINITY;
   EXPECT_FALSE(w.writeSample(0, cells.data(), cells.size()).ok());
+}
+
+}  // namespace
+}  // namespace caustica::format
+
+namespace caustica::format {
+namespace {
+
+TEST(CellEncoding, HalfAndSharedExponentRoundTrip) {
+  // Exactly representable halves come back exactly; others within half an ulp (2^-11 relative).
+  for (float v : {0.0f, 1.0f, 0.5f, 2.0f, 1024.0f, 65504.0f, 6.1035156e-05f, 5.9604645e-08f}) EXPECT_EQ(halfToFloat(floatToHalf(v)), v);
+  for (float v = 1e-6f; v < 6e4f; v *= 1.37f)
+    EXPECT_NEAR(halfToFloat(floatToHalf(v)), v, std::max(v * 4.9e-4f, 3e-8f)) << v;
+  EXPECT_EQ(halfToFloat(floatToHalf(1e9f)), 65504.0f);  // clamped to the largest finite half
+  // Shared exponent: each channel within half a step of the largest channel's 9-bit mantissa.
+  for (float r : {0.0f, 0.3f, 7.0f, 1500.0f})
+    for (float g : {0.01f, 2.0f, 900.0f}) {
+      float out[3];
+      unpackRgb9e5(packRgb9e5(r, g, 0.5f), out);
+      const float step = std::ldexp(1.0f, int(std::floor(std::log2(std::max({r, g, 0.5f})))) + 1 - 9);
+      EXPECT_NEAR(out[0], r, 0.5f * step + 1e-7f);
+      EXPECT_NEAR(out[1], g, 0.5f * step + 1e-7f);
+      EXPECT_NEAR(out[2], 0.5f, 0.5f * step + 1e-7f);
+    }
+}
+
+TEST(CellEncoding, EveryEncodingRoundTripsThroughTheAsset) {
+  for (Encoding e : {Encoding::Float32RgbOct16, Encoding::HalfRgbOct16, Encoding::Rgb9e5Oct16}) {
+    AssetHeader h = smallShellHeader();
+    h.encoding = e;
+    const std::string path = testing::tempPath("enc.caustic");
+    AssetWriter w;
+    ASSERT_TRUE(w.open(path, h, {{0, {0, 0, 1}}}, {1.25f, 2.0f, 3.75f}).ok());
+    std::vector<Cell> cells(cellsPerSample(h));
+    for (std::size_t i = 0; i < cells.size(); ++i) cells[i] = Cell{{0.1f * float(i), 2.0f, 0.25f}, {std::uint16_t(i), 9}};
+    ASSERT_TRUE(w.writeSample(0, cells.data(), cells.size()).ok());
+    ASSERT_TRUE(w.finish().ok());
+    AssetFile f;
+    const Status s = AssetFile::open(path, f);
+    std::remove(path.c_str());
+    ASSERT_TRUE(s.ok()) << s.message;
+    EXPECT_EQ(f.view().totalBytes() > 0, true);
+    for (std::size_t i = 0; i < cells.size(); i += 7) {
+      const Cell c = f.view().cell(0, i);
+      const float tol = e == Encoding::Float32RgbOct16 ? 0.0f : e == Encoding::HalfRgbOct16 ? 5e-4f * 13.0f : 13.0f / 512.0f;
+      EXPECT_NEAR(c.rgb[0], cells[i].rgb[0], tol);
+      EXPECT_EQ(c.dir[0], cells[i].dir[0]);
+      EXPECT_EQ(c.dir[1], 9);
+    }
+  }
 }
 
 }  // namespace

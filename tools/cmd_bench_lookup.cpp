@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "caustica/baker/input_error.h"
+#include "caustica/format/cell_encoding.h"
 #include "caustica/octahedral.h"
 #include "caustica/runtime.h"
 #include "commands.h"
@@ -91,13 +92,10 @@ Run addBenchLookup(CLI::App& app) {
 
     // Baseline grid: the asset's own payload 0 for grids; for shells a dense grid of as many cells.
     int gn = int(h.grid_resolution);
-    std::vector<format::Cell> stand_in;
-    const format::Cell* grid = asset.view().payload(0);
-    if (h.volume_type != format::VolumeType::Grid) {
-      gn = std::max(2, int(std::cbrt(double(asset.view().cellsPerSample()))));
-      stand_in.assign(asset.view().payload(0), asset.view().payload(0) + std::size_t(gn) * gn * gn);
-      grid = stand_in.data();
-    }
+    if (h.volume_type != format::VolumeType::Grid) gn = std::max(2, int(std::cbrt(double(asset.view().cellsPerSample()))));
+    std::vector<format::Cell> stand_in(std::size_t(gn) * gn * gn);  // payload 0 decoded to floats
+    for (std::size_t i = 0; i < stand_in.size(); ++i) stand_in[i] = asset.view().cell(0, i);
+    const format::Cell* grid = stand_in.data();
     std::vector<glm::vec3> v(o->points);
     for (std::size_t i = 0; i < o->points; ++i) v[i] = glm::clamp((p[i] - O + R) / (2.0f * R) * float(gn) - 0.5f, 0.0f, float(gn - 1));
     float guard = 0.0f;  // keeps the loops from being optimised away
@@ -144,7 +142,7 @@ Run addBenchLookup(CLI::App& app) {
     j["blend_per_s"] = blend;
     j["nearest_per_s"] = nearest;
     j["rotated_vs_dense"] = rotated / dense;
-    j["bytes_per_sample"] = asset.view().cellsPerSample() * sizeof(format::Cell);
+    j["bytes_per_sample"] = asset.view().cellsPerSample() * format::cellBytes(h.encoding);
     j["guard"] = guard != 0.0f ? 1 : 0;
     std::printf("%s\n", j.dump().c_str());
     return 0;

@@ -31,7 +31,7 @@ void voxel(const CausticAsset& asset, const VoxelLayout& L, std::size_t s, int i
            glm::vec3& dir) {
   const format::AssetView& v = asset.view();
   if (v.header().volume_type == format::VolumeType::Grid) {
-    const format::Cell& c = v.payload(s)[(std::size_t(k) * L.n + j) * L.n + i];
+    const format::Cell c = v.cell(s, (std::size_t(k) * L.n + j) * L.n + i);
     rgb = glm::vec3(c.rgb[0], c.rgb[1], c.rgb[2]);
     dir = decodeOctahedral(c.dir[0], c.dir[1]);
     return;

@@ -7,6 +7,7 @@
 
 #include "caustica/baker/input_error.h"
 #include "caustica/format/asset_reader.h"
+#include "caustica/format/cell_encoding.h"
 #include "commands.h"
 
 namespace caustica::cli {
@@ -25,8 +26,10 @@ Run addInfo(CLI::App& app) {
     j["geodesic_level"] = h.geodesic_level;
     j["volume_type"] = h.volume_type == format::VolumeType::Grid ? "grid" : "shells";
     j["bytes"] = v.totalBytes();
-    j["bytes_per_sample"] = v.cellsPerSample() * sizeof(format::Cell);
-    j["encoding"] = "float32_rgb_oct16";
+    j["bytes_per_sample"] = v.cellsPerSample() * format::cellBytes(h.encoding);
+    j["encoding"] = h.encoding == format::Encoding::HalfRgbOct16   ? "half_rgb_oct16"
+                    : h.encoding == format::Encoding::Rgb9e5Oct16 ? "rgb9e5_oct16"
+                                                                   : "float32_rgb_oct16";
     j["centre"] = h.centre;
     j["bounding_radius"] = h.bounding_radius;
     j["metres_per_unit"] = h.metres_per_unit;

@@ -17,6 +17,7 @@
 #include "caustica/baker/shell_deposit.h"
 #include "caustica/baker/symmetry.h"
 #include "caustica/format/asset_writer.h"
+#include "caustica/format/cell_encoding.h"
 #include "caustica/geodesic_sphere.h"
 #include "caustica/light_domain.h"
 
@@ -90,7 +91,7 @@ std::uint64_t sceneHash(const CasterGeometry& caster, const SceneDesc& scene, st
   const MaterialDesc& m = scene.caster.material;
   h.value(m.type), h.value(m.ior), h.value(m.absorption), h.value(m.reflectance);
   const VolumeDesc& v = scene.bake.volume;
-  h.value(v.type), h.value(v.radius);
+  h.value(v.type), h.value(v.radius), h.value(v.encoding);
   if (v.type == format::VolumeType::Grid) h.value(v.resolution);
   else h.value(v.shells), h.value(v.level);
   h.value(photons), h.value(scene.bake.seed), h.value(scene.bake.max_bounces), h.value(scene.bake.fresnel);
@@ -158,6 +159,7 @@ Baker::Baker(const SceneDesc& scene, const BakeOptions& options)
   h.geodesic_level = scene.bake.light_level;
   h.volume_type = scene.bake.volume.type;
   h.volume_radius = scene.bake.volume.radius * r_b;
+  h.encoding = scene.bake.volume.encoding;
   if (h.volume_type == format::VolumeType::Grid) {
     h.grid_resolution = scene.bake.volume.resolution;
   } else {
@@ -273,10 +275,10 @@ BakeSummary Baker::bakeToFile(const std::string& path, BakeObserver* observer, c
   const auto start = std::chrono::steady_clock::now();
   // Samples of the old asset by geodesic index: the vertices of level k are the first vertices
   // of level k+1 (paper 003 §4.1), and a sample's photons depend only on its index.
-  std::vector<const format::Cell*> reusable(lights_.size(), nullptr);
+  std::vector<const std::uint8_t*> reusable(lights_.size(), nullptr);
   if (reuse != nullptr) {
     const format::AssetHeader& old = reuse->header();
-    if (old.scene_hash != header_.scene_hash || old.volume_type != header_.volume_type ||
+    if (old.scene_hash != header_.scene_hash || old.volume_type != header_.volume_type || old.encoding != header_.encoding ||
         cellsPerSample(old) != cellsPerSample(header_)) {
       char msg[200];
       std::snprintf(msg, sizeof msg,
@@ -288,7 +290,7 @@ BakeSummary Baker::bakeToFile(const std::string& path, BakeObserver* observer, c
     for (std::size_t k = 0; k < reuse->sampleCount(); ++k)
       for (std::size_t i = 0; i < lights_.size(); ++i)
         if (lights_[i].geodesic_index == reuse->lights()[k].geodesic_index && lights_[i].direction == reuse->lights()[k].direction)
-          reusable[i] = reuse->payload(k);
+          reusable[i] = reuse->payloadBytes(k);
   }
   format::AssetWriter writer;
   if (format::Status s = writer.open(path, header_, lights_, radii_,
@@ -303,7 +305,9 @@ BakeSummary Baker::bakeToFile(const std::string& path, BakeObserver* observer, c
   for (std::uint32_t i = 0; i < lights_.size(); ++i) {
     if (reusable[i] != nullptr) {
       ++summary.reused;
-      if (format::Status s = writer.writeSample(i, reusable[i], cellsPerSample(header_)); !s.ok()) throw InputError(s.message);
+      if (format::Status s = writer.writeEncodedSample(i, reusable[i], cellsPerSample(header_) * format::cellBytes(header_.encoding));
+          !s.ok())
+        throw InputError(s.message);
       continue;
     }
     bakeSample(i, cells, summary.stats, summary.cell_updates, observer);

@@ -141,16 +141,23 @@ VolumeDesc parseVolume(const Node& n) {
   if (!n.has("type")) n.error("needs a 'type' (grid or shells)");
   const std::string type = n.at("type").string();
   if (type == "grid") {
-    n.onlyKeys({"type", "resolution", "radius"});
+    n.onlyKeys({"type", "resolution", "radius", "encoding"});
     v.type = format::VolumeType::Grid;
     if (n.has("resolution")) v.resolution = std::uint32_t(n.at("resolution").count(1, 1024));
   } else if (type == "shells") {
-    n.onlyKeys({"type", "shells", "level", "radius"});
+    n.onlyKeys({"type", "shells", "level", "radius", "encoding"});
     v.type = format::VolumeType::Shells;
     if (n.has("shells")) v.shells = std::uint32_t(n.at("shells").count(1, 1024));
     if (n.has("level")) v.level = std::uint32_t(n.at("level").count(0, 8));
   } else {
     n.at("type").error("must be 'grid' or 'shells', not '" + type + "'");
+  }
+  if (n.has("encoding")) {
+    const std::string e = n.at("encoding").string();
+    if (e == "float") v.encoding = format::Encoding::Float32RgbOct16;
+    else if (e == "half") v.encoding = format::Encoding::HalfRgbOct16;
+    else if (e == "rgb9e5") v.encoding = format::Encoding::Rgb9e5Oct16;
+    else n.at("encoding").error("must be 'float', 'half' or 'rgb9e5', not '" + e + "'");
   }
   if (n.has("radius")) {
     v.radius = float(n.at("radius").positive());

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "caustica/format/byte_io.h"
+#include "caustica/format/cell_encoding.h"
 #include "caustica/format/crc32.h"
 
 namespace caustica::format {
@@ -31,7 +32,8 @@ bool finitePositive(float v) { return std::isfinite(v) && v > 0.0f; }
 Status checkHeader(const AssetHeader& h) {
   if (h.material != MaterialType::Dielectric && h.material != MaterialType::Metal)
     return fail(ErrorCode::Corrupted, "unknown material type " + std::to_string(unsigned(h.material)));
-  if (h.encoding != Encoding::Float32RgbOct16)
+  if (h.encoding != Encoding::Float32RgbOct16 && h.encoding != Encoding::HalfRgbOct16 &&
+      h.encoding != Encoding::Rgb9e5Oct16)
     return fail(ErrorCode::UnsupportedVersion,
                 "unknown payload encoding " + std::to_string(unsigned(h.encoding)));
   if (!finitePositive(h.bounding_radius) || !finitePositive(h.volume_radius) ||
@@ -190,16 +192,21 @@ Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out) {
     if (e.tag != kTagSample) continue;
     if (e.index >= n_lights || out.payloads_[e.index] != nullptr)
       return fail(ErrorCode::Corrupted, "corrupted: payload index");
-    if (out.cells_per_sample_ > std::numeric_limits<std::uint64_t>::max() / sizeof(Cell) ||
-        e.size != out.cells_per_sample_ * sizeof(Cell) || e.offset % alignof(Cell) != 0)
+    const std::uint64_t cell_bytes = cellBytes(h.encoding);
+    if (out.cells_per_sample_ > std::numeric_limits<std::uint64_t>::max() / cell_bytes ||
+        e.size != out.cells_per_sample_ * cell_bytes || e.offset % alignof(Cell) != 0)
       return fail(ErrorCode::Corrupted, "corrupted: payload " + std::to_string(e.index) + " size");
-    out.payloads_[e.index] = reinterpret_cast<const Cell*>(data + e.offset);
+    out.payloads_[e.index] = data + e.offset;
   }
   for (std::size_t i = 0; i < n_lights; ++i)
     if (out.payloads_[i] == nullptr)
       return fail(ErrorCode::Truncated, "truncated: payload of light sample " + std::to_string(i) + " missing");
   out.total_bytes_ = size;
   return Status::success();
+}
+
+Cell AssetView::cell(std::size_t i, std::size_t index) const noexcept {
+  return decodeCell(header_.encoding, payloads_[i], index);
 }
 
 Status AssetFile::fromBytes(std::vector<std::uint8_t> bytes, AssetFile& out) {

@@ -6,6 +6,7 @@
 #include <unistd.h>
 #endif
 
+#include "caustica/format/cell_encoding.h"
 #include "caustica/format/crc32.h"
 
 namespace caustica::format {
@@ -55,6 +56,7 @@ Status AssetWriter::open(const std::string& path, const AssetHeader& header,
   offset_ = 0;
   toc_.clear();
   cells_per_sample_ = cellsPerSample(header);
+  encoding_ = header.encoding;
   written_.assign(lights.size(), false);
 
   std::vector<std::uint8_t> bytes;
@@ -108,7 +110,17 @@ Status AssetWriter::writeSample(std::uint32_t index, const Cell* cells, std::uin
       if (!std::isfinite(v))
         return Status{ErrorCode::InvalidArgument, "payload " + std::to_string(index) + " holds a non-finite value"};
   written_[index] = true;
-  return writeSection(kTagSample, index, cells, count * sizeof(Cell));
+  if (encoding_ == Encoding::Float32RgbOct16) return writeSection(kTagSample, index, cells, count * sizeof(Cell));
+  encodeCells(encoding_, cells, count, encoded_);
+  return writeSection(kTagSample, index, encoded_.data(), encoded_.size());
+}
+
+Status AssetWriter::writeEncodedSample(std::uint32_t index, const std::uint8_t* bytes, std::uint64_t size) {
+  if (file_ == nullptr) return Status{ErrorCode::InvalidArgument, "writer is not open"};
+  if (index >= written_.size() || written_[index] || size != cells_per_sample_ * cellBytes(encoding_))
+    return Status{ErrorCode::InvalidArgument, "bad payload index or size"};
+  written_[index] = true;
+  return writeSection(kTagSample, index, bytes, size);
 }
 
 Status AssetWriter::finish() {

@@ -8,6 +8,7 @@
 #include <glm/matrix.hpp>
 #include <glm/gtc/matrix_access.hpp>
 
+#include "caustica/format/cell_encoding.h"
 #include "caustica/light_domain.h"
 #include "caustica/octahedral.h"
 #include "caustica/runtime.h"
@@ -58,6 +59,7 @@ struct CausticAsset::Impl {
   glm::vec3 lo{0.0f};     // grid corner
   int n = 0;              // grid resolution
   std::size_t shell_vertices = 0;
+  format::Encoding encoding = format::Encoding::Float32RgbOct16;
 
   // Geodesic samples: the triangle holding L, barycentric weights (paper 003 §5.2).
   int pickGeodesic(const glm::vec3& L, LookupMethod method, Pick* picks) const {
@@ -131,6 +133,7 @@ struct CausticAsset::Impl {
     const format::AssetView& v = file.view();
     const format::AssetHeader& h = v.header();
     centre = glm::vec3(h.centre[0], h.centre[1], h.centre[2]);
+    encoding = h.encoding;
     lights = std::make_unique<GeodesicSphere>(h.geodesic_level);
     sample_of_vertex.assign(lights->vertices().size(), -1);
     for (std::size_t i = 0; i < v.sampleCount(); ++i) sample_of_vertex[v.lights()[i].geodesic_index] = std::int32_t(i);
@@ -164,7 +167,7 @@ struct CausticAsset::Impl {
     if (!(v.x >= -0.5f && v.y >= -0.5f && v.z >= -0.5f && v.x <= hi && v.y <= hi && v.z <= hi)) return glm::vec3(0.0f);
     const glm::vec3 rel = lo + (v + 0.5f) * cell - centre;
     if (o.normal == NormalMode::Cosine && !(glm::dot(n_s, rel) < 0.0f)) return glm::vec3(0.0f);  // faces away: no fetch
-    const format::Cell* cells = file.view().payload(s);
+    const std::uint8_t* cells = file.view().payloadBytes(s);
     // The two cells per axis (clamped at the border) and their linear weights.
     const glm::vec3 f0 = glm::floor(v);
     const glm::vec3 f = v - f0;
@@ -180,7 +183,7 @@ struct CausticAsset::Impl {
       // Straight-line code: on random points a data-dependent branch mispredicts half the time.
       const int dx = k & 1, dy = (k >> 1) & 1, dz = (k >> 2) & 1;
       const float w = wx[dx] * wy[dy] * wz[dz];
-      const format::Cell& c = cells[zs[dz] + ys[dy] + xs[dx]];
+      const format::Cell c = format::decodeCell(encoding, cells, zs[dz] + ys[dy] + xs[dx]);
       rgb += w * glm::vec3(c.rgb[0], c.rgb[1], c.rgb[2]);
       dir += (w * luminance(c.rgb)) * decodeOctahedralUnnormalized(c.dir[0], c.dir[1]);
     }
@@ -192,11 +195,12 @@ struct CausticAsset::Impl {
 #if defined(__GNUC__)
     const float hi = float(n) - 0.5f;
     if (!(v.x >= -0.5f && v.y >= -0.5f && v.z >= -0.5f && v.x <= hi && v.y <= hi && v.z <= hi)) return;
-    const format::Cell* cells = file.view().payload(s);
+    const std::uint8_t* cells = file.view().payloadBytes(s);
+    const std::size_t bytes = format::cellBytes(encoding);
     const int x = std::clamp(int(std::floor(v.x)), 0, n - 1), y = int(std::floor(v.y)), z = int(std::floor(v.z));
     for (int k = 0; k < 4; ++k) {
       const int yy = std::clamp(y + (k & 1), 0, n - 1), zz = std::clamp(z + (k >> 1), 0, n - 1);
-      __builtin_prefetch(&cells[(std::size_t(zz) * n + yy) * n + x]);
+      __builtin_prefetch(cells + ((std::size_t(zz) * n + yy) * n + x) * bytes);
     }
 #else
     (void)s, (void)v;
@@ -215,12 +219,12 @@ struct CausticAsset::Impl {
     const float t = i1 > i ? (r - radii[i]) / (radii[i1] - radii[i]) : 0.0f;
     if (o.normal == NormalMode::Cosine && !(glm::dot(n_s, rel) < 0.0f)) return glm::vec3(0.0f);  // faces away: no fetch
     const GeodesicSphere::Location loc = shell_sphere->locate(rel);
-    const format::Cell* cells = file.view().payload(s);
+    const std::uint8_t* cells = file.view().payloadBytes(s);
     glm::vec3 rgb(0.0f), dir(0.0f);
     for (int k = 0; k < 3; ++k) {
       for (int side = 0; side < 2; ++side) {
         const float w = loc.weight[k] * (side ? t : 1.0f - t);
-        const format::Cell& c = cells[(side ? i1 : i) * shell_vertices + loc.vertex[k]];
+        const format::Cell c = format::decodeCell(encoding, cells, (side ? i1 : i) * shell_vertices + loc.vertex[k]);
         rgb += w * glm::vec3(c.rgb[0], c.rgb[1], c.rgb[2]);
         dir += (w * luminance(c.rgb)) * decodeOctahedralUnnormalized(c.dir[0], c.dir[1]);
       }

@@ -41,6 +41,7 @@ struct VolumeDesc {
   std::uint32_t shells = 48;      // shells
   std::uint32_t level = 5;        // geodesic level of each shell
   float radius = 3.0f;            // in units of the caster's bounding radius
+  format::Encoding encoding = format::Encoding::Float32RgbOct16;  // "float", "half" or "rgb9e5"
 };
 
 struct BakeDesc {

@@ -15,8 +15,9 @@ inline constexpr std::uint32_t kFormatVersion = 1;
 
 enum class MaterialType : std::uint32_t { Dielectric = 1, Metal = 2 };
 enum class VolumeType : std::uint32_t { Grid = 1, Shells = 2 };
-// Payload encodings. v1 has one: per cell or vertex, RGB float32 then an octahedral direction.
-enum class Encoding : std::uint32_t { Float32RgbOct16 = 1 };
+// Payload encodings (cell_encoding.h): RGB as float32, half or shared-exponent, then an
+// octahedral direction.
+enum class Encoding : std::uint32_t { Float32RgbOct16 = 1, HalfRgbOct16 = 2, Rgb9e5Oct16 = 3 };
 // Caster symmetry (scene key bake.symmetry). Sphere: one light sample serves every direction.
 // Axial: samples at polar angles theta_k = pi k / (K - 1) in the half-plane spanned by the axis
 // and a reference direction (section AXIS); the lookup rotates about the axis exactly.

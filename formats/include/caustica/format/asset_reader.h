@@ -20,8 +20,14 @@ class AssetView {
   [[nodiscard]] const LightDomain& domain() const noexcept { return domain_; }
   [[nodiscard]] const SymmetryAxis& symmetryAxis() const noexcept { return axis_; }
   [[nodiscard]] std::size_t sampleCount() const noexcept { return lights_.size(); }
-  // The payload of light sample i: cellsPerSample(header()) cells.
-  [[nodiscard]] const Cell* payload(std::size_t i) const noexcept { return payloads_[i]; }
+  // The payload of light sample i as float cells (cellsPerSample() of them); null unless the
+  // encoding is Float32RgbOct16.
+  [[nodiscard]] const Cell* payload(std::size_t i) const noexcept {
+    return header_.encoding == Encoding::Float32RgbOct16 ? reinterpret_cast<const Cell*>(payloads_[i]) : nullptr;
+  }
+  // The encoded bytes of light sample i (cellsPerSample() * cellBytes(encoding)) and one value.
+  [[nodiscard]] const std::uint8_t* payloadBytes(std::size_t i) const noexcept { return payloads_[i]; }
+  [[nodiscard]] Cell cell(std::size_t i, std::size_t index) const noexcept;
   [[nodiscard]] std::uint64_t cellsPerSample() const noexcept { return cells_per_sample_; }
   [[nodiscard]] std::size_t totalBytes() const noexcept { return total_bytes_; }
 
@@ -32,7 +38,7 @@ class AssetView {
   std::vector<float> radii_;
   LightDomain domain_;
   SymmetryAxis axis_;
-  std::vector<const Cell*> payloads_;
+  std::vector<const std::uint8_t*> payloads_;
   std::uint64_t cells_per_sample_ = 0;
   std::size_t total_bytes_ = 0;
 };

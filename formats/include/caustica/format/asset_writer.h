@@ -23,7 +23,9 @@ class AssetWriter {
                             const std::vector<LightSample>& lights,
                             const std::vector<float>& shell_radii, const LightDomain& domain = {},
                             const SymmetryAxis& axis = {});
+  // Float cells, encoded as the header says; or bytes already in the header's encoding.
   [[nodiscard]] Status writeSample(std::uint32_t index, const Cell* cells, std::uint64_t count);
+  [[nodiscard]] Status writeEncodedSample(std::uint32_t index, const std::uint8_t* bytes, std::uint64_t size);
   [[nodiscard]] Status finish();
   [[nodiscard]] std::uint64_t bytesWritten() const noexcept { return offset_; }
 
@@ -38,6 +40,8 @@ class AssetWriter {
   std::uint64_t cells_per_sample_ = 0;
   std::vector<TocEntry> toc_;
   std::vector<bool> written_;
+  Encoding encoding_ = Encoding::Float32RgbOct16;
+  std::vector<std::uint8_t> encoded_;
 };
 
 }  // namespace caustica::format
