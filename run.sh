@@ -18,6 +18,7 @@ DEBIAN_PACKAGES=(
   libcli11-dev nlohmann-json3-dev libspdlog-dev libassimp-dev
   libgtest-dev libbenchmark-dev
   mesa-vulkan-drivers libvulkan-dev glslc
+  fonts-dejavu-core bc
 )
 
 log() { printf '[run.sh] %s\n' "$*"; }

@@ -105,7 +105,7 @@ namespace {
 TEST(BallLens, ShellsAlongAxisMatchClosedForm) {
   SceneDesc scene = glassSphereScene(float(kIor));
   scene.bake.volume.type = format::VolumeType::Shells;
-  scene.bake.volume.shells = 9;  // radii 3^(i/8): 1.99, 2.28, 2.62, 3.0 beyond the focus
+  scene.bake.volume.shells = 17;  // radii 0.25 * 12^(i/16): 1.87 ... 3.0 from i = 13 on, beyond the focus
   scene.bake.volume.level = 5;
   Baker baker(scene, BakeOptions{0, 1000000});
   std::vector<format::Cell> cells;
@@ -124,8 +124,9 @@ TEST(BallLens, ShellsAlongAxisMatchClosedForm) {
       axis_vertex = v;
   ASSERT_GT(glm::dot(glm::dvec3(sphere.vertices()[axis_vertex]), -L), 1.0 - 1e-6);
 
-  for (std::size_t s = 5; s < baker.shellRadii().size(); ++s) {
+  for (std::size_t s = 0; s < baker.shellRadii().size(); ++s) {
     const double r = baker.shellRadii()[s];
+    if (r < 1.8) continue;  // before the focus the axis is a line caustic: no finite closed form
     double integral = 0.0;  // of hat * E over the unit-sphere solid angle
     for (const auto& f : sphere.faces()) {
       int corner = -1;

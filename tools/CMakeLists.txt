@@ -14,6 +14,7 @@ add_executable(caustica
   cmd_live.cpp
   cmd_curvature.cpp
   cmd_export.cpp
+  cmd_plot.cpp
   cmd_bench_trace.cpp
   cmd_bench_lookup.cpp)
 target_link_libraries(caustica PRIVATE caustica_live caustica_baker caustica_runtime caustica_formats

@@ -2,8 +2,10 @@
 // The ground truth by brute force: the baker's physics onto the explicit receiver square.
 #include <cstdio>
 
+#include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
+#include "caustica/baker/ball_lens.h"
 #include "caustica/baker/baker.h"
 #include "caustica/baker/input_error.h"
 #include "caustica/baker/receiver_reference.h"
@@ -13,6 +15,40 @@
 #include "receiver_options.h"
 
 namespace caustica::cli {
+namespace {
+
+// The exact ball lens (zone sum, analytic/ball_lens.h), averaged over each pixel (4 x 4 points).
+Image closedFormImage(const Baker& baker, const SceneDesc& scene, const glm::vec3& L, const ReceiverPlane& plane) {
+  const CasterGeometry& g = baker.caster();
+  const MaterialDesc& m = scene.caster.material;
+  if (!g.analytic_sphere || scene.bake.fresnel || m.dispersive() || glm::length(m.absorption) > 0.0f ||
+      m.type != format::MaterialType::Dielectric)
+    throw InputError("--closed-form needs the analytic dielectric sphere with fresnel off, one IOR and no absorption");
+  if (!(glm::dot(plane.normal, L) > 1.0f - 1e-4f))
+    throw InputError("--closed-form needs the receiver plane to face the light (normal along --light)");
+  const double R = g.sphere_radius, d = glm::dot(g.sphere_centre - plane.centre, L);
+  if (!(d > R)) throw InputError("--closed-form needs the receiver behind the sphere");
+  const glm::vec3 axis_point = g.sphere_centre - float(d) * L;  // where the optical axis meets the plane
+  const double rho_max = glm::length(plane.centre - axis_point) + 1.5 * plane.extent;
+  const analytic::BallLensProfile profile(d / R, rho_max / R, 2000, 1.0, m.ior.x);
+  Image im;
+  im.width = im.height = plane.res;
+  im.pixels.resize(std::size_t(plane.res) * plane.res);
+  const float px = 2.0f * plane.extent / float(plane.res);
+  for (int j = 0; j < plane.res; ++j)
+    for (int i = 0; i < plane.res; ++i) {
+      double s = 0;
+      for (int b = 0; b < 16; ++b) {
+        const float du = ((b % 4) + 0.5f) / 4.0f - 0.5f, dv = ((b / 4) + 0.5f) / 4.0f - 0.5f;
+        const glm::vec3 q = plane.pixelCentre(i, j) + px * (du * plane.right + dv * plane.up);
+        s += profile.at(glm::length(q - axis_point) / R);
+      }
+      im.pixels[std::size_t(j) * plane.res + i] = glm::vec3(float(s / 16.0));
+    }
+  return im;
+}
+
+}  // namespace
 
 Run addReference(CLI::App& app) {
   struct Options {
@@ -22,6 +58,7 @@ Run addReference(CLI::App& app) {
     std::uint64_t seed = 0;
     int threads = 0;
     bool quiet = false;
+    bool closed_form = false;
   };
   auto o = std::make_shared<Options>();
   app.add_option("scene", o->scene, "scene file (JSON)")->required();
@@ -30,6 +67,8 @@ Run addReference(CLI::App& app) {
   app.add_option("--seed", o->seed, "random seed (default: the scene's)");
   app.add_option("--threads", o->threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   app.add_flag("--quiet", o->quiet, "no progress output");
+  app.add_flag("--closed-form", o->closed_form,
+               "the exact ball lens instead of photons (analytic sphere, fresnel off, no absorption, plane facing the light)");
   return [o]() {
     const SceneDesc scene = loadScene(o->scene);
     const ReceiverPlane plane_world = o->receiver.receiver();
@@ -37,6 +76,12 @@ Run addReference(CLI::App& app) {
     const glm::mat4 world_to_object = glm::inverse(object_to_world);
     const glm::vec3 light_object = glm::normalize(glm::mat3(world_to_object) * o->receiver.lightDirection());
     Baker baker(scene, BakeOptions{o->threads, 1});
+    if (o->closed_form) {
+      writeImage(o->receiver.output, closedFormImage(baker, scene, light_object, plane_world.transformed(world_to_object)),
+                 {{"source", o->scene}, {"command", "reference --closed-form"}, {"light", o->receiver.light},
+                  {"receiver", o->receiver.describePlane()}});
+      return 0;
+    }
     ProgressBar progress(o->quiet);
     const ReferenceImage ref = traceReference(baker, light_object, plane_world.transformed(world_to_object), o->photons,
                                               o->seed ? o->seed : scene.bake.seed, &progress);

@@ -19,6 +19,7 @@ Run addView(CLI::App& app);
 Run addLive(CLI::App& app);
 Run addCurvature(CLI::App& app);
 Run addExport(CLI::App& app);
+Run addPlot(CLI::App& app);
 Run addBenchLive(CLI::App& bench);
 Run addBenchTrace(CLI::App& bench);
 Run addBenchLookup(CLI::App& bench);

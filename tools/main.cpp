@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   add(&app, "live", "the caustic from the ray characteristic equation, this frame (CPU or Vulkan)", caustica::cli::addLive);
   add(&app, "curvature", "mean and Gaussian curvature per vertex from normal rays", caustica::cli::addCurvature);
   add(&app, "export", "write an asset's light samples as OpenVDB grids (and EXR slices)", caustica::cli::addExport);
+  add(&app, "plot", "log-log plot of a benchmark CSV (one curve per series)", caustica::cli::addPlot);
   CLI::App* bench = app.add_subcommand("bench", "benchmarks (one JSON line each)");
   bench->require_subcommand(1);
   add(bench, "trace", "tracing and deposition throughput against Embree's raw rays/s", caustica::cli::addBenchTrace);

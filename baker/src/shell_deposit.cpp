@@ -12,7 +12,7 @@ namespace caustica {
 
 std::vector<float> shellRadii(float bound_radius, float volume_radius, std::uint32_t shells) {
   const double r_out = double(volume_radius) * bound_radius;
-  const double r_in = volume_radius > 1.0f ? double(bound_radius) : 0.5 * r_out;
+  const double r_in = 0.25 * std::min(double(bound_radius), r_out);
   std::vector<float> radii(shells);
   for (std::uint32_t i = 0; i < shells; ++i) {
     const double f = shells > 1 ? double(i) / double(shells - 1) : 1.0;

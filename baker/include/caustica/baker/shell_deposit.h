@@ -13,11 +13,12 @@
 
 namespace caustica {
 
-// Shell radii rule: geometric spacing from the caster's bounding radius r_b out to
-// radius = volume_radius * r_b, r_i = r_b * volume_radius^(i / (S - 1)). The ratio r_{i+1}/r_i is
-// constant, so shells are densest next to the caster, where focal lines of curved surfaces lie
-// and the caustic changes fastest, and sparse far out where it has spread and falls as 1/r^2.
-// When volume_radius <= 1 the shells span [volume_radius * r_b / 2, volume_radius * r_b].
+// Shell radii rule: geometric spacing from r_b / 4 out to radius = volume_radius * r_b,
+// r_i = (r_b / 4) * (4 volume_radius)^(i / (S - 1)). The ratio r_{i+1}/r_i is constant, so
+// shells are densest next to the caster, where focal lines of curved surfaces lie and the
+// caustic changes fastest, and sparse far out where it has spread and falls as 1/r^2. They
+// start inside the bounding sphere because receivers such as a floor under the caster cut it;
+// shell points inside the caster itself simply receive nothing.
 [[nodiscard]] std::vector<float> shellRadii(float bound_radius, float volume_radius, std::uint32_t shells);
 
 class ShellDeposit {
