@@ -22,6 +22,7 @@ add_library(caustica_live STATIC
   src/splat.cpp
   src/gpu_bvh.cpp
   src/curvature.cpp
+  src/pilot.cpp
   src/vulkan_live.cpp)
 add_dependencies(caustica_live caustica_shaders)
 target_include_directories(caustica_live PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

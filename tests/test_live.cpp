@@ -7,6 +7,7 @@
 
 #include "caustica/baker/receiver_reference.h"
 #include "caustica/live/cpu_tracer.h"
+#include "caustica/live/pilot.h"
 #include "caustica/baker/sampling.h"
 #include "caustica/live/vulkan_live.h"
 #include "support/ball_lens.h"
@@ -317,6 +318,33 @@ TEST(LiveSphere, ArbitraryReceiverPointsMatchTheClosedForm) {
     // vertex splat interpolates ray intensities (second order) but carries its eps bias
     // (1e-3 C_in against |a| ~ C_in / 9 on the axis at d = 2): measured 0.9 %. Bounds 1 % / 1.5 %.
     EXPECT_LT(worst, splat == live::Splat::Flux ? 0.01 : 0.015);
+  }
+}
+
+}  // namespace
+}  // namespace caustica::testing
+
+namespace caustica::testing {
+namespace {
+
+TEST(Pilot, AutoRadiusOfTheBallLensMatchesTheClosedForm) {
+  // Behind the ball the paraxial beam's E/E0 = 1/(1 - d/f)^2 (f = 1.5) falls to a tolerance t at
+  // d = f (1 + 1/sqrt(t)): 6.24 r_b for t = 0.1 and 4.5 r_b for t = 0.25; the pilot's
+  // flux-weighted 99th percentile of the beams' reach is that paraxial beam's.
+  for (auto [tol, expected] : {std::pair{0.1f, 1.5 * (1 + 1 / std::sqrt(0.1))}, std::pair{0.25f, 4.5}}) {
+    SceneDesc scene = glassSphereScene();
+    scene.bake.volume.radius_auto = true;
+    scene.bake.volume.tolerance = tol;
+    const live::PilotResult r = live::resolveAutoRadius(scene);
+    std::printf("pilot: tolerance %.2f -> radius %.3f r_b (closed form %.3f), focal %.3f, outside %.4f\n", tol, r.radius,
+                expected, r.focal_radius, r.flux_outside);
+    // Measured 0.26 % and 0.02 % off: the ray grid's discretisation and the search's 2 % steps
+    // in lambda (at most 2 % of the distance past the focus). Bound 1 %.
+    EXPECT_NEAR(r.radius, expected, 0.01 * expected);
+    EXPECT_NEAR(r.focal_radius, 1.5, 0.05);  // the paraxial focus f = nR / (2(n - 1))
+    EXPECT_FALSE(scene.bake.volume.radius_auto);
+    EXPECT_FLOAT_EQ(scene.bake.volume.radius, r.radius);
+    EXPECT_LE(r.flux_outside, 0.011);
   }
 }
 

@@ -72,6 +72,12 @@ TEST(Scene, ErrorsNameTheProblem) {
             std::string::npos);
   EXPECT_NE(errorOf("{" + sphere + R"(, "bake": {"volume": {"type": "octree"}}})").find("bake.volume.type"), std::string::npos);
   EXPECT_NE(errorOf("[1, 2]").find("must be an object"), std::string::npos);
+  EXPECT_NE(errorOf("{" + sphere + R"(, "bake": {"volume": {"type": "grid", "radius": "fast"}}})").find("number or 'auto'"),
+            std::string::npos);
+  EXPECT_NE(errorOf("{" + sphere + R"(, "bake": {"volume": {"type": "grid", "encoding": "jpeg"}}})").find("encoding"),
+            std::string::npos);
+  EXPECT_NE(errorOf("{" + sphere + R"(, "bake": {"lights": {"domain": {"type": "cone", "axis": [0, 0, 1]}}}})").find("angle_deg"),
+            std::string::npos);
 }
 
 }  // namespace

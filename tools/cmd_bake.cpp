@@ -5,6 +5,7 @@
 
 #include "caustica/baker/baker.h"
 #include "caustica/baker/input_error.h"
+#include "caustica/live/pilot.h"
 #include "caustica/format/asset_reader.h"
 #include "commands.h"
 #include "progress_bar.h"
@@ -45,7 +46,14 @@ Run addBake(CLI::App& app) {
   app.add_flag("--no-roulette", o->no_roulette, "trace negligible paths to the end (to measure what roulette saves)");
   app.add_option("--reuse", o->reuse, "copy the light samples an earlier asset of the same scene already holds");
   return [o]() {
-    const SceneDesc scene = loadScene(o->scene);
+    SceneDesc scene = loadScene(o->scene);
+    if (scene.bake.volume.radius_auto) {
+      const live::PilotResult pilot = live::resolveAutoRadius(scene, o->threads);
+      std::printf("radius auto: %.2f r_b (caustic surfaces out to %.2f r_b; %.2f %% of the beams' flux still above "
+                  "tolerance %.3g beyond it; %zu pilot beams)\n",
+                  pilot.radius, pilot.focal_radius, 100.0 * pilot.flux_outside, double(scene.bake.volume.tolerance),
+                  pilot.beams);
+    }
     BakeOptions options{o->threads, o->photons};
     options.roulette = !o->no_roulette;
     Baker baker(scene, options);

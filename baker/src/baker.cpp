@@ -113,6 +113,8 @@ Baker::Baker(const SceneDesc& scene, const BakeOptions& options)
       photons_(options.photons > 0 ? options.photons : scene.bake.photons),
       caster_(buildCaster(scene.caster)),
       acc_(std::make_unique<Accumulators>()) {
+  if (scene.bake.volume.radius_auto)
+    throw InputError("bake.volume.radius is 'auto': run the pilot pass (live::resolveAutoRadius) first");
   scene_ = std::make_unique<CasterScene>(caster_);
   // Symmetry: detected ("auto") or taken from the scene (symmetry.h states the rules).
   DetectedSymmetry sym;

@@ -141,11 +141,11 @@ VolumeDesc parseVolume(const Node& n) {
   if (!n.has("type")) n.error("needs a 'type' (grid or shells)");
   const std::string type = n.at("type").string();
   if (type == "grid") {
-    n.onlyKeys({"type", "resolution", "radius", "encoding"});
+    n.onlyKeys({"type", "resolution", "radius", "encoding", "tolerance"});
     v.type = format::VolumeType::Grid;
     if (n.has("resolution")) v.resolution = std::uint32_t(n.at("resolution").count(1, 1024));
   } else if (type == "shells") {
-    n.onlyKeys({"type", "shells", "level", "radius", "encoding"});
+    n.onlyKeys({"type", "shells", "level", "radius", "encoding", "tolerance"});
     v.type = format::VolumeType::Shells;
     if (n.has("shells")) v.shells = std::uint32_t(n.at("shells").count(1, 1024));
     if (n.has("level")) v.level = std::uint32_t(n.at("level").count(0, 8));
@@ -159,9 +159,15 @@ VolumeDesc parseVolume(const Node& n) {
     else if (e == "rgb9e5") v.encoding = format::Encoding::Rgb9e5Oct16;
     else n.at("encoding").error("must be 'float', 'half' or 'rgb9e5', not '" + e + "'");
   }
+  if (n.has("tolerance")) v.tolerance = float(n.at("tolerance").positive());
   if (n.has("radius")) {
-    v.radius = float(n.at("radius").positive());
-    if (v.radius > 1000) n.at("radius").error("must be <= 1000");
+    if (n.at("radius").j.is_string()) {
+      if (n.at("radius").string() != "auto") n.at("radius").error("must be a number or 'auto'");
+      v.radius_auto = true;
+    } else {
+      v.radius = float(n.at("radius").positive());
+      if (v.radius > 1000) n.at("radius").error("must be <= 1000");
+    }
   }
   return v;
 }

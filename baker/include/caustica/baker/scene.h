@@ -41,6 +41,8 @@ struct VolumeDesc {
   std::uint32_t shells = 48;      // shells
   std::uint32_t level = 5;        // geodesic level of each shell
   float radius = 3.0f;            // in units of the caster's bounding radius
+  bool radius_auto = false;       // "radius": "auto": sized by the pilot pass (live/pilot.h)
+  float tolerance = 0.1f;         // E/E0 below which caustic light is negligible (pilot pass)
   format::Encoding encoding = format::Encoding::Float32RgbOct16;  // "float", "half" or "rgb9e5"
 };
 
