@@ -7,7 +7,11 @@ function(caustica_test name)
   target_compile_definitions(${name} PRIVATE
     CAUSTICA_CLI="$<TARGET_FILE:caustica>"
     CAUSTICA_SAMPLES="${PROJECT_SOURCE_DIR}/samples")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  set(props TIMEOUT 600)
+  if(CAUSTICA_TEST_ENV)
+    list(APPEND props ENVIRONMENT "${CAUSTICA_TEST_ENV}")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
 endfunction()
 
 caustica_test(test_geodesic test_geodesic.cpp)
@@ -33,7 +37,14 @@ add_test(NAME c_api.runtime COMMAND test_c_api ${CMAKE_CURRENT_BINARY_DIR}/tiny_
 set_tests_properties(c_api.runtime PROPERTIES FIXTURES_REQUIRED tiny_asset)
 caustica_test(test_characteristic test_characteristic.cpp)
 target_link_libraries(test_characteristic PRIVATE caustica_live)
+if(CAUSTICA_SANITIZE)
+  # Mesa's lavapipe and its LLVM JIT keep allocations until exit and are unloaded at
+  # vkDestroyInstance, so their leak reports cannot even be symbolised or suppressed. The live
+  # tests keep AddressSanitizer and UBSan without the leak check; every other test keeps it.
+  set(CAUSTICA_TEST_ENV "ASAN_OPTIONS=detect_leaks=0")
+endif()
 caustica_test(test_live test_live.cpp)
+unset(CAUSTICA_TEST_ENV)
 target_link_libraries(test_live PRIVATE caustica_live)
 caustica_test(test_curvature test_curvature.cpp)
 target_link_libraries(test_curvature PRIVATE caustica_live)
