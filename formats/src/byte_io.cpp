@@ -41,7 +41,6 @@ float loadF32(const std::uint8_t* p) noexcept {
 
 // Byte offsets: formats/SPEC.md, section HEAD.
 void encodeHeader(const AssetHeader& h, std::vector<std::uint8_t>& out) {
-  const std::size_t start = out.size();
   putF32x3(out, h.centre);
   putF32(out, h.bounding_radius);
   putF32(out, h.metres_per_unit);
@@ -62,8 +61,7 @@ void encodeHeader(const AssetHeader& h, std::vector<std::uint8_t>& out) {
   putU32(out, h.fresnel);
   putU32(out, std::uint32_t(h.symmetry));
   putU32(out, 0);  // reserved
-  putU64(out, h.scene_hash);
-  (void)start;  // size is kHeaderBytes by construction (checked in tests)
+  putU64(out, h.scene_hash);  // kHeaderBytes in all (AssetFormat.HeaderIs128Bytes)
 }
 
 AssetHeader decodeHeader(const std::uint8_t* p) noexcept {
