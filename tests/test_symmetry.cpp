@@ -148,3 +148,38 @@ TEST(Symmetry, AxialCasterBakesPolarSamplesAndRotatesAboutTheAxis) {
 
 }  // namespace
 }  // namespace caustica::testing
+
+namespace caustica::testing {
+namespace {
+
+TEST(Symmetry, AxialAssetHonoursALightDomain) {
+  // The ring band (axial about z) lit only from above: the polar samples up to the horizon and
+  // one below it are baked; inside the domain lookups equal the full axial asset's bit for bit.
+  SceneDesc scene;
+  scene.caster.shape = CasterDesc::Shape::Mesh;
+  scene.caster.mesh_path = std::string(CAUSTICA_SAMPLES) + "/meshes/ring.obj";
+  scene.caster.material.type = format::MaterialType::Metal;
+  scene.bake.light_level = 1;  // K = 11 polar samples, 18 degrees apart
+  scene.bake.photons = 20000;
+  scene.bake.volume.resolution = 24;
+  SceneDesc upper = scene;
+  upper.bake.domain.type = format::DomainType::Cone;
+  upper.bake.domain.axis = {0, 0, 1};
+  upper.bake.domain.cos_angle = 0.0f;
+  const CausticAsset full = bakeRuntimeAsset(scene, "axial_full.caustic");
+  const CausticAsset part = bakeRuntimeAsset(upper, "axial_upper.caustic");
+  ASSERT_EQ(full.view().header().symmetry, format::Symmetry::Axial);
+  EXPECT_EQ(full.view().sampleCount(), 11u);
+  EXPECT_EQ(part.view().sampleCount(), 7u);  // theta = 0 ... 108 degrees
+  const glm::vec3 L = glm::normalize(glm::vec3(0.6f, 0.3f, 0.5f));
+  const CausticFrame ff = full.prepare(L, glm::mat4(1.0f)), fp = part.prepare(L, glm::mat4(1.0f));
+  EXPECT_FALSE(fp.clamped);
+  for (int k = 0; k < 200; ++k) {
+    const glm::vec3 p(0.9f * std::sin(0.37f * k), 0.9f * std::cos(0.53f * k), -0.2f + 0.002f * k);
+    EXPECT_EQ(full.lookup(ff, p, glm::vec3(0, 0, 1)), part.lookup(fp, p, glm::vec3(0, 0, 1)));
+  }
+  EXPECT_TRUE(part.prepare(glm::vec3(0.0f, 0.6f, -0.8f), glm::mat4(1.0f)).clamped);
+}
+
+}  // namespace
+}  // namespace caustica::testing

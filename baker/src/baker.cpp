@@ -194,8 +194,27 @@ Baker::Baker(const SceneDesc& scene, const BakeOptions& options)
     const glm::vec3 e = glm::normalize(std::fabs(a.x) < 0.9f ? glm::cross(a, glm::vec3(1, 0, 0)) : glm::cross(a, glm::vec3(0, 1, 0)));
     axis_ = format::SymmetryAxis{{a.x, a.y, a.z}, {e.x, e.y, e.z}};
     const std::uint32_t K = axialSampleCount(scene.bake.light_level);
+    // With a light domain, keep the polar samples whose rings (all azimuths) meet it, and their
+    // neighbours, so that every direction of the domain has both samples it blends.
+    const format::LightDomain& dom = scene.bake.domain;
+    std::vector<bool> keep(K, dom.type == format::DomainType::Sphere);
+    const double step = M_PI / double(K - 1);
+    auto mark = [&](double theta) {  // the two samples around polar angle theta
+      const std::uint32_t k0 = std::min<std::uint32_t>(std::uint32_t(theta / step), K - 2);
+      keep[k0] = keep[k0 + 1] = true;
+    };
+    if (dom.type == format::DomainType::Cone) {
+      const double beta = std::acos(std::clamp(double(glm::dot(a, glm::vec3(dom.axis[0], dom.axis[1], dom.axis[2]))), -1.0, 1.0));
+      const double alpha = std::acos(std::clamp(double(dom.cos_angle), -1.0, 1.0));
+      for (std::uint32_t k = 0; k < K; ++k)  // the ring at theta_k comes within |theta_k - beta| of the cone's axis
+        if (std::fabs(step * k - beta) <= alpha + 1e-6) mark(std::min(step * k, M_PI - 1e-9)), mark(std::max(0.0, step * k - 1e-9));
+    } else if (dom.type == format::DomainType::List) {
+      for (const auto& v : dom.directions)
+        mark(std::acos(std::clamp(double(glm::dot(a, glm::vec3(v[0], v[1], v[2]))), -1.0, 1.0)));
+    }
     for (std::uint32_t k = 0; k < K; ++k) {
-      const double theta = M_PI * double(k) / double(K - 1);
+      if (!keep[k]) continue;
+      const double theta = step * double(k);
       const glm::vec3 d = glm::normalize(float(std::cos(theta)) * a + float(std::sin(theta)) * e);
       lights_.push_back(format::LightSample{k, {d.x, d.y, d.z}});
     }
@@ -296,7 +315,7 @@ BakeSummary Baker::bakeToFile(const std::string& path, BakeObserver* observer, c
   }
   format::AssetWriter writer;
   if (format::Status s = writer.open(path, header_, lights_, radii_,
-                                     header_.symmetry == format::Symmetry::None ? desc_.bake.domain : format::LightDomain{},
+                                     header_.symmetry == format::Symmetry::Sphere ? format::LightDomain{} : desc_.bake.domain,
                                      axis_);
       !s.ok())
     throw InputError(s.message);

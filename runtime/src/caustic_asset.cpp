@@ -109,18 +109,22 @@ struct CausticAsset::Impl {
     const float lp = glm::length(perp);
     const glm::mat3 about = lp > 1e-6f ? rotationAbout(a, perp / lp, e) : glm::mat3(1.0f);
     const glm::vec3 Lh = about * L;
-    const std::size_t K = file.view().sampleCount();
+    const std::size_t K = format::axialSampleCount(file.view().header().geodesic_level);
     const float t = std::acos(c) / float(M_PI) * float(K - 1);
     const std::size_t k0 = std::min<std::size_t>(std::size_t(t), K - 2);
     const float w1 = std::clamp(t - float(k0), 0.0f, 1.0f);
     int count = 0;
+    float total = 0.0f;
     for (std::size_t k : {k0, k0 + 1}) {
       const float w = k == k0 ? 1.0f - w1 : w1;
-      if (w <= 0.0f) continue;
-      const auto& d = file.view().lights()[k].direction;
+      const std::int32_t s = sample_of_vertex[k];  // polar index k -> payload (a domain may drop some)
+      if (w <= 0.0f || s < 0) continue;
+      const auto& d = file.view().lights()[std::size_t(s)].direction;
       const glm::mat3 align = method == LookupMethod::Rotated ? rotationBetween(Lh, glm::vec3(d[0], d[1], d[2])) : glm::mat3(1.0f);
-      picks[count++] = Pick{std::uint32_t(k), w, align * about};
+      picks[count++] = Pick{std::uint32_t(s), w, align * about};
+      total += w;
     }
+    for (int k = 0; k < count; ++k) picks[k].weight /= total;
     if (method == LookupMethod::Nearest && count == 2) {
       if (picks[1].weight > picks[0].weight) picks[0] = picks[1];
       picks[0].weight = 1.0f;

@@ -26,7 +26,6 @@ struct DetectedSymmetry {
 
 [[nodiscard]] DetectedSymmetry detectSymmetry(const CasterGeometry& caster);
 
-// The axial asset's light samples: K = 5 * 2^level + 1 polar angles theta_k = pi k / (K - 1).
-[[nodiscard]] constexpr std::uint32_t axialSampleCount(std::uint32_t level) noexcept { return 5u * (1u << level) + 1u; }
+using format::axialSampleCount;
 
 }  // namespace caustica

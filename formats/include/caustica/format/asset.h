@@ -92,6 +92,9 @@ struct Cell {
 };
 static_assert(sizeof(Cell) == 16, "Cell must be 16 bytes");
 
+// Light samples of an axially symmetric asset: K = 5 * 2^level + 1 polar angles pi k / (K - 1).
+[[nodiscard]] constexpr std::uint32_t axialSampleCount(std::uint32_t level) noexcept { return 5u * (1u << level) + 1u; }
+
 // Number of cells (grid) or vertices (all shells) one light sample stores.
 [[nodiscard]] std::uint64_t cellsPerSample(const AssetHeader& h) noexcept;
 // Number of vertices of a geodesic sphere of `level`: 10 * 4^level + 2.
