@@ -211,7 +211,7 @@ TEST(CellEncoding, EveryEncodingRoundTripsThroughTheAsset) {
     const Status s = AssetFile::open(path, f);
     std::remove(path.c_str());
     ASSERT_TRUE(s.ok()) << s.message;
-    EXPECT_EQ(f.view().totalBytes() > 0, true);
+    EXPECT_EQ(f.view().cellsPerSample(), cells.size());
     for (std::size_t i = 0; i < cells.size(); i += 7) {
       const Cell c = f.view().cell(0, i);
       const float tol = e == Encoding::Float32RgbOct16 ? 0.0f : e == Encoding::HalfRgbOct16 ? 5e-4f * 13.0f : 13.0f / 512.0f;

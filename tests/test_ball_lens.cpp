@@ -45,14 +45,9 @@ double trilinear(const glm::dvec3& p, int n, double w, CellValue&& value) {
 TEST(BallLens, GridAlongAxisMatchesClosedForm) {
   const int n = 96;
   const double w = 3.0;
-  const SceneDesc scene = glassSphereScene(float(kIor), n, float(w));
-  Baker baker(scene, BakeOptions{0, 1000000});
-  std::vector<format::Cell> cells;
-  PhotonStats stats;
-  std::uint64_t updates = 0;
-  baker.bakeSample(0, cells, stats, updates);
-  const format::LightSample& light = baker.lights()[0];
-  const glm::dvec3 L(light.direction[0], light.direction[1], light.direction[2]);
+  const FirstSample baked = bakeFirstSample(glassSphereScene(float(kIor), n, float(w)), 1000000);
+  const std::vector<format::Cell>& cells = baked.cells;
+  const glm::dvec3 L = baked.light;
   const double cell = 2.0 * w / n;
 
   // Exact average over one cell of E on surfaces facing the centre (3^3 Gauss-Legendre points).
@@ -107,13 +102,9 @@ TEST(BallLens, ShellsAlongAxisMatchClosedForm) {
   scene.bake.volume.type = format::VolumeType::Shells;
   scene.bake.volume.shells = 17;  // radii 0.25 * 12^(i/16): 1.87 ... 3.0 from i = 13 on, beyond the focus
   scene.bake.volume.level = 5;
-  Baker baker(scene, BakeOptions{0, 1000000});
-  std::vector<format::Cell> cells;
-  PhotonStats stats;
-  std::uint64_t updates = 0;
-  baker.bakeSample(0, cells, stats, updates);
-  const format::LightSample& light = baker.lights()[0];
-  const glm::dvec3 L(light.direction[0], light.direction[1], light.direction[2]);
+  const FirstSample baked = bakeFirstSample(scene, 1000000);
+  const std::vector<format::Cell>& cells = baked.cells;
+  const glm::dvec3 L = baked.light;
 
   const GeodesicSphere sphere(5);
   const std::vector<double> dual = sphere.dualAreas();
@@ -124,8 +115,8 @@ TEST(BallLens, ShellsAlongAxisMatchClosedForm) {
       axis_vertex = v;
   ASSERT_GT(glm::dot(glm::dvec3(sphere.vertices()[axis_vertex]), -L), 1.0 - 1e-6);
 
-  for (std::size_t s = 0; s < baker.shellRadii().size(); ++s) {
-    const double r = baker.shellRadii()[s];
+  for (std::size_t s = 0; s < baked.radii.size(); ++s) {
+    const double r = baked.radii[s];
     if (r < 1.8) continue;  // before the focus the axis is a line caustic: no finite closed form
     double integral = 0.0;  // of hat * E over the unit-sphere solid angle
     for (const auto& f : sphere.faces()) {

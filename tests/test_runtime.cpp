@@ -196,17 +196,11 @@ TEST(RuntimeSphere, RenderMatchesBruteForceReference) {
   const ReceiverPlane plane = planeBehind(L);
   Baker baker(glassSphereScene(), BakeOptions{0, 1});
   const ReferenceImage ref = traceReference(baker, L, plane, 2000000, 1);
-  const CausticFrame frame = asset.prepare(L, glm::mat4(1.0f));
-  double l1 = 0, sum = 0;
-  for (int j = 0; j < plane.res; ++j)
-    for (int i = 0; i < plane.res; ++i) {
-      const double r = ref.pixels[std::size_t(j) * plane.res + i].x;
-      l1 += std::fabs(asset.lookup(frame, plane.pixelCentre(i, j), plane.normal).x - r), sum += r;
-    }
-  std::printf("render vs reference (2e6 photons): rel L1 %.4f\n", l1 / sum);
+  const double e = lookupRelL1(asset, asset.prepare(L, glm::mat4(1.0f)), plane, ref.pixels);
+  std::printf("render vs reference (2e6 photons): rel L1 %.4f\n", e);
   // Measured 0.9 %: the render's own 0.6 % against the closed form plus the reference's noise
   // (2e6 stratified photons, ~0.3 %). Bound 2 %.
-  EXPECT_LT(l1 / sum, 0.02);
+  EXPECT_LT(e, 0.02);
 }
 
 TEST(Reference, ConvergesToClosedFormAtMonteCarloRate) {

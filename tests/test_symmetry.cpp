@@ -127,14 +127,7 @@ TEST(Symmetry, AxialCasterBakesPolarSamplesAndRotatesAboutTheAxis) {
     ReceiverPlane plane;
     ASSERT_TRUE(ReceiverPlane::make(-2.2f * L, L, std::fabs(L.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0), 0.8f, 32, plane));
     const ReferenceImage ref = traceReference(baker, L, plane, 2000000, 5);
-    const CausticFrame frame = asset.prepare(L, glm::mat4(1.0f));
-    double l1 = 0, sum = 0;
-    for (int j = 0; j < plane.res; ++j)
-      for (int i = 0; i < plane.res; ++i) {
-        const double r = ref.pixels[std::size_t(j) * plane.res + i].x;
-        l1 += std::fabs(asset.lookup(frame, plane.pixelCentre(i, j), plane.normal).x - r), sum += r;
-      }
-    errors[which] = l1 / sum;
+    errors[which] = lookupRelL1(asset, asset.prepare(L, glm::mat4(1.0f)), plane, ref.pixels);
   }
   std::printf("axial spheroid against brute force: rel L1 %.4f in the samples' half-plane, %.4f at azimuth 63 deg\n",
               errors[0], errors[1]);

@@ -175,15 +175,6 @@ Baker::Baker(const SceneDesc& scene, const BakeOptions& options)
   h.fresnel = scene.bake.fresnel ? 1u : 0u;
   h.scene_hash = sceneHash(caster_, scene, photons_, path_.roulette_threshold);
 
-  // Accumulators (thread-local ones are made on first use).
-  const double flux = M_PI * double(r_b) * r_b / double(photons_);
-  if (h.volume_type == format::VolumeType::Grid) {
-    acc_->grid_total = std::make_unique<GridDeposit>(O, h.volume_radius, h.grid_resolution, flux);
-  } else {
-    acc_->shell_sphere = std::make_unique<GeodesicSphere>(h.shell_level);
-    acc_->shell_total = std::make_unique<ShellDeposit>(O, r_b, radii_, *acc_->shell_sphere, M_PI / double(photons_));
-  }
-
   h.symmetry = sym.type;
   if (sym.type == format::Symmetry::Sphere) {
     // One sample serves every light direction: the lookup rotates onto it exactly.
@@ -279,8 +270,25 @@ void Baker::traceSample(std::uint32_t index, std::uint64_t count, Deposit& total
   for (const PhotonStats& s : local_stats) stats += s;
 }
 
+// The volume accumulators, made on first use: the live mode, the reference and the view build a
+// Baker for its caster alone and never pay for them.
+void Baker::ensureAccumulators() {
+  if (acc_->grid_total || acc_->shell_total) return;
+  const format::AssetHeader& h = header_;
+  const float r_b = caster_.bound_radius;
+  const double flux = M_PI * double(r_b) * r_b / double(photons_);
+  if (h.volume_type == format::VolumeType::Grid) {
+    acc_->grid_total = std::make_unique<GridDeposit>(caster_.bound_centre, h.volume_radius, h.grid_resolution, flux);
+  } else {
+    acc_->shell_sphere = std::make_unique<GeodesicSphere>(h.shell_level);
+    acc_->shell_total =
+        std::make_unique<ShellDeposit>(caster_.bound_centre, r_b, radii_, *acc_->shell_sphere, M_PI / double(photons_));
+  }
+}
+
 void Baker::bakeSample(std::uint32_t index, std::vector<format::Cell>& cells, PhotonStats& stats,
                        std::uint64_t& cell_updates, BakeObserver* observer) {
+  ensureAccumulators();
   if (acc_->grid_total) {
     traceSample(index, photons_, *acc_->grid_total, stats, observer, index);
     acc_->grid_total->finalize(cells);
@@ -391,6 +399,7 @@ std::uint64_t Baker::depositOnly(const std::vector<RayRecord>& segments, const s
       if (l) updates += l->cellUpdates();
     return updates;
   };
+  ensureAccumulators();
   return acc_->grid_total ? run(*acc_->grid_total, acc_->grid_local) : run(*acc_->shell_total, acc_->shell_local);
 }
 

@@ -12,11 +12,7 @@ namespace caustica::live {
 PilotResult resolveAutoRadius(SceneDesc& scene, int threads) {
   PilotResult out;
   SceneDesc probe = scene;
-  probe.bake.volume.radius_auto = false;
-  probe.bake.volume.radius = 1.0f;  // the pilot needs no volume: the smallest one
-  probe.bake.volume.resolution = 1;
-  probe.bake.volume.shells = 1;
-  probe.bake.volume.level = 0;
+  probe.bake.volume.radius_auto = false;  // the pilot needs the caster and its light samples only
   Baker baker(probe, BakeOptions{threads, 1});
   const CasterGeometry& g = baker.caster();
   const glm::vec3 O = g.bound_centre;

@@ -35,6 +35,24 @@ inline std::string tempPath(const std::string& name) {
   return std::string(dir ? dir : "/tmp") + "/caustica_test_" + std::to_string(::getpid()) + "_" + name;
 }
 
+// Bakes light sample 0 alone: its payload, its light direction and (shells) the radii.
+struct FirstSample {
+  std::vector<format::Cell> cells;
+  glm::dvec3 light{0.0};
+  std::vector<float> radii;
+};
+inline FirstSample bakeFirstSample(const SceneDesc& scene, std::uint64_t photons) {
+  Baker baker(scene, BakeOptions{0, photons});
+  FirstSample out;
+  PhotonStats stats;
+  std::uint64_t updates = 0;
+  baker.bakeSample(0, out.cells, stats, updates);
+  const auto& d = baker.lights()[0].direction;
+  out.light = glm::dvec3(d[0], d[1], d[2]);
+  out.radii = baker.shellRadii();
+  return out;
+}
+
 // Bakes the whole scene to a file and reads it back.
 inline format::AssetFile bakeToAsset(const SceneDesc& scene, const BakeOptions& options, const std::string& name,
                                      BakeSummary* summary = nullptr) {

@@ -1,8 +1,10 @@
 #pragma once
 // Baked assets of the analytic glass ball (R = 1, n = 1.5, no Fresnel), shared by the runtime tests.
+#include <cmath>
 #include <cstdio>
 #include <string>
 
+#include "caustica/receiver_plane.h"
 #include "caustica/runtime.h"
 #include "support/bake_fixture.h"
 
@@ -17,6 +19,18 @@ inline CausticAsset bakeRuntimeAsset(const SceneDesc& scene, const std::string& 
   std::remove(path.c_str());
   if (!s.ok()) throw std::runtime_error(s.message);
   return asset;
+}
+
+// Relative L1 (channel 0) of the asset's lookups at the pixel centres of `plane` against an image.
+inline double lookupRelL1(const CausticAsset& asset, const CausticFrame& frame, const ReceiverPlane& plane,
+                          const std::vector<glm::vec3>& reference) {
+  double l1 = 0, sum = 0;
+  for (int j = 0; j < plane.res; ++j)
+    for (int i = 0; i < plane.res; ++i) {
+      const double r = reference[std::size_t(j) * plane.res + i].x;
+      l1 += std::fabs(asset.lookup(frame, plane.pixelCentre(i, j), plane.normal).x - r), sum += r;
+    }
+  return l1 / sum;
 }
 
 inline SceneDesc sphereAssetScene(format::VolumeType type) {

@@ -83,6 +83,7 @@ class Baker {
 
  private:
   struct Accumulators;
+  void ensureAccumulators();
   template <class Deposit>
   void traceSample(std::uint32_t index, std::uint64_t count, Deposit& total, PhotonStats& stats,
                    BakeObserver* observer, std::uint32_t samples_done);
