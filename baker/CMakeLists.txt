@@ -1,5 +1,5 @@
 # baker: photon tracing (Embree 3, TBB) and the volume builders. Embree is included by
-# src/caster_scene.cpp alone.
+# src/caster_scene.cpp alone, OpenVDB by src/vdb_deposit.cpp alone.
 add_library(caustica_baker STATIC
   src/scene_parser.cpp
   src/mesh_loader.cpp
@@ -10,10 +10,11 @@ add_library(caustica_baker STATIC
   src/baker.cpp
   src/receiver_reference.cpp
   src/obj_reader.cpp
-  src/symmetry.cpp)
+  src/symmetry.cpp
+  src/vdb_deposit.cpp)
 target_include_directories(caustica_baker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(caustica_baker
   PUBLIC caustica_runtime caustica_formats glm::glm TBB::tbb
-  PRIVATE embree nlohmann_json::nlohmann_json assimp::assimp)
+  PRIVATE embree nlohmann_json::nlohmann_json assimp::assimp OpenVDB::openvdb)
 # Lets llrint and sqrt compile to single instructions on the deposit path (no errno).
 target_compile_options(caustica_baker PRIVATE -fno-math-errno)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Memory against error (issue 5; the counterpart of paper 003 Figure 11): grid and shell volumes
+# Memory against error (issue 5; the counterpart of paper 003 Figure 11): grid, shell and vdb volumes
 # at several resolutions and three encodings, on the glass ball against the closed form and on
 # the bunny against a brute-force reference, at a light direction that is a baked sample (so
 # the error is the volume's alone). Writes out/bench/memory.csv and memory_{sphere,bunny}.png.
@@ -47,12 +47,20 @@ for enc in float half rgb9e5; do
     run sphere "$sphere" "$sbake" 0,0,1 "$splane" "$OUT/sphere-truth.exr" \
         "{\"type\": \"shells\", \"shells\": ${sl%:*}, \"level\": ${sl#*:}, \"radius\": 3}" "shells-${sl/:/x}" $enc
   done
+  for vc in 0.1:0 0.1:0.05 0.05:0 0.05:0.05 0.05:0.1 0.04:0.05; do
+    run sphere "$sphere" "$sbake" 0,0,1 "$splane" "$OUT/sphere-truth.exr" \
+        "{\"type\": \"vdb\", \"voxel\": ${vc%:*}, \"coarsen\": ${vc#*:}, \"radius\": 3}" "vdb-v${vc%:*}_c${vc#*:}" $enc
+  done
   for n in 32 64 96; do
     run bunny "$bunny" "$bbake" $light0 "$bplane" "$OUT/bunny-truth.exr" "{\"type\": \"grid\", \"resolution\": $n, \"radius\": 1.5}" "grid-$n" $enc
   done
   for sl in 16:4 32:5; do
     run bunny "$bunny" "$bbake" $light0 "$bplane" "$OUT/bunny-truth.exr" \
         "{\"type\": \"shells\", \"shells\": ${sl%:*}, \"level\": ${sl#*:}, \"radius\": 1.5}" "shells-${sl/:/x}" $enc
+  done
+  for vc in 0.05:0 0.05:0.05 0.03:0 0.03:0.05; do
+    run bunny "$bunny" "$bbake" $light0 "$bplane" "$OUT/bunny-truth.exr" \
+        "{\"type\": \"vdb\", \"voxel\": ${vc%:*}, \"coarsen\": ${vc#*:}, \"radius\": 1.5}" "vdb-v${vc%:*}_c${vc#*:}" $enc
   done
 done
 for scene in sphere bunny; do

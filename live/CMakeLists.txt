@@ -3,15 +3,16 @@ find_package(Vulkan REQUIRED)
 find_program(GLSLC glslc REQUIRED)
 
 # GLSL compute shaders -> SPIR-V words (glslc -mfmt=num), included by src/vulkan_live.cpp.
-set(CAUSTICA_SHADERS trace intensity splat curvature)
+set(CAUSTICA_SHADERS trace intensity splat curvature bricks)
 set(spirv_includes)
 foreach(shader ${CAUSTICA_SHADERS})
   set(out ${CMAKE_CURRENT_BINARY_DIR}/shaders/${shader}.spv.inc)
   add_custom_command(OUTPUT ${out}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/shaders
-    COMMAND ${GLSLC} --target-env=vulkan1.2 -O -mfmt=num -I ${CMAKE_CURRENT_SOURCE_DIR}/shaders
+    COMMAND ${GLSLC} --target-env=vulkan1.2 -O -mfmt=num -I ${CMAKE_CURRENT_SOURCE_DIR}/shaders -I ${PROJECT_SOURCE_DIR}/runtime/shaders
             ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${shader}.comp -o ${out}
     DEPENDS shaders/${shader}.comp shaders/common.glsl shaders/geometry.glsl shaders/bvh.glsl shaders/receiver.glsl
+            ${PROJECT_SOURCE_DIR}/runtime/shaders/caustica_bricks.glsl
     COMMENT "glslc ${shader}.comp")
   list(APPEND spirv_includes ${out})
 endforeach()

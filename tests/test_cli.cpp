@@ -123,10 +123,12 @@ TEST_F(Cli, BakeInfoAndThreadIndependence) {
 }
 
 TEST_F(Cli, IncrementalBakeIsByteIdenticalAndRefusesOtherScenes) {
+  for (const std::string volume : {R"({"type": "grid", "resolution": 12})", R"({"type": "vdb", "voxel": 0.25})"}) {
+  SCOPED_TRACE(volume);
   auto scene = [&](int level, int photons) {
     return write("s" + std::to_string(level) + "_" + std::to_string(photons) + ".json",
                  sphereWith(R"({"lights": {"level": )" + std::to_string(level) + R"(}, "photons": )" +
-                            std::to_string(photons) + R"(, "symmetry": "none", "volume": {"type": "grid", "resolution": 12}})"));
+                            std::to_string(photons) + R"(, "symmetry": "none", "volume": )" + volume + "}"));
   };
   const std::string old = (dir_ / "old.caustic").string(), fresh = (dir_ / "fresh.caustic").string(),
                     reused = (dir_ / "reused.caustic").string();
@@ -141,6 +143,7 @@ TEST_F(Cli, IncrementalBakeIsByteIdenticalAndRefusesOtherScenes) {
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("--reuse"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(dir_ / "bad.caustic"));
+  }
 }
 
 }  // namespace

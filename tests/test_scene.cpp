@@ -80,5 +80,28 @@ TEST(Scene, ErrorsNameTheProblem) {
             std::string::npos);
 }
 
+TEST(Scene, VdbVolume) {
+  const SceneDesc s = parseScene(R"({"caster": {"shape": {"type": "sphere"}},
+    "bake": {"volume": {"type": "vdb", "voxel": 0.02, "radius": 3.0, "tolerance": 1e-3, "half": false,
+                        "coarsen": 0.1, "levels": 2}}})", "/base");
+  EXPECT_EQ(s.bake.volume.type, format::VolumeType::Sparse);
+  EXPECT_FLOAT_EQ(s.bake.volume.voxel, 0.02f);
+  EXPECT_FLOAT_EQ(s.bake.volume.tolerance, 1e-3f);
+  EXPECT_FLOAT_EQ(s.bake.volume.coarsen, 0.1f);
+  EXPECT_EQ(s.bake.volume.levels, 2u);
+  EXPECT_EQ(s.bake.volume.encoding, format::Encoding::Float32RgbOct16);
+  // Defaults: half floats, three levels, tolerance 1e-3.
+  const SceneDesc d = parseScene(R"({"caster": {"shape": {"type": "sphere"}}, "bake": {"volume": {"type": "vdb"}}})", "/base");
+  EXPECT_EQ(d.bake.volume.encoding, format::Encoding::HalfRgbOct16);
+  EXPECT_EQ(d.bake.volume.levels, 3u);
+  EXPECT_FLOAT_EQ(d.bake.volume.tolerance, 1e-3f);
+  const std::string sphere = R"({"caster": {"shape": {"type": "sphere"}}, "bake": {"volume": )";
+  EXPECT_NE(errorOf(sphere + R"({"type": "vdb", "levels": 4}}})").find("bake.volume.levels must be in"), std::string::npos);
+  EXPECT_NE(errorOf(sphere + R"({"type": "vdb", "voxel": 1e-4}}})").find("bake.volume.voxel must be >= 0.001"), std::string::npos);
+  EXPECT_NE(errorOf(sphere + R"({"type": "vdb", "coarsen": 2}}})").find("bake.volume.coarsen must be in [0, 1]"), std::string::npos);
+  EXPECT_NE(errorOf(sphere + R"({"type": "vdb", "half": true, "encoding": "half"}}})").find("not both"), std::string::npos);
+  EXPECT_NE(errorOf(sphere + R"({"type": "vdb", "resolution": 64}}})").find("'bake.volume.resolution'"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace caustica

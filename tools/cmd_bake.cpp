@@ -84,6 +84,13 @@ Run addBake(CLI::App& app) {
     if (baker.header().symmetry != format::Symmetry::None)
       std::printf("symmetry: %s, so %u light samples stand for every direction\n",
                   baker.header().symmetry == format::Symmetry::Sphere ? "sphere" : "axial", s.samples);
+    if (baker.header().volume_type == format::VolumeType::Sparse) {
+      const format::AssetHeader& h = baker.header();
+      std::printf("vdb: %u^3 voxels of %.4g, %llu voxels above the tolerance; bricks of 8^3 by voxel size x1 / x2 / x4: "
+                  "%llu / %llu / %llu\n",
+                  h.grid_resolution, 2.0 * h.volume_radius / h.grid_resolution, (unsigned long long)s.active_voxels,
+                  (unsigned long long)s.bricks[0], (unsigned long long)s.bricks[1], (unsigned long long)s.bricks[2]);
+    }
     std::printf("wrote %s: %.2f MB, %.1f KB per light sample\n", o->output.c_str(), double(s.bytes) * 1e-6,
                 double(s.bytes) / s.samples * 1e-3);
     return 0;

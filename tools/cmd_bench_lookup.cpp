@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "caustica/baker/input_error.h"
+#include "caustica/brick_volume.h"
 #include "caustica/format/cell_encoding.h"
 #include "caustica/octahedral.h"
 #include "caustica/runtime.h"
@@ -90,11 +91,23 @@ Run addBenchLookup(CLI::App& app) {
       n[i] = glm::normalize(d);
     }
 
-    // Baseline grid: the asset's own payload 0 for grids; for shells a dense grid of as many cells.
+    // Baseline grid: the asset's own payload 0 for grids; for shells a dense grid of as many cells;
+    // for vdb volumes the dense grid of their finest voxels.
     int gn = int(h.grid_resolution);
-    if (h.volume_type != format::VolumeType::Grid) gn = std::max(2, int(std::cbrt(double(asset.view().cellsPerSample()))));
+    if (h.volume_type == format::VolumeType::Shells) gn = std::max(2, int(std::cbrt(double(asset.view().cellsPerSample()))));
     std::vector<format::Cell> stand_in(std::size_t(gn) * gn * gn);  // payload 0 decoded to floats
-    for (std::size_t i = 0; i < stand_in.size(); ++i) stand_in[i] = asset.view().cell(0, i);
+    if (h.volume_type == format::VolumeType::Sparse) {
+      std::size_t i = 0;
+      for (int z = 0; z < gn; ++z)
+        for (int y = 0; y < gn; ++y)
+          for (int x = 0; x < gn; ++x, ++i) {
+            const BrickValue b = sampleBricks(asset.view().bricks(0), glm::vec3(x, y, z));
+            const glm::u16vec2 e = encodeOctahedral(b.dir);
+            stand_in[i] = format::Cell{{b.rgb.x, b.rgb.y, b.rgb.z}, {e.x, e.y}};
+          }
+    } else {
+      for (std::size_t i = 0; i < stand_in.size(); ++i) stand_in[i] = asset.view().cell(0, i);
+    }
     const format::Cell* grid = stand_in.data();
     std::vector<glm::vec3> v(o->points);
     for (std::size_t i = 0; i < o->points; ++i) v[i] = glm::clamp((p[i] - O + R) / (2.0f * R) * float(gn) - 0.5f, 0.0f, float(gn - 1));
@@ -134,7 +147,7 @@ Run addBenchLookup(CLI::App& app) {
 
     nlohmann::ordered_json j;
     j["asset"] = o->asset;
-    j["volume_type"] = h.volume_type == format::VolumeType::Grid ? "grid" : "shells";
+    j["volume_type"] = h.volume_type == format::VolumeType::Grid ? "grid" : h.volume_type == format::VolumeType::Shells ? "shells" : "vdb";
     j["points"] = o->points;
     j["normal"] = o->normal;
     j["dense_trilinear_per_s"] = dense;
@@ -142,7 +155,7 @@ Run addBenchLookup(CLI::App& app) {
     j["blend_per_s"] = blend;
     j["nearest_per_s"] = nearest;
     j["rotated_vs_dense"] = rotated / dense;
-    j["bytes_per_sample"] = asset.view().cellsPerSample() * format::cellBytes(h.encoding);
+    j["bytes_per_sample"] = asset.view().payloadSize(0);
     j["guard"] = guard != 0.0f ? 1 : 0;
     std::printf("%s\n", j.dump().c_str());
     return 0;

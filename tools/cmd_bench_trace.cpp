@@ -81,12 +81,10 @@ Run addBenchTrace(CLI::App& app) {
     std::uint64_t hits = 0;
     const double t_embree = medianSeconds(o->repeats, [&] { hits = baker.scene().intersectRaw(rays, threads); });
     const double t_trace = medianSeconds(o->repeats, [&] { (void)baker.traceOnly(o->sample, o->photons, nullptr, nullptr, nullptr); });
-    std::vector<format::Cell> cells;
-    std::uint64_t updates = 0;
+    std::vector<std::uint8_t> payload;
     const double t_bake = medianSeconds(o->repeats, [&] {
-      PhotonStats st;
-      updates = 0;
-      baker.bakeSample(o->sample, cells, st, updates);
+      BakeSummary summary;
+      baker.bakeSamplePayload(o->sample, payload, summary);
     });
     std::uint64_t dep_updates = 0;
     const double t_deposit = medianSeconds(o->repeats, [&] { dep_updates = baker.depositOnly(segments, lengths); });

@@ -2,7 +2,8 @@
 // One OpenVDB grid per light sample, named caustic_<index> (RGB g = E_spec/E0, a fog volume),
 // and direction_<index> (the mean propagation direction), each with the light direction, the
 // geodesic index and the caster's frame as metadata, so that Houdini and Blender open them.
-// Shell assets are resampled onto voxels (--res per axis). --slices writes the three central
+// Shell assets are resampled onto voxels (--res per axis); vdb assets give their finest voxels,
+// coarser bricks interpolated onto them, and only the slots that hold bricks are visited. --slices writes the three central
 // EXR slices of every sample for a quick look. OpenVDB is included by this file alone.
 #include <openvdb/openvdb.h>
 
@@ -12,6 +13,7 @@
 #include <glm/geometric.hpp>
 
 #include "caustica/baker/input_error.h"
+#include "caustica/brick_volume.h"
 #include "caustica/octahedral.h"
 #include "caustica/runtime.h"
 #include "commands.h"
@@ -34,6 +36,13 @@ void voxel(const CausticAsset& asset, const VoxelLayout& L, std::size_t s, int i
     const format::Cell c = v.cell(s, (std::size_t(k) * L.n + j) * L.n + i);
     rgb = glm::vec3(c.rgb[0], c.rgb[1], c.rgb[2]);
     dir = decodeOctahedral(c.dir[0], c.dir[1]);
+    return;
+  }
+  if (v.header().volume_type == format::VolumeType::Sparse) {
+    // The finest voxels: a cell's own value, or the trilinear value of a coarser brick there.
+    const BrickValue b = sampleBricks(v.bricks(s), glm::vec3(i, j, k));
+    rgb = b.rgb;
+    dir = glm::length(b.dir) > 0.0f ? glm::normalize(b.dir) : glm::vec3(0, 0, 1);
     return;
   }
   // Shells: the value on a surface facing O is the stored quantity itself (cosine factor 1).
@@ -67,10 +76,11 @@ Run addExport(CLI::App& app) {
     const format::AssetHeader& h = v.header();
     const glm::vec3 O(h.centre[0], h.centre[1], h.centre[2]);
     VoxelLayout L;
-    L.n = h.volume_type == format::VolumeType::Grid ? int(h.grid_resolution) : (o->res ? o->res : int(2 * h.shell_count));
+    L.n = h.volume_type != format::VolumeType::Shells ? int(h.grid_resolution) : (o->res ? o->res : int(2 * h.shell_count));
     L.h = 2.0f * h.volume_radius / float(L.n);
     L.lo = O - glm::vec3(h.volume_radius);
 
+    const bool sparse = h.volume_type == format::VolumeType::Sparse;
     openvdb::initialize();
     // Index (i, j, k) -> world lo + (i + 1/2) h: voxel centres on the cell centres.
     openvdb::math::Transform::Ptr xform = openvdb::math::Transform::createLinearTransform(L.h);
@@ -84,6 +94,9 @@ Run addExport(CLI::App& app) {
       for (int k = 0; k < L.n; ++k)
         for (int j = 0; j < L.n; ++j)
           for (int i = 0; i < L.n; ++i) {
+            if (sparse && v.bricks(s).slot(std::uint32_t(i) / format::kBrickEdge, std::uint32_t(j) / format::kBrickEdge,
+                                           std::uint32_t(k) / format::kBrickEdge) == format::kEmptySlot)
+              continue;  // an empty slot: no light
             glm::vec3 rgb, dir;
             voxel(asset, L, s, i, j, k, rgb, dir);
             if (!(std::max({rgb.x, rgb.y, rgb.z}) > o->tolerance)) continue;

@@ -24,9 +24,11 @@ Run addInfo(CLI::App& app) {
     j["format_version"] = format::kFormatVersion;
     j["light_samples"] = v.sampleCount();
     j["geodesic_level"] = h.geodesic_level;
-    j["volume_type"] = h.volume_type == format::VolumeType::Grid ? "grid" : "shells";
+    j["volume_type"] = h.volume_type == format::VolumeType::Grid ? "grid" : h.volume_type == format::VolumeType::Shells ? "shells" : "vdb";
     j["bytes"] = v.totalBytes();
-    j["bytes_per_sample"] = v.cellsPerSample() * format::cellBytes(h.encoding);
+    std::uint64_t payload_bytes = 0;
+    for (std::size_t i = 0; i < v.sampleCount(); ++i) payload_bytes += v.payloadSize(i);
+    j["bytes_per_sample"] = payload_bytes / std::max<std::size_t>(1, v.sampleCount());
     j["encoding"] = h.encoding == format::Encoding::HalfRgbOct16   ? "half_rgb_oct16"
                     : h.encoding == format::Encoding::Rgb9e5Oct16 ? "rgb9e5_oct16"
                                                                    : "float32_rgb_oct16";
@@ -43,6 +45,22 @@ Run addInfo(CLI::App& app) {
     j["volume_radius"] = h.volume_radius;
     if (h.volume_type == format::VolumeType::Grid) {
       j["grid_resolution"] = h.grid_resolution;
+    } else if (h.volume_type == format::VolumeType::Sparse) {
+      // Bricks by level over all samples, and the finest voxel.
+      j["grid_resolution"] = h.grid_resolution;
+      j["voxel"] = 2.0f * h.volume_radius / float(h.grid_resolution);
+      j["lod_levels"] = h.lod_levels;
+      std::uint64_t bricks[3] = {0, 0, 0};
+      for (std::size_t i = 0; i < v.sampleCount(); ++i) {
+        const format::BrickPayload& b = v.bricks(i);
+        const std::uint64_t slots = std::uint64_t(b.slots_per_axis) * b.slots_per_axis * b.slots_per_axis;
+        for (std::uint64_t k = 0; k < slots; ++k) {
+          const std::uint32_t e = b.slot(std::uint32_t(k % b.slots_per_axis), std::uint32_t(k / b.slots_per_axis % b.slots_per_axis),
+                                         std::uint32_t(k / b.slots_per_axis / b.slots_per_axis));
+          if (e != format::kEmptySlot) ++bricks[e >> format::kSlotBrickBits];  // slots; a level-l brick has 8^l
+        }
+      }
+      j["bricks_by_level"] = {bricks[0], bricks[1] / 8, bricks[2] / 64};
     } else {
       j["shells"] = h.shell_count;
       j["shell_level"] = h.shell_level;

@@ -16,6 +16,7 @@
 #include "caustica/baker/input_error.h"
 #include "caustica/baker/shell_deposit.h"
 #include "caustica/baker/symmetry.h"
+#include "caustica/baker/vdb_deposit.h"
 #include "caustica/format/asset_writer.h"
 #include "caustica/format/cell_encoding.h"
 #include "caustica/geodesic_sphere.h"
@@ -93,7 +94,8 @@ std::uint64_t sceneHash(const CasterGeometry& caster, const SceneDesc& scene, st
   const VolumeDesc& v = scene.bake.volume;
   h.value(v.type), h.value(v.radius), h.value(v.encoding);
   if (v.type == format::VolumeType::Grid) h.value(v.resolution);
-  else h.value(v.shells), h.value(v.level);
+  else if (v.type == format::VolumeType::Shells) h.value(v.shells), h.value(v.level);
+  else h.value(v.voxel), h.value(v.tolerance), h.value(v.coarsen), h.value(v.levels);
   h.value(photons), h.value(scene.bake.seed), h.value(scene.bake.max_bounces), h.value(scene.bake.fresnel);
   h.value(roulette);
   return h.digest();
@@ -103,8 +105,10 @@ struct Baker::Accumulators {
   std::unique_ptr<GeodesicSphere> shell_sphere;
   std::unique_ptr<GridDeposit> grid_total;
   std::unique_ptr<ShellDeposit> shell_total;
+  std::unique_ptr<VdbDeposit> vdb_total;
   tbb::enumerable_thread_specific<std::unique_ptr<GridDeposit>> grid_local;
   tbb::enumerable_thread_specific<std::unique_ptr<ShellDeposit>> shell_local;
+  tbb::enumerable_thread_specific<std::unique_ptr<VdbDeposit>> vdb_local;
 };
 
 Baker::Baker(const SceneDesc& scene, const BakeOptions& options)
@@ -164,6 +168,18 @@ Baker::Baker(const SceneDesc& scene, const BakeOptions& options)
   h.encoding = scene.bake.volume.encoding;
   if (h.volume_type == format::VolumeType::Grid) {
     h.grid_resolution = scene.bake.volume.resolution;
+  } else if (h.volume_type == format::VolumeType::Sparse) {
+    // The finest voxel h = voxel * r_b; the cube covers at least the radius asked for, in whole
+    // tiles of the coarsest bricks.
+    const VolumeDesc& v = scene.bake.volume;
+    h.lod_levels = v.levels;
+    const std::uint32_t align = format::brickAlignment(v.levels);
+    const double cells = std::ceil(2.0 * double(v.radius) / double(v.voxel) / align) * align;
+    if (cells > 4096)
+      throw InputError("bake.volume: radius / voxel needs " + std::to_string(std::uint64_t(cells)) +
+                       " voxels a side, more than 4096; use a larger voxel");
+    h.grid_resolution = std::uint32_t(cells);
+    h.volume_radius = 0.5f * float(cells) * v.voxel * r_b;
   } else {
     h.shell_count = scene.bake.volume.shells;
     h.shell_level = scene.bake.volume.level;
@@ -239,6 +255,7 @@ void Baker::traceSample(std::uint32_t index, std::uint64_t count, Deposit& total
                             light.geodesic_index);
   auto& locals = [this]() -> auto& {
     if constexpr (std::is_same_v<Deposit, GridDeposit>) return acc_->grid_local;
+    else if constexpr (std::is_same_v<Deposit, VdbDeposit>) return acc_->vdb_local;
     else return acc_->shell_local;
   }();
   for (auto& l : locals)
@@ -273,12 +290,16 @@ void Baker::traceSample(std::uint32_t index, std::uint64_t count, Deposit& total
 // The volume accumulators, made on first use: the live mode, the reference and the view build a
 // Baker for its caster alone and never pay for them.
 void Baker::ensureAccumulators() {
-  if (acc_->grid_total || acc_->shell_total) return;
+  if (acc_->grid_total || acc_->shell_total || acc_->vdb_total) return;
   const format::AssetHeader& h = header_;
   const float r_b = caster_.bound_radius;
   const double flux = M_PI * double(r_b) * r_b / double(photons_);
   if (h.volume_type == format::VolumeType::Grid) {
     acc_->grid_total = std::make_unique<GridDeposit>(caster_.bound_centre, h.volume_radius, h.grid_resolution, flux);
+  } else if (h.volume_type == format::VolumeType::Sparse) {
+    const float voxel = 2.0f * h.volume_radius / float(h.grid_resolution);
+    acc_->vdb_total = std::make_unique<VdbDeposit>(caster_.bound_centre - glm::vec3(h.volume_radius), voxel,
+                                                   h.grid_resolution, caster_.bound_centre, flux);
   } else {
     acc_->shell_sphere = std::make_unique<GeodesicSphere>(h.shell_level);
     acc_->shell_total =
@@ -289,6 +310,7 @@ void Baker::ensureAccumulators() {
 void Baker::bakeSample(std::uint32_t index, std::vector<format::Cell>& cells, PhotonStats& stats,
                        std::uint64_t& cell_updates, BakeObserver* observer) {
   ensureAccumulators();
+  if (acc_->vdb_total) throw InputError("bakeSample: a vdb volume has no dense cells; use bakeSamplePayload");
   if (acc_->grid_total) {
     traceSample(index, photons_, *acc_->grid_total, stats, observer, index);
     acc_->grid_total->finalize(cells);
@@ -300,15 +322,35 @@ void Baker::bakeSample(std::uint32_t index, std::vector<format::Cell>& cells, Ph
   }
 }
 
+void Baker::bakeSamplePayload(std::uint32_t index, std::vector<std::uint8_t>& payload, BakeSummary& summary,
+                              BakeObserver* observer) {
+  ensureAccumulators();
+  if (acc_->vdb_total) {
+    traceSample(index, photons_, *acc_->vdb_total, summary.stats, observer, index);
+    summary.cell_updates += acc_->vdb_total->cellUpdates();
+    const VolumeDesc& v = desc_.bake.volume;
+    SparseCookStats cooked;
+    acc_->vdb_total->cook(SparseCookSettings{v.tolerance, v.coarsen, v.levels, header_.encoding}, payload, cooked);
+    for (std::size_t l = 0; l < cooked.bricks.size(); ++l) summary.bricks[l] += cooked.bricks[l];
+    summary.active_voxels += cooked.active_voxels;
+    return;
+  }
+  std::vector<format::Cell> cells;
+  bakeSample(index, cells, summary.stats, summary.cell_updates, observer);
+  format::encodeCells(header_.encoding, cells.data(), cells.size(), payload);
+}
+
 BakeSummary Baker::bakeToFile(const std::string& path, BakeObserver* observer, const format::AssetView* reuse) {
   const auto start = std::chrono::steady_clock::now();
   // Samples of the old asset by geodesic index: the vertices of level k are the first vertices
   // of level k+1 (paper 003 §4.1), and a sample's photons depend only on its index.
   std::vector<const std::uint8_t*> reusable(lights_.size(), nullptr);
+  std::vector<std::uint64_t> reusable_size(lights_.size(), 0);
   if (reuse != nullptr) {
     const format::AssetHeader& old = reuse->header();
     if (old.scene_hash != header_.scene_hash || old.volume_type != header_.volume_type || old.encoding != header_.encoding ||
-        cellsPerSample(old) != cellsPerSample(header_)) {
+        cellsPerSample(old) != cellsPerSample(header_) || old.grid_resolution != header_.grid_resolution ||
+        old.lod_levels != header_.lod_levels) {
       char msg[200];
       std::snprintf(msg, sizeof msg,
                     "--reuse: the old asset was baked with a different caster, material, volume, photon count or seed "
@@ -319,7 +361,7 @@ BakeSummary Baker::bakeToFile(const std::string& path, BakeObserver* observer, c
     for (std::size_t k = 0; k < reuse->sampleCount(); ++k)
       for (std::size_t i = 0; i < lights_.size(); ++i)
         if (lights_[i].geodesic_index == reuse->lights()[k].geodesic_index && lights_[i].direction == reuse->lights()[k].direction)
-          reusable[i] = reuse->payloadBytes(k);
+          reusable[i] = reuse->payloadBytes(k), reusable_size[i] = reuse->payloadSize(k);
   }
   format::AssetWriter writer;
   if (format::Status s = writer.open(path, header_, lights_, radii_,
@@ -331,12 +373,17 @@ BakeSummary Baker::bakeToFile(const std::string& path, BakeObserver* observer, c
   summary.samples = std::uint32_t(lights_.size());
   summary.photons_per_sample = photons_;
   std::vector<format::Cell> cells;
+  std::vector<std::uint8_t> payload;
   for (std::uint32_t i = 0; i < lights_.size(); ++i) {
     if (reusable[i] != nullptr) {
       ++summary.reused;
-      if (format::Status s = writer.writeEncodedSample(i, reusable[i], cellsPerSample(header_) * format::cellBytes(header_.encoding));
-          !s.ok())
+      if (format::Status s = writer.writeEncodedSample(i, reusable[i], reusable_size[i]); !s.ok())
         throw InputError(s.message);
+      continue;
+    }
+    if (header_.volume_type == format::VolumeType::Sparse) {
+      bakeSamplePayload(i, payload, summary, observer);
+      if (format::Status s = writer.writeEncodedSample(i, payload.data(), payload.size()); !s.ok()) throw InputError(s.message);
       continue;
     }
     bakeSample(i, cells, summary.stats, summary.cell_updates, observer);
@@ -400,6 +447,7 @@ std::uint64_t Baker::depositOnly(const std::vector<RayRecord>& segments, const s
     return updates;
   };
   ensureAccumulators();
+  if (acc_->vdb_total) return run(*acc_->vdb_total, acc_->vdb_local);
   return acc_->grid_total ? run(*acc_->grid_total, acc_->grid_local) : run(*acc_->shell_total, acc_->shell_local);
 }
 

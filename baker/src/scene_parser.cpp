@@ -11,6 +11,7 @@
 
 #include "caustica/baker/input_error.h"
 #include "caustica/baker/scene.h"
+#include "caustica/format/brick_layout.h"
 
 namespace caustica {
 namespace {
@@ -138,7 +139,7 @@ CasterDesc parseCaster(const Node& n, const std::string& base_dir) {
 
 VolumeDesc parseVolume(const Node& n) {
   VolumeDesc v;
-  if (!n.has("type")) n.error("needs a 'type' (grid or shells)");
+  if (!n.has("type")) n.error("needs a 'type' (grid, shells or vdb)");
   const std::string type = n.at("type").string();
   if (type == "grid") {
     n.onlyKeys({"type", "resolution", "radius", "encoding", "tolerance"});
@@ -149,8 +150,24 @@ VolumeDesc parseVolume(const Node& n) {
     v.type = format::VolumeType::Shells;
     if (n.has("shells")) v.shells = std::uint32_t(n.at("shells").count(1, 1024));
     if (n.has("level")) v.level = std::uint32_t(n.at("level").count(0, 8));
+  } else if (type == "vdb") {
+    n.onlyKeys({"type", "voxel", "radius", "tolerance", "half", "encoding", "coarsen", "levels"});
+    v.type = format::VolumeType::Sparse;
+    v.tolerance = 1e-3f;
+    v.encoding = format::Encoding::HalfRgbOct16;
+    if (n.has("voxel")) {
+      v.voxel = float(n.at("voxel").positive());
+      if (v.voxel < 1e-3f) n.at("voxel").error("must be >= 0.001 (in units of the caster's bounding radius)");
+    }
+    if (n.has("half") && n.has("encoding")) n.error("give 'half' or 'encoding', not both");
+    if (n.has("half")) v.encoding = n.at("half").boolean() ? format::Encoding::HalfRgbOct16 : format::Encoding::Float32RgbOct16;
+    if (n.has("coarsen")) {
+      v.coarsen = float(n.at("coarsen").number());
+      if (!(v.coarsen >= 0.0f && v.coarsen <= 1.0f)) n.at("coarsen").error("must be in [0, 1]");
+    }
+    if (n.has("levels")) v.levels = std::uint32_t(n.at("levels").count(1, format::kMaxLodLevels));
   } else {
-    n.at("type").error("must be 'grid' or 'shells', not '" + type + "'");
+    n.at("type").error("must be 'grid', 'shells' or 'vdb', not '" + type + "'");
   }
   if (n.has("encoding")) {
     const std::string e = n.at("encoding").string();

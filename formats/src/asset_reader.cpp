@@ -5,6 +5,7 @@
 #include <cstring>
 #include <limits>
 
+#include "caustica/format/brick_layout.h"
 #include "caustica/format/byte_io.h"
 #include "caustica/format/cell_encoding.h"
 #include "caustica/format/crc32.h"
@@ -19,6 +20,8 @@ std::uint64_t cellsPerSample(const AssetHeader& h) noexcept {
     }
     case VolumeType::Shells:
       return std::uint64_t(h.shell_count) * geodesicVertexCount(h.shell_level);
+    case VolumeType::Sparse:
+      return 0;
   }
   return 0;
 }
@@ -42,10 +45,17 @@ Status checkHeader(const AssetHeader& h) {
   for (float c : h.centre)
     if (!std::isfinite(c)) return fail(ErrorCode::Corrupted, "header centre is not finite");
   if (h.geodesic_level > 10) return fail(ErrorCode::Corrupted, "geodesic level above 10");
+  if ((h.volume_type == VolumeType::Sparse) != (h.lod_levels != 0))
+    return fail(ErrorCode::Corrupted, "levels of detail given for a dense volume or missing for a sparse one");
   switch (h.volume_type) {
     case VolumeType::Grid:
       if (h.grid_resolution < 1 || h.grid_resolution > 4096)
         return fail(ErrorCode::Corrupted, "grid resolution out of range [1, 4096]");
+      break;
+    case VolumeType::Sparse:
+      if (h.lod_levels > kMaxLodLevels || h.grid_resolution < kBrickEdge || h.grid_resolution > 4096 ||
+          h.grid_resolution % brickAlignment(h.lod_levels) != 0)
+        return fail(ErrorCode::Corrupted, "sparse resolution or levels of detail out of range");
       break;
     case VolumeType::Shells:
       if (h.shell_count < 1 || h.shell_count > 4096 || h.shell_level > 10)
@@ -188,10 +198,19 @@ Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out) {
   // 7. One payload per light sample, of exactly the expected size.
   out.cells_per_sample_ = cellsPerSample(h);
   out.payloads_.assign(n_lights, nullptr);
+  out.payload_sizes_.assign(n_lights, 0);
+  if (h.volume_type == VolumeType::Sparse) out.bricks_.assign(n_lights, BrickPayload{});
   for (const TocEntry& e : toc) {
     if (e.tag != kTagSample) continue;
     if (e.index >= n_lights || out.payloads_[e.index] != nullptr)
       return fail(ErrorCode::Corrupted, "corrupted: payload index");
+    out.payload_sizes_[e.index] = e.size;
+    if (h.volume_type == VolumeType::Sparse) {
+      if (e.offset % 16 != 0) return fail(ErrorCode::Corrupted, "corrupted: sparse payload alignment");
+      if (Status s = parseBrickPayload(data + e.offset, e.size, h, out.bricks_[e.index]); !s.ok()) return s;
+      out.payloads_[e.index] = data + e.offset;
+      continue;
+    }
     const std::uint64_t cell_bytes = cellBytes(h.encoding);
     if (out.cells_per_sample_ > std::numeric_limits<std::uint64_t>::max() / cell_bytes ||
         e.size != out.cells_per_sample_ * cell_bytes || e.offset % alignof(Cell) != 0)

@@ -6,6 +6,7 @@
 #include <unistd.h>
 #endif
 
+#include "caustica/format/brick_layout.h"
 #include "caustica/format/cell_encoding.h"
 #include "caustica/format/crc32.h"
 
@@ -57,6 +58,7 @@ Status AssetWriter::open(const std::string& path, const AssetHeader& header,
   toc_.clear();
   cells_per_sample_ = cellsPerSample(header);
   encoding_ = header.encoding;
+  header_ = header;
   written_.assign(lights.size(), false);
 
   std::vector<std::uint8_t> bytes;
@@ -102,6 +104,8 @@ Status AssetWriter::open(const std::string& path, const AssetHeader& header,
 
 Status AssetWriter::writeSample(std::uint32_t index, const Cell* cells, std::uint64_t count) {
   if (file_ == nullptr) return Status{ErrorCode::InvalidArgument, "writer is not open"};
+  if (header_.volume_type == VolumeType::Sparse)
+    return Status{ErrorCode::InvalidArgument, "sparse payloads are written cooked (writeEncodedSample)"};
   if (index >= written_.size() || written_[index] || count != cells_per_sample_)
     return Status{ErrorCode::InvalidArgument, "bad payload index or size"};
   // No NaN or Inf may reach an asset.
@@ -117,8 +121,19 @@ Status AssetWriter::writeSample(std::uint32_t index, const Cell* cells, std::uin
 
 Status AssetWriter::writeEncodedSample(std::uint32_t index, const std::uint8_t* bytes, std::uint64_t size) {
   if (file_ == nullptr) return Status{ErrorCode::InvalidArgument, "writer is not open"};
-  if (index >= written_.size() || written_[index] || size != cells_per_sample_ * cellBytes(encoding_))
-    return Status{ErrorCode::InvalidArgument, "bad payload index or size"};
+  if (index >= written_.size() || written_[index])
+    return Status{ErrorCode::InvalidArgument, "bad payload index"};
+  if (header_.volume_type == VolumeType::Sparse) {
+    BrickPayload bricks;
+    if (Status s = parseBrickPayload(bytes, size, header_, bricks); !s.ok())
+      return Status{ErrorCode::InvalidArgument, "payload " + std::to_string(index) + ": " + s.message};
+    for (std::uint64_t i = 0; i < std::uint64_t(bricks.brick_count) * kBrickCells; ++i)
+      for (float v : decodeCell(encoding_, bricks.bricks, i).rgb)
+        if (!std::isfinite(v))
+          return Status{ErrorCode::InvalidArgument, "payload " + std::to_string(index) + " holds a non-finite value"};
+  } else if (size != cells_per_sample_ * cellBytes(encoding_)) {
+    return Status{ErrorCode::InvalidArgument, "bad payload size"};
+  }
   written_[index] = true;
   return writeSection(kTagSample, index, bytes, size);
 }

@@ -60,7 +60,7 @@ void encodeHeader(const AssetHeader& h, std::vector<std::uint8_t>& out) {
   putU32(out, h.max_bounces);
   putU32(out, h.fresnel);
   putU32(out, std::uint32_t(h.symmetry));
-  putU32(out, 0);  // reserved
+  putU32(out, h.lod_levels);
   putU64(out, h.scene_hash);  // kHeaderBytes in all (AssetFormat.HeaderIs128Bytes)
 }
 
@@ -85,6 +85,7 @@ AssetHeader decodeHeader(const std::uint8_t* p) noexcept {
   h.max_bounces = loadU32(p + 104);
   h.fresnel = loadU32(p + 108);
   h.symmetry = Symmetry(loadU32(p + 112));
+  h.lod_levels = loadU32(p + 116);
   h.scene_hash = loadU64(p + 120);
   return h;
 }

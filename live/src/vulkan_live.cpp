@@ -27,6 +27,9 @@ const std::uint32_t kSplatSpv[] = {
 const std::uint32_t kCurvatureSpv[] = {
 #include "curvature.spv.inc"
 };
+const std::uint32_t kBricksSpv[] = {
+#include "bricks.spv.inc"
+};
 
 // std140 mirror of `Camera` in live/shaders/curvature.comp.
 struct GpuCamera {
@@ -76,7 +79,8 @@ struct VulkanLive::Impl {
   std::string name;
   VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
   VkPipelineLayout layout = VK_NULL_HANDLE;
-  VkPipeline trace = VK_NULL_HANDLE, intensity = VK_NULL_HANDLE, splat = VK_NULL_HANDLE, curvature = VK_NULL_HANDLE;
+  VkPipeline trace = VK_NULL_HANDLE, intensity = VK_NULL_HANDLE, splat = VK_NULL_HANDLE, curvature = VK_NULL_HANDLE,
+             bricks = VK_NULL_HANDLE;
   VkDescriptorPool pool = VK_NULL_HANDLE;
   VkDescriptorSet set = VK_NULL_HANDLE;
   VkCommandPool command_pool = VK_NULL_HANDLE;
@@ -85,6 +89,7 @@ struct VulkanLive::Impl {
   Buffer nodes, tris, rays, params, hits, intensity_buf, image;
   const CasterGeometry* caster = nullptr;
   const PathSettings* path = nullptr;  // null when only curvature images are made
+  CasterGeometry no_caster;            // initCompute(): an empty analytic caster, no BVH
 
   ~Impl() {
     if (device) {
@@ -93,7 +98,7 @@ struct VulkanLive::Impl {
       vkDestroyFence(device, fence, nullptr);
       vkDestroyCommandPool(device, command_pool, nullptr);
       vkDestroyDescriptorPool(device, pool, nullptr);
-      for (VkPipeline p : {trace, intensity, splat, curvature}) vkDestroyPipeline(device, p, nullptr);
+      for (VkPipeline p : {trace, intensity, splat, curvature, bricks}) vkDestroyPipeline(device, p, nullptr);
       vkDestroyPipelineLayout(device, layout, nullptr);
       vkDestroyDescriptorSetLayout(device, set_layout, nullptr);
       vkDestroyDevice(device, nullptr);
@@ -245,7 +250,8 @@ struct VulkanLive::Impl {
     for (auto [code, bytes, out] : {std::tuple{kTraceSpv, sizeof kTraceSpv, &trace},
                                     std::tuple{kIntensitySpv, sizeof kIntensitySpv, &intensity},
                                     std::tuple{kSplatSpv, sizeof kSplatSpv, &splat},
-                                    std::tuple{kCurvatureSpv, sizeof kCurvatureSpv, &curvature}})
+                                    std::tuple{kCurvatureSpv, sizeof kCurvatureSpv, &curvature},
+                                    std::tuple{kBricksSpv, sizeof kBricksSpv, &bricks}})
       if (std::string e = pipeline(code, bytes, *out); !e.empty()) return "cannot create a pipeline: " + e;
     const VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 6}, {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}};
     VkDescriptorPoolCreateInfo dpi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
@@ -390,6 +396,34 @@ std::string curvatureImage(const glm::vec3& eye, const glm::vec3& target, float 
   for (std::size_t p = 0; p < n; ++p) out[p] = glm::vec3(px[3 * p], px[3 * p + 1], px[3 * p + 2]);
   return {};
 }
+
+// The cooked sparse payload at fine-cell points: (rgb, dir) pairs, as sampleBricks() gives.
+std::string sampleBricks(const std::uint8_t* payload, std::uint64_t bytes, std::uint32_t slots, std::uint32_t encoding,
+                         const std::vector<glm::vec3>& points, std::vector<glm::vec3>& rgb, std::vector<glm::vec3>& dir) {
+  const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+  const std::size_t n = points.size();
+  for (auto [buf, size] : {std::pair{&nodes, std::size_t((bytes + 3) / 4 * 4)}, std::pair{&rays, n * 16},
+                           std::pair{&image, n * 32}, std::pair{&tris, std::size_t(16)}, std::pair{&hits, std::size_t(16)},
+                           std::pair{&intensity_buf, std::size_t(16)}})
+    if (std::string e = ensure(*buf, size, storage); !e.empty()) return e;
+  if (std::string e = ensure(params, sizeof(GpuParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT); !e.empty()) return e;
+  bindAll();
+  std::memset(nodes.mapped, 0, nodes.size);
+  std::memcpy(nodes.mapped, payload, bytes);
+  auto* p = static_cast<glm::vec4*>(rays.mapped);
+  for (std::size_t k = 0; k < n; ++k) p[k] = glm::vec4(points[k], 0.0f);
+  const std::uint32_t info[4] = {slots, encoding, std::uint32_t(n), 0};
+  std::memcpy(params.mapped, info, sizeof info);
+  beginCommands();
+  vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, bricks);
+  vkCmdDispatch(commands, std::uint32_t((n + 63) / 64), 1, 1);
+  barrier();
+  if (std::string e = submitAndWait(); !e.empty()) return e;
+  const auto* v = static_cast<const glm::vec4*>(image.mapped);
+  rgb.resize(n), dir.resize(n);
+  for (std::size_t k = 0; k < n; ++k) rgb[k] = glm::vec3(v[2 * k]), dir[k] = glm::vec3(v[2 * k + 1]);
+  return {};
+}
 };
 
 VulkanLive::VulkanLive() = default;
@@ -415,6 +449,23 @@ std::vector<glm::vec3> VulkanLive::curvatureImage(const glm::vec3& eye, const gl
   if (!impl_) return error = "not initialised", out;
   error = impl_->curvatureImage(eye, target, fov_deg, width, height, out);
   return out;
+}
+
+std::string VulkanLive::initCompute() {
+  impl_ = std::make_unique<Impl>();
+  impl_->no_caster.analytic_sphere = true;
+  std::string e = impl_->init(impl_->no_caster, nullptr);
+  if (!e.empty()) impl_.reset();
+  return e;
+}
+
+std::string VulkanLive::sampleBricks(const format::AssetView& asset, std::size_t sample, const std::vector<glm::vec3>& points,
+                                     std::vector<glm::vec3>& rgb, std::vector<glm::vec3>& dir) {
+  if (!impl_) return "not initialised";
+  if (asset.header().volume_type != format::VolumeType::Sparse || sample >= asset.sampleCount())
+    return "not a sample of a vdb asset";
+  return impl_->sampleBricks(asset.payloadBytes(sample), asset.payloadSize(sample), asset.bricks(sample).slots_per_axis,
+                             std::uint32_t(asset.header().encoding), points, rgb, dir);
 }
 
 std::string VulkanLive::deviceName() const { return impl_ ? impl_->name : std::string(); }

@@ -8,6 +8,7 @@
 #include <glm/matrix.hpp>
 #include <glm/gtc/matrix_access.hpp>
 
+#include "caustica/brick_volume.h"
 #include "caustica/format/cell_encoding.h"
 #include "caustica/light_domain.h"
 #include "caustica/octahedral.h"
@@ -57,7 +58,8 @@ struct CausticAsset::Impl {
   glm::vec3 centre{0.0f};
   float cell = 1.0f;      // grid cell size
   glm::vec3 lo{0.0f};     // grid corner
-  int n = 0;              // grid resolution
+  int n = 0;              // grid resolution (sparse: of the finest voxels)
+  bool sparse = false;    // a cooked brick layout (brick_volume.h) on the grid's lattice
   std::size_t shell_vertices = 0;
   format::Encoding encoding = format::Encoding::Float32RgbOct16;
 
@@ -141,7 +143,8 @@ struct CausticAsset::Impl {
     lights = std::make_unique<GeodesicSphere>(h.geodesic_level);
     sample_of_vertex.assign(lights->vertices().size(), -1);
     for (std::size_t i = 0; i < v.sampleCount(); ++i) sample_of_vertex[v.lights()[i].geodesic_index] = std::int32_t(i);
-    if (h.volume_type == format::VolumeType::Grid) {
+    if (h.volume_type == format::VolumeType::Grid || h.volume_type == format::VolumeType::Sparse) {
+      sparse = h.volume_type == format::VolumeType::Sparse;
       n = int(h.grid_resolution);
       cell = 2.0f * h.volume_radius / float(n);
       lo = centre - glm::vec3(h.volume_radius);
@@ -192,6 +195,18 @@ struct CausticAsset::Impl {
       dir += (w * luminance(c.rgb)) * decodeOctahedralUnnormalized(c.dir[0], c.dir[1]);
     }
     return rgb * normalFactor(rel, n_s, dir, o);
+  }
+
+  // Sparse: the same lattice and normal factor as the grid; the bricks give the raw value.
+  glm::vec3 sparseValue(std::uint32_t s, const glm::vec3& v, const glm::vec3& n_s, const LookupOptions& o) const {
+    const glm::vec3 rel = lo + (v + 0.5f) * cell - centre;
+    if (o.normal == NormalMode::Cosine && !(glm::dot(n_s, rel) < 0.0f)) return glm::vec3(0.0f);  // faces away: no fetch
+    const BrickValue b = sampleBricks(file.view().bricks(s), v);
+    return b.rgb * normalFactor(rel, n_s, b.dir, o);
+  }
+
+  glm::vec3 latticeValue(std::uint32_t s, const glm::vec3& v, const glm::vec3& n_s, const LookupOptions& o) const {
+    return sparse ? sparseValue(s, v, n_s, o) : gridValue(s, v, n_s, o);
   }
 
   // Touches the four cache lines (y, z pairs; x pairs share one) that gridValue() will read.
@@ -317,7 +332,7 @@ CausticFrame CausticAsset::prepare(const glm::vec3& light_dir_world, const glm::
     // rel = p' - O = rot (p_object - O), p_object = Rt (p - t) / s.
     glm::mat3 M = sampleFromWorld;
     glm::vec3 b = -(sampleFromWorld * t) - rot * O;
-    if (view().header().volume_type == format::VolumeType::Grid) {
+    if (I.n > 0) {
       // Cell coordinates with centres on integers: v = (O + rel - lo) / h - 1/2.
       M = M / I.cell;
       b = (b + O - I.lo) / I.cell - 0.5f;
@@ -337,7 +352,7 @@ glm::vec3 CausticAsset::sampleValue(std::uint32_t sample, const glm::vec3& p_obj
                                     const LookupOptions& options) const noexcept {
   if (!impl_ || sample >= view().sampleCount()) return glm::vec3(0.0f);
   const Impl& I = *impl_;
-  if (I.n > 0) return I.gridValue(sample, (p_object - I.lo) / I.cell - 0.5f, n_object, options);
+  if (I.n > 0) return I.latticeValue(sample, (p_object - I.lo) / I.cell - 0.5f, n_object, options);
   return I.shellValue(sample, p_object - I.centre, n_object, options);
 }
 
@@ -347,13 +362,13 @@ glm::vec3 CausticAsset::lookup(const CausticFrame& frame, const glm::vec3& p, co
   glm::vec3 v[CausticFrame::kMaxSamples];
   for (int k = 0; k < frame.count; ++k) v[k] = frame.point[k] * p + frame.offset[k];
   // The three fetches are independent: start all their cache misses before using any of them.
-  if (I.n > 0)
+  if (I.n > 0 && !I.sparse)
     for (int k = 0; k < frame.count; ++k)
       if (frame.weight[k] > 0.0f) I.prefetchGrid(frame.sample[k], v[k]);
   glm::vec3 sum(0.0f);
   for (int k = 0; k < frame.count; ++k) {
     const glm::vec3 n_s = frame.normal[k] * n;
-    sum += frame.weight[k] * (I.n > 0 ? I.gridValue(frame.sample[k], v[k], n_s, frame.options)
+    sum += frame.weight[k] * (I.n > 0 ? I.latticeValue(frame.sample[k], v[k], n_s, frame.options)
                                       : I.shellValue(frame.sample[k], v[k], n_s, frame.options));
   }
   return sum;

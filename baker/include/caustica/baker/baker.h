@@ -46,6 +46,8 @@ struct BakeSummary {
   double seconds = 0.0;
   std::uint64_t bytes = 0;
   std::uint64_t cell_updates = 0;
+  std::uint64_t bricks[3] = {0, 0, 0};  // vdb: bricks stored, by level (voxel, 2 voxel, 4 voxel)
+  std::uint64_t active_voxels = 0;      // vdb: finest voxels at or above the tolerance
 };
 
 class Baker {
@@ -71,7 +73,10 @@ class Baker {
   BakeSummary bakeToFile(const std::string& path, BakeObserver* observer = nullptr,
                          const format::AssetView* reuse = nullptr);
 
-  // Bakes light sample `index` (into lights()) into its payload.
+  // Bakes light sample `index` (into lights()) into its payload: dense volumes as float cells,
+  // any volume as the encoded payload bytes (a vdb volume cooked into bricks).
+  void bakeSamplePayload(std::uint32_t index, std::vector<std::uint8_t>& payload, BakeSummary& summary,
+                         BakeObserver* observer = nullptr);
   void bakeSample(std::uint32_t index, std::vector<format::Cell>& cells, PhotonStats& stats,
                   std::uint64_t& cell_updates, BakeObserver* observer = nullptr);
 

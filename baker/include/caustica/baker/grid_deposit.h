@@ -1,12 +1,13 @@
 #pragma once
 // Grid volume: track-length estimator (DESIGN.md "Grid cells"),
 //   g_c += (Phi/E0) * l_c * max(0, -omega . n_c) / V_c,   n_c = normalize(O - centre_c),
-// with l_c the length of the segment inside cell c, walked with a 3D DDA (Amanatides & Woo 1987).
+// with l_c the length of the segment inside cell c, walked by grid_walk.h.
 #include <cstdint>
 #include <vector>
 
 #include <glm/vec3.hpp>
 
+#include "caustica/baker/grid_walk.h"
 #include "caustica/format/asset.h"
 
 namespace caustica {
@@ -24,8 +25,7 @@ class GridDeposit {
   [[nodiscard]] std::uint64_t cellUpdates() const noexcept { return updates_; }
 
  private:
-  glm::vec3 centre_, lo_;
-  float h_, inv_h_;
+  GridLattice lattice_;
   std::uint32_t n_;
   double deposit_scale_;  // (Phi/E0) / V_c
   static constexpr int kBrick = 4;

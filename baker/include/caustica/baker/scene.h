@@ -42,7 +42,11 @@ struct VolumeDesc {
   std::uint32_t level = 5;        // geodesic level of each shell
   float radius = 3.0f;            // in units of the caster's bounding radius
   bool radius_auto = false;       // "radius": "auto": sized by the pilot pass (live/pilot.h)
-  float tolerance = 0.1f;         // E/E0 below which caustic light is negligible (pilot pass)
+  float tolerance = 0.1f;         // E/E0 below which caustic light is negligible (pilot pass;
+                                  // vdb: voxels below it are pruned, default 1e-3)
+  float voxel = 0.05f;            // vdb: finest voxel, in units of the caster's bounding radius
+  float coarsen = 0.05f;          // vdb: relative L1 error allowed for a coarser level (0: never)
+  std::uint32_t levels = 3;       // vdb: voxel sizes voxel * {1, 2, 4}[0, levels)
   format::Encoding encoding = format::Encoding::Float32RgbOct16;  // "float", "half" or "rgb9e5"
 };
 

@@ -14,7 +14,8 @@ inline constexpr char kMagic[8] = {'C', 'A', 'U', 'S', 'T', 'I', 'C', 'A'};
 inline constexpr std::uint32_t kFormatVersion = 1;
 
 enum class MaterialType : std::uint32_t { Dielectric = 1, Metal = 2 };
-enum class VolumeType : std::uint32_t { Grid = 1, Shells = 2 };
+// Sparse: the cooked brick layout of a `vdb` volume (brick_layout.h), sized per light sample.
+enum class VolumeType : std::uint32_t { Grid = 1, Shells = 2, Sparse = 3 };
 // Payload encodings (cell_encoding.h): RGB as float32, half or shared-exponent, then an
 // octahedral direction.
 enum class Encoding : std::uint32_t { Float32RgbOct16 = 1, HalfRgbOct16 = 2, Rgb9e5Oct16 = 3 };
@@ -64,7 +65,7 @@ struct AssetHeader {
   VolumeType volume_type = VolumeType::Grid;
   Encoding encoding = Encoding::Float32RgbOct16;
   float volume_radius = 3;            // object units: grid half-width, or outermost shell radius
-  std::uint32_t grid_resolution = 0;  // cells per axis (grid)
+  std::uint32_t grid_resolution = 0;  // cells per axis (grid; sparse: of the finest voxels)
   std::uint32_t shell_count = 0;      // shells
   std::uint32_t shell_level = 0;      // geodesic level of every shell
   std::uint64_t photons_per_sample = 0;
@@ -72,6 +73,7 @@ struct AssetHeader {
   std::uint32_t max_bounces = 0;
   std::uint32_t fresnel = 0;  // 1: Fresnel splitting on, 0: ideal transmission
   Symmetry symmetry = Symmetry::None;
+  std::uint32_t lod_levels = 0;  // sparse: voxel sizes used, 1..3 (voxel, 2 voxel, 4 voxel)
   std::uint64_t scene_hash = 0;  // hash of everything that affects one light sample's payload
 };
 
@@ -95,7 +97,8 @@ static_assert(sizeof(Cell) == 16, "Cell must be 16 bytes");
 // Light samples of an axially symmetric asset: K = 5 * 2^level + 1 polar angles pi k / (K - 1).
 [[nodiscard]] constexpr std::uint32_t axialSampleCount(std::uint32_t level) noexcept { return 5u * (1u << level) + 1u; }
 
-// Number of cells (grid) or vertices (all shells) one light sample stores.
+// Number of cells (grid) or vertices (all shells) one light sample stores; 0 for sparse
+// volumes, whose payloads are sized by their content.
 [[nodiscard]] std::uint64_t cellsPerSample(const AssetHeader& h) noexcept;
 // Number of vertices of a geodesic sphere of `level`: 10 * 4^level + 2.
 [[nodiscard]] constexpr std::uint64_t geodesicVertexCount(std::uint32_t level) noexcept {

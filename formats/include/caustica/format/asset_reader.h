@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "caustica/format/asset.h"
+#include "caustica/format/brick_layout.h"
 
 namespace caustica::format {
 
@@ -21,11 +22,16 @@ class AssetView {
   [[nodiscard]] const SymmetryAxis& symmetryAxis() const noexcept { return axis_; }
   [[nodiscard]] std::size_t sampleCount() const noexcept { return lights_.size(); }
   // The payload of light sample i as float cells (cellsPerSample() of them); null unless the
-  // encoding is Float32RgbOct16.
+  // encoding is Float32RgbOct16 and the volume dense.
   [[nodiscard]] const Cell* payload(std::size_t i) const noexcept {
-    return header_.encoding == Encoding::Float32RgbOct16 ? reinterpret_cast<const Cell*>(payloads_[i]) : nullptr;
+    return header_.encoding == Encoding::Float32RgbOct16 && header_.volume_type != VolumeType::Sparse
+               ? reinterpret_cast<const Cell*>(payloads_[i]) : nullptr;
   }
-  // The encoded bytes of light sample i (cellsPerSample() * cellBytes(encoding)) and one value.
+  // The byte size of payload i, and (sparse volumes only) its validated brick layout.
+  [[nodiscard]] std::uint64_t payloadSize(std::size_t i) const noexcept { return payload_sizes_[i]; }
+  [[nodiscard]] const BrickPayload& bricks(std::size_t i) const noexcept { return bricks_[i]; }
+  // The encoded bytes of light sample i (dense: cellsPerSample() * cellBytes(encoding)) and one
+  // value of a dense payload.
   [[nodiscard]] const std::uint8_t* payloadBytes(std::size_t i) const noexcept { return payloads_[i]; }
   [[nodiscard]] Cell cell(std::size_t i, std::size_t index) const noexcept;
   [[nodiscard]] std::uint64_t cellsPerSample() const noexcept { return cells_per_sample_; }
@@ -39,6 +45,8 @@ class AssetView {
   LightDomain domain_;
   SymmetryAxis axis_;
   std::vector<const std::uint8_t*> payloads_;
+  std::vector<std::uint64_t> payload_sizes_;
+  std::vector<BrickPayload> bricks_;
   std::uint64_t cells_per_sample_ = 0;
   std::size_t total_bytes_ = 0;
 };

@@ -23,7 +23,8 @@ class AssetWriter {
                             const std::vector<LightSample>& lights,
                             const std::vector<float>& shell_radii, const LightDomain& domain = {},
                             const SymmetryAxis& axis = {});
-  // Float cells, encoded as the header says; or bytes already in the header's encoding.
+  // Float cells, encoded as the header says; or bytes already in the header's encoding (the
+  // only way for sparse payloads, which are checked against brick_layout.h).
   [[nodiscard]] Status writeSample(std::uint32_t index, const Cell* cells, std::uint64_t count);
   [[nodiscard]] Status writeEncodedSample(std::uint32_t index, const std::uint8_t* bytes, std::uint64_t size);
   [[nodiscard]] Status finish();
@@ -41,6 +42,7 @@ class AssetWriter {
   std::vector<TocEntry> toc_;
   std::vector<bool> written_;
   Encoding encoding_ = Encoding::Float32RgbOct16;
+  AssetHeader header_;
   std::vector<std::uint8_t> encoded_;
 };
 

@@ -24,7 +24,15 @@ class VulkanLive {
   [[nodiscard]] std::string init(const Baker& baker);
   // For image-space curvature only: uploads a triangle mesh (which must outlive this object).
   [[nodiscard]] std::string initMesh(const CasterGeometry& mesh);
+  // For asset lookups alone: the device, no caster.
+  [[nodiscard]] std::string initCompute();
   [[nodiscard]] std::string deviceName() const;
+
+  // The runtime's sparse (vdb) lookup on the GPU (runtime/shaders/caustica_bricks.glsl): g and
+  // the luminance-weighted direction sum at points in fine-cell units, as sampleBricks() gives.
+  [[nodiscard]] std::string sampleBricks(const format::AssetView& asset, std::size_t sample,
+                                         const std::vector<glm::vec3>& points, std::vector<glm::vec3>& rgb,
+                                         std::vector<glm::vec3>& dir);
 
   // Image-space mean and Gaussian curvature (paper 000 §6): per pixel (H, K, 1) from the normal
   // rays of the pixel and its right and lower neighbours, (0, 0, 0) off the mesh or at a patch

@@ -1,0 +1,67 @@
+#pragma once
+// Sparse grid volume (scene type "vdb"): the grid's track-length estimator accumulated into
+// OpenVDB trees, so that memory follows the light rather than the cube, then cooked into the
+// runtime's flat brick layout (formats/brick_layout.h). OpenVDB stays in src/vdb_deposit.cpp.
+//
+// Cooking, per light sample (SPEC.md "Sparse payload" states the result):
+//  1. g per voxel from the fixed-point sums; voxels whose luminance is below `tolerance` are
+//     made inactive and OpenVDB prunes the leaves left without active voxels.
+//  2. Multiresolution: the volume is cut into tiles of 2^(levels-1) leaves a side. A block of
+//     2^l leaves a side (level l, voxel 2^l h) is stored as one 8^3 brick of box averages when
+//     trilinear interpolation of that brick reproduces the block's fine voxels to within
+//     `coarsen` in relative L1 of luminance, sum |g_fine - g_coarse| <= coarsen * sum g_fine;
+//     otherwise its eight sub-blocks are tried at level l-1, down to the leaves themselves.
+//     Box averages keep every block's energy; coarsen = 0 keeps the finest voxels everywhere.
+//  3. Bricks in tile order (z, y, x), then depth first, encoded as the header says.
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "caustica/baker/grid_walk.h"
+#include "caustica/format/asset.h"
+
+namespace caustica {
+
+struct SparseCookSettings {
+  float tolerance = 1e-3f;  // E/E0 below which a voxel is pruned
+  float coarsen = 0.05f;    // relative L1 error allowed for a coarser level
+  std::uint32_t levels = 3; // voxel sizes h * {1, 2, 4}[0, levels)
+  format::Encoding encoding = format::Encoding::HalfRgbOct16;
+};
+
+struct SparseCookStats {
+  std::array<std::uint64_t, 3> bricks{0, 0, 0};  // by level
+  std::uint64_t active_voxels = 0;               // finest voxels at or above the tolerance
+  std::uint64_t leaves = 0;                      // 8^3 leaves after pruning
+};
+
+class VdbDeposit {
+ public:
+  // An n^3 lattice of voxels of size h with corner lo around the caster centre; n is a multiple
+  // of 8 * 2^(levels-1). `flux_per_photon` = Phi/E0.
+  VdbDeposit(const glm::vec3& lo, float h, std::uint32_t n, const glm::vec3& centre, double flux_per_photon);
+  VdbDeposit(const VdbDeposit& other);  // a deep copy
+  VdbDeposit& operator=(const VdbDeposit&) = delete;
+  ~VdbDeposit();
+
+  void segment(const glm::vec3& origin, const glm::vec3& dir, float length, const glm::vec3& weight);
+  void clear();
+  void add(const VdbDeposit& other);  // integer sums: any order gives the same bits
+  [[nodiscard]] std::uint64_t cellUpdates() const noexcept { return updates_; }
+  [[nodiscard]] std::uint64_t leafCount() const;
+
+  // The payload bytes of brick_layout.h for this accumulation.
+  void cook(const SparseCookSettings& settings, std::vector<std::uint8_t>& payload, SparseCookStats& stats) const;
+
+ private:
+  struct Trees;
+  std::unique_ptr<Trees> trees_;
+  GridLattice lattice_;
+  double deposit_scale_;
+  std::uint64_t updates_ = 0;
+};
+
+}  // namespace caustica

@@ -1,0 +1,249 @@
+// Sparse grid volume: accumulation in OpenVDB trees and the cook into bricks (vdb_deposit.h).
+// OpenVDB is included here alone (and by the export command).
+#include "caustica/baker/vdb_deposit.h"
+
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Prune.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <tuple>
+
+#include "caustica/baker/fixed_point.h"
+#include "caustica/format/brick_layout.h"
+#include "caustica/octahedral.h"
+
+namespace caustica {
+namespace {
+
+// Sums per voxel as 64-bit fixed point (fixed_point.h): the irradiance RGB and the luminance-
+// weighted propagation direction. Leaves are 8^3 voxels: the runtime's bricks.
+using SumVec = openvdb::math::Vec3<std::int64_t>;
+using SumTree = openvdb::tree::Tree4<SumVec, 5, 4, 3>::Type;
+using SumLeaf = SumTree::LeafNodeType;
+static_assert(SumLeaf::DIM == format::kBrickEdge, "OpenVDB leaves must be the runtime's bricks");
+
+constexpr int kEdge = int(format::kBrickEdge);
+
+struct FineVoxel {
+  glm::vec3 rgb{0.0f};
+  glm::vec3 dir{0.0f};  // luminance-weighted direction sum
+  [[nodiscard]] float lum() const { return (rgb.x + rgb.y + rgb.z) * (1.0f / 3.0f); }
+};
+
+format::Cell toCell(const glm::vec3& rgb, const glm::vec3& dir) {
+  format::Cell c;
+  c.rgb[0] = rgb.x, c.rgb[1] = rgb.y, c.rgb[2] = rgb.z;
+  const glm::u16vec2 e = encodeOctahedral(dir);
+  c.dir[0] = e.x, c.dir[1] = e.y;
+  return c;
+}
+
+// One tile of T^3 fine voxels (T = 8 * 2^(levels-1)) being cooked into bricks.
+class TileCook {
+ public:
+  TileCook(int tile_edge, const SparseCookSettings& s) : t_(tile_edge), s_(s), fine_(std::size_t(t_) * t_ * t_) {}
+  FineVoxel& at(int x, int y, int z) { return fine_[(std::size_t(z) * t_ + y) * t_ + x]; }
+
+  // Decides block (bx, by, bz) of level l (2^l leaves a side) in the tile; appends its bricks and
+  // names them in `slot(x, y, z, entry)` (leaf coordinates within the tile).
+  template <class SlotFn>
+  void block(int l, int bx, int by, int bz, std::vector<format::Cell>& bricks, SparseCookStats& stats, SlotFn&& slot) {
+    const int S = 1 << l, edge = kEdge * S;  // fine voxels a side
+    const int x0 = bx * edge, y0 = by * edge, z0 = bz * edge;
+    // 1. Nothing above the tolerance here: the slots stay empty.
+    double total = 0.0;
+    for (int z = 0; z < edge; ++z)
+      for (int y = 0; y < edge; ++y)
+        for (int x = 0; x < edge; ++x) total += at(x0 + x, y0 + y, z0 + z).lum();
+    if (!(total > 0.0)) return;
+    // 2. The level-l brick of box averages (and summed directions).
+    coarse_.assign(format::kBrickCells, FineVoxel{});
+    const float inv = 1.0f / float(S * S * S);
+    for (int z = 0; z < edge; ++z)
+      for (int y = 0; y < edge; ++y)
+        for (int x = 0; x < edge; ++x) {
+          const FineVoxel& f = at(x0 + x, y0 + y, z0 + z);
+          FineVoxel& c = coarse_[std::size_t(((z / S) * kEdge + y / S) * kEdge + x / S)];
+          c.rgb += f.rgb * inv;
+          c.dir += f.dir;
+        }
+    // 3. Keep it when its trilinear reconstruction is within `coarsen` (relative L1) of the
+    //    fine voxels; a leaf (l = 0) is kept as it is.
+    if (l > 0 && !(s_.coarsen > 0.0f && reconstructionError(l, x0, y0, z0) <= double(s_.coarsen) * total)) {
+      for (int k = 0; k < 8; ++k)
+        block(l - 1, 2 * bx + (k & 1), 2 * by + ((k >> 1) & 1), 2 * bz + ((k >> 2) & 1), bricks, stats, slot);
+      return;
+    }
+    const std::uint32_t id = std::uint32_t(bricks.size() / format::kBrickCells);
+    for (const FineVoxel& c : coarse_) bricks.push_back(toCell(c.rgb, c.dir));
+    ++stats.bricks[std::size_t(l)];
+    for (int z = 0; z < S; ++z)
+      for (int y = 0; y < S; ++y)
+        for (int x = 0; x < S; ++x) slot(bx * S + x, by * S + y, bz * S + z, format::slotEntry(id, std::uint32_t(l)));
+  }
+
+ private:
+  // sum over the block's fine voxels of |lum(fine) - lum(trilinear of coarse_ at its centre)|.
+  double reconstructionError(int l, int x0, int y0, int z0) {
+    const int S = 1 << l, edge = kEdge * S;
+    double err = 0.0;
+    auto lum = [&](int i, int j, int k) {
+      return coarse_[std::size_t((std::clamp(k, 0, kEdge - 1) * kEdge + std::clamp(j, 0, kEdge - 1)) * kEdge +
+                                 std::clamp(i, 0, kEdge - 1))].lum();
+    };
+    for (int z = 0; z < edge; ++z)
+      for (int y = 0; y < edge; ++y)
+        for (int x = 0; x < edge; ++x) {
+          // Fine centre in level-l cell units, coarse centres on integers.
+          const float u = (float(x) + 0.5f) / float(S) - 0.5f, v = (float(y) + 0.5f) / float(S) - 0.5f,
+                      w = (float(z) + 0.5f) / float(S) - 0.5f;
+          const int i = int(std::floor(u)), j = int(std::floor(v)), k = int(std::floor(w));
+          const float fu = u - float(i), fv = v - float(j), fw = w - float(k);
+          float rec = 0.0f;
+          for (int c = 0; c < 8; ++c) {
+            const int dx = c & 1, dy = (c >> 1) & 1, dz = (c >> 2) & 1;
+            rec += (dx ? fu : 1 - fu) * (dy ? fv : 1 - fv) * (dz ? fw : 1 - fw) * lum(i + dx, j + dy, k + dz);
+          }
+          err += std::fabs(double(at(x0 + x, y0 + y, z0 + z).lum()) - double(rec));
+        }
+    return err;
+  }
+
+  int t_;
+  SparseCookSettings s_;
+  std::vector<FineVoxel> fine_;
+  std::vector<FineVoxel> coarse_;
+};
+
+}  // namespace
+
+struct VdbDeposit::Trees {
+  SumTree irradiance{SumVec(0)};
+  SumTree direction{SumVec(0)};
+};
+
+VdbDeposit::VdbDeposit(const glm::vec3& lo, float h, std::uint32_t n, const glm::vec3& centre, double flux_per_photon)
+    : trees_(std::make_unique<Trees>()),
+      lattice_{lo, centre, h, 1.0f / h, int(n)},
+      deposit_scale_(flux_per_photon / (double(h) * h * h)) {}
+
+VdbDeposit::VdbDeposit(const VdbDeposit& o)
+    : trees_(std::make_unique<Trees>(*o.trees_)), lattice_(o.lattice_), deposit_scale_(o.deposit_scale_), updates_(o.updates_) {}
+
+VdbDeposit::~VdbDeposit() = default;
+
+void VdbDeposit::clear() {
+  trees_->irradiance.clear();
+  trees_->direction.clear();
+  updates_ = 0;
+}
+
+std::uint64_t VdbDeposit::leafCount() const { return trees_->irradiance.leafCount(); }
+
+void VdbDeposit::segment(const glm::vec3& origin, const glm::vec3& dir, float length, const glm::vec3& weight) {
+  const glm::vec3 w = weight * float(deposit_scale_);
+  const float lum_w = (w.x + w.y + w.z) * (1.0f / 3.0f);
+  // The accessors cache the last leaf: a walk stays in one 8^3 leaf for several cells.
+  openvdb::tree::ValueAccessor<SumTree> ia(trees_->irradiance), da(trees_->direction);
+  walkGridSegment(lattice_, origin, dir, length, [&](int x, int y, int z, float k) {
+    const openvdb::Coord c(x, y, z);
+    SumLeaf* il = ia.touchLeaf(c);
+    SumLeaf* dl = da.touchLeaf(c);
+    const openvdb::Index i = SumLeaf::coordToOffset(c);
+    il->buffer().data()[i] += SumVec(toFixed(w.x * k), toFixed(w.y * k), toFixed(w.z * k));
+    const float lk = lum_w * k;
+    dl->buffer().data()[i] += SumVec(toFixed(lk * dir.x), toFixed(lk * dir.y), toFixed(lk * dir.z));
+    ++updates_;
+  });
+}
+
+void VdbDeposit::add(const VdbDeposit& other) {
+  for (auto [dst, src] : {std::pair{&trees_->irradiance, &other.trees_->irradiance},
+                          std::pair{&trees_->direction, &other.trees_->direction}}) {
+    openvdb::tree::ValueAccessor<SumTree> acc(*dst);
+    for (auto it = src->cbeginLeaf(); it; ++it) {
+      SumLeaf* leaf = acc.touchLeaf(it->origin());
+      const SumVec* from = it->buffer().data();
+      SumVec* to = leaf->buffer().data();
+      for (openvdb::Index i = 0; i < SumLeaf::SIZE; ++i) to[i] += from[i];
+    }
+  }
+  updates_ += other.updates_;
+}
+
+void VdbDeposit::cook(const SparseCookSettings& s, std::vector<std::uint8_t>& payload, SparseCookStats& stats) const {
+  stats = SparseCookStats{};
+  const std::uint32_t levels = std::clamp<std::uint32_t>(s.levels, 1, format::kMaxLodLevels);
+  const int n = lattice_.n;
+  const int slots = n / kEdge;
+
+  // 1. g per voxel; voxels below the tolerance inactive, then the leaves left empty pruned.
+  openvdb::Vec3SGrid::Ptr g = openvdb::Vec3SGrid::create(openvdb::Vec3s(0.0f));
+  {
+    openvdb::Vec3SGrid::Accessor ga = g->getAccessor();
+    for (auto it = trees_->irradiance.cbeginLeaf(); it; ++it) {
+      openvdb::Vec3SGrid::TreeType::LeafNodeType* out = ga.touchLeaf(it->origin());
+      const SumVec* sums = it->buffer().data();
+      for (openvdb::Index i = 0; i < SumLeaf::SIZE; ++i) {
+        const openvdb::Vec3s v(float(fromFixed(sums[i][0])), float(fromFixed(sums[i][1])), float(fromFixed(sums[i][2])));
+        if ((v[0] + v[1] + v[2]) * (1.0f / 3.0f) >= s.tolerance && v[0] >= 0.0f && v[1] >= 0.0f && v[2] >= 0.0f)
+          out->setValueOn(i, v);
+        else
+          out->setValueOff(i, openvdb::Vec3s(0.0f));
+      }
+    }
+  }
+  openvdb::tools::pruneInactive(g->tree());
+  stats.leaves = g->tree().leafCount();
+  stats.active_voxels = g->tree().activeVoxelCount();
+
+  // 2. The tiles holding a leaf, in (z, y, x) order.
+  const int tile_leaves = 1 << (levels - 1), tile_edge = kEdge * tile_leaves;
+  std::map<std::tuple<int, int, int>, bool> tiles;
+  for (auto it = g->tree().cbeginLeaf(); it; ++it) {
+    const openvdb::Coord o = it->origin();
+    tiles[{o.z() / tile_edge, o.y() / tile_edge, o.x() / tile_edge}] = true;
+  }
+
+  // 3. Each tile: its fine voxels, then the blocks from the coarsest level down.
+  std::vector<std::uint32_t> index(std::size_t(slots) * slots * slots, format::kEmptySlot);
+  std::vector<format::Cell> bricks;
+  TileCook tile(tile_edge, s);
+  const auto& gt = g->tree();
+  openvdb::tree::ValueAccessor<const SumTree> da(trees_->direction);
+  for (const auto& [key, unused] : tiles) {
+    const auto [tz, ty, tx] = key;
+    const int x0 = tx * tile_edge, y0 = ty * tile_edge, z0 = tz * tile_edge;
+    for (int z = 0; z < tile_edge; ++z)
+      for (int y = 0; y < tile_edge; ++y)
+        for (int x = 0; x < tile_edge; ++x) tile.at(x, y, z) = FineVoxel{};
+    for (int lz = 0; lz < tile_leaves; ++lz)
+      for (int ly = 0; ly < tile_leaves; ++ly)
+        for (int lx = 0; lx < tile_leaves; ++lx) {
+          const openvdb::Coord o(x0 + lx * kEdge, y0 + ly * kEdge, z0 + lz * kEdge);
+          const auto* leaf = gt.probeConstLeaf(o);
+          if (leaf == nullptr) continue;
+          const SumLeaf* dleaf = da.probeConstLeaf(o);
+          for (openvdb::Index i = 0; i < SumLeaf::SIZE; ++i) {
+            if (!leaf->isValueOn(i)) continue;
+            const openvdb::Coord c = SumLeaf::offsetToLocalCoord(i);
+            FineVoxel& f = tile.at(lx * kEdge + c.x(), ly * kEdge + c.y(), lz * kEdge + c.z());
+            const openvdb::Vec3s v = leaf->getValue(i);
+            f.rgb = glm::vec3(v[0], v[1], v[2]);
+            if (dleaf != nullptr) {
+              const SumVec& d = dleaf->buffer().data()[i];
+              f.dir = glm::vec3(float(fromFixed(d[0])), float(fromFixed(d[1])), float(fromFixed(d[2])));
+            }
+          }
+        }
+    const int sx0 = x0 / kEdge, sy0 = y0 / kEdge, sz0 = z0 / kEdge;
+    tile.block(int(levels) - 1, 0, 0, 0, bricks, stats, [&](int x, int y, int z, std::uint32_t entry) {
+      index[(std::size_t(sz0 + z) * slots + std::size_t(sy0 + y)) * slots + std::size_t(sx0 + x)] = entry;
+    });
+  }
+  format::encodeBrickPayload(std::uint32_t(slots), index, bricks, s.encoding, payload);
+}
+
+}  // namespace caustica
