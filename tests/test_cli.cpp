@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <random>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -144,6 +145,50 @@ TEST_F(Cli, IncrementalBakeIsByteIdenticalAndRefusesOtherScenes) {
   EXPECT_NE(bad.err.find("--reuse"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(dir_ / "bad.caustic"));
   }
+}
+
+// Interrupted bakes: killed (SIGKILL) at random moments and resumed until one finishes, the
+// result is byte for byte the bake that was never interrupted, and the final name never holds
+// a partial file. A graceful Ctrl-C (SIGINT) keeps the finished samples for --resume too.
+TEST_F(Cli, KilledBakesResumeToTheSameBytes) {
+  const std::string scene = write("resume.json", sphereWith(R"({"lights": {"level": 1}, "photons": 30000, "symmetry": "none",
+                                                               "volume": {"type": "grid", "resolution": 20}})"));
+  const fs::path whole = dir_ / "whole.caustic", resumed = dir_ / "resumed.caustic";
+  ASSERT_EQ(run("bake " + scene + " -o " + whole.string() + " --quiet").code, 0);
+  std::mt19937 rng(17);
+  std::uniform_int_distribution<int> ms(20, 400);
+  int kills = 0, attempts = 0;
+  for (; attempts < 200; ++attempts) {
+    const std::string signal = attempts % 5 == 4 ? "INT" : "KILL";
+    const int status = std::system(("timeout --preserve-status -s " + signal + " " + std::to_string(ms(rng) / 1000.0) + " " + CAUSTICA_CLI +
+                                    " bake " + scene + " -o " + resumed.string() + " --quiet --resume > /dev/null 2>&1")
+                                       .c_str());
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    if (code == 0) break;
+    ++kills;
+    // Killed (137), interrupted before the handler was set (130) or after (2, a clean exit):
+    EXPECT_TRUE(code == 137 || code == 130 || code == 2) << code;
+    // nothing under the final name, or (killed after the rename, while printing) the whole asset.
+    if (fs::exists(resumed)) {
+      ASSERT_EQ(slurp(resumed), slurp(whole)) << "a partial asset under the final name";
+      break;
+    }
+  }
+  ASSERT_LT(attempts, 200) << "the bake never finished";
+  EXPECT_GT(kills, 2) << "the test must interrupt the bake";
+  EXPECT_EQ(slurp(whole), slurp(resumed));
+  EXPECT_FALSE(fs::exists(resumed.string() + ".partial"));
+  EXPECT_FALSE(fs::exists(resumed.string() + ".partial.journal"));
+
+  // A partial file of another scene is refused, not continued.
+  const std::string other = write("other.json", sphereWith(R"({"lights": {"level": 1}, "photons": 30001, "symmetry": "none",
+                                                              "volume": {"type": "grid", "resolution": 20}})"));
+  std::system(("timeout -s KILL 0.4 " + std::string(CAUSTICA_CLI) + " bake " + scene + " -o " + (dir_ / "x.caustic").string() +
+               " --quiet > /dev/null 2>&1").c_str());
+  ASSERT_TRUE(fs::exists(dir_ / "x.caustic.partial"));
+  const Result r = run("bake " + other + " -o " + (dir_ / "x.caustic").string() + " --quiet --resume");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("different bake"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// caustica bake SCENE.json -o ASSET.caustic [--threads N] [--photons N] [--quiet]
+// caustica bake SCENE.json -o ASSET.caustic [--threads N] [--photons N] [--quiet] [--reuse OLD] [--resume]
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -16,7 +16,8 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 extern "C" void onInterrupt(int) { g_interrupted = true; }
 
-// Cancels the bake on Ctrl-C / SIGTERM so that the temporary file is removed.
+// Cancels the bake on Ctrl-C / SIGTERM between photon blocks; the light samples finished so far
+// stay in ASSET.partial for --resume.
 class InterruptibleProgress : public ProgressBar {
  public:
   using ProgressBar::ProgressBar;
@@ -35,6 +36,7 @@ Run addBake(CLI::App& app) {
     bool quiet = false;
     std::string reuse;
     bool no_roulette = false;
+    bool resume = false;
   };
   auto o = std::make_shared<Options>();
   app.add_option("scene", o->scene, "scene file (JSON)")->required();
@@ -45,6 +47,7 @@ Run addBake(CLI::App& app) {
   app.add_flag("--quiet", o->quiet, "no progress output");
   app.add_flag("--no-roulette", o->no_roulette, "trace negligible paths to the end (to measure what roulette saves)");
   app.add_option("--reuse", o->reuse, "copy the light samples an earlier asset of the same scene already holds");
+  app.add_flag("--resume", o->resume, "continue an interrupted bake of the same scene from ASSET.partial (same bytes as one never interrupted)");
   return [o]() {
     SceneDesc scene = loadScene(o->scene);
     if (scene.bake.volume.radius_auto) {
@@ -56,6 +59,7 @@ Run addBake(CLI::App& app) {
     }
     BakeOptions options{o->threads, o->photons};
     options.roulette = !o->no_roulette;
+    options.keep_partial = true;  // a killed or interrupted bake can be resumed
     Baker baker(scene, options);
     std::signal(SIGINT, onInterrupt);
     std::signal(SIGTERM, onInterrupt);
@@ -66,13 +70,15 @@ Run addBake(CLI::App& app) {
     }
     BakeSummary s;
     try {
-      s = baker.bakeToFile(o->output, &progress, o->reuse.empty() ? nullptr : &old.view());
+      s = baker.bakeToFile(o->output, &progress, o->reuse.empty() ? nullptr : &old.view(), o->resume);
     } catch (const BakeCancelled&) {
       progress.finish();
-      throw InputError("bake interrupted; nothing was written to '" + o->output + "'");
+      throw InputError("bake interrupted; nothing was written to '" + o->output + "'; the light samples finished so far are in '" +
+                       o->output + ".partial': run the same command with --resume to continue");
     }
     progress.finish();
     const double photons = double(s.stats.photons);
+    if (o->resume) std::printf("resumed: %u of %u light samples were already finished in %s.partial\n", s.resumed, s.samples, o->output.c_str());
     if (s.reused > 0) std::printf("reused %u of %u light samples from %s\n", s.reused, s.samples, o->reuse.c_str());
     std::printf("baked %u light samples x %llu photons (%llu paths, %llu rays) in %.2f s, %.2f M photons/s\n",
                 s.samples, (unsigned long long)s.photons_per_sample, (unsigned long long)s.stats.photons,

@@ -115,6 +115,7 @@ Baker::Baker(const SceneDesc& scene, const BakeOptions& options)
     : desc_(scene),
       threads_(options.threads > 0 ? options.threads : tbb::info::default_concurrency()),
       photons_(options.photons > 0 ? options.photons : scene.bake.photons),
+      keep_partial_(options.keep_partial),
       caster_(buildCaster(scene.caster)),
       acc_(std::make_unique<Accumulators>()) {
   if (scene.bake.volume.radius_auto)
@@ -340,7 +341,8 @@ void Baker::bakeSamplePayload(std::uint32_t index, std::vector<std::uint8_t>& pa
   format::encodeCells(header_.encoding, cells.data(), cells.size(), payload);
 }
 
-BakeSummary Baker::bakeToFile(const std::string& path, BakeObserver* observer, const format::AssetView* reuse) {
+BakeSummary Baker::bakeToFile(const std::string& path, BakeObserver* observer, const format::AssetView* reuse,
+                              bool resume) {
   const auto start = std::chrono::steady_clock::now();
   // Samples of the old asset by geodesic index: the vertices of level k are the first vertices
   // of level k+1 (paper 003 §4.1), and a sample's photons depend only on its index.
@@ -364,17 +366,20 @@ BakeSummary Baker::bakeToFile(const std::string& path, BakeObserver* observer, c
           reusable[i] = reuse->payloadBytes(k), reusable_size[i] = reuse->payloadSize(k);
   }
   format::AssetWriter writer;
+  writer.keepPartial(keep_partial_);
   if (format::Status s = writer.open(path, header_, lights_, radii_,
                                      header_.symmetry == format::Symmetry::Sphere ? format::LightDomain{} : desc_.bake.domain,
-                                     axis_);
+                                     axis_, resume ? format::WriteMode::Resume : format::WriteMode::Fresh);
       !s.ok())
     throw InputError(s.message);
   BakeSummary summary;
+  summary.resumed = writer.resumedSamples();
   summary.samples = std::uint32_t(lights_.size());
   summary.photons_per_sample = photons_;
   std::vector<format::Cell> cells;
   std::vector<std::uint8_t> payload;
   for (std::uint32_t i = 0; i < lights_.size(); ++i) {
+    if (writer.hasSample(i)) continue;  // finished before the interruption (resume)
     if (reusable[i] != nullptr) {
       ++summary.reused;
       if (format::Status s = writer.writeEncodedSample(i, reusable[i], reusable_size[i]); !s.ok())

@@ -18,11 +18,31 @@ Status ioError(const std::string& what) { return Status{ErrorCode::IoError, what
 AssetWriter::~AssetWriter() { abandon(); }
 
 void AssetWriter::abandon() {
+  if (journal_ != nullptr) std::fclose(journal_), journal_ = nullptr;
   if (file_ != nullptr) {
     std::fclose(file_);
     file_ = nullptr;
-    std::remove(temp_path_.c_str());
+    if (!keep_partial_) {
+      std::remove(temp_path_.c_str());
+      std::remove(journal_path_.c_str());
+    }
   }
+}
+
+// The journal: 16 bytes of preamble, then one TOC entry (32 bytes, byte_io.h) per section whose
+// bytes were flushed to the partial file before the entry was written.
+namespace {
+constexpr char kJournalMagic[8] = {'C', 'A', 'U', 'S', 'J', 'R', 'N', 'L'};
+constexpr std::size_t kJournalPreambleBytes = 16;
+}  // namespace
+
+Status AssetWriter::journal(const TocEntry& e) {
+  std::vector<std::uint8_t> bytes;
+  encodeTocEntry(e, bytes);
+  if (std::fflush(file_) != 0 || std::fwrite(bytes.data(), 1, bytes.size(), journal_) != bytes.size() ||
+      std::fflush(journal_) != 0)
+    return ioError("cannot write '" + journal_path_ + "'");
+  return Status::success();
 }
 
 Status AssetWriter::writeRaw(const void* data, std::uint64_t size) {
@@ -38,13 +58,14 @@ Status AssetWriter::writeSection(std::uint32_t tag, std::uint32_t index, const v
   static const std::uint8_t zeros[16] = {};
   if (Status s = writeRaw(zeros, (16 - offset_ % 16) % 16); !s.ok()) return s;
   toc_.push_back(TocEntry{tag, index, offset_, size, crc32(data, size)});
-  return writeRaw(data, size);
+  if (Status s = writeRaw(data, size); !s.ok()) return s;
+  return journal(toc_.back());
 }
 
 Status AssetWriter::open(const std::string& path, const AssetHeader& header,
                          const std::vector<LightSample>& lights,
                          const std::vector<float>& shell_radii, const LightDomain& domain,
-                         const SymmetryAxis& axis) {
+                         const SymmetryAxis& axis, WriteMode mode) {
   abandon();
   if (lights.empty()) return Status{ErrorCode::InvalidArgument, "an asset needs at least one light sample"};
   if ((header.volume_type == VolumeType::Shells) != !shell_radii.empty() ||
@@ -52,40 +73,41 @@ Status AssetWriter::open(const std::string& path, const AssetHeader& header,
     return Status{ErrorCode::InvalidArgument, "shell radii do not match the header"};
   path_ = path;
   temp_path_ = path + ".partial";
-  file_ = std::fopen(temp_path_.c_str(), "wb");
-  if (file_ == nullptr) return ioError("cannot create '" + temp_path_ + "'");
-  offset_ = 0;
+  journal_path_ = temp_path_ + ".journal";
   toc_.clear();
+  resumed_ = 0;
   cells_per_sample_ = cellsPerSample(header);
   encoding_ = header.encoding;
   header_ = header;
   written_.assign(lights.size(), false);
 
-  std::vector<std::uint8_t> bytes;
-  encodePreamble(0, 0, 0, bytes);  // patched by finish()
-  if (Status s = writeRaw(bytes.data(), bytes.size()); !s.ok()) return s;
-  bytes.clear();
+  // 1. Everything before the payloads, in memory: the preamble (patched by finish()) and the
+  //    metadata sections, each on a 16-byte boundary.
+  std::vector<std::uint8_t> prefix, bytes;
+  std::vector<TocEntry> prefix_toc;
+  encodePreamble(0, 0, 0, prefix);
+  auto section = [&](std::uint32_t tag, const std::vector<std::uint8_t>& data) {
+    prefix.resize((prefix.size() + 15) / 16 * 16, 0);
+    prefix_toc.push_back(TocEntry{tag, 0, prefix.size(), data.size(), crc32(data.data(), data.size())});
+    prefix.insert(prefix.end(), data.begin(), data.end());
+  };
+  auto put = [&](const void* v) {
+    std::uint32_t u;
+    std::memcpy(&u, v, 4);
+    for (int i = 0; i < 4; ++i) bytes.push_back(std::uint8_t(u >> (8 * i)));
+  };
   encodeHeader(header, bytes);
-  if (Status s = writeSection(kTagHeader, 0, bytes.data(), bytes.size()); !s.ok()) return s;
+  section(kTagHeader, bytes);
   bytes.clear();
   for (const LightSample& l : lights) encodeLightSample(l, bytes);
-  if (Status s = writeSection(kTagLights, 0, bytes.data(), bytes.size()); !s.ok()) return s;
+  section(kTagLights, bytes);
   if (!shell_radii.empty()) {
     bytes.clear();
-    for (float r : shell_radii) {
-      std::uint32_t v;
-      std::memcpy(&v, &r, 4);
-      for (int i = 0; i < 4; ++i) bytes.push_back(std::uint8_t(v >> (8 * i)));
-    }
-    if (Status s = writeSection(kTagRadii, 0, bytes.data(), bytes.size()); !s.ok()) return s;
+    for (float r : shell_radii) put(&r);
+    section(kTagRadii, bytes);
   }
   if (domain.type != DomainType::Sphere) {
     bytes.clear();
-    auto put = [&](const void* v) {
-      std::uint32_t u;
-      std::memcpy(&u, v, 4);
-      for (int i = 0; i < 4; ++i) bytes.push_back(std::uint8_t(u >> (8 * i)));
-    };
     const std::uint32_t type = std::uint32_t(domain.type), count = std::uint32_t(domain.directions.size());
     put(&type);
     for (float f : domain.axis) put(&f);
@@ -93,12 +115,105 @@ Status AssetWriter::open(const std::string& path, const AssetHeader& header,
     put(&count);
     for (const auto& d : domain.directions)
       for (float f : d) put(&f);
-    if (Status s = writeSection(kTagDomain, 0, bytes.data(), bytes.size()); !s.ok()) return s;
+    section(kTagDomain, bytes);
   }
   if (header.symmetry == Symmetry::Axial) {
-    float v[6] = {axis.axis[0], axis.axis[1], axis.axis[2], axis.reference[0], axis.reference[1], axis.reference[2]};
-    if (Status s = writeSection(kTagAxis, 0, v, sizeof v); !s.ok()) return s;
+    bytes.clear();
+    for (float f : {axis.axis[0], axis.axis[1], axis.axis[2], axis.reference[0], axis.reference[1], axis.reference[2]}) put(&f);
+    section(kTagAxis, bytes);
   }
+
+  // 2. Resume: continue a partial file of the same metadata, if there is one.
+  if (mode == WriteMode::Resume) {
+    std::FILE* probe = std::fopen(temp_path_.c_str(), "rb");
+    if (probe != nullptr) {
+      std::fclose(probe);
+      return resumeFrom(prefix, prefix_toc);
+    }
+  }
+
+  // 3. Fresh: the prefix, and a journal naming its sections.
+  file_ = std::fopen(temp_path_.c_str(), "wb");
+  if (file_ == nullptr) return ioError("cannot create '" + temp_path_ + "'");
+  journal_ = std::fopen(journal_path_.c_str(), "wb");
+  if (journal_ == nullptr) return ioError("cannot create '" + journal_path_ + "'");
+  offset_ = 0;
+  if (Status s = writeRaw(prefix.data(), prefix.size()); !s.ok()) return s;
+  std::uint8_t jp[kJournalPreambleBytes] = {};
+  std::memcpy(jp, kJournalMagic, 8);
+  if (std::fwrite(jp, 1, sizeof jp, journal_) != sizeof jp) return ioError("cannot write '" + journal_path_ + "'");
+  for (const TocEntry& e : prefix_toc) {
+    toc_.push_back(e);
+    if (Status s = journal(e); !s.ok()) return s;
+  }
+  return Status::success();
+}
+
+Status AssetWriter::resumeFrom(const std::vector<std::uint8_t>& prefix, const std::vector<TocEntry>& prefix_toc) {
+  const Status different{ErrorCode::InvalidArgument,
+                         "'" + temp_path_ + "' was started by a different bake (header or light samples differ); "
+                         "remove it or bake without --resume"};
+  // 1. The partial file starts with exactly this bake's metadata.
+  file_ = std::fopen(temp_path_.c_str(), "r+b");
+  if (file_ == nullptr) return ioError("cannot open '" + temp_path_ + "'");
+  std::vector<std::uint8_t> have(prefix.size());
+  if (std::fread(have.data(), 1, have.size(), file_) != have.size() || have != prefix) return different;
+  std::fseek(file_, 0, SEEK_END);
+  const std::uint64_t file_size = std::uint64_t(std::ftell(file_));
+
+  // 2. The journal: its metadata entries equal ours; then the payloads, each accepted while it
+  //    follows the last one, lies in the file and matches its checksum.
+  std::vector<TocEntry> entries;
+  if (std::FILE* j = std::fopen(journal_path_.c_str(), "rb")) {
+    std::uint8_t jp[kJournalPreambleBytes];
+    std::uint8_t rec[kTocEntryBytes];
+    if (std::fread(jp, 1, sizeof jp, j) == sizeof jp && std::memcmp(jp, kJournalMagic, 8) == 0)
+      while (std::fread(rec, 1, sizeof rec, j) == sizeof rec) entries.push_back(decodeTocEntry(rec));
+    std::fclose(j);
+  }
+  if (entries.size() < prefix_toc.size()) entries.clear();
+  for (std::size_t i = 0; i < prefix_toc.size() && !entries.empty(); ++i) {
+    const TocEntry &a = entries[i], &b = prefix_toc[i];
+    if (a.tag != b.tag || a.index != b.index || a.offset != b.offset || a.size != b.size || a.crc != b.crc) return different;
+  }
+  toc_ = prefix_toc;
+  std::uint64_t end = prefix.size();
+  std::vector<std::uint8_t> buf;
+  for (std::size_t i = prefix_toc.size(); i < entries.size(); ++i) {
+    const TocEntry& e = entries[i];
+    if (e.tag != kTagSample || e.index >= written_.size() || written_[e.index] || e.offset != (end + 15) / 16 * 16 ||
+        e.size > file_size || e.offset > file_size - e.size)
+      break;
+    buf.resize(std::size_t(e.size));
+    if (std::fseek(file_, long(e.offset), SEEK_SET) != 0 || std::fread(buf.data(), 1, buf.size(), file_) != buf.size() ||
+        crc32(buf.data(), buf.size()) != e.crc)
+      break;
+    toc_.push_back(e);
+    written_[e.index] = true;
+    ++resumed_;
+    end = e.offset + e.size;
+  }
+
+  // 3. Cut what follows the last good payload, rewrite the journal to match, append from there.
+  std::fclose(file_);
+  file_ = nullptr;
+#if defined(__unix__) || defined(__APPLE__)
+  if (::truncate(temp_path_.c_str(), off_t(end)) != 0) return ioError("cannot truncate '" + temp_path_ + "'");
+#else
+  return Status{ErrorCode::InvalidArgument, "resuming a bake needs a POSIX system"};
+#endif
+  file_ = std::fopen(temp_path_.c_str(), "r+b");
+  if (file_ == nullptr || std::fseek(file_, 0, SEEK_END) != 0) return ioError("cannot open '" + temp_path_ + "'");
+  offset_ = end;
+  const std::string tmp = journal_path_ + ".tmp";
+  journal_ = std::fopen(tmp.c_str(), "wb");
+  if (journal_ == nullptr) return ioError("cannot create '" + tmp + "'");
+  std::uint8_t jp[kJournalPreambleBytes] = {};
+  std::memcpy(jp, kJournalMagic, 8);
+  if (std::fwrite(jp, 1, sizeof jp, journal_) != sizeof jp) return ioError("cannot write '" + tmp + "'");
+  for (const TocEntry& e : toc_)
+    if (Status s = journal(e); !s.ok()) return s;
+  if (std::rename(tmp.c_str(), journal_path_.c_str()) != 0) return ioError("cannot rename '" + tmp + "'");
   return Status::success();
 }
 
@@ -161,6 +276,8 @@ Status AssetWriter::finish() {
     std::remove(temp_path_.c_str());
     return ioError("cannot rename '" + temp_path_ + "' to '" + path_ + "'");
   }
+  if (journal_ != nullptr) std::fclose(journal_), journal_ = nullptr;
+  std::remove(journal_path_.c_str());
   return Status::success();
 }
 

@@ -36,11 +36,14 @@ struct BakeOptions {
   int threads = 0;                 // 0: all cores
   std::uint64_t photons = 0;       // 0: the scene's count
   bool roulette = true;            // Russian roulette on negligible throughput
+  bool keep_partial = false;       // an interrupted bake leaves <path>.partial and its journal,
+                                   // for bakeToFile(..., resume = true) to continue
 };
 
 struct BakeSummary {
   std::uint32_t samples = 0;
   std::uint32_t reused = 0;  // samples copied from a previous asset (--reuse)
+  std::uint32_t resumed = 0; // samples found finished in an interrupted bake's partial file
   std::uint64_t photons_per_sample = 0;
   PhotonStats stats;
   double seconds = 0.0;
@@ -69,9 +72,11 @@ class Baker {
   // I/O errors and BakeCancelled when the observer cancels; no file is left under `path` then.
   // With `reuse`, light samples that asset already holds are copied instead of traced, when its
   // scene hash (everything that affects one sample's payload) equals this bake's; otherwise
-  // InputError. The result is byte-identical to a bake from scratch.
+  // InputError. The result is byte-identical to a bake from scratch. With `resume`, the light
+  // samples an interrupted bake of the same scene left finished in `<path>.partial` are kept
+  // (asset_writer.h) and the bake continues after them, again to the same bytes.
   BakeSummary bakeToFile(const std::string& path, BakeObserver* observer = nullptr,
-                         const format::AssetView* reuse = nullptr);
+                         const format::AssetView* reuse = nullptr, bool resume = false);
 
   // Bakes light sample `index` (into lights()) into its payload: dense volumes as float cells,
   // any volume as the encoded payload bytes (a vdb volume cooked into bricks).
@@ -96,6 +101,7 @@ class Baker {
   SceneDesc desc_;
   int threads_;
   std::uint64_t photons_;
+  bool keep_partial_;
   CasterGeometry caster_;
   std::unique_ptr<CasterScene> scene_;
   PathSettings path_;

@@ -2,6 +2,13 @@
 // Streaming writer for asset format v1. Everything goes to `<path>.partial`; finish() writes the
 // table of contents and renames the file into place, so a killed writer never leaves a partial
 // file under the final name. Payloads may be written in any order, each exactly once.
+//
+// Resumable writes: beside the partial file, `<path>.partial.journal` lists every section whose
+// bytes have been handed to the OS (the TOC entries so far, appended after each section). A
+// writer opened with WriteMode::Resume on the same header and light samples checks the partial
+// file's metadata byte for byte and each journalled payload against its checksum, drops the
+// tail after the last good one, and appends from there: a bake killed at any moment and resumed
+// writes the same bytes as one never interrupted (as long as payloads go in the same order).
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -11,6 +18,8 @@
 #include "caustica/format/byte_io.h"
 
 namespace caustica::format {
+
+enum class WriteMode { Fresh, Resume };
 
 class AssetWriter {
  public:
@@ -22,7 +31,14 @@ class AssetWriter {
   [[nodiscard]] Status open(const std::string& path, const AssetHeader& header,
                             const std::vector<LightSample>& lights,
                             const std::vector<float>& shell_radii, const LightDomain& domain = {},
-                            const SymmetryAxis& axis = {});
+                            const SymmetryAxis& axis = {}, WriteMode mode = WriteMode::Fresh);
+  // Payloads already in the partial file a resumed writer continues (false after a fresh open).
+  [[nodiscard]] bool hasSample(std::uint32_t index) const noexcept { return index < written_.size() && written_[index]; }
+  [[nodiscard]] std::uint32_t resumedSamples() const noexcept { return resumed_; }
+  // Keep the partial file and its journal when the writer is destroyed unfinished (so that a
+  // later WriteMode::Resume continues it); by default both are removed.
+  void keepPartial(bool keep) noexcept { keep_partial_ = keep; }
+  [[nodiscard]] const std::string& partialPath() const noexcept { return temp_path_; }
   // Float cells, encoded as the header says; or bytes already in the header's encoding (the
   // only way for sparse payloads, which are checked against brick_layout.h).
   [[nodiscard]] Status writeSample(std::uint32_t index, const Cell* cells, std::uint64_t count);
@@ -33,10 +49,15 @@ class AssetWriter {
  private:
   Status writeSection(std::uint32_t tag, std::uint32_t index, const void* data, std::uint64_t size);
   Status writeRaw(const void* data, std::uint64_t size);
+  Status journal(const TocEntry& e);
+  Status resumeFrom(const std::vector<std::uint8_t>& prefix, const std::vector<TocEntry>& prefix_toc);
   void abandon();
 
   std::FILE* file_ = nullptr;
-  std::string path_, temp_path_;
+  std::FILE* journal_ = nullptr;
+  std::string path_, temp_path_, journal_path_;
+  bool keep_partial_ = false;
+  std::uint32_t resumed_ = 0;
   std::uint64_t offset_ = 0;
   std::uint64_t cells_per_sample_ = 0;
   std::vector<TocEntry> toc_;
