@@ -92,7 +92,7 @@ Run addBake(CLI::App& app) {
                   baker.header().symmetry == format::Symmetry::Sphere ? "sphere" : "axial", s.samples);
     if (baker.header().volume_type == format::VolumeType::Sparse) {
       const format::AssetHeader& h = baker.header();
-      std::printf("vdb: %u^3 voxels of %.4g, %llu voxels above the tolerance; bricks of 8^3 by voxel size x1 / x2 / x4: "
+      std::printf("vdb: %u^3 voxels of %.4g; over all samples %llu voxels above the tolerance, bricks of 8^3 by voxel size x1 / x2 / x4: "
                   "%llu / %llu / %llu\n",
                   h.grid_resolution, 2.0 * h.volume_radius / h.grid_resolution, (unsigned long long)s.active_voxels,
                   (unsigned long long)s.bricks[0], (unsigned long long)s.bricks[1], (unsigned long long)s.bricks[2]);

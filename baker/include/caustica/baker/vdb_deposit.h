@@ -12,6 +12,10 @@
 //     `coarsen` in relative L1 of luminance, sum |g_fine - g_coarse| <= coarsen * sum g_fine;
 //     otherwise its eight sub-blocks are tried at level l-1, down to the leaves themselves.
 //     Box averages keep every block's energy; coarsen = 0 keeps the finest voxels everywhere.
+//     Photon noise in single voxels counts against coarsening. An allowance for it (the voxel's
+//     variance over independent photons, the sum of its squared deposits) was tried and
+//     over-coarsened: the baker's stratified photons are far less noisy than independent ones
+//     (glass ball, voxel 0.05: 22x smaller at 3.1 % error, against 2.6x at 0.7 % without it).
 //  3. Bricks in tile order (z, y, x), then depth first, encoded as the header says.
 #include <array>
 #include <cstdint>
