@@ -93,5 +93,26 @@ TEST(MeshLoader, RejectsMissingFile) {
   EXPECT_THROW((void)loadMesh("/nonexistent/mesh.obj"), InputError);
 }
 
+std::string loadError(const std::string& path) {
+  try {
+    (void)loadMesh(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Debian's assimp aborts on an internal assertion for this OFF file (it announces two faces and
+// holds one, garbled); the import runs in a child process, so the bake gets an error instead.
+TEST(MeshLoader, ImporterAbortBecomesAnError) {
+  const std::string dir = std::string(CAUSTICA_SOURCE_DIR) + "/tests/data/malformed/";
+  const std::string e = loadError(dir + "assert_triangulate.off");
+  EXPECT_NE(e.find("crashed the importer"), std::string::npos) << e;
+  EXPECT_NE(e.find("assert_triangulate.off"), std::string::npos) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos) << "one line: " << e;
+  // The process survives and still imports good meshes after a crashed child.
+  EXPECT_GT(loadMesh(std::string(CAUSTICA_SAMPLES) + "/meshes/cube.obj").triangles.size(), 0u);
+}
+
 }  // namespace
 }  // namespace caustica
