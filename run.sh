@@ -3,6 +3,9 @@
 #   ./run.sh demo    install what is missing, configure, build, bake the bunny, say where the output is
 #   ./run.sh test    the same set-up, then every test (ctest)
 #   ./run.sh build   set-up and build only
+#   ./run.sh fuzz [seconds]   libFuzzer (clang, ASan, UBSan) on the asset reader and the scene
+#                    parser, each for `seconds` (default 60); crash inputs land in tests/regression/
+#   ./run.sh bench   the run-time-against-error sweep: out/bench/*.csv and *.png (see bench/sweep.sh)
 # Idempotent: with nothing changed, a second run only checks and takes seconds.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -97,5 +100,34 @@ case "$cmd" in
     log "pictures: $out/bunny_view.png (what a player sees), $out/bunny_render_reference_error.png"
     log "          (render | reference | signed error), $out/sphere_view.png"
     ;;
-  *) echo "usage: ./run.sh demo|test [--sanitize]|build" >&2; exit 2 ;;
+  fuzz)
+    seconds=${1:-60}
+    DEBIAN_PACKAGES+=(clang)
+    install_packages
+    fuzz_dir=$ROOT/build-fuzz
+    if [ ! -f "$fuzz_dir/build.ninja" ]; then
+      log "configuring $fuzz_dir (clang, -fsanitize=fuzzer,address,undefined)"
+      CC=clang CXX=clang++ cmake -S "$ROOT" -B "$fuzz_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCAUSTICA_FUZZ=ON >/dev/null
+    fi
+    cmake --build "$fuzz_dir" -j "$JOBS" --target fuzz_asset_reader fuzz_scene_parser >/dev/null
+    for t in asset_reader scene_parser; do
+      corpus=$ROOT/out/fuzz/$t seeds=$ROOT/tests/regression/$t
+      mkdir -p "$corpus"
+      log "fuzzing $t for $seconds s (corpus $corpus, seeds and crash inputs $seeds)"
+      # New inputs go to out/fuzz/<target>; a crash input is written into tests/regression/<target>
+      # as crash-<sha1>, where ctest replays it from then on (rename it after the fix, e.g.
+      # fixed-number-overflow.json, so that this command reports only new ones).
+      "$fuzz_dir/bin/fuzz_$t" "$corpus" "$seeds" -max_total_time="$seconds" -max_len=65536 \
+          -artifact_prefix="$seeds/" -print_final_stats=1 2>&1 | grep -E '^(#[0-9]+ +DONE|stat::number_of_executed_units|stat::peak_rss|==[0-9]+==ERROR|SUMMARY)' || true
+      # Keep the inputs that add coverage beside the seeds (minimised): commit them.
+      "$fuzz_dir/bin/fuzz_$t" -merge=1 "$seeds" "$corpus" >/dev/null 2>&1 || true
+      if ls "$seeds"/crash-* >/dev/null 2>&1; then log "CRASH inputs in $seeds: $(ls "$seeds"/crash-* | xargs -n1 basename | tr '\n' ' ')"; fi
+    done
+    ! ls "$ROOT"/tests/regression/*/crash-* >/dev/null 2>&1
+    ;;
+  bench)
+    setup
+    CAUSTICA_BUILD_DIR=$BUILD_DIR bash "$ROOT/bench/sweep.sh" "$@"
+    ;;
+  *) echo "usage: ./run.sh demo|test [--sanitize]|build|fuzz [seconds]|bench" >&2; exit 2 ;;
 esac

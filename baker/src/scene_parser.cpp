@@ -266,7 +266,7 @@ SceneDesc parseScene(const std::string& json_text, const std::string& base_dir) 
   json j;
   try {
     j = json::parse(json_text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse errors, and numbers too large for a double
     std::string what = e.what();
     throw InputError("malformed JSON: " + what.substr(what.find(']') + 2));
   }
