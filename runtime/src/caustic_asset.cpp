@@ -304,9 +304,12 @@ CausticFrame CausticAsset::prepare(const glm::vec3& light_dir_world, const glm::
   const glm::mat3 R = A / scale;
   const glm::mat3 Rt = glm::transpose(R);
   const glm::vec3 t(object_to_world[3]);
-  const float llen = glm::length(light_dir_world);
-  if (!(llen > 0.0f) || !std::isfinite(llen)) return frame;
-  glm::vec3 L = glm::normalize(Rt * (light_dir_world / llen));
+  // Any non-zero finite light vector: scaled by its largest component first, so that neither
+  // 1e30 nor 1e-30 over- or underflows the length.
+  const float lmax = std::fmax(std::fabs(light_dir_world.x), std::fmax(std::fabs(light_dir_world.y), std::fabs(light_dir_world.z)));
+  if (!(lmax > 0.0f) || !std::isfinite(lmax) || !std::isfinite(light_dir_world.x + light_dir_world.y + light_dir_world.z))
+    return frame;
+  glm::vec3 L = glm::normalize(Rt * glm::normalize(light_dir_world / lmax));
   // 2a. Outside the baked light domain: clamp to its edge (the frame says so).
   if (!insideDomain(view().domain(), L)) {
     L = clampToDomain(view().domain(), L);

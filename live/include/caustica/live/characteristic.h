@@ -6,6 +6,7 @@
 // and a(lambda) = A lambda^2 + B lambda + C is twice the signed area of the triangle the three
 // rays cut from the plane z = lambda. Its roots are the depths of the two caustic surfaces on r.
 // Header-only and templated on the scalar, so that float results can be checked against double.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -80,33 +81,54 @@ struct QuadraticRoots {
   T r0 = 0, r1 = 0;
 };
 
-// Real roots of A l^2 + B l + C = 0 without cancellation: q = -(B + sign(B) sqrt(B^2 - 4AC)) / 2,
-// roots q/A and C/q. `rel_eps` decides A ~ 0 (linear) and A ~ B ~ 0 (none) relative to the
-// coefficients' scale, and clamps a slightly negative discriminant (rounding) to a double root.
+// Real roots of A l^2 + B l + C = 0 without cancellation, overflow or underflow, and with
+// decisions that do not depend on the units of l (A is a number, B a length, C an area):
+//  1. l = 2^k m with 2^k ~ sqrt|C / A|, the geometric mean of the roots' sizes, so that the
+//     rescaled coefficients A 4^k, B 2^k, C are alike in size at any scene scale; then all are
+//     divided by a power of two bringing the largest to [1, 2). Scaling by powers of two is
+//     exact, and lifts denormal inputs into the normal range instead of losing their bits;
+//  2. `rel_eps` then decides A ~ 0 (a root more than ~1 / rel_eps times farther than the
+//     other: at infinity, linear) and A ~ B ~ 0 (none), and clamps a discriminant negative by
+//     rounding to a double root;
+//  3. q = -(b + sign(b) sqrt(b^2 - 4ac)) / 2 with the square root taken after factoring out the
+//     larger of |b| and 2 sqrt|ac|; roots q/a and c/q. Roots beyond T's range are dropped.
 template <class T>
 QuadraticRoots<T> solveQuadratic(T A, T B, T C, T rel_eps = T(64) * std::numeric_limits<T>::epsilon()) {
   QuadraticRoots<T> out;
-  const T scale = std::fmax(std::fabs(A), std::fmax(std::fabs(B), std::fabs(C)));
-  if (!(scale > T(0)) || !std::isfinite(scale)) return out;
-  const T a = A / scale, b = B / scale, c = C / scale;  // normalised: max |coefficient| = 1
+  if (!std::isfinite(A) || !std::isfinite(B) || !std::isfinite(C)) return out;
+  // 1. Units out, then normalised: exponents only.
+  constexpr int kNone = std::numeric_limits<int>::min() / 4;
+  const int eA = A != T(0) ? std::ilogb(A) : kNone, eB = B != T(0) ? std::ilogb(B) : kNone,
+            eC = C != T(0) ? std::ilogb(C) : kNone;
+  const int k = (A != T(0) && C != T(0)) ? (eC - eA) / 2 : 0;
+  const int M = std::max(std::max(eA + 2 * k, eB + k), eC);
+  if (M <= kNone / 2) return out;  // A = B = C = 0
+  const T a = A != T(0) ? std::ldexp(A, 2 * k - M) : T(0), b = B != T(0) ? std::ldexp(B, k - M) : T(0),
+          c = C != T(0) ? std::ldexp(C, -M) : T(0);
+  auto finish = [&](T x0, T x1, int count) {
+    if (!std::isfinite(x0) || !std::isfinite(x1)) return out;  // beyond T's range: no caustic here
+    if (x0 > x1) std::swap(x0, x1);
+    out.count = count, out.r0 = x0, out.r1 = x1;
+    return out;
+  };
+  // 2. Linear (from the original coefficients: a scaled c may have become denormal), or nothing.
   if (std::fabs(a) <= rel_eps) {
     if (std::fabs(b) <= rel_eps) return out;  // A = B = 0: no root (a flat, parallel bundle)
-    out.count = 1;
-    out.r0 = out.r1 = -c / b;
-    return out;
+    return finish(-C / B, -C / B, 1);
   }
-  T disc = b * b - T(4) * a * c;
+  // 3. sqrt(b^2 - 4ac) = m sqrt((b/m)^2 - 4ac/m^2), m the larger of |b| and 2 sqrt|ac|.
+  const T m = std::fmax(std::fabs(b), T(2) * std::sqrt(std::fabs(a * c)));
+  if (!(m > T(0))) return finish(T(0), T(0), 2);  // b = c = 0: the double root 0
+  const T bm = b / m, acm = T(4) * ((a * c) / m) / m;  // |ac| / m^2 <= 1/4: no overflow
+  T disc = bm * bm - acm;
   if (disc < T(0)) {
-    if (disc < -rel_eps * (b * b + std::fabs(T(4) * a * c))) return out;  // complex pair
+    if (disc < -rel_eps * (bm * bm + std::fabs(acm))) return out;  // complex pair
     disc = T(0);
   }
-  const T q = T(-0.5) * (b + std::copysign(std::sqrt(disc), b));
-  T x0 = q / a, x1 = q != T(0) ? c / q : x0;
-  if (x0 > x1) std::swap(x0, x1);
-  out.count = 2;
-  out.r0 = x0;
-  out.r1 = x1;
-  return out;
+  const T q = T(-0.5) * (b + std::copysign(m * std::sqrt(disc), b));
+  // The larger root q/a, and the smaller C/(q 2^M) with the powers of two applied last.
+  const T big = std::ldexp(q / a, k);
+  return finish(big, q != T(0) ? std::ldexp(C / q, k - M) : big, 2);
 }
 
 }  // namespace caustica::live
