@@ -21,7 +21,7 @@ DEBIAN_PACKAGES=(
   libcli11-dev nlohmann-json3-dev libspdlog-dev libassimp-dev
   libgtest-dev libbenchmark-dev
   mesa-vulkan-drivers libvulkan-dev glslc
-  fonts-dejavu-core bc
+  fonts-dejavu-core bc time
 )
 
 log() { printf '[run.sh] %s\n' "$*"; }
@@ -97,8 +97,11 @@ case "$cmd" in
     log "baking samples/glass_sphere.json"
     "$bin" bake samples/glass_sphere.json -o "$out/glass_sphere.caustic" --photons 400000 --quiet
     "$bin" view samples/glass_sphere.json "$out/glass_sphere.caustic" --light $light -o "$out/sphere_view.png"
+    log "baking samples/glass_sphere_vdb.json (sparse, multiresolution) and exporting it to OpenVDB"
+    "$bin" bake samples/glass_sphere_vdb.json -o "$out/glass_sphere_vdb.caustic" --quiet
+    "$bin" export "$out/glass_sphere_vdb.caustic" -o "$out/glass_sphere_vdb.vdb" --slices "$out/vdb_slices"
     log "pictures: $out/bunny_view.png (what a player sees), $out/bunny_render_reference_error.png"
-    log "          (render | reference | signed error), $out/sphere_view.png"
+    log "          (render | reference | signed error), $out/sphere_view.png, $out/glass_sphere_vdb.vdb"
     ;;
   fuzz)
     seconds=${1:-60}

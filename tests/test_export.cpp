@@ -16,18 +16,23 @@
 
 namespace {
 
+// Writes a scene of the unit ball with `bake` settings into `dir` (made here) and bakes it to
+// dir/a.caustic with the CLI; true on success.
+bool bakeBall(const std::string& dir, const char* bake) {
+  std::filesystem::create_directories(dir);
+  const std::string scene = dir + "/s.json";
+  FILE* f = std::fopen(scene.c_str(), "w");
+  std::fprintf(f, R"({"caster": {"shape": {"type": "sphere", "radius": 1}}, "bake": %s})", bake);
+  std::fclose(f);
+  return std::system((std::string(CAUSTICA_CLI) + " bake " + scene + " -o " + dir + "/a.caustic --quiet > /dev/null").c_str()) == 0;
+}
+
 TEST(Export, VdbReadsBackWithOpenVdb) {
   const std::string dir = "/tmp/caustica_export_" + std::to_string(::getpid());
-  std::filesystem::create_directories(dir);
-  const std::string scene = dir + "/s.json", asset = dir + "/a.caustic", vdb = dir + "/a.vdb";
-  {
-    FILE* f = std::fopen(scene.c_str(), "w");
-    std::fputs(R"({"caster": {"shape": {"type": "sphere", "radius": 1}}, "bake": {"lights": {"level": 0},
-      "photons": 20000, "symmetry": "none", "volume": {"type": "grid", "resolution": 12}}})", f);
-    std::fclose(f);
-  }
+  const std::string asset = dir + "/a.caustic", vdb = dir + "/a.vdb";
+  ASSERT_TRUE(bakeBall(dir, R"({"lights": {"level": 0}, "photons": 20000, "symmetry": "none",
+                                "volume": {"type": "grid", "resolution": 12}})"));
   const std::string cli = CAUSTICA_CLI;
-  ASSERT_EQ(std::system((cli + " bake " + scene + " -o " + asset + " --quiet > /dev/null").c_str()), 0);
   ASSERT_EQ(std::system((cli + " export " + asset + " -o " + vdb + " --slices " + dir + "/slices").c_str()), 0);
   EXPECT_TRUE(std::filesystem::exists(dir + "/slices/sample_11_yz.exr"));
 
@@ -72,16 +77,10 @@ TEST(Export, VdbReadsBackWithOpenVdb) {
 // the runtime's brick lookup where the volume is stored at its finest voxels.
 TEST(Export, VdbAssetCrossChecksWithOpenVdbSampling) {
   const std::string dir = "/tmp/caustica_export_vdb_" + std::to_string(::getpid());
-  std::filesystem::create_directories(dir);
-  const std::string scene = dir + "/s.json", asset = dir + "/a.caustic", vdb = dir + "/a.vdb";
-  {
-    FILE* f = std::fopen(scene.c_str(), "w");
-    std::fputs(R"({"caster": {"shape": {"type": "sphere", "radius": 1}}, "bake": {"lights": {"level": 0},
-      "photons": 100000, "fresnel": false, "volume": {"type": "vdb", "voxel": 0.1, "radius": 3, "coarsen": 0.05, "half": false}}})", f);
-    std::fclose(f);
-  }
+  const std::string asset = dir + "/a.caustic", vdb = dir + "/a.vdb";
+  ASSERT_TRUE(bakeBall(dir, R"({"lights": {"level": 0}, "photons": 100000, "fresnel": false,
+                                "volume": {"type": "vdb", "voxel": 0.1, "radius": 3, "coarsen": 0.05, "half": false}})"));
   const std::string cli = CAUSTICA_CLI;
-  ASSERT_EQ(std::system((cli + " bake " + scene + " -o " + asset + " --quiet > /dev/null").c_str()), 0);
   ASSERT_EQ(std::system((cli + " export " + asset + " -o " + vdb).c_str()), 0);
   caustica::format::AssetFile file;
   ASSERT_TRUE(caustica::format::AssetFile::open(asset, file).ok());

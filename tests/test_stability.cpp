@@ -493,6 +493,45 @@ TEST(Stability, BakesAndLookupsAreScaleInvariantFrom1e3To1e4) {
 
 // --- Seeded property tests ---------------------------------------------------------------------
 
+TEST(Stability, EnergyIsConservedForRandomCastersLightsAndMaterials) {
+  // Random IOR in [1.1, 2.4], Fresnel on or off, the ball or a tilted cube, a random light sample
+  // of level 1: with no absorption every path that enters leaves with its whole weight (Fresnel
+  // splitting by roulette keeps weights at 1), except those stopped by max_bounces. So the flux
+  // through the outermost shell is pi r_b^2 (entered - truncated) / photons, up to the float
+  // storage of g (1e-7 a vertex) and the shells' dual-area quadrature of a flux that crosses
+  // each vertex's cell whole (exact). Measured |ratio - 1| < 1e-6 in all eight; tolerance 1e-4.
+  std::mt19937 rng(2024);
+  std::uniform_real_distribution<float> ior(1.1f, 2.4f);
+  const std::string cube = writeObj("energy_cube.obj", cubeObj());
+  for (int trial = 0; trial < 8; ++trial) {
+    SceneDesc s = trial % 2 ? meshSceneAt(cube, ior(rng), 16) : glassSphereScene(ior(rng));
+    s.bake.fresnel = (trial / 2) % 2 == 1;
+    s.bake.light_level = 1;
+    s.bake.photons = 40000;
+    s.bake.volume.type = format::VolumeType::Shells;
+    s.bake.volume.shells = 3;
+    s.bake.volume.level = 4;
+    s.bake.volume.radius = 3.0f;
+    Baker baker(s, BakeOptions{0, 0});
+    const std::uint32_t sample = std::uint32_t(rng() % baker.lights().size());
+    std::vector<format::Cell> cells;
+    PhotonStats stats;
+    std::uint64_t updates = 0;
+    baker.bakeSample(sample, cells, stats, updates);
+    const GeodesicSphere shell(s.bake.volume.level);
+    const std::vector<double> dual = shell.dualAreas();
+    const double r = baker.shellRadii().back(), rb = baker.caster().bound_radius;
+    double flux = 0.0;
+    for (std::size_t v = 0; v < dual.size(); ++v) flux += double(cells[(baker.shellRadii().size() - 1) * dual.size() + v].rgb[1]) * dual[v] * r * r;
+    const double expected = M_PI * rb * rb * double(stats.entered - stats.truncated) / double(stats.photons);
+    std::printf("energy: %s n = %.3f fresnel %d sample %u: flux / expected = %.6f (entered %.3f, truncated %llu)\n",
+                trial % 2 ? "cube" : "ball", double(s.caster.material.ior.x), int(s.bake.fresnel), sample, flux / expected,
+                double(stats.entered) / double(stats.photons), (unsigned long long)stats.truncated);
+    EXPECT_NEAR(flux / expected, 1.0, 1e-4) << "trial " << trial;
+  }
+  std::remove(cube.c_str());
+}
+
 TEST(Stability, PoseInvarianceOverRandomPosesAndScales) {
   const CausticAsset& asset = cubeLevel1Asset();
   std::mt19937 rng(99);

@@ -1,0 +1,185 @@
+#!/usr/bin/env bash
+# Run time against error (issue 6): every method of Caustica measured for its error against
+# truth and for what it costs, written as out/bench/sweep.csv and log-log PNG plots.
+#
+#   ./run.sh bench            (set-up, build, then this script)
+#   bench/sweep.sh [--quick]  after ./run.sh build; --quick: a few points per curve (smoke test)
+#
+# Scenes and their truth:
+#   sphere  the analytic glass ball (R = 1, n = 1.5, no Fresnel): the exact ball-lens irradiance
+#           on a plane 2.5 behind it (caustica reference --closed-form)
+#   bunny   the glass bunny on its floor (no Fresnel, so that the live mode and the photons
+#           follow the same paths): a 1.6e7-photon reference, seed 99, cached in out/bench/truth
+#   ring    the metal ring's cardioid on its base plane: a 1.6e7-photon reference, cached
+# Methods (column `method`), one curve per `variant`:
+#   bake       photons x volume (grid, shells, vdb): the render at one light direction against
+#              truth, against the bake's wall time
+#   lookup     rotated / blend / nearest x representation: error against lookups per second
+#              (caustica bench lookup, one thread, random points) and against bytes per sample
+#   live       rays x splat x device (cpu, vulkan): error against seconds per frame
+#              (caustica bench live, median of 5 frames)
+#   reference  the brute-force reference's own convergence with photon count (seed 1 against
+#              the seed-99 truth)
+# Every row: wall and CPU seconds and peak resident memory of the command that made the result
+# (GNU time), and the metrics of `caustica compare` (rel_l1, rel_l2, max_abs, psnr, energy_ratio).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$(pwd)
+B=${CAUSTICA_BUILD_DIR:-$ROOT/build}/bin/caustica
+QUICK=0
+[ "${1:-}" = --quick ] && QUICK=1
+OUT=$ROOT/out/bench
+W=$OUT/sweep
+TRUTH=$OUT/truth
+mkdir -p "$W" "$TRUTH"
+CSV=$OUT/sweep.csv
+echo "scene,method,variant,param,wall_s,cpu_s,peak_mb,bytes,rate_per_s,rel_l1,rel_l2,max_abs,psnr,energy_ratio" > "$CSV"
+command -v /usr/bin/time >/dev/null || { echo "bench/sweep.sh needs GNU time (Debian package 'time')" >&2; exit 2; }
+
+# measure CMD...: runs it, sets WALL CPU PEAK (MB).
+measure() {
+  /usr/bin/time -f '%e %U %S %M' -o "$W/time.txt" "$@" > "$W/last.log" 2>&1 || { cat "$W/last.log" >&2; return 1; }
+  read -r wall user sys rss < "$W/time.txt"
+  WALL=$wall CPU=$(echo "$user + $sys" | bc) PEAK=$(echo "scale=1; $rss / 1024" | bc)
+}
+# metrics IMAGE TRUTH -> "rel_l1,rel_l2,max_abs,psnr,energy_ratio"
+metrics() {
+  "$B" compare "$1" "$2" | sed 's/.*"rel_l1":\([^,]*\),"rel_l2":\([^,]*\),"max_abs":\([^,]*\),"psnr":\([^,]*\),"energy_ratio":\([^}]*\)}.*/\1,\2,\3,\4,\5/'
+}
+row() { echo "$*" | tee -a "$CSV"; }
+json_field() { sed "s/.*\"$1\":\([^,}]*\).*/\1/"; }
+
+# --- Scenes -----------------------------------------------------------------------------------
+# name, caster JSON, light, receiver plane arguments, bake settings shared by every bake
+SPHERE_CASTER='{"shape": {"type": "sphere", "radius": 1}, "material": {"type": "dielectric", "ior": 1.5}}'
+SPHERE_LIGHT=0,0,1
+SPHERE_PLANE="--plane 0,0,-2.5,0,0,1 --up 0,1,0 --extent 0.8 --res 64"
+# For the lookup methods the ball is baked without symmetry (level 1) and lit between samples.
+SPHERE_L2=0.3030,0.5051,0.8081
+SPHERE_PLANE2="--plane -0.7576,-1.2627,-2.0203,0.3030,0.5051,0.8081 --up 0,1,0 --extent 0.8 --res 64"
+BUNNY_CASTER="{\"mesh\": \"$ROOT/samples/meshes/bunny.obj\", \"material\": {\"type\": \"dielectric\", \"ior\": 1.5}}"
+BUNNY_LIGHT=-1,1.1,-0.7
+BUNNY_PLANE="--plane 2,0,2,0,1,0 --up 0,0,-1 --extent 7 --res 64"
+RING_CASTER="{\"mesh\": \"$ROOT/samples/meshes/ring.obj\", \"material\": {\"type\": \"metal\", \"reflectance\": [0.95, 0.8, 0.5]}}"
+RING_LIGHT=1,0,0.45
+RING_PLANE="--plane 0,0,-0.25,0,0,1 --up 0,1,0 --extent 1.1 --res 64"
+
+scene_json() {  # file caster bake-json
+  printf '{"caster": %s, "bake": %s}\n' "$2" "$3" > "$1"
+}
+
+# --- Truth ------------------------------------------------------------------------------------
+scene_json "$W/sphere_truth.json" "$SPHERE_CASTER" '{"fresnel": false}'
+"$B" reference "$W/sphere_truth.json" --light $SPHERE_LIGHT $SPHERE_PLANE --closed-form -o "$TRUTH/sphere.exr"
+"$B" reference "$W/sphere_truth.json" --light $SPHERE_L2 $SPHERE_PLANE2 --closed-form -o "$TRUTH/sphere_between.exr"
+for s in bunny ring; do
+  caster_var=${s^^}_CASTER light_var=${s^^}_LIGHT plane_var=${s^^}_PLANE
+  scene_json "$W/${s}_truth.json" "${!caster_var}" '{"fresnel": false, "seed": 99}'
+  if [ ! -f "$TRUTH/$s.exr" ]; then
+    echo "[sweep] $s: 1.6e7-photon truth (once; cached in $TRUTH)"
+    "$B" reference "$W/${s}_truth.json" --light "${!light_var}" ${!plane_var} --photons 16000000 --quiet -o "$TRUTH/$s.exr"
+  fi
+done
+
+# --- Bake: photons x volume -------------------------------------------------------------------
+bake_point() {  # scene caster light plane truth level photons label volume-json
+  local scene=$1 caster=$2 light=$3 plane=$4 truth=$5 level=$6 photons=$7 label=$8 vol=$9
+  local json=$W/${scene}_${label}_$photons.json asset=$W/${scene}_${label}.caustic
+  scene_json "$json" "$caster" "{\"lights\": {\"level\": $level}, \"photons\": $photons, \"fresnel\": false, \"volume\": $vol}"
+  measure "$B" bake "$json" -o "$asset" --quiet
+  local wall=$WALL cpu=$CPU peak=$PEAK
+  "$B" render "$asset" --light "$light" $plane -o "$W/render.exr"
+  local bytes
+  bytes=$("$B" info "$asset" | json_field bytes)
+  row "$scene,bake,$label,$photons,$wall,$cpu,$peak,$bytes,,$(metrics "$W/render.exr" "$truth")"
+}
+if [ $QUICK = 1 ]; then SPHOTONS="100000 400000"; MPHOTONS="20000"; else SPHOTONS="100000 300000 1000000 3000000"; MPHOTONS="20000 60000 200000"; fi
+for p in $SPHOTONS; do
+  for v in "grid-48:{\"type\": \"grid\", \"resolution\": 48}" "grid-96:{\"type\": \"grid\", \"resolution\": 96}" \
+           "shells-24x4:{\"type\": \"shells\", \"shells\": 24, \"level\": 4}" "shells-48x5:{\"type\": \"shells\", \"shells\": 48, \"level\": 5}" \
+           "vdb-0.05:{\"type\": \"vdb\", \"voxel\": 0.05}"; do
+    bake_point sphere "$SPHERE_CASTER" $SPHERE_LIGHT "$SPHERE_PLANE" "$TRUTH/sphere.exr" 0 "$p" "${v%%:*}" "${v#*:}"
+  done
+done
+for p in $MPHOTONS; do
+  for v in "grid-64:{\"type\": \"grid\", \"resolution\": 64}" "vdb-0.1:{\"type\": \"vdb\", \"voxel\": 0.1}"; do
+    bake_point bunny "$BUNNY_CASTER" $BUNNY_LIGHT "$BUNNY_PLANE" "$TRUTH/bunny.exr" 1 "$p" "${v%%:*}" "${v#*:}"
+  done
+  for v in "grid-64:{\"type\": \"grid\", \"resolution\": 64, \"radius\": 1.5}" "vdb-0.02:{\"type\": \"vdb\", \"voxel\": 0.02, \"radius\": 1.5}"; do
+    bake_point ring "$RING_CASTER" $RING_LIGHT "$RING_PLANE" "$TRUTH/ring.exr" 2 "$((p * 5))" "${v%%:*}" "${v#*:}"
+  done
+done
+
+# --- Lookup: method x representation (the last, largest bakes; the ball without symmetry) -----
+lookup_points() {  # scene asset light plane truth label
+  local scene=$1 asset=$2 light=$3 plane=$4 truth=$5 label=$6
+  "$B" bench lookup "$asset" --light "$light" --points 262144 --repeats 5 > "$W/lookup.json"
+  local bytes dense
+  bytes=$(json_field bytes_per_sample < "$W/lookup.json")
+  dense=$(json_field dense_trilinear_per_s < "$W/lookup.json")
+  row "$scene,lookup,$label/dense-trilinear-fetch,,,,,$bytes,$dense,,,,,"
+  for m in rotated blend nearest; do
+    local rate
+    rate=$(json_field ${m}_per_s < "$W/lookup.json")
+    measure "$B" render "$asset" --light "$light" $plane --method $m -o "$W/render.exr"
+    row "$scene,lookup,$label/$m,,$WALL,$CPU,$PEAK,$bytes,$rate,$(metrics "$W/render.exr" "$truth")"
+  done
+}
+for v in "grid-64:{\"type\": \"grid\", \"resolution\": 64}" "shells-24x4:{\"type\": \"shells\", \"shells\": 24, \"level\": 4}" \
+         "vdb-0.05:{\"type\": \"vdb\", \"voxel\": 0.05}" "grid-64-half:{\"type\": \"grid\", \"resolution\": 64, \"encoding\": \"half\"}"; do
+  json=$W/sphere_lookup_${v%%:*}.json
+  scene_json "$json" "$SPHERE_CASTER" "{\"lights\": {\"level\": 1}, \"photons\": 300000, \"fresnel\": false, \"symmetry\": \"none\", \"volume\": ${v#*:}}"
+  "$B" bake "$json" -o "$W/sphere_lookup.caustic" --quiet > /dev/null
+  lookup_points sphere "$W/sphere_lookup.caustic" $SPHERE_L2 "$SPHERE_PLANE2" "$TRUTH/sphere_between.exr" "${v%%:*}"
+done
+lookup_points bunny "$W/bunny_grid-64.caustic" $BUNNY_LIGHT "$BUNNY_PLANE" "$TRUTH/bunny.exr" grid-64
+lookup_points bunny "$W/bunny_vdb-0.1.caustic" $BUNNY_LIGHT "$BUNNY_PLANE" "$TRUTH/bunny.exr" vdb-0.1
+
+# --- Live: rays x splat x device ----------------------------------------------------------------
+live_points() {  # scene json light plane truth
+  local scene=$1 json=$2 light=$3 plane=$4 truth=$5
+  local rays_cpu="64 128 256 512" rays_gpu="64 128 256"
+  [ $QUICK = 1 ] && rays_cpu="64 128" rays_gpu="64"
+  for device in cpu vulkan; do
+    local rays=$rays_cpu
+    [ $device = vulkan ] && rays=$rays_gpu
+    for splat in flux vertex; do
+      for m in $rays; do
+        if ! "$B" bench live "$json" --rays $m --device $device --splat $splat --res 64 --repeats 5 > "$W/live.json" 2> "$W/live.err"; then
+          echo "[sweep] $scene live on $device skipped: $(head -1 "$W/live.err")"
+          continue 2
+        fi
+        local fps
+        fps=$(json_field frames_per_s < "$W/live.json")
+        measure "$B" live "$json" --light "$light" $plane --rays $m --device $device --splat $splat -o "$W/live.exr"
+        row "$scene,live,$splat-$device,$m,$(echo "scale=6; 1 / $fps" | bc),$CPU,$PEAK,,$fps,$(metrics "$W/live.exr" "$truth")"
+      done
+    done
+  done
+}
+live_points sphere "$W/sphere_truth.json" $SPHERE_LIGHT "$SPHERE_PLANE" "$TRUTH/sphere.exr"
+live_points bunny "$W/bunny_truth.json" $BUNNY_LIGHT "$BUNNY_PLANE" "$TRUTH/bunny.exr"
+live_points ring "$W/ring_truth.json" $RING_LIGHT "$RING_PLANE" "$TRUTH/ring.exr"
+
+# --- Reference: its own convergence ----------------------------------------------------------------
+RPHOTONS="100000 400000 1600000"
+[ $QUICK = 1 ] && RPHOTONS="100000 400000"
+for s in sphere bunny ring; do
+  light_var=${s^^}_LIGHT plane_var=${s^^}_PLANE
+  for p in $RPHOTONS; do
+    measure "$B" reference "$W/${s}_truth.json" --light "${!light_var}" ${!plane_var} --photons $p --seed 1 --quiet -o "$W/ref.exr"
+    row "$s,reference,photons,$p,$WALL,$CPU,$PEAK,,$(echo "scale=1; $p / $WALL" | bc),$(metrics "$W/ref.exr" "$TRUTH/$s.exr")"
+  done
+done
+
+# --- Plots ----------------------------------------------------------------------------------------
+plot() {  # name filter-awk x y title
+  { head -1 "$CSV"; awk -F, "NR > 1 && $2" "$CSV"; } > "$W/$1.csv"
+  "$B" plot "$W/$1.csv" -x "$3" -y "$4" --series scene variant --title "$5" -o "$OUT/$1.png"
+}
+plot bake '$2 == "bake"' wall_s rel_l1 "bake: rel. L1 against truth vs bake seconds (photons along each curve)"
+plot lookup_speed '$2 == "lookup" && $10 != ""' rate_per_s rel_l1 "lookup: rel. L1 vs lookups per second (1 thread)"
+plot lookup_bytes '$2 == "lookup" && $10 != ""' bytes rel_l1 "lookup: rel. L1 vs bytes per light sample"
+plot live '$2 == "live"' wall_s rel_l1 "live: rel. L1 vs seconds per frame (rays along each curve)"
+plot reference '$2 == "reference"' wall_s rel_l1 "reference: rel. L1 vs seconds (photons along each curve)"
+echo "[sweep] wrote $CSV and $OUT/{bake,lookup_speed,lookup_bytes,live,reference}.png on $(nproc) cores: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2)"
