@@ -191,4 +191,18 @@ TEST_F(Cli, KilledBakesResumeToTheSameBytes) {
   EXPECT_NE(r.err.find("different bake"), std::string::npos) << r.err;
 }
 
+// No NaN or Inf reaches an image or a metric: images holding one are refused by name and
+// pixel, and nothing is written.
+TEST_F(Cli, NonFiniteImagesAreRefused) {
+  const std::string bad = write("nan.csv", "1,1,1,nan,0,0\n1,1,1,1,1,1\n"), inf = write("inf.csv", "1,1,1,1,1,1\n1,1,1,1,inf,1\n"),
+                    good = write("one.csv", "1,1,1,1,1,1\n1,1,1,1,1,1\n");
+  for (const std::string& img : {bad, inf}) {
+    const Result r = run("compare " + img + " " + good + " -o " + (dir_ / "cmp.png").string());
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_NE(r.err.find("non-finite value at pixel"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "cmp.png"));
+    EXPECT_EQ(run("compare " + good + " " + img).code, 2);
+  }
+}
+
 }  // namespace

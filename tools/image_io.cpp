@@ -73,6 +73,14 @@ OIIO::ImageBuf previewBuffer(const Image& im, float scale, bool bar) {
   return buf;
 }
 
+// Images are measured against each other: a NaN or Inf would make every metric meaningless.
+void requireFinite(const std::string& path, const Image& im) {
+  for (std::size_t p = 0; p < im.pixels.size(); ++p)
+    if (!std::isfinite(im.pixels[p].x) || !std::isfinite(im.pixels[p].y) || !std::isfinite(im.pixels[p].z))
+      throw InputError("'" + path + "' holds a non-finite value at pixel (" + std::to_string(p % std::size_t(im.width)) + ", " +
+                       std::to_string(p / std::size_t(im.width)) + ")");
+}
+
 }  // namespace
 
 void writeImage(const std::string& path, const Image& image, const std::map<std::string, std::string>& attributes) {
@@ -148,6 +156,7 @@ Image readImage(const std::string& path) {
       ++im.height;
     }
     if (im.width == 0) throw InputError("'" + path + "' is empty");
+    requireFinite(path, im);
     return im;
   }
   if (ext != ".exr") throw InputError("cannot compare '" + path + "': use .exr or .csv (PNG is a tone-mapped preview)");
@@ -162,6 +171,7 @@ Image readImage(const std::string& path) {
   buf.get_pixels(OIIO::ROI(0, im.width, 0, im.height, 0, 1, 0, spec.nchannels), OIIO::TypeDesc::FLOAT, px.data());
   for (std::size_t p = 0; p < im.pixels.size(); ++p)
     im.pixels[p] = glm::vec3(px[p * spec.nchannels], px[p * spec.nchannels + 1], px[p * spec.nchannels + 2]);
+  requireFinite(path, im);
   return im;
 }
 
