@@ -222,5 +222,66 @@ TEST(CellEncoding, EveryEncodingRoundTripsThroughTheAsset) {
   }
 }
 
+// Resuming a partial file: a partial cut anywhere continues to the same bytes as one write; a
+// partial cut inside its metadata starts afresh; one of another header is refused.
+TEST(AssetWriter, ResumesAPartialFileCutAnywhere) {
+  const AssetHeader h = smallShellHeader();
+  const std::vector<LightSample> lights = {{0, {0, 0, 1}}, {5, {1, 0, 0}}, {7, {0, 1, 0}}};
+  const std::uint64_t n = cellsPerSample(h);
+  auto cellsOf = [&](std::uint32_t s) {
+    std::vector<Cell> cells(n);
+    for (std::uint64_t i = 0; i < n; ++i) cells[i] = Cell{{float(i), float(s), 0.25f}, {std::uint16_t(i), 3}};
+    return cells;
+  };
+  const std::string path = testing::tempPath("resume.caustic");
+  // The whole file, and the partial file and journal it leaves after each payload.
+  std::vector<std::vector<std::uint8_t>> partials, journals;
+  {
+    AssetWriter w;
+    w.keepPartial(true);
+    ASSERT_TRUE(w.open(path, h, lights, {1.25f, 2.0f, 3.75f}).ok());
+    for (std::uint32_t s = 0; s < 3; ++s) {
+      partials.push_back(readAll(path + ".partial"));
+      journals.push_back(readAll(path + ".partial.journal"));
+      ASSERT_TRUE(w.writeSample(s, cellsOf(s).data(), n).ok());
+    }
+    ASSERT_TRUE(w.finish().ok());
+  }
+  const std::vector<std::uint8_t> whole = readAll(path);
+  // Cut points: inside the metadata, at each payload boundary, and inside each payload.
+  for (std::size_t k = 0; k < partials.size(); ++k) {
+    for (std::size_t cut : {std::size_t(20), partials[k].size(), partials[k].size() + 100}) {
+      {
+        std::vector<std::uint8_t> bytes(whole.begin(), whole.begin() + std::ptrdiff_t(std::min(cut, whole.size())));
+        std::ofstream(path + ".partial", std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+        // The journal as it was after payload k, plus (for the cut inside a payload) the entry of
+        // payload k, which the cut file no longer matches.
+        const std::vector<std::uint8_t>& j = k + 1 < journals.size() ? journals[k + 1] : journals[k];
+        std::ofstream(path + ".partial.journal", std::ios::binary).write(reinterpret_cast<const char*>(j.data()), std::streamsize(j.size()));
+      }
+      AssetWriter w;
+      ASSERT_TRUE(w.open(path, h, lights, {1.25f, 2.0f, 3.75f}, {}, {}, WriteMode::Resume).ok()) << k << " " << cut;
+      for (std::uint32_t s = 0; s < 3; ++s)
+        if (!w.hasSample(s)) ASSERT_TRUE(w.writeSample(s, cellsOf(s).data(), n).ok());
+      ASSERT_TRUE(w.finish().ok());
+      EXPECT_EQ(readAll(path), whole) << "payload " << k << ", cut at " << cut;
+    }
+  }
+  // Another header: refused, and the partial file is left alone.
+  {
+    AssetWriter w;
+    w.keepPartial(true);
+    ASSERT_TRUE(w.open(path, h, lights, {1.25f, 2.0f, 3.75f}).ok());
+    ASSERT_TRUE(w.writeSample(0, cellsOf(0).data(), n).ok());
+  }
+  AssetHeader other = h;
+  other.seed = 100;
+  AssetWriter w;
+  const Status s = w.open(path, other, lights, {1.25f, 2.0f, 3.75f}, {}, {}, WriteMode::Resume);
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message.find("different bake"), std::string::npos) << s.message;
+  for (const char* ext : {"", ".partial", ".partial.journal"}) std::remove((path + ext).c_str());
+}
+
 }  // namespace
 }  // namespace caustica::format

@@ -4,6 +4,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -154,9 +156,13 @@ TEST_F(Cli, KilledBakesResumeToTheSameBytes) {
   const std::string scene = write("resume.json", sphereWith(R"({"lights": {"level": 1}, "photons": 30000, "symmetry": "none",
                                                                "volume": {"type": "grid", "resolution": 20}})"));
   const fs::path whole = dir_ / "whole.caustic", resumed = dir_ / "resumed.caustic";
+  const auto start = std::chrono::steady_clock::now();
   ASSERT_EQ(run("bake " + scene + " -o " + whole.string() + " --quiet").code, 0);
+  // Kill delays from 5 % to 120 % of an uninterrupted bake's time (about 0.4 s here, several
+  // times that under the sanitizers), so that most runs die mid-bake and some finish.
+  const int whole_ms = int(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   std::mt19937 rng(17);
-  std::uniform_int_distribution<int> ms(20, 400);
+  std::uniform_int_distribution<int> ms(std::max(10, whole_ms / 20), std::max(50, whole_ms * 6 / 5));
   int kills = 0, attempts = 0;
   for (; attempts < 200; ++attempts) {
     const std::string signal = attempts % 5 == 4 ? "INT" : "KILL";
@@ -183,7 +189,7 @@ TEST_F(Cli, KilledBakesResumeToTheSameBytes) {
   // A partial file of another scene is refused, not continued.
   const std::string other = write("other.json", sphereWith(R"({"lights": {"level": 1}, "photons": 30001, "symmetry": "none",
                                                               "volume": {"type": "grid", "resolution": 20}})"));
-  std::system(("timeout -s KILL 0.4 " + std::string(CAUSTICA_CLI) + " bake " + scene + " -o " + (dir_ / "x.caustic").string() +
+  std::system(("timeout -s KILL " + std::to_string(std::max(0.05, whole_ms / 2000.0)) + " " + std::string(CAUSTICA_CLI) + " bake " + scene + " -o " + (dir_ / "x.caustic").string() +
                " --quiet > /dev/null 2>&1").c_str());
   ASSERT_TRUE(fs::exists(dir_ / "x.caustic.partial"));
   const Result r = run("bake " + other + " -o " + (dir_ / "x.caustic").string() + " --quiet --resume");

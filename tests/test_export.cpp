@@ -95,8 +95,8 @@ TEST(Export, VdbAssetCrossChecksWithOpenVdbSampling) {
   ASSERT_TRUE(g);
   const float h = 2.0f * v.header().volume_radius / float(v.header().grid_resolution);
   const glm::vec3 lo = glm::vec3(v.header().centre[0], v.header().centre[1], v.header().centre[2]) - v.header().volume_radius;
-  openvdb::tools::GridSampler<openvdb::Vec3SGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(
-      g->getConstAccessor(), g->transform());
+  const openvdb::Vec3SGrid::ConstAccessor accessor = g->getConstAccessor();  // the sampler keeps a reference
+  openvdb::tools::GridSampler<openvdb::Vec3SGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(accessor, g->transform());
   std::mt19937 rng(4);
   std::uniform_real_distribution<float> u(-2.5f, 2.5f);
   int compared = 0;

@@ -1,5 +1,6 @@
 #include "caustica/format/asset_writer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #if defined(__unix__) || defined(__APPLE__)
@@ -132,12 +133,18 @@ Status AssetWriter::open(const std::string& path, const AssetHeader& header,
     }
   }
 
-  // 3. Fresh: the prefix, and a journal naming its sections.
+  // 3. Fresh.
+  return startFresh(prefix, prefix_toc);
+}
+
+// A new partial file holding the prefix, and a journal naming its sections.
+Status AssetWriter::startFresh(const std::vector<std::uint8_t>& prefix, const std::vector<TocEntry>& prefix_toc) {
   file_ = std::fopen(temp_path_.c_str(), "wb");
   if (file_ == nullptr) return ioError("cannot create '" + temp_path_ + "'");
   journal_ = std::fopen(journal_path_.c_str(), "wb");
   if (journal_ == nullptr) return ioError("cannot create '" + journal_path_ + "'");
   offset_ = 0;
+  toc_.clear();
   if (Status s = writeRaw(prefix.data(), prefix.size()); !s.ok()) return s;
   std::uint8_t jp[kJournalPreambleBytes] = {};
   std::memcpy(jp, kJournalMagic, 8);
@@ -157,7 +164,15 @@ Status AssetWriter::resumeFrom(const std::vector<std::uint8_t>& prefix, const st
   file_ = std::fopen(temp_path_.c_str(), "r+b");
   if (file_ == nullptr) return ioError("cannot open '" + temp_path_ + "'");
   std::vector<std::uint8_t> have(prefix.size());
-  if (std::fread(have.data(), 1, have.size(), file_) != have.size() || have != prefix) return different;
+  if (std::fread(have.data(), 1, have.size(), file_) != have.size()) {
+    // Killed before even the metadata was written: nothing to keep, start afresh.
+    std::fclose(file_);
+    file_ = nullptr;
+    return startFresh(prefix, prefix_toc);
+  }
+  // The preamble is a placeholder until finish() patches it (a writer killed inside finish()
+  // leaves it patched): compare what follows it.
+  if (!std::equal(have.begin() + kPreambleBytes, have.end(), prefix.begin() + kPreambleBytes)) return different;
   std::fseek(file_, 0, SEEK_END);
   const std::uint64_t file_size = std::uint64_t(std::ftell(file_));
 

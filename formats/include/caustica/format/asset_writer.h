@@ -51,6 +51,7 @@ class AssetWriter {
   Status writeRaw(const void* data, std::uint64_t size);
   Status journal(const TocEntry& e);
   Status resumeFrom(const std::vector<std::uint8_t>& prefix, const std::vector<TocEntry>& prefix_toc);
+  Status startFresh(const std::vector<std::uint8_t>& prefix, const std::vector<TocEntry>& prefix_toc);
   void abandon();
 
   std::FILE* file_ = nullptr;
