@@ -570,20 +570,11 @@ TEST(Stability, SphericalSymmetryIsExactForRandomLights) {
   s.bake.symmetry = "sphere";
   s.bake.photons = 300000;
   const CausticAsset asset = bakeRuntimeAsset(s, "symmetry_property.caustic");
-  static const BallLensProfile profile(2.5, 1.0);
   auto error = [&](const glm::vec3& L) {
     ReceiverPlane plane;
     const glm::vec3 up = std::fabs(L.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
     EXPECT_TRUE(ReceiverPlane::make(-2.5f * L, L, up, 0.6f, 48, plane));
-    const CausticFrame frame = asset.prepare(L, glm::mat4(1.0f));
-    double l1 = 0, ref = 0;
-    for (int j = 0; j < plane.res; ++j)
-      for (int i = 0; i < plane.res; ++i) {
-        const glm::vec3 q = plane.pixelCentre(i, j);
-        const double exact = profile.at(glm::length(q - plane.centre));
-        l1 += std::fabs(asset.lookup(frame, q, plane.normal).x - exact), ref += exact;
-      }
-    return l1 / ref;
+    return ballLensPlaneError(asset, asset.prepare(L, glm::mat4(1.0f)), plane);
   };
   const double at_sample = error(glm::vec3(0, 0, 1));
   std::mt19937 rng(41);

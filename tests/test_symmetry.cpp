@@ -75,7 +75,6 @@ TEST(Symmetry, SphereNeedsOneSampleAndIsExactEverywhere) {
   EXPECT_EQ(asset.view().header().symmetry, format::Symmetry::Sphere);
   // Any light direction: the one sample rotated onto it, for every method (the closed form of
   // test_runtime's plane behind the ball).
-  const BallLensProfile profile(2.5, 1.0);
   for (const glm::vec3& L : {glm::normalize(glm::vec3(0.3f, -0.7f, 0.2f)), glm::vec3(0, 0, -1)}) {
     ReceiverPlane plane;
     ASSERT_TRUE(ReceiverPlane::make(-2.5f * L, L, std::fabs(L.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0), 0.6f, 32, plane));
@@ -83,17 +82,8 @@ TEST(Symmetry, SphereNeedsOneSampleAndIsExactEverywhere) {
       LookupOptions opt;
       opt.method = m;
       const CausticFrame frame = asset.prepare(L, glm::mat4(1.0f), opt);
-      double l1 = 0, ref = 0;
-      for (int j = 0; j < plane.res; ++j)
-        for (int i = 0; i < plane.res; ++i) {
-          const glm::vec3 q = plane.pixelCentre(i, j);
-          const double exact = profile.at(glm::length(q - plane.centre));
-          l1 += std::fabs(asset.lookup(frame, q, plane.normal).x - exact), ref += exact;
-        }
-      if (std::getenv("CAUSTICA_VERBOSE"))
-        std::printf("centre %.4f exact %.4f count %d\n", asset.lookup(frame, plane.centre, plane.normal).x, profile.at(0.0), frame.count);
       // As the rotated lookup of twelve samples (0.6 %), for every method now: bound 1.5 %.
-      EXPECT_LT(l1 / ref, 0.015) << "method " << int(m);
+      EXPECT_LT(ballLensPlaneError(asset, frame, plane), 0.015) << "method " << int(m);
     }
   }
 }

@@ -6,6 +6,7 @@
 
 #include "caustica/receiver_plane.h"
 #include "caustica/runtime.h"
+#include "support/ball_lens.h"
 #include "support/bake_fixture.h"
 
 namespace caustica::testing {
@@ -31,6 +32,20 @@ inline double lookupRelL1(const CausticAsset& asset, const CausticFrame& frame, 
       l1 += std::fabs(asset.lookup(frame, plane.pixelCentre(i, j), plane.normal).x - r), sum += r;
     }
   return l1 / sum;
+}
+
+// Relative L1 (channel 0) of the lookups on a plane facing the light 2.5 behind the R = 1 ball
+// (its centre on the axis) against the exact ball lens.
+inline double ballLensPlaneError(const CausticAsset& asset, const CausticFrame& frame, const ReceiverPlane& plane) {
+  static const BallLensProfile profile(2.5, 1.0);
+  double l1 = 0, ref = 0;
+  for (int j = 0; j < plane.res; ++j)
+    for (int i = 0; i < plane.res; ++i) {
+      const glm::vec3 q = plane.pixelCentre(i, j);
+      const double exact = profile.at(glm::length(q - plane.centre));
+      l1 += std::fabs(asset.lookup(frame, q, plane.normal).x - exact), ref += exact;
+    }
+  return l1 / ref;
 }
 
 inline SceneDesc sphereAssetScene(format::VolumeType type) {
