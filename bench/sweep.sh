@@ -14,7 +14,7 @@
 # Methods (column `method`), one curve per `variant`:
 #   bake       photons x volume (grid, shells, vdb): the render at one light direction against
 #              truth, against the bake's wall time
-#   lookup     rotated / blend / nearest x representation: error against lookups per second
+#   lookup     rotated / blend / nearest (variant) x representation (param): error against lookups per second
 #              (caustica bench lookup, one thread, random points) and against bytes per sample
 #   live       rays x splat x device (cpu, vulkan): error against seconds per frame
 #              (caustica bench live, median of 5 frames)
@@ -117,12 +117,12 @@ lookup_points() {  # scene asset light plane truth label
   local bytes dense
   bytes=$(json_field bytes_per_sample < "$W/lookup.json")
   dense=$(json_field dense_trilinear_per_s < "$W/lookup.json")
-  row "$scene,lookup,$label/dense-trilinear-fetch,,,,,$bytes,$dense,,,,,"
+  row "$scene,lookup,dense-trilinear-fetch,$label,,,,$bytes,$dense,,,,,"
   for m in rotated blend nearest; do
     local rate
     rate=$(json_field ${m}_per_s < "$W/lookup.json")
     measure "$B" render "$asset" --light "$light" $plane --method $m -o "$W/render.exr"
-    row "$scene,lookup,$label/$m,,$WALL,$CPU,$PEAK,$bytes,$rate,$(metrics "$W/render.exr" "$truth")"
+    row "$scene,lookup,$m,$label,$WALL,$CPU,$PEAK,$bytes,$rate,$(metrics "$W/render.exr" "$truth")"
   done
 }
 for v in "grid-64:{\"type\": \"grid\", \"resolution\": 64}" "shells-24x4:{\"type\": \"shells\", \"shells\": 24, \"level\": 4}" \
@@ -178,7 +178,7 @@ plot() {  # name filter-awk x y title
   "$B" plot "$W/$1.csv" -x "$3" -y "$4" --series scene variant --title "$5" -o "$OUT/$1.png"
 }
 plot bake '$2 == "bake"' wall_s rel_l1 "bake: rel. L1 against truth vs bake seconds (photons along each curve)"
-plot lookup_speed '$2 == "lookup" && $10 != ""' rate_per_s rel_l1 "lookup: rel. L1 vs lookups per second (1 thread)"
+plot lookup_speed '$2 == "lookup" && $10 != ""' rate_per_s rel_l1 "lookup: rel. L1 vs lookups per second (1 thread; representations along each curve)"
 plot lookup_bytes '$2 == "lookup" && $10 != ""' bytes rel_l1 "lookup: rel. L1 vs bytes per light sample"
 plot live '$2 == "live"' wall_s rel_l1 "live: rel. L1 vs seconds per frame (rays along each curve)"
 plot reference '$2 == "reference"' wall_s rel_l1 "reference: rel. L1 vs seconds (photons along each curve)"
