@@ -156,17 +156,26 @@ TEST_F(Cli, KilledBakesResumeToTheSameBytes) {
   const std::string scene = write("resume.json", sphereWith(R"({"lights": {"level": 1}, "photons": 30000, "symmetry": "none",
                                                                "volume": {"type": "grid", "resolution": 20}})"));
   const fs::path whole = dir_ / "whole.caustic", resumed = dir_ / "resumed.caustic";
-  const auto start = std::chrono::steady_clock::now();
-  ASSERT_EQ(run("bake " + scene + " -o " + whole.string() + " --quiet").code, 0);
-  // Kill delays from 5 % to 120 % of an uninterrupted bake's time (about 0.4 s here, several
-  // times that under the sanitizers), so that most runs die mid-bake and some finish.
-  const int whole_ms = int(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  // The time of the whole bake, and of its start-up alone (one photon per light sample).
+  auto timed = [&](const std::string& args) {
+    const auto start = std::chrono::steady_clock::now();
+    EXPECT_EQ(run(args).code, 0) << args;
+    return int(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  };
+  const int whole_ms = timed("bake " + scene + " -o " + whole.string() + " --quiet");
+  const int startup_ms = timed("bake " + scene + " --photons 1 -o " + (dir_ / "startup.caustic").string() + " --quiet");
+  const int work_ms = std::max(20, whole_ms - startup_ms);
+  // Kill delays of start-up plus 5 % to 25 % of the work (about 0.4 s of 0.6 s here; several
+  // times that under the sanitizers or on a loaded machine): each run dies mid-bake having added
+  // at most a quarter of the work, so at least four runs and three kills are needed. Should that
+  // estimate fail, runs from the 100th on get twice the whole time and finish.
   std::mt19937 rng(17);
-  std::uniform_int_distribution<int> ms(std::max(10, whole_ms / 20), std::max(50, whole_ms * 6 / 5));
+  std::uniform_int_distribution<int> short_ms(startup_ms + work_ms / 20, startup_ms + work_ms / 4), long_ms(2 * whole_ms, 3 * whole_ms);
   int kills = 0, attempts = 0;
   for (; attempts < 200; ++attempts) {
     const std::string signal = attempts % 5 == 4 ? "INT" : "KILL";
-    const int status = std::system(("timeout --preserve-status -s " + signal + " " + std::to_string(ms(rng) / 1000.0) + " " + CAUSTICA_CLI +
+    const int delay = attempts < 100 ? short_ms(rng) : long_ms(rng);
+    const int status = std::system(("timeout --preserve-status -s " + signal + " " + std::to_string(delay / 1000.0) + " " + CAUSTICA_CLI +
                                     " bake " + scene + " -o " + resumed.string() + " --quiet --resume > /dev/null 2>&1")
                                        .c_str());
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -189,7 +198,7 @@ TEST_F(Cli, KilledBakesResumeToTheSameBytes) {
   // A partial file of another scene is refused, not continued.
   const std::string other = write("other.json", sphereWith(R"({"lights": {"level": 1}, "photons": 30001, "symmetry": "none",
                                                               "volume": {"type": "grid", "resolution": 20}})"));
-  std::system(("timeout -s KILL " + std::to_string(std::max(0.05, whole_ms / 2000.0)) + " " + std::string(CAUSTICA_CLI) + " bake " + scene + " -o " + (dir_ / "x.caustic").string() +
+  std::system(("timeout -s KILL " + std::to_string((startup_ms + work_ms / 2) / 1000.0) + " " + std::string(CAUSTICA_CLI) + " bake " + scene + " -o " + (dir_ / "x.caustic").string() +
                " --quiet > /dev/null 2>&1").c_str());
   ASSERT_TRUE(fs::exists(dir_ / "x.caustic.partial"));
   const Result r = run("bake " + other + " -o " + (dir_ / "x.caustic").string() + " --quiet --resume");
