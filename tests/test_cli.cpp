@@ -167,13 +167,14 @@ TEST_F(Cli, KilledBakesResumeToTheSameBytes) {
   const int work_ms = std::max(20, whole_ms - startup_ms);
   // Kill delays of start-up plus 5 % to 25 % of the work (about 0.4 s of 0.6 s here; several
   // times that under the sanitizers or on a loaded machine): each run dies mid-bake having added
-  // at most a quarter of the work, so at least four runs and three kills are needed. Should that
-  // estimate fail, runs from the 100th on get twice the whole time and finish.
+  // at most a quarter of the work, so several runs are needed (measured 2-12 here).
+  // Should that estimate fail, runs from the 100th on get twice the whole time and finish.
   std::mt19937 rng(17);
   std::uniform_int_distribution<int> short_ms(startup_ms + work_ms / 20, startup_ms + work_ms / 4), long_ms(2 * whole_ms, 3 * whole_ms);
   int kills = 0, attempts = 0;
+  bool captured = false;
   for (; attempts < 200; ++attempts) {
-    const std::string signal = attempts % 5 == 4 ? "INT" : "KILL";
+    const std::string signal = attempts % 4 == 1 ? "INT" : "KILL";  // the second run, and every fourth
     const int delay = attempts < 100 ? short_ms(rng) : long_ms(rng);
     const int status = std::system(("timeout --preserve-status -s " + signal + " " + std::to_string(delay / 1000.0) + " " + CAUSTICA_CLI +
                                     " bake " + scene + " -o " + resumed.string() + " --quiet --resume > /dev/null 2>&1")
@@ -181,6 +182,12 @@ TEST_F(Cli, KilledBakesResumeToTheSameBytes) {
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     if (code == 0) break;
     ++kills;
+    // Keep the first partial file a kill leaves, for the refusal below.
+    if (!captured && fs::exists(resumed.string() + ".partial") && fs::exists(resumed.string() + ".partial.journal")) {
+      fs::copy_file(resumed.string() + ".partial", dir_ / "x.caustic.partial");
+      fs::copy_file(resumed.string() + ".partial.journal", dir_ / "x.caustic.partial.journal");
+      captured = true;
+    }
     // Killed (137), interrupted before the handler was set (130) or after (2, a clean exit):
     EXPECT_TRUE(code == 137 || code == 130 || code == 2) << code;
     // nothing under the final name, or (killed after the rename, while printing) the whole asset.
@@ -190,7 +197,8 @@ TEST_F(Cli, KilledBakesResumeToTheSameBytes) {
     }
   }
   ASSERT_LT(attempts, 200) << "the bake never finished";
-  EXPECT_GT(kills, 2) << "the test must interrupt the bake";
+  std::printf("resume: %d runs killed before one finished\n", kills);
+  ASSERT_TRUE(captured) << "the test must interrupt the bake mid-way (no kill left a partial file)";
   EXPECT_EQ(slurp(whole), slurp(resumed));
   EXPECT_FALSE(fs::exists(resumed.string() + ".partial"));
   EXPECT_FALSE(fs::exists(resumed.string() + ".partial.journal"));
@@ -198,9 +206,6 @@ TEST_F(Cli, KilledBakesResumeToTheSameBytes) {
   // A partial file of another scene is refused, not continued.
   const std::string other = write("other.json", sphereWith(R"({"lights": {"level": 1}, "photons": 30001, "symmetry": "none",
                                                               "volume": {"type": "grid", "resolution": 20}})"));
-  std::system(("timeout -s KILL " + std::to_string((startup_ms + work_ms / 2) / 1000.0) + " " + std::string(CAUSTICA_CLI) + " bake " + scene + " -o " + (dir_ / "x.caustic").string() +
-               " --quiet > /dev/null 2>&1").c_str());
-  ASSERT_TRUE(fs::exists(dir_ / "x.caustic.partial"));
   const Result r = run("bake " + other + " -o " + (dir_ / "x.caustic").string() + " --quiet --resume");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("different bake"), std::string::npos) << r.err;
