@@ -223,6 +223,10 @@ TEST_F(Cli, NonFiniteImagesAreRefused) {
     EXPECT_FALSE(fs::exists(dir_ / "cmp.png"));
     EXPECT_EQ(run("compare " + good + " " + img).code, 2);
   }
+  // A cell that is not wholly a number is refused too (it used to be read as its prefix).
+  const Result r = run("compare " + write("junk.csv", "1,1,1,2x,0,0\n1,1,1,1,1,1\n") + " " + good);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("not a number: '2x'"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "caustica/baker/input_error.h"
+#include "receiver_options.h"
 
 namespace caustica::cli {
 namespace {
@@ -144,9 +145,8 @@ Image readImage(const std::string& path) {
       std::stringstream ss(line);
       std::string cell;
       while (std::getline(ss, cell, ',')) {
-        char* end = nullptr;
-        const float v = std::strtof(cell.c_str(), &end);
-        if (end == cell.c_str()) throw InputError("'" + path + "': not a number: '" + cell + "'");
+        float v = 0.0f;
+        if (!parseNumber(cell, v)) throw InputError("'" + path + "': not a number: '" + cell + "'");
         row.push_back(v);
       }
       if (row.size() % 3 != 0 || (im.width != 0 && int(row.size() / 3) != im.width))

@@ -10,14 +10,21 @@
 
 namespace caustica::cli {
 
+bool parseNumber(const std::string& text, float& out) {
+  char* end = nullptr;
+  out = std::strtof(text.c_str(), &end);  // skips leading white space
+  if (end == text.c_str()) return false;
+  while (*end == ' ' || *end == '\t' || *end == '\r') ++end;
+  return *end == '\0';
+}
+
 std::vector<float> parseNumbers(const std::string& text, std::size_t count, const std::string& what) {
   std::vector<float> v;
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    char* end = nullptr;
-    const float f = std::strtof(item.c_str(), &end);
-    if (end == item.c_str() || *end != '\0' || !std::isfinite(f))
+    float f = 0.0f;
+    if (!parseNumber(item, f) || !std::isfinite(f))
       throw InputError(what + " must be " + std::to_string(count) + " comma-separated numbers, got '" + text + "'");
     v.push_back(f);
   }

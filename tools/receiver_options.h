@@ -27,6 +27,10 @@ struct ReceiverOptions {
   [[nodiscard]] std::string describePlane() const;
 };
 
+// One number filling the whole of `text` (surrounding white space allowed; "nan" and "inf" parse,
+// the caller decides about them). False for anything else, such as "1.5x".
+[[nodiscard]] bool parseNumber(const std::string& text, float& out);
+
 // "X,Y,Z[,...]" with exactly `count` finite numbers; throws InputError naming `what`.
 [[nodiscard]] std::vector<float> parseNumbers(const std::string& text, std::size_t count, const std::string& what);
 void addPoseOption(CLI::App& app, std::string& pose);
