@@ -8,12 +8,14 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <random>
 
 #include "caustica/format/asset_reader.h"
 #include "caustica/format/asset_writer.h"
 #include "caustica/format/byte_io.h"
 #include "caustica/format/cell_encoding.h"
 #include "caustica/format/file_io.h"
+#include "caustica/format/wavefront_layout.h"
 #include "support/bake_fixture.h"
 
 namespace caustica::format {
@@ -365,6 +367,89 @@ TEST(AssetWriter, ResumesAPartialFileCutAnywhere) {
   EXPECT_FALSE(s.ok());
   EXPECT_NE(s.message.find("different bake"), std::string::npos) << s.message;
   for (const char* ext : {"", ".partial", ".partial.journal"}) std::remove((path + ext).c_str());
+}
+
+}  // namespace
+}  // namespace caustica::format
+
+namespace caustica::format {
+namespace {
+
+// A wavefront payload of a caster with several paths (the prism: rays leave through different
+// faces, so blocks split into path leaves and ghosts are stored), as the baker writes it.
+std::vector<std::uint8_t> prismWavefrontPayload(AssetHeader& header) {
+  SceneDesc s;
+  s.caster.shape = CasterDesc::Shape::Mesh;
+  s.caster.mesh_path = std::string(CAUSTICA_SAMPLES) + "/meshes/prism.obj";
+  s.caster.transform.rotate_deg = glm::vec3(10, 20, 30);
+  s.bake.light_level = 0;
+  s.bake.fresnel = false;
+  s.bake.volume.type = VolumeType::Wavefront;
+  s.bake.volume.rays = 32;
+  s.bake.volume.derivatives = true;
+  const AssetFile f = caustica::testing::bakeToAsset(s, BakeOptions{1, 0}, "wave_payload.caustic");
+  header = f.view().header();
+  return std::vector<std::uint8_t>(f.view().payloadBytes(0), f.view().payloadBytes(0) + f.view().payloadSize(0));
+}
+
+// Each field the reader validates, broken alone, is refused ("corrupted"), and no truncation or
+// random byte change makes the reader read outside the payload (the sanitizer build checks that).
+TEST(WavefrontPayload, ReaderRefusesEachBrokenField) {
+  AssetHeader h;
+  const std::vector<std::uint8_t> good = prismWavefrontPayload(h);
+  WavefrontPayload w;
+  ASSERT_TRUE(parseWavefrontPayload(good.data(), good.size(), h, w).ok());
+  ASSERT_EQ(w.rays, 32u);
+  ASSERT_GT(w.sheet[0].signature_count, 1u);  // several paths
+  ASSERT_GT(w.sheet[0].ghost_count, 0u);
+  // The first path leaf (path != 0) and the root, for the node cases.
+  std::uint32_t path_leaf = 0;
+  for (std::uint32_t k = 0; k < w.sheet[0].node_count && path_leaf == 0; ++k)
+    if (w.node(0, k).leaf && w.node(0, k).path != 0) path_leaf = k;
+  ASSERT_NE(path_leaf, 0u) << "no block of several paths";
+  const std::uint64_t sheet = kWavefrontHeaderBytes;
+  const std::uint64_t nodes = loadU64(&good[sheet + 16 + 8 * 3]), rays = loadU64(&good[sheet + 16 + 8 * 2]);
+  auto refused = [&](const char* what, auto&& edit) {
+    std::vector<std::uint8_t> bad = good;
+    edit(bad);
+    WavefrontPayload out;
+    const Status st = parseWavefrontPayload(bad.data(), bad.size(), h, out);
+    EXPECT_FALSE(st.ok()) << what;
+  };
+  auto put32 = [](std::vector<std::uint8_t>& b, std::uint64_t at, std::uint32_t v) { std::memcpy(&b[at], &v, 4); };
+  auto putF = [](std::vector<std::uint8_t>& b, std::uint64_t at, float v) { std::memcpy(&b[at], &v, 4); };
+  refused("M = 1", [&](auto& b) { put32(b, 0, 1); });
+  refused("M too large", [&](auto& b) { put32(b, 0, kMaxWavefrontRays + 1); });
+  refused("no sheet", [&](auto& b) { put32(b, 4, 0); });
+  refused("unknown flag", [&](auto& b) { put32(b, 8, 1u << 5); });
+  refused("position scale 0", [&](auto& b) { putF(b, 12, 0.0f); });
+  refused("reserved byte", [&](auto& b) { b[20] = 1; });
+  refused("ray count beyond the grid", [&](auto& b) { put32(b, sheet + 4, 32 * 32 + 1); });
+  refused("no node", [&](auto& b) { put32(b, sheet + 8, 0); });
+  refused("misaligned section", [&](auto& b) { put32(b, sheet + 16 + 8 * 2, std::uint32_t(rays + 8)); });
+  refused("section past the end", [&](auto& b) { put32(b, sheet + 16 + 8 * 3, std::uint32_t(b.size())); });
+  refused("a ray's signature index", [&](auto& b) { b[rays + 14] = 0xFF, b[rays + 15] = 0xFF; });
+  refused("root link", [&](auto& b) { put32(b, nodes + 40, 7); });
+  refused("root fan-out", [&](auto& b) { b[nodes + 45] = std::uint8_t(kMaxWaveChildren + 1); });
+  refused("a node's radius", [&](auto& b) { putF(b, nodes + 12, std::nanf("")); });
+  refused("node kind", [&](auto& b) { b[nodes + 48 * path_leaf + 44] = 2; });
+  refused("a leaf's path", [&](auto& b) {
+    const std::uint16_t v = std::uint16_t(w.sheet[0].signature_count + 1);
+    std::memcpy(&b[nodes + 48 * path_leaf + 46], &v, 2);
+  });
+  refused("a path on an internal node", [&](auto& b) { b[nodes + 46] = 1; });
+  refused("a leaf outside the grid", [&](auto& b) { put32(b, nodes + 48 * path_leaf + 40, 64 * 64); });
+  for (std::size_t cut = 0; cut < good.size(); cut += 1 + cut / 8) {
+    WavefrontPayload out;
+    EXPECT_FALSE(parseWavefrontPayload(good.data(), cut, h, out).ok()) << "cut at " << cut;
+  }
+  std::mt19937 rng(3);
+  for (int k = 0; k < 3000; ++k) {
+    std::vector<std::uint8_t> bad = good;
+    for (int e = 0; e < 4; ++e) bad[rng() % bad.size()] = std::uint8_t(rng());
+    WavefrontPayload out;
+    if (parseWavefrontPayload(bad.data(), bad.size(), h, out).ok()) (void)out.node(0, 0);
+  }
 }
 
 }  // namespace

@@ -79,7 +79,7 @@ Run addBake(CLI::App& app) {
                   pilot->beams);
     std::signal(SIGINT, onInterrupt);
     std::signal(SIGTERM, onInterrupt);
-    InterruptibleProgress progress(o->quiet);
+    InterruptibleProgress progress(o->quiet, scene.bake.volume.type == format::VolumeType::Wavefront ? "rays" : "photons");
     format::AssetFile old;
     if (!o->reuse.empty()) {
       if (format::Status st = format::AssetFile::open(o->reuse, old, format::PayloadCheck::Deferred); !st.ok()) throw Error("--reuse: " + st.message);
@@ -97,13 +97,18 @@ Run addBake(CLI::App& app) {
     const double photons = double(s.stats.photons);
     if (o->resume) std::printf("resumed: %u of %u light samples were already finished in %s.partial\n", s.resumed, s.samples, o->output.c_str());
     if (s.reused > 0) std::printf("reused %u of %u light samples from %s\n", s.reused, s.samples, o->reuse.c_str());
-    std::printf("baked %u light samples x %llu photons (%llu paths, %llu rays) in %.2f s, %.2f M photons/s\n",
-                s.samples, (unsigned long long)s.photons_per_sample, (unsigned long long)s.stats.photons,
-                (unsigned long long)s.stats.rays, s.seconds, photons / s.seconds * 1e-6);
-    std::printf("entered the caster: %.2f %% of photons; stopped by max_bounces: %llu, by Russian roulette: %llu; "
-                "cell updates: %llu\n",
-                100.0 * double(s.stats.entered) / std::max(1.0, photons), (unsigned long long)s.stats.truncated,
-                (unsigned long long)s.stats.roulette, (unsigned long long)s.volume.cell_updates);
+    if (s.wave.rays_traced > 0 || scene.bake.volume.type == format::VolumeType::Wavefront) {
+      std::printf("baked %u light samples x %u^2 rays in %.2f s, %.2f M rays/s\n", s.samples, scene.bake.volume.rays, s.seconds,
+                  double(s.wave.rays_traced) / s.seconds * 1e-6);
+    } else {
+      std::printf("baked %u light samples x %llu photons (%llu paths, %llu rays) in %.2f s, %.2f M photons/s\n",
+                  s.samples, (unsigned long long)s.photons_per_sample, (unsigned long long)s.stats.photons,
+                  (unsigned long long)s.stats.rays, s.seconds, photons / s.seconds * 1e-6);
+      std::printf("entered the caster: %.2f %% of photons; stopped by max_bounces: %llu, by Russian roulette: %llu; "
+                  "cell updates: %llu\n",
+                  100.0 * double(s.stats.entered) / std::max(1.0, photons), (unsigned long long)s.stats.truncated,
+                  (unsigned long long)s.stats.roulette, (unsigned long long)s.volume.cell_updates);
+    }
     if (baker.header().symmetry != format::Symmetry::None)
       std::printf("symmetry: %s, so %u light samples stand for every direction\n",
                   baker.header().symmetry == format::Symmetry::Sphere ? "sphere" : "axial", s.samples);

@@ -3,7 +3,11 @@
 //   dense_trilinear_per_s  a plain trilinear fetch of all channels (value and direction) of one
 //                          payload, no light blending, no transform: the baseline
 //   rotated_per_s, blend_per_s, nearest_per_s   the runtime's methods (direction normals)
-// `rotated` fetches three samples, so its physical limit is a third of the baseline.
+//   prepare_us             the median time of prepare() over random light directions
+// `rotated` fetches three samples, so its physical limit is a third of the baseline. For a
+// wavefront asset the points are random points of the volume's ball, and again points where the
+// rotated lookup is lit (lit_rotated_per_s: a receiver inside the caustic, the costly case), and
+// the baseline fetches a 128^3 grid of float cells.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -20,6 +24,7 @@
 #include "caustica/runtime.h"
 #include "commands.h"
 #include "receiver_options.h"
+#include "scene_options.h"
 
 namespace caustica::cli {
 namespace {
@@ -75,6 +80,7 @@ Run addBenchLookup(CLI::App& app) {
     const format::AssetHeader& h = asset.view().header();
     const glm::vec3 O(h.centre[0], h.centre[1], h.centre[2]);
     const float R = h.volume_radius;
+    const bool wavefront = h.volume_type == format::VolumeType::Wavefront;
 
     // Random points inside the volume (cube for grids, ball for shells), random unit normals.
     std::mt19937 rng(1);
@@ -83,7 +89,7 @@ Run addBenchLookup(CLI::App& app) {
     for (std::size_t i = 0; i < o->points; ++i) {
       glm::vec3 q;
       do q = glm::vec3(u(rng), u(rng), u(rng));
-      while (h.volume_type == format::VolumeType::Shells && glm::dot(q, q) > 1.0f);
+      while ((h.volume_type == format::VolumeType::Shells || wavefront) && glm::dot(q, q) > 1.0f);
       p[i] = O + 0.999f * R * q;
       glm::vec3 d;
       do d = glm::vec3(u(rng), u(rng), u(rng));
@@ -95,8 +101,11 @@ Run addBenchLookup(CLI::App& app) {
     // for vdb volumes the dense grid of their finest voxels.
     int gn = int(h.grid_resolution);
     if (h.volume_type == format::VolumeType::Shells) gn = std::max(2, int(std::cbrt(double(asset.view().cellsPerSample()))));
+    if (wavefront) gn = 128;
     std::vector<format::Cell> stand_in(std::size_t(gn) * gn * gn);  // payload 0 decoded to floats
-    if (h.volume_type == format::VolumeType::Sparse) {
+    if (wavefront) {
+      for (std::size_t i = 0; i < stand_in.size(); ++i) stand_in[i] = format::Cell{{float(i % 7), 0.5f, 0.25f}, {32768, 32768}};
+    } else if (h.volume_type == format::VolumeType::Sparse) {
       std::size_t i = 0;
       for (int z = 0; z < gn; ++z)
         for (int y = 0; y < gn; ++y)
@@ -128,9 +137,18 @@ Run addBenchLookup(CLI::App& app) {
       opt.normal = o->normal == "cosine" ? NormalMode::Cosine : NormalMode::Direction;
       frames[m] = asset.prepare(glm::vec3(l[0], l[1], l[2]), glm::mat4(1.0f), opt);
     }
-    // Rounds interleave the four measurements, so that a shared machine's drift hits them alike;
-    // each figure is the median over the rounds.
-    std::vector<double> rates[4];
+    // Lit points (wavefront assets): random points kept where the rotated lookup is non-zero.
+    std::vector<glm::vec3> lit_p, lit_n;
+    if (wavefront) {
+      for (std::size_t i = 0; i < o->points && lit_p.size() < o->points / 8; ++i) {
+        const glm::vec3 v = asset.lookup(frames[0], p[i], n[i]);
+        if (v.x + v.y + v.z > 0.0f) lit_p.push_back(p[i]), lit_n.push_back(n[i]);
+      }
+    }
+    std::vector<glm::vec3> lit_out(lit_p.size());
+    // Rounds interleave the measurements, so that a shared machine's drift hits them alike; each
+    // figure is the median over the rounds.
+    std::vector<double> rates[5];
     for (int r = 0; r < o->repeats; ++r) {
       rates[0].push_back(medianRate(1, o->points, dense_run));
       for (int m = 0; m < 3; ++m)
@@ -138,6 +156,21 @@ Run addBenchLookup(CLI::App& app) {
           asset.lookupBatch(frames[m], p.data(), n.data(), out.data(), o->points);
           guard += out[o->points / 2].x;
         }));
+      if (!lit_p.empty())
+        rates[4].push_back(medianRate(1, lit_p.size(), [&] {
+          asset.lookupBatch(frames[0], lit_p.data(), lit_n.data(), lit_out.data(), lit_p.size());
+          guard += lit_out[lit_p.size() / 2].x;
+        }));
+    }
+    // prepare(): random unit light directions.
+    std::vector<double> prepare_s;
+    std::mt19937 lrng(2);
+    for (int k = 0; k < 201; ++k) {
+      const glm::vec3 L = glm::normalize(glm::vec3(u(lrng), u(lrng), u(lrng)) + glm::vec3(1e-3f));
+      const auto a = std::chrono::steady_clock::now();
+      const CausticFrame f = asset.prepare(L, glm::mat4(1.0f));
+      prepare_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+      guard += f.weight[0];
     }
     auto median = [](std::vector<double> x) {
       std::sort(x.begin(), x.end());
@@ -147,7 +180,7 @@ Run addBenchLookup(CLI::App& app) {
 
     nlohmann::ordered_json j;
     j["asset"] = o->asset;
-    j["volume_type"] = h.volume_type == format::VolumeType::Grid ? "grid" : h.volume_type == format::VolumeType::Shells ? "shells" : "vdb";
+    j["volume_type"] = volumeTypeName(h.volume_type);
     j["points"] = o->points;
     j["normal"] = o->normal;
     j["dense_trilinear_per_s"] = dense;
@@ -155,6 +188,8 @@ Run addBenchLookup(CLI::App& app) {
     j["blend_per_s"] = blend;
     j["nearest_per_s"] = nearest;
     j["rotated_vs_dense"] = rotated / dense;
+    if (!lit_p.empty()) j["lit_points"] = lit_p.size(), j["lit_rotated_per_s"] = median(rates[4]);
+    j["prepare_us"] = median(prepare_s) * 1e6;
     j["bytes_per_sample"] = asset.view().payloadSize(0);
     j["guard"] = guard != 0.0f ? 1 : 0;
     std::printf("%s\n", j.dump().c_str());

@@ -74,6 +74,11 @@ Run addExport(CLI::App& app) {
     if (Status s = asset.openFile(o->asset); !s.ok()) throw Error(s.message);
     const format::AssetView& v = asset.view();
     const format::AssetHeader& h = v.header();
+    // A wavefront holds rays, not a field: its value at a point depends on the receiver's normal,
+    // and sampling it into voxels would be both slow and the blur the rays avoid.
+    if (h.volume_type == format::VolumeType::Wavefront)
+      throw Error("'" + o->asset + "' is a wavefront asset (rays, not voxels) and has no OpenVDB form; render it with "
+                  "'caustica render', or bake a grid or vdb volume to export");
     const glm::vec3 O(h.centre[0], h.centre[1], h.centre[2]);
     VoxelLayout L;
     L.n = h.volume_type != format::VolumeType::Shells ? int(h.grid_resolution) : (o->res ? o->res : int(2 * h.shell_count));

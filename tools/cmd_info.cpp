@@ -26,7 +26,7 @@ Run addInfo(CLI::App& app) {
     j["format_version"] = v.version();
     j["light_samples"] = v.sampleCount();
     j["geodesic_level"] = h.geodesic_level;
-    j["volume_type"] = h.volume_type == format::VolumeType::Grid ? "grid" : h.volume_type == format::VolumeType::Shells ? "shells" : "vdb";
+    j["volume_type"] = volumeTypeName(h.volume_type);
     j["bytes"] = v.totalBytes();
     std::uint64_t payload_bytes = 0;
     for (std::size_t i = 0; i < v.sampleCount(); ++i) payload_bytes += v.payloadSize(i);
@@ -63,12 +63,26 @@ Run addInfo(CLI::App& app) {
         }
       }
       j["bricks_by_level"] = {bricks[0], bricks[1] / 8, bricks[2] / 64};
+    } else if (h.volume_type == format::VolumeType::Wavefront) {
+      // Rays, sheets, derivatives, and what the samples hold.
+      j["rays"] = h.grid_resolution;
+      j["sheets"] = h.shell_count;
+      j["derivatives"] = v.sampleCount() > 0 && v.wavefront(0).derivatives;
+      std::uint64_t rays = 0, ghosts = 0, nodes = 0;
+      for (std::size_t i = 0; i < v.sampleCount(); ++i)
+        for (std::uint32_t s = 0; s < v.wavefront(i).sheets; ++s)
+          rays += v.wavefront(i).sheet[s].ray_count, ghosts += v.wavefront(i).sheet[s].ghost_count,
+              nodes += v.wavefront(i).sheet[s].node_count;
+      const double n = double(std::max<std::size_t>(1, v.sampleCount()));
+      j["rays_per_sample"] = double(rays) / n;
+      j["ghosts_per_sample"] = double(ghosts) / n;
+      j["tree_nodes_per_sample"] = double(nodes) / n;
     } else {
       j["shells"] = h.shell_count;
       j["shell_level"] = h.shell_level;
       j["shell_radii"] = v.shellRadii();
     }
-    j["photons_per_sample"] = h.photons_per_sample;
+    if (h.volume_type != format::VolumeType::Wavefront) j["photons_per_sample"] = h.photons_per_sample;  // a wavefront traces rays
     j["seed"] = h.seed;
     j["max_bounces"] = h.max_bounces;
     j["fresnel"] = h.fresnel != 0;

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include <spdlog/spdlog.h>
 
@@ -18,8 +19,8 @@ std::string duration(double s) {
 }
 }  // namespace
 
-ProgressBar::ProgressBar(bool quiet)
-    : quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0), start_(std::chrono::steady_clock::now()), last_(start_) {}
+ProgressBar::ProgressBar(bool quiet, std::string unit)
+    : quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0), unit_(std::move(unit)), start_(std::chrono::steady_clock::now()), last_(start_) {}
 
 ProgressBar::~ProgressBar() { finish(); }
 
@@ -45,15 +46,15 @@ bool ProgressBar::progress(std::uint64_t done, std::uint64_t total, std::uint32_
     const int filled = int(double(width) * double(done) / double(total));
     std::string bar(std::size_t(filled), '=');
     bar.resize(width, ' ');
-    std::fprintf(stderr, "\r[%s] %5.1f%%  sample %u/%u  %.2f M photons/s  ETA %s   ", bar.c_str(),
-                 100.0 * double(done) / double(total), samples_done + 1, samples_total, rate * 1e-6,
+    std::fprintf(stderr, "\r[%s] %5.1f%%  sample %u/%u  %.2f M %s/s  ETA %s   ", bar.c_str(),
+                 100.0 * double(done) / double(total), samples_done + 1, samples_total, rate * 1e-6, unit_.c_str(),
                  duration(eta).c_str());
     std::fflush(stderr);
     drawn_ = true;
   } else if (samples_done != last_logged_sample_ &&
              (samples_total <= 20 || samples_done % ((samples_total + 9) / 10) == 0)) {
     last_logged_sample_ = samples_done;
-    spdlog::info("sample {}/{}, {:.2f} M photons/s, ETA {}", samples_done + 1, samples_total, rate * 1e-6,
+    spdlog::info("sample {}/{}, {:.2f} M {}/s, ETA {}", samples_done + 1, samples_total, rate * 1e-6, unit_,
                  duration(eta));
   }
   return true;

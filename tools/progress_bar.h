@@ -1,7 +1,8 @@
 #pragma once
-// Bake progress: a bar with photons/s and ETA on a terminal, plain log lines otherwise.
+// Bake progress: a bar with photons/s (or rays/s) and ETA on a terminal, plain log lines otherwise.
 #include <chrono>
 #include <mutex>
+#include <string>
 
 #include "caustica/baker/baker.h"
 
@@ -9,7 +10,8 @@ namespace caustica::cli {
 
 class ProgressBar : public BakeObserver {
  public:
-  explicit ProgressBar(bool quiet);
+  // unit: what the baker counts ("photons"; a wavefront bake's "rays").
+  explicit ProgressBar(bool quiet, std::string unit = "photons");
   ~ProgressBar() override;
   bool progress(std::uint64_t photons_done, std::uint64_t photons_total, std::uint32_t samples_done,
                 std::uint32_t samples_total) override;
@@ -17,6 +19,7 @@ class ProgressBar : public BakeObserver {
 
  private:
   bool quiet_, tty_;
+  std::string unit_;
   bool drawn_ = false;
   std::mutex mutex_;
   std::chrono::steady_clock::time_point start_, last_;

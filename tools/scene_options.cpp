@@ -71,4 +71,14 @@ void warnAboutMesh(const std::string& mesh_path, const MeshReport& r, format::Ma
                                          : "");
 }
 
+const char* volumeTypeName(format::VolumeType type) {
+  switch (type) {
+    case format::VolumeType::Grid: return "grid";
+    case format::VolumeType::Shells: return "shells";
+    case format::VolumeType::Sparse: return "vdb";
+    case format::VolumeType::Wavefront: return "wavefront";
+  }
+  return "unknown";
+}
+
 }  // namespace caustica::cli

@@ -34,5 +34,7 @@ struct SceneOptions {
 void warnAboutMesh(const std::string& mesh_path, const MeshReport& report, format::MaterialType material);
 
 [[nodiscard]] const char* normalsName(NormalsMode mode);
+// The scene's name of a volume type: grid, shells, vdb, wavefront.
+[[nodiscard]] const char* volumeTypeName(format::VolumeType type);
 
 }  // namespace caustica::cli

@@ -282,8 +282,9 @@ void Baker::bakeSamplePayload(std::uint32_t index, std::vector<std::uint8_t>& pa
     const format::LightSample& light = lights_[index];
     bakeWavefrontSample(*caster_, frameCentre(), frameRadius(), glm::vec3(light.direction[0], light.direction[1], light.direction[2]),
                         wave_, threads_, payload, summary.wave);
-    // Progress in the photon bake's units: one light sample done.
-    if (observer != nullptr && !observer->progress(std::uint64_t(index + 1) * photons_, std::uint64_t(lights_.size()) * photons_,
+    // Progress in rays of the grid (BakeObserver: "photons" are a wavefront bake's rays).
+    const std::uint64_t grid = std::uint64_t(wave_.rays) * wave_.rays;
+    if (observer != nullptr && !observer->progress(std::uint64_t(index + 1) * grid, std::uint64_t(lights_.size()) * grid,
                                                    index, std::uint32_t(lights_.size())))
       throw Error("bake cancelled", Error::Kind::Cancelled);
     return;

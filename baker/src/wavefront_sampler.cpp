@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <tuple>
 #include <unordered_map>
 
@@ -282,9 +283,9 @@ format::WaveSheetBytes encodeSheet(const RayGrid& g, const std::vector<WaveRayDe
   }
   stats.ghosts += ghosts;
 
-  // 4. Leaves: the rays and ghosts of the beams of their 4 x 4 cells (one ray wider than their
-  //    block); the ghost beams' flux recovered.
-  std::vector<std::vector<std::uint32_t>> leaf_rays(std::size_t(B) * B);
+  // 4. Leaves: per block, per path, the rays and ghosts of the beams of its 4 x 4 cells (one ray
+  //    wider than the block); the ghost beams' flux recovered.
+  std::vector<std::map<std::uint32_t, std::vector<std::uint32_t>>> leaf_rays(std::size_t(B) * B);  // sig -> rays
   for (std::uint32_t j = 0; j + 1 < M; ++j)
     for (std::uint32_t i = 0; i + 1 < M; ++i)
       for (const auto& tri : corner) {
@@ -296,7 +297,7 @@ format::WaveSheetBytes encodeSheet(const RayGrid& g, const std::vector<WaveRayDe
           sig[c] = ray_sig[v[c]];
           T += g.rays[v[c]].transmittance / 3.0f;
         }
-        auto& list = leaf_rays[std::size_t(j / kEdge) * B + i / kEdge];
+        auto& paths = leaf_rays[std::size_t(j / kEdge) * B + i / kEdge];
         for (int a = 0; a < 3; ++a) {
           if (sig[a] == 0 || (a > 0 && sig[a] == sig[0]) || (a > 1 && sig[a] == sig[1])) continue;
           std::uint32_t members[3];
@@ -315,16 +316,19 @@ format::WaveSheetBytes encodeSheet(const RayGrid& g, const std::vector<WaveRayDe
             stats.lost_flux += (T.x + T.y + T.z) / 3.0 * real / 3.0;
             continue;
           }
+          auto& list = paths[sig[a]];
           list.insert(list.end(), members, members + 3);
           if (real < 3) stats.ghost_flux += (T.x + T.y + T.z) / 3.0 * real / 3.0;
         }
       }
-  for (auto& list : leaf_rays) {
-    std::sort(list.begin(), list.end());
-    list.erase(std::unique(list.begin(), list.end()), list.end());
-  }
+  for (auto& paths : leaf_rays)
+    for (auto& [sig, list] : paths) {
+      std::sort(list.begin(), list.end());
+      list.erase(std::unique(list.begin(), list.end()), list.end());
+    }
 
-  // 5. The quadtree over the B x B leaves, breadth first (children after every node before them).
+  // 5. The quadtree over the B x B blocks, breadth first (children after every node before them);
+  //    a block of several paths gets one leaf per path below it.
   std::uint32_t S = 1, levels = 0;
   while (S < B) S *= 2, ++levels;
   auto occupied = [&](std::uint32_t level, std::uint32_t x, std::uint32_t y) {
@@ -334,42 +338,45 @@ format::WaveSheetBytes encodeSheet(const RayGrid& g, const std::vector<WaveRayDe
         if (!leaf_rays[std::size_t(ly) * B + lx].empty()) return true;
     return false;
   };
-  auto raysUnder = [&](std::uint32_t level, std::uint32_t x, std::uint32_t y) {
-    std::vector<std::uint32_t> all;
-    const std::uint32_t size = 1u << level;
-    for (std::uint32_t ly = y * size; ly < std::min(B, (y + 1) * size); ++ly)
-      for (std::uint32_t lx = x * size; lx < std::min(B, (x + 1) * size); ++lx) {
-        const auto& l = leaf_rays[std::size_t(ly) * B + lx];
-        all.insert(all.end(), l.begin(), l.end());
-      }
-    return all;
-  };
   struct Pending {
     std::uint32_t level, x, y;
+    std::uint32_t path = 0;  // a block's path leaf: its signature index + 1
+  };
+  auto raysUnder = [&](const Pending& p) {
+    std::vector<std::uint32_t> all;
+    const std::uint32_t size = 1u << p.level;
+    for (std::uint32_t ly = p.y * size; ly < std::min(B, (p.y + 1) * size); ++ly)
+      for (std::uint32_t lx = p.x * size; lx < std::min(B, (p.x + 1) * size); ++lx)
+        for (const auto& [sig, list] : leaf_rays[std::size_t(ly) * B + lx])
+          if (p.path == 0 || sig == p.path) all.insert(all.end(), list.begin(), list.end());
+    return all;
   };
   std::vector<Pending> order{{levels, 0, 0}};
-  out.nodes.push_back(boundOf(raysUnder(levels, 0, 0), dec, r_b));
+  out.nodes.push_back(boundOf(raysUnder(order[0]), dec, r_b));
   if (out.nodes[0].radius < 0.0f) return out;  // no beam: an empty root
   for (std::size_t k = 0; k < order.size(); ++k) {
     const Pending p = order[k];
-    if (p.level == 0) {
+    const auto& paths = leaf_rays[std::size_t(p.y) * B + p.x];
+    if (p.level == 0 && (p.path != 0 || paths.size() == 1)) {
       out.nodes[k].leaf = 1;
       out.nodes[k].link = p.y * B + p.x;
+      out.nodes[k].path = std::uint16_t(p.path);
       continue;
     }
     out.nodes[k].link = std::uint32_t(out.nodes.size());
     std::uint8_t children = 0;
-    for (std::uint32_t q = 0; q < 4; ++q) {
-      const Pending c{p.level - 1, 2 * p.x + q % 2, 2 * p.y + q / 2};
-      if (!occupied(c.level, c.x, c.y)) continue;
-      order.push_back(c);
-      ++children;
+    if (p.level == 0) {
+      for (const auto& [sig, list] : paths) order.push_back(Pending{0, p.x, p.y, sig}), ++children;
+    } else {
+      for (std::uint32_t q = 0; q < 4; ++q) {
+        const Pending c{p.level - 1, 2 * p.x + q % 2, 2 * p.y + q / 2};
+        if (!occupied(c.level, c.x, c.y)) continue;
+        order.push_back(c);
+        ++children;
+      }
     }
     out.nodes[k].children = children;
-    for (std::size_t c = out.nodes.size(); c < order.size(); ++c) {
-      const Pending& q = order[c];
-      out.nodes.push_back(boundOf(raysUnder(q.level, q.x, q.y), dec, r_b));
-    }
+    for (std::size_t c = out.nodes.size(); c < order.size(); ++c) out.nodes.push_back(boundOf(raysUnder(order[c]), dec, r_b));
   }
   return out;
 }

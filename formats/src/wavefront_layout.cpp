@@ -68,6 +68,7 @@ WaveNode WavefrontPayload::node(std::uint32_t s, std::uint32_t index) const noex
   n.link = loadU32(p + 40);
   n.leaf = p[44];
   n.children = p[45];
+  n.path = loadU16(p + 46);
   return n;
 }
 
@@ -89,8 +90,8 @@ void encodeWaveNode(const WaveNode& n, std::uint8_t* p) noexcept {
   putU32(b, n.link);
   b.push_back(n.leaf);
   b.push_back(n.children);
-  b.push_back(0);
-  b.push_back(0);
+  b.push_back(std::uint8_t(n.path & 0xFFu));
+  b.push_back(std::uint8_t(n.path >> 8));
   std::memcpy(p, b.data(), kWaveNodeBytes);
 }
 
@@ -208,11 +209,11 @@ Status parseWavefrontPayload(const std::uint8_t* data, std::uint64_t size, const
         return corrupted("node is not finite");
       if (n.leaf > 1) return corrupted("node kind");
       if (n.leaf == 1) {
-        if (n.link >= std::uint64_t(B) * B || n.children != 0) return corrupted("leaf link");
+        if (n.link >= std::uint64_t(B) * B || n.children != 0 || n.path > sh.signature_count) return corrupted("leaf link");
       } else if (n.radius < 0.0f || n.children == 0) {
         if (n.children != 0 || k != 0) return corrupted("empty node");  // only an empty sheet's root
       } else {
-        if (n.children > 4 || n.link != next_child || next_child + n.children > sh.node_count || depth[k] >= kMaxWaveDepth)
+        if (n.children > kMaxWaveChildren || n.path != 0 || n.link != next_child || next_child + n.children > sh.node_count || depth[k] >= kMaxWaveDepth)
           return corrupted("node link");
         for (std::uint32_t c = 0; c < n.children; ++c) depth[n.link + c] = std::uint8_t(depth[k] + 1);
         next_child += n.children;

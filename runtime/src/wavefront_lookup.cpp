@@ -46,14 +46,15 @@ WaveRay movedRay(const format::WavefrontPayload& w, const std::uint8_t* rec, con
   return r;
 }
 
-// Every beam of leaf (bx, by) of sheet `sheet`: the triangles of one path, and where a triangle's
-// rays leave on several, each path's ghost beam (format/wavefront_layout.h "Ghosts").
+// Every beam of leaf (bx, by) of sheet `sheet` (of path `only`, a signature; 0: of every path):
+// the triangles of one path, and where a triangle's rays leave on several, each path's ghost beam
+// (format/wavefront_layout.h "Ghosts").
 // `map(rec, moves_with)` turns a record into a value, moved with the derivatives of `moves_with`
 // (itself, or for a ghost the beam's first ray of its path); visit(m[3], share) gets the three
 // members and the beam's share of the triangle's flux (1, or the path's vertices / 3).
 template <class Mapped, class Map, class Visit>
-void forEachLeafBeam(const format::WavefrontPayload& w, std::uint32_t sheet, std::uint32_t bx, std::uint32_t by, Map&& map,
-                     Visit&& visit) {
+void forEachLeafBeam(const format::WavefrontPayload& w, std::uint32_t sheet, std::uint32_t bx, std::uint32_t by,
+                     std::uint32_t only, Map&& map, Visit&& visit) {
   const std::uint32_t M = w.rays;
   const std::uint32_t i0 = bx * kEdge, j0 = by * kEdge;
   const std::uint32_t ni = std::min(kEdge + 1, M - i0), nj = std::min(kEdge + 1, M - j0);  // rays of the patch
@@ -64,7 +65,7 @@ void forEachLeafBeam(const format::WavefrontPayload& w, std::uint32_t sheet, std
         PatchRay<Mapped>& p = patch[dj][di];
         p.record = rec;
         p.signature = format::waveRecordSignature(w.encoding, rec);
-        p.value = map(rec, rec);
+        if (only == 0 || p.signature == only) p.value = map(rec, rec);
       }
   // Each cell's two triangles, (i,j)(i+1,j)(i+1,j+1) and (i,j)(i+1,j+1)(i,j+1), as evaluatePoint().
   const std::uint32_t corner[2][3][2] = {{{0, 0}, {1, 0}, {1, 1}}, {{0, 0}, {1, 1}, {0, 1}}};
@@ -78,13 +79,14 @@ void forEachLeafBeam(const format::WavefrontPayload& w, std::uint32_t sheet, std
           r[c] = &patch[vj[c]][vi[c]];
         }
         if (r[0]->signature == r[1]->signature && r[0]->signature == r[2]->signature) {
-          if (r[0]->signature != 0) visit(r, 1.0f);
+          if (r[0]->signature != 0 && (only == 0 || r[0]->signature == only)) visit(r, 1.0f);
           continue;
         }
         // Each path among the triangle's rays once; its rays, and ghosts where a vertex is on another.
         for (int a = 0; a < 3; ++a) {
           const std::uint32_t sig = r[a]->signature;
-          if (sig == 0 || (a > 0 && sig == r[0]->signature) || (a > 1 && sig == r[1]->signature)) continue;
+          if (sig == 0 || (only != 0 && sig != only) || (a > 0 && sig == r[0]->signature) || (a > 1 && sig == r[1]->signature))
+            continue;
           PatchRay<Mapped> ghost[3];
           const PatchRay<Mapped>* member[3];
           int real = 0;
@@ -116,16 +118,18 @@ struct Crossing {
 };
 
 // The node's bound, grown for predicted rays: true when p may lie in one of its beams.
-bool nodeMayHold(const format::WaveNode& node, const WavefrontQuery& q, float a_len) {
+// movedRay() limits the moves, so the growth is at most kMaxResidual |a| (s, 1) however large the
+// node's derivatives.
+bool nodeMayHold(const format::WaveNode& node, const WavefrontQuery& q, float a_len, float position_scale) {
   if (node.radius < 0.0f) return false;  // empty
   const glm::vec3 apex(node.centre[0], node.centre[1], node.centre[2]);
   const glm::vec3 axis(node.axis[0], node.axis[1], node.axis[2]);
   float c = node.cos_theta, s = node.sin_theta, radius = node.radius;
   if (a_len > 0.0f) {
-    radius += a_len * node.dx_max;
+    radius += a_len * std::min(node.dx_max, kMaxResidual * position_scale);
     // Widen the cone by at least the largest turn of a direction, asin(|a| dw_max) <= pi/2 |a| dw_max:
     // rotating (c, s) by the vector (1 - t^2 / 2, t) turns it by atan(t / (1 - t^2 / 2)) >= t.
-    const float t = 1.5707963f * a_len * node.dw_max;
+    const float t = 1.5707963f * a_len * std::min(node.dw_max, kMaxResidual);
     if (t >= 1.2f) return true;
     const float ct = 1.0f - 0.5f * t * t;
     const float c2 = c * ct - s * t, s2 = s * ct + c * t;
@@ -138,7 +142,7 @@ bool nodeMayHold(const format::WaveNode& node, const WavefrontQuery& q, float a_
 
 // The flux density at the query point of the beams of leaf (bx, by).
 glm::vec3 leafValue(const format::WavefrontPayload& w, std::uint32_t sheet, std::uint32_t bx, std::uint32_t by,
-                    const WavefrontQuery& q, const PointReceiver& at, bool predict) {
+                    std::uint32_t path, const WavefrontQuery& q, const PointReceiver& at, bool predict) {
   const float tri_flux = 0.5f * q.spacing * q.spacing;
   glm::vec3 sum(0.0f);
   auto cross = [&](const std::uint8_t* rec, const std::uint8_t* moves_with) {
@@ -147,7 +151,7 @@ glm::vec3 leafValue(const format::WavefrontPayload& w, std::uint32_t sheet, std:
     c.crosses = at.crossing(r.x, r.w, c.q);
     return c;
   };
-  forEachLeafBeam<Crossing>(w, sheet, bx, by, cross, [&](const PatchRay<Crossing>* const m[3], float share) {
+  forEachLeafBeam<Crossing>(w, sheet, bx, by, path, cross, [&](const PatchRay<Crossing>* const m[3], float share) {
     if (!m[0]->value.crosses || !m[1]->value.crosses || !m[2]->value.crosses) return;
     const glm::vec2 qq[3] = {m[0]->value.q, m[1]->value.q, m[2]->value.q};
     float bary[3], area2;
@@ -179,19 +183,19 @@ glm::vec3 wavefrontValue(const format::WavefrontPayload& w, const WavefrontQuery
   const std::uint32_t B = format::waveBlocksPerSide(w.rays);
   glm::vec3 sum(0.0f);
   for (std::uint32_t s = 0; s < std::min(w.sheets, q.max_sheets); ++s) {
-    // Depth-first over the tree: at most 3 pending siblings per level, 12 levels for M <= 4096.
-    std::uint32_t stack[64];
+    // Depth-first over the tree; the reader bounds its depth and fan-out (kWaveStackSize).
+    std::uint32_t stack[format::kWaveStackSize];
     int top = 0;
     stack[top++] = 0;
     while (top > 0) {
       const std::uint32_t k = stack[--top];
       const format::WaveNode node = w.node(s, k);
-      if (!nodeMayHold(node, q, a_len)) continue;
+      if (!nodeMayHold(node, q, a_len, w.position_scale)) continue;
       if (node.leaf) {
-        sum += leafValue(w, s, node.link % B, node.link / B, q, at, predict);
+        sum += leafValue(w, s, node.link % B, node.link / B, node.path, q, at, predict);
         continue;
       }
-      for (std::uint32_t c = 0; c < node.children && top < 64; ++c) stack[top++] = node.link + c;
+      for (std::uint32_t c = 0; c < node.children && top < int(format::kWaveStackSize); ++c) stack[top++] = node.link + c;
     }
   }
   return sum;
@@ -205,7 +209,7 @@ void wavefrontBeams(const format::WavefrontPayload& w, std::uint32_t sheet, floa
   auto moved = [&](const std::uint8_t* rec, const std::uint8_t* moves_with) { return movedRay(w, rec, moves_with, a, predict); };
   for (std::uint32_t by = 0; by < B; ++by)
     for (std::uint32_t bx = 0; bx < B; ++bx)
-      forEachLeafBeam<WaveRay>(w, sheet, bx, by, moved, [&](const PatchRay<WaveRay>* const m[3], float share) {
+      forEachLeafBeam<WaveRay>(w, sheet, bx, by, 0, moved, [&](const PatchRay<WaveRay>* const m[3], float share) {
         WaveBeam b;
         for (int c = 0; c < 3; ++c) b.x[c] = m[c]->value.x, b.w[c] = m[c]->value.w;
         b.flux = (share * tri_flux) * meanTransmittance(w, m[0]->record, m[1]->record, m[2]->record);

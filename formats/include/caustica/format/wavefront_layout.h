@@ -17,8 +17,11 @@
 // (the share the live mode's photons give it). A ghost is a ray record plus a 4-byte suffix
 // (u8 vertex bit in its block, 3 zero bytes), listed per block like the rays.
 //
-// Tree. Leaf (bx, by) covers the cells i in [4 bx, 4 bx + 4), j likewise (clipped at M - 1); an
-// internal node covers the union of its children. Every node bounds the lines of every ray its
+// Tree. Leaf (bx, by) covers the cells i in [4 bx, 4 bx + 4), j likewise (clipped at M - 1), and
+// of their beams those of one path (`path`, a signature index + 1) or of every path (`path` 0); an
+// internal node covers the union of its children. A block whose cells hold beams of several paths
+// is an internal node with one leaf per path: the paths of a block leave in different directions
+// (a fold, a silhouette), and one cone around them all would hold most of the volume. Every node bounds the lines of every ray its
 // cells use (x + t w, t >= 0): all lie within `radius` of the cone with apex `centre`, unit
 // `axis` and half-angle theta. With derivatives, a prediction moved by an angle |a| stays within
 // radius + |a| dx_max of the cone widened by |a| dw_max.
@@ -35,7 +38,10 @@ namespace caustica::format {
 inline constexpr std::uint32_t kWavefrontBlockEdge = 4;   // rays per block side = cells per leaf side
 inline constexpr std::uint32_t kMaxWavefrontRays = 4096;  // M
 inline constexpr std::uint32_t kMaxSheets = 4;
-inline constexpr std::uint32_t kMaxWaveDepth = 16;  // tree levels below the root (M = 4096: 10)
+inline constexpr std::uint32_t kMaxWaveDepth = 16;  // tree levels below the root (M = 4096: 11)
+inline constexpr std::uint32_t kMaxWaveChildren = 32;  // a block's paths (<= 25 rays) or a quad's 4
+// A depth-first traversal keeps at most kMaxWaveChildren - 1 pending siblings per level.
+inline constexpr std::uint32_t kWaveStackSize = kMaxWaveDepth * (kMaxWaveChildren - 1) + 1;
 inline constexpr std::uint32_t kWavefrontDerivatives = 1u;  // flags bit 0
 inline constexpr std::uint32_t kNoRays = 0xFFFFFFFFu;       // block: none stored
 inline constexpr std::size_t kWavefrontHeaderBytes = 32;
@@ -69,7 +75,7 @@ struct WaveSheet {
 };
 
 // A node of the tree, decoded (kWaveNodeBytes: f32 centre[3], radius, axis[3], cos, sin, f16
-// dx_max, dw_max, u32 link, u8 leaf, u8 children, u16 0).
+// dx_max, dw_max, u32 link, u8 leaf, u8 children, u16 path).
 struct WaveNode {
   float centre[3] = {0, 0, 0};
   float radius = -1.0f;  // < 0: an empty node (no ray)
@@ -78,7 +84,8 @@ struct WaveNode {
   float dx_max = 0.0f, dw_max = 0.0f;
   std::uint32_t link = 0;       // internal: first child's index; leaf: by * B + bx
   std::uint8_t leaf = 0;        // 1: a leaf
-  std::uint8_t children = 0;    // internal: how many (consecutive from `link`)
+  std::uint8_t children = 0;    // internal: how many (consecutive from `link`), 1..kMaxWaveChildren
+  std::uint16_t path = 0;       // leaf: the beams of signature index path - 1 only; 0: every path
 };
 
 // A validated view of one wavefront payload. Ray records are decoded by the runtime

@@ -1,0 +1,256 @@
+// Wavefront light samples (docs/DESIGN.md "Wavefront samples"), against truth:
+//  - the exact glass ball (reference --closed-form: exact pixel means of the ball lens) with the
+//    light between samples, through the commands and the scene syntax a user types;
+//  - point lookups, as a game's shader takes them, average over a pixel to the exact pixel mean
+//    that `render` computes from the same beams (a z-test per pixel, Mitsuba style);
+//  - energy: with fresnel on, the reflected sheets carry what the photon bake deposits;
+//  - invariances: thread count (bytes), pose (a moved and scaled caster moves its caustic);
+//  - refusals: what a wavefront cannot hold is an error, not a silent fallback.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <random>
+#include <sstream>
+
+#include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
+
+#include "caustica/receiver_plane.h"
+#include "caustica/runtime.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+class Wavefront : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("caustica_wave_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return path(name);
+  }
+  static std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }
+  Result run(const std::string& args) {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const std::string cmd = std::string(CAUSTICA_CLI) + " " + args + " >" + out.string() + " 2>" + err.string();
+    const int status = std::system(cmd.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(out), slurp(err)};
+  }
+  nlohmann::json runJson(const std::string& args) {
+    const Result r = run(args);
+    EXPECT_EQ(r.code, 0) << args << "\n" << r.err;
+    return r.code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::object();
+  }
+  void bake(const std::string& scene_json, const std::string& asset, const std::string& extra = "") {
+    const Result r = run("bake " + write("scene.json", scene_json) + " -o " + asset + " --quiet " + extra);
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  // The receiver square d behind the centre along the light, facing it: the ball lens's axis.
+  static std::string planeBehind(const glm::vec3& L, float d, float extent, int res) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "--light %.7g,%.7g,%.7g --plane %.7g,%.7g,%.7g,%.7g,%.7g,%.7g --up 0,0,1 --extent %g --res %d", L.x,
+                  L.y, L.z, -d * L.x, -d * L.y, -d * L.z, L.x, L.y, L.z, extent, res);
+    return buf;
+  }
+  double relL1(const std::string& a, const std::string& b, int block = 1) {
+    const nlohmann::json j = runJson("compare " + a + " " + b + (block > 1 ? " --block " + std::to_string(block) : ""));
+    return j.value("rel_l1", 1e9);
+  }
+
+  fs::path dir_;
+};
+
+// The issue's scene, word for word: level 1 (42 samples), no symmetry (the blend between three
+// samples is exercised), fresnel off (the closed form has no Fresnel loss), M = 256.
+const char* kBallScene = R"({"caster": {"shape": {"type": "sphere", "radius": 1}, "material": {"type": "dielectric", "ior": 1.5}},
+ "bake": {"lights": {"level": 1}, "fresnel": false, "symmetry": "none", "volume": {"type": "wavefront", "rays": 256}}})";
+
+// A light far from every sample of level 1 (its angles to the nearest three are 9.6-12.4 deg).
+const glm::vec3 kBetween = glm::normalize(glm::vec3(0.3030f, 0.5051f, 0.8081f));
+
+// At 2.0 behind the centre (beyond the focus at 1.5, the caustic's disk of radius ~0.27) and at
+// 1.3 (just before it, where the irradiance changes fastest) the exact pixel means of the rotated
+// blend meet the exact ball lens. Measured here 0.047 % and 0.12 % (README "Wavefront samples");
+// the tolerances are four times that, well inside the issue's goals of 0.5 % and 1 %: what is left
+// is the ray grid's sampling of the lens (M = 256) and half-float positions, not noise.
+TEST_F(Wavefront, GlassBallBetweenSamplesMatchesTheClosedForm) {
+  const std::string asset = path("ball.caustic");
+  bake(kBallScene, asset);
+  const nlohmann::json info = runJson("info " + asset);
+  EXPECT_EQ(info.value("volume_type", ""), "wavefront");
+  EXPECT_EQ(info.value("rays", 0), 256);
+  EXPECT_EQ(info.value("light_samples", 0), 42);
+  EXPECT_LE(info.value("bytes_per_sample", 1e12), 3.0 * 1024 * 1024);  // the issue's budget
+  const std::string scene = write("truth_scene.json", kBallScene);
+  for (const auto& [d, tolerance] : {std::pair<float, double>{2.0f, 0.002}, {1.3f, 0.005}}) {
+    const std::string plane = planeBehind(kBetween, d, 0.8f, 64);
+    ASSERT_EQ(run("render " + asset + " " + plane + " -o " + path("r.exr")).code, 0);
+    ASSERT_EQ(run("reference " + scene + " --closed-form " + plane + " -o " + path("t.exr")).code, 0);
+    const nlohmann::json c = runJson("compare " + path("r.exr") + " " + path("t.exr"));
+    EXPECT_LT(c.value("rel_l1", 1.0), tolerance) << "d = " << d;
+    EXPECT_NEAR(c.value("energy_ratio", 0.0), 1.0, tolerance) << "d = " << d;
+  }
+}
+
+// A game takes point lookups; `render` integrates the same lookup exactly over each pixel. Their
+// agreement is the runtime's lookup (tree traversal, bounds, ghost beams) against the splat of
+// every beam: a bound that culls a beam wrongly shows as a pixel whose point mean falls short.
+// Per pixel: N stratified-random points, the mean's standard error from their spread, and
+// z = (mean - exact) / se; over the lit pixels |z| > 4 should occur with probability 6e-5 each,
+// allowed for 1 % of them (a pixel where a caustic edge leaves only a few points lit has a
+// poorly estimated spread), and the mean of z must stay within 4 / sqrt(pixels) of zero.
+TEST_F(Wavefront, PointLookupsAverageToTheExactPixelMeans) {
+  const std::string asset = path("ball.caustic");
+  bake(R"({"caster": {"shape": {"type": "sphere", "radius": 1}, "material": {"type": "dielectric", "ior": 1.5}},
+           "bake": {"lights": {"level": 0}, "fresnel": false, "symmetry": "none", "volume": {"type": "wavefront", "rays": 96}}})",
+       asset);
+  const float d = 1.6f, extent = 0.5f;
+  const int res = 16;
+  ASSERT_EQ(run("render " + asset + " " + planeBehind(kBetween, d, extent, res) + " -o " + path("exact.csv")).code, 0);
+  std::ifstream csv(path("exact.csv"));
+  std::vector<double> exact;
+  for (std::string line; std::getline(csv, line);) {
+    std::stringstream ss(line);
+    for (std::string v; std::getline(ss, v, ',');) exact.push_back(std::stod(v));
+  }
+  ASSERT_EQ(exact.size(), std::size_t(3 * res * res));
+
+  caustica::CausticAsset a;
+  ASSERT_TRUE(a.openFile(asset).ok());
+  const caustica::CausticFrame frame = a.prepare(kBetween, glm::mat4(1.0f));
+  ASSERT_TRUE(frame.valid);
+  caustica::ReceiverPlane plane;
+  ASSERT_TRUE(caustica::ReceiverPlane::make(-d * kBetween, kBetween, glm::vec3(0, 0, 1), extent, res, plane));
+  const float pixel = 2.0f * extent / float(res);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  constexpr int kSide = 16;  // 16 x 16 strata, one random point in each
+  int lit = 0, outliers = 0;
+  double z_sum = 0.0;
+  for (int j = 0; j < res; ++j)
+    for (int i = 0; i < res; ++i) {
+      const double truth = exact[3 * (std::size_t(j) * res + i)];
+      double sum = 0.0, sum2 = 0.0;
+      for (int s = 0; s < kSide * kSide; ++s) {
+        const float x = (float(s % kSide) + u(rng)) / kSide - 0.5f, y = (float(s / kSide) + u(rng)) / kSide - 0.5f;
+        const glm::vec3 p = plane.pixelCentre(i, j) + pixel * (x * plane.right + y * plane.up);
+        const double v = a.lookup(frame, p, plane.normal).x;
+        sum += v, sum2 += v * v;
+      }
+      const double n = kSide * kSide, mean = sum / n, var = std::max(0.0, sum2 / n - mean * mean) / (n - 1);
+      if (truth <= 0.0 && mean <= 0.0) continue;
+      ++lit;
+      const double se = std::sqrt(var) + 1e-6 * std::max(truth, mean);  // float rounding of the lookups
+      const double z = (mean - truth) / se;
+      z_sum += z;
+      outliers += std::fabs(z) > 4.0;
+    }
+  ASSERT_GT(lit, 40);  // the caustic covers the plane's middle
+  EXPECT_LE(outliers, std::max(1, lit / 100)) << lit << " lit pixels";
+  EXPECT_LT(std::fabs(z_sum / lit), 4.0 / std::sqrt(double(lit)));
+}
+
+// Fresnel on: the branches that carry energy are sheets (sheet 0 transmits at every partial event,
+// sheet k reflects at the k-th), so a large receiver behind the ball gathers what the photon
+// reference does, the forward-going external reflection at grazing incidence included. Measured:
+// energy 0.9947 and rel. L1 0.94 % with 2 or 3 sheets; what is short are paths that reflect twice
+// or more (T R R T), which no sheet holds. The reference's 4e6 photons leave ~0.05 % of energy noise
+// and ~0.8 % of L1 noise over these 32^2 pixels. Tolerances: energy 1 %, L1 2 %. With one sheet the
+// external reflection is missing: 0.958 measured, required below 0.975. "radius": 5 so that the
+// whole receiver (corners 4.3 from the centre) is within the asset's reach.
+TEST_F(Wavefront, FresnelSheetsCarryThePhotonReferenceEnergy) {
+  const std::string scene_json = R"({"caster": {"shape": {"type": "sphere", "radius": 1}, "material": {"type": "dielectric", "ior": 1.5}},
+      "bake": {"lights": {"level": 0}, "fresnel": true, "symmetry": "none", "volume": {"type": "wavefront", "rays": 128, "radius": 5, "sheets": 3}}})";
+  const std::string asset = path("fresnel.caustic");
+  bake(scene_json, asset);
+  EXPECT_EQ(runJson("info " + asset).value("sheets", 0), 3);
+  const std::string scene = write("fresnel.json", scene_json);
+  const std::string plane = planeBehind(kBetween, 2.5f, 2.5f, 32);
+  ASSERT_EQ(run("render " + asset + " " + plane + " -o " + path("w.exr")).code, 0);
+  ASSERT_EQ(run("reference " + scene + " " + plane + " --photons 4000000 -o " + path("p.exr")).code, 0);
+  const nlohmann::json c = runJson("compare " + path("w.exr") + " " + path("p.exr"));
+  EXPECT_NEAR(c.value("energy_ratio", 0.0), 1.0, 0.01);
+  EXPECT_LT(c.value("rel_l1", 1.0), 0.02);
+  const std::string one = path("one.caustic");
+  bake(std::string(scene_json).replace(scene_json.find("\"sheets\": 3"), 11, "\"sheets\": 1"), one);
+  ASSERT_EQ(run("render " + one + " " + plane + " -o " + path("w1.exr")).code, 0);
+  const nlohmann::json c1 = runJson("compare " + path("w1.exr") + " " + path("p.exr"));
+  EXPECT_LT(c1.value("energy_ratio", 1.0), 0.975);
+}
+
+// 1 and 2 threads give the same bytes; a posed caster (moved, turned, scaled) renders the same
+// caustic as the light and the receiver moved into its frame.
+TEST_F(Wavefront, BytesIndependentOfThreadsAndPoseInvariant) {
+  const std::string scene = R"({"caster": {"mesh": ")" + std::string(CAUSTICA_SAMPLES) +
+                            R"(/meshes/prism.obj", "material": {"type": "dielectric", "ior": 1.5}},
+      "bake": {"lights": {"level": 0}, "fresnel": false, "volume": {"type": "wavefront", "rays": 64, "derivatives": true}}})";
+  bake(scene, path("t1.caustic"), "--threads 1");
+  bake(scene, path("t2.caustic"), "--threads 2");
+  EXPECT_TRUE(slurp(path("t1.caustic")) == slurp(path("t2.caustic")));
+  // Pose: translate (1, 2, 3), rotate 90 deg about z, scale 2. In the caster's frame the world
+  // light L becomes R^-1 L, the plane's centre R^-1 (c - t) / 2, its extent / 2, and the caustic's
+  // E/E0 is unchanged: the two images agree to float rounding.
+  const glm::vec3 L = glm::normalize(glm::vec3(0.2f, 0.9f, 0.4f));
+  const std::string posed = "--light 0.2,0.9,0.4 --plane 1,-1,3,0.2,0.9,0.4 --up 0,0,1 --extent 4 --res 48 --pose 1,2,3,0,0,90,2";
+  // R^-1 for 90 deg about z: (x, y, z) -> (y, -x, z).
+  const glm::vec3 Lo(L.y, -L.x, L.z), c = glm::vec3(0.0f, -3.0f, 0.0f) / 2.0f, co(c.y, -c.x, c.z);
+  char plain[256];
+  std::snprintf(plain, sizeof plain, "--light %.7g,%.7g,%.7g --plane %.7g,%.7g,%.7g,%.7g,%.7g,%.7g --up 0,0,1 --extent 2 --res 48", Lo.x,
+                Lo.y, Lo.z, co.x, co.y, co.z, Lo.x, Lo.y, Lo.z);
+  ASSERT_EQ(run("render " + path("t1.caustic") + " " + posed + " -o " + path("posed.exr")).code, 0);
+  ASSERT_EQ(run("render " + path("t1.caustic") + " " + plain + " -o " + path("plain.csv")).code, 0);
+  double energy = 0.0;
+  std::ifstream csv(path("plain.csv"));
+  for (std::string v; std::getline(csv, v, ',');) energy += std::stod(v);
+  EXPECT_GT(energy, 100.0);  // the caustic is on the receiver
+  // The posed image's float rounding differs (another transform chain): 1e-3 of rel. L1.
+  EXPECT_LT(relL1(path("posed.exr"), path("plain.csv")), 1e-3);
+}
+
+// What a wavefront cannot hold is refused with one line, before any work.
+TEST_F(Wavefront, RefusesWhatItCannotHold) {
+  auto refused = [&](const std::string& scene, const std::string& needle) {
+    const Result r = run("bake " + write("bad.json", scene) + " -o " + path("bad.caustic") + " --quiet");
+    EXPECT_EQ(r.code, 2) << scene;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << "expected '" << needle << "' in: " << r.err;
+    EXPECT_FALSE(fs::exists(path("bad.caustic")));
+  };
+  const std::string ball = R"("caster": {"shape": {"type": "sphere", "radius": 1}, "material": {"type": "dielectric", "ior": 1.5}})";
+  refused("{" + ball + R"(, "bake": {"volume": {"type": "wavefront", "rays": 1}}})", "rays");
+  refused("{" + ball + R"(, "bake": {"volume": {"type": "wavefront", "rays": 100000}}})", "rays");
+  refused("{" + ball + R"(, "bake": {"volume": {"type": "wavefront", "encoding": "rgb9e5"}}})", "encoding");
+  refused("{" + ball + R"(, "bake": {"volume": {"type": "wavefront", "sheets": 9}}})", "sheets");
+  refused(R"({"caster": {"shape": {"type": "sphere", "radius": 1}, "material": {"type": "dielectric", "ior": [1.5, 1.52, 1.55]}},
+             "bake": {"volume": {"type": "wavefront"}}})",
+          "dispersive");
+  // export: a wavefront is not a grid; it says so.
+  bake("{" + ball + R"(, "bake": {"lights": {"level": 0}, "fresnel": false, "volume": {"type": "wavefront", "rays": 32}}})",
+       path("w.caustic"));
+  const Result e = run("export " + path("w.caustic") + " -o " + path("w.vdb"));
+  EXPECT_EQ(e.code, 2);
+  EXPECT_NE(e.err.find("wavefront"), std::string::npos) << e.err;
+  EXPECT_FALSE(fs::exists(path("w.vdb")));
+}
+
+}  // namespace
