@@ -17,6 +17,7 @@ add_library(caustica_baker STATIC
   src/shell_deposit.cpp
   src/vdb_deposit.cpp
   src/baker.cpp
+  src/adaptive_lights.cpp
   src/receiver_reference.cpp
   src/obj_reader.cpp
   src/symmetry.cpp)

@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -251,6 +252,74 @@ TEST_F(Wavefront, RefusesWhatItCannotHold) {
   EXPECT_EQ(e.code, 2);
   EXPECT_NE(e.err.find("wavefront"), std::string::npos) << e.err;
   EXPECT_FALSE(fs::exists(path("w.vdb")));
+}
+
+}  // namespace
+
+namespace {
+
+// The sum over samples of |w_a(s) - w_b(s)| of two frames: how much the blend changes.
+double weightChange(const caustica::CausticFrame& a, const caustica::CausticFrame& b) {
+  std::vector<std::pair<std::uint32_t, double>> w;
+  for (int k = 0; k < a.count; ++k) w.push_back({a.sample[k], a.weight[k]});
+  for (int k = 0; k < b.count; ++k) w.push_back({b.sample[k], -double(b.weight[k])});
+  std::sort(w.begin(), w.end());
+  double change = 0.0;
+  for (std::size_t i = 0; i < w.size();) {
+    double sum = 0.0;
+    std::size_t j = i;
+    for (; j < w.size() && w[j].first == w[i].first; ++j) sum += w[j].second;
+    change += std::fabs(sum);
+    i = j;
+  }
+  return change;
+}
+
+// Adaptive light samples on the prism (its caustic changes fast with the light: every level-1
+// midpoint is off by more than 100 %), with a byte budget that stops the refinement half way, so
+// that leaves of levels 1-3 meet with midpoints hanging on their edges. The lookup's blend must be
+// continuous everywhere: two lights 1e-4 rad apart change the weights by at most about 1e-4 over
+// the smallest triangle's angular size (level 3: ~0.15 rad, so ~1e-3); a leaf that ignored a
+// finer neighbour's vertex would jump by ~0.5. Tolerance 0.01. At a sample's own direction the
+// blend is that sample alone. For a grid volume as for a wavefront: the hierarchy is the
+// asset's, not the representation's.
+TEST_F(Wavefront, AdaptiveLightSamplesAreContinuousAcrossEveryEdge) {
+  for (const char* volume : {R"("type": "wavefront", "rays": 48)", R"("type": "grid", "resolution": 12)"}) {
+    const std::string asset = path("adaptive.caustic");
+    bake(R"({"caster": {"mesh": ")" + std::string(CAUSTICA_SAMPLES) + R"(/meshes/prism.obj", "material": {"type": "dielectric", "ior": 1.5}},
+            "bake": {"lights": {"level": 3, "adaptive": {"tolerance": 0.1, "budget_mb": 2.2}}, "photons": 20000, "fresnel": false,
+                     "volume": {)" + volume + "}}}",
+         asset);
+    const nlohmann::json info = runJson("info " + asset);
+    const auto per_level = info["adaptive"]["samples_per_level"].get<std::vector<int>>();
+    ASSERT_EQ(per_level.size(), 4u);
+    EXPECT_EQ(per_level[0] + per_level[1], 42);                       // level 1 whole
+    EXPECT_GT(per_level[2], 0) << volume;                              // refined somewhere ...
+    EXPECT_LT(info.value("light_samples", 0), 642) << volume;          // ... not everywhere
+    EXPECT_LE(info.value("bytes", 1e12), 2.2e6 + 2e5) << volume;       // the budget (+ neighbours' balance)
+
+    caustica::CausticAsset a;
+    ASSERT_TRUE(a.openFile(asset).ok());
+    std::mt19937 rng(11);
+    std::normal_distribution<float> g;
+    double worst = 0.0;
+    for (int i = 0; i < 20000; ++i) {
+      const glm::vec3 L = glm::normalize(glm::vec3(g(rng), g(rng), g(rng)));
+      const glm::vec3 side = glm::normalize(glm::cross(L, glm::vec3(g(rng), g(rng), g(rng))));
+      const caustica::CausticFrame f0 = a.prepare(L, glm::mat4(1.0f)), f1 = a.prepare(glm::normalize(L + 1e-4f * side), glm::mat4(1.0f));
+      ASSERT_TRUE(f0.valid && f1.valid);
+      worst = std::max(worst, weightChange(f0, f1));
+    }
+    EXPECT_LT(worst, 0.01) << volume;
+    for (std::size_t s = 0; s < a.view().sampleCount(); s += 7) {
+      const auto& d = a.view().lights()[s].direction;
+      const caustica::CausticFrame f = a.prepare(glm::vec3(d[0], d[1], d[2]), glm::mat4(1.0f));
+      ASSERT_TRUE(f.valid);
+      double own = 0.0;
+      for (int k = 0; k < f.count; ++k) own += f.sample[k] == s ? f.weight[k] : 0.0f;
+      EXPECT_NEAR(own, 1.0, 1e-4) << "sample " << s;
+    }
+  }
 }
 
 }  // namespace

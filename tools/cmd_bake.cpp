@@ -98,11 +98,11 @@ Run addBake(CLI::App& app) {
     if (o->resume) std::printf("resumed: %u of %u light samples were already finished in %s.partial\n", s.resumed, s.samples, o->output.c_str());
     if (s.reused > 0) std::printf("reused %u of %u light samples from %s\n", s.reused, s.samples, o->reuse.c_str());
     if (s.wave.rays_traced > 0 || scene.bake.volume.type == format::VolumeType::Wavefront) {
-      std::printf("baked %u light samples x %u^2 rays in %.2f s, %.2f M rays/s\n", s.samples, scene.bake.volume.rays, s.seconds,
-                  double(s.wave.rays_traced) / s.seconds * 1e-6);
+      std::printf("baked %u light samples x %u^2 rays in %.2f s, %.2f M rays/s\n", s.adaptive.on ? s.adaptive.traced : s.samples,
+                  scene.bake.volume.rays, s.seconds, double(s.wave.rays_traced) / s.seconds * 1e-6);
     } else {
       std::printf("baked %u light samples x %llu photons (%llu paths, %llu rays) in %.2f s, %.2f M photons/s\n",
-                  s.samples, (unsigned long long)s.photons_per_sample, (unsigned long long)s.stats.photons,
+                  s.adaptive.on ? s.adaptive.traced : s.samples, (unsigned long long)s.photons_per_sample, (unsigned long long)s.stats.photons,
                   (unsigned long long)s.stats.rays, s.seconds, photons / s.seconds * 1e-6);
       std::printf("entered the caster: %.2f %% of photons; stopped by max_bounces: %llu, by Russian roulette: %llu; "
                   "cell updates: %llu\n",
@@ -135,6 +135,18 @@ Run addBake(CLI::App& app) {
                     (unsigned long long)w.derivative_rays, (unsigned long long)w.one_sided, (unsigned long long)w.underived);
       if (w.signatures_dropped > 0)
         std::printf("warning: %llu rays dropped: more than 65535 path signatures in a sheet\n", (unsigned long long)w.signatures_dropped);
+    }
+    if (s.adaptive.on) {
+      const AdaptiveStats& a = s.adaptive;
+      std::printf("adaptive light samples: %u kept of %u traced (tolerance %.3g, probes: two squares facing the light 1.5 and "
+                  "2.5 r_b behind the centre)\n",
+                  s.samples, a.traced, double(scene.bake.adaptive.tolerance));
+      std::printf("  levels 0-1: %u samples (all)\n", a.samples[0] + (a.samples.size() > 1 ? a.samples[1] : 0u));
+      for (std::size_t k = 2; k < a.samples.size(); ++k)
+        std::printf("  level %zu: %u samples; %u midpoints tested (median error %.3f), %u faces split, %u more to keep "
+                    "neighbours within a level\n",
+                    k, a.samples[k], a.tested[k], a.median_error[k], a.split[k], a.balance[k]);
+      if (a.budget_reached) std::printf("  the budget of %.1f MB stopped the refinement\n", scene.bake.adaptive.budget_mb);
     }
     std::printf("wrote %s: %.2f MB, %.1f KB per light sample\n", o->output.c_str(), double(s.bytes) * 1e-6,
                 double(s.bytes) / s.samples * 1e-3);

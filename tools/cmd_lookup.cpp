@@ -77,17 +77,8 @@ std::vector<glm::vec3> exactWavefrontMeans(const CausticAsset& asset, const Caus
   tbb::parallel_for(0, kChunks, [&](int chunk) {
     std::vector<glm::vec3>& img = images[std::size_t(chunk)];
     img.assign(pixels, glm::vec3(0.0f));
-    for (std::size_t b = beams.size() * std::size_t(chunk) / kChunks; b < beams.size() * std::size_t(chunk + 1) / kChunks; ++b) {
-      glm::vec2 p[3];
-      bool ok = true;
-      for (int c = 0; c < 3 && ok; ++c) {
-        const ReceiverHit h = hitReceiver(ExitRay{beams[b].x[c], beams[b].w[c], glm::vec3(1.0f), 1u}, plane);
-        // As splatRows(): all three on the plane's front, and not grazing it far outside.
-        ok = h.ok && h.x > -float(plane.res) && h.x < 2.0f * float(plane.res) && h.y > -float(plane.res) && h.y < 2.0f * float(plane.res);
-        p[c] = glm::vec2(h.x, h.y);
-      }
-      if (ok) splatBeamFlux(p, beams[b].flux, plane, img.data());
-    }
+    const std::size_t b0 = beams.size() * std::size_t(chunk) / kChunks, b1 = beams.size() * std::size_t(chunk + 1) / kChunks;
+    splatWaveBeams(beams.data() + b0, b1 - b0, plane, img.data());
   });
   std::vector<glm::vec3> image(pixels, glm::vec3(0.0f));
   for (const auto& img : images)

@@ -190,6 +190,10 @@ Baker::Baker(const SceneDesc& scene, const BakeOptions& options)
       lights_.push_back(format::LightSample{k, {d.x, d.y, d.z}});
     }
   } else {
+    // Adaptive (bake.lights.adaptive): every vertex is a candidate; bakeAdaptive() keeps some.
+    adaptive_ = scene.bake.adaptive.on;
+    if (adaptive_ && scene.bake.light_level < 1)
+      throw Error("adaptive light samples start from level 1 and refine down to bake.lights.level; set a level of 1 or more");
     // The vertices of the geodesic triangles that touch the light domain (all of them for the
     // whole sphere), in geodesic order.
     const GeodesicSphere lights(scene.bake.light_level);
@@ -293,8 +297,30 @@ void Baker::bakeSamplePayload(std::uint32_t index, std::vector<std::uint8_t>& pa
   total_->payload(payload, summary.volume);
 }
 
+format::AssetMetadata Baker::metadata(const std::vector<format::LightSample>& lights) const {
+  format::AssetMetadata meta;
+  meta.header = header_;
+  meta.lights = lights;
+  meta.shell_radii = radii_;
+  meta.domain = header_.symmetry == format::Symmetry::Sphere ? format::LightDomain{} : desc_.bake.domain;
+  meta.axis = axis_;
+  meta.hierarchy.adaptive = adaptive_;
+  meta.hierarchy.base_level = adaptive_ ? 1u : 0u;
+  if (!caster_->geometry().analytic_sphere) {
+    meta.has_mesh = true;
+    meta.mesh = toMeshRecord(caster_->geometry().report);
+  }
+  return meta;
+}
+
 BakeSummary Baker::bakeToFile(const std::string& path, BakeObserver* observer, const format::AssetView* reuse,
                               bool resume) {
+  if (adaptive_) {
+    if (reuse != nullptr || resume)
+      throw Error("--reuse and --resume do not work with adaptive light samples yet (which samples an adaptive bake keeps "
+                  "depends on all of them); bake from scratch");
+    return bakeAdaptive(path, observer);
+  }
   const auto start = std::chrono::steady_clock::now();
   // Samples of the old asset by geodesic index: the vertices of level k are the first vertices
   // of level k+1 ([003] §4.1), and a sample's photons depend only on its index.
@@ -321,16 +347,7 @@ BakeSummary Baker::bakeToFile(const std::string& path, BakeObserver* observer, c
   }
   format::AssetWriter writer;
   writer.keepPartial(keep_partial_);
-  format::AssetMetadata meta;
-  meta.header = header_;
-  meta.lights = lights_;
-  meta.shell_radii = radii_;
-  meta.domain = header_.symmetry == format::Symmetry::Sphere ? format::LightDomain{} : desc_.bake.domain;
-  meta.axis = axis_;
-  if (!caster_->geometry().analytic_sphere) {
-    meta.has_mesh = true;
-    meta.mesh = toMeshRecord(caster_->geometry().report);
-  }
+  const format::AssetMetadata meta = metadata(lights_);
   if (format::Status s = writer.open(path, meta, resume ? format::WriteMode::Resume : format::WriteMode::Fresh); !s.ok())
     throw Error(s.message, Error::Kind::Io);
   BakeSummary summary;

@@ -294,9 +294,20 @@ BakeDesc parseBake(const Node& n) {
   BakeDesc b;
   if (n.has("lights")) {
     const Node l = n.at("lights");
-    l.onlyKeys({"level", "domain"});
+    l.onlyKeys({"level", "domain", "adaptive"});
     if (l.has("level")) b.light_level = std::uint32_t(l.at("level").count(0, format::kMaxLightLevel));
     if (l.has("domain")) b.domain = parseDomain(l.at("domain"));
+    if (l.has("adaptive")) {
+      const Node a = l.at("adaptive");
+      a.onlyKeys({"tolerance", "budget_mb"});
+      b.adaptive.on = true;
+      if (a.has("tolerance")) {
+        b.adaptive.tolerance = float(a.at("tolerance").positive());
+        if (b.adaptive.tolerance >= 10.0f) a.at("tolerance").error("must be in (0, 10) (a relative L1 error)");
+      }
+      if (a.has("budget_mb")) b.adaptive.budget_mb = a.at("budget_mb").positive();
+      if (l.has("domain")) a.error("cannot be combined with a light domain yet; bake the whole sphere adaptively, or a domain uniformly");
+    }
   }
   if (n.has("volume")) b.volume = parseVolume(n.at("volume"));
   if (n.has("photons")) b.photons = n.at("photons").count(1, 100000000000ull);

@@ -117,6 +117,7 @@ Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out, Pa
   const TocEntry* domn = nullptr;
   const TocEntry* axis = nullptr;
   const TocEntry* mesh = nullptr;
+  const TocEntry* lhie = nullptr;
   for (std::uint32_t i = 0; i < toc_count; ++i) {
     toc[i] = decodeTocEntry(data + toc_offset + std::uint64_t(i) * kTocEntryBytes);
     const TocEntry& e = toc[i];
@@ -127,7 +128,8 @@ Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out, Pa
       return fail(ErrorCode::Corrupted, "corrupted: checksum mismatch in section " + std::to_string(i));
     const TocEntry** slot = e.tag == kTagHeader ? &head : e.tag == kTagLights ? &ldir
                           : e.tag == kTagRadii  ? &radi : e.tag == kTagDomain ? &domn : e.tag == kTagAxis ? &axis
-                          : e.tag == kTagMesh && version >= 2 ? &mesh : nullptr;
+                          : e.tag == kTagMesh && version >= 2 ? &mesh : e.tag == kTagHierarchy && version >= 3 ? &lhie
+                                                                                                        : nullptr;
     if (slot != nullptr) {
       if (*slot != nullptr) return fail(ErrorCode::Corrupted, "corrupted: duplicate section");
       *slot = &e;
@@ -207,6 +209,24 @@ Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out, Pa
         !(std::fabs(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] - 1.0f) < 1e-3f) ||
         !(std::fabs(a[0] * r[0] + a[1] * r[1] + a[2] * r[2]) < 1e-3f))
       return fail(ErrorCode::Corrupted, "corrupted: symmetry axis");
+  }
+
+  // 6b. Adaptive light samples (v3, optional): geodesic samples of the whole sphere, each vertex
+  //     once, every vertex of the base level among them (format/asset.h LightHierarchy).
+  if (lhie != nullptr) {
+    if (lhie->size != 8) return fail(ErrorCode::Corrupted, "corrupted: light hierarchy size");
+    const std::uint8_t* d = data + lhie->offset;
+    out.hierarchy_.adaptive = true;
+    out.hierarchy_.base_level = loadU32(d);
+    if (loadU32(d + 4) != 0 || out.hierarchy_.base_level > h.geodesic_level || h.symmetry != Symmetry::None || domn != nullptr)
+      return fail(ErrorCode::Corrupted, "corrupted: light hierarchy");
+    std::vector<bool> seen(geodesic_vertices, false);
+    for (const LightSample& s : out.lights_) {
+      if (seen[s.geodesic_index]) return fail(ErrorCode::Corrupted, "corrupted: light hierarchy repeats a vertex");
+      seen[s.geodesic_index] = true;
+    }
+    for (std::uint64_t v = 0; v < geodesicVertexCount(out.hierarchy_.base_level); ++v)
+      if (!seen[v]) return fail(ErrorCode::Corrupted, "corrupted: light hierarchy lacks a vertex of its base level");
   }
 
   // 7. The caster's mesh report (v2, optional).

@@ -131,6 +131,12 @@ Status AssetWriter::open(const std::string& path, const AssetMetadata& meta, Wri
     for (float f : meta.axis.reference) putF32(bytes, f);
     section(kTagAxis, bytes);
   }
+  if (meta.hierarchy.adaptive) {
+    bytes.clear();
+    putU32(bytes, meta.hierarchy.base_level);
+    putU32(bytes, 0);
+    section(kTagHierarchy, bytes);
+  }
   if (meta.has_mesh) {
     bytes.clear();
     encodeMeshRecord(meta.mesh, bytes);

@@ -58,6 +58,7 @@ struct CausticAsset::Impl {
   int n = 0;              // grid resolution (sparse: of the finest voxels)
   bool sparse = false;    // a cooked brick layout (brick_volume.h) on the grid's lattice
   bool wavefront = false; // exit rays and their beam tree (wavefront_lookup.h)
+  bool adaptive = false;  // adaptive light samples (format/asset.h LightHierarchy)
   float ray_spacing = 0;  // wavefront: delta = 2 r_b / M
   float reach = 0;        // wavefront: lookups beyond this distance from O are zero
   std::size_t shell_vertices = 0;
@@ -65,17 +66,74 @@ struct CausticAsset::Impl {
 
   // Geodesic samples: the triangle holding L, barycentric weights ([003] §5.2).
   int pickGeodesic(const glm::vec3& L, LookupMethod method, Pick* picks) const {
+    if (adaptive) return pickAdaptive(L, method, picks);
     const GeodesicSphere::Location loc = lights->locate(L);
+    return pickTriangle(L, loc.vertex, loc.weight, method, picks);
+  }
+
+  // Adaptive samples (format/asset.h LightHierarchy): descend while the face's three edge
+  // midpoints are samples; in the leaf, the triangle of its fan around the midpoints it holds
+  // (a finer neighbour's) that contains L, so that both sides of an edge blend the same two
+  // samples along it.
+  int pickAdaptive(const glm::vec3& L, LookupMethod method, Pick* picks) const {
+    const auto& V = lights->vertices();
+    auto present = [&](std::uint32_t v) { return sample_of_vertex[v] >= 0; };
+    std::uint32_t face = lights->baseFace(L), k = 0;
+    for (; k < lights->level(); ++k) {
+      const GeodesicSphere::Face& m = lights->midpoints(k, face);
+      if (!present(m[0]) || !present(m[1]) || !present(m[2])) break;
+      face = lights->childHolding(k, face, L);
+    }
+    const GeodesicSphere::Face& f = lights->faces(k)[face];
+    // Sub-triangles: corners a, b, c and the edge midpoints ab, bc, ca that are samples.
+    GeodesicSphere::Face tri[3];
+    int subs = 0;
+    if (k < lights->level()) {
+      const GeodesicSphere::Face& m = lights->midpoints(k, face);
+      const bool h[3] = {present(m[0]), present(m[1]), present(m[2])};  // on edges ab, bc, ca
+      const int count = int(h[0]) + int(h[1]) + int(h[2]);
+      if (count == 1) {
+        // One midpoint, on the edge (e0, e1) opposite corner e2: two halves.
+        const int e = h[0] ? 0 : h[1] ? 1 : 2;
+        const std::uint32_t e0 = f[std::size_t(e)], e1 = f[std::size_t((e + 1) % 3)], e2 = f[std::size_t((e + 2) % 3)];
+        tri[subs++] = {e0, m[std::size_t(e)], e2};
+        tri[subs++] = {m[std::size_t(e)], e1, e2};
+      } else if (count == 2) {
+        // Two midpoints; the missing one is on the edge (e0, e1): the corner between the two
+        // present midpoints is cut off, the rest split along the diagonal from e0.
+        const int e = !h[0] ? 0 : !h[1] ? 1 : 2;
+        const std::uint32_t e0 = f[std::size_t(e)], e1 = f[std::size_t((e + 1) % 3)], e2 = f[std::size_t((e + 2) % 3)];
+        const std::uint32_t m12 = m[std::size_t((e + 1) % 3)], m20 = m[std::size_t((e + 2) % 3)];
+        tri[subs++] = {m12, e2, m20};
+        tri[subs++] = {e0, e1, m12};
+        tri[subs++] = {e0, m12, m20};
+      }
+    }
+    if (subs == 0) tri[subs++] = f;
+    int best = 0;
+    float inside = -INFINITY;
+    for (int t = 0; t < subs; ++t) {
+      const float q = GeodesicSphere::insideness(V[tri[t][0]], V[tri[t][1]], V[tri[t][2]], L);
+      if (q > inside) inside = q, best = t;
+    }
+    const GeodesicSphere::Face& t = tri[best];
+    return pickTriangle(L, t, GeodesicSphere::barycentric(V[t[0]], V[t[1]], V[t[2]], L), method, picks);
+  }
+
+  // The samples of a triangle's vertices with their weights (missing ones dropped, the rest
+  // renormalised), reduced to the nearest for LookupMethod::Nearest.
+  int pickTriangle(const glm::vec3& L, const GeodesicSphere::Face& vertex, const glm::vec3& weight, LookupMethod method,
+                   Pick* picks) const {
     int count = 0;
     float total = 0.0f;
     glm::vec3 dirs[3];
     for (int k = 0; k < 3; ++k) {
-      const std::int32_t s = sample_of_vertex[loc.vertex[std::size_t(k)]];
-      if (s < 0 || loc.weight[k] <= 0.0f) continue;  // zero weights cost no fetch
+      const std::int32_t s = sample_of_vertex[vertex[std::size_t(k)]];
+      if (s < 0 || weight[k] <= 0.0f) continue;  // zero weights cost no fetch
       const auto& d = asset->lights()[std::size_t(s)].direction;
       dirs[count] = glm::vec3(d[0], d[1], d[2]);
-      picks[count++] = Pick{std::uint32_t(s), loc.weight[k], glm::mat3(1.0f)};
-      total += loc.weight[k];
+      picks[count++] = Pick{std::uint32_t(s), weight[k], glm::mat3(1.0f)};
+      total += weight[k];
     }
     if (count == 0) return 0;
     if (method == LookupMethod::Nearest) {
@@ -162,6 +220,7 @@ struct CausticAsset::Impl {
     lights = std::make_unique<GeodesicSphere>(h.geodesic_level);
     sample_of_vertex.assign(lights->vertices().size(), -1);
     for (std::size_t i = 0; i < v.sampleCount(); ++i) sample_of_vertex[v.lights()[i].geodesic_index] = std::int32_t(i);
+    adaptive = v.hierarchy().adaptive;
     if (h.volume_type == format::VolumeType::Grid || h.volume_type == format::VolumeType::Sparse) {
       sparse = h.volume_type == format::VolumeType::Sparse;
       n = int(h.grid_resolution);
@@ -367,6 +426,12 @@ Status CausticAsset::verifySample(std::uint32_t s) const noexcept {
 
 CausticFrame CausticAsset::prepare(const glm::vec3& light_dir_world, const glm::mat4& object_to_world,
                                    const LookupOptions& options) const noexcept {
+  return prepareSamples(light_dir_world, object_to_world, nullptr, nullptr, 0, options);
+}
+
+CausticFrame CausticAsset::prepareSamples(const glm::vec3& light_dir_world, const glm::mat4& object_to_world,
+                                          const std::uint32_t* samples, const float* weights, int given,
+                                          const LookupOptions& options) const noexcept {
   CausticFrame frame;
   frame.options = options;
   if (!impl_) return frame;
@@ -404,10 +469,27 @@ CausticFrame CausticAsset::prepare(const glm::vec3& light_dir_world, const glm::
   //    configuration onto each sample's ([003] steps B-E).
   Pick picks[3];
   int count = 0;
-  switch (view().header().symmetry) {
-    case format::Symmetry::Sphere: count = I.pickSphere(L, picks); break;
-    case format::Symmetry::Axial: count = I.pickAxial(L, options.method, picks); break;
-    default: count = I.pickGeodesic(L, options.method, picks); break;
+  if (samples != nullptr) {
+    // Given samples: geodesic assets only (a symmetric sample also needs its symmetry rotation).
+    if (given < 1 || given > 3 || view().header().symmetry != format::Symmetry::None) return frame;
+    float total = 0.0f;
+    for (int k = 0; k < given; ++k) {
+      if (samples[k] >= view().sampleCount() || !(weights[k] >= 0.0f)) return frame;
+      const auto& d = view().lights()[samples[k]].direction;
+      const glm::vec3 Ls(d[0], d[1], d[2]);
+      picks[k] = Pick{samples[k], weights[k], glm::mat3(1.0f)};
+      if (options.method == LookupMethod::Rotated) picks[k].rotation = rotationBetween(L, Ls), picks[k].light = L;
+      total += weights[k];
+    }
+    if (!(total > 0.0f) || !std::isfinite(total)) return frame;
+    for (int k = 0; k < given; ++k) picks[k].weight /= total;
+    count = given;
+  } else {
+    switch (view().header().symmetry) {
+      case format::Symmetry::Sphere: count = I.pickSphere(L, picks); break;
+      case format::Symmetry::Axial: count = I.pickAxial(L, options.method, picks); break;
+      default: count = I.pickGeodesic(L, options.method, picks); break;
+    }
   }
   if (count == 0) return frame;
 

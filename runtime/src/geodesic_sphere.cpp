@@ -62,8 +62,8 @@ GeodesicSphere::GeodesicSphere(std::uint32_t level) : level_(level) {
   }
 }
 
-GeodesicSphere::Location GeodesicSphere::locate(const glm::vec3& dir) const noexcept {
-  // 1. Base face: the one whose worst edge test is best (robust on edges and vertices).
+std::uint32_t GeodesicSphere::baseFace(const glm::vec3& dir) const noexcept {
+  // The face whose worst edge test is best (robust on edges and vertices).
   std::uint32_t face = 0;
   float best = -INFINITY;
   for (std::uint32_t f = 0; f < faces_[0].size(); ++f) {
@@ -72,25 +72,39 @@ GeodesicSphere::Location GeodesicSphere::locate(const glm::vec3& dir) const noex
     const float m = std::min({det3(a, b, dir), det3(b, c, dir), det3(c, a, dir)});
     if (m > best) best = m, face = f;
   }
-  // 2. Descend: the central child (ab, bc, ca) is bounded by three great circles; the side of
-  //    each that `dir` lies on picks the corner child, else the central one.
-  for (std::uint32_t k = 0; k < level_; ++k) {
-    const Face& child_c = faces_[k + 1][4 * face + 3];  // (ab, bc, ca)
-    const glm::vec3 &ab = vertices_[child_c[0]], &bc = vertices_[child_c[1]], &ca = vertices_[child_c[2]];
-    const float sa = det3(ca, ab, dir), sb = det3(ab, bc, dir), sc = det3(bc, ca, dir);
-    std::uint32_t child = 3;
-    const float m = std::min({sa, sb, sc});
-    if (m < 0) child = m == sa ? 0 : m == sb ? 1 : 2;
-    face = 4 * face + child;
-  }
-  // 3. Barycentric weights of the ray's hit on the triangle's plane (Cramer's rule).
+  return face;
+}
+
+std::uint32_t GeodesicSphere::childHolding(std::uint32_t k, std::uint32_t face, const glm::vec3& dir) const noexcept {
+  // The central child (ab, bc, ca) is bounded by three great circles; the side of each that
+  // `dir` lies on picks the corner child, else the central one.
+  const Face& child_c = faces_[k + 1][4 * face + 3];
+  const glm::vec3 &ab = vertices_[child_c[0]], &bc = vertices_[child_c[1]], &ca = vertices_[child_c[2]];
+  const float sa = det3(ca, ab, dir), sb = det3(ab, bc, dir), sc = det3(bc, ca, dir);
+  std::uint32_t child = 3;
+  const float m = std::min({sa, sb, sc});
+  if (m < 0) child = m == sa ? 0 : m == sb ? 1 : 2;
+  return 4 * face + child;
+}
+
+glm::vec3 GeodesicSphere::barycentric(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& dir) noexcept {
+  const glm::vec3 w(std::max(0.0f, det3(dir, b, c)), std::max(0.0f, det3(a, dir, c)), std::max(0.0f, det3(a, b, dir)));
+  const float sum = w.x + w.y + w.z;
+  return sum > 0 ? w / sum : glm::vec3(1, 0, 0);
+}
+
+float GeodesicSphere::insideness(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& dir) noexcept {
+  const float w0 = det3(dir, b, c), w1 = det3(a, dir, c), w2 = det3(a, b, dir);
+  const float sum = w0 + w1 + w2;
+  return sum > 0 ? std::min({w0, w1, w2}) / sum : -INFINITY;
+}
+
+GeodesicSphere::Location GeodesicSphere::locate(const glm::vec3& dir) const noexcept {
+  std::uint32_t face = baseFace(dir);
+  for (std::uint32_t k = 0; k < level_; ++k) face = childHolding(k, face, dir);
   Location loc;
   loc.vertex = faces_[level_][face];
-  const glm::vec3 &a = vertices_[loc.vertex[0]], &b = vertices_[loc.vertex[1]], &c = vertices_[loc.vertex[2]];
-  glm::vec3 w(std::max(0.0f, det3(dir, b, c)), std::max(0.0f, det3(a, dir, c)),
-              std::max(0.0f, det3(a, b, dir)));
-  const float sum = w.x + w.y + w.z;
-  loc.weight = sum > 0 ? w / sum : glm::vec3(1, 0, 0);
+  loc.weight = barycentric(vertices_[loc.vertex[0]], vertices_[loc.vertex[1]], vertices_[loc.vertex[2]], dir);
   return loc;
 }
 

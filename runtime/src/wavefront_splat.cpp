@@ -1,6 +1,8 @@
 // The characteristic-equation evaluation of a wavefront (wavefront_splat.h).
 #include "caustica/wavefront_splat.h"
 
+#include "caustica/wavefront_lookup.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -9,6 +11,7 @@
 #include <glm/vec2.hpp>
 
 #include "caustica/characteristic.h"
+#include "caustica/wavefront_lookup.h"
 
 namespace caustica {
 namespace {
@@ -119,6 +122,21 @@ glm::vec3 rayIntensity(const RayGrid& grid, int i, int j, const ReceiverPlane& p
     ++count;
   }
   return count > 0 ? r.transmittance * (sum / float(count)) : glm::vec3(0.0f);
+}
+
+void splatWaveBeams(const WaveBeam* beams, std::size_t count, const ReceiverPlane& plane, glm::vec3* image) noexcept {
+  const float res = float(plane.res);
+  for (std::size_t b = 0; b < count; ++b) {
+    glm::vec2 p[3];
+    bool ok = true;
+    for (int c = 0; c < 3 && ok; ++c) {
+      const ReceiverHit h = hitReceiver(ExitRay{beams[b].x[c], beams[b].w[c], glm::vec3(1.0f), 1u}, plane);
+      // As splatRows(): all three on the plane's front, and not grazing it far outside.
+      ok = h.ok && h.x > -res && h.x < 2.0f * res && h.y > -res && h.y < 2.0f * res;
+      p[c] = glm::vec2(h.x, h.y);
+    }
+    if (ok) splatBeamFlux(p, beams[b].flux, plane, image);
+  }
 }
 
 void splatBeamFlux(const glm::vec2 p[3], const glm::vec3& flux, const ReceiverPlane& plane, glm::vec3* img) noexcept {

@@ -35,6 +35,18 @@ class GeodesicSphere {
   // Hierarchical descent: the base face of the 20, then one of four children per level, picked
   // by three sign tests against the great circles of the central child. `dir` need not be unit.
   [[nodiscard]] Location locate(const glm::vec3& dir) const noexcept;
+  // Its steps: the base face holding dir, and the child of face f of level k < level() that
+  // holds it (an index of level k + 1).
+  [[nodiscard]] std::uint32_t baseFace(const glm::vec3& dir) const noexcept;
+  [[nodiscard]] std::uint32_t childHolding(std::uint32_t k, std::uint32_t face, const glm::vec3& dir) const noexcept;
+  // The edge midpoints (ab, bc, ca) of face f of level k < level(): vertices of level k + 1.
+  [[nodiscard]] const Face& midpoints(std::uint32_t k, std::uint32_t face) const noexcept { return faces_[k + 1][4 * face + 3]; }
+  // Barycentric weights of the point where the ray along dir meets the plane of (a, b, c)
+  // (Cramer's rule), clamped to be non-negative and normalised; (1, 0, 0) when degenerate.
+  [[nodiscard]] static glm::vec3 barycentric(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& dir) noexcept;
+  // The smallest weight before clamping (negative: dir is outside the triangle), for picking
+  // among sub-triangles.
+  [[nodiscard]] static float insideness(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& dir) noexcept;
 
   // Each vertex's dual area on the unit sphere: a third of the spherical areas of its triangles.
   // They sum to 4*pi.

@@ -119,6 +119,14 @@ class CausticAsset {
   // samples and their rotations ([003] step 1 and B-D).
   [[nodiscard]] CausticFrame prepare(const glm::vec3& light_dir_world, const glm::mat4& object_to_world,
                                      const LookupOptions& options = {}) const noexcept;
+  // The same with the samples given: the blend of samples[0..count) (indices into view().lights(),
+  // count <= 3) with the given weights (normalised here), each rotated onto the light as
+  // options.method says. What prepare() does once it has picked; for measuring a blend (the
+  // adaptive bake's test of an edge midpoint) or an engine's own choice of samples. An invalid
+  // frame for a bad index, a non-positive weight sum, or a symmetric asset.
+  [[nodiscard]] CausticFrame prepareSamples(const glm::vec3& light_dir_world, const glm::mat4& object_to_world,
+                                            const std::uint32_t* samples, const float* weights, int count,
+                                            const LookupOptions& options = {}) const noexcept;
 
   // E_spec/E0 at world point p on a receiver with unit world normal n (steps E-G).
   [[nodiscard]] glm::vec3 lookup(const CausticFrame& frame, const glm::vec3& p, const glm::vec3& n) const noexcept;

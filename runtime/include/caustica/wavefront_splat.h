@@ -7,6 +7,7 @@
 // A beam is a ray-grid triangle whose three rays share a signature; its flux is Phi/E0 = half a
 // grid cell (delta^2 / 2) times the rays' mean transmittance. On a plane its footprint is the
 // triangle of the three rays' crossings.
+#include <cstddef>
 #include <cstdint>
 
 #include <glm/vec2.hpp>
@@ -38,6 +39,13 @@ struct ReceiverHit {
 // pixels it covers, each its share of the footprint's area (exact clipping): what the flux splat
 // does for every beam.
 void splatBeamFlux(const glm::vec2 p[3], const glm::vec3& flux, const ReceiverPlane& plane, glm::vec3* image) noexcept;
+
+// Adds beams[0..count) (world space, CausticAsset::frameBeams) to `image` (res x res): each
+// beam's footprint on the plane, all three rays on its front and none grazing it far outside,
+// its flux clipped to the pixels. The exact mean of lookup() over each pixel, summed over the
+// beams; serial (callers split the beams into fixed chunks for threads).
+struct WaveBeam;
+void splatWaveBeams(const WaveBeam* beams, std::size_t count, const ReceiverPlane& plane, glm::vec3* image) noexcept;
 
 // What the splat does with a ray-grid triangle that is not one beam (its rays' signatures differ).
 enum class NonBeams : std::uint32_t {

@@ -18,6 +18,7 @@
 #include "caustica/baker/volume_builder.h"
 #include "caustica/baker/wavefront_sampler.h"
 #include "caustica/format/asset.h"
+#include "caustica/format/asset_writer.h"
 #include "caustica/format/asset_reader.h"
 
 namespace caustica {
@@ -30,6 +31,18 @@ struct BakeOptions {
                                    // for bakeToFile(..., resume = true) to continue
 };
 
+// What the adaptive light sampling did (baker/src/adaptive_lights.cpp), per geodesic level.
+struct AdaptiveStats {
+  bool on = false;
+  std::uint32_t traced = 0;               // light samples traced, kept or not
+  std::vector<std::uint32_t> samples;     // samples kept whose vertex first appears at level k
+  std::vector<std::uint32_t> tested;      // edge midpoints of level k traced and compared
+  std::vector<std::uint32_t> split;       // faces of level k - 1 split (their midpoints kept)
+  std::vector<std::uint32_t> balance;     // of those, split only to keep neighbours within a level
+  std::vector<double> median_error;       // median rel. L1 of the tested midpoints of level k
+  bool budget_reached = false;            // budget_mb stopped a split
+};
+
 struct BakeSummary {
   std::uint32_t samples = 0;
   std::uint32_t reused = 0;  // samples copied from a previous asset (--reuse)
@@ -38,6 +51,7 @@ struct BakeSummary {
   PhotonStats stats;
   VolumeStats volume;
   WavefrontStats wave;  // wavefront samples
+  AdaptiveStats adaptive;
   double seconds = 0.0;
   std::uint64_t bytes = 0;
 };
@@ -87,6 +101,10 @@ class Baker {
  private:
   // Traces sample `index` into the total builder (the threads' builders merged).
   void traceSample(std::uint32_t index, PhotonStats& stats, BakeObserver* observer);
+  // bakeToFile() for adaptive light samples (adaptive_lights.cpp): lights_ holds every vertex of
+  // the finest level, of which it bakes the subset that the refinement keeps.
+  BakeSummary bakeAdaptive(const std::string& path, BakeObserver* observer);
+  [[nodiscard]] format::AssetMetadata metadata(const std::vector<format::LightSample>& lights) const;
 
   SceneDesc desc_;
   int threads_;
@@ -102,6 +120,7 @@ class Baker {
   format::SymmetryAxis axis_;
   std::unique_ptr<VolumeBuilder> total_;  // photon volumes
   bool wavefront_ = false;                 // a wavefront volume: no photons (wavefront_sampler.h)
+  bool adaptive_ = false;                  // adaptive light samples (AdaptiveDesc)
   WavefrontSettings wave_;
   std::vector<std::unique_ptr<VolumeBuilder>> locals_;  // one per worker slot (tbb::this_task_arena)
   std::atomic<bool> cancelled_{false};

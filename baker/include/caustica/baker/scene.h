@@ -76,8 +76,19 @@ struct VolumeDesc {
   format::Encoding encoding = format::Encoding::HalfRgbOct16;  // "half" (default), "float", "rgb9e5"
 };
 
+// Adaptive light samples (scene key bake.lights.adaptive; docs/DESIGN.md "Adaptive light
+// samples"): from level 1, a geodesic triangle is split where the caustic at an edge midpoint,
+// traced, differs from the blend of the edge's two samples there by more than `tolerance` (rel.
+// L1 on the probe receivers), down to light_level.
+struct AdaptiveDesc {
+  bool on = false;
+  float tolerance = 0.05f;
+  double budget_mb = 0.0;  // > 0: stop splitting (least error first) once the asset would pass it
+};
+
 struct BakeDesc {
   std::uint32_t light_level = 2;
+  AdaptiveDesc adaptive;
   format::LightDomain domain;  // which light directions to bake
   VolumeDesc volume;
   std::uint64_t photons = 1000000;  // per light sample

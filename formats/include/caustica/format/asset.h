@@ -46,6 +46,7 @@ inline constexpr std::uint32_t kTagSample = fourcc("SMPL");
 inline constexpr std::uint32_t kTagDomain = fourcc("DOMN");
 inline constexpr std::uint32_t kTagAxis = fourcc("AXIS");
 inline constexpr std::uint32_t kTagMesh = fourcc("MESH");  // v2
+inline constexpr std::uint32_t kTagHierarchy = fourcc("LHIE");  // v3: adaptive light samples
 
 struct SymmetryAxis {
   std::array<float, 3> axis{0, 0, 1};       // unit
@@ -61,6 +62,18 @@ struct LightDomain {
   std::array<float, 3> axis{0, 0, 1};  // cone: unit axis
   float cos_angle = -1.0f;             // cone: cosine of the half-angle
   std::vector<std::array<float, 3>> directions;  // list: unit directions
+};
+
+// Adaptive light samples (section LHIE, v3; scene key bake.lights.adaptive): the samples are a
+// subset of the vertices of the geodesic sphere of geodesic_level holding every vertex of
+// base_level. The hierarchy is implied by that set: a face of level k < geodesic_level is split
+// into its four children exactly when the midpoints of its three edges are samples; a leaf face
+// may hold the midpoints of one or two of its edges (a finer neighbour's vertices), which the
+// lookup's triangulation of the leaf includes, so that it stays continuous across every edge.
+// The baker keeps neighbouring leaves within one level (SPEC.md "LHIE").
+struct LightHierarchy {
+  bool adaptive = false;        // false: no LHIE section, uniform samples
+  std::uint32_t base_level = 0;  // every vertex of this level is a sample
 };
 
 // What the caster's mesh file was and what the baker repaired (section MESH, v2; mesh casters

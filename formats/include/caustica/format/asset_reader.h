@@ -29,6 +29,7 @@ class AssetView {
   [[nodiscard]] const std::vector<LightSample>& lights() const noexcept { return lights_; }
   [[nodiscard]] const std::vector<float>& shellRadii() const noexcept { return radii_; }
   [[nodiscard]] const LightDomain& domain() const noexcept { return domain_; }
+  [[nodiscard]] const LightHierarchy& hierarchy() const noexcept { return hierarchy_; }
   [[nodiscard]] const SymmetryAxis& symmetryAxis() const noexcept { return axis_; }
   [[nodiscard]] std::size_t sampleCount() const noexcept { return lights_.size(); }
   // The payload of light sample i as float cells (cellsPerSample() of them); null unless the
@@ -60,6 +61,7 @@ class AssetView {
   std::vector<LightSample> lights_;
   std::vector<float> radii_;
   LightDomain domain_;
+  LightHierarchy hierarchy_;
   SymmetryAxis axis_;
   std::vector<const std::uint8_t*> payloads_;
   std::vector<std::uint64_t> payload_sizes_;

@@ -27,6 +27,7 @@ struct AssetMetadata {
   std::vector<LightSample> lights;
   std::vector<float> shell_radii;  // shells only
   LightDomain domain;              // Sphere: no DOMN section
+  LightHierarchy hierarchy;        // adaptive: an LHIE section
   SymmetryAxis axis;               // axial symmetry only
   bool has_mesh = false;           // the caster's mesh report (MESH section)
   MeshRecord mesh;
