@@ -88,12 +88,18 @@ case "$cmd" in
     bin=$BUILD_DIR/bin/caustica
     light=-1,1.1,-0.7                               # towards the light, y up
     floor=(--plane 0,0,0.04,0,1,0 --up 0,0,-1 --extent 12 --res 160)   # the floor under the bunny
-    log "baking samples/glass_bunny.json at quick quality (2e5 photons per light sample)"
-    "$bin" bake samples/glass_bunny.json -o "$out/glass_bunny.caustic" --photons 200000
-    "$bin" info "$out/glass_bunny.caustic"
-    log "runtime lookup on the floor, brute-force reference, and their comparison"
-    "$bin" render "$out/glass_bunny.caustic" --light $light "${floor[@]}" -o "$out/bunny_render.exr"
+    log "baking samples/glass_bunny_wavefront.json (wavefront light samples: the exit rays, level 2) and"
+    log "samples/glass_bunny.json (a 64^3 grid volume, level 1, at quick quality: 2e5 photons per light sample)"
+    "$bin" bake samples/glass_bunny_wavefront.json -o "$out/glass_bunny_wavefront.caustic"
+    "$bin" info "$out/glass_bunny_wavefront.caustic"
+    "$bin" bake samples/glass_bunny.json -o "$out/glass_bunny.caustic" --photons 200000 --quiet
+    log "runtime lookups on the floor (wavefront: exact pixel means; grid: 16 lookups a pixel), the brute-force reference"
+    "$bin" render "$out/glass_bunny_wavefront.caustic" --light $light "${floor[@]}" -o "$out/bunny_wavefront.exr"
+    "$bin" render "$out/glass_bunny.caustic" --light $light "${floor[@]}" --spp 16 -o "$out/bunny_render.exr"
     "$bin" reference samples/glass_bunny.json --light $light "${floor[@]}" --photons 4000000 -o "$out/bunny_reference.exr" --quiet
+    log "wavefront against the reference, then the grid volume against it"
+    "$bin" compare "$out/bunny_wavefront.exr" "$out/bunny_reference.exr" --panel "$out/bunny_render.exr" \
+        -o "$out/bunny_wavefront_volume_reference.png"
     "$bin" compare "$out/bunny_render.exr" "$out/bunny_reference.exr" -o "$out/bunny_render_reference_error.png"
     "$bin" view samples/glass_bunny.json "$out/glass_bunny.caustic" --light $light -o "$out/bunny_view.png"
     log "baking samples/glass_sphere.json"
@@ -102,8 +108,9 @@ case "$cmd" in
     log "baking samples/glass_sphere_vdb.json (sparse, multiresolution) and exporting it to OpenVDB"
     "$bin" bake samples/glass_sphere_vdb.json -o "$out/glass_sphere_vdb.caustic" --quiet
     "$bin" export "$out/glass_sphere_vdb.caustic" -o "$out/glass_sphere_vdb.vdb" --slices "$out/vdb_slices"
-    log "pictures: $out/bunny_view.png (what a player sees), $out/bunny_render_reference_error.png"
-    log "          (render | reference | signed error), $out/sphere_view.png, $out/glass_sphere_vdb.vdb"
+    log "pictures: $out/bunny_wavefront_volume_reference.png (wavefront | grid volume | reference | the"
+    log "          wavefront's signed error), $out/bunny_render_reference_error.png (grid | reference | error),"
+    log "          $out/bunny_view.png (what a player sees), $out/sphere_view.png, $out/glass_sphere_vdb.vdb"
     ;;
   fuzz)
     seconds=${1:-60}

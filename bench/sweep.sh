@@ -18,6 +18,11 @@
 #              (caustica bench lookup, one thread, random points) and against bytes per sample
 #   live       rays x splat x device (cpu, vulkan): error against seconds per frame
 #              (caustica bench live, median of 5 frames)
+#   wavefront  wavefront light samples (variant: M rays, with or without derivatives; param: the
+#              light level, or "adaptive"), lit between samples: error against bytes per sample and
+#              bake seconds; variant suffix "-4x4" for the error over 4 x 4-averaged pixels. The ball
+#              at 2.0, 1.3 and 1.1 behind its centre (scene sphere-2.0, ...) against the exact
+#              closed form
 #   reference  the brute-force reference's own convergence with photon count (seed 1 against
 #              the seed-99 truth)
 # Every row: wall and CPU seconds and peak resident memory of the command that made the result
@@ -135,6 +140,53 @@ done
 lookup_points bunny "$W/bunny_grid-64.caustic" $BUNNY_LIGHT "$BUNNY_PLANE" "$TRUTH/bunny.exr" grid-64
 lookup_points bunny "$W/bunny_vdb-0.1.caustic" $BUNNY_LIGHT "$BUNNY_PLANE" "$TRUTH/bunny.exr" vdb-0.1
 
+# --- Wavefront light samples: M x derivatives x light level ---------------------------------------
+wave_point() {  # scene caster level-json volume-json label param lights planes... (light:plane:truth)
+  local scene=$1 caster=$2 lights=$3 vol=$4 label=$5 param=$6
+  shift 6
+  local json=$W/${scene}_wave.json asset=$W/${scene}_wave.caustic
+  scene_json "$json" "$caster" "{\"lights\": $lights, \"fresnel\": false, \"symmetry\": \"none\", \"volume\": $vol}"
+  measure "$B" bake "$json" -o "$asset" --quiet
+  local wall=$WALL cpu=$CPU peak=$PEAK bytes
+  bytes=$("$B" info "$asset" | json_field bytes_per_sample)
+  for target in "$@"; do  # name|light|plane|truth
+    IFS='|' read -r name light plane truth <<< "$target"
+    "$B" render "$asset" --light "$light" $plane -o "$W/render.exr"
+    row "$name,wavefront,$label,$param,$wall,$cpu,$peak,$bytes,,$(metrics "$W/render.exr" "$truth")"
+    row "$name,wavefront,$label-4x4,$param,$wall,$cpu,$peak,$bytes,,$("$B" compare "$W/render.exr" "$truth" --block 4 | sed 's/.*"rel_l1":\([^,]*\),"rel_l2":\([^,]*\),"max_abs":\([^,]*\),"psnr":\([^,]*\),"energy_ratio":\([^}]*\)}.*/\1,\2,\3,\4,\5/')"
+  done
+}
+SPHERE_TARGETS=()
+for d in 2.0 1.3 1.1; do
+  c=$(echo "-$d * 0.3030,-$d * 0.5051,-$d * 0.8081" | tr ',' '\n' | bc -l | paste -sd,)
+  plane="--plane $c,0.3030,0.5051,0.8081 --up 0,1,0 --extent 0.8 --res 64"
+  [ -f "$TRUTH/sphere_$d.exr" ] || "$B" reference "$W/sphere_truth.json" --light $SPHERE_L2 $plane --closed-form -o "$TRUTH/sphere_$d.exr"
+  SPHERE_TARGETS+=("sphere-$d|$SPHERE_L2|$plane|$TRUTH/sphere_$d.exr")
+done
+WAVE_M="128 256 512"
+[ $QUICK = 1 ] && WAVE_M="128"
+for m in $WAVE_M; do
+  wave_point sphere "$SPHERE_CASTER" '{"level": 1}' "{\"type\": \"wavefront\", \"rays\": $m}" "M$m" 1 "${SPHERE_TARGETS[@]}"
+done
+BUNNY_TARGET="bunny|$BUNNY_LIGHT|$BUNNY_PLANE|$TRUTH/bunny.exr"
+RING_TARGET="ring|$RING_LIGHT|$RING_PLANE|$TRUTH/ring.exr"
+WAVE_LEVELS="1 2 3"
+[ $QUICK = 1 ] && WAVE_LEVELS="1"
+for level in $WAVE_LEVELS; do
+  for d in false true; do
+    label=M256$([ $d = true ] && echo -derivatives || true)
+    wave_point bunny "$BUNNY_CASTER" "{\"level\": $level}" "{\"type\": \"wavefront\", \"rays\": 256, \"derivatives\": $d}" "$label" "$level" "$BUNNY_TARGET"
+    wave_point ring "$RING_CASTER" "{\"level\": $level}" "{\"type\": \"wavefront\", \"rays\": 256, \"derivatives\": $d, \"radius\": 1.5}" "$label" "$level" "$RING_TARGET"
+  done
+done
+if [ $QUICK = 0 ]; then
+  for m in 128 512; do
+    wave_point bunny "$BUNNY_CASTER" '{"level": 2}' "{\"type\": \"wavefront\", \"rays\": $m, \"derivatives\": true}" "M$m-derivatives" 2 "$BUNNY_TARGET"
+  done
+  wave_point bunny "$BUNNY_CASTER" '{"level": 4, "adaptive": {"tolerance": 0.05, "budget_mb": 600}}' \
+    '{"type": "wavefront", "rays": 256, "derivatives": true}' M256-derivatives adaptive-4-600MB "$BUNNY_TARGET"
+fi
+
 # --- Live: rays x splat x device ----------------------------------------------------------------
 live_points() {  # scene json light plane truth
   local scene=$1 json=$2 light=$3 plane=$4 truth=$5
@@ -182,4 +234,5 @@ plot lookup_speed '$2 == "lookup" && $10 != ""' rate_per_s rel_l1 "lookup: rel. 
 plot lookup_bytes '$2 == "lookup" && $10 != ""' bytes rel_l1 "lookup: rel. L1 vs bytes per light sample"
 plot live '$2 == "live"' wall_s rel_l1 "live: rel. L1 vs seconds per frame (rays along each curve)"
 plot reference '$2 == "reference"' wall_s rel_l1 "reference: rel. L1 vs seconds (photons along each curve)"
-echo "[sweep] wrote $CSV and $OUT/{bake,lookup_speed,lookup_bytes,live,reference}.png on $(nproc) cores: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2)"
+plot wavefront_bytes '$2 == "wavefront"' bytes rel_l1 "wavefront: rel. L1 vs bytes per light sample (light levels along each curve)"
+echo "[sweep] wrote $CSV and $OUT/{bake,lookup_speed,lookup_bytes,live,reference,wavefront_bytes}.png on $(nproc) cores: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2)"

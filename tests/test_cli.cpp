@@ -14,38 +14,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/cli_fixture.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string out, err;
-};
+using Result = caustica::testing::CliResult;
 
-class Cli : public ::testing::Test {
+class Cli : public caustica::testing::CliFixture {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("caustica_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return (dir_ / name).string();
-  }
-  static std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  }
-  Result run(const std::string& args) {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = std::string(CAUSTICA_CLI) + " " + args + " >" + out.string() + " 2>" + err.string();
-    const int status = std::system(cmd.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(out), slurp(err)};
-  }
   // A bad scene: exit 2, exactly one line on stderr that contains `needle`, no asset written.
   void expectRejected(const std::string& scene_json, const std::string& needle, const std::string& extra = "") {
     const std::string scene = write("scene.json", scene_json);
@@ -59,7 +37,6 @@ class Cli : public ::testing::Test {
     EXPECT_FALSE(fs::exists(asset.string() + ".partial"));
   }
 
-  fs::path dir_;
 };
 
 const char* kSphere = R"("caster": {"shape": {"type": "sphere", "radius": 1}})";

@@ -23,40 +23,16 @@
 
 #include "caustica/receiver_plane.h"
 #include "caustica/runtime.h"
+#include "support/cli_fixture.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string out, err;
-};
+using Result = caustica::testing::CliResult;
 
-class Wavefront : public ::testing::Test {
+class Wavefront : public caustica::testing::CliFixture {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("caustica_wave_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return path(name);
-  }
-  static std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  }
-  Result run(const std::string& args) {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = std::string(CAUSTICA_CLI) + " " + args + " >" + out.string() + " 2>" + err.string();
-    const int status = std::system(cmd.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(out), slurp(err)};
-  }
   nlohmann::json runJson(const std::string& args) {
     const Result r = run(args);
     EXPECT_EQ(r.code, 0) << args << "\n" << r.err;
@@ -78,7 +54,6 @@ class Wavefront : public ::testing::Test {
     return j.value("rel_l1", 1e9);
   }
 
-  fs::path dir_;
 };
 
 // The scene, word for word: level 1 (42 samples), no symmetry (the blend between three

@@ -90,6 +90,7 @@ Run addBake(CLI::App& app) {
     } catch (const Error& e) {
       progress.finish();
       if (e.kind() != Error::Kind::Cancelled) throw;
+      if (scene.bake.adaptive.on) throw Error("bake interrupted; nothing was written to '" + o->output + "' (an adaptive bake starts over)");
       throw Error("bake interrupted; nothing was written to '" + o->output + "'; the light samples finished so far are in '" +
                   o->output + ".partial': run the same command with --resume to continue");
     }

@@ -3,6 +3,8 @@
 // a caustic's structure rather than of its sharpest pixels).
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -15,12 +17,14 @@ namespace caustica::cli {
 Run addCompare(CLI::App& app) {
   struct Options {
     std::string a, b, output;
+    std::vector<std::string> panels;
     int block = 1;
   };
   auto o = std::make_shared<Options>();
   app.add_option("a", o->a, "image to measure (.exr or .csv)")->required();
   app.add_option("b", o->b, "reference image (.exr or .csv)")->required();
   app.add_option("-o,--output", o->output, "side-by-side picture A | B | signed error (.png)");
+  app.add_option("--panel", o->panels, "another image shown between A and B in the picture (repeatable; not measured)");
   app.add_option("--block", o->block, "average both images over N x N pixel blocks first (N divides the size)")
       ->check(CLI::Range(1, 4096));
   return [o]() {
@@ -65,7 +69,16 @@ Run addCompare(CLI::App& app) {
     j["psnr"] = l2 > 0 && peak > 0 ? 10.0 * std::log10(peak * peak / (l2 / n)) : INFINITY;
     j["energy_ratio"] = sb != 0 ? sa / sb : (sa == 0 ? 1.0 : INFINITY);
     std::printf("%s\n", j.dump().c_str());
-    if (!o->output.empty()) writeComparison(o->output, {A, B}, &err);
+    if (!o->output.empty()) {
+      std::vector<Image> shown{A};
+      for (const std::string& p : o->panels) {
+        Image P = readImage(p);
+        if (P.width != A.width || P.height != A.height) throw Error("--panel '" + p + "' differs in size from '" + o->a + "'");
+        shown.push_back(std::move(P));
+      }
+      shown.push_back(B);
+      writeComparison(o->output, shown, &err);
+    }
     return 0;
   };
 }

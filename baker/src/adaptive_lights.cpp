@@ -3,19 +3,18 @@
 //
 // The samples are vertices of the geodesic sphere of the finest level; the hierarchy is implied by
 // which vertices are samples (format/asset.h LightHierarchy): a face is split exactly when its three
-// edge midpoints are samples. Starting from every vertex of level 1, each round k traces the edge
-// midpoints of the leaves of level k and compares, on probe receivers, the caustic of the traced
-// midpoint with the blend the lookup would make there (the edge's two samples, rotated, half and
-// half). A leaf is split when one of its midpoints is off by more than the tolerance; the splits
-// with the largest error go first when a byte budget is set. Then leaves are split until no leaf
-// has a vertex of two levels finer on an edge (neighbours within one level), which keeps the
-// lookup's triangulation of every leaf continuous with its neighbours'.
+// edge midpoints are samples. Starting from every vertex of level 1, each round traces the edge
+// midpoints of the leaves not yet tested and compares, on probe receivers, the caustic of the
+// traced midpoint with the blend the lookup would make there (the edge's two samples, rotated,
+// half and half). A leaf is split when one of its midpoints is off by more than the tolerance,
+// coarse levels first and, within a level, the worst first while a byte budget lasts. Then leaves are split until no leaf has a vertex of two levels finer on an
+// edge (neighbours within one level), which keeps the lookup's triangulation of every leaf
+// continuous with its neighbours'.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
-#include <unordered_map>
 
 #include <glm/geometric.hpp>
 #include <tbb/parallel_for.h>
@@ -195,82 +194,91 @@ BakeSummary Baker::bakeAdaptive(const std::string& path, BakeObserver* observer)
 
   try {
     tbb::task_arena arena(threads_);
-    for (std::uint32_t k = 1; k < L; ++k) {
-      // 2. The candidates: edge midpoints of the leaves of level k, with their edges.
+    std::vector<double> error(N, -1.0);           // a tested midpoint's error (< 0: untested)
+    std::vector<std::vector<double>> level_errors(L + 1);
+    std::vector<std::uint32_t> tested;           // every midpoint traced so far, kept or not
+    for (;;) {
+      // 2. New candidates: the untested edge midpoints of the leaves (finer than L cannot split).
       struct Candidate {
-        std::uint32_t m, a, b;
-        double error = 0.0;
+        std::uint32_t m, a, b, level;
       };
       std::vector<Candidate> candidates;
-      std::unordered_map<std::uint32_t, std::size_t> candidate_of;
-      std::vector<FaceRef> level_leaves;
+      std::vector<FaceRef> leaves;
       for (const FaceRef& f : hierarchy.leaves()) {
-        if (f.level != k) continue;
-        level_leaves.push_back(f);
-        const Face& v = sphere.faces(k)[f.face];
-        const Face& m = sphere.midpoints(k, f.face);
+        if (f.level >= L) continue;
+        leaves.push_back(f);
+        const Face& v = sphere.faces(f.level)[f.face];
+        const Face& m = sphere.midpoints(f.level, f.face);
         for (std::uint32_t e = 0; e < 3; ++e)
-          if (!sample[m[e]] && candidate_of.emplace(m[e], candidates.size()).second) candidates.push_back({m[e], v[e], v[(e + 1) % 3]});
+          if (!sample[m[e]] && error[m[e]] < 0.0) {
+            error[m[e]] = 0.0;  // listed once
+            candidates.push_back({m[e], v[e], v[(e + 1) % 3], f.level + 1});
+          }
       }
-      if (candidates.empty()) continue;
 
-      // 3. Trace them into this round's scratch asset, with every sample so far.
-      std::vector<std::uint32_t> extra;
-      for (const Candidate& c : candidates) extra.push_back(c.m);
-      const std::vector<std::uint32_t> vertices = sampleVertices(extra);
-      const std::string& next = scratch_path[round++ % 2];
-      (void)writeAsset(vertices, next);
-      scratch = std::make_unique<CausticAsset>();
-      if (Status s = scratch->openFile(next); !s.ok()) throw Error("adaptive bake: " + s.message, Error::Kind::Io);
-      std::fill(at.begin(), at.end(), -1);
-      for (std::size_t i = 0; i < vertices.size(); ++i) at[vertices[i]] = std::int64_t(i);
+      // 3. Trace them into a new scratch asset, with every sample and midpoint so far.
+      if (!candidates.empty()) {
+        for (const Candidate& c : candidates) tested.push_back(c.m);
+        const std::vector<std::uint32_t> vertices = sampleVertices(tested);
+        const std::string& next = scratch_path[round++ % 2];
+        (void)writeAsset(vertices, next);
+        scratch = std::make_unique<CausticAsset>();
+        if (Status s = scratch->openFile(next); !s.ok()) throw Error("adaptive bake: " + s.message, Error::Kind::Io);
+        std::fill(at.begin(), at.end(), -1);
+        for (std::size_t i = 0; i < vertices.size(); ++i) at[vertices[i]] = std::int64_t(i);
 
-      // 4. Each midpoint's caustic against the blend of its edge's two samples there.
-      arena.execute([&] {
-        tbb::parallel_for(std::size_t(0), candidates.size(), [&](std::size_t i) {
-          Candidate& c = candidates[i];
-          const auto& d = lights_[c.m].direction;
-          const glm::vec3 Lm(d[0], d[1], d[2]);
-          const std::uint32_t one = std::uint32_t(at[c.m]), two[2] = {std::uint32_t(at[c.a]), std::uint32_t(at[c.b])};
-          const float w1 = 1.0f, w2[2] = {0.5f, 0.5f};
-          const CausticFrame traced = scratch->prepareSamples(Lm, glm::mat4(1.0f), &one, &w1, 1);
-          const CausticFrame blend = scratch->prepareSamples(Lm, glm::mat4(1.0f), two, w2, 2);
-          c.error = probeError(*scratch, traced, blend, Lm, O, r_b);
+        // 4. Each midpoint's caustic against the blend of its edge's two samples there.
+        arena.execute([&] {
+          tbb::parallel_for(std::size_t(0), candidates.size(), [&](std::size_t i) {
+            const Candidate& c = candidates[i];
+            const auto& d = lights_[c.m].direction;
+            const glm::vec3 Lm(d[0], d[1], d[2]);
+            const std::uint32_t one = std::uint32_t(at[c.m]), two[2] = {std::uint32_t(at[c.a]), std::uint32_t(at[c.b])};
+            const float w1 = 1.0f, w2[2] = {0.5f, 0.5f};
+            const CausticFrame traced = scratch->prepareSamples(Lm, glm::mat4(1.0f), &one, &w1, 1);
+            const CausticFrame blend = scratch->prepareSamples(Lm, glm::mat4(1.0f), two, w2, 2);
+            error[c.m] = probeError(*scratch, traced, blend, Lm, O, r_b);
+          });
         });
-      });
-      std::vector<double> errors;
-      for (const Candidate& c : candidates) errors.push_back(c.error);
-      std::nth_element(errors.begin(), errors.begin() + std::ptrdiff_t(errors.size() / 2), errors.end());
-      st.tested[k + 1] += std::uint32_t(candidates.size());
-      st.median_error[k + 1] = errors[errors.size() / 2];
+        for (const Candidate& c : candidates) ++st.tested[c.level], level_errors[c.level].push_back(error[c.m]);
+      }
 
-      // 5. Split the leaves whose worst midpoint is off by more than the tolerance, worst first
-      //    while the budget lasts.
+      // 5. The leaves whose worst midpoint is off by more than the tolerance: of the coarsest level
+      //    that has any, worst first while the budget lasts. Coarse to fine: spending the budget
+      //    at any level in the order of the probes' error (tried: the worst half a round) left
+      //    more level-2 faces and was worse on the bunny's floor, 38.0 % against 35.2 % mean rel.
+      //    L1 over 8 random lights at 625 and 603 samples (README "Wavefront light samples").
       std::vector<std::pair<double, FaceRef>> wanted;
-      for (const FaceRef& f : level_leaves) {
+      for (const FaceRef& f : leaves) {
         double worst = 0.0;
-        for (std::uint32_t m : sphere.midpoints(k, f.face))
-          if (const auto it = candidate_of.find(m); it != candidate_of.end()) worst = std::max(worst, candidates[it->second].error);
+        for (std::uint32_t m : sphere.midpoints(f.level, f.face))
+          if (!sample[m]) worst = std::max(worst, error[m]);
         if (worst > double(want.tolerance)) wanted.push_back({worst, f});
       }
+      if (wanted.empty()) break;
+      std::uint32_t coarsest = L;
+      for (const auto& w : wanted) coarsest = std::min(coarsest, w.second.level);
+      wanted.erase(std::remove_if(wanted.begin(), wanted.end(), [&](const auto& w) { return w.second.level != coarsest; }),
+                   wanted.end());
       std::stable_sort(wanted.begin(), wanted.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
       double bytes = 0.0;
       for (std::uint32_t v = 0; v < N; ++v)
-        if (sample[v]) bytes += double(scratch->view().payloadSize(std::size_t(at[v])));
-      for (const auto& [error, f] : wanted) {
+        if (sample[v] && at[v] >= 0) bytes += double(scratch->view().payloadSize(std::size_t(at[v])));
+      for (const auto& [worst, f] : wanted) {
         double more = 0.0;
-        for (std::uint32_t m : sphere.midpoints(k, f.face))
-          if (!sample[m]) more += double(scratch->view().payloadSize(std::size_t(at[m])));
+        for (std::uint32_t m : sphere.midpoints(f.level, f.face))
+          if (!sample[m] && at[m] >= 0) more += double(scratch->view().payloadSize(std::size_t(at[m])));
         if (want.budget_mb > 0.0 && bytes + more > want.budget_mb * 1e6) {
           st.budget_reached = true;
           break;
         }
         bytes += more;
-        for (std::uint32_t m : sphere.midpoints(k, f.face)) sample[m] = true;
-        ++st.split[k + 1];
+        for (std::uint32_t m : sphere.midpoints(f.level, f.face)) sample[m] = true;
+        ++st.split[f.level + 1];
       }
 
       // 6. Neighbours within one level: split every leaf with a finer vertex on an edge, until none.
+      //    (Balance may pass the budget by a few samples: continuity comes first.)
       for (bool changed = true; changed;) {
         changed = false;
         for (const FaceRef& f : hierarchy.leaves())
@@ -280,7 +288,15 @@ BakeSummary Baker::bakeAdaptive(const std::string& path, BakeObserver* observer)
             changed = true;
           }
       }
+      // Past the budget, finer candidates would be traced only to be dropped.
+      if (st.budget_reached) break;
     }
+    for (std::uint32_t k = 0; k <= L; ++k)
+      if (!level_errors[k].empty()) {
+        std::vector<double>& e = level_errors[k];
+        std::nth_element(e.begin(), e.begin() + std::ptrdiff_t(e.size() / 2), e.end());
+        st.median_error[k] = e[e.size() / 2];
+      }
 
     // 7. The asset: the samples kept (any that balance added last are traced now).
     const std::vector<std::uint32_t> vertices = sampleVertices({});
