@@ -102,6 +102,7 @@ case "$cmd" in
         -o "$out/bunny_wavefront_volume_reference.png"
     "$bin" compare "$out/bunny_render.exr" "$out/bunny_reference.exr" -o "$out/bunny_render_reference_error.png"
     "$bin" view samples/glass_bunny.json "$out/glass_bunny.caustic" --light $light -o "$out/bunny_view.png"
+    "$bin" view samples/glass_bunny_wavefront.json "$out/glass_bunny_wavefront.caustic" --light $light -o "$out/bunny_view_wavefront.png"
     log "baking samples/glass_sphere.json"
     "$bin" bake samples/glass_sphere.json -o "$out/glass_sphere.caustic" --photons 400000 --quiet
     "$bin" view samples/glass_sphere.json "$out/glass_sphere.caustic" --light $light -o "$out/sphere_view.png"
@@ -110,7 +111,8 @@ case "$cmd" in
     "$bin" export "$out/glass_sphere_vdb.caustic" -o "$out/glass_sphere_vdb.vdb" --slices "$out/vdb_slices"
     log "pictures: $out/bunny_wavefront_volume_reference.png (wavefront | grid volume | reference | the"
     log "          wavefront's signed error), $out/bunny_render_reference_error.png (grid | reference | error),"
-    log "          $out/bunny_view.png (what a player sees), $out/sphere_view.png, $out/glass_sphere_vdb.vdb"
+    log "          $out/bunny_view_wavefront.png and bunny_view.png (what a player sees: wavefront, grid),"
+    log "          $out/sphere_view.png, $out/glass_sphere_vdb.vdb"
     ;;
   fuzz)
     seconds=${1:-60}

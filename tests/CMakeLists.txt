@@ -36,6 +36,12 @@ add_test(NAME c_api.bake_fixture
 set_tests_properties(c_api.bake_fixture PROPERTIES FIXTURES_SETUP tiny_asset)
 add_test(NAME c_api.runtime COMMAND test_c_api ${CMAKE_CURRENT_BINARY_DIR}/tiny_sphere.caustic)
 set_tests_properties(c_api.runtime PROPERTIES FIXTURES_REQUIRED tiny_asset)
+# The same checks on a wavefront asset (rays and their tree instead of cells).
+add_test(NAME c_api.bake_wavefront_fixture
+  COMMAND caustica bake ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_wavefront.json -o ${CMAKE_CURRENT_BINARY_DIR}/tiny_wavefront.caustic --quiet)
+set_tests_properties(c_api.bake_wavefront_fixture PROPERTIES FIXTURES_SETUP tiny_wavefront)
+add_test(NAME c_api.runtime_wavefront COMMAND test_c_api ${CMAKE_CURRENT_BINARY_DIR}/tiny_wavefront.caustic)
+set_tests_properties(c_api.runtime_wavefront PROPERTIES FIXTURES_REQUIRED tiny_wavefront)
 caustica_test(test_characteristic test_characteristic.cpp)
 target_link_libraries(test_characteristic PRIVATE caustica_live)
 if(CAUSTICA_SANITIZE)

@@ -92,15 +92,22 @@ int main(int argc, char** argv) {
 
   /* Borrowed bytes (read in place) with each sample's checksum on first use: a flipped byte in the
    * middle of the file (inside a payload: they are most of it) lets the asset open, and the frames
-   * that need that sample report the corruption; the others work. */
+   * that need that sample report the corruption; the others work. A flip into a field the reader
+   * validates at opening (a wavefront ray's path index, a tree link) is refused there instead, so
+   * the flip moves on until it lands in plain data; up front, every flip is refused. */
   unsigned char* mine = (unsigned char*)malloc(size);
   memcpy(mine, bytes, size);
-  mine[size / 2] ^= 0x21;
-  CHECK(caustica_asset_open_borrowed(mine, size, CAUSTICA_VERIFY_UP_FRONT, &asset, message, sizeof message) ==
-        CAUSTICA_ERROR_CORRUPTED);
   CHECK(caustica_asset_open_borrowed(mine, size, (caustica_verify)9, &asset, message, sizeof message) ==
         CAUSTICA_ERROR_INVALID_ARGUMENT);
-  CHECK(caustica_asset_open_borrowed(mine, size, CAUSTICA_VERIFY_ON_FIRST_USE, &asset, message, sizeof message) == CAUSTICA_OK);
+  caustica_status deferred = CAUSTICA_ERROR_CORRUPTED;
+  for (size_t at = size / 2; at < size / 2 + 64 && deferred != CAUSTICA_OK; ++at) {
+    mine[at] ^= 0x21;
+    CHECK(caustica_asset_open_borrowed(mine, size, CAUSTICA_VERIFY_UP_FRONT, &asset, message, sizeof message) ==
+          CAUSTICA_ERROR_CORRUPTED);
+    deferred = caustica_asset_open_borrowed(mine, size, CAUSTICA_VERIFY_ON_FIRST_USE, &asset, message, sizeof message);
+    if (deferred != CAUSTICA_OK) mine[at] ^= 0x21;
+  }
+  CHECK(deferred == CAUSTICA_OK);
   int corrupted = 0, fine = 0;
   for (int k = 0; k < 200; ++k) {
     const float z = -1.0f + (2.0f * (float)k + 1.0f) / 200.0f, r = sqrtf(1.0f - z * z), phi = 2.39996323f * (float)k;

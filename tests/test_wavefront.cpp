@@ -298,3 +298,32 @@ TEST_F(Wavefront, AdaptiveLightSamplesAreContinuousAcrossEveryEdge) {
 }
 
 }  // namespace
+
+namespace {
+
+// Level 1's samples are level 2's first ones: --reuse copies them, to the same bytes as a bake from
+// scratch. A sphere-symmetric caster needs one wavefront sample, exact at any light (0.075 %
+// measured against the closed form at 1.6 behind; the tolerance 0.3 % leaves room for the ray
+// grid's rotation onto another light, which resamples nothing but rounds the half positions).
+TEST_F(Wavefront, ReuseGivesTheSameBytesAndSymmetryOneExactSample) {
+  auto scene = [](int level) {
+    return R"({"caster": {"mesh": ")" + std::string(CAUSTICA_SAMPLES) + R"(/meshes/prism.obj", "material": {"type": "dielectric", "ior": 1.5}},
+               "bake": {"lights": {"level": )" + std::to_string(level) + R"(}, "fresnel": true, "volume": {"type": "wavefront", "rays": 32, "derivatives": true}}})";
+  };
+  bake(scene(1), path("one.caustic"));
+  bake(scene(2), path("two.caustic"));
+  bake(scene(2), path("two_reused.caustic"), "--reuse " + path("one.caustic"));
+  EXPECT_NE(slurp(path("stdout.txt")).find("reused 42 of 162"), std::string::npos);
+  EXPECT_TRUE(slurp(path("two.caustic")) == slurp(path("two_reused.caustic")));
+
+  const std::string ball = R"({"caster": {"shape": {"type": "sphere", "radius": 1}, "material": {"type": "dielectric", "ior": 1.5}},
+      "bake": {"lights": {"level": 1}, "fresnel": false, "volume": {"type": "wavefront", "rays": 256}}})";
+  bake(ball, path("sym.caustic"));
+  EXPECT_EQ(runJson("info " + path("sym.caustic")).value("light_samples", 0), 1);
+  const std::string plane = planeBehind(kBetween, 1.6f, 0.8f, 64);
+  ASSERT_EQ(run("render " + path("sym.caustic") + " " + plane + " -o " + path("s.exr")).code, 0);
+  ASSERT_EQ(run("reference " + write("ball.json", ball) + " --closed-form " + plane + " -o " + path("t.exr")).code, 0);
+  EXPECT_LT(relL1(path("s.exr"), path("t.exr")), 0.003);
+}
+
+}  // namespace

@@ -59,11 +59,6 @@ Run addQuery(CLI::App& app) {
   };
 }
 
-namespace {
-
-// A wavefront asset's exact mean of lookup() over every pixel: each sample's beams as the lookup
-// moves them (CausticAsset::frameBeams), their flux clipped to the pixels (splatBeamFlux);
-// pixels whose centre lies beyond the asset's reach are zero, as lookups there are.
 std::vector<glm::vec3> exactWavefrontMeans(const CausticAsset& asset, const CausticFrame& frame, const ReceiverPlane& plane,
                                            const glm::mat4& object_to_world) {
   const std::size_t pixels = std::size_t(plane.res) * std::size_t(plane.res);
@@ -92,7 +87,6 @@ std::vector<glm::vec3> exactWavefrontMeans(const CausticAsset& asset, const Caus
   return image;
 }
 
-}  // namespace
 
 Run addRender(CLI::App& app) {
   struct Options {

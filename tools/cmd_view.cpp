@@ -4,6 +4,7 @@
 // floor. The world is y-up; the floor is the plane under the caster's lowest point.
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
@@ -33,7 +34,27 @@ struct ViewScene {
   glm::mat4 world_from_object, object_from_world;
   glm::vec3 light;  // world, towards the light
   float floor_y, checker, eps;
+  // Wavefront assets: the floor's caustic as a light map (each texel the exact mean of the
+  // lookup over it, as an engine would splat it once a frame), read with bilinear filtering.
+  ReceiverPlane floor_map;
+  std::vector<glm::vec3> floor_texels;
 };
+
+// The light map at floor point q: bilinear between texel centres, zero outside.
+glm::vec3 floorMapValue(const ViewScene& s, const glm::vec3& q) {
+  const ReceiverPlane& m = s.floor_map;
+  const glm::vec3 d = q - m.centre;
+  const float x = (glm::dot(d, m.right) / m.extent + 1.0f) * 0.5f * float(m.res) - 0.5f;
+  const float y = (1.0f - glm::dot(d, m.up) / m.extent) * 0.5f * float(m.res) - 0.5f;
+  if (!(x > -1.0f && y > -1.0f && x < float(m.res) && y < float(m.res))) return glm::vec3(0.0f);
+  const int x0 = int(std::floor(x)), y0 = int(std::floor(y));
+  const float fx = x - float(x0), fy = y - float(y0);
+  auto texel = [&](int i, int j) {
+    if (i < 0 || j < 0 || i >= m.res || j >= m.res) return glm::vec3(0.0f);
+    return s.floor_texels[std::size_t(j) * std::size_t(m.res) + std::size_t(i)];
+  };
+  return glm::mix(glm::mix(texel(x0, y0), texel(x0 + 1, y0), fx), glm::mix(texel(x0, y0 + 1), texel(x0 + 1, y0 + 1), fx), fy);
+}
 
 glm::vec3 sky(const glm::vec3& d) {
   const float t = 0.5f * (d.y + 1.0f);
@@ -50,7 +71,7 @@ glm::vec3 shadeFloor(const ViewScene& s, const glm::vec3& q) {
   SurfaceHit hit;
   const bool shadowed = s.caster.intersect(q_obj + s.eps * l_obj, l_obj, hit);
   const float direct = shadowed ? 0.0f : std::max(0.0f, glm::dot(up, s.light));
-  const glm::vec3 caustic = s.asset.lookup(s.frame, q, up);
+  const glm::vec3 caustic = s.floor_texels.empty() ? s.asset.lookup(s.frame, q, up) : floorMapValue(s, q);
   return albedo / kPiF * (glm::vec3(direct) + caustic) * 2.5f + 0.08f * albedo;
 }
 
@@ -139,8 +160,15 @@ Run addView(CLI::App& app) {
       for (const glm::vec3& p : g.mesh.positions) lowest = std::min(lowest, glm::vec3(pose * glm::vec4(p, 1.0f)).y);
     }
     ViewScene s{caster, scene.caster.material, asset, asset.prepare(light, pose, o->lookup.options()),
-                pose, glm::inverse(pose), light, lowest, 0.5f * r, 1e-4f * r};
+                pose, glm::inverse(pose), light, lowest, 0.5f * r, 1e-4f * r, ReceiverPlane{}, {}};
     checkFrame(s.frame);
+    if (asset.view().header().volume_type == format::VolumeType::Wavefront) {
+      // The floor square within the asset's reach around the point under O, 1024^2 texels.
+      const float reach = asset.view().header().volume_radius * std::cbrt(std::fabs(glm::determinant(glm::mat3(pose))));
+      if (!ReceiverPlane::make(glm::vec3(O.x, lowest, O.z), glm::vec3(0, 1, 0), glm::vec3(0, 0, -1), reach, 1024, s.floor_map))
+        throw Error("cannot place the floor's light map");
+      s.floor_texels = exactWavefrontMeans(asset, s.frame, s.floor_map, pose);
+    }
     glm::vec3 eye = O + r * glm::vec3(2.6f, 2.0f, 3.4f), target = O - glm::vec3(0, 0.35f * r, 0);
     float fov = 40.0f;
     if (!o->camera.empty()) {

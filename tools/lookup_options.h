@@ -1,9 +1,11 @@
 #pragma once
 // --method and --normal for the runtime lookup.
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "caustica/receiver_plane.h"
 #include "caustica/runtime.h"
 
 namespace caustica::cli {
@@ -27,6 +29,13 @@ struct LookupChoice {
 // Error for an invalid frame, saying why (a corrupted light sample, a non-uniform pose, no light
 // direction); a warning on stderr when its light direction was clamped to the light domain.
 void checkFrame(const CausticFrame& frame);
+
+// A wavefront asset's exact mean of lookup() over every pixel of `plane` (world space): each
+// sample's beams as the lookup moves them (CausticAsset::frameBeams), their flux clipped to the
+// pixels (splatWaveBeams), in fixed chunks over threads (the same bits for any thread count);
+// pixels whose centre lies beyond the asset's reach are zero, as lookups there are.
+[[nodiscard]] std::vector<glm::vec3> exactWavefrontMeans(const CausticAsset& asset, const CausticFrame& frame,
+                                                         const ReceiverPlane& plane, const glm::mat4& object_to_world);
 
 // How the tools open assets: memory-mapped, each light sample's checksum verified on its first
 // use, so that rendering one light direction of a large asset reads only the samples it blends.
