@@ -4,6 +4,10 @@
 //                          payload, no light blending, no transform: the baseline
 //   rotated_per_s, blend_per_s, nearest_per_s   the runtime's methods (direction normals)
 //   prepare_us             the median time of prepare() over random light directions
+//   light_map_ms           wavefront assets: a frame's exact light map (every beam of its three
+//                          samples splatted, lookup_options.h exactWavefrontMeans) on a 256^2
+//                          square of half-width 2 r_b facing the light 2 r_b behind the centre,
+//                          all threads: what an engine does once a frame instead of point lookups
 // `rotated` fetches three samples, so its physical limit is a third of the baseline. For a
 // wavefront asset the points are random points of the volume's ball, and again points where the
 // rotated lookup is lit (lit_rotated_per_s: a receiver inside the caustic, the costly case), and
@@ -21,8 +25,10 @@
 #include "caustica/brick_volume.h"
 #include "caustica/format/cell_encoding.h"
 #include "caustica/octahedral.h"
+#include "caustica/receiver_plane.h"
 #include "caustica/runtime.h"
 #include "commands.h"
+#include "lookup_options.h"
 #include "receiver_options.h"
 #include "scene_options.h"
 
@@ -190,6 +196,20 @@ Run addBenchLookup(CLI::App& app) {
     j["rotated_vs_dense"] = rotated / dense;
     if (!lit_p.empty()) j["lit_points"] = lit_p.size(), j["lit_rotated_per_s"] = median(rates[4]);
     j["prepare_us"] = median(prepare_s) * 1e6;
+    if (wavefront) {
+      std::vector<double> map_s;
+      const glm::vec3 L = glm::normalize(glm::vec3(l[0], l[1], l[2]));
+      ReceiverPlane plane;
+      const glm::vec3 up_hint = std::fabs(L.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+      if (ReceiverPlane::make(O - 2.0f * h.bounding_radius * L, L, up_hint, 2.0f * h.bounding_radius, 256, plane))
+        for (int r = 0; r < std::max(3, o->repeats); ++r) {
+          const auto a = std::chrono::steady_clock::now();
+          const std::vector<glm::vec3> img = exactWavefrontMeans(asset, frames[0], plane, glm::mat4(1.0f));
+          map_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+          guard += img[img.size() / 2].x;
+        }
+      if (!map_s.empty()) j["light_map_ms"] = median(map_s) * 1e3;
+    }
     j["bytes_per_sample"] = asset.view().payloadSize(0);
     j["guard"] = guard != 0.0f ? 1 : 0;
     std::printf("%s\n", j.dump().c_str());

@@ -3,6 +3,7 @@
 // caustica bench live SCENE.json --rays M [--device cpu|vulkan]
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -62,6 +63,7 @@ Run addLive(CLI::App& app) {
   auto o = std::make_shared<Options>();
   app.add_option("scene", o->scene, "scene file (JSON)")->required();
   o->receiver.add(app, true, false);
+  o->receiver.addSpp(app);
   o->live.add(app);
   app.add_flag("--points", o->points,
                "arbitrary receivers instead of the plane: 'px py pz nx ny nz' lines on stdin, 'r g b' lines out (CPU)");
@@ -85,17 +87,32 @@ Run addLive(CLI::App& app) {
     }
     if (o->receiver.plane.empty() || o->receiver.output.empty() || !(o->receiver.extent > 0.0f))
       throw Error("live needs --plane, --extent and -o (or --points)");
-    const ReceiverPlane plane = o->receiver.receiver().transformed(world_to_object);
+    ReceiverPlane plane = o->receiver.receiver().transformed(world_to_object);
     const live::LiveSettings settings = o->live.settings(scene);
+    // --spp k^2: the vertex splat (values at pixel centres) at k times the resolution, then each
+    // k x k block averaged: a k x k grid of sub-samples per pixel. The flux splat already gives
+    // every pixel its exact mean.
+    const int k = int(std::lround(std::sqrt(double(o->receiver.spp))));
+    if (o->receiver.spp > 1 && (k * k != o->receiver.spp || o->live.splat != "vertex"))
+      throw Error("live --spp takes a square number (k x k sub-pixels) and applies to --splat vertex; the flux splat "
+                  "already averages exactly over each pixel");
+    const int res = plane.res;
+    plane.res = res * k;
     Image image;
-    image.width = image.height = plane.res;
+    image.width = image.height = res;
+    std::vector<glm::vec3> fine;
     if (o->live.device == "cpu") {
-      image.pixels = live::renderLiveCpu(caster, light, plane, settings);
+      fine = live::renderLiveCpu(caster, light, plane, settings);
     } else {
       live::VulkanLive gpu;
       gpu.init(caster);
-      image.pixels = gpu.render(light, plane, settings);
+      fine = gpu.render(light, plane, settings);
     }
+    image.pixels.assign(std::size_t(res) * std::size_t(res), glm::vec3(0.0f));
+    for (int y = 0; y < res * k; ++y)
+      for (int x = 0; x < res * k; ++x)
+        image.pixels[std::size_t(y / k) * std::size_t(res) + std::size_t(x / k)] +=
+            fine[std::size_t(y) * std::size_t(res * k) + std::size_t(x)] / float(k * k);
     writeImage(o->receiver.output, image,
                {{"source", o->scene}, {"command", "live"}, {"device", o->live.device}, {"splat", o->live.splat},
                 {"rays", std::to_string(o->live.rays)}, {"light", o->receiver.light},

@@ -137,6 +137,9 @@ bool nodeMayHold(const format::WaveNode& node, const WavefrontQuery& q, float a_
     const float l = std::sqrt(c2 * c2 + s2 * s2);
     c = c2 / l, s = s2 / l;
   }
+  // A receiver lit from its front only (PointReceiver::crossing: w . n < 0): a cone narrower than
+  // pi/2 whose every direction has w . n >= 0, i.e. axis . n >= sin(theta), lights nothing.
+  if (c > 0.0f && glm::dot(axis, q.n) >= s + 1e-5f) return false;
   return distanceToCone(q.p, apex, axis, c, s) <= radius;
 }
 
