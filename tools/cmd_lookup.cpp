@@ -65,19 +65,22 @@ std::vector<glm::vec3> exactWavefrontMeans(const CausticAsset& asset, const Caus
   std::vector<WaveBeam> beams;
   for (int k = 0; k < frame.count; ++k)
     if (!asset.frameBeams(frame, k, beams)) throw Error("out of memory decoding a wavefront sample");
-  // Fixed chunks of beams, each into an image of its own, summed in order: the same bits for any
-  // thread count.
-  constexpr int kChunks = 16;
-  std::vector<std::vector<glm::vec3>> images(kChunks);
-  tbb::parallel_for(0, kChunks, [&](int chunk) {
-    std::vector<glm::vec3>& img = images[std::size_t(chunk)];
-    img.assign(pixels, glm::vec3(0.0f));
-    const std::size_t b0 = beams.size() * std::size_t(chunk) / kChunks, b1 = beams.size() * std::size_t(chunk + 1) / kChunks;
-    splatWaveBeams(beams.data() + b0, b1 - b0, plane, img.data());
-  });
+  // Each beam's footprint once, then bands of pixel rows, each splatting every beam into its own
+  // rows in beam order: the same bits for any thread count, and one image.
+  struct Footprint {
+    glm::vec2 p[3];
+    bool ok = false;
+  };
+  std::vector<Footprint> footprints(beams.size());
+  tbb::parallel_for(std::size_t(0), beams.size(),
+                    [&](std::size_t b) { footprints[b].ok = waveBeamFootprint(beams[b], plane, footprints[b].p); });
   std::vector<glm::vec3> image(pixels, glm::vec3(0.0f));
-  for (const auto& img : images)
-    for (std::size_t p = 0; p < pixels; ++p) image[p] += img[p];
+  const int bands = std::min(plane.res, 64);
+  tbb::parallel_for(0, bands, [&](int band) {
+    const int r0 = plane.res * band / bands, r1 = plane.res * (band + 1) / bands;
+    for (std::size_t b = 0; b < beams.size(); ++b)
+      if (footprints[b].ok) splatBeamFlux(footprints[b].p, beams[b].flux, plane, image.data(), r0, r1);
+  });
   const format::AssetHeader& h = asset.view().header();
   const glm::vec3 O = glm::vec3(object_to_world * glm::vec4(h.centre[0], h.centre[1], h.centre[2], 1.0f));
   const float reach = h.volume_radius * std::cbrt(std::fabs(glm::determinant(glm::mat3(object_to_world))));

@@ -124,36 +124,42 @@ glm::vec3 rayIntensity(const RayGrid& grid, int i, int j, const ReceiverPlane& p
   return count > 0 ? r.transmittance * (sum / float(count)) : glm::vec3(0.0f);
 }
 
-void splatWaveBeams(const WaveBeam* beams, std::size_t count, const ReceiverPlane& plane, glm::vec3* image) noexcept {
+bool waveBeamFootprint(const WaveBeam& beam, const ReceiverPlane& plane, glm::vec2 p[3]) noexcept {
   const float res = float(plane.res);
+  for (int c = 0; c < 3; ++c) {
+    const ReceiverHit h = hitReceiver(ExitRay{beam.x[c], beam.w[c], glm::vec3(1.0f), 1u}, plane);
+    // As splatRows(): all three on the plane's front, and not grazing it far outside.
+    if (!(h.ok && h.x > -res && h.x < 2.0f * res && h.y > -res && h.y < 2.0f * res)) return false;
+    p[c] = glm::vec2(h.x, h.y);
+  }
+  return true;
+}
+
+void splatWaveBeams(const WaveBeam* beams, std::size_t count, const ReceiverPlane& plane, glm::vec3* image) noexcept {
   for (std::size_t b = 0; b < count; ++b) {
     glm::vec2 p[3];
-    bool ok = true;
-    for (int c = 0; c < 3 && ok; ++c) {
-      const ReceiverHit h = hitReceiver(ExitRay{beams[b].x[c], beams[b].w[c], glm::vec3(1.0f), 1u}, plane);
-      // As splatRows(): all three on the plane's front, and not grazing it far outside.
-      ok = h.ok && h.x > -res && h.x < 2.0f * res && h.y > -res && h.y < 2.0f * res;
-      p[c] = glm::vec2(h.x, h.y);
-    }
-    if (ok) splatBeamFlux(p, beams[b].flux, plane, image);
+    if (waveBeamFootprint(beams[b], plane, p)) splatBeamFlux(p, beams[b].flux, plane, image);
   }
 }
 
-void splatBeamFlux(const glm::vec2 p[3], const glm::vec3& flux, const ReceiverPlane& plane, glm::vec3* img) noexcept {
+void splatBeamFlux(const glm::vec2 p[3], const glm::vec3& flux, const ReceiverPlane& plane, glm::vec3* img, int row_begin,
+                   int row_end) noexcept {
   const int res = plane.res;
+  row_begin = std::max(row_begin, 0), row_end = std::min(row_end, res);
   const float pixel_area = plane.pixelArea();
   auto pixel = [&](int x, int y) -> glm::vec3& { return img[std::size_t(y) * std::size_t(res) + std::size_t(x)]; };
   const float area2 = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (p[1].y - p[0].y);
   const float footprint = 0.5f * std::fabs(area2);  // pixels
   if (!(footprint > 1e-6f)) {  // collapsed onto a caustic point: all of it in one pixel
     const int x = int(std::floor((p[0].x + p[1].x + p[2].x) / 3.0f)), y = int(std::floor((p[0].y + p[1].y + p[2].y) / 3.0f));
-    if (x >= 0 && y >= 0 && x < res && y < res) pixel(x, y) += flux / pixel_area;
+    if (x >= 0 && y >= row_begin && x < res && y < row_end) pixel(x, y) += flux / pixel_area;
     return;
   }
   const float fx0 = std::floor(std::min({p[0].x, p[1].x, p[2].x})), fx1 = std::floor(std::max({p[0].x, p[1].x, p[2].x}));
   const float fy0 = std::floor(std::min({p[0].y, p[1].y, p[2].y})), fy1 = std::floor(std::max({p[0].y, p[1].y, p[2].y}));
-  if (fx1 < 0.0f || fy1 < 0.0f || fx0 >= float(res) || fy0 >= float(res)) return;
-  const int x0 = std::max(0, int(fx0)), x1 = std::min(res - 1, int(fx1)), y0 = std::max(0, int(fy0)), y1 = std::min(res - 1, int(fy1));
+  if (fx1 < 0.0f || fy1 < float(row_begin) || fx0 >= float(res) || fy0 >= float(row_end)) return;
+  const int x0 = std::max(0, int(fx0)), x1 = std::min(res - 1, int(fx1));
+  const int y0 = std::max(row_begin, int(fy0)), y1 = std::min(row_end - 1, int(fy1));
   if (fx0 == fx1 && fy0 == fy1) {  // inside one pixel of the receiver: all of it there
     pixel(x0, y0) += flux / pixel_area;
     return;

@@ -37,8 +37,10 @@ struct ReceiverHit {
 
 // Adds the flux (Phi/E0) of one beam, footprint p[3] in continuous pixel coordinates, to the
 // pixels it covers, each its share of the footprint's area (exact clipping): what the flux splat
-// does for every beam.
-void splatBeamFlux(const glm::vec2 p[3], const glm::vec3& flux, const ReceiverPlane& plane, glm::vec3* image) noexcept;
+// does for every beam. Only pixel rows [row_begin, row_end) are written (threads that own bands of
+// rows splat every beam, each into its own rows: the same sums in the same order for any count).
+void splatBeamFlux(const glm::vec2 p[3], const glm::vec3& flux, const ReceiverPlane& plane, glm::vec3* image,
+                   int row_begin = 0, int row_end = 1 << 30) noexcept;
 
 // Adds beams[0..count) (world space, CausticAsset::frameBeams) to `image` (res x res): each
 // beam's footprint on the plane, all three rays on its front and none grazing it far outside,
@@ -46,6 +48,9 @@ void splatBeamFlux(const glm::vec2 p[3], const glm::vec3& flux, const ReceiverPl
 // beams; serial (callers split the beams into fixed chunks for threads).
 struct WaveBeam;
 void splatWaveBeams(const WaveBeam* beams, std::size_t count, const ReceiverPlane& plane, glm::vec3* image) noexcept;
+// Its first step for one beam: the footprint p[3] in continuous pixel coordinates; false when a
+// ray misses the plane's front or grazes it far outside (more than a plane's width away).
+[[nodiscard]] bool waveBeamFootprint(const WaveBeam& beam, const ReceiverPlane& plane, glm::vec2 p[3]) noexcept;
 
 // What the splat does with a ray-grid triangle that is not one beam (its rays' signatures differ).
 enum class NonBeams : std::uint32_t {
