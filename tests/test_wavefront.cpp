@@ -64,11 +64,12 @@ const char* kBallScene = R"({"caster": {"shape": {"type": "sphere", "radius": 1}
 // A light far from every sample of level 1 (its angles to the nearest three are 9.6-12.4 deg).
 const glm::vec3 kBetween = glm::normalize(glm::vec3(0.3030f, 0.5051f, 0.8081f));
 
-// At 2.0 behind the centre (beyond the focus at 1.5, the caustic's disk of radius ~0.27) and at
-// 1.3 (just before it, where the irradiance changes fastest) the exact pixel means of the rotated
-// blend meet the exact ball lens. Measured here 0.047 % and 0.12 % (README "Wavefront samples");
-// the tolerances are four times that, well inside the issue's goals of 0.5 % and 1 %: what is left
-// is the ray grid's sampling of the lens (M = 256) and half-float positions, not noise.
+// At 2.0 behind the centre (beyond the paraxial focus at 1.5) and at 1.3 (past the marginal rays'
+// focus, inside the caustic's cusp, where the irradiance changes fastest) the exact pixel means of
+// the rotated blend meet the exact ball lens. Measured here 0.051 % and 0.128 % with the default
+// derivatives, 0.047 % and 0.12 % without (README "Wavefront light samples"); the tolerances are
+// about four times that, well inside the issue's goals of 0.5 % and 1 %: what is left is the ray
+// grid's sampling of the lens (M = 256) and half-float positions, not noise.
 TEST_F(Wavefront, GlassBallBetweenSamplesMatchesTheClosedForm) {
   const std::string asset = path("ball.caustic");
   bake(kBallScene, asset);

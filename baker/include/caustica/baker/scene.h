@@ -71,7 +71,8 @@ struct VolumeDesc {
   std::uint32_t rays = 256;       // wavefront: rays per side M of the ray grid
   std::uint32_t sheets = 0;       // wavefront: paths stored (0: with fresnel 3, the transmitted one and
                                   //   the two that reflect once first; without 1)
-  bool derivatives = false;       // wavefront: store first-order light-direction derivatives
+  bool derivatives = true;        // wavefront: store first-order light-direction derivatives (they win at
+                                  //   every level measured: README "Wavefront light samples")
   float derivative_step_deg = 2.0f;  // wavefront: the finite-difference step of the derivatives
   format::Encoding encoding = format::Encoding::HalfRgbOct16;  // "half" (default), "float", "rgb9e5"
 };
