@@ -85,11 +85,7 @@ Run addInfo(CLI::App& app) {
     if (v.hierarchy().adaptive) {
       // Adaptive light samples: how many first appear at each level.
       std::vector<std::uint32_t> per_level(h.geodesic_level + 1, 0);
-      for (const format::LightSample& l : v.lights()) {
-        std::uint32_t level = 0;
-        while (l.geodesic_index >= format::geodesicVertexCount(level)) ++level;
-        ++per_level[level];
-      }
+      for (const format::LightSample& l : v.lights()) ++per_level[format::geodesicLevelOf(l.geodesic_index)];
       j["adaptive"] = {{"base_level", v.hierarchy().base_level}, {"samples_per_level", per_level}};
     }
     if (h.volume_type != format::VolumeType::Wavefront) j["photons_per_sample"] = h.photons_per_sample;  // a wavefront traces rays

@@ -200,7 +200,7 @@ BakeSummary Baker::bakeAdaptive(const std::string& path, BakeObserver* observer)
     for (;;) {
       // 2. New candidates: the untested edge midpoints of the leaves (finer than L cannot split).
       struct Candidate {
-        std::uint32_t m, a, b, level;
+        std::uint32_t m, a, b;  // the midpoint of edge (a, b)
       };
       std::vector<Candidate> candidates;
       std::vector<FaceRef> leaves;
@@ -212,7 +212,7 @@ BakeSummary Baker::bakeAdaptive(const std::string& path, BakeObserver* observer)
         for (std::uint32_t e = 0; e < 3; ++e)
           if (!sample[m[e]] && error[m[e]] < 0.0) {
             error[m[e]] = 0.0;  // listed once
-            candidates.push_back({m[e], v[e], v[(e + 1) % 3], f.level + 1});
+            candidates.push_back({m[e], v[e], v[(e + 1) % 3]});
           }
       }
 
@@ -240,7 +240,10 @@ BakeSummary Baker::bakeAdaptive(const std::string& path, BakeObserver* observer)
             error[c.m] = probeError(*scratch, traced, blend, Lm, O, r_b);
           });
         });
-        for (const Candidate& c : candidates) ++st.tested[c.level], level_errors[c.level].push_back(error[c.m]);
+        for (const Candidate& c : candidates) {
+          const std::uint32_t level = format::geodesicLevelOf(c.m);
+          ++st.tested[level], level_errors[level].push_back(error[c.m]);
+        }
       }
 
       // 5. The leaves whose worst midpoint is off by more than the tolerance: of the coarsest level
@@ -300,11 +303,7 @@ BakeSummary Baker::bakeAdaptive(const std::string& path, BakeObserver* observer)
 
     // 7. The asset: the samples kept (any that balance added last are traced now).
     const std::vector<std::uint32_t> vertices = sampleVertices({});
-    for (std::uint32_t v : vertices) {
-      std::uint32_t level = 0;
-      while (v >= format::geodesicVertexCount(level)) ++level;
-      ++st.samples[level];
-    }
+    for (std::uint32_t v : vertices) ++st.samples[format::geodesicLevelOf(v)];
     summary.bytes = writeAsset(vertices, path);
     summary.samples = std::uint32_t(vertices.size());
   } catch (...) {

@@ -142,6 +142,13 @@ static_assert(sizeof(Cell) == 16, "Cell must be 16 bytes");
 [[nodiscard]] constexpr std::uint64_t geodesicVertexCount(std::uint32_t level) noexcept {
   return 10ull * (1ull << (2 * level)) + 2ull;
 }
+// The level at which geodesic vertex `index` first appears (its vertices are the first
+// geodesicVertexCount(level) of every finer level).
+[[nodiscard]] constexpr std::uint32_t geodesicLevelOf(std::uint64_t index) noexcept {
+  std::uint32_t level = 0;
+  while (index >= geodesicVertexCount(level)) ++level;
+  return level;
+}
 
 enum class ErrorCode : int {
   Ok = 0,
