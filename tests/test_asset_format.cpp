@@ -432,13 +432,30 @@ TEST(WavefrontPayload, ReaderRefusesEachBrokenField) {
   refused("root link", [&](auto& b) { put32(b, nodes + 40, 7); });
   refused("root fan-out", [&](auto& b) { b[nodes + 45] = std::uint8_t(kMaxWaveChildren + 1); });
   refused("a node's radius", [&](auto& b) { putF(b, nodes + 12, std::nanf("")); });
-  refused("node kind", [&](auto& b) { b[nodes + 48 * path_leaf + 44] = 2; });
+  refused("node kind", [&](auto& b) { b[nodes + 48 * path_leaf + 44] = 4; });
   refused("a leaf's path", [&](auto& b) {
     const std::uint16_t v = std::uint16_t(w.sheet[0].signature_count + 1);
     std::memcpy(&b[nodes + 48 * path_leaf + 46], &v, 2);
   });
   refused("a path on an internal node", [&](auto& b) { b[nodes + 46] = 1; });
   refused("a leaf outside the grid", [&](auto& b) { put32(b, nodes + 48 * path_leaf + 40, 64 * 64); });
+  // Frustum nodes (format v4): none in a version-3 file, their reserved u16 zero, their f16
+  // axis, slopes and offsets finite, the axis not zero.
+  std::uint32_t frustum = w.sheet[0].node_count;
+  for (std::uint32_t k = 0; k < w.sheet[0].node_count && frustum == w.sheet[0].node_count; ++k)
+    if (w.node(0, k).frustum) frustum = k;
+  ASSERT_LT(frustum, w.sheet[0].node_count) << "no frustum node";
+  const std::uint64_t fn = nodes + 48 * std::uint64_t(frustum);
+  {
+    WavefrontPayload out;
+    EXPECT_FALSE(parseWavefrontPayload(good.data(), good.size(), h, out, 3).ok()) << "a frustum node in a version-3 file";
+  }
+  auto put16 = [](std::vector<std::uint8_t>& b, std::uint64_t at, std::uint16_t v) { std::memcpy(&b[at], &v, 2); };
+  refused("a frustum's reserved u16", [&](auto& b) { put16(b, fn + 18, 1); });
+  refused("a frustum's zero axis", [&](auto& b) { put16(b, fn + 12, 0), put16(b, fn + 14, 0), put16(b, fn + 16, 0); });
+  refused("a frustum's infinite axis", [&](auto& b) { put16(b, fn + 14, 0x7C00); });
+  refused("a frustum's NaN slope", [&](auto& b) { put16(b, fn + 22, 0x7E00); });
+  refused("a frustum's infinite offset", [&](auto& b) { put16(b, fn + 30, 0xFC00); });
   for (std::size_t cut = 0; cut < good.size(); cut += 1 + cut / 8) {
     WavefrontPayload out;
     EXPECT_FALSE(parseWavefrontPayload(good.data(), cut, h, out).ok()) << "cut at " << cut;

@@ -12,6 +12,7 @@
 #include "caustica/baker/error.h"
 #include "caustica/baker/exit_rays.h"
 #include "caustica/baker/light_plane.h"
+#include "caustica/format/cell_encoding.h"
 #include "caustica/format/wavefront_layout.h"
 #include "caustica/rotation.h"
 #include "caustica/wavefront_lookup.h"
@@ -29,25 +30,18 @@ struct DecodedRay {
   float dx = 0.0f, dw = 0.0f;  // |Dx|_F, |Dw|_F
 };
 
-// The bound of a set of decoded rays (format/wavefront_layout.h "Tree"): every line x + t w,
+// The cone bound of a set of decoded rays (format/wavefront_layout.h "Tree"): every line x + t w,
 // t >= 0, within `radius` of the cone. Axis: the mean direction; half-angle: the widest ray from
 // it; apex: the exit points' centroid, or moved back along the axis until every exit point is
 // ahead of it, whichever leaves the narrower bound at the exit points' depth.
-format::WaveNode boundOf(const std::vector<std::uint32_t>& rays, const std::vector<DecodedRay>& dec, float r_b) {
+format::WaveNode coneOf(const std::vector<std::uint32_t>& rays, const std::vector<DecodedRay>& dec, float r_b,
+                        const glm::vec3& axis, bool has_axis, const glm::vec3& centroid) {
   format::WaveNode node;
-  if (rays.empty()) return node;  // radius -1: empty
-  glm::vec3 sum_w(0.0f), centroid(0.0f);
-  for (std::uint32_t k : rays) sum_w += dec[k].w, centroid += dec[k].x;
-  centroid /= float(rays.size());
-  const float lw = glm::length(sum_w);
-  const glm::vec3 axis = lw > 1e-3f * float(rays.size()) ? sum_w / lw : glm::vec3(0, 0, 1);
-  float cos_theta = lw > 1e-3f * float(rays.size()) ? 1.0f : -1.0f;
+  float cos_theta = has_axis ? 1.0f : -1.0f;
   float h_back = 0.0f;
   for (std::uint32_t k : rays) {
     cos_theta = std::min(cos_theta, glm::dot(dec[k].w, axis) / glm::length(dec[k].w));
     h_back = std::max(h_back, glm::dot(centroid - dec[k].x, axis));
-    node.dx_max = std::max(node.dx_max, dec[k].dx);
-    node.dw_max = std::max(node.dw_max, dec[k].dw);
   }
   // A margin for the rounding of the lookup's float arithmetic: 1e-4 rad, 1e-4 r_b.
   const float theta = std::min(3.14159265f, std::acos(std::clamp(cos_theta, -1.0f, 1.0f)) + 1e-4f);
@@ -65,6 +59,61 @@ format::WaveNode boundOf(const std::vector<std::uint32_t>& rays, const std::vect
   node.radius = best + 1e-4f * r_b;
   node.cos_theta = c;
   node.sin_theta = s;
+  return node;
+}
+
+// The frustum bound (format/wavefront_layout.h "WaveNode"), computed in the frame the reader will
+// rebuild from the stored f16 axis, with the slopes it will read; false where a ray leaves at more
+// than ~78 degrees from the axis (slopes past 5) or a bound leaves the f16 range: a cone then.
+bool frustumOf(const std::vector<std::uint32_t>& rays, const std::vector<DecodedRay>& dec, float r_b, float position_scale,
+               const glm::vec3& axis, const glm::vec3& centroid, format::WaveNode& node) {
+  // 1. The frame of the axis as stored.
+  node.frustum = true;
+  node.radius = 0.0f;
+  for (int k = 0; k < 3; ++k) node.axis[k] = format::halfToFloat(format::floatToHalf(axis[k]));
+  if (!format::waveFrustumFrame(node.axis, node.frame)) return false;
+  const glm::vec3 a(node.frame[0][0], node.frame[0][1], node.frame[0][2]);
+  const glm::vec3 e1(node.frame[1][0], node.frame[1][1], node.frame[1][2]), e2(node.frame[2][0], node.frame[2][1], node.frame[2][2]);
+  const glm::vec3 d[4] = {e1, -e1, e2, -e2};
+  // 2. The origin on the axis behind every exit point (z >= 0 for all).
+  float z_min = 0.0f;
+  for (std::uint32_t k : rays) {
+    if (glm::dot(dec[k].w, a) < 0.2f * glm::length(dec[k].w)) return false;
+    z_min = std::min(z_min, glm::dot(dec[k].x - centroid, a));
+  }
+  const glm::vec3 o = centroid + z_min * a;
+  for (int k = 0; k < 3; ++k) node.centre[k] = o[k];
+  // 3. Per direction: the largest slope (as the reader will read it), then the offset that puts
+  //    every exit point under the plane. Margins for the lookup's rounding: 1e-4, 1e-4 r_b.
+  for (int j = 0; j < 4; ++j) {
+    float slope = -1e30f;
+    for (std::uint32_t k : rays) slope = std::max(slope, glm::dot(dec[k].w, d[j]) / glm::dot(dec[k].w, a));
+    const std::uint16_t q = format::halfAtLeast(slope + 1e-4f);
+    node.slope[j] = format::halfToFloat(q);
+    float offset = -1e30f;
+    for (std::uint32_t k : rays) {
+      const glm::vec3 v = dec[k].x - o;
+      offset = std::max(offset, glm::dot(v, d[j]) - node.slope[j] * std::max(0.0f, glm::dot(v, a)));
+    }
+    node.offset[j] = offset + 1e-4f * r_b;
+    if (!(std::fabs(node.slope[j]) < 1000.0f) || !(std::fabs(node.offset[j]) < 60000.0f * position_scale)) return false;
+  }
+  return true;
+}
+
+// The bound of a set of decoded rays: a frustum where the rays allow one, else a cone; with the
+// largest derivatives of its rays.
+format::WaveNode boundOf(const std::vector<std::uint32_t>& rays, const std::vector<DecodedRay>& dec, float r_b, float position_scale) {
+  if (rays.empty()) return format::WaveNode{};  // radius -1: empty
+  glm::vec3 sum_w(0.0f), centroid(0.0f);
+  for (std::uint32_t k : rays) sum_w += dec[k].w, centroid += dec[k].x;
+  centroid /= float(rays.size());
+  const float lw = glm::length(sum_w);
+  const bool has_axis = lw > 1e-3f * float(rays.size());
+  const glm::vec3 axis = has_axis ? sum_w / lw : glm::vec3(0, 0, 1);
+  format::WaveNode node;
+  if (!has_axis || !frustumOf(rays, dec, r_b, position_scale, axis, centroid, node)) node = coneOf(rays, dec, r_b, axis, has_axis, centroid);
+  for (std::uint32_t k : rays) node.dx_max = std::max(node.dx_max, dec[k].dx), node.dw_max = std::max(node.dw_max, dec[k].dw);
   return node;
 }
 
@@ -352,7 +401,7 @@ format::WaveSheetBytes encodeSheet(const RayGrid& g, const std::vector<WaveRayDe
     return all;
   };
   std::vector<Pending> order{{levels, 0, 0}};
-  out.nodes.push_back(boundOf(raysUnder(order[0]), dec, r_b));
+  out.nodes.push_back(boundOf(raysUnder(order[0]), dec, r_b, position_scale));
   if (out.nodes[0].radius < 0.0f) return out;  // no beam: an empty root
   for (std::size_t k = 0; k < order.size(); ++k) {
     const Pending p = order[k];
@@ -376,7 +425,7 @@ format::WaveSheetBytes encodeSheet(const RayGrid& g, const std::vector<WaveRayDe
       }
     }
     out.nodes[k].children = children;
-    for (std::size_t c = out.nodes.size(); c < order.size(); ++c) out.nodes.push_back(boundOf(raysUnder(order[c]), dec, r_b));
+    for (std::size_t c = out.nodes.size(); c < order.size(); ++c) out.nodes.push_back(boundOf(raysUnder(order[c]), dec, r_b, position_scale));
   }
   return out;
 }

@@ -261,7 +261,7 @@ Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out, Pa
     if (h.volume_type == VolumeType::Wavefront) {
       WavefrontPayload& w = out.waves_[e.index];
       if (e.offset % 16 != 0) return fail(ErrorCode::Corrupted, "corrupted: wavefront payload alignment");
-      if (Status s = parseWavefrontPayload(data + e.offset, e.size, h, w); !s.ok()) return s;
+      if (Status s = parseWavefrontPayload(data + e.offset, e.size, h, w, version); !s.ok()) return s;
       if (w.rays != h.grid_resolution || w.sheets != h.shell_count)
         return fail(ErrorCode::Corrupted, "corrupted: wavefront payload " + std::to_string(e.index) + " disagrees with the header");
       out.payloads_[e.index] = data + e.offset;

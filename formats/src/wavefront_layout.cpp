@@ -1,6 +1,7 @@
 // The wavefront payload: validation, node and record access, serialisation (wavefront_layout.h).
 #include "caustica/format/wavefront_layout.h"
 
+#include <algorithm>
 #include <bitset>
 #include <cmath>
 #include <cstring>
@@ -26,76 +27,89 @@ bool finite(const float* v, int n) {
 
 }  // namespace
 
-std::uint32_t waveRecordSignature(Encoding e, const std::uint8_t* record) noexcept {
-  return loadU16(record + (e == Encoding::Float32RgbOct16 ? 30 : 14));
+
+bool waveFrustumFrame(const float axis[3], float frame[3][3]) noexcept {
+  const float l = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+  if (!(l > 0.0f) || !std::isfinite(l)) return false;
+  float* a = frame[0];
+  float* e1 = frame[1];
+  float* e2 = frame[2];
+  for (int k = 0; k < 3; ++k) a[k] = axis[k] / l;
+  const float ref[3] = {std::fabs(a[0]) < 0.9f ? 1.0f : 0.0f, std::fabs(a[0]) < 0.9f ? 0.0f : 1.0f, 0.0f};
+  e1[0] = a[1] * ref[2] - a[2] * ref[1];
+  e1[1] = a[2] * ref[0] - a[0] * ref[2];
+  e1[2] = a[0] * ref[1] - a[1] * ref[0];
+  const float l1 = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+  for (int k = 0; k < 3; ++k) e1[k] /= l1;
+  e2[0] = a[1] * e1[2] - a[2] * e1[1];
+  e2[1] = a[2] * e1[0] - a[0] * e1[2];
+  e2[2] = a[0] * e1[1] - a[1] * e1[0];
+  return true;
 }
 
-const std::uint8_t* WavefrontPayload::record(std::uint32_t s, std::uint32_t i, std::uint32_t j) const noexcept {
-  const std::uint32_t B = waveBlocksPerSide(rays);
-  const std::uint8_t* entry = sheet[s].blocks + kBlockEntryBytes * (std::size_t(j / kWavefrontBlockEdge) * B + i / kWavefrontBlockEdge);
-  const std::uint32_t first = loadU32(entry);
-  const std::uint32_t mask = loadU16(entry + 4);
-  const std::uint32_t bit = (j % kWavefrontBlockEdge) * kWavefrontBlockEdge + (i % kWavefrontBlockEdge);
-  if (first == kNoRays || !((mask >> bit) & 1u)) return nullptr;
-  const std::uint32_t before = std::uint32_t(std::bitset<16>(mask & ((1u << bit) - 1u)).count());
-  return sheet[s].rays + ray_bytes * (std::size_t(first) + before);
-}
-
-const std::uint8_t* WavefrontPayload::ghost(std::uint32_t s, std::uint32_t i, std::uint32_t j, std::uint32_t signature) const noexcept {
-  const std::uint32_t B = waveBlocksPerSide(rays);
-  const std::uint8_t* entry = sheet[s].ghost_blocks + kBlockEntryBytes * (std::size_t(j / kWavefrontBlockEdge) * B + i / kWavefrontBlockEdge);
-  const std::uint32_t first = loadU32(entry);
-  if (first == kNoRays) return nullptr;
-  const std::uint32_t count = loadU16(entry + 4);
-  const std::uint32_t bit = (j % kWavefrontBlockEdge) * kWavefrontBlockEdge + (i % kWavefrontBlockEdge);
-  const std::size_t suffix = ghost_bytes - kGhostSuffixBytes;
-  for (std::uint32_t k = 0; k < count; ++k) {
-    const std::uint8_t* g = sheet[s].ghosts + ghost_bytes * (std::size_t(first) + k);
-    if (g[suffix] == bit && waveRecordSignature(encoding, g) == signature) return g;
-  }
-  return nullptr;
+std::uint16_t halfAtLeast(float v) noexcept {
+  if (v > 65504.0f) return 0x7C00u;  // +inf
+  std::uint16_t q = floatToHalf(v);
+  if (halfToFloat(q) < v) q = (q & 0x8000u) != 0 ? (q == 0x8000u ? std::uint16_t(1) : std::uint16_t(q - 1)) : std::uint16_t(q + 1);
+  return q;
 }
 
 WaveNode WavefrontPayload::node(std::uint32_t s, std::uint32_t index) const noexcept {
   const std::uint8_t* p = sheet[s].nodes + kWaveNodeBytes * std::size_t(index);
   WaveNode n;
-  for (int k = 0; k < 3; ++k) n.centre[k] = loadF32(p + 4 * k), n.axis[k] = loadF32(p + 16 + 4 * k);
-  n.radius = loadF32(p + 12);
-  n.cos_theta = loadF32(p + 28);
-  n.sin_theta = loadF32(p + 32);
+  for (int k = 0; k < 3; ++k) n.centre[k] = loadF32(p + 4 * k);
+  n.frustum = (p[44] & kWaveNodeFrustum) != 0;
+  if (n.frustum) {
+    n.radius = 0.0f;
+    for (int k = 0; k < 3; ++k) n.axis[k] = halfToFloat(loadU16(p + 12 + 2 * k));
+    if (!waveFrustumFrame(n.axis, n.frame)) n.radius = -1.0f;  // the reader refuses it
+    for (int k = 0; k < 4; ++k) {
+      n.slope[k] = halfToFloat(loadU16(p + 20 + 2 * k));
+      n.offset[k] = halfToFloat(loadU16(p + 28 + 2 * k)) * position_scale;
+    }
+  } else {
+    n.radius = loadF32(p + 12);
+    for (int k = 0; k < 3; ++k) n.axis[k] = loadF32(p + 16 + 4 * k);
+    n.cos_theta = loadF32(p + 28);
+    n.sin_theta = loadF32(p + 32);
+  }
   n.dx_max = halfToFloat(loadU16(p + 36));
   n.dw_max = halfToFloat(loadU16(p + 38));
   n.link = loadU32(p + 40);
-  n.leaf = p[44];
+  n.leaf = p[44] & std::uint8_t(~kWaveNodeFrustum);
   n.children = p[45];
   n.path = loadU16(p + 46);
   return n;
 }
 
-void encodeWaveNode(const WaveNode& n, std::uint8_t* p) noexcept {
+void encodeWaveNode(const WaveNode& n, float position_scale, std::uint8_t* p) noexcept {
   std::vector<std::uint8_t> b;
+  auto put16 = [&](std::uint16_t v) { b.push_back(std::uint8_t(v & 0xFFu)), b.push_back(std::uint8_t(v >> 8)); };
   for (int k = 0; k < 3; ++k) putF32(b, n.centre[k]);
-  putF32(b, n.radius);
-  for (int k = 0; k < 3; ++k) putF32(b, n.axis[k]);
-  putF32(b, n.cos_theta);
-  putF32(b, n.sin_theta);
-  // Bounds round up: a half below the true maximum would let the tree cull a beam.
-  auto up = [](float v) {
-    std::uint16_t q = floatToHalf(v);
-    if (halfToFloat(q) < v && q < 0x7BFFu) ++q;
-    return q;
-  };
-  const std::uint16_t h[2] = {up(n.dx_max), up(n.dw_max)};
-  for (std::uint16_t v : h) b.push_back(std::uint8_t(v & 0xFFu)), b.push_back(std::uint8_t(v >> 8));
+  if (n.frustum) {
+    for (int k = 0; k < 3; ++k) put16(floatToHalf(n.axis[k]));  // the baker stores an axis halves hold exactly
+    put16(0);
+    // Bounds round up: a half below the true one would let the tree cull a beam.
+    for (int k = 0; k < 4; ++k) put16(halfAtLeast(n.slope[k]));
+    for (int k = 0; k < 4; ++k) put16(halfAtLeast(n.offset[k] / position_scale));
+  } else {
+    putF32(b, n.radius);
+    for (int k = 0; k < 3; ++k) putF32(b, n.axis[k]);
+    putF32(b, n.cos_theta);
+    putF32(b, n.sin_theta);
+  }
+  // The lookup clamps every move to 1.5 times the rigid rotation's, so a cap at the largest half loses nothing.
+  put16(halfAtLeast(std::min(n.dx_max, 65504.0f)));
+  put16(halfAtLeast(std::min(n.dw_max, 65504.0f)));
   putU32(b, n.link);
-  b.push_back(n.leaf);
+  b.push_back(std::uint8_t(n.leaf | (n.frustum ? kWaveNodeFrustum : 0u)));
   b.push_back(n.children);
-  b.push_back(std::uint8_t(n.path & 0xFFu));
-  b.push_back(std::uint8_t(n.path >> 8));
+  put16(n.path);
   std::memcpy(p, b.data(), kWaveNodeBytes);
 }
 
-Status parseWavefrontPayload(const std::uint8_t* data, std::uint64_t size, const AssetHeader& h, WavefrontPayload& out) {
+Status parseWavefrontPayload(const std::uint8_t* data, std::uint64_t size, const AssetHeader& h, WavefrontPayload& out,
+                             std::uint32_t version) {
   out = WavefrontPayload{};
   if (size < kWavefrontHeaderBytes) return corrupted("shorter than its header");
   out.rays = loadU32(data);
@@ -187,9 +201,13 @@ Status parseWavefrontPayload(const std::uint8_t* data, std::uint64_t size, const
       }
       if (count == 0 || first != next_ghost || std::uint64_t(first) + count > sh.ghost_count) return corrupted("ghost block entry");
       const std::uint32_t bx = std::uint32_t(b % B), by = std::uint32_t(b / B);
+      std::uint32_t previous = 0;  // (bit, signature index) strictly increasing: ghost() searches them
       for (std::uint32_t k = 0; k < count; ++k) {
         const std::uint8_t* g = sh.ghosts + ghost_bytes * (std::uint64_t(first) + k);
         const std::uint32_t bit = g[suffix];
+        const std::uint32_t key = (bit << 16) | waveRecordSignature(h.encoding, g);
+        if (k > 0 && key <= previous) return corrupted("ghost order");
+        previous = key;
         if (bit >= 16 || g[suffix + 1] != 0 || g[suffix + 2] != 0 || g[suffix + 3] != 0 ||
             bx * kWavefrontBlockEdge + bit % 4 >= out.rays || by * kWavefrontBlockEdge + bit / 4 >= out.rays || !goodRecord(g))
           return corrupted("ghost record");
@@ -204,10 +222,15 @@ Status parseWavefrontPayload(const std::uint8_t* data, std::uint64_t size, const
     std::uint64_t next_child = 1;
     for (std::uint32_t k = 0; k < sh.node_count; ++k) {
       const WaveNode n = out.node(s, k);
-      const float f[9] = {n.centre[0], n.centre[1], n.centre[2], n.radius, n.axis[0], n.axis[1], n.axis[2], n.cos_theta, n.sin_theta};
-      if (!finite(f, 9) || !std::isfinite(n.dx_max) || !std::isfinite(n.dw_max) || n.dx_max < 0.0f || n.dw_max < 0.0f)
+      const float f[17] = {n.centre[0], n.centre[1], n.centre[2], n.radius, n.axis[0], n.axis[1], n.axis[2], n.cos_theta, n.sin_theta,
+                           n.slope[0], n.slope[1], n.slope[2], n.slope[3], n.offset[0], n.offset[1], n.offset[2], n.offset[3]};
+      if (!finite(f, 17) || !std::isfinite(n.dx_max) || !std::isfinite(n.dw_max) || n.dx_max < 0.0f || n.dw_max < 0.0f)
         return corrupted("node is not finite");
       if (n.leaf > 1) return corrupted("node kind");
+      if (n.frustum) {
+        const std::uint8_t* raw = sh.nodes + kWaveNodeBytes * std::size_t(k);
+        if (version < 4 || n.radius < 0.0f || loadU16(raw + 18) != 0) return corrupted("frustum node");
+      }
       if (n.leaf == 1) {
         if (n.link >= std::uint64_t(B) * B || n.children != 0 || n.path > sh.signature_count) return corrupted("leaf link");
       } else if (n.radius < 0.0f || n.children == 0) {
@@ -250,7 +273,7 @@ void encodeWavefrontPayload(std::uint32_t rays, bool derivatives, float position
     off[3] = out.size();
     const std::size_t at = out.size();
     out.resize(at + kWaveNodeBytes * sh.nodes.size(), 0);
-    for (std::size_t k = 0; k < sh.nodes.size(); ++k) encodeWaveNode(sh.nodes[k], &out[at + kWaveNodeBytes * k]);
+    for (std::size_t k = 0; k < sh.nodes.size(); ++k) encodeWaveNode(sh.nodes[k], position_scale, &out[at + kWaveNodeBytes * k]);
     align();
     off[4] = out.size();
     if (sh.ghost_blocks.empty()) {  // no ghosts: every entry "none"

@@ -117,11 +117,51 @@ struct Crossing {
   glm::vec2 q{0.0f};
 };
 
+// A frustum node's bound (format/wavefront_layout.h "WaveNode"), grown for predicted rays: each
+// moved exit point is within D = |a| min(dx_max, 1.5 s) of its ray's, each moved direction within
+// the angle phi = pi/2 |a| min(dw_max, 1.5) (asin(x) <= pi/2 x). A direction w with w . a = c
+// and slope s_d = (w . d) / c turned by at most phi has a slope within phi (1 + |s_d|) / (c - phi)
+// of s_d, and c >= c_min = 1 / sqrt(1 + A_1^2 + A_2^2), A_k the largest |slope| on lateral axis k.
+// A moved exit point (z0 >= 0 before the move) then stays under the plane raised by
+// D (1 + |slope'|), and no moved point lies deeper behind the origin than D.
+bool frustumMayHold(const format::WaveNode& node, const WavefrontQuery& q, float a_len, float position_scale) {
+  const glm::vec3 v = q.p - glm::vec3(node.centre[0], node.centre[1], node.centre[2]);
+  const glm::vec3 a(node.frame[0][0], node.frame[0][1], node.frame[0][2]);
+  const glm::vec3 e1(node.frame[1][0], node.frame[1][1], node.frame[1][2]), e2(node.frame[2][0], node.frame[2][1], node.frame[2][2]);
+  const float eps = 1e-4f * position_scale;
+  const float z = glm::dot(v, a), y1 = glm::dot(v, e1), y2 = glm::dot(v, e2);
+  const float y[4] = {y1, -y1, y2, -y2};
+  float slope[4], offset[4];
+  float D = 0.0f;
+  for (int k = 0; k < 4; ++k) slope[k] = node.slope[k], offset[k] = node.offset[k];
+  if (a_len > 0.0f) {
+    D = a_len * std::min(node.dx_max, kMaxResidual * position_scale);
+    const float phi = 1.5707963f * a_len * std::min(node.dw_max, kMaxResidual);
+    const float A1 = std::max(std::fabs(slope[0]), std::fabs(slope[1])), A2 = std::max(std::fabs(slope[2]), std::fabs(slope[3]));
+    const float c_min = 1.0f / std::sqrt(1.0f + A1 * A1 + A2 * A2);
+    if (phi >= 0.9f * c_min) return true;  // the moved rays may leave the frustum's half-space
+    for (int k = 0; k < 4; ++k) {
+      slope[k] += phi * (1.0f + (k < 2 ? A1 : A2)) / (c_min - phi);
+      offset[k] += D * (1.0f + std::fabs(slope[k]));
+    }
+  }
+  if (z < -D - eps) return false;
+  for (int k = 0; k < 4; ++k)
+    if (y[k] > offset[k] + slope[k] * z + eps) return false;
+  // A receiver lit from its front only (PointReceiver::crossing: w . n < 0): every direction
+  // w ~ a + s_1 e1 + s_2 e2 with slopes inside the box has w . n >= 0 when the box's least
+  // a . n + s_1 e1 . n + s_2 e2 . n is.
+  const float m1 = glm::dot(e1, q.n), m2 = glm::dot(e2, q.n);
+  const float least = glm::dot(a, q.n) + (m1 >= 0.0f ? -slope[1] * m1 : slope[0] * m1) + (m2 >= 0.0f ? -slope[3] * m2 : slope[2] * m2);
+  return least < 1e-5f;
+}
+
 // The node's bound, grown for predicted rays: true when p may lie in one of its beams.
 // movedRay() limits the moves, so the growth is at most kMaxResidual |a| (s, 1) however large the
 // node's derivatives.
 bool nodeMayHold(const format::WaveNode& node, const WavefrontQuery& q, float a_len, float position_scale) {
   if (node.radius < 0.0f) return false;  // empty
+  if (node.frustum) return frustumMayHold(node, q, a_len, position_scale);
   const glm::vec3 apex(node.centre[0], node.centre[1], node.centre[2]);
   const glm::vec3 axis(node.axis[0], node.axis[1], node.axis[2]);
   float c = node.cos_theta, s = node.sin_theta, radius = node.radius;
@@ -133,13 +173,18 @@ bool nodeMayHold(const format::WaveNode& node, const WavefrontQuery& q, float a_
     if (t >= 1.2f) return true;
     const float ct = 1.0f - 0.5f * t * t;
     const float c2 = c * ct - s * t, s2 = s * ct + c * t;
-    if (s2 < 0.0f) return true;  // widened past pi: every direction
     const float l = std::sqrt(c2 * c2 + s2 * s2);
     c = c2 / l, s = s2 / l;
   }
+  // A cone of half-angle theta >= pi/2 bounds nothing: its complement (the back cone) is not
+  // convex, and a line from a point near the cone along a direction inside it can cross the back
+  // cone (the bunny's leaves spread that wide at its folds: tests/test_wavefront_tree.cpp).
+  if (!(c > 0.0f)) return true;
   // A receiver lit from its front only (PointReceiver::crossing: w . n < 0): a cone narrower than
   // pi/2 whose every direction has w . n >= 0, i.e. axis . n >= sin(theta), lights nothing.
-  if (c > 0.0f && glm::dot(axis, q.n) >= s + 1e-5f) return false;
+  if (glm::dot(axis, q.n) >= s + 1e-5f) return false;
+  // Every line from a point within `radius` of the (convex) cone along one of its directions
+  // stays within `radius` of it: the cone holds its own recession directions.
   return distanceToCone(q.p, apex, axis, c, s) <= radius;
 }
 

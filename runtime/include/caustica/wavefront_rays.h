@@ -11,6 +11,7 @@
 //     d/da_k after the rigid rotation (docs/DESIGN.md "Wavefront samples"), k = the disk frame's
 //     axes u, v; 0.4 % of each ray's largest component.
 #include <cmath>
+#include <cstring>
 #include <cstdint>
 
 #include <glm/geometric.hpp>
@@ -78,7 +79,15 @@ inline void store16(std::uint8_t* p, std::uint16_t v) noexcept {
 [[nodiscard]] inline WaveRayDerivatives decodeWaveDerivatives(const format::WavefrontPayload& p,
                                                               const std::uint8_t* rec) noexcept {
   const std::uint8_t* d = rec + format::waveRayBytes(p.encoding, false);
-  const float sx = std::ldexp(p.position_scale / 127.0f, int(d[0]) - 128), sw = std::ldexp(1.0f / 127.0f, int(d[1]) - 128);
+  // 2^e built from its bits where it is a normal float (ldexp's library call costs more than the rest).
+  auto pow2 = [](int e) {
+    if (e < -126 || e > 127) return std::ldexp(1.0f, e);
+    const std::uint32_t bits = std::uint32_t(e + 127) << 23;
+    float f;
+    std::memcpy(&f, &bits, 4);
+    return f;
+  };
+  const float sx = (p.position_scale / 127.0f) * pow2(int(d[0]) - 128), sw = (1.0f / 127.0f) * pow2(int(d[1]) - 128);
   auto m = [d](int k) { return float(std::int8_t(d[2 + k])); };
   WaveRayDerivatives out;
   for (int k = 0; k < 2; ++k) {

@@ -1,5 +1,5 @@
 #pragma once
-// Caustica asset format v3 (v1 and v2 still read): the in-memory model of a baked caustic asset.
+// Caustica asset format v4 (v1 to v3 still read): the in-memory model of a baked caustic asset.
 // The byte layout is specified in formats/SPEC.md; asset_reader.h and asset_writer.h move it
 // between bytes and this model. Standard library only: a game engine links this.
 #include <array>
@@ -11,7 +11,7 @@
 namespace caustica::format {
 
 inline constexpr char kMagic[8] = {'C', 'A', 'U', 'S', 'T', 'I', 'C', 'A'};
-inline constexpr std::uint32_t kFormatVersion = 3;        // what the writer writes (v3: wavefront samples)
+inline constexpr std::uint32_t kFormatVersion = 4;        // what the writer writes (v3: wavefront samples; v4: frustum nodes)
 inline constexpr std::uint32_t kOldestReadableVersion = 1;  // v1: no MESH section
 
 // Limits shared by the scene parser, the baker and the reader (one constant each).

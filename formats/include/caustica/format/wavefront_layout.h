@@ -74,19 +74,47 @@ struct WaveSheet {
   const std::uint8_t* ghosts = nullptr;        // ghost_count records (ray record + suffix)
 };
 
-// A node of the tree, decoded (kWaveNodeBytes: f32 centre[3], radius, axis[3], cos, sin, f16
-// dx_max, dw_max, u32 link, u8 leaf, u8 children, u16 path).
+// A node of the tree, decoded. Two kinds bound the lines x + t w (t >= 0) of every ray and ghost
+// of its beams (SPEC.md "Node"):
+//  - cone (v3, and v4 nodes whose rays spread too wide for a frustum): each line lies within
+//    `radius` of the cone (apex `centre`, unit `axis`, half-angle theta);
+//  - frustum (v4): in the frame (a, e1, e2) at origin `centre`, a point at depth z = (p - o) . a
+//    and lateral offset y_d = (p - o) . d lies on such a line only if z >= 0 and, for each of the
+//    four lateral directions d = +e1, -e1, +e2, -e2, y_d <= offset[d] + slope[d] z. Each bound is
+//    a half-space containing every half-line (slope[d] >= the lines' (w . d) / (w . a), offset >=
+//    y_d - slope z at each exit point, all exit points at z >= 0), so their intersection is convex
+//    and holds every point of a beam's footprint, whose corners lie on the lines: an anisotropic
+//    bound that follows a block's sheared, focusing footprint where a cone must take its widest
+//    spread in every direction (the bunny's leaves: 8 times fewer pass a random point).
+// kWaveNodeBytes: f32 centre[3], then
+//   cone:    f32 radius, f32 axis[3], f32 cos, f32 sin,
+//   frustum: f16 axis[3] (not unit: waveFrustumFrame() makes the frame), u16 0, f16 slope[4],
+//            f16 offset[4] (units of position_scale),
+// then f16 dx_max, dw_max, u32 link, u8 kind (bit 0 leaf, bit 1 frustum), u8 children, u16 path.
+inline constexpr std::uint8_t kWaveNodeLeaf = 1u, kWaveNodeFrustum = 2u;
 struct WaveNode {
-  float centre[3] = {0, 0, 0};
-  float radius = -1.0f;  // < 0: an empty node (no ray)
-  float axis[3] = {0, 0, 1};
+  float centre[3] = {0, 0, 0};  // cone: apex; frustum: origin o
+  float radius = -1.0f;         // cone: < 0 an empty node (no ray); frustum: 0
+  float axis[3] = {0, 0, 1};    // cone: unit axis; frustum: the stored f16 axis, not unit
   float cos_theta = 1.0f, sin_theta = 0.0f;
+  bool frustum = false;
+  float frame[3][3] = {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}};  // frustum: a, e1, e2 (waveFrustumFrame)
+  float slope[4] = {0, 0, 0, 0}, offset[4] = {0, 0, 0, 0};  // frustum: d = +e1, -e1, +e2, -e2; offsets in object units
   float dx_max = 0.0f, dw_max = 0.0f;
   std::uint32_t link = 0;       // internal: first child's index; leaf: by * B + bx
   std::uint8_t leaf = 0;        // 1: a leaf
   std::uint8_t children = 0;    // internal: how many (consecutive from `link`), 1..kMaxWaveChildren
   std::uint16_t path = 0;       // leaf: the beams of signature index path - 1 only; 0: every path
 };
+
+// The frustum frame of a (non-zero, finite) stored axis: a = axis / |axis|, e1 = a x (x or y
+// axis, whichever is further from a) normalised, e2 = a x e1. The baker and the reader both call
+// this, so that a frustum is read in the frame it was computed in. False for a zero axis.
+[[nodiscard]] bool waveFrustumFrame(const float axis[3], float frame[3][3]) noexcept;
+
+// The least half-precision value >= v (finite v within the half range), for bounds that must not
+// shrink when stored: +inf past the largest half.
+[[nodiscard]] std::uint16_t halfAtLeast(float v) noexcept;
 
 // A validated view of one wavefront payload. Ray records are decoded by the runtime
 // (runtime/include/caustica/wavefront_rays.h), which owns the octahedral and half codecs.
@@ -102,7 +130,8 @@ struct WavefrontPayload {
 
   // The record of ray (i, j) of sheet s, or null where none is stored.
   [[nodiscard]] const std::uint8_t* record(std::uint32_t s, std::uint32_t i, std::uint32_t j) const noexcept;
-  // The ghost of signature index `signature` at ray (i, j) of sheet s, or null.
+  // The ghost of signature index `signature` at ray (i, j) of sheet s, or null: a binary search
+  // of its block's ghosts, which the reader checked are in increasing (vertex bit, signature).
   [[nodiscard]] const std::uint8_t* ghost(std::uint32_t s, std::uint32_t i, std::uint32_t j, std::uint32_t signature) const noexcept;
   [[nodiscard]] WaveNode node(std::uint32_t s, std::uint32_t index) const noexcept;
   // Path signature of 1-based index k (k = 0: no ray).
@@ -113,13 +142,55 @@ struct WavefrontPayload {
 
 // The 1-based signature index held by a ray record (both encodings keep it in its last u16 before
 // the derivatives: byte 30 for float records, 14 for half ones).
-[[nodiscard]] std::uint32_t waveRecordSignature(Encoding e, const std::uint8_t* record) noexcept;
+[[nodiscard]] inline std::uint32_t waveRecordSignature(Encoding e, const std::uint8_t* record) noexcept {
+  const std::uint8_t* p = record + (e == Encoding::Float32RgbOct16 ? 30 : 14);
+  return std::uint32_t(p[0] | (p[1] << 8));
+}
+
+// Inline: a lookup calls these for every ray of every leaf it opens.
+inline const std::uint8_t* WavefrontPayload::record(std::uint32_t s, std::uint32_t i, std::uint32_t j) const noexcept {
+  const std::uint32_t B = waveBlocksPerSide(rays);
+  const std::uint8_t* entry = sheet[s].blocks + kBlockEntryBytes * (std::size_t(j / kWavefrontBlockEdge) * B + i / kWavefrontBlockEdge);
+  const std::uint32_t first = loadU32(entry);
+  const std::uint32_t mask = std::uint32_t(entry[4] | (entry[5] << 8));
+  const std::uint32_t bit = (j % kWavefrontBlockEdge) * kWavefrontBlockEdge + (i % kWavefrontBlockEdge);
+  if (first == kNoRays || !((mask >> bit) & 1u)) return nullptr;
+  std::uint32_t before = mask & ((1u << bit) - 1u);  // the rays stored before it: a 16-bit popcount
+  before = before - ((before >> 1) & 0x5555u);
+  before = (before & 0x3333u) + ((before >> 2) & 0x3333u);
+  before = (before + (before >> 4)) & 0x0F0Fu;
+  before = (before + (before >> 8)) & 0x1Fu;
+  return sheet[s].rays + ray_bytes * (std::size_t(first) + before);
+}
+
+inline const std::uint8_t* WavefrontPayload::ghost(std::uint32_t s, std::uint32_t i, std::uint32_t j,
+                                                   std::uint32_t signature) const noexcept {
+  const std::uint32_t B = waveBlocksPerSide(rays);
+  const std::uint8_t* entry = sheet[s].ghost_blocks + kBlockEntryBytes * (std::size_t(j / kWavefrontBlockEdge) * B + i / kWavefrontBlockEdge);
+  const std::uint32_t first = loadU32(entry);
+  if (first == kNoRays) return nullptr;
+  const std::uint32_t count = std::uint32_t(entry[4] | (entry[5] << 8));
+  const std::uint32_t key = (((j % kWavefrontBlockEdge) * kWavefrontBlockEdge + (i % kWavefrontBlockEdge)) << 16) | signature;
+  const std::size_t suffix = ghost_bytes - kGhostSuffixBytes;
+  const std::uint8_t* base = sheet[s].ghosts + ghost_bytes * std::size_t(first);
+  std::uint32_t lo = 0, hi = count;  // the first ghost whose key is >= key
+  while (lo < hi) {
+    const std::uint32_t mid = (lo + hi) / 2;
+    const std::uint8_t* g = base + ghost_bytes * mid;
+    if (((std::uint32_t(g[suffix]) << 16) | waveRecordSignature(encoding, g)) < key) lo = mid + 1;
+    else hi = mid;
+  }
+  if (lo == count) return nullptr;
+  const std::uint8_t* g = base + ghost_bytes * lo;
+  return ((std::uint32_t(g[suffix]) << 16) | waveRecordSignature(encoding, g)) == key ? g : nullptr;
+}
 
 // Checks a payload of `size` bytes against the header (its encoding) and fills `out`; never reads
 // outside [data, data + size). Every block entry, ray signature index, float field and node link
 // is validated, so a reader can follow them without further checks.
+// `version`: the file's format version (frustum nodes from version 4 on).
 [[nodiscard]] Status parseWavefrontPayload(const std::uint8_t* data, std::uint64_t size, const AssetHeader& header,
-                                           WavefrontPayload& out);
+                                           WavefrontPayload& out, std::uint32_t version = kFormatVersion);
 
 // The encoder's input for one sheet: the signatures, block tables, ray and ghost records already packed
 // (runtime/wavefront_rays.h packs them), and the nodes.
@@ -131,7 +202,8 @@ struct WaveSheetBytes {
   std::vector<std::uint8_t> ghost_blocks;  // B^2 * kBlockEntryBytes
   std::vector<std::uint8_t> ghosts;        // ghost_count * (waveRayBytes(encoding, false) + kGhostSuffixBytes)
 };
-void encodeWaveNode(const WaveNode& n, std::uint8_t* out) noexcept;
+// `position_scale`: the unit of a frustum's stored offsets (WavefrontPayload::position_scale).
+void encodeWaveNode(const WaveNode& n, float position_scale, std::uint8_t* out) noexcept;
 void encodeWavefrontPayload(std::uint32_t rays, bool derivatives, float position_scale,
                             const std::vector<WaveSheetBytes>& sheets, std::size_t ray_bytes, std::vector<std::uint8_t>& out);
 

@@ -1,0 +1,128 @@
+// The beam tree of a wavefront light sample culls no beam (format/wavefront_layout.h "WaveNode"):
+// at random points and normals the tree's lookup (wavefrontValue) equals the sum over every beam
+// of the sample (wavefrontBeams, no tree at all), for cone and frustum nodes, at the sample's own
+// light and with the rays moved by derivative angles as large as a level-1 blend gives. A bound
+// that is too tight anywhere, or grown too little for the moves, drops a beam there, and the
+// tree's sum falls short of the brute force.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <ostream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "caustica/wavefront_lookup.h"
+#include "caustica/wavefront_splat.h"
+#include "support/bake_fixture.h"
+
+namespace caustica {
+namespace {
+
+// Every beam's flux density at (p, n), as wavefront_lookup.cpp's leaves compute it, but over the
+// whole list of beams.
+glm::vec3 everyBeam(const std::vector<WaveBeam>& beams, const glm::vec3& p, const glm::vec3& n) {
+  PointReceiver at;
+  if (!PointReceiver::make(p, n, at)) return glm::vec3(0.0f);
+  glm::vec3 sum(0.0f);
+  for (const WaveBeam& b : beams) {
+    glm::vec2 q[3];
+    bool all = true;
+    for (int c = 0; c < 3 && all; ++c) all = at.crossing(b.x[c], b.w[c], q[c]);
+    float bary[3], area2;
+    if (all && footprintHoldsOrigin(q, bary, area2)) sum += b.flux / (0.5f * std::fabs(area2));
+  }
+  return sum;
+}
+
+struct TreeCase {
+  const char* name;
+  std::string mesh;
+  std::uint32_t rays;
+};
+
+void PrintTo(const TreeCase& c, std::ostream* os) { *os << c.name; }
+
+class WavefrontTree : public ::testing::TestWithParam<TreeCase> {};
+
+// Two casters: the prism (three faces: several paths per block, ghost beams) and the bunny (folds,
+// total internal reflection, rays of one block spread past 78 degrees: cone nodes beside
+// frustum nodes). Half the points are random in the asset's reach (most unlit: the culling), half
+// on beams, near a random beam's axis at a random depth with the normal against it (lit: the
+// bounds at their tightest). The tolerance, 1e-4 of the brute-force value plus 1e-6 of the
+// largest, is float summation order (the same terms are added in another order); a culled beam
+// costs a whole beam's density, at least 1e-3 of the value on these grids.
+TEST_P(WavefrontTree, CullsNoBeam) {
+  const TreeCase& c = GetParam();
+  SceneDesc s;
+  s.caster.shape = CasterDesc::Shape::Mesh;
+  s.caster.mesh_path = std::string(CAUSTICA_SAMPLES) + "/meshes/" + c.mesh;
+  s.caster.transform.rotate_deg = glm::vec3(10, 20, 30);
+  s.bake.light_level = 0;
+  s.bake.fresnel = false;
+  s.bake.volume.type = format::VolumeType::Wavefront;
+  s.bake.volume.rays = c.rays;
+  s.bake.volume.derivatives = true;
+  const format::AssetFile f = testing::bakeToAsset(s, BakeOptions{2, 0}, std::string("tree_") + c.name + ".caustic");
+  const format::AssetHeader& h = f.view().header();
+  const float r_b = h.bounding_radius, spacing = 2.0f * r_b / float(h.grid_resolution);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  auto unit = [&] {
+    glm::vec3 d;
+    do d = glm::vec3(u(rng), u(rng), u(rng));
+    while (glm::dot(d, d) > 1.0f || glm::dot(d, d) < 1e-4f);
+    return glm::normalize(d);
+  };
+  int frusta = 0, cones = 0, lit = 0, points = 0;
+  for (std::size_t sample = 0; sample < f.view().sampleCount(); sample += 4) {
+    const format::WavefrontPayload& w = f.view().wavefront(sample);
+    for (std::uint32_t k = 0; k < w.sheet[0].node_count; ++k) (w.node(0, k).frustum ? frusta : cones)++;
+    // At the sample's light, and moved by angles up to 0.2 rad (a level-1 triangle's corners are
+    // up to 0.37 rad from its centre, so a blend moves its samples by up to that much).
+    for (const glm::vec2 a : {glm::vec2(0.0f), glm::vec2(0.12f, -0.05f), glm::vec2(-0.03f, 0.19f)}) {
+      std::vector<WaveBeam> beams;
+      wavefrontBeams(w, 0, spacing, a, beams);
+      ASSERT_FALSE(beams.empty());
+      for (int i = 0; i < 300; ++i) {
+        WavefrontQuery q;
+        q.a = a;
+        q.spacing = spacing;
+        q.max_sheets = 1;
+        if (i % 2 == 0) {
+          glm::vec3 v;
+          do v = glm::vec3(u(rng), u(rng), u(rng));
+          while (glm::dot(v, v) > 1.0f);
+          q.p = 3.0f * r_b * v;
+          q.n = unit();
+        } else {
+          const WaveBeam& b = beams[std::size_t(rng()) % beams.size()];
+          const float t = 0.2f * r_b + 2.5f * r_b * (0.5f + 0.5f * u(rng));
+          const glm::vec3 w_mean = glm::normalize(b.w[0] + b.w[1] + b.w[2]);
+          q.p = (b.x[0] + b.x[1] + b.x[2]) / 3.0f + t * w_mean;
+          q.n = glm::normalize(-w_mean + 0.3f * unit());
+        }
+        const glm::vec3 tree = wavefrontValue(w, q), brute = everyBeam(beams, q.p, q.n);
+        const float scale = std::max({brute.x, brute.y, brute.z});
+        ++points;
+        if (scale > 0.0f) ++lit;
+        for (int ch = 0; ch < 3; ++ch)
+          ASSERT_NEAR(tree[ch], brute[ch], 1e-4f * brute[ch] + 1e-6f * scale + 1e-12f)
+              << c.name << " sample " << sample << " a (" << a.x << ", " << a.y << ") point " << i;
+      }
+    }
+  }
+  std::printf("%s: %d frustum and %d cone nodes, %d of %d points lit\n", c.name, frusta, cones, lit, points);
+  EXPECT_GT(frusta, 0);
+  EXPECT_GT(lit, points / 4) << "too few lit points to test the bounds where they matter";
+  if (std::string(c.name) == "bunny") EXPECT_GT(cones, 0) << "the bunny should need cone nodes too";
+}
+
+INSTANTIATE_TEST_SUITE_P(Casters, WavefrontTree,
+                         ::testing::Values(TreeCase{"prism", "prism.obj", 32}, TreeCase{"bunny", "bunny.obj", 48}),
+                         [](const ::testing::TestParamInfo<TreeCase>& i) { return std::string(i.param.name); });
+
+}  // namespace
+}  // namespace caustica
