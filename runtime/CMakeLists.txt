@@ -7,6 +7,7 @@ add_library(caustica_runtime STATIC
   src/wavefront_splat.cpp
   src/wavefront_rays.cpp
   src/wavefront_lookup.cpp
+  src/wavefront_blend.cpp
   src/c_api.cpp)
 target_include_directories(caustica_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(caustica_runtime PUBLIC caustica_formats glm::glm)

@@ -86,6 +86,21 @@ TEST_F(Wavefront, GlassBallBetweenSamplesMatchesTheClosedForm) {
     const nlohmann::json c = runJson("compare " + path("r.exr") + " " + path("t.exr"));
     EXPECT_LT(c.value("rel_l1", 1.0), tolerance) << "d = " << d;
     EXPECT_NEAR(c.value("energy_ratio", 0.0), 1.0, tolerance) << "d = " << d;
+    // The per-ray blend (wavefront_blend.h) meets the same tolerance: on the ball every sample's
+    // rays agree on the path but near the rim, so almost nothing is cross-faded (1.1 % of the flux
+    // measured: the rim's rays that miss or graze in one sample and not in another). Measured
+    // 0.060 % and 0.163 %, a little above the cross-fade: the bilinear resampling of each sample's
+    // grid smooths the caustic's cusp.
+    const Result per_ray = run("render " + asset + " " + plane + " --wave-blend per-ray -o " + path("p.exr"));
+    ASSERT_EQ(per_ray.code, 0) << per_ray.err;
+    double fell_back = 100.0;
+    ASSERT_EQ(std::sscanf(per_ray.err.substr(per_ray.err.find("per-ray blend: ")).c_str(), "per-ray blend: %lf", &fell_back), 1) << per_ray.err;
+    EXPECT_LT(fell_back, 5.0) << "d = " << d;
+    const nlohmann::json p = runJson("compare " + path("p.exr") + " " + path("t.exr"));
+    std::printf("d = %.1f: cross-fade %.4f %%, per-ray %.4f %% (%.1f %% of the flux cross-faded)\n", double(d),
+                100.0 * c.value("rel_l1", 1.0), 100.0 * p.value("rel_l1", 1.0), fell_back);
+    EXPECT_LT(p.value("rel_l1", 1.0), tolerance) << "per-ray, d = " << d;
+    EXPECT_NEAR(p.value("energy_ratio", 0.0), 1.0, tolerance) << "per-ray, d = " << d;
   }
 }
 

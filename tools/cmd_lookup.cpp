@@ -60,11 +60,10 @@ Run addQuery(CLI::App& app) {
 }
 
 std::vector<glm::vec3> exactWavefrontMeans(const CausticAsset& asset, const CausticFrame& frame, const ReceiverPlane& plane,
-                                           const glm::mat4& object_to_world) {
+                                           const glm::mat4& object_to_world, double* fell_back) {
   const std::size_t pixels = std::size_t(plane.res) * std::size_t(plane.res);
   std::vector<WaveBeam> beams;
-  for (int k = 0; k < frame.count; ++k)
-    if (!asset.frameBeams(frame, k, beams)) throw Error("out of memory decoding a wavefront sample");
+  if (!asset.frameBlendedBeams(frame, beams, fell_back)) throw Error("out of memory decoding a wavefront sample");
   // Each beam's footprint once, then bands of pixel rows, each splatting every beam into its own
   // rows in beam order: the same bits for any thread count, and one image.
   struct Footprint {
@@ -103,6 +102,7 @@ Run addRender(CLI::App& app) {
   o->receiver.add(app);
   o->receiver.addSpp(app);
   o->lookup.add(app);
+  o->lookup.addWaveBlend(app);
   app.add_flag("--point-lookups", o->points,
                "wavefront assets: point lookups at --spp sub-samples per pixel, as a game's shader takes them, instead of "
                "the exact mean of the lookup over each pixel");
@@ -118,7 +118,11 @@ Run addRender(CLI::App& app) {
     image.width = image.height = plane.res;
     image.pixels.resize(std::size_t(plane.res) * plane.res);
     const bool exact = asset.view().header().volume_type == format::VolumeType::Wavefront && !o->points;
-    if (exact) image.pixels = exactWavefrontMeans(asset, frame, plane, o->receiver.objectToWorld());
+    if (!exact && o->lookup.wave_blend == "per-ray") throw Error("--wave-blend per-ray needs the exact means of a wavefront asset (no --point-lookups)");
+    double fell_back = 0.0;
+    if (exact) image.pixels = exactWavefrontMeans(asset, frame, plane, o->receiver.objectToWorld(), &fell_back);
+    if (exact && o->lookup.wave_blend == "per-ray")
+      std::fprintf(stderr, "per-ray blend: %.1f %% of the flux cross-faded (the samples disagree on the path there)\n", 100.0 * fell_back);
     if (!exact) tbb::parallel_for(tbb::blocked_range<int>(0, plane.res), [&](const tbb::blocked_range<int>& rows) {
       for (int j = rows.begin(); j != rows.end(); ++j)
         for (int i = 0; i < plane.res; ++i) {
@@ -132,7 +136,7 @@ Run addRender(CLI::App& app) {
     writeImage(o->receiver.output, image,
                {{"source", o->asset}, {"command", "render"}, {"light", o->receiver.light},
                 {"pose", o->receiver.pose.empty() ? "identity" : o->receiver.pose}, {"method", o->lookup.method},
-                {"normal", o->lookup.normal}, {"receiver", o->receiver.describePlane()},
+                {"normal", o->lookup.normal}, {"wave_blend", o->lookup.wave_blend}, {"receiver", o->receiver.describePlane()},
                 {"pixels", exact ? "exact means (wavefront beams clipped to each pixel)" : "point lookups"}});
     return 0;
   };

@@ -11,17 +11,25 @@
 namespace caustica::cli {
 
 struct LookupChoice {
-  std::string method = "rotated", normal = "direction";
+  std::string method = "rotated", normal = "direction", wave_blend = "cross-fade";
   void add(CLI::App& app) {
     app.add_option("--method", method, "light-sample blending: nearest, blend or rotated")
         ->check(CLI::IsMember({"nearest", "blend", "rotated"}));
     app.add_option("--normal", normal, "receiver normal handling: cosine or direction")
         ->check(CLI::IsMember({"cosine", "direction"}));
   }
+  // Wavefront assets' exact maps (render, view): how the samples' beams combine.
+  void addWaveBlend(CLI::App& app) {
+    app.add_option("--wave-blend", wave_blend,
+                   "wavefront assets: cross-fade (each sample's own beams, as lookups) or per-ray (rays blended where the "
+                   "samples agree on the path)")
+        ->check(CLI::IsMember({"cross-fade", "per-ray"}));
+  }
   [[nodiscard]] LookupOptions options() const {
     LookupOptions o;
     o.method = method == "nearest" ? LookupMethod::Nearest : method == "blend" ? LookupMethod::Blend : LookupMethod::Rotated;
     o.normal = normal == "cosine" ? NormalMode::Cosine : NormalMode::Direction;
+    o.wave_blend = wave_blend == "per-ray" ? WaveBlend::PerRay : WaveBlend::CrossFade;
     return o;
   }
 };
@@ -34,8 +42,11 @@ void checkFrame(const CausticFrame& frame);
 // sample's beams as the lookup moves them (CausticAsset::frameBeams), their flux clipped to the
 // pixels (splatWaveBeams), in fixed chunks over threads (the same bits for any thread count);
 // pixels whose centre lies beyond the asset's reach are zero, as lookups there are.
+// With frame.options.wave_blend PerRay the samples are blended per ray (frameBlendedBeams);
+// `fell_back` (may be null) gets the share of the flux that was cross-faded.
 [[nodiscard]] std::vector<glm::vec3> exactWavefrontMeans(const CausticAsset& asset, const CausticFrame& frame,
-                                                         const ReceiverPlane& plane, const glm::mat4& object_to_world);
+                                                         const ReceiverPlane& plane, const glm::mat4& object_to_world,
+                                                         double* fell_back = nullptr);
 
 // How the tools open assets: memory-mapped, each light sample's checksum verified on its first
 // use, so that rendering one light direction of a large asset reads only the samples it blends.

@@ -19,6 +19,7 @@
 #include "caustica/octahedral.h"
 #include "caustica/rotation.h"
 #include "caustica/runtime.h"
+#include "caustica/wavefront_blend.h"
 #include "caustica/wavefront_lookup.h"
 #include "caustica/wavefront_rays.h"
 
@@ -584,6 +585,37 @@ bool CausticAsset::frameBeams(const CausticFrame& frame, int k, std::vector<Wave
       for (int c = 0; c < 3; ++c) beam.x[c] = world * (beam.x[c] - frame.offset[k]), beam.w[c] = glm::normalize(world * beam.w[c]);
       beam.flux *= frame.weight[k] * scale * scale;
     }
+    return true;
+  } catch (...) {
+    return false;
+  }
+}
+
+bool CausticAsset::frameBlendedBeams(const CausticFrame& frame, std::vector<WaveBeam>& out, double* fell_back) const noexcept {
+  if (!frame.valid || !impl_ || frame.asset != impl_->id || !impl_->wavefront) return false;
+  if (fell_back != nullptr) *fell_back = 0.0;
+  if (frame.options.wave_blend != WaveBlend::PerRay) {
+    for (int k = 0; k < frame.count; ++k)
+      if (!frameBeams(frame, k, out)) return false;
+    return true;
+  }
+  try {
+    BlendSample s[CausticFrame::kMaxSamples];
+    float scale = 1.0f;
+    for (int k = 0; k < frame.count; ++k) {
+      s[k].payload = &view().wavefront(frame.sample[k]);
+      s[k].angle = glm::vec2(frame.angle[k][0], frame.angle[k][1]);
+      s[k].world = glm::inverse(frame.point[k]);
+      s[k].offset = frame.offset[k];
+      s[k].weight = frame.weight[k];
+      const auto& d = view().lights()[frame.sample[k]].direction;
+      wavefrontDiskFrame(glm::vec3(d[0], d[1], d[2]), s[k].u, s[k].v);
+      scale = std::cbrt(std::fabs(glm::determinant(s[k].world)));
+    }
+    BlendStats stats;
+    blendWavefronts(s, frame.count, impl_->ray_spacing, scale, out, stats);
+    const double all = stats.blended_flux + stats.fallback_flux;
+    if (fell_back != nullptr) *fell_back = all > 0.0 ? stats.fallback_flux / all : 0.0;
     return true;
   } catch (...) {
     return false;

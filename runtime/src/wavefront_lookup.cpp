@@ -24,10 +24,10 @@ struct PatchRay {
   Mapped value{};
 };
 
-// Decodes a record and moves it by the derivatives (angle a) that record `moves_with` holds (a
-// ghost moves with a ray of its path), in the sample's frame relative to O.
-WaveRay movedRay(const format::WavefrontPayload& w, const std::uint8_t* rec, const std::uint8_t* moves_with, const glm::vec2& a,
-                 bool predict) {
+}  // namespace
+
+WaveRay moveWaveRay(const format::WavefrontPayload& w, const std::uint8_t* rec, const std::uint8_t* moves_with, const glm::vec2& a,
+                    bool predict) noexcept {
   WaveRay r = decodeWaveRay(w, rec);
   if (predict) {
     // The residual's first-order move, limited to kMaxResidual times the rigid rotation's scale
@@ -46,12 +46,15 @@ WaveRay movedRay(const format::WavefrontPayload& w, const std::uint8_t* rec, con
   return r;
 }
 
+namespace {
+
 // Every beam of leaf (bx, by) of sheet `sheet` (of path `only`, a signature; 0: of every path):
 // the triangles of one path, and where a triangle's rays leave on several, each path's ghost beam
 // (format/wavefront_layout.h "Ghosts").
 // `map(rec, moves_with)` turns a record into a value, moved with the derivatives of `moves_with`
 // (itself, or for a ghost the beam's first ray of its path); visit(m[3], share) gets the three
-// members and the beam's share of the triangle's flux (1, or the path's vertices / 3).
+// members, the beam's share of the triangle's flux (1, or the path's vertices / 3) and its
+// triangle's centroid in continuous ray-grid coordinates (ray (i, j) at (i, j)).
 template <class Mapped, class Map, class Visit>
 void forEachLeafBeam(const format::WavefrontPayload& w, std::uint32_t sheet, std::uint32_t bx, std::uint32_t by,
                      std::uint32_t only, Map&& map, Visit&& visit) {
@@ -71,7 +74,9 @@ void forEachLeafBeam(const format::WavefrontPayload& w, std::uint32_t sheet, std
   const std::uint32_t corner[2][3][2] = {{{0, 0}, {1, 0}, {1, 1}}, {{0, 0}, {1, 1}, {0, 1}}};
   for (std::uint32_t dj = 0; dj + 1 < nj; ++dj)
     for (std::uint32_t di = 0; di + 1 < ni; ++di)
-      for (const auto& tri : corner) {
+      for (int t = 0; t < 2; ++t) {
+        const auto& tri = corner[t];
+        const float gx = float(i0 + di) + (t == 0 ? 2.0f / 3.0f : 1.0f / 3.0f), gy = float(j0 + dj) + (t == 0 ? 1.0f / 3.0f : 2.0f / 3.0f);
         const PatchRay<Mapped>* r[3];
         std::uint32_t vi[3], vj[3];
         for (int c = 0; c < 3; ++c) {
@@ -79,7 +84,7 @@ void forEachLeafBeam(const format::WavefrontPayload& w, std::uint32_t sheet, std
           r[c] = &patch[vj[c]][vi[c]];
         }
         if (r[0]->signature == r[1]->signature && r[0]->signature == r[2]->signature) {
-          if (r[0]->signature != 0 && (only == 0 || r[0]->signature == only)) visit(r, 1.0f);
+          if (r[0]->signature != 0 && (only == 0 || r[0]->signature == only)) visit(r, 1.0f, gx, gy);
           continue;
         }
         // Each path among the triangle's rays once; its rays, and ghosts where a vertex is on another.
@@ -101,7 +106,7 @@ void forEachLeafBeam(const format::WavefrontPayload& w, std::uint32_t sheet, std
               whole = false;
             }
           }
-          if (whole) visit(member, float(real) / 3.0f);
+          if (whole) visit(member, float(real) / 3.0f, gx, gy);
         }
       }
 }
@@ -157,7 +162,7 @@ bool frustumMayHold(const format::WaveNode& node, const WavefrontQuery& q, float
 }
 
 // The node's bound, grown for predicted rays: true when p may lie in one of its beams.
-// movedRay() limits the moves, so the growth is at most kMaxResidual |a| (s, 1) however large the
+// moveWaveRay() limits the moves, so the growth is at most kMaxResidual |a| (s, 1) however large the
 // node's derivatives.
 bool nodeMayHold(const format::WaveNode& node, const WavefrontQuery& q, float a_len, float position_scale) {
   if (node.radius < 0.0f) return false;  // empty
@@ -194,12 +199,12 @@ glm::vec3 leafValue(const format::WavefrontPayload& w, std::uint32_t sheet, std:
   const float tri_flux = 0.5f * q.spacing * q.spacing;
   glm::vec3 sum(0.0f);
   auto cross = [&](const std::uint8_t* rec, const std::uint8_t* moves_with) {
-    const WaveRay r = movedRay(w, rec, moves_with, q.a, predict);
+    const WaveRay r = moveWaveRay(w, rec, moves_with, q.a, predict);
     Crossing c;
     c.crosses = at.crossing(r.x, r.w, c.q);
     return c;
   };
-  forEachLeafBeam<Crossing>(w, sheet, bx, by, path, cross, [&](const PatchRay<Crossing>* const m[3], float share) {
+  forEachLeafBeam<Crossing>(w, sheet, bx, by, path, cross, [&](const PatchRay<Crossing>* const m[3], float share, float, float) {
     if (!m[0]->value.crosses || !m[1]->value.crosses || !m[2]->value.crosses) return;
     const glm::vec2 qq[3] = {m[0]->value.q, m[1]->value.q, m[2]->value.q};
     float bary[3], area2;
@@ -254,11 +259,12 @@ void wavefrontBeams(const format::WavefrontPayload& w, std::uint32_t sheet, floa
   const bool predict = w.derivatives && (a.x != 0.0f || a.y != 0.0f);
   const std::uint32_t B = format::waveBlocksPerSide(w.rays);
   const float tri_flux = 0.5f * spacing * spacing;
-  auto moved = [&](const std::uint8_t* rec, const std::uint8_t* moves_with) { return movedRay(w, rec, moves_with, a, predict); };
+  auto moved = [&](const std::uint8_t* rec, const std::uint8_t* moves_with) { return moveWaveRay(w, rec, moves_with, a, predict); };
   for (std::uint32_t by = 0; by < B; ++by)
     for (std::uint32_t bx = 0; bx < B; ++bx)
-      forEachLeafBeam<WaveRay>(w, sheet, bx, by, 0, moved, [&](const PatchRay<WaveRay>* const m[3], float share) {
+      forEachLeafBeam<WaveRay>(w, sheet, bx, by, 0, moved, [&](const PatchRay<WaveRay>* const m[3], float share, float gx, float gy) {
         WaveBeam b;
+        b.grid[0] = gx, b.grid[1] = gy;
         for (int c = 0; c < 3; ++c) b.x[c] = m[c]->value.x, b.w[c] = m[c]->value.w;
         b.flux = (share * tri_flux) * meanTransmittance(w, m[0]->record, m[1]->record, m[2]->record);
         out.push_back(b);

@@ -63,10 +63,17 @@ struct OpenOptions {
   PayloadVerification verify = PayloadVerification::UpFront;
 };
 
+// How the exact beams of a wavefront frame (frameBlendedBeams) combine its samples.
+enum class WaveBlend : std::uint32_t {
+  CrossFade = 0,  // each sample's own beams, weighted: what lookup() does
+  PerRay = 1,     // per ray where the samples agree on the path, a cross-fade elsewhere (wavefront_blend.h)
+};
+
 struct LookupOptions {
   LookupMethod method = LookupMethod::Rotated;
   NormalMode normal = NormalMode::Direction;
   float delta = 0.05f;  // lower bound of -w . n_fixed in the Direction mode
+  WaveBlend wave_blend = WaveBlend::CrossFade;  // wavefront frames' exact beams only
 };
 
 // Everything a lookup needs for one light direction and pose, computed once per frame by
@@ -139,6 +146,10 @@ class CausticAsset {
   // the exact mean of lookup() over each pixel of a plane. False for a volume asset, an invalid
   // frame, k out of range, or no memory.
   [[nodiscard]] bool frameBeams(const CausticFrame& frame, int k, std::vector<WaveBeam>& out) const noexcept;
+  // Every beam of the whole frame, its samples combined as frame.options.wave_blend says: with
+  // CrossFade the union of frameBeams() over its samples, with PerRay the per-ray blend
+  // (wavefront_blend.h). `fell_back` (may be null): the share of the flux in cross-faded beams.
+  [[nodiscard]] bool frameBlendedBeams(const CausticFrame& frame, std::vector<WaveBeam>& out, double* fell_back = nullptr) const noexcept;
 
   // One light sample's value in its own frame (object space), with the receiver normal n: the
   // building block of lookup(), exposed for tests and tools.

@@ -16,6 +16,7 @@
 #include <glm/vec3.hpp>
 
 #include "caustica/format/wavefront_layout.h"
+#include "caustica/wavefront_rays.h"
 
 namespace caustica {
 
@@ -23,6 +24,12 @@ namespace caustica {
 // with cosine cos_theta and sine sin_theta, theta in [0, pi]). The distance of p from that cone.
 [[nodiscard]] float distanceToCone(const glm::vec3& p, const glm::vec3& apex, const glm::vec3& axis, float cos_theta,
                                    float sin_theta) noexcept;
+
+// A record decoded and, with `predict`, moved by the derivatives that record `moves_with` holds
+// (a ghost moves with a ray of its path) by the angles `a`, each move clamped to 1.5 times the
+// rigid rotation's; in the sample's frame relative to O.
+[[nodiscard]] WaveRay moveWaveRay(const format::WavefrontPayload& w, const std::uint8_t* record, const std::uint8_t* moves_with,
+                                         const glm::vec2& a, bool predict) noexcept;
 
 struct WavefrontQuery {
   glm::vec3 p{0.0f};  // the point relative to O, in the sample's frame (object units)
@@ -41,6 +48,7 @@ struct WavefrontQuery {
 struct WaveBeam {
   glm::vec3 x[3], w[3];
   glm::vec3 flux;
+  float grid[2] = {0.0f, 0.0f};  // its triangle's centroid in continuous ray-grid coordinates (ray (i, j) at (i, j))
 };
 // Appends every beam of sheet `sheet` (ghost beams included), its rays moved by the angles `a`:
 // what wavefrontValue() evaluates, for splatting (CausticAsset::frameBeams). May throw bad_alloc.
