@@ -90,7 +90,7 @@ TEST_F(Cli, BakeInfoAndThreadIndependence) {
   r = run("info " + a1.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["format_version"], int(format::kFormatVersion));
+  EXPECT_EQ(j["format_version"], int(caustica::format::kFormatVersion));
   EXPECT_EQ(j["light_samples"], 12);
   EXPECT_EQ(j["geodesic_level"], 0);
   EXPECT_EQ(j["volume_type"], "grid");

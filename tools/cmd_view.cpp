@@ -141,6 +141,7 @@ Run addView(CLI::App& app) {
   app.add_option("-o,--output", o->output, "picture (.png or .exr)")->required();
   addPoseOption(app, o->pose);
   o->lookup.add(app);
+  o->lookup.addWaveBlend(app);
   o->scene_options.add(app);
   return [o]() {
     const SceneDesc scene = o->scene_options.load(o->scene);
