@@ -13,6 +13,7 @@
 #include "caustica/format/asset_reader.h"
 #include "caustica/format/asset_writer.h"
 #include "caustica/format/byte_io.h"
+#include "caustica/format/crc32.h"
 #include "caustica/format/cell_encoding.h"
 #include "caustica/format/file_io.h"
 #include "caustica/format/wavefront_layout.h"
@@ -377,7 +378,7 @@ namespace {
 
 // A wavefront payload of a caster with several paths (the prism: rays leave through different
 // faces, so blocks split into path leaves and ghosts are stored), as the baker writes it.
-std::vector<std::uint8_t> prismWavefrontPayload(AssetHeader& header) {
+SceneDesc prismWavefrontScene() {
   SceneDesc s;
   s.caster.shape = CasterDesc::Shape::Mesh;
   s.caster.mesh_path = std::string(CAUSTICA_SAMPLES) + "/meshes/prism.obj";
@@ -387,9 +388,58 @@ std::vector<std::uint8_t> prismWavefrontPayload(AssetHeader& header) {
   s.bake.volume.type = VolumeType::Wavefront;
   s.bake.volume.rays = 32;
   s.bake.volume.derivatives = true;
-  const AssetFile f = caustica::testing::bakeToAsset(s, BakeOptions{1, 0}, "wave_payload.caustic");
+  return s;
+}
+
+std::vector<std::uint8_t> prismWavefrontPayload(AssetHeader& header) {
+  const AssetFile f = caustica::testing::bakeToAsset(prismWavefrontScene(), BakeOptions{1, 0}, "wave_payload.caustic");
   header = f.view().header();
   return std::vector<std::uint8_t>(f.view().payloadBytes(0), f.view().payloadBytes(0) + f.view().payloadSize(0));
+}
+
+// A deferred open (PayloadCheck::Deferred, the runtime's OnFirstUse) checks a wavefront payload's
+// layout at once and its records, blocks and tree in verifySample(): a payload broken inside, its
+// checksums made to match, opens, and fails when sample 3 is first verified, naming it; an
+// up-front open refuses the file.
+TEST(WavefrontPayload, DeferredOpenValidatesEachSampleOnFirstUse) {
+  const std::string path = caustica::testing::tempPath("wave_deferred.caustic");
+  Baker(prismWavefrontScene(), BakeOptions{1, 0}).bakeToFile(path, nullptr);
+  std::ifstream in(path, std::ios::binary);
+  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::remove(path.c_str());
+  ASSERT_GT(bytes.size(), 1000u);
+  AssetView good;
+  ASSERT_TRUE(parseAsset(bytes.data(), bytes.size(), good).ok());
+  ASSERT_GT(good.sampleCount(), 3u);
+  const std::uint64_t payload = std::uint64_t(good.payloadBytes(3) - bytes.data());
+  const std::uint64_t nodes = payload + loadU64(&bytes[payload + kWavefrontHeaderBytes + 16 + 8 * 3]);
+  // Break the root's link, then make the payload's and the table of contents' checksums match.
+  const std::uint32_t bad_link = 7;
+  std::memcpy(&bytes[nodes + 40], &bad_link, 4);
+  const std::uint64_t toc = loadU64(&bytes[16]);
+  const std::uint32_t toc_count = loadU32(&bytes[24]);
+  bool fixed = false;
+  for (std::uint32_t i = 0; i < toc_count; ++i) {
+    std::uint8_t* e = &bytes[toc + std::uint64_t(i) * kTocEntryBytes];
+    if (loadU64(e + 8) != payload) continue;
+    const std::uint32_t crc = crc32(&bytes[payload], std::size_t(loadU64(e + 16)));
+    std::memcpy(e + 24, &crc, 4);
+    fixed = true;
+  }
+  ASSERT_TRUE(fixed);
+  const std::uint32_t toc_crc = crc32(&bytes[toc], std::size_t(toc_count) * kTocEntryBytes);
+  std::memcpy(&bytes[28], &toc_crc, 4);
+  AssetView strict;
+  const Status up_front = parseAsset(bytes.data(), bytes.size(), strict, PayloadCheck::UpFront);
+  EXPECT_EQ(up_front.code, ErrorCode::Corrupted);
+  EXPECT_NE(up_front.message.find("node link"), std::string::npos) << up_front.message;
+  AssetView lazy;
+  ASSERT_TRUE(parseAsset(bytes.data(), bytes.size(), lazy, PayloadCheck::Deferred).ok());
+  const Status first_use = lazy.verifySample(3);
+  EXPECT_EQ(first_use.code, ErrorCode::Corrupted);
+  EXPECT_NE(first_use.message.find("light sample 3"), std::string::npos) << first_use.message;
+  EXPECT_NE(first_use.message.find("node link"), std::string::npos) << first_use.message;
+  EXPECT_TRUE(lazy.verifySample(2).ok());
 }
 
 // Each field the reader validates, broken alone, is refused ("corrupted"), and no truncation or

@@ -261,7 +261,7 @@ Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out, Pa
     if (h.volume_type == VolumeType::Wavefront) {
       WavefrontPayload& w = out.waves_[e.index];
       if (e.offset % 16 != 0) return fail(ErrorCode::Corrupted, "corrupted: wavefront payload alignment");
-      if (Status s = parseWavefrontPayload(data + e.offset, e.size, h, w, version); !s.ok()) return s;
+      if (Status s = parseWavefrontPayload(data + e.offset, e.size, h, w, version, check == PayloadCheck::UpFront); !s.ok()) return s;
       if (w.rays != h.grid_resolution || w.sheets != h.shell_count)
         return fail(ErrorCode::Corrupted, "corrupted: wavefront payload " + std::to_string(e.index) + " disagrees with the header");
       out.payloads_[e.index] = data + e.offset;
@@ -288,6 +288,13 @@ Status AssetView::verifySample(std::size_t i) const {
   if (i >= payloads_.size()) return Status{ErrorCode::InvalidArgument, "no light sample " + std::to_string(i)};
   if (crc32(payloads_[i], std::size_t(payload_sizes_[i])) != payload_crcs_[i])
     return Status{ErrorCode::Corrupted, "corrupted: checksum mismatch in the payload of light sample " + std::to_string(i)};
+  if (header_.volume_type == VolumeType::Wavefront) {
+    WavefrontPayload deep;
+    if (Status s = parseWavefrontPayload(payloads_[i], payload_sizes_[i], header_, deep, version_); !s.ok()) {
+      s.message = "light sample " + std::to_string(i) + ": " + s.message;
+      return s;
+    }
+  }
   return Status::success();
 }
 

@@ -109,7 +109,7 @@ void encodeWaveNode(const WaveNode& n, float position_scale, std::uint8_t* p) no
 }
 
 Status parseWavefrontPayload(const std::uint8_t* data, std::uint64_t size, const AssetHeader& h, WavefrontPayload& out,
-                             std::uint32_t version) {
+                             std::uint32_t version, bool deep) {
   out = WavefrontPayload{};
   if (size < kWavefrontHeaderBytes) return corrupted("shorter than its header");
   out.rays = loadU32(data);
@@ -152,6 +152,7 @@ Status parseWavefrontPayload(const std::uint8_t* data, std::uint64_t size, const
     sh.nodes = data + off[3];
     sh.ghost_blocks = data + off[4];
     sh.ghosts = data + off[5];
+    if (!deep) continue;
     // Signatures: non-zero (zero means no ray).
     for (std::uint32_t k = 0; k < sh.signature_count; ++k)
       if (loadU32(sh.signatures + 4ull * k) == 0) return corrupted("signature table");

@@ -5,8 +5,9 @@
 //
 // Checksums of the metadata sections are always verified when an asset is opened. Those of the
 // payloads (most of the file) are verified up front by default, or deferred: then the structure
-// of every payload is still validated at once (sizes, sparse indices), and verifySample(i)
-// checks sample i's checksum when its user asks (the runtime does so once per sample, on first
+// of every payload is still validated at once (sizes, sparse indices, a wavefront's sections
+// inside its payload), and verifySample(i) checks sample i's checksum, and a wavefront's every
+// record, block and tree link, when its user asks (the runtime does so once per sample, on first
 // use), so that opening a large memory-mapped asset reads only what is looked up.
 #include <cstddef>
 #include <cstdint>
@@ -52,7 +53,9 @@ class AssetView {
   [[nodiscard]] std::uint32_t version() const noexcept { return version_; }
   // The caster's mesh report (v2 assets of mesh casters); null when absent.
   [[nodiscard]] const MeshRecord* mesh() const noexcept { return has_mesh_ ? &mesh_ : nullptr; }
-  // Checks payload i against its checksum (cheap to call again: it recomputes).
+  // Checks payload i against its checksum, and a wavefront payload's whole structure (cheap to
+  // call again: it recomputes). With PayloadCheck::Deferred a wavefront payload must pass it
+  // before wavefront(i) is followed past its section pointers.
   [[nodiscard]] Status verifySample(std::size_t i) const;
 
  private:

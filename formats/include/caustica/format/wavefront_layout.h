@@ -188,9 +188,11 @@ inline const std::uint8_t* WavefrontPayload::ghost(std::uint32_t s, std::uint32_
 // Checks a payload of `size` bytes against the header (its encoding) and fills `out`; never reads
 // outside [data, data + size). Every block entry, ray signature index, float field and node link
 // is validated, so a reader can follow them without further checks.
-// `version`: the file's format version (frustum nodes from version 4 on).
+// `version`: the file's format version (frustum nodes from version 4 on). With `deep` false only
+// the layout is checked (header, sheet counts, every section inside the payload), for a deferred
+// open: the records, blocks and tree wait for a second, deep call (AssetView::verifySample).
 [[nodiscard]] Status parseWavefrontPayload(const std::uint8_t* data, std::uint64_t size, const AssetHeader& header,
-                                           WavefrontPayload& out, std::uint32_t version = kFormatVersion);
+                                           WavefrontPayload& out, std::uint32_t version = kFormatVersion, bool deep = true);
 
 // The encoder's input for one sheet: the signatures, block tables, ray and ghost records already packed
 // (runtime/wavefront_rays.h packs them), and the nodes.
