@@ -378,18 +378,7 @@ namespace {
 
 // A wavefront payload of a caster with several paths (the prism: rays leave through different
 // faces, so blocks split into path leaves and ghosts are stored), as the baker writes it.
-SceneDesc prismWavefrontScene() {
-  SceneDesc s;
-  s.caster.shape = CasterDesc::Shape::Mesh;
-  s.caster.mesh_path = std::string(CAUSTICA_SAMPLES) + "/meshes/prism.obj";
-  s.caster.transform.rotate_deg = glm::vec3(10, 20, 30);
-  s.bake.light_level = 0;
-  s.bake.fresnel = false;
-  s.bake.volume.type = VolumeType::Wavefront;
-  s.bake.volume.rays = 32;
-  s.bake.volume.derivatives = true;
-  return s;
-}
+SceneDesc prismWavefrontScene() { return caustica::testing::wavefrontMeshScene("prism.obj", 0, 32); }
 
 std::vector<std::uint8_t> prismWavefrontPayload(AssetHeader& header) {
   const AssetFile f = caustica::testing::bakeToAsset(prismWavefrontScene(), BakeOptions{1, 0}, "wave_payload.caustic");

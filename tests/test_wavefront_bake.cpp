@@ -22,19 +22,7 @@ namespace caustica::testing {
 namespace {
 
 // The prism (several paths, ghost beams) at level 1, 32 rays a side, with derivatives.
-SceneDesc prismWavefront() {
-  SceneDesc s;
-  s.caster.shape = CasterDesc::Shape::Mesh;
-  s.caster.mesh_path = std::string(CAUSTICA_SAMPLES) + "/meshes/prism.obj";
-  s.caster.transform.rotate_deg = glm::vec3(10, 20, 30);
-  s.bake.light_level = 1;
-  s.bake.fresnel = false;
-  s.bake.symmetry = "none";
-  s.bake.volume.type = format::VolumeType::Wavefront;
-  s.bake.volume.rays = 32;
-  s.bake.volume.derivatives = true;
-  return s;
-}
+SceneDesc prismWavefront() { return wavefrontMeshScene("prism.obj", 1, 32); }
 
 std::vector<char> readAll(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -56,15 +56,7 @@ class WavefrontTree : public ::testing::TestWithParam<TreeCase> {};
 // costs a whole beam's density, at least 1e-3 of the value on these grids.
 TEST_P(WavefrontTree, CullsNoBeam) {
   const TreeCase& c = GetParam();
-  SceneDesc s;
-  s.caster.shape = CasterDesc::Shape::Mesh;
-  s.caster.mesh_path = std::string(CAUSTICA_SAMPLES) + "/meshes/" + c.mesh;
-  s.caster.transform.rotate_deg = glm::vec3(10, 20, 30);
-  s.bake.light_level = 0;
-  s.bake.fresnel = false;
-  s.bake.volume.type = format::VolumeType::Wavefront;
-  s.bake.volume.rays = c.rays;
-  s.bake.volume.derivatives = true;
+  const SceneDesc s = testing::wavefrontMeshScene(c.mesh, 0, c.rays);
   const format::AssetFile f = testing::bakeToAsset(s, BakeOptions{2, 0}, std::string("tree_") + c.name + ".caustic");
   const format::AssetHeader& h = f.view().header();
   const float r_b = h.bounding_radius, spacing = 2.0f * r_b / float(h.grid_resolution);

@@ -30,6 +30,23 @@ inline SceneDesc glassSphereScene(float ior = 1.5f, std::uint32_t resolution = 9
   return s;
 }
 
+// A mesh of samples/meshes, turned (10, 20, 30) deg so that no face is axis-aligned, as glass
+// (n = 1.5, no Fresnel loss) baked into wavefront samples with derivatives: M = `rays`, geodesic
+// `light_level`, no symmetry.
+inline SceneDesc wavefrontMeshScene(const std::string& mesh, std::uint32_t light_level, std::uint32_t rays) {
+  SceneDesc s;
+  s.caster.shape = CasterDesc::Shape::Mesh;
+  s.caster.mesh_path = std::string(CAUSTICA_SAMPLES) + "/meshes/" + mesh;
+  s.caster.transform.rotate_deg = glm::vec3(10, 20, 30);
+  s.bake.light_level = light_level;
+  s.bake.fresnel = false;
+  s.bake.symmetry = "none";
+  s.bake.volume.type = format::VolumeType::Wavefront;
+  s.bake.volume.rays = rays;
+  s.bake.volume.derivatives = true;
+  return s;
+}
+
 inline std::string tempPath(const std::string& name) {
   const char* dir = std::getenv("TMPDIR");
   return std::string(dir ? dir : "/tmp") + "/caustica_test_" + std::to_string(::getpid()) + "_" + name;
