@@ -40,7 +40,7 @@ void checkFrame(const CausticFrame& frame);
 
 // A wavefront asset's exact mean of lookup() over every pixel of `plane` (world space): each
 // sample's beams as the lookup moves them (CausticAsset::frameBeams), their flux clipped to the
-// pixels (splatWaveBeams), in fixed chunks over threads (the same bits for any thread count);
+// pixels (splatBeamFlux), in bands of rows over threads (the same bits for any thread count);
 // pixels whose centre lies beyond the asset's reach are zero, as lookups there are.
 // With frame.options.wave_blend PerRay the samples are blended per ray (frameBlendedBeams);
 // `fell_back` (may be null) gets the share of the flux that was cross-faded.

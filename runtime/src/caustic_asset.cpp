@@ -580,11 +580,7 @@ bool CausticAsset::frameBeams(const CausticFrame& frame, int k, std::vector<Wave
     const std::size_t first = out.size();
     for (std::uint32_t sheet = 0; sheet < w.sheets; ++sheet)
       wavefrontBeams(w, sheet, impl_->ray_spacing, glm::vec2(frame.angle[k][0], frame.angle[k][1]), out);
-    for (std::size_t b = first; b < out.size(); ++b) {
-      WaveBeam& beam = out[b];
-      for (int c = 0; c < 3; ++c) beam.x[c] = world * (beam.x[c] - frame.offset[k]), beam.w[c] = glm::normalize(world * beam.w[c]);
-      beam.flux *= frame.weight[k] * scale * scale;
-    }
+    for (std::size_t b = first; b < out.size(); ++b) poseWaveBeam(out[b], world, frame.offset[k], frame.weight[k] * scale * scale);
     return true;
   } catch (...) {
     return false;
@@ -601,7 +597,6 @@ bool CausticAsset::frameBlendedBeams(const CausticFrame& frame, std::vector<Wave
   }
   try {
     BlendSample s[CausticFrame::kMaxSamples];
-    float scale = 1.0f;
     for (int k = 0; k < frame.count; ++k) {
       s[k].payload = &view().wavefront(frame.sample[k]);
       s[k].angle = glm::vec2(frame.angle[k][0], frame.angle[k][1]);
@@ -610,8 +605,8 @@ bool CausticAsset::frameBlendedBeams(const CausticFrame& frame, std::vector<Wave
       s[k].weight = frame.weight[k];
       const auto& d = view().lights()[frame.sample[k]].direction;
       wavefrontDiskFrame(glm::vec3(d[0], d[1], d[2]), s[k].u, s[k].v);
-      scale = std::cbrt(std::fabs(glm::determinant(s[k].world)));
     }
+    const float scale = frame.count > 0 ? std::cbrt(std::fabs(glm::determinant(s[0].world))) : 1.0f;  // one pose for all samples
     BlendStats stats;
     blendWavefronts(s, frame.count, impl_->ray_spacing, scale, out, stats);
     const double all = stats.blended_flux + stats.fallback_flux;

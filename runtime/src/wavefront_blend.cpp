@@ -166,8 +166,7 @@ void blendWavefronts(const BlendSample* samples, int count, float spacing, float
           const GridRay* r[3];
           if (agreedTriangle(std::uint32_t(gx), std::uint32_t(gy), g.x - gx >= g.y - gy ? 0 : 1, r)) continue;
         }
-        for (int c = 0; c < 3; ++c) beam.x[c] = s.world * (beam.x[c] - s.offset), beam.w[c] = glm::normalize(s.world * beam.w[c]);
-        beam.flux *= (s.weight / total) * scale * scale;
+        poseWaveBeam(beam, s.world, s.offset, (s.weight / total) * scale * scale);
         stats.fallback_flux += double(beam.flux.x + beam.flux.y + beam.flux.z) / 3.0;
         out.push_back(beam);
       }

@@ -6,7 +6,8 @@
 // moves. A sample's ray grid, rotated with it to the current light, is twisted in the light
 // plane against the others' (the disk frames are continuous over the sphere, not parallel: a few
 // degrees apart, a twist of 5.6 degrees at the median), so each sample is resampled at the
-// base sample's entry points (bilinear over its four rays around the point, all of one path).
+// base sample's entry points (bilinear over those of its four rays around the point that are on
+// the base ray's path, the nearest of them required to be).
 // Where the samples disagree on the path, or one has no ray there, each sample's own beams are
 // cross-faded as before.
 #include <vector>

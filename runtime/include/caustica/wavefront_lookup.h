@@ -12,6 +12,8 @@
 #include <cstdint>
 #include <vector>
 
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
@@ -50,6 +52,14 @@ struct WaveBeam {
   glm::vec3 flux;
   float grid[2] = {0.0f, 0.0f};  // its triangle's centroid in continuous ray-grid coordinates (ray (i, j) at (i, j))
 };
+
+// A beam of a sample carried to the world of a frame (CausticFrame: world = point^-1): each exit
+// point to world (x - offset), each direction turned and renormalised, the flux times `flux_scale`
+// (the sample's weight times the pose's area scale).
+inline void poseWaveBeam(WaveBeam& beam, const glm::mat3& world, const glm::vec3& offset, float flux_scale) noexcept {
+  for (int c = 0; c < 3; ++c) beam.x[c] = world * (beam.x[c] - offset), beam.w[c] = glm::normalize(world * beam.w[c]);
+  beam.flux *= flux_scale;
+}
 // Appends every beam of sheet `sheet` (ghost beams included), its rays moved by the angles `a`:
 // what wavefrontValue() evaluates, for splatting (CausticAsset::frameBeams). May throw bad_alloc.
 void wavefrontBeams(const format::WavefrontPayload& w, std::uint32_t sheet, float spacing, const glm::vec2& a,
