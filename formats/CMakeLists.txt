@@ -1,5 +1,5 @@
 # formats: the asset container. Standard library only: engines link it through the runtime.
-add_library(caustica_formats STATIC
+set(CAUSTICA_FORMATS_SOURCES
   src/crc32.cpp
   src/byte_io.cpp
   src/asset_reader.cpp
@@ -7,6 +7,12 @@ add_library(caustica_formats STATIC
   src/brick_layout.cpp
   src/file_io.cpp
   src/wavefront_layout.cpp)
-target_include_directories(caustica_formats PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+list(TRANSFORM CAUSTICA_FORMATS_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+set(CAUSTICA_FORMATS_SOURCES ${CAUSTICA_FORMATS_SOURCES} PARENT_SCOPE)  # the shared runtime compiles them too
+
+add_library(caustica_formats STATIC ${CAUSTICA_FORMATS_SOURCES})
+set_target_properties(caustica_formats PROPERTIES EXPORT_NAME formats)
+target_include_directories(caustica_formats PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(caustica_formats PUBLIC cxx_std_17)
 caustica_strict_warnings(caustica_formats)

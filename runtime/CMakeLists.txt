@@ -1,5 +1,5 @@
 # runtime: what a game links. Standard library, GLM and formats only.
-add_library(caustica_runtime STATIC
+set(CAUSTICA_RUNTIME_SOURCES
   src/geodesic_sphere.cpp
   src/caustic_asset.cpp
   src/light_domain.cpp
@@ -9,6 +9,64 @@ add_library(caustica_runtime STATIC
   src/wavefront_lookup.cpp
   src/wavefront_blend.cpp
   src/c_api.cpp)
-target_include_directories(caustica_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+# caustica/version.h: the package version (project() in the top CMakeLists.txt, the one source).
+configure_file(include/caustica/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/caustica/version.h @ONLY)
+set(runtime_includes $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                     $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+                     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+
+# The static library: the C and the C++ API. Everything in this build links it.
+add_library(caustica_runtime STATIC ${CAUSTICA_RUNTIME_SOURCES})
+set_target_properties(caustica_runtime PROPERTIES EXPORT_NAME runtime)
+target_include_directories(caustica_runtime PUBLIC ${runtime_includes})
 target_link_libraries(caustica_runtime PUBLIC caustica_formats glm::glm)
 caustica_strict_warnings(caustica_runtime)
+
+# With -DBUILD_SHARED_LIBS=ON, what is installed is a shared library instead, formats inside,
+# whose only exported symbols are the C API's (caustica_runtime.h): a C ABI is the one that stays
+# stable across compilers and standard libraries. Hidden visibility keeps the C++ internals out of
+# the dynamic symbol table, and a version script also hides the standard library's template
+# instantiations (libstdc++ marks namespace std visibility("default")).
+if(BUILD_SHARED_LIBS)
+  add_library(caustica_runtime_shared SHARED ${CAUSTICA_RUNTIME_SOURCES} ${CAUSTICA_FORMATS_SOURCES})
+  set_target_properties(caustica_runtime_shared PROPERTIES
+    EXPORT_NAME runtime OUTPUT_NAME caustica_runtime
+    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+    C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  target_compile_definitions(caustica_runtime_shared PRIVATE CAUSTICA_BUILDING_SHARED PUBLIC CAUSTICA_SHARED)
+  target_include_directories(caustica_runtime_shared PUBLIC ${runtime_includes}
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/formats/include>)
+  target_link_libraries(caustica_runtime_shared PUBLIC glm::glm)
+  target_compile_features(caustica_runtime_shared PUBLIC cxx_std_17)
+  if(NOT MSVC AND NOT APPLE)
+    target_link_options(caustica_runtime_shared PRIVATE
+      -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/caustica_runtime.map -Wl,--no-undefined)
+    set_target_properties(caustica_runtime_shared PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/caustica_runtime.map)
+  endif()
+  caustica_strict_warnings(caustica_runtime_shared)
+  set(installed_runtime caustica_runtime_shared)
+else()
+  set(installed_runtime caustica_runtime caustica_formats)
+endif()
+
+# --- Install: headers, the library, the shader includes, and a CMake package ---------------
+# find_package(caustica 0.1 REQUIRED) then target_link_libraries(game PRIVATE caustica::runtime).
+include(CMakePackageConfigHelpers)
+install(TARGETS ${installed_runtime} EXPORT caustica-targets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/ ${PROJECT_SOURCE_DIR}/formats/include/ ${CMAKE_CURRENT_BINARY_DIR}/include/
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(DIRECTORY shaders/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/caustica/shaders
+  FILES_MATCHING PATTERN "*.glsl" PATTERN "*.hlsl")
+set(config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/caustica)
+install(EXPORT caustica-targets NAMESPACE caustica:: DESTINATION ${config_dir})
+configure_package_config_file(caustica-config.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/caustica-config.cmake
+  INSTALL_DESTINATION ${config_dir} PATH_VARS CMAKE_INSTALL_INCLUDEDIR)
+# 0.x: a minor version may change the API, so 0.1 accepts 0.1.z only (SameMinorVersion).
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/caustica-config-version.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/caustica-config.cmake ${CMAKE_CURRENT_BINARY_DIR}/caustica-config-version.cmake
+  DESTINATION ${config_dir})

@@ -71,3 +71,10 @@ add_dependencies(test_export caustica)
 # The runtime and formats stay portable (portability_check.cmake says what it checks).
 add_test(NAME portability.runtime_and_formats
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/portability_check.cmake)
+
+# The installed package, static and shared, consumed by an outside C and C++ project
+# (tests/package/package_test.sh says what it checks).
+add_test(NAME package.install
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/package_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/package
+          ${CMAKE_CURRENT_BINARY_DIR}/tiny_sphere.caustic $<TARGET_FILE:caustica>)
+set_tests_properties(package.install PROPERTIES FIXTURES_REQUIRED tiny_asset TIMEOUT 900)

@@ -82,12 +82,110 @@ int main(int argc, char** argv) {
   caustica_lookup(asset, &frame, p, n, rgb);
   CHECK(rgb[0] > 1.0f);
   caustica_asset_release(other);
+
+  /* Versions: the library's, the headers', and the format it reads. */
+  CHECK(strcmp(caustica_version(), CAUSTICA_VERSION_STRING) == 0);
+  CHECK(caustica_version_number() ==
+        (uint32_t)(CAUSTICA_VERSION_MAJOR * 10000 + CAUSTICA_VERSION_MINOR * 100 + CAUSTICA_VERSION_PATCH));
+  CHECK(caustica_format_version() == CAUSTICA_FORMAT_VERSION);
+
+  /* What an engine queries: both fixtures are the unit glass ball at the origin, level 0 (12
+   * samples), no symmetry, a volume of radius 3; the grid has 16^3 half cells, the wavefront 64
+   * rays a side with derivatives (tests/data/tiny_*.json). */
+  caustica_asset_info info;
+  memset(&info, 0xAB, sizeof info);
+  CHECK(caustica_asset_get_info(asset, &info, sizeof info) == CAUSTICA_OK);
+  const int wavefront = info.volume_type == CAUSTICA_VOLUME_WAVEFRONT;
+  CHECK(info.volume_type == CAUSTICA_VOLUME_GRID || wavefront);
+  CHECK(info.format_version == caustica_format_version());
+  CHECK(info.light_samples == 12 && info.geodesic_level == 0 && info.adaptive == 0 && info.base_level == 0);
+  CHECK(info.symmetry == CAUSTICA_SYMMETRY_NONE && info.domain == CAUSTICA_DOMAIN_SPHERE && info.domain_directions == 0);
+  CHECK(info.centre[0] == 0.0f && info.centre[1] == 0.0f && info.centre[2] == 0.0f);
+  CHECK(fabsf(info.bounding_radius - 1.0f) < 1e-5f && info.volume_radius == 3.0f);
+  CHECK(info.resolution == (wavefront ? 64u : 16u));
+  CHECK(info.wavefront_derivatives == (wavefront ? 1u : 0u));
+  CHECK(info.encoding == CAUSTICA_ENCODING_HALF); /* the default of both */
+  CHECK(info.file_bytes > 0 && info.metres_per_unit > 0.0f);
+  /* A caller compiled against a smaller struct gets only what it holds. */
+  unsigned char head[12];
+  memset(head, 0xCD, sizeof head);
+  CHECK(caustica_asset_get_info(asset, (caustica_asset_info*)head, 8) == CAUSTICA_OK);
+  CHECK(memcmp(head, &info, 8) == 0 && head[8] == 0xCD && head[11] == 0xCD);
+  CHECK(caustica_asset_get_info(NULL, &info, sizeof info) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+  for (uint32_t k = 0; k < info.light_samples; ++k) {
+    float d[3];
+    uint32_t vertex = 99;
+    CHECK(caustica_asset_light_sample(asset, k, d, &vertex) == CAUSTICA_OK);
+    CHECK(fabsf(d[0] * d[0] + d[1] * d[1] + d[2] * d[2] - 1.0f) < 1e-5f && vertex < 12);
+  }
+  float dir[3], radius = 0.0f;
+  CHECK(caustica_asset_light_sample(asset, 12, dir, NULL) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+  CHECK(caustica_asset_domain_direction(asset, 0, dir) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+  CHECK(caustica_asset_shell_radius(asset, 0, &radius) == CAUSTICA_ERROR_INVALID_ARGUMENT); /* no shells */
+
+  /* Frames: the options go in, and come back with what prepare decided. */
+  caustica_lookup_options opt = caustica_lookup_options_default();
+  CHECK(opt.method == CAUSTICA_METHOD_ROTATED && opt.normal_mode == CAUSTICA_NORMAL_DIRECTION && opt.delta == 0.05f &&
+        opt.wave_blend == CAUSTICA_WAVE_BLEND_CROSS_FADE);
+  caustica_frame_info fi;
+  const float between[3] = {0.3030f, 0.5051f, 0.8081f}; /* inside a face: three samples, none at weight 0 */
+  CHECK(caustica_prepare_options(asset, between, identity, &opt, &frame) == CAUSTICA_OK);
+  CHECK(caustica_frame_get_info(&frame, &fi) == CAUSTICA_OK);
+  CHECK(fi.valid == 1 && fi.clamped == 0 && fi.corrupted == 0 && fi.non_uniform == 0 && fi.count == 3);
+  CHECK(fabsf(fi.weight[0] + fi.weight[1] + fi.weight[2] - 1.0f) < 1e-5f && fi.options.delta == 0.05f);
+  CHECK(fi.sample[0] < 12 && fi.sample[1] < 12 && fi.sample[2] < 12);
+  float same[3];
+  caustica_lookup(asset, &frame, p, n, same); /* the defaults are caustica_prepare's */
+  CHECK(caustica_prepare(asset, between, identity, CAUSTICA_METHOD_ROTATED, CAUSTICA_NORMAL_DIRECTION, &frame) == CAUSTICA_OK);
+  caustica_lookup(asset, &frame, p, n, rgb);
+  CHECK(same[0] == rgb[0] && same[2] == rgb[2]);
+  opt.method = CAUSTICA_METHOD_NEAREST;
+  opt.delta = 0.2f;
+  CHECK(caustica_prepare_options(asset, light, identity, &opt, &frame) == CAUSTICA_OK);
+  CHECK(caustica_frame_get_info(&frame, &fi) == CAUSTICA_OK);
+  CHECK(fi.count == 1 && fi.weight[0] == 1.0f && fi.options.method == CAUSTICA_METHOD_NEAREST && fi.options.delta == 0.2f);
+  opt.delta = 0.0f;
+  CHECK(caustica_prepare_options(asset, light, identity, &opt, &frame) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+  CHECK(caustica_frame_get_info(&frame, &fi) == CAUSTICA_OK && fi.valid == 0);
+  opt.delta = 0.05f;
+  opt.wave_blend = (caustica_wave_blend)5;
+  CHECK(caustica_prepare_options(asset, light, identity, &opt, &frame) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+  CHECK(caustica_prepare_options(asset, light, identity, NULL, &frame) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+  CHECK(caustica_frame_get_info(NULL, &fi) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+  /* A light outside a domain would be clamped; this asset has none, so no light is. */
+  const float below[3] = {0.0f, 0.0f, -1.0f};
+  CHECK(caustica_prepare(asset, below, identity, CAUSTICA_METHOD_ROTATED, CAUSTICA_NORMAL_DIRECTION, &frame) == CAUSTICA_OK);
+  CHECK(caustica_frame_get_info(&frame, &fi) == CAUSTICA_OK && fi.clamped == 0);
+
+  /* Payload bytes for upload: a dense grid is cells x 10 bytes (half encoding); a wavefront
+   * payload starts with its header's M (formats/SPEC.md). */
+  const void* payload = NULL;
+  uint64_t payload_size = 0;
+  CHECK(caustica_asset_payload(asset, 0, &payload, &payload_size) == CAUSTICA_OK);
+  if (wavefront) {
+    uint32_t m = 0;
+    memcpy(&m, payload, 4);
+    CHECK(m == 64 && payload_size > 64u * 16u);
+  } else {
+    CHECK(payload_size == 16u * 16u * 16u * 10u);
+  }
+  CHECK(caustica_asset_payload(asset, 12, &payload, &payload_size) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+  CHECK(payload == NULL && payload_size == 0);
   caustica_asset_release(asset);
 
   size_t size = 0;
   unsigned char* bytes = read_file(argv[1], &size);
   CHECK(bytes != NULL && size > 1000);
   CHECK(caustica_asset_open_memory(bytes, size, &asset, message, sizeof message) == CAUSTICA_OK);
+  caustica_asset_release(asset);
+  /* Borrowed bytes are read in place: a payload points into the caller's buffer. */
+  CHECK(caustica_asset_open_borrowed(bytes, size, CAUSTICA_VERIFY_ON_FIRST_USE, &asset, message, sizeof message) == CAUSTICA_OK);
+  {
+    const void* in_place = NULL;
+    uint64_t n_bytes = 0;
+    CHECK(caustica_asset_payload(asset, 11, &in_place, &n_bytes) == CAUSTICA_OK);
+    CHECK((const unsigned char*)in_place > bytes && (const unsigned char*)in_place + n_bytes <= bytes + size);
+  }
   caustica_asset_release(asset);
 
   /* Borrowed bytes (read in place) with each sample's checksum on first use: a flipped byte in the
@@ -117,6 +215,14 @@ int main(int argc, char** argv) {
     fine += st == CAUSTICA_OK;
   }
   CHECK(corrupted > 0 && fine > 0 && corrupted + fine == 200);
+  /* The corrupted sample's bytes are not handed out for upload either. */
+  int bad_payloads = 0;
+  for (uint32_t k = 0; k < caustica_asset_light_samples(asset); ++k) {
+    const void* d = NULL;
+    uint64_t n_bytes = 0;
+    bad_payloads += caustica_asset_payload(asset, k, &d, &n_bytes) == CAUSTICA_ERROR_CORRUPTED;
+  }
+  CHECK(bad_payloads == 1);
   caustica_asset_release(asset);
   free(mine);
 

@@ -109,7 +109,9 @@ TEST_P(WavefrontTree, CullsNoBeam) {
   std::printf("%s: %d frustum and %d cone nodes, %d of %d points lit\n", c.name, frusta, cones, lit, points);
   EXPECT_GT(frusta, 0);
   EXPECT_GT(lit, points / 4) << "too few lit points to test the bounds where they matter";
-  if (std::string(c.name) == "bunny") EXPECT_GT(cones, 0) << "the bunny should need cone nodes too";
+  if (std::string(c.name) == "bunny") {
+    EXPECT_GT(cones, 0) << "the bunny should need cone nodes too";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Casters, WavefrontTree,

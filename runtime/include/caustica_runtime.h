@@ -9,6 +9,23 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "caustica/version.h"
+
+/* The shared library (BUILD_SHARED_LIBS) exports these functions and nothing else. */
+#if defined(CAUSTICA_BUILDING_SHARED) || defined(CAUSTICA_SHARED)
+#  if defined(_WIN32)
+#    if defined(CAUSTICA_BUILDING_SHARED)
+#      define CAUSTICA_API __declspec(dllexport)
+#    else
+#      define CAUSTICA_API __declspec(dllimport)
+#    endif
+#  else
+#    define CAUSTICA_API __attribute__((visibility("default")))
+#  endif
+#else
+#  define CAUSTICA_API
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -40,7 +57,87 @@ typedef enum caustica_verify {
   CAUSTICA_VERIFY_ON_FIRST_USE = 1  /* once per light sample, the first time caustica_prepare picks it */
 } caustica_verify;
 
+typedef enum caustica_wave_blend {
+  CAUSTICA_WAVE_BLEND_CROSS_FADE = 0,
+  CAUSTICA_WAVE_BLEND_PER_RAY = 1
+} caustica_wave_blend;
+
+/* The format's enums (formats/SPEC.md "HEAD"), with the same values. */
+typedef enum caustica_volume_type {
+  CAUSTICA_VOLUME_GRID = 1,      /* dense grid */
+  CAUSTICA_VOLUME_SHELLS = 2,    /* concentric geodesic shells */
+  CAUSTICA_VOLUME_SPARSE = 3,    /* cooked vdb bricks */
+  CAUSTICA_VOLUME_WAVEFRONT = 4  /* exit rays and their beam tree */
+} caustica_volume_type;
+
+typedef enum caustica_encoding {
+  CAUSTICA_ENCODING_FLOAT32 = 1, /* float RGB, octahedral u16 direction (16 bytes a cell) */
+  CAUSTICA_ENCODING_HALF = 2,    /* half RGB, octahedral u16 direction (10 bytes) */
+  CAUSTICA_ENCODING_RGB9E5 = 3   /* shared-exponent RGB, octahedral u16 direction (8 bytes) */
+} caustica_encoding;
+
+typedef enum caustica_domain_type {
+  CAUSTICA_DOMAIN_SPHERE = 0,  /* every light direction */
+  CAUSTICA_DOMAIN_CONE = 1,    /* directions within a cone (a hemisphere is 90 degrees) */
+  CAUSTICA_DOMAIN_LIST = 2     /* the listed directions only */
+} caustica_domain_type;
+
+typedef enum caustica_symmetry {
+  CAUSTICA_SYMMETRY_NONE = 0,
+  CAUSTICA_SYMMETRY_SPHERE = 1,  /* one sample serves every direction */
+  CAUSTICA_SYMMETRY_AXIAL = 2    /* samples in one half-plane of the axis */
+} caustica_symmetry;
+
 typedef struct caustica_asset caustica_asset;
+
+/* What an engine needs to know of an asset without parsing the file. Object space is the
+ * caster's own coordinates. Filled by caustica_asset_get_info. */
+typedef struct caustica_asset_info {
+  uint32_t format_version;           /* of this file (1..caustica_format_version()) */
+  caustica_volume_type volume_type;
+  caustica_encoding encoding;
+  uint32_t light_samples;
+  uint32_t geodesic_level;           /* the samples are vertices of this geodesic sphere */
+  uint32_t adaptive;                 /* 1: an adaptive subset (every vertex of base_level, some finer) */
+  uint32_t base_level;
+  caustica_symmetry symmetry;
+  float symmetry_axis[3];            /* axial symmetry: unit axis */
+  float centre[3];                   /* O, centre of the caster's bounding sphere */
+  float bounding_radius;             /* r_b */
+  float volume_radius;               /* grid half-width, outermost shell radius, or (wavefront) the
+                                        distance from O beyond which lookups are zero */
+  uint32_t resolution;               /* grid cells per axis; sparse: finest voxels per axis;
+                                        wavefront: rays per side M */
+  uint32_t shells;                   /* shells; wavefront: sheets */
+  uint32_t shell_level;              /* geodesic level of every shell */
+  uint32_t wavefront_derivatives;    /* 1: the rays carry light-direction derivatives */
+  caustica_domain_type domain;       /* the light directions baked for; lookups outside clamp */
+  float domain_axis[3];              /* cone: unit axis */
+  float domain_cos_angle;            /* cone: cosine of the half-angle */
+  uint32_t domain_directions;        /* list: how many (caustica_asset_domain_direction) */
+  float metres_per_unit;
+  uint64_t file_bytes;
+} caustica_asset_info;
+
+/* Options of caustica_prepare_options (the defaults are caustica_lookup_options_default's). */
+typedef struct caustica_lookup_options {
+  caustica_method method;            /* CAUSTICA_METHOD_ROTATED */
+  caustica_normal_mode normal_mode;  /* CAUSTICA_NORMAL_DIRECTION */
+  float delta;                       /* 0.05: lower bound of -w . n_fixed in the direction mode */
+  caustica_wave_blend wave_blend;    /* CAUSTICA_WAVE_BLEND_CROSS_FADE */
+} caustica_lookup_options;
+
+/* What caustica_prepare decided for a frame. */
+typedef struct caustica_frame_info {
+  uint32_t valid;        /* 0: lookups return zero (see the flags) */
+  uint32_t clamped;      /* the light was outside the light domain and moved to its edge */
+  uint32_t corrupted;    /* a light sample it needs failed its checksum */
+  uint32_t non_uniform;  /* the pose has non-uniform scale or shear */
+  uint32_t count;        /* light samples blended (0..3) */
+  uint32_t sample[3];    /* their indices */
+  float weight[3];       /* their weights, summing to 1 */
+  caustica_lookup_options options;
+} caustica_frame_info;
 
 /* Per-frame state filled by caustica_prepare; plain data, may be shared between threads. */
 typedef struct caustica_frame {
@@ -51,30 +148,64 @@ typedef struct caustica_frame {
  * description is written into message[0..message_size). Files are memory-mapped; open_memory
  * copies the bytes; open_borrowed reads the caller's bytes in place (4-byte aligned), which must
  * stay alive and unchanged until caustica_asset_release. */
-caustica_status caustica_asset_open_file(const char* path, caustica_asset** out, char* message, size_t message_size);
-caustica_status caustica_asset_open_file_verify(const char* path, caustica_verify verify, caustica_asset** out,
+/* The library's version ("0.1.0"; CAUSTICA_VERSION_STRING is the headers'), the same as a
+ * number (major * 10000 + minor * 100 + patch), and the newest asset format version it reads
+ * (it reads every older one too). */
+CAUSTICA_API const char* caustica_version(void);
+CAUSTICA_API uint32_t caustica_version_number(void);
+CAUSTICA_API uint32_t caustica_format_version(void);
+
+CAUSTICA_API caustica_status caustica_asset_open_file(const char* path, caustica_asset** out, char* message, size_t message_size);
+CAUSTICA_API caustica_status caustica_asset_open_file_verify(const char* path, caustica_verify verify, caustica_asset** out,
                                                 char* message, size_t message_size);
-caustica_status caustica_asset_open_memory(const void* data, size_t size, caustica_asset** out, char* message,
+CAUSTICA_API caustica_status caustica_asset_open_memory(const void* data, size_t size, caustica_asset** out, char* message,
                                            size_t message_size);
-caustica_status caustica_asset_open_borrowed(const void* data, size_t size, caustica_verify verify, caustica_asset** out,
+CAUSTICA_API caustica_status caustica_asset_open_borrowed(const void* data, size_t size, caustica_verify verify, caustica_asset** out,
                                              char* message, size_t message_size);
-void caustica_asset_release(caustica_asset* asset);
+CAUSTICA_API void caustica_asset_release(caustica_asset* asset);
 
 /* Number of light samples in the asset (0 for NULL). */
-uint32_t caustica_asset_light_samples(const caustica_asset* asset);
+CAUSTICA_API uint32_t caustica_asset_light_samples(const caustica_asset* asset);
+
+/* The asset's description; info_size = sizeof(caustica_asset_info) (a later version may grow the
+ * struct; it fills only what the caller's size holds). */
+CAUSTICA_API caustica_status caustica_asset_get_info(const caustica_asset* asset, caustica_asset_info* info, size_t info_size);
+/* Light sample `index`: its unit direction towards the light (object space) and its vertex index
+ * on the geodesic sphere of geodesic_level (geodesic_index may be NULL). */
+CAUSTICA_API caustica_status caustica_asset_light_sample(const caustica_asset* asset, uint32_t index, float direction[3],
+                                                         uint32_t* geodesic_index);
+/* Direction `index` of a list light domain. */
+CAUSTICA_API caustica_status caustica_asset_domain_direction(const caustica_asset* asset, uint32_t index, float direction[3]);
+/* Shell `index`'s radius (object units), innermost first. */
+CAUSTICA_API caustica_status caustica_asset_shell_radius(const caustica_asset* asset, uint32_t index, float* radius);
+/* The encoded bytes of light sample `index`, in place (valid until caustica_asset_release), for
+ * upload to the GPU; their layout per volume type is formats/SPEC.md's ("SMPL" for grids and
+ * shells, "Sparse payload", "Wavefront payload"). The sample's checksum is verified first when the asset
+ * was opened with CAUSTICA_VERIFY_ON_FIRST_USE and it was not yet (CAUSTICA_ERROR_CORRUPTED). */
+CAUSTICA_API caustica_status caustica_asset_payload(const caustica_asset* asset, uint32_t index, const void** data,
+                                                    uint64_t* size);
 
 /* Once per frame: light direction (towards the light) in world space, the object's pose (affine,
  * uniform scale: CAUSTICA_ERROR_INVALID_ARGUMENT otherwise). CAUSTICA_ERROR_CORRUPTED when a light
  * sample the frame needs fails its checksum. A frame works with the asset that prepared it only:
  * caustica_lookup with another asset gives zero. */
-caustica_status caustica_prepare(const caustica_asset* asset, const float light_dir_world[3],
+CAUSTICA_API caustica_status caustica_prepare(const caustica_asset* asset, const float light_dir_world[3],
                                  const float object_to_world[16], caustica_method method,
                                  caustica_normal_mode normal_mode, caustica_frame* frame);
 
+/* The defaults of caustica_prepare: rotated, direction mode, delta 0.05, cross-fade. */
+CAUSTICA_API caustica_lookup_options caustica_lookup_options_default(void);
+/* caustica_prepare with every option. */
+CAUSTICA_API caustica_status caustica_prepare_options(const caustica_asset* asset, const float light_dir_world[3],
+                                                      const float object_to_world[16], const caustica_lookup_options* options,
+                                                      caustica_frame* frame);
+/* What a prepared frame holds (CAUSTICA_ERROR_INVALID_ARGUMENT for NULL). */
+CAUSTICA_API caustica_status caustica_frame_get_info(const caustica_frame* frame, caustica_frame_info* info);
+
 /* Per receiver point: world position and unit world normal. */
-void caustica_lookup(const caustica_asset* asset, const caustica_frame* frame, const float p[3], const float n[3],
+CAUSTICA_API void caustica_lookup(const caustica_asset* asset, const caustica_frame* frame, const float p[3], const float n[3],
                      float rgb[3]);
-void caustica_lookup_batch(const caustica_asset* asset, const caustica_frame* frame, size_t count, const float* p,
+CAUSTICA_API void caustica_lookup_batch(const caustica_asset* asset, const caustica_frame* frame, size_t count, const float* p,
                            const float* n, float* rgb);
 
 #ifdef __cplusplus

@@ -1,4 +1,5 @@
 // The C99 interface over CausticAsset: no exception crosses it.
+#include <algorithm>
 #include <cstring>
 #include <new>
 
@@ -13,6 +14,13 @@ struct caustica_asset {
 
 static_assert(sizeof(caustica::CausticFrame) <= sizeof(caustica_frame), "caustica_frame too small");
 static_assert(alignof(caustica::CausticFrame) <= alignof(caustica_frame), "caustica_frame misaligned");
+static_assert(CAUSTICA_FORMAT_VERSION == caustica::format::kFormatVersion, "version.h.in and asset.h disagree");
+// The C enums carry the format's and the runtime's values unchanged.
+static_assert(int(CAUSTICA_VOLUME_WAVEFRONT) == int(caustica::format::VolumeType::Wavefront), "volume types");
+static_assert(int(CAUSTICA_ENCODING_RGB9E5) == int(caustica::format::Encoding::Rgb9e5Oct16), "encodings");
+static_assert(int(CAUSTICA_DOMAIN_LIST) == int(caustica::format::DomainType::List), "domain types");
+static_assert(int(CAUSTICA_SYMMETRY_AXIAL) == int(caustica::format::Symmetry::Axial), "symmetries");
+static_assert(int(CAUSTICA_WAVE_BLEND_PER_RAY) == int(caustica::WaveBlend::PerRay), "wave blends");
 
 namespace {
 
@@ -51,6 +59,17 @@ const caustica::CausticFrame* frameOf(const caustica_frame* f) {
   return reinterpret_cast<const caustica::CausticFrame*>(f->opaque);
 }
 
+void copy3(const std::array<float, 3>& from, float to[3]) { std::copy(from.begin(), from.end(), to); }
+
+caustica_lookup_options toC(const caustica::LookupOptions& o) {
+  caustica_lookup_options c;
+  c.method = static_cast<caustica_method>(o.method);
+  c.normal_mode = static_cast<caustica_normal_mode>(o.normal);
+  c.delta = o.delta;
+  c.wave_blend = static_cast<caustica_wave_blend>(o.wave_blend);
+  return c;
+}
+
 }  // namespace
 
 extern "C" {
@@ -86,20 +105,122 @@ uint32_t caustica_asset_light_samples(const caustica_asset* asset) {
   return asset != nullptr ? uint32_t(asset->asset.view().sampleCount()) : 0u;
 }
 
+const char* caustica_version(void) { return CAUSTICA_VERSION_STRING; }
+uint32_t caustica_version_number(void) {
+  return uint32_t(CAUSTICA_VERSION_MAJOR) * 10000u + uint32_t(CAUSTICA_VERSION_MINOR) * 100u + uint32_t(CAUSTICA_VERSION_PATCH);
+}
+uint32_t caustica_format_version(void) { return caustica::format::kFormatVersion; }
+
+caustica_status caustica_asset_get_info(const caustica_asset* asset, caustica_asset_info* info, size_t info_size) {
+  if (asset == nullptr || info == nullptr || info_size == 0) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  const caustica::format::AssetView& v = asset->asset.view();
+  const caustica::format::AssetHeader& h = v.header();
+  caustica_asset_info c;
+  std::memset(&c, 0, sizeof c);
+  c.format_version = v.version();
+  c.volume_type = static_cast<caustica_volume_type>(h.volume_type);
+  c.encoding = static_cast<caustica_encoding>(h.encoding);
+  c.light_samples = uint32_t(v.sampleCount());
+  c.geodesic_level = h.geodesic_level;
+  c.adaptive = v.hierarchy().adaptive ? 1u : 0u;
+  c.base_level = v.hierarchy().adaptive ? v.hierarchy().base_level : h.geodesic_level;
+  c.symmetry = static_cast<caustica_symmetry>(h.symmetry);
+  copy3(v.symmetryAxis().axis, c.symmetry_axis);
+  copy3(h.centre, c.centre);
+  c.bounding_radius = h.bounding_radius;
+  c.volume_radius = h.volume_radius;
+  c.resolution = h.grid_resolution;
+  c.shells = h.shell_count;
+  c.shell_level = h.shell_level;
+  c.wavefront_derivatives = h.volume_type == caustica::format::VolumeType::Wavefront && v.sampleCount() > 0 &&
+                                    v.wavefront(0).derivatives ? 1u : 0u;
+  c.domain = static_cast<caustica_domain_type>(v.domain().type);
+  copy3(v.domain().axis, c.domain_axis);
+  c.domain_cos_angle = v.domain().cos_angle;
+  c.domain_directions = uint32_t(v.domain().directions.size());
+  c.metres_per_unit = h.metres_per_unit;
+  c.file_bytes = v.totalBytes();
+  std::memcpy(info, &c, std::min(info_size, sizeof c));
+  return CAUSTICA_OK;
+}
+
+caustica_status caustica_asset_light_sample(const caustica_asset* asset, uint32_t index, float direction[3],
+                                            uint32_t* geodesic_index) {
+  if (asset == nullptr || direction == nullptr || index >= asset->asset.view().sampleCount()) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  const caustica::format::LightSample& l = asset->asset.view().lights()[index];
+  copy3(l.direction, direction);
+  if (geodesic_index != nullptr) *geodesic_index = l.geodesic_index;
+  return CAUSTICA_OK;
+}
+
+caustica_status caustica_asset_domain_direction(const caustica_asset* asset, uint32_t index, float direction[3]) {
+  if (asset == nullptr || direction == nullptr || index >= asset->asset.view().domain().directions.size())
+    return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  copy3(asset->asset.view().domain().directions[index], direction);
+  return CAUSTICA_OK;
+}
+
+caustica_status caustica_asset_shell_radius(const caustica_asset* asset, uint32_t index, float* radius) {
+  if (asset == nullptr || radius == nullptr || index >= asset->asset.view().shellRadii().size()) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  *radius = asset->asset.view().shellRadii()[index];
+  return CAUSTICA_OK;
+}
+
+caustica_status caustica_asset_payload(const caustica_asset* asset, uint32_t index, const void** data, uint64_t* size) {
+  if (data != nullptr) *data = nullptr;
+  if (size != nullptr) *size = 0;
+  if (asset == nullptr || data == nullptr || size == nullptr || index >= asset->asset.view().sampleCount())
+    return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  // The bytes leave the runtime's checks here: a deferred checksum is taken now.
+  const caustica::Status s = asset->asset.verifySample(index);
+  if (!s.ok()) return toC(s, nullptr, 0);
+  *data = asset->asset.view().payloadBytes(index);
+  *size = asset->asset.view().payloadSize(index);
+  return CAUSTICA_OK;
+}
+
+caustica_lookup_options caustica_lookup_options_default(void) { return toC(caustica::LookupOptions{}); }
+
+caustica_status caustica_prepare_options(const caustica_asset* asset, const float light_dir_world[3],
+                                         const float object_to_world[16], const caustica_lookup_options* options,
+                                         caustica_frame* frame) {
+  if (frame == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  auto* f = new (frame->opaque) caustica::CausticFrame();
+  if (asset == nullptr || light_dir_world == nullptr || object_to_world == nullptr || options == nullptr ||
+      unsigned(options->method) > CAUSTICA_METHOD_ROTATED || unsigned(options->normal_mode) > CAUSTICA_NORMAL_DIRECTION ||
+      unsigned(options->wave_blend) > CAUSTICA_WAVE_BLEND_PER_RAY || !(options->delta > 0.0f && options->delta <= 1.0f))
+    return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  caustica::LookupOptions o;
+  o.method = static_cast<caustica::LookupMethod>(options->method);
+  o.normal = static_cast<caustica::NormalMode>(options->normal_mode);
+  o.delta = options->delta;
+  o.wave_blend = static_cast<caustica::WaveBlend>(options->wave_blend);
+  *f = asset->asset.prepare(glm::make_vec3(light_dir_world), glm::make_mat4(object_to_world), o);
+  if (f->valid) return CAUSTICA_OK;
+  return f->corrupted ? CAUSTICA_ERROR_CORRUPTED : CAUSTICA_ERROR_INVALID_ARGUMENT;
+}
+
 caustica_status caustica_prepare(const caustica_asset* asset, const float light_dir_world[3],
                                  const float object_to_world[16], caustica_method method,
                                  caustica_normal_mode normal_mode, caustica_frame* frame) {
-  if (frame == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
-  auto* f = new (frame->opaque) caustica::CausticFrame();
-  if (asset == nullptr || light_dir_world == nullptr || object_to_world == nullptr ||
-      unsigned(method) > CAUSTICA_METHOD_ROTATED || unsigned(normal_mode) > CAUSTICA_NORMAL_DIRECTION)
-    return CAUSTICA_ERROR_INVALID_ARGUMENT;
-  caustica::LookupOptions options;
-  options.method = static_cast<caustica::LookupMethod>(method);
-  options.normal = static_cast<caustica::NormalMode>(normal_mode);
-  *f = asset->asset.prepare(glm::make_vec3(light_dir_world), glm::make_mat4(object_to_world), options);
-  if (f->valid) return CAUSTICA_OK;
-  return f->corrupted ? CAUSTICA_ERROR_CORRUPTED : CAUSTICA_ERROR_INVALID_ARGUMENT;
+  caustica_lookup_options o = caustica_lookup_options_default();
+  o.method = method;
+  o.normal_mode = normal_mode;
+  return caustica_prepare_options(asset, light_dir_world, object_to_world, &o, frame);
+}
+
+caustica_status caustica_frame_get_info(const caustica_frame* frame, caustica_frame_info* info) {
+  if (frame == nullptr || info == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  const caustica::CausticFrame& f = *frameOf(frame);
+  std::memset(info, 0, sizeof *info);
+  info->valid = f.valid ? 1u : 0u;
+  info->clamped = f.clamped ? 1u : 0u;
+  info->corrupted = f.corrupted ? 1u : 0u;
+  info->non_uniform = f.non_uniform ? 1u : 0u;
+  info->count = uint32_t(std::clamp(f.count, 0, caustica::CausticFrame::kMaxSamples));
+  for (uint32_t k = 0; k < info->count; ++k) info->sample[k] = f.sample[k], info->weight[k] = f.weight[k];
+  info->options = toC(f.options);
+  return CAUSTICA_OK;
 }
 
 void caustica_lookup(const caustica_asset* asset, const caustica_frame* frame, const float p[3], const float n[3],
