@@ -3,17 +3,30 @@ find_package(Vulkan REQUIRED)
 find_program(GLSLC glslc REQUIRED)
 
 # GLSL compute shaders -> SPIR-V words (glslc -mfmt=num), included by src/vulkan_live.cpp.
-set(CAUSTICA_SHADERS trace intensity splat curvature bricks events)
+set(CAUSTICA_SHADERS trace intensity splat curvature bricks events lookup_grid lookup_sparse frame_layout)
+set(CAUSTICA_HLSL_SHADERS lookup_grid lookup_sparse frame_layout)  # the runtime's HLSL include, tested
+file(GLOB shader_includes ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.glsl ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.hlsl
+     ${PROJECT_SOURCE_DIR}/runtime/shaders/*.glsl ${PROJECT_SOURCE_DIR}/runtime/shaders/*.hlsl)
 set(spirv_includes)
+set(glslc_flags -O -mfmt=num -I ${CMAKE_CURRENT_SOURCE_DIR}/shaders -I ${PROJECT_SOURCE_DIR}/runtime/shaders)
 foreach(shader ${CAUSTICA_SHADERS})
   set(out ${CMAKE_CURRENT_BINARY_DIR}/shaders/${shader}.spv.inc)
   add_custom_command(OUTPUT ${out}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/shaders
-    COMMAND ${GLSLC} --target-env=vulkan1.2 -O -mfmt=num -I ${CMAKE_CURRENT_SOURCE_DIR}/shaders -I ${PROJECT_SOURCE_DIR}/runtime/shaders
-            ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${shader}.comp -o ${out}
-    DEPENDS shaders/${shader}.comp shaders/common.glsl shaders/geometry.glsl shaders/bvh.glsl shaders/receiver.glsl shaders/surface_event.glsl
-            ${PROJECT_SOURCE_DIR}/runtime/shaders/caustica_bricks.glsl
+    COMMAND ${GLSLC} --target-env=vulkan1.2 ${glslc_flags} ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${shader}.comp -o ${out}
+    DEPENDS shaders/${shader}.comp ${shader_includes}
     COMMENT "glslc ${shader}.comp")
+  list(APPEND spirv_includes ${out})
+endforeach()
+# HLSL through glslang's HLSL front end, to SPIR-V 1.0 (its storage buffers are BufferBlocks).
+foreach(shader ${CAUSTICA_HLSL_SHADERS})
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/shaders/${shader}_hlsl.spv.inc)
+  add_custom_command(OUTPUT ${out}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/shaders
+    COMMAND ${GLSLC} -x hlsl -fshader-stage=compute --target-env=vulkan1.0 ${glslc_flags}
+            ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${shader}.hlsl -o ${out}
+    DEPENDS shaders/${shader}.hlsl ${shader_includes}
+    COMMENT "glslc -x hlsl ${shader}.hlsl")
   list(APPEND spirv_includes ${out})
 endforeach()
 add_custom_target(caustica_shaders DEPENDS ${spirv_includes})
@@ -23,10 +36,11 @@ add_library(caustica_live STATIC
   src/splat.cpp
   src/gpu_bvh.cpp
   src/curvature.cpp
-  src/vulkan_live.cpp)
+  src/vulkan_live.cpp
+  src/vulkan_lookup.cpp)
 add_dependencies(caustica_live caustica_shaders)
 target_include_directories(caustica_live PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/shaders)
 # Vulkan structs are initialised as {sType} with the rest zero, on purpose.
-set_source_files_properties(src/vulkan_live.cpp PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)
+set_source_files_properties(src/vulkan_live.cpp src/vulkan_lookup.cpp PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)
 target_link_libraries(caustica_live PUBLIC caustica_baker caustica_runtime glm::glm TBB::tbb PRIVATE Vulkan::Vulkan)

@@ -208,6 +208,56 @@ CAUSTICA_API void caustica_lookup(const caustica_asset* asset, const caustica_fr
 CAUSTICA_API void caustica_lookup_batch(const caustica_asset* asset, const caustica_frame* frame, size_t count, const float* p,
                            const float* n, float* rgb);
 
+/* ---- The GPU lookup (runtime/shaders/caustica_lookup.glsl and .hlsl; README "Integrating the
+ * runtime"). A frame as a plain struct for a uniform buffer: std140 and std430 alike, since every
+ * member is a 16-byte vector (matrices as three column vectors). The shaders' CausticaFrame
+ * mirrors it member for member (tests/test_gpu_lookup.cpp checks every offset on the device). */
+typedef struct caustica_gpu_frame {
+  uint32_t info[4];         /* x: samples blended (0..3), y: caustica_volume_type, z: caustica_normal_mode,
+                               w: caustica_encoding */
+  uint32_t samples[4];      /* xyz: the light sample of each slot (the textures or payload to read) */
+  float weight[4];          /* xyz: each slot's weight (they sum to 1) */
+  float lattice[4];         /* x: delta, y: cells (grid) or finest voxels (sparse) per axis n,
+                               z: cell size h = 2 R / n, w: the volume radius R (object units) */
+  float volume_from_world[3][3][4]; /* slot k, column c: v = volume_from_world p + offset, volume
+                                       coordinates (cells, centres on integers) from world */
+  float offset[3][4];
+  float normal_from_world[3][3][4]; /* slot k, column c: the sample's frame from world, for normals */
+  uint32_t base[4];         /* sparse: each slot's payload offset, in 32-bit words, in the caller's
+                               buffer of payloads (caustica_frame_gpu's sample_base_words) */
+} caustica_gpu_frame;
+
+/* Fills `out` from a prepared frame of a grid or sparse asset (an invalid frame gives count 0).
+ * sample_base_words (may be NULL: all 0): per light sample, where the caller put its payload in
+ * the buffer the shader reads through cb_word. CAUSTICA_ERROR_INVALID_ARGUMENT for shells and
+ * wavefronts (no GPU lookup yet) and for NULL asset, frame or out. */
+CAUSTICA_API caustica_status caustica_frame_gpu(const caustica_asset* asset, const caustica_frame* frame,
+                                                const uint32_t* sample_base_words, caustica_gpu_frame* out);
+
+/* Dense grids as 3D textures, sampled with hardware trilinear filtering (linear filter,
+ * clamp-to-edge addressing, texture coordinates (v + 1/2) / n). Per light sample two textures of
+ * n^3 texels, x fastest (the payload's order): g per channel in a format that holds the asset's
+ * encoding exactly, and the luminance-weighted mean direction (lum = (r + g + b) / 3 times the
+ * octahedral decode before normalisation, in half floats): its linear filter is the CPU's sum. */
+typedef enum caustica_texel_format {
+  CAUSTICA_TEXEL_RGBA16F = 1, /* VK_FORMAT_R16G16B16A16_SFLOAT, GL_RGBA16F, DXGI_FORMAT_R16G16B16A16_FLOAT: 8 bytes */
+  CAUSTICA_TEXEL_RGBA32F = 2, /* VK_FORMAT_R32G32B32A32_SFLOAT, GL_RGBA32F, DXGI_FORMAT_R32G32B32A32_FLOAT: 16 bytes */
+  CAUSTICA_TEXEL_RGB9E5 = 3   /* VK_FORMAT_E5B9G9R9_UFLOAT_PACK32, GL_RGB9_E5, DXGI_FORMAT_R9G9B9E5_SHAREDEXP: 4 bytes */
+} caustica_texel_format;
+
+typedef struct caustica_grid_textures {
+  uint32_t resolution;               /* n: width, height and depth */
+  caustica_texel_format rgb_format;  /* half: RGBA16F, float: RGBA32F, rgb9e5: RGB9E5 (alpha 0) */
+  caustica_texel_format dir_format;  /* RGBA16F (alpha 0) */
+  uint64_t rgb_bytes, dir_bytes;     /* of one light sample's texture */
+} caustica_grid_textures;
+
+/* The textures of a grid asset (CAUSTICA_ERROR_INVALID_ARGUMENT for other volume types). */
+CAUSTICA_API caustica_status caustica_grid_texture_layout(const caustica_asset* asset, caustica_grid_textures* out);
+/* Writes light sample `index`'s two textures (rgb_bytes and dir_bytes; either may be NULL). The
+ * sample's checksum is taken first, as for caustica_asset_payload. */
+CAUSTICA_API caustica_status caustica_grid_texture_fill(const caustica_asset* asset, uint32_t index, void* rgb, void* dir);
+
 #ifdef __cplusplus
 }
 #endif

@@ -5,6 +5,8 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include "caustica/format/cell_encoding.h"
+#include "caustica/octahedral.h"
 #include "caustica/runtime.h"
 #include "caustica_runtime.h"
 
@@ -236,6 +238,88 @@ void caustica_lookup_batch(const caustica_asset* asset, const caustica_frame* fr
                            const float* n, float* rgb) {
   if (rgb == nullptr || p == nullptr || n == nullptr) return;
   for (size_t i = 0; i < count; ++i) caustica_lookup(asset, frame, p + 3 * i, n + 3 * i, rgb + 3 * i);
+}
+
+caustica_status caustica_frame_gpu(const caustica_asset* asset, const caustica_frame* frame, const uint32_t* sample_base_words,
+                                   caustica_gpu_frame* out) {
+  if (asset == nullptr || frame == nullptr || out == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  std::memset(out, 0, sizeof *out);
+  const caustica::format::AssetHeader& h = asset->asset.view().header();
+  if (h.volume_type != caustica::format::VolumeType::Grid && h.volume_type != caustica::format::VolumeType::Sparse)
+    return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  const caustica::CausticFrame& f = *frameOf(frame);
+  const bool usable = f.valid && f.asset == asset->asset.id();
+  out->info[0] = usable ? uint32_t(std::clamp(f.count, 0, caustica::CausticFrame::kMaxSamples)) : 0u;
+  out->info[1] = uint32_t(h.volume_type);
+  out->info[2] = uint32_t(f.options.normal);
+  out->info[3] = uint32_t(h.encoding);
+  const float n = float(h.grid_resolution);
+  out->lattice[0] = f.options.delta;
+  out->lattice[1] = n;
+  out->lattice[2] = 2.0f * h.volume_radius / n;
+  out->lattice[3] = h.volume_radius;
+  for (uint32_t k = 0; k < out->info[0]; ++k) {
+    out->samples[k] = f.sample[k];
+    out->weight[k] = f.weight[k];
+    out->base[k] = sample_base_words != nullptr ? sample_base_words[f.sample[k]] : 0u;
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r) out->volume_from_world[k][c][r] = f.point[k][c][r], out->normal_from_world[k][c][r] = f.normal[k][c][r];
+    for (int r = 0; r < 3; ++r) out->offset[k][r] = f.offset[k][r];
+  }
+  return CAUSTICA_OK;
+}
+
+caustica_status caustica_grid_texture_layout(const caustica_asset* asset, caustica_grid_textures* out) {
+  if (asset == nullptr || out == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  const caustica::format::AssetHeader& h = asset->asset.view().header();
+  if (h.volume_type != caustica::format::VolumeType::Grid) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  const uint64_t texels = asset->asset.view().cellsPerSample();
+  out->resolution = h.grid_resolution;
+  switch (h.encoding) {
+    case caustica::format::Encoding::HalfRgbOct16: out->rgb_format = CAUSTICA_TEXEL_RGBA16F, out->rgb_bytes = 8 * texels; break;
+    case caustica::format::Encoding::Rgb9e5Oct16: out->rgb_format = CAUSTICA_TEXEL_RGB9E5, out->rgb_bytes = 4 * texels; break;
+    default: out->rgb_format = CAUSTICA_TEXEL_RGBA32F, out->rgb_bytes = 16 * texels; break;
+  }
+  out->dir_format = CAUSTICA_TEXEL_RGBA16F;
+  out->dir_bytes = 8 * texels;
+  return CAUSTICA_OK;
+}
+
+caustica_status caustica_grid_texture_fill(const caustica_asset* asset, uint32_t index, void* rgb, void* dir) {
+  caustica_grid_textures layout;
+  if (caustica_grid_texture_layout(asset, &layout) != CAUSTICA_OK || index >= asset->asset.view().sampleCount())
+    return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  const caustica::Status s = asset->asset.verifySample(index);
+  if (!s.ok()) return toC(s, nullptr, 0);
+  namespace format = caustica::format;
+  const format::AssetView& v = asset->asset.view();
+  const format::Encoding e = v.header().encoding;
+  const std::uint8_t* cells = v.payloadBytes(index);
+  auto* rgb_out = static_cast<std::uint8_t*>(rgb);
+  auto* dir_out = static_cast<std::uint16_t*>(dir);
+  const std::size_t bytes = format::cellBytes(e);
+  for (std::size_t i = 0; i < v.cellsPerSample(); ++i) {
+    const std::uint8_t* p = cells + i * bytes;
+    // g: the payload's own bits (half or float channels, or the rgb9e5 word), alpha zero.
+    if (rgb_out != nullptr) {
+      if (e == format::Encoding::Rgb9e5Oct16) {
+        std::memcpy(rgb_out + 4 * i, p, 4);
+      } else {
+        const std::size_t channel = e == format::Encoding::HalfRgbOct16 ? 2 : 4;
+        std::memcpy(rgb_out + 4 * channel * i, p, 3 * channel);
+        std::memset(rgb_out + 4 * channel * i + 3 * channel, 0, channel);
+      }
+    }
+    // lum x direction, what gridValue() sums per corner.
+    if (dir_out != nullptr) {
+      const format::Cell c = format::decodeCell(e, cells, i);
+      const float lum = (c.rgb[0] + c.rgb[1] + c.rgb[2]) * (1.0f / 3.0f);
+      const glm::vec3 d = lum * caustica::decodeOctahedral(c.dir[0], c.dir[1]);
+      for (int k = 0; k < 3; ++k) dir_out[4 * i + std::size_t(k)] = format::floatToHalf(d[k]);
+      dir_out[4 * i + 3] = 0;
+    }
+  }
+  return CAUSTICA_OK;
 }
 
 }  // extern "C"

@@ -11,6 +11,7 @@
 #include "caustica/baker/surface_event.h"
 #include "caustica/format/asset_reader.h"
 #include "caustica/live/live_frame.h"
+#include "caustica_runtime.h"
 
 namespace caustica::live {
 
@@ -48,6 +49,22 @@ class VulkanLive {
   void sampleBricks(const format::AssetView& asset, std::size_t sample, const std::vector<glm::vec3>& points,
                     std::vector<glm::vec3>& rgb, std::vector<glm::vec3>& dir);
 
+  // The runtime's GPU lookup, runtime/shaders/caustica_lookup.glsl or .hlsl (compiled by glslc
+  // -x hlsl), of a grid or sparse asset at world points with unit world normals, for the frame
+  // `gpu` (caustica_frame_gpu): a grid's light samples as the 3D textures of
+  // caustica_grid_texture_fill under a linear, clamp-to-edge sampler (hardware trilinear), a
+  // sparse asset's payloads in one buffer at the frame's base offsets. What an engine's shader
+  // does (live/shaders/lookup_*.comp, .hlsl). `dispatch_ms`: the lookup pass alone, on the device.
+  enum class ShaderLanguage { Glsl, Hlsl };
+  [[nodiscard]] std::vector<glm::vec3> lookupAsset(const caustica_asset* asset, const caustica_gpu_frame& gpu,
+                                                   const std::vector<glm::vec3>& points, const std::vector<glm::vec3>& normals,
+                                                   ShaderLanguage language, double* dispatch_ms = nullptr);
+  // Every member of CausticaFrame as the shader reads it from a uniform buffer holding `gpu`, in
+  // declaration order, as raw 32-bit words (live/shaders/frame_layout.comp, .hlsl).
+  [[nodiscard]] std::vector<std::uint32_t> frameLayout(const caustica_gpu_frame& gpu, ShaderLanguage language);
+  // The device's subTexelPrecisionBits: the precision of its hardware filter's weights.
+  [[nodiscard]] std::uint32_t subTexelPrecisionBits() const;
+
   // The GLSL surface event (live/shaders/surface_event.glsl) on each case.
   [[nodiscard]] std::vector<SurfaceEvent> surfaceEvents(const std::vector<SurfaceEventCase>& cases);
 
@@ -63,8 +80,10 @@ class VulkanLive {
   // Only the ray tracing, returning the exit rays (to compare with traceRayGridCpu).
   [[nodiscard]] RayGrid traceOnly(const glm::vec3& light_object, const LiveSettings& settings, int channel = 3);
 
- private:
+  // The device and its passes, defined in live/src/vulkan_impl.h (opaque outside live/src).
   struct Impl;
+
+ private:
   std::unique_ptr<Impl> impl_;
 };
 

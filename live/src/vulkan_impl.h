@@ -1,0 +1,478 @@
+#pragma once
+// The Vulkan device of VulkanLive and its compute passes (private to live/src): the instance, the
+// device, host-visible buffers, one descriptor set for the live passes. vulkan_live.cpp runs the
+// live passes; vulkan_lookup.cpp the runtime's GPU lookups (runtime/shaders/caustica_lookup.*).
+#include <vulkan/vulkan.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <glm/vec4.hpp>
+
+#include "caustica/baker/light_plane.h"
+#include "caustica/constants.h"
+#include "caustica/live/gpu_bvh.h"
+#include "caustica/live/vulkan_live.h"
+
+namespace caustica::live {
+
+// SPIR-V compiled by glslc at build time (live/CMakeLists.txt), defined in vulkan_live.cpp.
+extern const std::uint32_t kTraceSpv[];
+extern const std::size_t kTraceSpvBytes;
+extern const std::uint32_t kIntensitySpv[];
+extern const std::size_t kIntensitySpvBytes;
+extern const std::uint32_t kSplatSpv[];
+extern const std::size_t kSplatSpvBytes;
+extern const std::uint32_t kCurvatureSpv[];
+extern const std::size_t kCurvatureSpvBytes;
+extern const std::uint32_t kBricksSpv[];
+extern const std::size_t kBricksSpvBytes;
+extern const std::uint32_t kEventsSpv[];
+extern const std::size_t kEventsSpvBytes;
+
+// std140 mirror of `Camera` in live/shaders/curvature.comp.
+struct GpuCamera {
+  glm::vec4 eye, forward, right, up;
+};
+
+// std140 mirror of `Params` in live/shaders/common.glsl.
+struct GpuParams {
+  glm::vec4 light, basis_u, basis_v, centre, sphere, absorption, reflectance;
+  glm::ivec4 grid;
+  glm::vec4 misc, plane_centre, plane_normal, plane_right, plane_up;
+};
+struct GpuRay {
+  glm::vec4 origin, dir, T;
+};
+static_assert(sizeof(GpuParams) == 13 * 16, "GpuParams must match common.glsl");
+static_assert(sizeof(GpuRay) == 48, "GpuRay must match common.glsl");
+
+inline const char* resultName(VkResult r) {
+  switch (r) {
+    case VK_ERROR_OUT_OF_HOST_MEMORY: return "out of host memory";
+    case VK_ERROR_OUT_OF_DEVICE_MEMORY: return "out of device memory";
+    case VK_ERROR_INITIALIZATION_FAILED: return "initialization failed";
+    case VK_ERROR_DEVICE_LOST: return "device lost";
+    case VK_ERROR_EXTENSION_NOT_PRESENT: return "extension not present";
+    case VK_ERROR_FEATURE_NOT_PRESENT: return "feature not present";
+    case VK_ERROR_INCOMPATIBLE_DRIVER: return "incompatible driver (no Vulkan 1.2 ICD)";
+    default: return "error";
+  }
+}
+
+struct Buffer {
+  VkBuffer buffer = VK_NULL_HANDLE;
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  void* mapped = nullptr;
+  VkDeviceSize size = 0;
+};
+
+struct VulkanLive::Impl {
+  VkInstance instance = VK_NULL_HANDLE;
+  VkPhysicalDevice physical = VK_NULL_HANDLE;
+  VkDevice device = VK_NULL_HANDLE;
+  VkQueue queue = VK_NULL_HANDLE;
+  std::uint32_t family = 0;
+  std::string name;
+  VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
+  VkPipelineLayout layout = VK_NULL_HANDLE;
+  VkPipeline trace = VK_NULL_HANDLE, intensity = VK_NULL_HANDLE, splat = VK_NULL_HANDLE, curvature = VK_NULL_HANDLE,
+             bricks = VK_NULL_HANDLE, events = VK_NULL_HANDLE;
+  VkDescriptorPool pool = VK_NULL_HANDLE;
+  VkDescriptorSet set = VK_NULL_HANDLE;
+  VkCommandPool command_pool = VK_NULL_HANDLE;
+  VkCommandBuffer commands = VK_NULL_HANDLE;
+  VkFence fence = VK_NULL_HANDLE;
+  Buffer nodes, tris, rays, params, hits, intensity_buf, image;
+  const CasterGeometry* caster = nullptr;
+  const Caster* live_caster = nullptr;  // null when only curvature images or lookups are made
+  CasterGeometry no_caster;             // initCompute(): an empty analytic caster, no BVH
+
+  ~Impl() {
+    if (device) {
+      vkDeviceWaitIdle(device);
+      for (Buffer* b : {&nodes, &tris, &rays, &params, &hits, &intensity_buf, &image}) release(*b);
+      vkDestroyFence(device, fence, nullptr);
+      vkDestroyCommandPool(device, command_pool, nullptr);
+      vkDestroyDescriptorPool(device, pool, nullptr);
+      for (VkPipeline p : {trace, intensity, splat, curvature, bricks, events}) vkDestroyPipeline(device, p, nullptr);
+      vkDestroyPipelineLayout(device, layout, nullptr);
+      vkDestroyDescriptorSetLayout(device, set_layout, nullptr);
+      vkDestroyDevice(device, nullptr);
+    }
+    if (instance) vkDestroyInstance(instance, nullptr);
+  }
+
+  void release(Buffer& b) {
+    if (b.memory) vkUnmapMemory(device, b.memory);
+    if (b.buffer) vkDestroyBuffer(device, b.buffer, nullptr);
+    if (b.memory) vkFreeMemory(device, b.memory, nullptr);
+    b = Buffer{};
+  }
+
+  // Host-visible, coherent storage: simple, and what a CPU device (lavapipe) wants anyway.
+  std::string ensure(Buffer& b, VkDeviceSize size, VkBufferUsageFlags usage) {
+    size = std::max<VkDeviceSize>(size, 16);
+    if (b.buffer && b.size >= size) return {};
+    release(b);
+    VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    bi.size = size;
+    bi.usage = usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    bi.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+    if (VkResult r = vkCreateBuffer(device, &bi, nullptr, &b.buffer); r != VK_SUCCESS) return resultName(r);
+    VkMemoryRequirements req;
+    vkGetBufferMemoryRequirements(device, b.buffer, &req);
+    VkPhysicalDeviceMemoryProperties mem;
+    vkGetPhysicalDeviceMemoryProperties(physical, &mem);
+    const VkMemoryPropertyFlags want = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+    std::uint32_t type = UINT32_MAX;
+    for (std::uint32_t t = 0; t < mem.memoryTypeCount && type == UINT32_MAX; ++t)
+      if ((req.memoryTypeBits & (1u << t)) && (mem.memoryTypes[t].propertyFlags & want) == want) type = t;
+    if (type == UINT32_MAX) return "no host-visible memory type";
+    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    ai.allocationSize = req.size;
+    ai.memoryTypeIndex = type;
+    if (VkResult r = vkAllocateMemory(device, &ai, nullptr, &b.memory); r != VK_SUCCESS) return resultName(r);
+    vkBindBufferMemory(device, b.buffer, b.memory, 0);
+    if (VkResult r = vkMapMemory(device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped); r != VK_SUCCESS) return resultName(r);
+    b.size = size;
+    return {};
+  }
+
+  // A compute pipeline of `code` with the live passes' layout, or `with`.
+  std::string pipeline(const std::uint32_t* code, std::size_t bytes, VkPipeline& out, VkPipelineLayout with = VK_NULL_HANDLE) {
+    VkShaderModuleCreateInfo mi{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    mi.codeSize = bytes;
+    mi.pCode = code;
+    VkShaderModule module;
+    if (VkResult r = vkCreateShaderModule(device, &mi, nullptr, &module); r != VK_SUCCESS) return resultName(r);
+    VkComputePipelineCreateInfo pi{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+    pi.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+    pi.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+    pi.stage.module = module;
+    pi.stage.pName = "main";
+    pi.layout = with != VK_NULL_HANDLE ? with : layout;
+    const VkResult r = vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &pi, nullptr, &out);
+    vkDestroyShaderModule(device, module, nullptr);
+    return r == VK_SUCCESS ? std::string() : resultName(r);
+  }
+
+  void bindAll() {
+    Buffer* bufs[7] = {&nodes, &tris, &rays, &params, &hits, &intensity_buf, &image};
+    VkDescriptorBufferInfo info[7];
+    VkWriteDescriptorSet writes[7];
+    for (std::uint32_t b = 0; b < 7; ++b) {
+      info[b] = VkDescriptorBufferInfo{bufs[b]->buffer, 0, VK_WHOLE_SIZE};
+      writes[b] = VkWriteDescriptorSet{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+      writes[b].dstSet = set;
+      writes[b].dstBinding = b;
+      writes[b].descriptorCount = 1;
+      writes[b].descriptorType = b == 3 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+      writes[b].pBufferInfo = &info[b];
+    }
+    vkUpdateDescriptorSets(device, 7, writes, 0, nullptr);
+  }
+
+  std::string init(const CasterGeometry& g, const Caster* live) {
+    caster = &g;
+    live_caster = live;
+    // 1. Instance and a device with compute and float atomics; discrete GPUs first.
+    VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+    app.pApplicationName = "caustica";
+    app.apiVersion = VK_API_VERSION_1_2;
+    VkInstanceCreateInfo ici{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+    ici.pApplicationInfo = &app;
+    if (VkResult r = vkCreateInstance(&ici, nullptr, &instance); r != VK_SUCCESS)
+      return std::string("cannot create a Vulkan instance: ") + resultName(r);
+    std::uint32_t count = 0;
+    vkEnumeratePhysicalDevices(instance, &count, nullptr);
+    std::vector<VkPhysicalDevice> devices(count);
+    vkEnumeratePhysicalDevices(instance, &count, devices.data());
+    int best_rank = -1;
+    for (VkPhysicalDevice d : devices) {
+      VkPhysicalDeviceProperties props;
+      vkGetPhysicalDeviceProperties(d, &props);
+      if (props.apiVersion < VK_API_VERSION_1_2) continue;
+      VkPhysicalDeviceShaderAtomicFloatFeaturesEXT atomics{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SHADER_ATOMIC_FLOAT_FEATURES_EXT};
+      VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+      f2.pNext = &atomics;
+      vkGetPhysicalDeviceFeatures2(d, &f2);
+      if (!atomics.shaderBufferFloat32AtomicAdd) continue;
+      std::uint32_t qn = 0;
+      vkGetPhysicalDeviceQueueFamilyProperties(d, &qn, nullptr);
+      std::vector<VkQueueFamilyProperties> qs(qn);
+      vkGetPhysicalDeviceQueueFamilyProperties(d, &qn, qs.data());
+      for (std::uint32_t q = 0; q < qn; ++q) {
+        if (!(qs[q].queueFlags & VK_QUEUE_COMPUTE_BIT)) continue;
+        const int rank = props.deviceType == VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU ? 4
+                       : props.deviceType == VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU ? 3
+                       : props.deviceType == VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU ? 2 : 1;
+        if (rank > best_rank) best_rank = rank, physical = d, family = q, name = props.deviceName;
+        break;
+      }
+    }
+    if (physical == VK_NULL_HANDLE)
+      return count == 0 ? "no Vulkan device (install mesa-vulkan-drivers for lavapipe)"
+                        : "no Vulkan 1.2 device with shaderBufferFloat32AtomicAdd";
+    const float priority = 1.0f;
+    VkDeviceQueueCreateInfo qi{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
+    qi.queueFamilyIndex = family;
+    qi.queueCount = 1;
+    qi.pQueuePriorities = &priority;
+    VkPhysicalDeviceShaderAtomicFloatFeaturesEXT atomics{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SHADER_ATOMIC_FLOAT_FEATURES_EXT};
+    atomics.shaderBufferFloat32AtomicAdd = VK_TRUE;
+    const char* ext = VK_EXT_SHADER_ATOMIC_FLOAT_EXTENSION_NAME;
+    VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
+    dci.pNext = &atomics;
+    dci.queueCreateInfoCount = 1;
+    dci.pQueueCreateInfos = &qi;
+    dci.enabledExtensionCount = 1;
+    dci.ppEnabledExtensionNames = &ext;
+    if (VkResult r = vkCreateDevice(physical, &dci, nullptr, &device); r != VK_SUCCESS)
+      return std::string("cannot create the device: ") + resultName(r);
+    vkGetDeviceQueue(device, family, 0, &queue);
+
+    // 2. One descriptor layout for the three pipelines (bindings of common.glsl).
+    VkDescriptorSetLayoutBinding bindings[7];
+    for (std::uint32_t k = 0; k < 7; ++k)
+      bindings[k] = VkDescriptorSetLayoutBinding{k, k == 3 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                                 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+    VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    li.bindingCount = 7;
+    li.pBindings = bindings;
+    vkCreateDescriptorSetLayout(device, &li, nullptr, &set_layout);
+    VkPipelineLayoutCreateInfo pli{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    pli.setLayoutCount = 1;
+    pli.pSetLayouts = &set_layout;
+    vkCreatePipelineLayout(device, &pli, nullptr, &layout);
+    for (auto [code, bytes, out] : {std::tuple{&kTraceSpv[0], kTraceSpvBytes, &trace},
+                                    std::tuple{&kIntensitySpv[0], kIntensitySpvBytes, &intensity},
+                                    std::tuple{&kSplatSpv[0], kSplatSpvBytes, &splat},
+                                    std::tuple{&kCurvatureSpv[0], kCurvatureSpvBytes, &curvature},
+                                    std::tuple{&kBricksSpv[0], kBricksSpvBytes, &bricks},
+                                    std::tuple{&kEventsSpv[0], kEventsSpvBytes, &events}})
+      if (std::string e = pipeline(code, bytes, *out); !e.empty()) return "cannot create a pipeline: " + e;
+    const VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 6}, {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}};
+    VkDescriptorPoolCreateInfo dpi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    dpi.maxSets = 1;
+    dpi.poolSizeCount = 2;
+    dpi.pPoolSizes = sizes;
+    vkCreateDescriptorPool(device, &dpi, nullptr, &pool);
+    VkDescriptorSetAllocateInfo dai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    dai.descriptorPool = pool;
+    dai.descriptorSetCount = 1;
+    dai.pSetLayouts = &set_layout;
+    vkAllocateDescriptorSets(device, &dai, &set);
+    VkCommandPoolCreateInfo cpi{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    cpi.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    cpi.queueFamilyIndex = family;
+    vkCreateCommandPool(device, &cpi, nullptr, &command_pool);
+    VkCommandBufferAllocateInfo cai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    cai.commandPool = command_pool;
+    cai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    cai.commandBufferCount = 1;
+    vkAllocateCommandBuffers(device, &cai, &commands);
+    VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    vkCreateFence(device, &fi, nullptr, &fence);
+
+    // 3. The caster: BVH nodes and triangles (one dummy element each for the analytic sphere).
+    GpuBvh bvh;
+    if (!g.analytic_sphere) bvh = buildGpuBvh(g.mesh);
+    const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    for (auto [buf, bytes] : {std::pair{&nodes, bvh.nodes.size() * sizeof(GpuNode)},
+                              std::pair{&tris, bvh.triangles.size() * sizeof(GpuTriangle)}})
+      if (std::string e = ensure(*buf, bytes, storage); !e.empty()) return e;
+    if (!bvh.nodes.empty()) std::memcpy(nodes.mapped, bvh.nodes.data(), bvh.nodes.size() * sizeof(GpuNode));
+    if (!bvh.triangles.empty()) std::memcpy(tris.mapped, bvh.triangles.data(), bvh.triangles.size() * sizeof(GpuTriangle));
+    return ensure(params, sizeof(GpuParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+  }
+
+  // Command recording: begin with the descriptor set bound, a full compute/transfer -> compute/host
+  // barrier between passes, and a blocking submit.
+  void beginCommandsUnbound() {
+    vkResetCommandBuffer(commands, 0);
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    vkBeginCommandBuffer(commands, &begin);
+  }
+  void beginCommands() {
+    beginCommandsUnbound();
+    vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &set, 0, nullptr);
+  }
+  void barrier() {
+    VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+    mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_HOST_READ_BIT;
+    vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                         VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
+  }
+  std::string submitAndWait() {
+    vkEndCommandBuffer(commands);
+    VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    si.commandBufferCount = 1;
+    si.pCommandBuffers = &commands;
+    vkResetFences(device, 1, &fence);
+    if (VkResult r = vkQueueSubmit(queue, 1, &si, fence); r != VK_SUCCESS) return resultName(r);
+    if (VkResult r = vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX); r != VK_SUCCESS) return resultName(r);
+    return {};
+  }
+
+  // Records and runs one frame: trace; then (when `plane` is set) intensities and the splat.
+  std::string run(const glm::vec3& light, const ReceiverPlane* plane, const LiveSettings& s, int channel) {
+    if (live_caster == nullptr) return "no caster: initialised for curvature images or lookups only";
+    const CasterGeometry& g = *caster;
+    const MaterialDesc& material = live_caster->material();
+    const std::size_t n_rays = std::size_t(s.rays) * s.rays;
+    const int res = plane ? plane->res : 1;
+    const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    for (auto [buf, bytes] : {std::pair{&rays, n_rays * sizeof(GpuRay)}, std::pair{&hits, n_rays * 16},
+                              std::pair{&intensity_buf, n_rays * 16}, std::pair{&image, std::size_t(res) * res * 12}})
+      if (std::string e = ensure(*buf, bytes, storage); !e.empty()) return e;
+    bindAll();
+
+    GpuParams p{};
+    const LightPlane light_plane(light, g.bound_centre, g.bound_radius);
+    p.light = glm::vec4(-light_plane.direction, 0);
+    p.basis_u = glm::vec4(light_plane.u, 0);
+    p.basis_v = glm::vec4(light_plane.v, 0);
+    p.centre = glm::vec4(light_plane.centre, light_plane.half_width);
+    p.sphere = g.analytic_sphere ? glm::vec4(g.sphere_centre, g.sphere_radius) : glm::vec4(0.0f);
+    p.absorption = glm::vec4(material.absorption, material.ior[channel < 3 ? channel : 0]);
+    p.reflectance = glm::vec4(material.reflectance, material.type == format::MaterialType::Metal ? 1.0f : 0.0f);
+    p.grid = glm::ivec4(s.rays, int(s.max_bounces), s.fresnel ? 1 : 0, int(g.mesh.triangles.size()));
+    p.misc = glm::vec4(2.0f * g.bound_radius / float(s.rays), live_caster->rayOffset(), s.epsilon, s.splat == Splat::Flux ? 1.0f : 0.0f);
+    if (plane) {
+      p.plane_centre = glm::vec4(plane->centre, plane->extent);
+      p.plane_normal = glm::vec4(plane->normal, float(plane->res));
+      p.plane_right = glm::vec4(plane->right, 0);
+      p.plane_up = glm::vec4(plane->up, 0);
+    }
+    std::memcpy(params.mapped, &p, sizeof p);
+
+    beginCommands();
+    auto groups = [](std::size_t n) { return std::uint32_t((n + 63) / 64); };
+    vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, trace);
+    vkCmdDispatch(commands, groups(n_rays), 1, 1);
+    if (plane) {
+      vkCmdFillBuffer(commands, image.buffer, 0, VK_WHOLE_SIZE, 0);
+      barrier();
+      vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, intensity);
+      vkCmdDispatch(commands, groups(n_rays), 1, 1);
+      barrier();
+      vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, splat);
+      vkCmdDispatch(commands, groups(std::size_t(s.rays - 1) * (s.rays - 1) * 2), 1, 1);
+    }
+    barrier();
+    return submitAndWait();
+  }
+
+std::string curvatureImage(const glm::vec3& eye, const glm::vec3& target, float fov_deg, int width, int height,
+                           std::vector<glm::vec3>& out) {
+  Impl& I = *this;
+  if (caster->analytic_sphere) return "curvature images need a triangle mesh";
+  const std::size_t n = std::size_t(width) * height;
+  for (auto [buf, bytes] : {std::pair{&rays, n * sizeof(GpuRay)}, std::pair{&hits, std::size_t(16)},
+                            std::pair{&intensity_buf, std::size_t(16)}, std::pair{&image, n * 12}})
+    if (std::string e = ensure(*buf, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT); !e.empty()) return e;
+  if (std::string e = ensure(params, sizeof(GpuParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT); !e.empty()) return e;
+  bindAll();
+  const glm::vec3 fwd = glm::normalize(target - eye);
+  glm::vec3 right = glm::cross(fwd, glm::vec3(0, 1, 0));
+  if (glm::length(right) < 1e-6f) right = glm::cross(fwd, glm::vec3(1, 0, 0));
+  right = glm::normalize(right);
+  const glm::vec3 up = glm::cross(right, fwd);
+  for (int mode = 0; mode < 2; ++mode) {
+    GpuCamera cam{glm::vec4(eye, float(mode)), glm::vec4(fwd, std::tan(fov_deg * 0.5f * kPiF / 180.0f)),
+                  glm::vec4(right, float(width)), glm::vec4(up, float(height))};
+    std::memcpy(params.mapped, &cam, sizeof cam);
+    beginCommands();
+    vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, I.curvature);
+    vkCmdDispatch(commands, std::uint32_t((n + 63) / 64), 1, 1);
+    barrier();
+    if (std::string e = submitAndWait(); !e.empty()) return e;
+  }
+  out.resize(n);
+  const auto* px = static_cast<const float*>(image.mapped);
+  for (std::size_t p = 0; p < n; ++p) out[p] = glm::vec3(px[3 * p], px[3 * p + 1], px[3 * p + 2]);
+  return {};
+}
+
+// The cooked sparse payload at fine-cell points: (rgb, dir) pairs, as sampleBricks() gives.
+std::string sampleBricks(const std::uint8_t* payload, std::uint64_t bytes, std::uint32_t slots, std::uint32_t encoding,
+                         const std::vector<glm::vec3>& points, std::vector<glm::vec3>& rgb, std::vector<glm::vec3>& dir) {
+  const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+  const std::size_t n = points.size();
+  for (auto [buf, size] : {std::pair{&nodes, std::size_t((bytes + 3) / 4 * 4)}, std::pair{&rays, n * 16},
+                           std::pair{&image, n * 32}, std::pair{&tris, std::size_t(16)}, std::pair{&hits, std::size_t(16)},
+                           std::pair{&intensity_buf, std::size_t(16)}})
+    if (std::string e = ensure(*buf, size, storage); !e.empty()) return e;
+  if (std::string e = ensure(params, sizeof(GpuParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT); !e.empty()) return e;
+  bindAll();
+  std::memset(nodes.mapped, 0, nodes.size);
+  std::memcpy(nodes.mapped, payload, bytes);
+  auto* p = static_cast<glm::vec4*>(rays.mapped);
+  for (std::size_t k = 0; k < n; ++k) p[k] = glm::vec4(points[k], 0.0f);
+  const std::uint32_t info[4] = {slots, encoding, std::uint32_t(n), 0};
+  std::memcpy(params.mapped, info, sizeof info);
+  beginCommands();
+  vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, bricks);
+  vkCmdDispatch(commands, std::uint32_t((n + 63) / 64), 1, 1);
+  barrier();
+  if (std::string e = submitAndWait(); !e.empty()) return e;
+  const auto* v = static_cast<const glm::vec4*>(image.mapped);
+  rgb.resize(n), dir.resize(n);
+  for (std::size_t k = 0; k < n; ++k) rgb[k] = glm::vec3(v[2 * k]), dir[k] = glm::vec3(v[2 * k + 1]);
+  return {};
+}
+
+// The GLSL surface event on a list of hits (events.comp).
+std::string surfaceEvents(const std::vector<SurfaceEventCase>& cases, std::vector<SurfaceEvent>& out) {
+  const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+  const std::size_t n = cases.size();
+  for (auto [buf, size] : {std::pair{&nodes, n * 96}, std::pair{&rays, n * 48}, std::pair{&image, std::size_t(16)},
+                           std::pair{&tris, std::size_t(16)}, std::pair{&hits, std::size_t(16)},
+                           std::pair{&intensity_buf, std::size_t(16)}})
+    if (std::string e = ensure(*buf, size, storage); !e.empty()) return e;
+  if (std::string e = ensure(params, sizeof(GpuParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT); !e.empty()) return e;
+  bindAll();
+  auto* c = static_cast<glm::vec4*>(nodes.mapped);
+  for (std::size_t k = 0; k < n; ++k) {
+    const SurfaceEventCase& e = cases[k];
+    float mode_bits;
+    const std::uint32_t mode = std::uint32_t(e.mode);
+    std::memcpy(&mode_bits, &mode, 4);
+    c[6 * k] = glm::vec4(e.origin, e.hit.t);
+    c[6 * k + 1] = glm::vec4(e.dir, e.u);
+    c[6 * k + 2] = glm::vec4(e.hit.geometric_normal, e.ior);
+    c[6 * k + 3] = glm::vec4(e.hit.shading_normal, mode_bits);
+    c[6 * k + 4] = glm::vec4(e.material.absorption, e.material.type == format::MaterialType::Metal ? 1.0f : 0.0f);
+    c[6 * k + 5] = glm::vec4(e.material.reflectance, e.offset);
+  }
+  const std::uint32_t info[4] = {std::uint32_t(n), 0, 0, 0};
+  std::memcpy(params.mapped, info, sizeof info);
+  beginCommands();
+  vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, events);
+  vkCmdDispatch(commands, std::uint32_t((n + 63) / 64), 1, 1);
+  barrier();
+  if (std::string e = submitAndWait(); !e.empty()) return e;
+  const auto* v = static_cast<const glm::vec4*>(rays.mapped);
+  out.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    std::uint32_t kind;
+    std::memcpy(&kind, &v[3 * k].w, 4);
+    out[k].origin = glm::vec3(v[3 * k]);
+    out[k].kind = SurfaceEventKind(kind);
+    out[k].direction = glm::vec3(v[3 * k + 1]);
+    out[k].inside = v[3 * k + 1].w > 0.5f;
+    out[k].weight = glm::vec3(v[3 * k + 2]);
+    out[k].geometric = v[3 * k + 2].w > 0.5f;
+  }
+  return {};
+}
+};
+
+}  // namespace caustica::live

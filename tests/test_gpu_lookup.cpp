@@ -1,0 +1,323 @@
+// The runtime's GPU lookup (runtime/shaders/caustica_lookup.glsl and .hlsl, issue 12) against the
+// CPU runtime, on the Vulkan device (lavapipe here), through the C API an engine uses:
+// caustica_frame_gpu fills the frame, caustica_grid_texture_fill the 3D textures, and
+// caustica_asset_payload the sparse payloads, which share one buffer at per-sample offsets.
+//  - the frame struct: every member's offset as the shader reads it, GLSL and HLSL;
+//  - dense grids, each encoding and both normal modes, at random points of a posed caster between
+//    light samples: within a bound derived per point from the hardware filter's precision;
+//  - sparse (vdb) assets, each encoding: the same arithmetic as the CPU, to float rounding.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "caustica/baker/baker.h"
+#include "caustica/format/cell_encoding.h"
+#include "caustica/live/vulkan_live.h"
+#include "caustica_runtime.h"
+#include "support/bake_fixture.h"
+#include "support/vulkan.h"
+
+namespace caustica::testing {
+namespace {
+
+using Language = live::VulkanLive::ShaderLanguage;
+
+// The unit glass ball (twelve samples, no symmetry: the blend of three is exercised), baked to a
+// file and opened through the C API.
+struct CAsset {
+  caustica_asset* asset = nullptr;
+  explicit CAsset(const SceneDesc& scene, const std::string& name) {
+    const std::string path = tempPath(name);
+    Baker baker(scene, BakeOptions{0, scene.bake.photons});
+    (void)baker.bakeToFile(path, nullptr);
+    char message[256];
+    if (caustica_asset_open_file(path.c_str(), &asset, message, sizeof message) != CAUSTICA_OK) throw std::runtime_error(message);
+    std::remove(path.c_str());  // the mapping keeps the bytes
+  }
+  ~CAsset() { caustica_asset_release(asset); }
+  CAsset(const CAsset&) = delete;
+  CAsset& operator=(const CAsset&) = delete;
+};
+
+// A pose with rotation, translation and a uniform scale, so that every affine map is exercised.
+glm::mat4 pose() {
+  glm::mat4 m = glm::translate(glm::mat4(1.0f), glm::vec3(0.4f, -1.1f, 2.0f));
+  m = glm::rotate(m, 0.7f, glm::normalize(glm::vec3(0.3f, 1.0f, -0.4f)));
+  return glm::scale(m, glm::vec3(1.3f));
+}
+
+// A light between samples of level 0 (none of the three at weight 0).
+const glm::vec3 kLight = glm::normalize(glm::vec3(0.3030f, 0.5051f, 0.8081f));
+
+struct Points {
+  std::vector<glm::vec3> p, n;
+};
+// Random points of the posed volume's ball (radius 3 r_b) and random unit normals.
+Points randomPoints(std::size_t count, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  Points out;
+  const glm::mat4 m = pose();
+  while (out.p.size() < count) {
+    const glm::vec3 x(u(rng), u(rng), u(rng)), d(u(rng), u(rng), u(rng));
+    if (glm::dot(x, x) > 1.0f || glm::dot(d, d) > 1.0f || glm::dot(d, d) < 1e-4f) continue;
+    out.p.push_back(glm::vec3(m * glm::vec4(3.0f * x, 1.0f)));
+    out.n.push_back(glm::normalize(d));
+  }
+  return out;
+}
+
+caustica_frame prepareFrame(const caustica_asset* asset, caustica_normal_mode mode) {
+  caustica_lookup_options o = caustica_lookup_options_default();
+  o.normal_mode = mode;
+  caustica_frame frame;
+  const glm::mat4 m = pose();
+  EXPECT_EQ(caustica_prepare_options(asset, glm::value_ptr(kLight), glm::value_ptr(m), &o, &frame), CAUSTICA_OK);
+  return frame;
+}
+
+std::vector<glm::vec3> cpuLookups(const caustica_asset* asset, const caustica_frame& frame, const Points& pts) {
+  std::vector<glm::vec3> out(pts.p.size());
+  caustica_lookup_batch(asset, &frame, pts.p.size(), glm::value_ptr(pts.p[0]), glm::value_ptr(pts.n[0]), glm::value_ptr(out[0]));
+  return out;
+}
+
+// Slot k's volume coordinates and normal in the GPU frame's own maps.
+glm::vec3 slotPoint(const caustica_gpu_frame& g, int k, const glm::vec3& p) {
+  glm::vec3 v(g.offset[k][0], g.offset[k][1], g.offset[k][2]);
+  for (int c = 0; c < 3; ++c) v += p[c] * glm::vec3(g.volume_from_world[k][c][0], g.volume_from_world[k][c][1], g.volume_from_world[k][c][2]);
+  return v;
+}
+glm::vec3 slotNormal(const caustica_gpu_frame& g, int k, const glm::vec3& n) {
+  glm::vec3 m(0.0f);
+  for (int c = 0; c < 3; ++c) m += n[c] * glm::vec3(g.normal_from_world[k][c][0], g.normal_from_world[k][c][1], g.normal_from_world[k][c][2]);
+  return m;
+}
+
+class GpuLookup : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (const std::string why = vulkanUnavailable([&] { gpu.initCompute(); }); !why.empty())
+      GTEST_SKIP() << "NO VULKAN DEVICE, GPU lookups NOT TESTED: " << why;
+  }
+  live::VulkanLive gpu;
+};
+
+// The frame as both shader languages read it from a uniform buffer: each member's words, in
+// declaration order, must be the C struct's words at that member's offsetof. Every word differs
+// (normal floats, so no NaN canonicalisation can hide a swap), so a shifted member shows.
+TEST_F(GpuLookup, FrameLayoutMatchesTheCStructFieldByField) {
+  static_assert(sizeof(caustica_gpu_frame) == 26 * 16, "caustica_gpu_frame: 26 vec4s");
+  caustica_gpu_frame g;
+  auto* words = reinterpret_cast<std::uint32_t*>(&g);
+  for (std::size_t i = 0; i < sizeof g / 4; ++i) words[i] = 0x3F800000u + 0x1000u * std::uint32_t(i);  // 1.0f, 1.0005f, ...
+  struct Member {
+    const char* name;
+    std::size_t offset, words;
+  };
+  const Member members[] = {{"info", offsetof(caustica_gpu_frame, info), 4},
+                            {"samples", offsetof(caustica_gpu_frame, samples), 4},
+                            {"weight", offsetof(caustica_gpu_frame, weight), 4},
+                            {"lattice", offsetof(caustica_gpu_frame, lattice), 4},
+                            {"volume_from_world", offsetof(caustica_gpu_frame, volume_from_world), 36},
+                            {"offset", offsetof(caustica_gpu_frame, offset), 12},
+                            {"normal_from_world", offsetof(caustica_gpu_frame, normal_from_world), 36},
+                            {"base", offsetof(caustica_gpu_frame, base), 4}};
+  for (Language language : {Language::Glsl, Language::Hlsl}) {
+    const std::vector<std::uint32_t> read = gpu.frameLayout(g, language);
+    std::size_t at = 0;
+    for (const Member& m : members) {
+      for (std::size_t w = 0; w < m.words; ++w)
+        EXPECT_EQ(read[at + w], words[m.offset / 4 + w])
+            << (language == Language::Glsl ? "GLSL " : "HLSL ") << m.name << " word " << w << " (offsetof " << m.offset << ")";
+      at += m.words;
+    }
+    EXPECT_EQ(at, sizeof g / 4);
+  }
+}
+
+// Dense grids through 3D textures. Hardware trilinear filtering rounds each axis's fraction to
+// subTexelPrecisionBits (b) bits, so the GPU may weigh the eight texels by up to 2^-b + (the GPU's
+// own rounding of v, 1e-5 cells) per axis differently from the CPU: a filtered value moves by at
+// most 3 x that x the eight texels' range. The direction texture holds half floats (relative
+// 2^-11 of each texel). The receiver-normal factor F (cosine: no direction; direction mode:
+// max(0, -w.n) / max(delta, -w.n_fixed)) then moves by at most |dw| (1 + F) / den with |dw| <=
+// 2 |d dir| / |dir|. The bound per point is the sum of those over its three slots, plus 1e-5 of
+// the value for float rounding; a point must not exceed it. Points within 1e-3 cells of the
+// volume's edge or on the cosine mode's facing test (|n_s . rel| < 1e-4 |rel|) are skipped (there
+// a rounding difference legitimately flips a zero), and in the direction mode those whose blended
+// direction is shorter than 4 times its own bound (the factor is unbounded there). Where a slot's
+// eight texels are dark both sides must give exactly zero.
+TEST_F(GpuLookup, GridMatchesTheCpuLookupWithinTheHardwareFilterBound) {
+  const std::uint32_t bits = gpu.subTexelPrecisionBits();
+  ASSERT_GE(bits, 4u);  // the Vulkan minimum
+  const float step = std::ldexp(1.0f, -int(bits)) + 1e-5f;
+  for (format::Encoding e : {format::Encoding::HalfRgbOct16, format::Encoding::Float32RgbOct16, format::Encoding::Rgb9e5Oct16}) {
+    SceneDesc s = glassSphereScene(1.5f, 24, 3.0f);
+    s.bake.photons = 200000;
+    s.bake.volume.encoding = e;
+    const CAsset a(s, "gpu_grid.caustic");
+    caustica_grid_textures layout;
+    ASSERT_EQ(caustica_grid_texture_layout(a.asset, &layout), CAUSTICA_OK);
+    const std::size_t texels = std::size_t(layout.resolution) * layout.resolution * layout.resolution;
+    const int n = int(layout.resolution);
+    for (caustica_normal_mode mode : {CAUSTICA_NORMAL_COSINE, CAUSTICA_NORMAL_DIRECTION}) {
+      const caustica_frame frame = prepareFrame(a.asset, mode);
+      caustica_gpu_frame g;
+      ASSERT_EQ(caustica_frame_gpu(a.asset, &frame, nullptr, &g), CAUSTICA_OK);
+      ASSERT_EQ(g.info[0], 3u);
+      // The CPU's view of each slot's textures: rgb and lum x direction per texel (as decoded floats).
+      std::vector<std::vector<glm::vec3>> rgb(3, std::vector<glm::vec3>(texels)), dir(3, std::vector<glm::vec3>(texels));
+      std::vector<std::uint8_t> rgb_bytes(layout.rgb_bytes);
+      std::vector<std::uint16_t> dir_half(layout.dir_bytes / 2);
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_EQ(caustica_grid_texture_fill(a.asset, g.samples[k], rgb_bytes.data(), dir_half.data()), CAUSTICA_OK);
+        for (std::size_t t = 0; t < texels; ++t) {
+          float c[3];
+          if (layout.rgb_format == CAUSTICA_TEXEL_RGB9E5) {
+            std::uint32_t w;
+            std::memcpy(&w, rgb_bytes.data() + 4 * t, 4);
+            format::unpackRgb9e5(w, c);
+          } else if (layout.rgb_format == CAUSTICA_TEXEL_RGBA16F) {
+            for (int q = 0; q < 3; ++q) c[q] = format::halfToFloat(reinterpret_cast<const std::uint16_t*>(rgb_bytes.data())[4 * t + std::size_t(q)]);
+          } else {
+            std::memcpy(c, rgb_bytes.data() + 16 * t, 12);
+          }
+          rgb[std::size_t(k)][t] = glm::vec3(c[0], c[1], c[2]);
+          for (int q = 0; q < 3; ++q) dir[std::size_t(k)][t][q] = format::halfToFloat(dir_half[4 * t + std::size_t(q)]);
+        }
+      }
+      const Points pts = randomPoints(20000, 7);
+      const std::vector<glm::vec3> want = cpuLookups(a.asset, frame, pts);
+      for (Language language : {Language::Glsl, Language::Hlsl}) {
+        const std::vector<glm::vec3> got = gpu.lookupAsset(a.asset, g, pts.p, pts.n, language);
+        int lit = 0, over = 0, compared = 0;
+        double worst = 0.0;
+        for (std::size_t i = 0; i < pts.p.size(); ++i) {
+          bool skip = false;
+          glm::vec3 bound = 1e-5f * want[i] + glm::vec3(1e-7f);
+          for (int k = 0; k < 3 && !skip; ++k) {
+            const glm::vec3 v = slotPoint(g, k, pts.p[i]), n_s = slotNormal(g, k, pts.n[i]);
+            const glm::vec3 rel = (v + 0.5f) * g.lattice[2] - g.lattice[3];
+            const bool inside = v.x >= -0.5f && v.y >= -0.5f && v.z >= -0.5f && v.x <= float(n) - 0.5f && v.y <= float(n) - 0.5f &&
+                                v.z <= float(n) - 0.5f;
+            const float edge = std::min({v.x + 0.5f, v.y + 0.5f, v.z + 0.5f, float(n) - 0.5f - v.x, float(n) - 0.5f - v.y, float(n) - 0.5f - v.z});
+            if (std::fabs(edge) < 1e-3f || (mode == CAUSTICA_NORMAL_COSINE && std::fabs(glm::dot(n_s, rel)) < 1e-4f * glm::length(rel))) skip = true;
+            if (!inside || skip) continue;
+            // The eight texels (clamped as the sampler does) and their ranges.
+            const glm::vec3 f0 = glm::floor(v);
+            glm::vec3 lo_rgb(1e30f), hi_rgb(-1e30f), lo_dir(1e30f), hi_dir(-1e30f), sum_rgb(0.0f), sum_dir(0.0f), big_dir(0.0f);
+            const glm::vec3 f = v - f0;
+            for (int c = 0; c < 8; ++c) {
+              const int x = std::clamp(int(f0.x) + (c & 1), 0, n - 1), y = std::clamp(int(f0.y) + ((c >> 1) & 1), 0, n - 1),
+                        z = std::clamp(int(f0.z) + ((c >> 2) & 1), 0, n - 1);
+              const std::size_t t = (std::size_t(z) * std::size_t(n) + std::size_t(y)) * std::size_t(n) + std::size_t(x);
+              const float w = ((c & 1) ? f.x : 1 - f.x) * (((c >> 1) & 1) ? f.y : 1 - f.y) * (((c >> 2) & 1) ? f.z : 1 - f.z);
+              const glm::vec3& r = rgb[std::size_t(k)][t];
+              const glm::vec3& d = dir[std::size_t(k)][t];
+              lo_rgb = glm::min(lo_rgb, r), hi_rgb = glm::max(hi_rgb, r), lo_dir = glm::min(lo_dir, d), hi_dir = glm::max(hi_dir, d);
+              big_dir = glm::max(big_dir, glm::abs(d));
+              sum_rgb += w * r, sum_dir += w * d;
+            }
+            const glm::vec3 d_rgb = 3.0f * step * (hi_rgb - lo_rgb);
+            float factor = 1.0f, d_factor = 0.0f;
+            const glm::vec3 n_fixed = -glm::normalize(rel);
+            if (mode == CAUSTICA_NORMAL_COSINE) {
+              factor = std::max(0.0f, glm::dot(n_s, n_fixed));
+            } else {
+              const float dl = glm::length(sum_dir);
+              const float d_dir = glm::length(3.0f * step * (hi_dir - lo_dir) + std::ldexp(1.0f, -11) * big_dir + glm::vec3(6e-8f));
+              if (hi_rgb == glm::vec3(0.0f)) continue;  // no light in the stencil: both must be exactly zero
+              if (!(dl > 4.0f * d_dir)) {  // light, but its direction is unresolved here: no bound to give
+                skip = true;
+                continue;
+              }
+              const glm::vec3 w = sum_dir / dl;
+              const float dw = 2.0f * d_dir / dl;
+              const float den = std::max(g.lattice[0], -glm::dot(w, n_fixed) - dw);
+              factor = std::max(0.0f, -glm::dot(w, n_s)) / std::max(g.lattice[0], -glm::dot(w, n_fixed));
+              d_factor = dw * (1.0f + factor) / den;
+            }
+            bound += g.weight[k] * (d_rgb * (factor + d_factor) + (sum_rgb + d_rgb) * d_factor);
+          }
+          if (skip) continue;
+          ++compared;
+          lit += want[i].x > 0.0f;
+          for (int c = 0; c < 3; ++c) {
+            const float err = std::fabs(got[i][c] - want[i][c]);
+            if (err > bound[c]) {
+              if (over < 5)
+                ADD_FAILURE() << "encoding " << int(e) << " mode " << mode << (language == Language::Glsl ? " GLSL" : " HLSL") << " point " << i
+                              << " channel " << c << ": GPU " << got[i][c] << " CPU " << want[i][c] << " bound " << bound[c];
+              ++over;
+            }
+            if (bound[c] > 0.0f) worst = std::max(worst, double(err / bound[c]));
+          }
+        }
+        std::printf("grid encoding %d, %s mode, %s: %d points compared, %d lit, worst error %.3f of its bound\n", int(e),
+                    mode == CAUSTICA_NORMAL_COSINE ? "cosine" : "direction", language == Language::Glsl ? "GLSL" : "HLSL", compared, lit, worst);
+        EXPECT_EQ(over, 0);
+        EXPECT_GT(compared, 15000);
+        EXPECT_GT(lit, 2000);
+      }
+    }
+  }
+}
+
+// Sparse payloads: no filter hardware, the same arithmetic as the CPU (caustica_bricks.glsl is
+// brick_volume.cpp line for line); the GPU's fused multiply-adds differ by ~1e-6 relative, which
+// the direction mode's normal factor amplifies by at most 1 / delta = 20: within 1e-4 (1 + |g|).
+// Every light sample's payload shares one buffer, so the frame's base offsets are exercised.
+TEST_F(GpuLookup, SparseMatchesTheCpuLookup) {
+  for (format::Encoding e : {format::Encoding::HalfRgbOct16, format::Encoding::Float32RgbOct16, format::Encoding::Rgb9e5Oct16}) {
+    SceneDesc s = glassSphereScene(1.5f, 64, 3.0f);
+    s.bake.volume.type = format::VolumeType::Sparse;
+    s.bake.volume.voxel = 0.08f;
+    s.bake.volume.coarsen = 0.05f;
+    s.bake.volume.levels = 3;
+    s.bake.volume.prune = 1e-3f;
+    s.bake.volume.encoding = e;
+    s.bake.photons = 100000;
+    const CAsset a(s, "gpu_sparse.caustic");
+    for (caustica_normal_mode mode : {CAUSTICA_NORMAL_COSINE, CAUSTICA_NORMAL_DIRECTION}) {
+      const caustica_frame frame = prepareFrame(a.asset, mode);
+      caustica_gpu_frame g;
+      ASSERT_EQ(caustica_frame_gpu(a.asset, &frame, nullptr, &g), CAUSTICA_OK);
+      ASSERT_EQ(g.info[0], 3u);
+      const Points pts = randomPoints(20000, 11);
+      const std::vector<glm::vec3> want = cpuLookups(a.asset, frame, pts);
+      for (Language language : {Language::Glsl, Language::Hlsl}) {
+        const std::vector<glm::vec3> got = gpu.lookupAsset(a.asset, g, pts.p, pts.n, language);
+        int lit = 0, flipped = 0;
+        for (std::size_t i = 0; i < pts.p.size(); ++i) {
+          lit += want[i].x > 0.0f;
+          const float err = glm::length(got[i] - want[i]), tol = 1e-4f * (1.0f + glm::length(want[i]));
+          // A zero on one side only: a point on a facing test or an empty slot's edge (rounding).
+          if ((glm::length(got[i]) == 0.0f) != (glm::length(want[i]) == 0.0f)) {
+            ++flipped;
+            continue;
+          }
+          ASSERT_LE(err, tol) << "encoding " << int(e) << " mode " << mode << (language == Language::Glsl ? " GLSL" : " HLSL") << " point "
+                              << i << ": GPU " << got[i].x << " CPU " << want[i].x;
+        }
+        EXPECT_GT(lit, 1000);
+        EXPECT_LE(flipped, 5) << "a zero on one side only happens at rounding ties, rarely";
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace caustica::testing
