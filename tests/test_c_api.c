@@ -171,6 +171,40 @@ int main(int argc, char** argv) {
   }
   CHECK(caustica_asset_payload(asset, 12, &payload, &payload_size) == CAUSTICA_ERROR_INVALID_ARGUMENT);
   CHECK(payload == NULL && payload_size == 0);
+
+  /* The GPU's frame and textures (tests/test_gpu_lookup.cpp runs them on the device). */
+  caustica_gpu_frame gpu;
+  caustica_grid_textures textures;
+  CHECK(caustica_prepare(asset, between, identity, CAUSTICA_METHOD_ROTATED, CAUSTICA_NORMAL_DIRECTION, &frame) == CAUSTICA_OK);
+  if (wavefront) {
+    CHECK(caustica_frame_gpu(asset, &frame, NULL, &gpu) == CAUSTICA_ERROR_INVALID_ARGUMENT); /* no GPU lookup yet */
+    CHECK(caustica_grid_texture_layout(asset, &textures) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+  } else {
+    CHECK(caustica_frame_gpu(asset, &frame, NULL, &gpu) == CAUSTICA_OK);
+    CHECK(gpu.info[0] == 3 && gpu.info[1] == CAUSTICA_VOLUME_GRID && gpu.info[2] == CAUSTICA_NORMAL_DIRECTION &&
+          gpu.info[3] == CAUSTICA_ENCODING_HALF);
+    CHECK(gpu.lattice[0] == 0.05f && gpu.lattice[1] == 16.0f && gpu.lattice[2] == 6.0f / 16.0f && gpu.lattice[3] == 3.0f);
+    CHECK(fabsf(gpu.weight[0] + gpu.weight[1] + gpu.weight[2] - 1.0f) < 1e-5f && gpu.base[0] == 0);
+    const uint32_t bases[12] = {100, 101, 102, 103, 104, 105, 106, 107, 108, 109, 110, 111};
+    CHECK(caustica_frame_gpu(asset, &frame, bases, &gpu) == CAUSTICA_OK);
+    CHECK(gpu.base[0] == 100 + gpu.samples[0] && gpu.base[2] == 100 + gpu.samples[2]);
+    CHECK(caustica_grid_texture_layout(asset, &textures) == CAUSTICA_OK);
+    CHECK(textures.resolution == 16 && textures.rgb_format == CAUSTICA_TEXEL_RGBA16F && textures.dir_format == CAUSTICA_TEXEL_RGBA16F);
+    CHECK(textures.rgb_bytes == 16u * 16u * 16u * 8u && textures.dir_bytes == 16u * 16u * 16u * 8u);
+    /* The rgb texels are the payload's half channels, alpha zero. */
+    uint16_t* rgb_texels = (uint16_t*)malloc(textures.rgb_bytes);
+    CHECK(caustica_grid_texture_fill(asset, 0, rgb_texels, NULL) == CAUSTICA_OK);
+    CHECK(caustica_asset_payload(asset, 0, &payload, &payload_size) == CAUSTICA_OK);
+    int same = 1;
+    for (size_t t = 0; t < 16u * 16u * 16u; ++t)
+      same &= memcmp(rgb_texels + 4 * t, (const unsigned char*)payload + 10 * t, 6) == 0 && rgb_texels[4 * t + 3] == 0;
+    CHECK(same);
+    free(rgb_texels);
+    CHECK(caustica_grid_texture_fill(asset, 12, NULL, NULL) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+  }
+  uint64_t table_bytes = 0;
+  CHECK(caustica_shell_tables(asset, NULL, &table_bytes) == CAUSTICA_ERROR_INVALID_ARGUMENT); /* not shells */
+  CHECK(caustica_frame_gpu(NULL, &frame, NULL, &gpu) == CAUSTICA_ERROR_INVALID_ARGUMENT);
   caustica_asset_release(asset);
 
   size_t size = 0;

@@ -276,10 +276,59 @@ TEST_F(GpuLookup, GridMatchesTheCpuLookupWithinTheHardwareFilterBound) {
   }
 }
 
-// Sparse payloads: no filter hardware, the same arithmetic as the CPU (caustica_bricks.glsl is
-// brick_volume.cpp line for line); the GPU's fused multiply-adds differ by ~1e-6 relative, which
-// the direction mode's normal factor amplifies by at most 1 / delta = 20: within 1e-4 (1 + |g|).
-// Every light sample's payload shares one buffer, so the frame's base offsets are exercised.
+// Sparse and shell payloads: no filter hardware, the same arithmetic as the CPU
+// (caustica_bricks.glsl is brick_volume.cpp line for line, cs_locate GeodesicSphere::locate);
+// the GPU's fused multiply-adds differ by ~1e-6 relative, which the direction mode's normal
+// factor amplifies by at most 1 / delta = 20: within 1e-4 (1 + |g|). A shell point on a geodesic
+// edge may fall in either triangle, where the weight of the vertex off the edge is ~0: the same
+// value. Every light sample's payload shares one buffer, so the frame's base offsets are exercised.
+void expectPayloadLookupsMatch(live::VulkanLive& gpu, const SceneDesc& s, const char* kind) {
+  const CAsset a(s, std::string("gpu_") + kind + ".caustic");
+  std::uint64_t table_bytes = 0;
+  if (s.bake.volume.type == format::VolumeType::Shells) {
+    // The tables: sized on request (header, radii, vertices, faces of levels 0..3), refused short.
+    ASSERT_EQ(caustica_shell_tables(a.asset, nullptr, &table_bytes), CAUSTICA_OK);
+    const std::uint64_t vertices = 10 * 64 + 2, faces = 20 * (1 + 4 + 16 + 64);
+    EXPECT_EQ(table_bytes, 4 * (4 + 12 + 4 * vertices + 4 * faces));
+    std::vector<std::uint32_t> t(table_bytes / 4);
+    std::uint64_t short_bytes = table_bytes - 4;
+    EXPECT_EQ(caustica_shell_tables(a.asset, t.data(), &short_bytes), CAUSTICA_ERROR_INVALID_ARGUMENT);
+    ASSERT_EQ(caustica_shell_tables(a.asset, t.data(), &table_bytes), CAUSTICA_OK);
+    EXPECT_EQ(t[0], 3u);
+    EXPECT_EQ(t[1], vertices);
+    EXPECT_EQ(t[2], 12u);
+    EXPECT_EQ(t[3], 4u + 12u + 4u * vertices);
+  } else {
+    EXPECT_EQ(caustica_shell_tables(a.asset, nullptr, &table_bytes), CAUSTICA_ERROR_INVALID_ARGUMENT);
+  }
+  for (caustica_normal_mode mode : {CAUSTICA_NORMAL_COSINE, CAUSTICA_NORMAL_DIRECTION}) {
+    const caustica_frame frame = prepareFrame(a.asset, mode);
+    caustica_gpu_frame g;
+    ASSERT_EQ(caustica_frame_gpu(a.asset, &frame, nullptr, &g), CAUSTICA_OK);
+    ASSERT_EQ(g.info[0], 3u);
+    const Points pts = randomPoints(20000, 11);
+    const std::vector<glm::vec3> want = cpuLookups(a.asset, frame, pts);
+    for (Language language : {Language::Glsl, Language::Hlsl}) {
+      const std::vector<glm::vec3> got = gpu.lookupAsset(a.asset, g, pts.p, pts.n, language);
+      int lit = 0, flipped = 0;
+      for (std::size_t i = 0; i < pts.p.size(); ++i) {
+        lit += want[i].x > 0.0f;
+        const float err = glm::length(got[i] - want[i]), tol = 1e-4f * (1.0f + glm::length(want[i]));
+        // A zero on one side only: a point on a facing test or an empty slot's edge (rounding).
+        if ((glm::length(got[i]) == 0.0f) != (glm::length(want[i]) == 0.0f)) {
+          ++flipped;
+          continue;
+        }
+        ASSERT_LE(err, tol) << kind << " encoding " << int(s.bake.volume.encoding) << " mode " << mode
+                            << (language == Language::Glsl ? " GLSL" : " HLSL") << " point " << i << ": GPU " << got[i].x << " CPU "
+                            << want[i].x;
+      }
+      EXPECT_GT(lit, 1000) << kind;
+      EXPECT_LE(flipped, 5) << kind << ": a zero on one side only happens at rounding ties, rarely";
+    }
+  }
+}
+
 TEST_F(GpuLookup, SparseMatchesTheCpuLookup) {
   for (format::Encoding e : {format::Encoding::HalfRgbOct16, format::Encoding::Float32RgbOct16, format::Encoding::Rgb9e5Oct16}) {
     SceneDesc s = glassSphereScene(1.5f, 64, 3.0f);
@@ -290,32 +339,19 @@ TEST_F(GpuLookup, SparseMatchesTheCpuLookup) {
     s.bake.volume.prune = 1e-3f;
     s.bake.volume.encoding = e;
     s.bake.photons = 100000;
-    const CAsset a(s, "gpu_sparse.caustic");
-    for (caustica_normal_mode mode : {CAUSTICA_NORMAL_COSINE, CAUSTICA_NORMAL_DIRECTION}) {
-      const caustica_frame frame = prepareFrame(a.asset, mode);
-      caustica_gpu_frame g;
-      ASSERT_EQ(caustica_frame_gpu(a.asset, &frame, nullptr, &g), CAUSTICA_OK);
-      ASSERT_EQ(g.info[0], 3u);
-      const Points pts = randomPoints(20000, 11);
-      const std::vector<glm::vec3> want = cpuLookups(a.asset, frame, pts);
-      for (Language language : {Language::Glsl, Language::Hlsl}) {
-        const std::vector<glm::vec3> got = gpu.lookupAsset(a.asset, g, pts.p, pts.n, language);
-        int lit = 0, flipped = 0;
-        for (std::size_t i = 0; i < pts.p.size(); ++i) {
-          lit += want[i].x > 0.0f;
-          const float err = glm::length(got[i] - want[i]), tol = 1e-4f * (1.0f + glm::length(want[i]));
-          // A zero on one side only: a point on a facing test or an empty slot's edge (rounding).
-          if ((glm::length(got[i]) == 0.0f) != (glm::length(want[i]) == 0.0f)) {
-            ++flipped;
-            continue;
-          }
-          ASSERT_LE(err, tol) << "encoding " << int(e) << " mode " << mode << (language == Language::Glsl ? " GLSL" : " HLSL") << " point "
-                              << i << ": GPU " << got[i].x << " CPU " << want[i].x;
-        }
-        EXPECT_GT(lit, 1000);
-        EXPECT_LE(flipped, 5) << "a zero on one side only happens at rounding ties, rarely";
-      }
-    }
+    expectPayloadLookupsMatch(gpu, s, "sparse");
+  }
+}
+
+TEST_F(GpuLookup, ShellsMatchTheCpuLookup) {
+  for (format::Encoding e : {format::Encoding::HalfRgbOct16, format::Encoding::Float32RgbOct16, format::Encoding::Rgb9e5Oct16}) {
+    SceneDesc s = glassSphereScene(1.5f, 64, 3.0f);
+    s.bake.volume.type = format::VolumeType::Shells;
+    s.bake.volume.shells = 12;
+    s.bake.volume.level = 3;
+    s.bake.volume.encoding = e;
+    s.bake.photons = 100000;
+    expectPayloadLookupsMatch(gpu, s, "shells");
   }
 }
 

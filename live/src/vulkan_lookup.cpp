@@ -14,6 +14,12 @@ const std::uint32_t kLookupGridSpv[] = {
 const std::uint32_t kLookupSparseSpv[] = {
 #include "lookup_sparse.spv.inc"
 };
+const std::uint32_t kLookupShellsSpv[] = {
+#include "lookup_shells.spv.inc"
+};
+const std::uint32_t kLookupShellsHlslSpv[] = {
+#include "lookup_shells_hlsl.spv.inc"
+};
 const std::uint32_t kFrameLayoutSpv[] = {
 #include "frame_layout.spv.inc"
 };
@@ -28,7 +34,7 @@ const std::uint32_t kFrameLayoutHlslSpv[] = {
 };
 
 // The bindings of live/shaders/lookup_common.glsl (and .hlsl).
-enum Binding : std::uint32_t { kFrame = 0, kPoints = 1, kValues = 2, kRgb = 3, kDir = 4, kPayloads = 5, kSampler = 6 };
+enum Binding : std::uint32_t { kFrame = 0, kPoints = 1, kValues = 2, kRgb = 3, kDir = 4, kPayloads = 5, kSampler = 6, kTables = 7 };
 constexpr std::uint32_t kSlots = 3;
 
 VkFormat vulkanFormat(caustica_texel_format f) {
@@ -55,7 +61,7 @@ struct LookupPass {
     VkImageView view = VK_NULL_HANDLE;
   };
   std::vector<Image> images;
-  Buffer frame, points, values, payloads, staging;
+  Buffer frame, points, values, payloads, tables, staging;
 
   explicit LookupPass(VulkanLive::Impl& impl) : I(impl) {}
   ~LookupPass() {
@@ -66,7 +72,7 @@ struct LookupPass {
       vkDestroyImage(d, im.image, nullptr);
       vkFreeMemory(d, im.memory, nullptr);
     }
-    for (Buffer* b : {&frame, &points, &values, &payloads, &staging}) I.release(*b);
+    for (Buffer* b : {&frame, &points, &values, &payloads, &tables, &staging}) I.release(*b);
     vkDestroySampler(d, sampler, nullptr);
     vkDestroyDescriptorPool(d, pool, nullptr);
     vkDestroyPipeline(d, pipeline, nullptr);
@@ -76,16 +82,17 @@ struct LookupPass {
 
   // 1. The descriptor layout every lookup shader shares, its pipeline and one set.
   std::string create(const std::uint32_t* code, std::size_t bytes) {
-    const VkDescriptorSetLayoutBinding b[7] = {
+    const VkDescriptorSetLayoutBinding b[8] = {
         {kFrame, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr},
         {kPoints, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr},
         {kValues, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr},
         {kRgb, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, kSlots, VK_SHADER_STAGE_COMPUTE_BIT, nullptr},
         {kDir, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, kSlots, VK_SHADER_STAGE_COMPUTE_BIT, nullptr},
         {kPayloads, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr},
-        {kSampler, VK_DESCRIPTOR_TYPE_SAMPLER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr}};
+        {kSampler, VK_DESCRIPTOR_TYPE_SAMPLER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr},
+        {kTables, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr}};
     VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    li.bindingCount = 7;
+    li.bindingCount = 8;
     li.pBindings = b;
     if (VkResult r = vkCreateDescriptorSetLayout(I.device, &li, nullptr, &set_layout); r != VK_SUCCESS) return resultName(r);
     const VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, 4};
@@ -97,7 +104,7 @@ struct LookupPass {
     if (VkResult r = vkCreatePipelineLayout(I.device, &pli, nullptr, &layout); r != VK_SUCCESS) return resultName(r);
     if (std::string e = I.pipeline(code, bytes, pipeline, layout); !e.empty()) return e;
     const VkDescriptorPoolSize sizes[4] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
-                                           {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 3},
+                                           {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4},
                                            {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, 2 * kSlots},
                                            {VK_DESCRIPTOR_TYPE_SAMPLER, 1}};
     VkDescriptorPoolCreateInfo dpi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
@@ -186,8 +193,9 @@ struct LookupPass {
   // 3. Every binding written. images[0, used) are the slots' rgb textures and images[used, 2 used)
   // their dir textures; slots past `used` (and a pass without textures' dir) repeat the last.
   void bind(std::size_t used) {
-    VkDescriptorBufferInfo buf[4] = {{frame.buffer, 0, VK_WHOLE_SIZE}, {points.buffer, 0, VK_WHOLE_SIZE},
-                                     {values.buffer, 0, VK_WHOLE_SIZE}, {payloads.buffer, 0, VK_WHOLE_SIZE}};
+    VkDescriptorBufferInfo buf[5] = {{frame.buffer, 0, VK_WHOLE_SIZE}, {points.buffer, 0, VK_WHOLE_SIZE},
+                                     {values.buffer, 0, VK_WHOLE_SIZE}, {payloads.buffer, 0, VK_WHOLE_SIZE},
+                                     {tables.buffer, 0, VK_WHOLE_SIZE}};
     VkDescriptorImageInfo tex[2 * kSlots];
     for (std::uint32_t k = 0; k < kSlots; ++k) {
       const std::size_t slot = std::min<std::size_t>(k, used - 1);
@@ -195,7 +203,7 @@ struct LookupPass {
       tex[kSlots + k] = {VK_NULL_HANDLE, images[std::min(used + slot, images.size() - 1)].view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     }
     const VkDescriptorImageInfo smp{sampler, VK_NULL_HANDLE, VK_IMAGE_LAYOUT_UNDEFINED};
-    VkWriteDescriptorSet w[7];
+    VkWriteDescriptorSet w[8];
     auto write = [&](int i, std::uint32_t binding, VkDescriptorType type, std::uint32_t count) {
       w[i] = VkWriteDescriptorSet{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
       w[i].dstSet = set;
@@ -210,7 +218,8 @@ struct LookupPass {
     write(4, kRgb, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, kSlots), w[4].pImageInfo = &tex[0];
     write(5, kDir, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, kSlots), w[5].pImageInfo = &tex[kSlots];
     write(6, kSampler, VK_DESCRIPTOR_TYPE_SAMPLER, 1), w[6].pImageInfo = &smp;
-    vkUpdateDescriptorSets(I.device, 7, w, 0, nullptr);
+    write(7, kTables, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1), w[7].pBufferInfo = &buf[4];
+    vkUpdateDescriptorSets(I.device, 8, w, 0, nullptr);
   }
 
   // 4. One dispatch of `groups` x 64 invocations; its time on the device (ms) when measured.
@@ -234,15 +243,16 @@ std::string lookupOnDevice(VulkanLive::Impl& I, const caustica_asset* asset, con
   caustica_asset_info info;
   if (caustica_asset_get_info(asset, &info, sizeof info) != CAUSTICA_OK) return "no asset";
   const bool hlsl = language == VulkanLive::ShaderLanguage::Hlsl;
-  const bool grid = info.volume_type == CAUSTICA_VOLUME_GRID;
-  if (!grid && info.volume_type != CAUSTICA_VOLUME_SPARSE) return "GPU lookups take grid and sparse assets";
+  const bool grid = info.volume_type == CAUSTICA_VOLUME_GRID, shells = info.volume_type == CAUSTICA_VOLUME_SHELLS;
+  if (info.volume_type == CAUSTICA_VOLUME_WAVEFRONT) return "GPU lookups take grid, shells and sparse assets";
   LookupPass pass(I);
-  if (std::string e = grid ? (hlsl ? pass.create(kLookupGridHlslSpv, sizeof kLookupGridHlslSpv)
-                                   : pass.create(kLookupGridSpv, sizeof kLookupGridSpv))
-                           : (hlsl ? pass.create(kLookupSparseHlslSpv, sizeof kLookupSparseHlslSpv)
-                                   : pass.create(kLookupSparseSpv, sizeof kLookupSparseSpv));
-      !e.empty())
-    return e;
+  const std::uint32_t* code = grid ? (hlsl ? kLookupGridHlslSpv : kLookupGridSpv)
+                            : shells ? (hlsl ? kLookupShellsHlslSpv : kLookupShellsSpv)
+                                     : (hlsl ? kLookupSparseHlslSpv : kLookupSparseSpv);
+  const std::size_t bytes = grid ? (hlsl ? sizeof kLookupGridHlslSpv : sizeof kLookupGridSpv)
+                          : shells ? (hlsl ? sizeof kLookupShellsHlslSpv : sizeof kLookupShellsSpv)
+                                   : (hlsl ? sizeof kLookupSparseHlslSpv : sizeof kLookupSparseSpv);
+  if (std::string e = pass.create(code, bytes); !e.empty()) return e;
   const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
   const std::size_t count = p.size();
   if (std::string e = I.ensure(pass.frame, sizeof gpu, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT); !e.empty()) return e;
@@ -266,9 +276,15 @@ std::string lookupOnDevice(VulkanLive::Impl& I, const caustica_asset* asset, con
         const caustica_texel_format f = which == 0 ? layout.rgb_format : layout.dir_format;
         if (std::string e = pass.texture(vulkanFormat(f), layout.resolution, texels.data(), texels.size()); !e.empty()) return e;
       }
-    if (std::string e = I.ensure(pass.payloads, 16, storage); !e.empty()) return e;
+    for (Buffer* b : {&pass.payloads, &pass.tables})
+      if (std::string e = I.ensure(*b, 16, storage); !e.empty()) return e;
     pass.bind(used);
   } else {
+    // Shells: the geodesic tables of caustica_shell_tables.
+    std::uint64_t table_bytes = 16;
+    if (shells && caustica_shell_tables(asset, nullptr, &table_bytes) != CAUSTICA_OK) return "no shell tables";
+    if (std::string e = I.ensure(pass.tables, table_bytes, storage); !e.empty()) return e;
+    if (shells && caustica_shell_tables(asset, pass.tables.mapped, &table_bytes) != CAUSTICA_OK) return "no shell tables";
     // Every light sample's payload back to back, each at a word offset the frame names.
     std::uint64_t words = 0;
     std::vector<std::uint32_t> base(info.light_samples);
@@ -321,7 +337,7 @@ std::vector<std::uint32_t> VulkanLive::frameLayout(const caustica_gpu_frame& gpu
   const std::size_t words = sizeof gpu / 4;
   const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
   if (e.empty()) e = impl_->ensure(pass.frame, sizeof gpu, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
-  for (Buffer* b : {&pass.points, &pass.payloads})
+  for (Buffer* b : {&pass.points, &pass.payloads, &pass.tables})
     if (e.empty()) e = impl_->ensure(*b, 16, storage);
   if (e.empty()) e = impl_->ensure(pass.values, 4 * words, storage);
   const std::uint16_t zero[4] = {0, 0, 0, 0};

@@ -227,12 +227,23 @@ typedef struct caustica_gpu_frame {
                                buffer of payloads (caustica_frame_gpu's sample_base_words) */
 } caustica_gpu_frame;
 
-/* Fills `out` from a prepared frame of a grid or sparse asset (an invalid frame gives count 0).
- * sample_base_words (may be NULL: all 0): per light sample, where the caller put its payload in
- * the buffer the shader reads through cb_word. CAUSTICA_ERROR_INVALID_ARGUMENT for shells and
- * wavefronts (no GPU lookup yet) and for NULL asset, frame or out. */
+/* Fills `out` from a prepared frame of a grid, shells or sparse asset (an invalid frame gives
+ * count 0). sample_base_words (may be NULL: all 0): per light sample, where the caller put its
+ * payload, in 32-bit words, in the buffer the shader reads through cb_word (sparse and shells).
+ * For shells, lattice is (delta, shell count, 0, outermost radius) and the maps give p' - O.
+ * CAUSTICA_ERROR_INVALID_ARGUMENT for wavefronts (no GPU lookup yet) and for NULL asset, frame or out. */
 CAUSTICA_API caustica_status caustica_frame_gpu(const caustica_asset* asset, const caustica_frame* frame,
                                                 const uint32_t* sample_base_words, caustica_gpu_frame* out);
+
+/* Shells: the tables the GPU's hierarchical locate reads (caustica_shell_word in
+ * caustica_lookup.glsl), 32-bit words, little-endian:
+ *   [0] geodesic level L of the shells, [1] vertices V, [2] shells S, [3] word offset of the faces F;
+ *   [4, 4 + S) the shell radii (float, innermost first); from 4 + S, V vertices as 4 floats
+ *   (x, y, z, 0; the geodesic vertex order of the payload); from F, the faces of every level
+ *   0..L as 4 words (a, b, c, 0), level k at F + 4 * 20 (4^k - 1) / 3 (the children of face f of
+ *   level k are 4f..4f+3 of level k + 1, the fourth the central one).
+ * With out NULL only *bytes is set; else *bytes must hold at least that. */
+CAUSTICA_API caustica_status caustica_shell_tables(const caustica_asset* asset, void* out, uint64_t* bytes);
 
 /* Dense grids as 3D textures, sampled with hardware trilinear filtering (linear filter,
  * clamp-to-edge addressing, texture coordinates (v + 1/2) / n). Per light sample two textures of

@@ -17,6 +17,13 @@
 //     uint cb_word(uint index);  // word `index` of that buffer (caustica_bricks.glsl)
 //     #include "caustica_bricks.glsl"
 //
+//   Shells: payloads as for sparse (cb_word, caustica_bricks.glsl's cell decoder), and the
+//   geodesic tables of caustica_shell_tables():
+//     #define CAUSTICA_SHELLS
+//     uint cb_word(uint index);
+//     uint caustica_shell_word(uint index);  // word `index` of the tables
+//     #include "caustica_bricks.glsl"
+//
 // then: vec3 g = caustica_lookup(frame, p_world, n_world);  // E_spec / E0 per channel
 
 // caustica_gpu_frame, member for member (std140 and std430: every member 16 bytes wide).
@@ -46,8 +53,85 @@ float caustica_normal_factor(vec3 rel, vec3 n, vec3 dir, uint mode, float delta)
   return max(0.0, -dot(w, n)) / max(delta, -dot(w, n_fixed));
 }
 
-// One slot's value at v (cells, centres on integers) with the normal n_s in its frame.
+#if defined(CAUSTICA_SHELLS)
+// The geodesic tables (caustica_runtime.h, caustica_shell_tables).
+float cs_radius(uint i) { return uintBitsToFloat(caustica_shell_word(4u + i)); }
+vec3 cs_vertex(uint i) {
+  const uint at = 4u + caustica_shell_word(2u) + 4u * i;
+  return vec3(uintBitsToFloat(caustica_shell_word(at)), uintBitsToFloat(caustica_shell_word(at + 1u)), uintBitsToFloat(caustica_shell_word(at + 2u)));
+}
+uvec3 cs_face(uint level, uint face) {
+  const uint at = caustica_shell_word(3u) + 4u * (20u * ((1u << (2u * level)) - 1u) / 3u + face);
+  return uvec3(caustica_shell_word(at), caustica_shell_word(at + 1u), caustica_shell_word(at + 2u));
+}
+float cs_det(vec3 a, vec3 b, vec3 c) { return dot(a, cross(b, c)); }
+
+// GeodesicSphere::locate(): the base face whose worst edge test is best, then per level the
+// child picked by the three great circles of the central child; the barycentric weights of the
+// ray along d on the finest triangle's plane (clamped, normalised).
+void cs_locate(vec3 d, out uvec3 vertex, out vec3 weight) {
+  uint face = 0u;
+  float best = -1.0 / 0.0;
+  for (uint i = 0u; i < 20u; ++i) {
+    const uvec3 t = cs_face(0u, i);
+    const vec3 a = cs_vertex(t.x), b = cs_vertex(t.y), c = cs_vertex(t.z);
+    const float m = min(min(cs_det(a, b, d), cs_det(b, c, d)), cs_det(c, a, d));
+    if (m > best) best = m, face = i;
+  }
+  const uint levels = caustica_shell_word(0u);
+  for (uint k = 0u; k < levels; ++k) {
+    const uvec3 cc = cs_face(k + 1u, 4u * face + 3u);
+    const vec3 ab = cs_vertex(cc.x), bc = cs_vertex(cc.y), ca = cs_vertex(cc.z);
+    const float sa = cs_det(ca, ab, d), sb = cs_det(ab, bc, d), sc = cs_det(bc, ca, d);
+    const float m = min(min(sa, sb), sc);
+    uint child = 3u;
+    if (m < 0.0) child = m == sa ? 0u : m == sb ? 1u : 2u;
+    face = 4u * face + child;
+  }
+  vertex = cs_face(levels, face);
+  const vec3 a = cs_vertex(vertex.x), b = cs_vertex(vertex.y), c = cs_vertex(vertex.z);
+  const vec3 w = max(vec3(cs_det(d, b, c), cs_det(a, d, c), cs_det(a, b, d)), vec3(0.0));
+  const float sum = w.x + w.y + w.z;
+  weight = sum > 0.0 ? w / sum : vec3(1.0, 0.0, 0.0);
+}
+
+// shellValue(): the two shells around |rel| (linear in r), the triangle around its direction.
+vec3 cs_value(CausticaFrame f, uint k, vec3 rel, vec3 n_s) {
+  const uint S = uint(f.lattice.y);
+  const float r = length(rel);
+  if (!(r >= cs_radius(0u) && r <= cs_radius(S - 1u))) return vec3(0.0);
+  uint lo = 0u, hi = S;  // upper_bound: the first radius above r
+  while (lo < hi) {
+    const uint mid = (lo + hi) / 2u;
+    if (cs_radius(mid) > r) hi = mid; else lo = mid + 1u;
+  }
+  const uint i = min(max(lo, 1u), S - 1u) - 1u, i1 = min(i + 1u, S - 1u);
+  const float t = i1 > i ? (r - cs_radius(i)) / (cs_radius(i1) - cs_radius(i)) : 0.0;
+  if (f.info.z == CAUSTICA_NORMAL_COSINE && !(dot(n_s, rel) < 0.0)) return vec3(0.0);
+  uvec3 vertex;
+  vec3 weight;
+  cs_locate(rel, vertex, weight);
+  const uint V = caustica_shell_word(1u);
+  vec3 rgb = vec3(0.0), dir = vec3(0.0);
+  for (uint c = 0u; c < 3u; ++c)
+    for (uint side = 0u; side < 2u; ++side) {
+      const float w = weight[c] * (side == 1u ? t : 1.0 - t);
+      vec3 crgb;
+      uvec2 cdir;
+      cb_cell(f.base[k], f.info.w, 0u, (side == 1u ? i1 : i) * V + vertex[c], crgb, cdir);
+      rgb += w * crgb;
+      dir += (w * (crgb.x + crgb.y + crgb.z) * (1.0 / 3.0)) * cb_octahedral(cdir);
+    }
+  return rgb * caustica_normal_factor(rel, n_s, dir, f.info.z, f.lattice.x);
+}
+#endif
+
+// One slot's value at v (grid and sparse: cells, centres on integers; shells: p' - O) with the
+// normal n_s in its frame.
 vec3 caustica_slot_value(CausticaFrame f, uint k, vec3 v, vec3 n_s) {
+#if defined(CAUSTICA_SHELLS)
+  return cs_value(f, k, v, n_s);
+#else
   const float n = f.lattice.y;
   const vec3 rel = (v + 0.5) * f.lattice.z - f.lattice.w;
   if (f.info.z == CAUSTICA_NORMAL_COSINE && !(dot(n_s, rel) < 0.0)) return vec3(0.0);  // faces away: no fetch
@@ -58,9 +142,10 @@ vec3 caustica_slot_value(CausticaFrame f, uint k, vec3 v, vec3 n_s) {
 #elif defined(CAUSTICA_SPARSE)
   cb_sample_at(f.base[k], uint(n) / CB_BRICK_EDGE, f.info.w, v, rgb, dir);
 #else
-#error "define CAUSTICA_GRID or CAUSTICA_SPARSE before including caustica_lookup.glsl"
+#error "define CAUSTICA_GRID, CAUSTICA_SPARSE or CAUSTICA_SHELLS before including caustica_lookup.glsl"
 #endif
   return rgb * caustica_normal_factor(rel, n_s, dir, f.info.z, f.lattice.x);
+#endif
 }
 
 // E_spec / E0 at world point p on a receiver with unit world normal n ([003] steps E-G).

@@ -1,11 +1,13 @@
 // The C99 interface over CausticAsset: no exception crosses it.
 #include <algorithm>
 #include <cstring>
+#include <vector>
 #include <new>
 
 #include <glm/gtc/type_ptr.hpp>
 
 #include "caustica/format/cell_encoding.h"
+#include "caustica/geodesic_sphere.h"
 #include "caustica/octahedral.h"
 #include "caustica/runtime.h"
 #include "caustica_runtime.h"
@@ -245,19 +247,19 @@ caustica_status caustica_frame_gpu(const caustica_asset* asset, const caustica_f
   if (asset == nullptr || frame == nullptr || out == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
   std::memset(out, 0, sizeof *out);
   const caustica::format::AssetHeader& h = asset->asset.view().header();
-  if (h.volume_type != caustica::format::VolumeType::Grid && h.volume_type != caustica::format::VolumeType::Sparse)
-    return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  if (h.volume_type == caustica::format::VolumeType::Wavefront) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  const bool shells = h.volume_type == caustica::format::VolumeType::Shells;
   const caustica::CausticFrame& f = *frameOf(frame);
   const bool usable = f.valid && f.asset == asset->asset.id();
   out->info[0] = usable ? uint32_t(std::clamp(f.count, 0, caustica::CausticFrame::kMaxSamples)) : 0u;
   out->info[1] = uint32_t(h.volume_type);
   out->info[2] = uint32_t(f.options.normal);
   out->info[3] = uint32_t(h.encoding);
-  const float n = float(h.grid_resolution);
+  const float n = float(shells ? h.shell_count : h.grid_resolution);
   out->lattice[0] = f.options.delta;
   out->lattice[1] = n;
-  out->lattice[2] = 2.0f * h.volume_radius / n;
-  out->lattice[3] = h.volume_radius;
+  out->lattice[2] = shells ? 0.0f : 2.0f * h.volume_radius / n;
+  out->lattice[3] = shells ? asset->asset.view().shellRadii().back() : h.volume_radius;
   for (uint32_t k = 0; k < out->info[0]; ++k) {
     out->samples[k] = f.sample[k];
     out->weight[k] = f.weight[k];
@@ -267,6 +269,43 @@ caustica_status caustica_frame_gpu(const caustica_asset* asset, const caustica_f
     for (int r = 0; r < 3; ++r) out->offset[k][r] = f.offset[k][r];
   }
   return CAUSTICA_OK;
+}
+
+caustica_status caustica_shell_tables(const caustica_asset* asset, void* out, uint64_t* bytes) {
+  if (asset == nullptr || bytes == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  const caustica::format::AssetView& v = asset->asset.view();
+  if (v.header().volume_type != caustica::format::VolumeType::Shells) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  try {
+    const caustica::GeodesicSphere sphere(v.header().shell_level);
+    const std::vector<float>& radii = v.shellRadii();
+    const std::uint32_t L = sphere.level(), V = uint32_t(sphere.vertices().size()), S = uint32_t(radii.size());
+    const std::uint32_t F = 4 + S + 4 * V;
+    std::uint64_t faces = 0;
+    for (std::uint32_t k = 0; k <= L; ++k) faces += sphere.faces(k).size();
+    const std::uint64_t need = 4ull * (F + 4 * faces);
+    if (out == nullptr) {
+      *bytes = need;
+      return CAUSTICA_OK;
+    }
+    if (*bytes < need) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+    std::vector<std::uint32_t> w;
+    w.reserve(std::size_t(need / 4));
+    auto bits = [](float x) {
+      std::uint32_t u;
+      std::memcpy(&u, &x, 4);
+      return u;
+    };
+    w.insert(w.end(), {L, V, S, F});
+    for (float r : radii) w.push_back(bits(r));
+    for (const glm::vec3& p : sphere.vertices()) w.insert(w.end(), {bits(p.x), bits(p.y), bits(p.z), 0u});
+    for (std::uint32_t k = 0; k <= L; ++k)
+      for (const auto& f : sphere.faces(k)) w.insert(w.end(), {f[0], f[1], f[2], 0u});
+    std::memcpy(out, w.data(), need);
+    *bytes = need;
+    return CAUSTICA_OK;
+  } catch (const std::bad_alloc&) {
+    return CAUSTICA_ERROR_IO;
+  }
 }
 
 caustica_status caustica_grid_texture_layout(const caustica_asset* asset, caustica_grid_textures* out) {

@@ -1,0 +1,14 @@
+// The runtime's shells lookup on the GPU at a list of points, in HLSL (lookup_shells.comp's twin).
+#define CAUSTICA_SHELLS
+[[vk::binding(5)]] StructuredBuffer<uint> words;
+[[vk::binding(7)]] StructuredBuffer<uint> table_words;
+uint cb_word(uint index) { return words[index]; }
+uint caustica_shell_word(uint index) { return table_words[index]; }
+#include "caustica_bricks.hlsl"
+#include "caustica_lookup.hlsl"
+#include "lookup_common.hlsl"
+
+[numthreads(64, 1, 1)] void main(uint3 id : SV_DispatchThreadID) {
+  if (id.x >= pc.count) return;
+  values[id.x] = float4(caustica_lookup(frame, point_normal[2u * id.x].xyz, point_normal[2u * id.x + 1u].xyz), 0.0);
+}
