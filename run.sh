@@ -21,7 +21,7 @@ DEBIAN_PACKAGES=(
   libopenimageio-dev openimageio-tools libopencv-core-dev libopenexr-dev libimath-dev
   libcli11-dev nlohmann-json3-dev libspdlog-dev libassimp-dev
   libgtest-dev libbenchmark-dev
-  mesa-vulkan-drivers libvulkan-dev glslc
+  mesa-vulkan-drivers libvulkan-dev glslc libglfw3-dev xvfb xauth
   fonts-dejavu-core bc time
   assimp-testmodels
 )

@@ -80,3 +80,9 @@ add_test(NAME package.install
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/package_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/package
           ${CMAKE_CURRENT_BINARY_DIR}/tiny_sphere.caustic $<TARGET_FILE:caustica>)
 set_tests_properties(package.install PROPERTIES FIXTURES_REQUIRED tiny_asset TIMEOUT 900)
+
+# The real-time viewer, headless under Xvfb, against `caustica view`.
+caustica_test(test_viewer test_viewer.cpp)
+target_link_libraries(test_viewer PRIVATE OpenImageIO::OpenImageIO)
+target_compile_definitions(test_viewer PRIVATE CAUSTICA_VIEWER="$<TARGET_FILE:caustica-viewer>")
+add_dependencies(test_viewer caustica caustica-viewer)

@@ -1,0 +1,178 @@
+// caustica-viewer SCENE.json ASSET.caustic [--light X,Y,Z] [--orbit DEG] [--frames N --screenshot OUT.png]
+// A real-time Vulkan view of a caster and its baked caustic, as an engine would draw it: the
+// caster as glass, a checkered floor and two walls lit per pixel by caustica_lookup on the GPU
+// (runtime/shaders/caustica_lookup.glsl) while the light orbits (the arrow keys turn it too).
+// The camera and the floor are `caustica view`'s, so the same frame can be compared with the CPU
+// picture. Every frame logs its time on the device and the receivers' (the lookups') share.
+#include <GLFW/glfw3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "caustica/baker/caster.h"
+#include "caustica/baker/error.h"
+#include "caustica/baker/scene.h"
+#include "caustica/geodesic_sphere.h"
+#include "viewer_renderer.h"
+
+namespace {
+
+using caustica::viewer::Vertex;
+
+// Two triangles of the quad centre +- a +- b with normal n.
+void quad(std::vector<Vertex>& out, const glm::vec3& centre, const glm::vec3& a, const glm::vec3& b, const glm::vec3& n) {
+  const glm::vec3 c[4] = {centre - a - b, centre + a - b, centre + a + b, centre - a + b};
+  for (int i : {0, 1, 2, 0, 2, 3}) out.push_back(Vertex{c[i], n});
+}
+
+// The world: the caster at its own coordinates (y up), the floor under its lowest point (as
+// `caustica view` puts it), walls behind it on -x and -z.
+caustica::viewer::ViewerScene buildScene(const caustica::Caster& caster) {
+  const caustica::CasterGeometry& g = caster.geometry();
+  caustica::viewer::ViewerScene s;
+  const glm::vec3 O = g.bound_centre;
+  const float r = g.bound_radius;
+  if (g.analytic_sphere) {
+    // A geodesic sphere of level 4 (5120 triangles), smooth normals.
+    const caustica::GeodesicSphere sphere(4);
+    for (const auto& f : sphere.faces())
+      for (std::uint32_t v : f) {
+        const glm::vec3 n = sphere.vertices()[v];
+        s.caster.push_back(Vertex{g.sphere_centre + g.sphere_radius * n, n});
+      }
+    s.sphere_centre = g.sphere_centre;
+    s.sphere_radius = g.sphere_radius;
+    s.floor_y = O.y - r;
+  } else {
+    s.floor_y = INFINITY;
+    for (const glm::vec3& p : g.mesh.positions) s.floor_y = std::min(s.floor_y, p.y);
+    for (const glm::uvec3& t : g.mesh.triangles)
+      for (int k = 0; k < 3; ++k) s.caster.push_back(Vertex{g.mesh.positions[t[k]], g.mesh.normals[t[k]]});
+  }
+  s.checker = 0.5f * r;
+  const float half = 6.0f * r;
+  const glm::vec3 floor_centre(O.x, s.floor_y, O.z);
+  quad(s.receivers, floor_centre, glm::vec3(half, 0, 0), glm::vec3(0, 0, half), glm::vec3(0, 1, 0));
+  quad(s.receivers, floor_centre + glm::vec3(-half, half, 0), glm::vec3(0, half, 0), glm::vec3(0, 0, half), glm::vec3(1, 0, 0));
+  quad(s.receivers, floor_centre + glm::vec3(0, half, -half), glm::vec3(half, 0, 0), glm::vec3(0, half, 0), glm::vec3(0, 0, 1));
+  return s;
+}
+
+glm::vec3 parseVector(const std::string& text, const char* what) {
+  float v[3];
+  if (std::sscanf(text.c_str(), "%f,%f,%f", &v[0], &v[1], &v[2]) != 3) throw std::runtime_error(std::string(what) + ": expected X,Y,Z");
+  return glm::vec3(v[0], v[1], v[2]);
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"caustica-viewer: a baked caustic in real time (Vulkan, GPU lookups)"};
+  std::string scene_path, asset_path, light_text = "0.4,1,0.3", screenshot;
+  int frames = 0, width = 640;
+  float orbit = -1.0f;
+  app.add_option("scene", scene_path, "scene file (JSON) of the caster")->required();
+  app.add_option("asset", asset_path, "its baked asset (.caustic: grid, shells or vdb)")->required();
+  app.add_option("--light", light_text, "direction towards the light, world space (y up): X,Y,Z");
+  app.add_option("--orbit", orbit, "degrees the light turns about the vertical each frame (default 0.5; 0 with --screenshot)");
+  app.add_option("--frames", frames, "render this many frames, then exit (0: until the window closes)")->check(CLI::NonNegativeNumber);
+  app.add_option("--screenshot", screenshot, "with --frames: write the last frame here (PNG)");
+  app.add_option("--width", width, "window width (height is 3/4 of it)")->check(CLI::Range(64, 4096));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (!screenshot.empty() && frames == 0) throw std::invalid_argument("--screenshot needs --frames N");
+  if (orbit < 0.0f) orbit = screenshot.empty() ? 0.5f : 0.0f;
+
+  // The caster from the scene (as the baker reads it) and the asset through the C API.
+  const caustica::SceneDesc desc = caustica::loadScene(scene_path);
+  const caustica::Caster caster(desc.caster);
+  caustica_asset* asset = nullptr;
+  char message[256];
+  if (caustica_asset_open_file(asset_path.c_str(), &asset, message, sizeof message) != CAUSTICA_OK)
+    throw std::invalid_argument(asset_path + ": " + message);
+  struct Release {
+    caustica_asset* a;
+    ~Release() { caustica_asset_release(a); }
+  } release{asset};
+  const caustica::viewer::ViewerScene world = buildScene(caster);
+  const int height = width * 3 / 4;
+  caustica::viewer::ViewerRenderer renderer(width, height, asset, world);
+  std::fprintf(stderr, "caustica-viewer: %s, caustica %s\n", renderer.deviceName().c_str(), caustica_version());
+
+  // `caustica view`'s camera.
+  const caustica::CasterGeometry& g = caster.geometry();
+  const glm::vec3 O = g.bound_centre;
+  const float r = g.bound_radius;
+  const glm::vec3 eye = O + r * glm::vec3(2.6f, 2.0f, 3.4f), target = O - glm::vec3(0, 0.35f * r, 0);
+  glm::mat4 projection = glm::perspective(glm::radians(40.0f), float(width) / float(height), 0.05f * r, 60.0f * r);
+  projection[1][1] *= -1.0f;  // Vulkan's y points down
+  const glm::mat4 view = glm::lookAt(eye, target, glm::vec3(0, 1, 0));
+  glm::vec3 light = glm::normalize(parseVector(light_text, "--light"));
+  std::vector<double> frame_ms, lookup_ms;
+  for (int frame = 0; (frames == 0 || frame < frames) && !glfwWindowShouldClose(renderer.window()); ++frame) {
+    glfwPollEvents();
+    // The light orbits about the vertical; the arrow keys turn it (left/right) and tilt it.
+    float turn = glm::radians(orbit), tilt = 0.0f;
+    if (glfwGetKey(renderer.window(), GLFW_KEY_LEFT) == GLFW_PRESS) turn -= glm::radians(2.0f);
+    if (glfwGetKey(renderer.window(), GLFW_KEY_RIGHT) == GLFW_PRESS) turn += glm::radians(2.0f);
+    if (glfwGetKey(renderer.window(), GLFW_KEY_UP) == GLFW_PRESS) tilt += 0.02f;
+    if (glfwGetKey(renderer.window(), GLFW_KEY_DOWN) == GLFW_PRESS) tilt -= 0.02f;
+    if (frame > 0 || tilt != 0.0f) {
+      light = glm::vec3(glm::rotate(glm::mat4(1.0f), turn, glm::vec3(0, 1, 0)) * glm::vec4(light, 0.0f));
+      light.y = std::clamp(light.y + tilt, 0.05f, 1.0f);
+      light = glm::normalize(light);
+    }
+    // Per frame: prepare (CPU, microseconds) and the frame struct the shader reads.
+    caustica::viewer::ViewerFrame f;
+    f.view_projection = projection * view;
+    f.eye = eye;
+    f.light = light;
+    caustica_frame cf;
+    const glm::mat4 identity(1.0f);
+    if (caustica_prepare(asset, glm::value_ptr(light), glm::value_ptr(identity), CAUSTICA_METHOD_ROTATED, CAUSTICA_NORMAL_DIRECTION, &cf) !=
+        CAUSTICA_OK)
+      throw std::runtime_error("caustica_prepare refused the light (a corrupted light sample?)");
+    const std::vector<std::uint32_t>& base = renderer.payloadBase();
+    if (caustica_frame_gpu(asset, &cf, base.empty() ? nullptr : base.data(), &f.caustic) != CAUSTICA_OK)
+      throw std::runtime_error("caustica_frame_gpu failed");
+    const bool last = frames > 0 && frame == frames - 1;
+    const caustica::viewer::FrameTimes t = renderer.draw(f, last ? screenshot : std::string());
+    frame_ms.push_back(t.frame_ms);
+    lookup_ms.push_back(t.lookup_ms);
+    std::fprintf(stderr, "frame %d: %.2f ms on the device, receivers (lookups) %.2f ms\n", frame, t.frame_ms, t.lookup_ms);
+  }
+  if (!frame_ms.empty()) {
+    std::sort(frame_ms.begin(), frame_ms.end());
+    std::sort(lookup_ms.begin(), lookup_ms.end());
+    std::printf("{\"device\":\"%s\",\"frames\":%zu,\"width\":%d,\"height\":%d,\"median_frame_ms\":%.3f,\"median_lookup_ms\":%.3f}\n",
+                renderer.deviceName().c_str(), frame_ms.size(), width, height, frame_ms[frame_ms.size() / 2], lookup_ms[lookup_ms.size() / 2]);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const caustica::Error& e) {
+    std::fprintf(stderr, "caustica-viewer: error: %s\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "caustica-viewer: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "caustica-viewer: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,56 @@
+#version 450
+// A floor or wall lit per pixel: direct light (shadowed by the analytic caster) plus the caustic
+// from caustica_lookup, shaded exactly as `caustica view` shades its floor (tools/cmd_view.cpp).
+// Compiled once per asset kind (-DCAUSTICA_GRID, -DCAUSTICA_SPARSE, -DCAUSTICA_SHELLS).
+#include "scene.glsl"
+#if defined(CAUSTICA_GRID)
+// The frame's three light samples' textures (the renderer points these at them each frame),
+// picked by slot with constant indices only: no descriptor-indexing feature needed.
+layout(set = 0, binding = 2) uniform texture3D rgb_of_slot[3];
+layout(set = 0, binding = 3) uniform texture3D dir_of_slot[3];
+layout(set = 0, binding = 4) uniform sampler trilinear;
+void caustica_grid_fetch(uint slot, uint light_sample, vec3 uvw, out vec3 rgb, out vec3 dir) {
+  if (slot == 0u) {
+    rgb = textureLod(sampler3D(rgb_of_slot[0], trilinear), uvw, 0.0).rgb;
+    dir = textureLod(sampler3D(dir_of_slot[0], trilinear), uvw, 0.0).rgb;
+  } else if (slot == 1u) {
+    rgb = textureLod(sampler3D(rgb_of_slot[1], trilinear), uvw, 0.0).rgb;
+    dir = textureLod(sampler3D(dir_of_slot[1], trilinear), uvw, 0.0).rgb;
+  } else {
+    rgb = textureLod(sampler3D(rgb_of_slot[2], trilinear), uvw, 0.0).rgb;
+    dir = textureLod(sampler3D(dir_of_slot[2], trilinear), uvw, 0.0).rgb;
+  }
+}
+#else
+layout(std430, set = 0, binding = 5) readonly buffer Payloads { uint payload_words[]; };
+layout(std430, set = 0, binding = 6) readonly buffer Tables { uint table_words[]; };
+uint cb_word(uint index) { return payload_words[index]; }
+uint caustica_shell_word(uint index) { return table_words[index]; }
+#include "caustica_bricks.glsl"
+#endif
+#include "caustica_lookup.glsl"
+layout(std140, set = 0, binding = 1) uniform Frame { CausticaFrame frame; };
+
+layout(location = 0) in vec3 world_position;
+layout(location = 1) in vec3 world_normal;
+layout(location = 0) out vec4 colour;
+
+bool shadowed(vec3 q, vec3 l) {
+  if (scene.sphere.w <= 0.0) return false;
+  const vec3 oc = q - scene.sphere.xyz;
+  const float b = dot(oc, l), c = dot(oc, oc) - scene.sphere.w * scene.sphere.w;
+  return b * b - c > 0.0 && -b + sqrt(b * b - c) > 0.0;
+}
+
+void main() {
+  const vec3 n = normalize(world_normal);
+  // The checker of the floor's plane (walls: the two axes in theirs).
+  const vec3 a = abs(n);
+  const vec2 uv = a.y > 0.5 ? world_position.xz : a.x > 0.5 ? world_position.zy : world_position.xy;
+  const ivec2 cell = ivec2(floor(uv / scene.floor_info.x));
+  const vec3 albedo = ((cell.x + cell.y) & 1) != 0 ? vec3(0.75) : vec3(0.35);
+  const vec3 l = scene.light.xyz;
+  const float direct = shadowed(world_position, l) ? 0.0 : max(0.0, dot(n, l));
+  const vec3 caustic = caustica_lookup(frame, world_position, n);
+  colour = vec4(albedo / 3.14159265 * (vec3(direct) + caustic) * 2.5 + 0.08 * albedo, 1.0);
+}

@@ -1,0 +1,70 @@
+#pragma once
+// The viewer's Vulkan renderer: a GLFW window and its swapchain, receivers (floor and walls) lit
+// per pixel by caustica_lookup (runtime/shaders/caustica_lookup.glsl) and the caster drawn as
+// simple glass. What an engine integration looks like: the asset's GPU data is uploaded once
+// (grid: two 3D textures per light sample; sparse and shells: every payload in one buffer), and
+// each frame only caustica_prepare + caustica_frame_gpu and a uniform buffer change.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "caustica_runtime.h"
+
+struct GLFWwindow;
+
+namespace caustica::viewer {
+
+struct Vertex {
+  glm::vec3 position, normal;
+};
+
+// What the renderer draws, in world space (y up).
+struct ViewerScene {
+  std::vector<Vertex> receivers;  // triangles: the floor and the walls
+  std::vector<Vertex> caster;     // triangles
+  glm::vec3 sphere_centre{0.0f};  // the analytic caster's shadow (radius 0: no shadow test)
+  float sphere_radius = 0.0f;
+  float checker = 0.5f, floor_y = 0.0f;
+};
+
+// One frame's camera and light.
+struct ViewerFrame {
+  glm::mat4 view_projection{1.0f};
+  glm::vec3 eye{0.0f}, light{0.0f, 1.0f, 0.0f};
+  caustica_gpu_frame caustic{};
+};
+
+// Times of one frame on the device (timestamp queries), milliseconds.
+struct FrameTimes {
+  double frame_ms = 0.0;   // the whole command buffer
+  double lookup_ms = 0.0;  // the receivers' draw: their per-pixel lookups
+};
+
+class ViewerRenderer {
+ public:
+  // The window (width x height), the device, and the asset's GPU data; throws std::runtime_error
+  // with the reason (no Vulkan device, no window system, a wavefront asset).
+  ViewerRenderer(int width, int height, const caustica_asset* asset, const ViewerScene& scene);
+  ~ViewerRenderer();
+  ViewerRenderer(const ViewerRenderer&) = delete;
+  ViewerRenderer& operator=(const ViewerRenderer&) = delete;
+
+  [[nodiscard]] GLFWwindow* window() const noexcept;
+  [[nodiscard]] std::string deviceName() const;
+  // Per light sample, where its payload lies in the payload buffer (32-bit words), for
+  // caustica_frame_gpu (sparse and shells; empty for grids).
+  [[nodiscard]] const std::vector<std::uint32_t>& payloadBase() const noexcept;
+
+  // Draws and presents one frame; with `screenshot`, also writes the picture (PNG) it presented.
+  FrameTimes draw(const ViewerFrame& frame, const std::string& screenshot = {});
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace caustica::viewer

@@ -1,0 +1,129 @@
+// caustica-viewer (samples/viewer), headless under Xvfb as CI runs it: the GPU's per-pixel
+// caustica_lookup in a real graphics pipeline against the CPU's `caustica view` of the same frame
+// (same camera, floor, shading and light), over the caustic region: the floor in the caster's
+// shadow that the ball does not hide, where all the light is the caustic's.
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+#include <glm/vec3.hpp>
+#include <nlohmann/json.hpp>
+
+#include "support/cli_fixture.h"
+
+namespace {
+
+using caustica::testing::CliResult;
+
+class Viewer : public caustica::testing::CliFixture {
+ protected:
+  // A shell command, stdout and stderr captured.
+  CliResult shell(const std::string& cmd) {
+    const std::string out = path("sh_out.txt"), err = path("sh_err.txt");
+    const int status = std::system((cmd + " >" + out + " 2>" + err).c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(out), slurp(err)};
+  }
+  // A PNG as linear floats (sRGB decoded), row by row, RGB.
+  static std::vector<float> readLinear(const std::string& file, int& w, int& h) {
+    auto in = OIIO::ImageInput::open(file);
+    if (!in) return {};
+    w = in->spec().width, h = in->spec().height;
+    std::vector<unsigned char> px(std::size_t(w) * std::size_t(h) * 3);
+    in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, px.data());
+    std::vector<float> out(px.size());
+    for (std::size_t i = 0; i < px.size(); ++i) {
+      const float c = float(px[i]) / 255.0f;
+      out[i] = c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+    }
+    return out;
+  }
+};
+
+// The unit glass ball lit from behind-left, so that its caustic falls on the floor in front of it,
+// in view (grid 48^3, 42 samples, between samples: the rotated blend of three).
+TEST_F(Viewer, HeadlessFrameMatchesTheCpuViewInTheCausticRegion) {
+  if (shell("command -v xvfb-run").code != 0) GTEST_SKIP() << "NO xvfb-run (Debian: xvfb, xauth): the viewer test NOT RUN";
+  const std::string scene = write("ball.json", R"({"caster": {"shape": {"type": "sphere", "radius": 1},
+    "material": {"type": "dielectric", "ior": 1.5}},
+    "bake": {"lights": {"level": 1}, "fresnel": false, "symmetry": "none", "photons": 200000,
+             "volume": {"type": "grid", "resolution": 48, "radius": 3.0}}})");
+  const std::string asset = path("ball.caustic"), light = "-0.5,0.55,-0.7";
+  ASSERT_EQ(run("bake " + scene + " -o " + asset + " --quiet").code, 0);
+  ASSERT_EQ(run("view " + scene + " " + asset + " --light " + light + " -o " + path("cpu.png")).code, 0);
+  const CliResult v = shell("xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(CAUSTICA_VIEWER) + " " + scene + " " + asset +
+                            " --light " + light + " --frames 4 --screenshot " + path("gpu.png"));
+  ASSERT_EQ(v.code, 0) << v.err;
+  const nlohmann::json times = nlohmann::json::parse(v.out);
+  EXPECT_EQ(times.value("frames", 0), 4);
+  EXPECT_GT(times.value("median_lookup_ms", 0.0), 0.0);
+  std::printf("viewer on %s: %.1f ms a frame, %.1f ms of it the receivers' lookups (median of 4, 640 x 480)\n",
+              times.value("device", "").c_str(), times.value("median_frame_ms", 0.0), times.value("median_lookup_ms", 0.0));
+
+  int w = 0, h = 0, w2 = 0, h2 = 0;
+  const std::vector<float> gpu = readLinear(path("gpu.png"), w, h), cpu = readLinear(path("cpu.png"), w2, h2);
+  ASSERT_EQ(w, 640);
+  ASSERT_EQ(h, 480);
+  ASSERT_EQ(w2, w);
+  ASSERT_EQ(h2, h);
+  // `caustica view`'s camera and floor for this caster (tools/cmd_view.cpp): O = 0, r = 1.
+  const glm::vec3 eye(2.6f, 2.0f, 3.4f), target(0.0f, -0.35f, 0.0f);
+  const glm::vec3 fwd = glm::normalize(target - eye), right = glm::normalize(glm::cross(fwd, glm::vec3(0, 1, 0)));
+  const glm::vec3 up = glm::cross(right, fwd), L = glm::normalize(glm::vec3(-0.5f, 0.55f, -0.7f));
+  const float tan_half = std::tan(glm::radians(40.0f) * 0.5f), floor_y = -1.0f;
+  auto hitsBall = [](const glm::vec3& o, const glm::vec3& d) {  // unit sphere at the origin, t > 0
+    const float b = glm::dot(o, d), c = glm::dot(o, o) - 1.0f;
+    return b * b - c > 0.0f && -b + std::sqrt(b * b - c) > 0.0f;
+  };
+  double diff = 0.0, sum = 0.0, peak_gpu = 0.0, peak_cpu = 0.0;
+  int pixels = 0;
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const float u = (2.0f * (float(i) + 0.5f) / float(w) - 1.0f) * tan_half * float(w) / float(h);
+      const float vv = (1.0f - 2.0f * (float(j) + 0.5f) / float(h)) * tan_half;
+      const glm::vec3 d = glm::normalize(fwd + u * right + vv * up);
+      if (d.y >= 0.0f || hitsBall(eye, d)) continue;  // sky, or the ball in front of the floor
+      const glm::vec3 q = eye + ((floor_y - eye.y) / d.y) * d;
+      if (!hitsBall(q, L)) continue;  // lit directly: not the caustic region
+      // Away from the shadow's rim by a pixel or so (the CPU supersamples it, the GPU does not).
+      const glm::vec3 side = 0.02f * glm::normalize(glm::cross(L, glm::vec3(0, 1, 0)));
+      if (!hitsBall(q + side, L) || !hitsBall(q - side, L)) continue;
+      ++pixels;
+      for (int c = 0; c < 3; ++c) {
+        const std::size_t k = 3 * (std::size_t(j) * std::size_t(w) + std::size_t(i)) + std::size_t(c);
+        diff += std::fabs(double(gpu[k]) - double(cpu[k]));
+        sum += double(cpu[k]);
+        peak_gpu = std::max(peak_gpu, double(gpu[k]));
+        peak_cpu = std::max(peak_cpu, double(cpu[k]));
+      }
+    }
+  const double rel = diff / sum;
+  std::printf("caustic region: %d pixels, rel. L1 %.4f, peak GPU %.3f CPU %.3f (linear)\n", pixels, rel, peak_gpu, peak_cpu);
+  EXPECT_GT(pixels, 5000);
+  // Tolerance: the same lookup data and shading formula; what differs is the CPU's 2 x 2
+  // supersampling of the checker's edges against one GPU sample per pixel, the hardware filter's
+  // rounding and 8-bit sRGB quantisation (~0.4 % a pixel): measured 0.49 %, held to 2 %. A wrong
+  // frame map, a mirrored light or a missing normal rule is off by tens of per cent.
+  EXPECT_LT(rel, 0.02);
+  // The region holds the caustic (the ambient floor alone is below 0.1), on both sides; its
+  // peak saturates the 8-bit picture, so it is not compared.
+  EXPECT_GT(peak_cpu, 0.5);
+  EXPECT_GT(peak_gpu, 0.5);
+}
+
+// Bad input is an error with exit code 2, as for the command line.
+TEST_F(Viewer, RefusesBadInput) {
+  const CliResult missing = shell(std::string(CAUSTICA_VIEWER) + " " + path("none.json") + " " + path("none.caustic"));
+  EXPECT_EQ(missing.code, 2) << missing.err;
+  EXPECT_NE(missing.err.find("error"), std::string::npos);
+  const CliResult shot = shell(std::string(CAUSTICA_VIEWER) + " a.json b.caustic --screenshot x.png");
+  EXPECT_EQ(shot.code, 2) << shot.err;
+}
+
+}  // namespace
