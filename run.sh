@@ -7,6 +7,8 @@
 #                    parser, each for `seconds` (default 60); crash inputs land in tests/regression/,
 #                    inputs that add coverage in tests/fuzz_corpus/ (commit both)
 #   ./run.sh bench   the run-time-against-error sweep: out/bench/*.csv and *.png (see bench/sweep.sh)
+#   ./run.sh viewer  the real-time viewer (samples/viewer) on the glass ball; headless under Xvfb
+#                    without a display
 # Idempotent: with nothing changed, a second run only checks and takes seconds.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -143,5 +145,20 @@ case "$cmd" in
     setup
     CAUSTICA_BUILD_DIR=$BUILD_DIR bash "$ROOT/bench/sweep.sh" "$@"
     ;;
-  *) echo "usage: ./run.sh demo|test [--sanitize]|build|fuzz [seconds]|bench" >&2; exit 2 ;;
+  viewer)
+    # The real-time viewer on the glass ball (a 48^3 grid, 42 light samples), the light orbiting;
+    # in a window where there is a display, else headless under Xvfb for 120 frames and a picture.
+    setup
+    out=$ROOT/out/viewer
+    mkdir -p "$out"
+    [ -s "$out/glass_sphere_viewer.caustic" ] || "$BUILD_DIR/bin/caustica" bake samples/glass_sphere_viewer.json -o "$out/glass_sphere_viewer.caustic" --quiet
+    viewer=("$BUILD_DIR/bin/caustica-viewer" samples/glass_sphere_viewer.json "$out/glass_sphere_viewer.caustic" --light -0.5,0.55,-0.7 "$@")
+    if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then
+      "${viewer[@]}"
+    else
+      log "no display: 120 frames under Xvfb, the last one in $out/viewer.png"
+      xvfb-run -a -s "-screen 0 1280x1024x24" "${viewer[@]}" --frames 120 --orbit 0.5 --screenshot "$out/viewer.png"
+    fi
+    ;;
+  *) echo "usage: ./run.sh demo|test [--sanitize]|build|fuzz [seconds]|bench|viewer [viewer options]" >&2; exit 2 ;;
 esac

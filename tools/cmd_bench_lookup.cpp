@@ -12,6 +12,10 @@
 // wavefront asset the points are random points of the volume's ball, and again points where the
 // rotated lookup is lit (lit_rotated_per_s: a receiver inside the caustic, the costly case), and
 // the baseline fetches a 128^3 grid of float cells.
+// With --gpu (grid, shells and vdb assets): the same points through the runtime's GPU lookup on
+// the Vulkan device, GLSL and HLSL (caustica_lookup.glsl / .hlsl; VulkanLive::lookupAsset):
+// gpu_glsl_per_s and gpu_hlsl_per_s time the dispatch alone (the upload excluded), and
+// gpu_max_abs_diff is their largest difference from the CPU's rotated lookup.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -23,6 +27,8 @@
 
 #include "caustica/baker/error.h"
 #include "caustica/brick_volume.h"
+#include "caustica/live/vulkan_live.h"
+#include "caustica_runtime.h"
 #include "caustica/format/cell_encoding.h"
 #include "caustica/octahedral.h"
 #include "caustica/receiver_plane.h"
@@ -73,6 +79,7 @@ Run addBenchLookup(CLI::App& app) {
     int repeats = 5;
     std::string light = "0.3,0.5,0.8";
     std::string normal = "direction";
+    bool gpu = false;
   };
   auto o = std::make_shared<Options>();
   app.add_option("asset", o->asset, "asset file (.caustic)")->required();
@@ -80,6 +87,7 @@ Run addBenchLookup(CLI::App& app) {
   app.add_option("--repeats", o->repeats, "runs per figure (the median is reported)")->check(CLI::Range(1, 100));
   app.add_option("--light", o->light, "light direction for the runtime methods");
   app.add_option("--normal", o->normal, "receiver normals: direction or cosine")->check(CLI::IsMember({"direction", "cosine"}));
+  app.add_flag("--gpu", o->gpu, "also the GPU lookup (Vulkan: GLSL and HLSL) on the same points");
   return [o]() {
     CausticAsset asset;
     if (Status s = asset.openFile(o->asset); !s.ok()) throw Error(s.message);
@@ -209,6 +217,41 @@ Run addBenchLookup(CLI::App& app) {
           guard += img[img.size() / 2].x;
         }
       if (!map_s.empty()) j["light_map_ms"] = median(map_s) * 1e3;
+    }
+    if (o->gpu) {
+      if (wavefront) throw Error("--gpu: wavefront assets have no GPU lookup yet");
+      // The asset as an engine holds it (the C API), the frame as its shader reads it.
+      caustica_asset* c_asset = nullptr;
+      char message[256];
+      if (caustica_asset_open_file(o->asset.c_str(), &c_asset, message, sizeof message) != CAUSTICA_OK) throw Error(message);
+      struct Release {
+        caustica_asset* a;
+        ~Release() { caustica_asset_release(a); }
+      } release{c_asset};
+      caustica_frame c_frame;
+      caustica_gpu_frame gpu_frame;
+      const float identity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+      const caustica_normal_mode mode = o->normal == "cosine" ? CAUSTICA_NORMAL_COSINE : CAUSTICA_NORMAL_DIRECTION;
+      if (caustica_prepare(c_asset, l.data(), identity, CAUSTICA_METHOD_ROTATED, mode, &c_frame) != CAUSTICA_OK ||
+          caustica_frame_gpu(c_asset, &c_frame, nullptr, &gpu_frame) != CAUSTICA_OK)
+        throw Error("--gpu: cannot prepare the frame");
+      live::VulkanLive device;
+      device.initCompute();
+      asset.lookupBatch(frames[0], p.data(), n.data(), out.data(), o->points);
+      for (auto [language, key] : {std::pair{live::VulkanLive::ShaderLanguage::Glsl, "gpu_glsl_per_s"},
+                                   std::pair{live::VulkanLive::ShaderLanguage::Hlsl, "gpu_hlsl_per_s"}}) {
+        std::vector<double> per_s;
+        double worst = 0.0;
+        for (int r = 0; r < o->repeats; ++r) {
+          double ms = 0.0;
+          const std::vector<glm::vec3> g = device.lookupAsset(c_asset, gpu_frame, p, n, language, &ms);
+          per_s.push_back(double(o->points) / (ms * 1e-3));
+          for (std::size_t i = 0; i < o->points; ++i) worst = std::max(worst, double(glm::length(g[i] - out[i])));
+        }
+        j[key] = median(per_s);
+        j["gpu_max_abs_diff"] = std::max(j.value("gpu_max_abs_diff", 0.0), worst);
+      }
+      j["gpu_device"] = device.deviceName();
     }
     j["bytes_per_sample"] = asset.view().payloadSize(0);
     j["guard"] = guard != 0.0f ? 1 : 0;
