@@ -202,6 +202,32 @@ int main(int argc, char** argv) {
     free(rgb_texels);
     CHECK(caustica_grid_texture_fill(asset, 12, NULL, NULL) == CAUSTICA_ERROR_INVALID_ARGUMENT);
   }
+  /* Point and spot lights: the direction from O, 1 / d^2, the spot's profile towards O. */
+  {
+    const float at5[3] = {0.0f, 0.0f, 5.0f}, inside[3] = {0.1f, 0.0f, 0.0f};
+    caustica_lookup_options po = caustica_lookup_options_default();
+    CHECK(caustica_prepare_point(asset, at5, identity, &po, NULL, &frame) == CAUSTICA_OK);
+    CHECK(caustica_frame_get_info(&frame, &fi) == CAUSTICA_OK && fabsf(fi.falloff - 1.0f / 25.0f) < 1e-7f);
+    float near_rgb[3], dir_rgb[3];
+    caustica_lookup(asset, &frame, p, n, near_rgb);
+    CHECK(caustica_prepare_options(asset, light, identity, &po, &frame) == CAUSTICA_OK); /* the same direction, (0, 0, 1) */
+    caustica_lookup(asset, &frame, p, n, dir_rgb);
+    CHECK(dir_rgb[0] > 0.0f && fabsf(near_rgb[0] - dir_rgb[0] / 25.0f) <= 1e-6f * dir_rgb[0]);
+    CHECK(caustica_prepare_point(asset, inside, identity, &po, NULL, &frame) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+    caustica_spot spot = {{0.0f, 0.0f, -1.0f}, 0.95f, 0.9f}; /* pointing at O from (0, 0, 5) */
+    CHECK(caustica_prepare_point(asset, at5, identity, &po, &spot, &frame) == CAUSTICA_OK);
+    CHECK(caustica_frame_get_info(&frame, &fi) == CAUSTICA_OK && fabsf(fi.falloff - 1.0f / 25.0f) < 1e-7f);
+    spot.axis[0] = 1.0f, spot.axis[2] = 0.0f; /* pointing away: dark */
+    CHECK(caustica_prepare_point(asset, at5, identity, &po, &spot, &frame) == CAUSTICA_OK);
+    CHECK(caustica_frame_get_info(&frame, &fi) == CAUSTICA_OK && fi.falloff == 0.0f);
+    spot.cos_inner = 0.5f; /* inner must be inside outer */
+    CHECK(caustica_prepare_point(asset, at5, identity, &po, &spot, &frame) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+    if (!wavefront) {
+      CHECK(caustica_prepare_point(asset, at5, identity, &po, NULL, &frame) == CAUSTICA_OK);
+      CHECK(caustica_frame_gpu(asset, &frame, NULL, &gpu) == CAUSTICA_OK);
+      CHECK(fabsf(gpu.weight[0] + gpu.weight[1] + gpu.weight[2] - 1.0f / 25.0f) < 1e-6f); /* the shader's weights carry it */
+    }
+  }
   uint64_t table_bytes = 0;
   CHECK(caustica_shell_tables(asset, NULL, &table_bytes) == CAUSTICA_ERROR_INVALID_ARGUMENT); /* not shells */
   CHECK(caustica_frame_gpu(NULL, &frame, NULL, &gpu) == CAUSTICA_ERROR_INVALID_ARGUMENT);

@@ -99,7 +99,7 @@ Run addRender(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   app.add_option("asset", o->asset, "asset file (.caustic)")->required();
-  o->receiver.add(app);
+  o->receiver.add(app, true, true, true);
   o->receiver.addSpp(app);
   o->lookup.add(app);
   o->lookup.addWaveBlend(app);
@@ -111,8 +111,11 @@ Run addRender(CLI::App& app) {
     const ReceiverPlane plane = o->receiver.receiver();
     const std::vector<glm::vec2> sub = subPixelOffsets(o->receiver.spp);
     const float px = 2.0f * plane.extent / float(plane.res);
-    const CausticFrame frame =
-        asset.prepare(o->receiver.lightDirection(), o->receiver.objectToWorld(), o->lookup.options());
+    // A point light: the runtime's approximation (CausticAsset::preparePoint), E / I.
+    const CausticFrame frame = o->receiver.pointLight()
+                                   ? asset.preparePoint(o->receiver.lightPosition(), o->receiver.objectToWorld(), o->lookup.options())
+                                   : asset.prepare(o->receiver.lightDirection(), o->receiver.objectToWorld(), o->lookup.options());
+    if (o->receiver.pointLight() && !frame.valid && !frame.corrupted) throw Error("--light-position is inside the caster's bounding sphere");
     checkFrame(frame);
     Image image;
     image.width = image.height = plane.res;
@@ -134,7 +137,7 @@ Run addRender(CLI::App& app) {
         }
     });
     writeImage(o->receiver.output, image,
-               {{"source", o->asset}, {"command", "render"}, {"light", o->receiver.light},
+               {{"source", o->asset}, {"command", "render"}, {"light", o->receiver.describeLight()},
                 {"pose", o->receiver.pose.empty() ? "identity" : o->receiver.pose}, {"method", o->lookup.method},
                 {"normal", o->lookup.normal}, {"wave_blend", o->lookup.wave_blend}, {"receiver", o->receiver.describePlane()},
                 {"pixels", exact ? "exact means (wavefront beams clipped to each pixel)" : "point lookups"}});

@@ -1,5 +1,6 @@
 // caustica reference SCENE.json --light ... --plane ... --up ... --extent ... --res N --photons P -o OUT
 // The ground truth by brute force: the baker's physics onto the explicit receiver square.
+#include <cmath>
 #include <cstdio>
 
 #include <glm/geometric.hpp>
@@ -59,7 +60,7 @@ Run addReference(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   app.add_option("scene", o->scene, "scene file (JSON)")->required();
-  o->receiver.add(app);
+  o->receiver.add(app, true, true, true);
   app.add_option("--photons", o->photons, "photons traced")->check(CLI::Range(std::uint64_t(1), std::uint64_t(1) << 40));
   app.add_option("--seed", o->seed, "random seed (default: the scene's)");
   app.add_option("--threads", o->threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
@@ -72,10 +73,10 @@ Run addReference(CLI::App& app) {
     const ReceiverPlane plane_world = o->receiver.receiver();
     const glm::mat4 object_to_world = o->receiver.objectToWorld();
     const glm::mat4 world_to_object = glm::inverse(object_to_world);
-    const glm::vec3 light_object = glm::normalize(glm::mat3(world_to_object) * o->receiver.lightDirection());
     const Caster caster(scene.caster);
     if (!caster.geometry().analytic_sphere) warnAboutMesh(scene.caster.mesh_path, caster.geometry().report, scene.caster.material.type);
     if (o->closed_form) {
+      const glm::vec3 light_object = glm::normalize(glm::mat3(world_to_object) * o->receiver.lightDirection());
       writeImage(o->receiver.output, closedFormImage(caster, scene, light_object, plane_world.transformed(world_to_object)),
                  {{"source", o->scene}, {"command", "reference --closed-form"}, {"light", o->receiver.light},
                   {"receiver", o->receiver.describePlane()}});
@@ -83,14 +84,28 @@ Run addReference(CLI::App& app) {
     }
     ProgressBar progress(o->quiet);
     const PathSettings path{scene.bake.fresnel, scene.bake.max_bounces};
-    const ReferenceImage ref = traceReference(caster, path, light_object, plane_world.transformed(world_to_object), o->photons,
-                                              o->seed ? o->seed : scene.bake.seed, o->threads, &progress);
+    // A true point light (photons from it into the cone that subtends the caster: E / I), or the
+    // directional light of the bake.
+    const ReceiverPlane plane_object = plane_world.transformed(world_to_object);
+    const std::uint64_t seed = o->seed ? o->seed : scene.bake.seed;
+    const ReferenceImage ref =
+        o->receiver.pointLight()
+            ? traceReferencePoint(caster, path, glm::vec3(world_to_object * glm::vec4(o->receiver.lightPosition(), 1.0f)), plane_object,
+                                  o->photons, seed, o->threads, &progress)
+            : traceReference(caster, path, glm::normalize(glm::mat3(world_to_object) * o->receiver.lightDirection()), plane_object,
+                             o->photons, seed, o->threads, &progress);
     progress.finish();
     Image image;
     image.width = image.height = plane_world.res;
     image.pixels = ref.pixels;
+    // E / I of a point light is per world area (the photons' flux I Omega is the same in both
+    // spaces, an object-space pixel is s^2 smaller); E / E0 of a directional light has no unit.
+    if (o->receiver.pointLight()) {
+      const float s = std::cbrt(std::fabs(glm::determinant(glm::mat3(object_to_world))));
+      for (glm::vec3& p : image.pixels) p /= s * s;
+    }
     writeImage(o->receiver.output, image,
-               {{"source", o->scene}, {"command", "reference"}, {"light", o->receiver.light},
+               {{"source", o->scene}, {"command", "reference"}, {"light", o->receiver.describeLight()},
                 {"pose", o->receiver.pose.empty() ? "identity" : o->receiver.pose},
                 {"photons", std::to_string(o->photons)}, {"receiver", o->receiver.describePlane()}});
     if (!o->quiet)

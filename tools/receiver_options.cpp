@@ -68,8 +68,15 @@ glm::mat4 parsePose(const std::string& pose) {
   return t.matrix();
 }
 
-void ReceiverOptions::add(CLI::App& app, bool with_plane, bool plane_required) {
-  app.add_option("--light", light, "direction towards the light, world space: X,Y,Z")->required();
+void ReceiverOptions::add(CLI::App& app, bool with_plane, bool plane_required, bool point_lights) {
+  CLI::Option* dir = app.add_option("--light", light, "direction towards the light, world space: X,Y,Z");
+  if (point_lights) {
+    CLI::Option* pos = app.add_option("--light-position", light_position,
+                                      "a point light instead, at X,Y,Z (world space; results are E / I for its intensity I)");
+    dir->excludes(pos);  // one of the two: lightDirection() refuses neither
+  } else {
+    dir->required();
+  }
   if (with_plane) {
     app.add_option("--plane", plane, "receiver centre and normal (facing the light): CX,CY,CZ,NX,NY,NZ")
         ->required(plane_required);
@@ -82,11 +89,19 @@ void ReceiverOptions::add(CLI::App& app, bool with_plane, bool plane_required) {
 }
 
 glm::vec3 ReceiverOptions::lightDirection() const {
+  if (light.empty()) throw Error(pointLight() ? "this command takes a directional --light, not --light-position" : "--light or --light-position is required");
   const std::vector<float> v = parseNumbers(light, 3, "--light");
   const glm::vec3 d(v[0], v[1], v[2]);
   if (!(glm::length(d) > 0.0f)) throw Error("--light must not be zero");
   return glm::normalize(d);
 }
+
+glm::vec3 ReceiverOptions::lightPosition() const {
+  const std::vector<float> v = parseNumbers(light_position, 3, "--light-position");
+  return glm::vec3(v[0], v[1], v[2]);
+}
+
+std::string ReceiverOptions::describeLight() const { return pointLight() ? "point at " + light_position : light; }
 
 ReceiverPlane ReceiverOptions::receiver() const {
   const std::vector<float> p = parseNumbers(plane, 6, "--plane");

@@ -15,15 +15,19 @@
 namespace caustica::cli {
 
 struct ReceiverOptions {
-  std::string light = "0,0,1", plane, up = "0,1,0", pose;
+  std::string light, light_position, plane, up = "0,1,0", pose;
   float extent = 0.0f;
   int res = 256;
   int spp = 1;  // sub-samples per pixel (render, live): see subPixelOffsets()
   std::string output;
 
-  // Registers --light, --plane, --up, --extent, --res, -o, --pose on `app`.
-  void add(CLI::App& app, bool with_plane = true, bool plane_required = true);
-  [[nodiscard]] glm::vec3 lightDirection() const;  // unit, world space
+  // Registers --light (or, with point_lights, --light-position instead), --plane, --up,
+  // --extent, --res, -o, --pose on `app`.
+  void add(CLI::App& app, bool with_plane = true, bool plane_required = true, bool point_lights = false);
+  [[nodiscard]] glm::vec3 lightDirection() const;  // unit, world space; Error when --light-position was given
+  [[nodiscard]] bool pointLight() const { return !light_position.empty(); }
+  [[nodiscard]] glm::vec3 lightPosition() const;  // world space
+  [[nodiscard]] std::string describeLight() const;  // for image metadata
   [[nodiscard]] ReceiverPlane receiver() const;   // world space
   [[nodiscard]] glm::mat4 objectToWorld() const;  // from --pose, identity by default
   [[nodiscard]] std::string describePlane() const;

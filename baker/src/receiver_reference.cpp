@@ -37,13 +37,11 @@ struct ReceiverSink {
   }
 };
 
-}  // namespace
-
-ReferenceImage traceReference(const Caster& caster, const PathSettings& path, const glm::vec3& light_object,
-                              const ReceiverPlane& plane, std::uint64_t photons, std::uint64_t seed, int threads,
-                              BakeObserver* observer) {
-  const CasterGeometry& g = caster.geometry();
-  const PhotonSource source(light_object, g.bound_centre, g.bound_radius, photons, seed, 0xFFFFFFFFull);
+// Every photon of `source` traced and binned; the pixels' sums in fixed point, so the image is the
+// same for any thread count.
+template <class Source>
+ReferenceImage trace(const Caster& caster, const PathSettings& path, const Source& source, const ReceiverPlane& plane,
+                     std::uint64_t photons, std::uint64_t seed, int threads, BakeObserver* observer) {
   const double scale = source.fluxPerPhoton() / double(plane.pixelArea());
   const std::size_t n_acc = std::size_t(plane.res) * plane.res * 3;
 
@@ -95,6 +93,26 @@ ReferenceImage traceReference(const Caster& caster, const PathSettings& path, co
     image.pixels[p] = glm::vec3(float(fromFixed(total[3 * p])), float(fromFixed(total[3 * p + 1])),
                                 float(fromFixed(total[3 * p + 2])));
   return image;
+}
+
+}  // namespace
+
+ReferenceImage traceReference(const Caster& caster, const PathSettings& path, const glm::vec3& light_object,
+                              const ReceiverPlane& plane, std::uint64_t photons, std::uint64_t seed, int threads,
+                              BakeObserver* observer) {
+  const CasterGeometry& g = caster.geometry();
+  const PhotonSource source(light_object, g.bound_centre, g.bound_radius, photons, seed, 0xFFFFFFFFull);
+  return trace(caster, path, source, plane, photons, seed, threads, observer);
+}
+
+ReferenceImage traceReferencePoint(const Caster& caster, const PathSettings& path, const glm::vec3& light_position_object,
+                                   const ReceiverPlane& plane, std::uint64_t photons, std::uint64_t seed, int threads,
+                                   BakeObserver* observer) {
+  const CasterGeometry& g = caster.geometry();
+  if (!(glm::length(light_position_object - g.bound_centre) > g.bound_radius))
+    throw Error("the point light is inside the caster's bounding sphere", Error::Kind::Input);
+  const PointPhotonSource source(light_position_object, g.bound_centre, g.bound_radius, photons, seed, 0xFFFFFFFFull);
+  return trace(caster, path, source, plane, photons, seed, threads, observer);
 }
 
 }  // namespace caustica

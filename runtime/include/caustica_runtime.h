@@ -137,7 +137,15 @@ typedef struct caustica_frame_info {
   uint32_t sample[3];    /* their indices */
   float weight[3];       /* their weights, summing to 1 */
   caustica_lookup_options options;
+  float falloff;         /* point and spot lights: 1 / |S - O|^2 times the spot's profile; else 1 */
 } caustica_frame_info;
+
+/* A spot light's cone: full intensity within acos(cos_inner) of `axis` (unit, world, where the
+ * spot points), none beyond acos(cos_outer), smoothstep between. */
+typedef struct caustica_spot {
+  float axis[3];
+  float cos_inner, cos_outer;
+} caustica_spot;
 
 /* Per-frame state filled by caustica_prepare; plain data, may be shared between threads. */
 typedef struct caustica_frame {
@@ -199,6 +207,14 @@ CAUSTICA_API caustica_lookup_options caustica_lookup_options_default(void);
 CAUSTICA_API caustica_status caustica_prepare_options(const caustica_asset* asset, const float light_dir_world[3],
                                                       const float object_to_world[16], const caustica_lookup_options* options,
                                                       caustica_frame* frame);
+/* A point light at light_position_world (a spot light when spot is not NULL): lit from the
+ * direction of the caster's bounding centre O, dimmed by 1 / |S - O|^2 (and the spot's profile
+ * towards O), so that lookups give E / I for a light of intensity I (README "Point and spot
+ * lights" measures the approximation against a true point light). CAUSTICA_ERROR_INVALID_ARGUMENT
+ * when S lies inside the caster's bounding sphere. */
+CAUSTICA_API caustica_status caustica_prepare_point(const caustica_asset* asset, const float light_position_world[3],
+                                                    const float object_to_world[16], const caustica_lookup_options* options,
+                                                    const caustica_spot* spot, caustica_frame* frame);
 /* What a prepared frame holds (CAUSTICA_ERROR_INVALID_ARGUMENT for NULL). */
 CAUSTICA_API caustica_status caustica_frame_get_info(const caustica_frame* frame, caustica_frame_info* info);
 
@@ -216,7 +232,8 @@ typedef struct caustica_gpu_frame {
   uint32_t info[4];         /* x: samples blended (0..3), y: caustica_volume_type, z: caustica_normal_mode,
                                w: caustica_encoding */
   uint32_t samples[4];      /* xyz: the light sample of each slot (the textures or payload to read) */
-  float weight[4];          /* xyz: each slot's weight (they sum to 1) */
+  float weight[4];          /* xyz: each slot's weight (they sum to the frame's falloff: 1 for a
+                               directional light) */
   float lattice[4];         /* x: delta, y: cells (grid) or finest voxels (sparse) per axis n,
                                z: cell size h = 2 R / n, w: the volume radius R (object units) */
   float volume_from_world[3][3][4]; /* slot k, column c: v = volume_from_world p + offset, volume

@@ -185,23 +185,52 @@ caustica_status caustica_asset_payload(const caustica_asset* asset, uint32_t ind
 
 caustica_lookup_options caustica_lookup_options_default(void) { return toC(caustica::LookupOptions{}); }
 
+namespace {
+bool validOptions(const caustica_lookup_options* o) {
+  return o != nullptr && unsigned(o->method) <= CAUSTICA_METHOD_ROTATED && unsigned(o->normal_mode) <= CAUSTICA_NORMAL_DIRECTION &&
+         unsigned(o->wave_blend) <= CAUSTICA_WAVE_BLEND_PER_RAY && o->delta > 0.0f && o->delta <= 1.0f;
+}
+caustica::LookupOptions fromC(const caustica_lookup_options& c) {
+  caustica::LookupOptions o;
+  o.method = static_cast<caustica::LookupMethod>(c.method);
+  o.normal = static_cast<caustica::NormalMode>(c.normal_mode);
+  o.delta = c.delta;
+  o.wave_blend = static_cast<caustica::WaveBlend>(c.wave_blend);
+  return o;
+}
+caustica_status frameStatus(const caustica::CausticFrame& f) {
+  if (f.valid) return CAUSTICA_OK;
+  return f.corrupted ? CAUSTICA_ERROR_CORRUPTED : CAUSTICA_ERROR_INVALID_ARGUMENT;
+}
+}  // namespace
+
 caustica_status caustica_prepare_options(const caustica_asset* asset, const float light_dir_world[3],
                                          const float object_to_world[16], const caustica_lookup_options* options,
                                          caustica_frame* frame) {
   if (frame == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
   auto* f = new (frame->opaque) caustica::CausticFrame();
-  if (asset == nullptr || light_dir_world == nullptr || object_to_world == nullptr || options == nullptr ||
-      unsigned(options->method) > CAUSTICA_METHOD_ROTATED || unsigned(options->normal_mode) > CAUSTICA_NORMAL_DIRECTION ||
-      unsigned(options->wave_blend) > CAUSTICA_WAVE_BLEND_PER_RAY || !(options->delta > 0.0f && options->delta <= 1.0f))
+  if (asset == nullptr || light_dir_world == nullptr || object_to_world == nullptr || !validOptions(options))
     return CAUSTICA_ERROR_INVALID_ARGUMENT;
-  caustica::LookupOptions o;
-  o.method = static_cast<caustica::LookupMethod>(options->method);
-  o.normal = static_cast<caustica::NormalMode>(options->normal_mode);
-  o.delta = options->delta;
-  o.wave_blend = static_cast<caustica::WaveBlend>(options->wave_blend);
-  *f = asset->asset.prepare(glm::make_vec3(light_dir_world), glm::make_mat4(object_to_world), o);
-  if (f->valid) return CAUSTICA_OK;
-  return f->corrupted ? CAUSTICA_ERROR_CORRUPTED : CAUSTICA_ERROR_INVALID_ARGUMENT;
+  *f = asset->asset.prepare(glm::make_vec3(light_dir_world), glm::make_mat4(object_to_world), fromC(*options));
+  return frameStatus(*f);
+}
+
+caustica_status caustica_prepare_point(const caustica_asset* asset, const float light_position_world[3],
+                                       const float object_to_world[16], const caustica_lookup_options* options,
+                                       const caustica_spot* spot, caustica_frame* frame) {
+  if (frame == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  auto* f = new (frame->opaque) caustica::CausticFrame();
+  if (asset == nullptr || light_position_world == nullptr || object_to_world == nullptr || !validOptions(options))
+    return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  caustica::SpotCone cone;
+  if (spot != nullptr) {
+    cone.axis = glm::make_vec3(spot->axis);
+    cone.cos_inner = spot->cos_inner, cone.cos_outer = spot->cos_outer;
+    if (!(glm::length(cone.axis) > 0.0f) || !(cone.cos_inner > cone.cos_outer)) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  }
+  *f = asset->asset.preparePoint(glm::make_vec3(light_position_world), glm::make_mat4(object_to_world), fromC(*options),
+                                 spot != nullptr ? &cone : nullptr);
+  return frameStatus(*f);
 }
 
 caustica_status caustica_prepare(const caustica_asset* asset, const float light_dir_world[3],
@@ -224,6 +253,7 @@ caustica_status caustica_frame_get_info(const caustica_frame* frame, caustica_fr
   info->count = uint32_t(std::clamp(f.count, 0, caustica::CausticFrame::kMaxSamples));
   for (uint32_t k = 0; k < info->count; ++k) info->sample[k] = f.sample[k], info->weight[k] = f.weight[k];
   info->options = toC(f.options);
+  info->falloff = f.falloff;
   return CAUSTICA_OK;
 }
 
@@ -262,7 +292,7 @@ caustica_status caustica_frame_gpu(const caustica_asset* asset, const caustica_f
   out->lattice[3] = shells ? asset->asset.view().shellRadii().back() : h.volume_radius;
   for (uint32_t k = 0; k < out->info[0]; ++k) {
     out->samples[k] = f.sample[k];
-    out->weight[k] = f.weight[k];
+    out->weight[k] = f.weight[k] * f.falloff;  // the shader's blend weights carry a point light's falloff
     out->base[k] = sample_base_words != nullptr ? sample_base_words[f.sample[k]] : 0u;
     for (int c = 0; c < 3; ++c)
       for (int r = 0; r < 3; ++r) out->volume_from_world[k][c][r] = f.point[k][c][r], out->normal_from_world[k][c][r] = f.normal[k][c][r];

@@ -430,6 +430,33 @@ CausticFrame CausticAsset::prepare(const glm::vec3& light_dir_world, const glm::
   return prepareSamples(light_dir_world, object_to_world, nullptr, nullptr, 0, options);
 }
 
+CausticFrame CausticAsset::preparePoint(const glm::vec3& light_position_world, const glm::mat4& object_to_world,
+                                        const LookupOptions& options, const SpotCone* spot) const noexcept {
+  if (!impl_) return CausticFrame{};
+  // O and r_b in the world: the pose's uniform scale (prepare() refuses any other).
+  const glm::vec3 O(object_to_world * glm::vec4(impl_->centre, 1.0f));
+  const float scale = std::cbrt(std::fabs(glm::determinant(glm::mat3(object_to_world))));
+  const glm::vec3 to_light = light_position_world - O;
+  const float d2 = glm::dot(to_light, to_light);
+  const float r_b = view().header().bounding_radius * scale;
+  if (!(d2 > r_b * r_b) || !std::isfinite(d2)) {
+    CausticFrame invalid;
+    invalid.asset = impl_->id;
+    invalid.options = options;
+    return invalid;
+  }
+  CausticFrame frame = prepare(to_light, object_to_world, options);
+  float profile = 1.0f;
+  if (spot != nullptr) {
+    // The spot's smoothstep profile at the direction from the light to O.
+    const float c = glm::dot(glm::normalize(spot->axis), -to_light / std::sqrt(d2));
+    const float t = std::clamp((c - spot->cos_outer) / std::max(spot->cos_inner - spot->cos_outer, 1e-6f), 0.0f, 1.0f);
+    profile = t * t * (3.0f - 2.0f * t);
+  }
+  frame.falloff = profile / d2;
+  return frame;
+}
+
 CausticFrame CausticAsset::prepareSamples(const glm::vec3& light_dir_world, const glm::mat4& object_to_world,
                                           const std::uint32_t* samples, const float* weights, int given,
                                           const LookupOptions& options) const noexcept {
@@ -567,7 +594,7 @@ glm::vec3 CausticAsset::lookup(const CausticFrame& frame, const glm::vec3& p, co
                               : I.wavefront ? I.waveValue(frame.sample[k], v[k], n_s, frame.angle[k])
                                             : I.shellValue(frame.sample[k], v[k], n_s, frame.options));
   }
-  return sum;
+  return frame.falloff * sum;
 }
 
 bool CausticAsset::frameBeams(const CausticFrame& frame, int k, std::vector<WaveBeam>& out) const noexcept {
@@ -580,7 +607,7 @@ bool CausticAsset::frameBeams(const CausticFrame& frame, int k, std::vector<Wave
     const std::size_t first = out.size();
     for (std::uint32_t sheet = 0; sheet < w.sheets; ++sheet)
       wavefrontBeams(w, sheet, impl_->ray_spacing, glm::vec2(frame.angle[k][0], frame.angle[k][1]), out);
-    for (std::size_t b = first; b < out.size(); ++b) poseWaveBeam(out[b], world, frame.offset[k], frame.weight[k] * scale * scale);
+    for (std::size_t b = first; b < out.size(); ++b) poseWaveBeam(out[b], world, frame.offset[k], frame.weight[k] * scale * scale * frame.falloff);
     return true;
   } catch (...) {
     return false;
@@ -608,7 +635,9 @@ bool CausticAsset::frameBlendedBeams(const CausticFrame& frame, std::vector<Wave
     }
     const float scale = frame.count > 0 ? std::cbrt(std::fabs(glm::determinant(s[0].world))) : 1.0f;  // one pose for all samples
     BlendStats stats;
+    const std::size_t first = out.size();
     blendWavefronts(s, frame.count, impl_->ray_spacing, scale, out, stats);
+    for (std::size_t b = first; b < out.size(); ++b) out[b].flux *= frame.falloff;
     const double all = stats.blended_flux + stats.fallback_flux;
     if (fell_back != nullptr) *fell_back = all > 0.0 ? stats.fallback_flux / all : 0.0;
     return true;

@@ -94,6 +94,15 @@ struct CausticFrame {
   bool clamped = false;    // the light was outside the asset's light domain and moved to its edge
   bool corrupted = false;  // a light sample it needs failed its checksum (invalid frame)
   bool non_uniform = false;  // the pose has non-uniform scale or shear (invalid frame)
+  float falloff = 1.0f;      // preparePoint: 1 / |S - O|^2 (world units) times the spot's profile at O;
+                             //   1 for a directional light. Every lookup is multiplied by it.
+};
+
+// A spot light's cone (preparePoint): full intensity within acos(cos_inner) of `axis` (unit,
+// world, the direction the spot points), none beyond acos(cos_outer), smoothstep between.
+struct SpotCone {
+  glm::vec3 axis{0.0f, -1.0f, 0.0f};
+  float cos_inner = 0.9f, cos_outer = 0.8f;
 };
 
 class CausticAsset {
@@ -126,6 +135,15 @@ class CausticAsset {
   // samples and their rotations ([003] step 1 and B-D).
   [[nodiscard]] CausticFrame prepare(const glm::vec3& light_dir_world, const glm::mat4& object_to_world,
                                      const LookupOptions& options = {}) const noexcept;
+  // A point light at `light_position_world` (a spot light with `spot`): the caster is lit as by a
+  // directional light from its bounding centre O's direction, L = (S - O) / |S - O|, dimmed by
+  // the inverse square of that distance (and the spot's profile towards O): lookups then give E/I,
+  // I the light's intensity (W/sr). The rays a near light sends diverge across the caster by up
+  // to asin(r_b / |S - O|) and the falloff varies over it by about 2 r_b / |S - O|, so the caustic
+  // is off by O(r_b / d): README "Point and spot lights" measures it against a true point light.
+  // An invalid frame when S is inside the bounding sphere (no direction is right there).
+  [[nodiscard]] CausticFrame preparePoint(const glm::vec3& light_position_world, const glm::mat4& object_to_world,
+                                          const LookupOptions& options = {}, const SpotCone* spot = nullptr) const noexcept;
   // The same with the samples given: the blend of samples[0..count) (indices into view().lights(),
   // count <= 3) with the given weights (normalised here), each rotated onto the light as
   // options.method says. What prepare() does once it has picked; for measuring a blend (the

@@ -4,6 +4,7 @@
 // (surface_event.h) per hit. After its first specular event the photon hands every straight
 // segment it travels outside the caster to a deposit sink.
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <type_traits>
@@ -16,6 +17,7 @@
 #include "caustica/baker/light_plane.h"
 #include "caustica/baker/sampling.h"
 #include "caustica/baker/scene.h"
+#include "caustica/basis.h"
 #include "caustica/constants.h"
 
 namespace caustica {
@@ -70,6 +72,46 @@ class PhotonSource {
 
  private:
   LightPlane plane_;
+  std::uint64_t count_;
+  glm::dvec2 shift_;
+};
+
+// The photons of a point light at `position` (outside the bounding sphere): directions uniform in
+// the cone from it that subtends the sphere (solid angle Omega = 2 pi (1 - cos alpha), sin alpha
+// = r_b / d), a shifted Hammersley set mapped to the cone's cap; each carries Omega / count of a
+// unit intensity, so a receiver accumulates E / I (I the light's intensity, W/sr).
+class PointPhotonSource {
+ public:
+  PointPhotonSource(const glm::vec3& position, const glm::vec3& centre, float bound_radius, std::uint64_t count,
+                    std::uint64_t seed, std::uint64_t sample_id)
+      : position_(position), count_(count) {
+    const glm::dvec3 to_centre = glm::dvec3(centre) - glm::dvec3(position);
+    const double d = glm::length(to_centre), s = double(bound_radius) / d;
+    axis_ = to_centre / d;
+    // Photons start where they come within 2 r_b of O (|S + t w - O| >= d - t for every w): the
+    // same rays, but a far light's origin would cost the intersection its precision (the
+    // sphere's b^2 - c in float loses ~d^2 ulp).
+    advance_ = std::max(0.0, d - 2.0 * double(bound_radius));
+    orthonormalBasis(axis_, u_, v_);
+    one_minus_cos_ = s * s / (1.0 + std::sqrt(std::max(0.0, 1.0 - s * s)));  // 1 - cos alpha, without cancellation
+    Pcg32 rng(hashIds(seed, sample_id, 0x5EED));
+    shift_ = glm::dvec2(rng.uniform(), rng.uniform());
+  }
+  void photon(std::uint64_t i, glm::vec3& origin, glm::vec3& direction) const {
+    const glm::dvec2 h = hammersley(i, count_, shift_);
+    const double one_minus_c = h.x * one_minus_cos_, c = 1.0 - one_minus_c;
+    const double sin_t = std::sqrt(std::max(0.0, one_minus_c * (2.0 - one_minus_c))), phi = 2.0 * kPi * h.y;
+    const glm::dvec3 w = glm::normalize(c * axis_ + sin_t * (std::cos(phi) * u_ + std::sin(phi) * v_));
+    origin = glm::vec3(glm::dvec3(position_) + advance_ * w);
+    direction = glm::vec3(w);
+  }
+  [[nodiscard]] double fluxPerPhoton() const { return 2.0 * kPi * one_minus_cos_ / double(count_); }
+  [[nodiscard]] std::uint64_t count() const { return count_; }
+
+ private:
+  glm::vec3 position_;
+  glm::dvec3 axis_, u_, v_;
+  double one_minus_cos_ = 0.0, advance_ = 0.0;
   std::uint64_t count_;
   glm::dvec2 shift_;
 };

@@ -28,4 +28,10 @@ struct ReferenceImage {
                                             const ReceiverPlane& plane_object, std::uint64_t photons,
                                             std::uint64_t seed, int threads = 0, BakeObserver* observer = nullptr);
 
+// The same lit by a true point light at `light_position_object` (outside the bounding sphere)
+// instead of a directional one: each pixel holds E / I, I the light's intensity (PointPhotonSource).
+[[nodiscard]] ReferenceImage traceReferencePoint(const Caster& caster, const PathSettings& path, const glm::vec3& light_position_object,
+                                                 const ReceiverPlane& plane_object, std::uint64_t photons, std::uint64_t seed,
+                                                 int threads = 0, BakeObserver* observer = nullptr);
+
 }  // namespace caustica
