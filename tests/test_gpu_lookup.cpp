@@ -25,6 +25,9 @@
 #include "caustica/baker/baker.h"
 #include "caustica/format/cell_encoding.h"
 #include "caustica/live/vulkan_live.h"
+#include "caustica/receiver_plane.h"
+#include "caustica/runtime.h"
+#include "caustica/wavefront_splat.h"
 #include "caustica_runtime.h"
 #include "support/bake_fixture.h"
 #include "support/vulkan.h"
@@ -353,6 +356,47 @@ TEST_F(GpuLookup, ShellsMatchTheCpuLookup) {
     s.bake.photons = 100000;
     expectPayloadLookupsMatch(gpu, s, "shells");
   }
+}
+
+// Wavefront assets on the GPU as an engine takes them per frame: the frame's beams (decoded,
+// moved by their derivatives, posed) splatted exactly onto a receiver square, the light map
+// (beam_splat.comp against splatWaveBeams). The same footprints and clipped areas in float; the
+// GPU adds beams in another order (atomics) and contracts to fused multiply-adds: each pixel within
+// 1e-4 of the image's mean plus 1e-4 of its own value, and the totals within 1e-5.
+TEST_F(GpuLookup, WavefrontLightMapMatchesTheCpuSplat) {
+  SceneDesc s = glassSphereScene();
+  s.bake.light_level = 1;
+  s.bake.volume.type = format::VolumeType::Wavefront;
+  s.bake.volume.rays = 128;
+  caustica::CausticAsset asset;  // the C++ API: frameBlendedBeams is the engine's per-frame call
+  const std::string path = tempPath("gpu_wavefront_cpp.caustic");
+  {
+    Baker baker(s, BakeOptions{0, 0});
+    (void)baker.bakeToFile(path, nullptr);
+  }
+  ASSERT_TRUE(asset.openFile(path).ok());
+  std::remove(path.c_str());
+  const glm::mat4 m = pose();
+  const caustica::CausticFrame frame = asset.prepare(kLight, m);
+  ASSERT_TRUE(frame.valid);
+  std::vector<WaveBeam> beams;
+  ASSERT_TRUE(asset.frameBlendedBeams(frame, beams));
+  ASSERT_GT(beams.size(), 10000u);
+  // The receiver 2 bounding radii behind the posed centre, facing the light.
+  const glm::vec3 O(m * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+  ReceiverPlane plane;
+  ASSERT_TRUE(ReceiverPlane::make(O - 2.0f * 1.3f * kLight, kLight, glm::vec3(0, 0, 1), 1.2f, 128, plane));
+  std::vector<glm::vec3> cpu(std::size_t(plane.res) * std::size_t(plane.res), glm::vec3(0.0f));
+  splatWaveBeams(beams.data(), beams.size(), plane, cpu.data());
+  const std::vector<glm::vec3> got = gpu.splatBeams(beams, plane);
+  ASSERT_EQ(got.size(), cpu.size());
+  double sum_cpu = 0.0, sum_gpu = 0.0;
+  for (std::size_t i = 0; i < cpu.size(); ++i) sum_cpu += cpu[i].x, sum_gpu += got[i].x;
+  const float mean = float(sum_cpu / double(cpu.size()));
+  ASSERT_GT(mean, 0.1f);
+  for (std::size_t i = 0; i < cpu.size(); ++i)
+    for (int c = 0; c < 3; ++c) ASSERT_NEAR(got[i][c], cpu[i][c], 1e-4f * (mean + cpu[i][c])) << "pixel " << i;
+  EXPECT_NEAR(sum_gpu / sum_cpu, 1.0, 1e-5);
 }
 
 }  // namespace

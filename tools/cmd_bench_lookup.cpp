@@ -15,7 +15,9 @@
 // With --gpu (grid, shells and vdb assets): the same points through the runtime's GPU lookup on
 // the Vulkan device, GLSL and HLSL (caustica_lookup.glsl / .hlsl; VulkanLive::lookupAsset):
 // gpu_glsl_per_s and gpu_hlsl_per_s time the dispatch alone (the upload excluded), and
-// gpu_max_abs_diff is their largest difference from the CPU's rotated lookup.
+// gpu_max_abs_diff is their largest difference from the CPU's rotated lookup. For wavefront assets
+// it makes the light map on the GPU instead (gpu_light_map_beams_ms: the frame's beams on the
+// CPU; gpu_light_map_splat_ms: their exact splat on the device).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -217,9 +219,32 @@ Run addBenchLookup(CLI::App& app) {
           guard += img[img.size() / 2].x;
         }
       if (!map_s.empty()) j["light_map_ms"] = median(map_s) * 1e3;
+      if (o->gpu && !map_s.empty()) {
+        // The same light map on the GPU: the frame's beams on the CPU (decode, move, pose), then
+        // their exact splat on the device (beam_splat.comp); both halves timed.
+        live::VulkanLive device;
+        device.initCompute();
+        std::vector<double> beams_s, splat_s;
+        double worst = 0.0;
+        const std::vector<glm::vec3> cpu_map = exactWavefrontMeans(asset, frames[0], plane, glm::mat4(1.0f));
+        for (int r = 0; r < std::max(3, o->repeats); ++r) {
+          const auto a = std::chrono::steady_clock::now();
+          std::vector<WaveBeam> beams;
+          if (!asset.frameBlendedBeams(frames[0], beams)) throw Error("out of memory decoding a wavefront sample");
+          const auto b = std::chrono::steady_clock::now();
+          const std::vector<glm::vec3> img = device.splatBeams(beams, plane);
+          const auto c = std::chrono::steady_clock::now();
+          beams_s.push_back(std::chrono::duration<double>(b - a).count());
+          splat_s.push_back(std::chrono::duration<double>(c - b).count());
+          for (std::size_t i = 0; i < img.size(); ++i) worst = std::max(worst, double(glm::length(img[i] - cpu_map[i])));
+        }
+        j["gpu_light_map_beams_ms"] = median(beams_s) * 1e3;
+        j["gpu_light_map_splat_ms"] = median(splat_s) * 1e3;
+        j["gpu_light_map_max_abs_diff"] = worst;
+        j["gpu_device"] = device.deviceName();
+      }
     }
-    if (o->gpu) {
-      if (wavefront) throw Error("--gpu: wavefront assets have no GPU lookup yet");
+    if (o->gpu && !wavefront) {
       // The asset as an engine holds it (the C API), the frame as its shader reads it.
       caustica_asset* c_asset = nullptr;
       char message[256];

@@ -17,6 +17,7 @@
 #include "caustica/constants.h"
 #include "caustica/live/gpu_bvh.h"
 #include "caustica/live/vulkan_live.h"
+#include "caustica/wavefront_lookup.h"
 
 namespace caustica::live {
 
@@ -33,6 +34,8 @@ extern const std::uint32_t kBricksSpv[];
 extern const std::size_t kBricksSpvBytes;
 extern const std::uint32_t kEventsSpv[];
 extern const std::size_t kEventsSpvBytes;
+extern const std::uint32_t kBeamSplatSpv[];
+extern const std::size_t kBeamSplatSpvBytes;
 
 // std140 mirror of `Camera` in live/shaders/curvature.comp.
 struct GpuCamera {
@@ -81,7 +84,7 @@ struct VulkanLive::Impl {
   VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
   VkPipelineLayout layout = VK_NULL_HANDLE;
   VkPipeline trace = VK_NULL_HANDLE, intensity = VK_NULL_HANDLE, splat = VK_NULL_HANDLE, curvature = VK_NULL_HANDLE,
-             bricks = VK_NULL_HANDLE, events = VK_NULL_HANDLE;
+             bricks = VK_NULL_HANDLE, events = VK_NULL_HANDLE, beam_splat = VK_NULL_HANDLE;
   VkDescriptorPool pool = VK_NULL_HANDLE;
   VkDescriptorSet set = VK_NULL_HANDLE;
   VkCommandPool command_pool = VK_NULL_HANDLE;
@@ -99,7 +102,7 @@ struct VulkanLive::Impl {
       vkDestroyFence(device, fence, nullptr);
       vkDestroyCommandPool(device, command_pool, nullptr);
       vkDestroyDescriptorPool(device, pool, nullptr);
-      for (VkPipeline p : {trace, intensity, splat, curvature, bricks, events}) vkDestroyPipeline(device, p, nullptr);
+      for (VkPipeline p : {trace, intensity, splat, curvature, bricks, events, beam_splat}) vkDestroyPipeline(device, p, nullptr);
       vkDestroyPipelineLayout(device, layout, nullptr);
       vkDestroyDescriptorSetLayout(device, set_layout, nullptr);
       vkDestroyDevice(device, nullptr);
@@ -254,7 +257,8 @@ struct VulkanLive::Impl {
                                     std::tuple{&kSplatSpv[0], kSplatSpvBytes, &splat},
                                     std::tuple{&kCurvatureSpv[0], kCurvatureSpvBytes, &curvature},
                                     std::tuple{&kBricksSpv[0], kBricksSpvBytes, &bricks},
-                                    std::tuple{&kEventsSpv[0], kEventsSpvBytes, &events}})
+                                    std::tuple{&kEventsSpv[0], kEventsSpvBytes, &events},
+                                    std::tuple{&kBeamSplatSpv[0], kBeamSplatSpvBytes, &beam_splat}})
       if (std::string e = pipeline(code, bytes, *out); !e.empty()) return "cannot create a pipeline: " + e;
     const VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 6}, {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}};
     VkDescriptorPoolCreateInfo dpi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
@@ -426,6 +430,40 @@ std::string sampleBricks(const std::uint8_t* payload, std::uint64_t bytes, std::
   const auto* v = static_cast<const glm::vec4*>(image.mapped);
   rgb.resize(n), dir.resize(n);
   for (std::size_t k = 0; k < n; ++k) rgb[k] = glm::vec3(v[2 * k]), dir[k] = glm::vec3(v[2 * k + 1]);
+  return {};
+}
+
+// A wavefront frame's beams splatted exactly onto the receiver (beam_splat.comp).
+std::string splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane, std::vector<glm::vec3>& out) {
+  const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+  const std::size_t n = beams.size(), px = std::size_t(plane.res) * std::size_t(plane.res);
+  for (auto [buf, size] : {std::pair{&rays, std::max<std::size_t>(n, 1) * 112}, std::pair{&image, px * 12}, std::pair{&nodes, std::size_t(16)},
+                           std::pair{&tris, std::size_t(16)}, std::pair{&hits, std::size_t(16)}, std::pair{&intensity_buf, std::size_t(16)}})
+    if (std::string e = ensure(*buf, size, storage); !e.empty()) return e;
+  if (std::string e = ensure(params, sizeof(GpuParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT); !e.empty()) return e;
+  bindAll();
+  auto* b = static_cast<glm::vec4*>(rays.mapped);
+  for (std::size_t k = 0; k < n; ++k) {
+    for (int c = 0; c < 3; ++c) b[7 * k + std::size_t(c)] = glm::vec4(beams[k].x[c], 1.0f), b[7 * k + 3 + std::size_t(c)] = glm::vec4(beams[k].w[c], 0.0f);
+    b[7 * k + 6] = glm::vec4(beams[k].flux, 0.0f);
+  }
+  GpuParams p{};
+  p.grid = glm::ivec4(int(n), 0, 0, 0);
+  p.plane_centre = glm::vec4(plane.centre, plane.extent);
+  p.plane_normal = glm::vec4(plane.normal, float(plane.res));
+  p.plane_right = glm::vec4(plane.right, 0);
+  p.plane_up = glm::vec4(plane.up, 0);
+  std::memcpy(params.mapped, &p, sizeof p);
+  beginCommands();
+  vkCmdFillBuffer(commands, image.buffer, 0, VK_WHOLE_SIZE, 0);
+  barrier();
+  vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, beam_splat);
+  vkCmdDispatch(commands, std::uint32_t((n + 63) / 64), 1, 1);
+  barrier();
+  if (std::string e = submitAndWait(); !e.empty()) return e;
+  const auto* v = static_cast<const float*>(image.mapped);
+  out.resize(px);
+  for (std::size_t k = 0; k < px; ++k) out[k] = glm::vec3(v[3 * k], v[3 * k + 1], v[3 * k + 2]);
   return {};
 }
 

@@ -30,6 +30,10 @@ const std::uint32_t kEventsSpv[] = {
 #include "events.spv.inc"
 };
 const std::size_t kEventsSpvBytes = sizeof kEventsSpv;
+const std::uint32_t kBeamSplatSpv[] = {
+#include "beam_splat.spv.inc"
+};
+const std::size_t kBeamSplatSpvBytes = sizeof kBeamSplatSpv;
 
 namespace {
 // The library's error convention (error.h): a device failure becomes Error (Kind::Device).
@@ -84,6 +88,13 @@ void VulkanLive::sampleBricks(const format::AssetView& asset, std::size_t sample
     throw Error("vulkan: not a sample of a vdb asset");
   check(impl_->sampleBricks(asset.payloadBytes(sample), asset.payloadSize(sample), asset.bricks(sample).slots_per_axis,
                             std::uint32_t(asset.header().encoding), points, rgb, dir));
+}
+
+std::vector<glm::vec3> VulkanLive::splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane) {
+  requireInit(impl_.get());
+  std::vector<glm::vec3> out;
+  check(impl_->splatBeams(beams, plane, out));
+  return out;
 }
 
 std::vector<SurfaceEvent> VulkanLive::surfaceEvents(const std::vector<SurfaceEventCase>& cases) {

@@ -11,6 +11,7 @@
 #include "caustica/baker/surface_event.h"
 #include "caustica/format/asset_reader.h"
 #include "caustica/live/live_frame.h"
+#include "caustica/wavefront_lookup.h"
 #include "caustica_runtime.h"
 
 namespace caustica::live {
@@ -64,6 +65,11 @@ class VulkanLive {
   [[nodiscard]] std::vector<std::uint32_t> frameLayout(const caustica_gpu_frame& gpu, ShaderLanguage language);
   // The device's subTexelPrecisionBits: the precision of its hardware filter's weights.
   [[nodiscard]] std::uint32_t subTexelPrecisionBits() const;
+
+  // A wavefront frame's beams (CausticAsset::frameBlendedBeams, world space) splatted exactly onto
+  // the receiver (live/shaders/beam_splat.comp): E/E0 per pixel, row by row from the top, as
+  // splatWaveBeams() gives on the CPU. The GPU light map of a wavefront asset.
+  [[nodiscard]] std::vector<glm::vec3> splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane);
 
   // The GLSL surface event (live/shaders/surface_event.glsl) on each case.
   [[nodiscard]] std::vector<SurfaceEvent> surfaceEvents(const std::vector<SurfaceEventCase>& cases);
