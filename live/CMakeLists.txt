@@ -3,10 +3,11 @@ find_package(Vulkan REQUIRED)
 find_program(GLSLC glslc REQUIRED)
 
 # GLSL compute shaders -> SPIR-V words (glslc -mfmt=num), included by src/vulkan_live.cpp.
-set(CAUSTICA_SHADERS trace intensity splat curvature bricks events beam_splat lookup_grid lookup_sparse lookup_shells frame_layout)
-set(CAUSTICA_HLSL_SHADERS lookup_grid lookup_sparse lookup_shells frame_layout)  # the runtime's HLSL include, tested
+set(CAUSTICA_SHADERS trace intensity splat curvature bricks events beam_splat lookup_grid lookup_sparse lookup_shells lookup_wavefront frame_layout)
+set(CAUSTICA_HLSL_SHADERS lookup_grid lookup_sparse lookup_shells lookup_wavefront frame_layout)  # the runtime's HLSL include, tested
 file(GLOB shader_includes ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.glsl ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.hlsl
-     ${PROJECT_SOURCE_DIR}/runtime/shaders/*.glsl ${PROJECT_SOURCE_DIR}/runtime/shaders/*.hlsl)
+     ${PROJECT_SOURCE_DIR}/runtime/shaders/*.glsl ${PROJECT_SOURCE_DIR}/runtime/shaders/*.hlsl
+     ${PROJECT_SOURCE_DIR}/runtime/shaders/*.inc)
 set(spirv_includes)
 set(glslc_flags -O -mfmt=num -I ${CMAKE_CURRENT_SOURCE_DIR}/shaders -I ${PROJECT_SOURCE_DIR}/runtime/shaders)
 foreach(shader ${CAUSTICA_SHADERS})

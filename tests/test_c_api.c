@@ -177,7 +177,10 @@ int main(int argc, char** argv) {
   caustica_grid_textures textures;
   CHECK(caustica_prepare(asset, between, identity, CAUSTICA_METHOD_ROTATED, CAUSTICA_NORMAL_DIRECTION, &frame) == CAUSTICA_OK);
   if (wavefront) {
-    CHECK(caustica_frame_gpu(asset, &frame, NULL, &gpu) == CAUSTICA_ERROR_INVALID_ARGUMENT); /* no GPU lookup yet */
+    CHECK(caustica_frame_gpu(asset, &frame, NULL, &gpu) == CAUSTICA_OK);
+    CHECK(gpu.info[1] == CAUSTICA_VOLUME_WAVEFRONT && gpu.lattice[1] == 64.0f && fabsf(gpu.lattice[2] - 2.0f / 64.0f) < 1e-6f &&
+          gpu.lattice[3] == 3.0f);
+    CHECK(gpu.normal_from_world[0][0][3] != 0.0f || gpu.normal_from_world[0][1][3] != 0.0f); /* between samples: angles */
     CHECK(caustica_grid_texture_layout(asset, &textures) == CAUSTICA_ERROR_INVALID_ARGUMENT);
   } else {
     CHECK(caustica_frame_gpu(asset, &frame, NULL, &gpu) == CAUSTICA_OK);

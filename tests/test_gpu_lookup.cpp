@@ -358,6 +358,42 @@ TEST_F(GpuLookup, ShellsMatchTheCpuLookup) {
   }
 }
 
+// Wavefront point lookups on the GPU (caustica_wavefront.inc, the tree walk, the leaf's beams,
+// the ghost beams and the derivative moves of wavefrontValue()): on the glass ball between light
+// samples (so the moves are exercised) and posed. The same arithmetic, but a point within
+// rounding of a footprint's edge may fall in the neighbouring beam on one side only (the
+// top-left rule decides on values the GPU rounds differently, fused multiply-adds): those few
+// points differ by a beam's value; the rest agree to 1e-3 of the value (crossings of rays a few
+// radii long, then a footprint area). At most 0.5 % of the lit points may disagree.
+TEST_F(GpuLookup, WavefrontMatchesTheCpuLookup) {
+  SceneDesc s = glassSphereScene();
+  s.bake.light_level = 1;
+  s.bake.volume.type = format::VolumeType::Wavefront;
+  s.bake.volume.rays = 128;
+  s.bake.volume.derivatives = true;
+  for (format::Encoding e : {format::Encoding::HalfRgbOct16, format::Encoding::Float32RgbOct16}) {
+    s.bake.volume.encoding = e;
+    const CAsset a(s, "gpu_wavefront_points.caustic");
+    const caustica_frame frame = prepareFrame(a.asset, CAUSTICA_NORMAL_DIRECTION);
+    caustica_gpu_frame g;
+    ASSERT_EQ(caustica_frame_gpu(a.asset, &frame, nullptr, &g), CAUSTICA_OK);
+    ASSERT_EQ(g.info[0], 3u);
+    const Points pts = randomPoints(4000, 13);
+    const std::vector<glm::vec3> want = cpuLookups(a.asset, frame, pts);
+    for (Language language : {Language::Glsl, Language::Hlsl}) {
+      const std::vector<glm::vec3> got = gpu.lookupAsset(a.asset, g, pts.p, pts.n, language);
+      int lit = 0, off = 0;
+      for (std::size_t i = 0; i < pts.p.size(); ++i) {
+        lit += want[i].x > 0.0f || got[i].x > 0.0f;
+        off += glm::length(got[i] - want[i]) > 1e-3f * glm::length(want[i]) + 1e-6f;
+      }
+      std::printf("wavefront encoding %d %s: %d lit points, %d off\n", int(e), language == Language::Glsl ? "GLSL" : "HLSL", lit, off);
+      EXPECT_GT(lit, 400);
+      EXPECT_LE(off, lit / 200 + 1);
+    }
+  }
+}
+
 // Wavefront assets on the GPU as an engine takes them per frame: the frame's beams (decoded,
 // moved by their derivatives, posed) splatted exactly onto a receiver square, the light map
 // (beam_splat.comp against splatWaveBeams). The same footprints and clipped areas in float; the

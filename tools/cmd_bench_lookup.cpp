@@ -244,7 +244,7 @@ Run addBenchLookup(CLI::App& app) {
         j["gpu_device"] = device.deviceName();
       }
     }
-    if (o->gpu && !wavefront) {
+    if (o->gpu) {
       // The asset as an engine holds it (the C API), the frame as its shader reads it.
       caustica_asset* c_asset = nullptr;
       char message[256];

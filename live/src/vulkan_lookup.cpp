@@ -20,6 +20,12 @@ const std::uint32_t kLookupShellsSpv[] = {
 const std::uint32_t kLookupShellsHlslSpv[] = {
 #include "lookup_shells_hlsl.spv.inc"
 };
+const std::uint32_t kLookupWavefrontSpv[] = {
+#include "lookup_wavefront.spv.inc"
+};
+const std::uint32_t kLookupWavefrontHlslSpv[] = {
+#include "lookup_wavefront_hlsl.spv.inc"
+};
 const std::uint32_t kFrameLayoutSpv[] = {
 #include "frame_layout.spv.inc"
 };
@@ -244,14 +250,16 @@ std::string lookupOnDevice(VulkanLive::Impl& I, const caustica_asset* asset, con
   if (caustica_asset_get_info(asset, &info, sizeof info) != CAUSTICA_OK) return "no asset";
   const bool hlsl = language == VulkanLive::ShaderLanguage::Hlsl;
   const bool grid = info.volume_type == CAUSTICA_VOLUME_GRID, shells = info.volume_type == CAUSTICA_VOLUME_SHELLS;
-  if (info.volume_type == CAUSTICA_VOLUME_WAVEFRONT) return "GPU lookups take grid, shells and sparse assets";
+  const bool wavefront = info.volume_type == CAUSTICA_VOLUME_WAVEFRONT;
   LookupPass pass(I);
-  const std::uint32_t* code = grid ? (hlsl ? kLookupGridHlslSpv : kLookupGridSpv)
-                            : shells ? (hlsl ? kLookupShellsHlslSpv : kLookupShellsSpv)
-                                     : (hlsl ? kLookupSparseHlslSpv : kLookupSparseSpv);
-  const std::size_t bytes = grid ? (hlsl ? sizeof kLookupGridHlslSpv : sizeof kLookupGridSpv)
-                          : shells ? (hlsl ? sizeof kLookupShellsHlslSpv : sizeof kLookupShellsSpv)
-                                   : (hlsl ? sizeof kLookupSparseHlslSpv : sizeof kLookupSparseSpv);
+  const std::uint32_t* code = grid        ? (hlsl ? kLookupGridHlslSpv : kLookupGridSpv)
+                              : shells    ? (hlsl ? kLookupShellsHlslSpv : kLookupShellsSpv)
+                              : wavefront ? (hlsl ? kLookupWavefrontHlslSpv : kLookupWavefrontSpv)
+                                          : (hlsl ? kLookupSparseHlslSpv : kLookupSparseSpv);
+  const std::size_t bytes = grid        ? (hlsl ? sizeof kLookupGridHlslSpv : sizeof kLookupGridSpv)
+                            : shells    ? (hlsl ? sizeof kLookupShellsHlslSpv : sizeof kLookupShellsSpv)
+                            : wavefront ? (hlsl ? sizeof kLookupWavefrontHlslSpv : sizeof kLookupWavefrontSpv)
+                                        : (hlsl ? sizeof kLookupSparseHlslSpv : sizeof kLookupSparseSpv);
   if (std::string e = pass.create(code, bytes); !e.empty()) return e;
   const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
   const std::size_t count = p.size();

@@ -239,7 +239,8 @@ typedef struct caustica_gpu_frame {
   float volume_from_world[3][3][4]; /* slot k, column c: v = volume_from_world p + offset, volume
                                        coordinates (cells, centres on integers) from world */
   float offset[3][4];
-  float normal_from_world[3][3][4]; /* slot k, column c: the sample's frame from world, for normals */
+  float normal_from_world[3][3][4]; /* slot k, column c: the sample's frame from world, for normals;
+                                       wavefronts: [k][0][3], [k][1][3] the slot's derivative angles */
   uint32_t base[4];         /* sparse: each slot's payload offset, in 32-bit words, in the caller's
                                buffer of payloads (caustica_frame_gpu's sample_base_words) */
 } caustica_gpu_frame;
@@ -247,8 +248,9 @@ typedef struct caustica_gpu_frame {
 /* Fills `out` from a prepared frame of a grid, shells or sparse asset (an invalid frame gives
  * count 0). sample_base_words (may be NULL: all 0): per light sample, where the caller put its
  * payload, in 32-bit words, in the buffer the shader reads through cb_word (sparse and shells).
- * For shells, lattice is (delta, shell count, 0, outermost radius) and the maps give p' - O.
- * CAUSTICA_ERROR_INVALID_ARGUMENT for wavefronts (no GPU lookup yet) and for NULL asset, frame or out. */
+ * For shells, lattice is (delta, shell count, 0, outermost radius) and the maps give p' - O; for
+ * wavefronts (delta, rays per side M, ray spacing 2 r_b / M, reach) and the maps give p' - O.
+ * CAUSTICA_ERROR_INVALID_ARGUMENT for NULL asset, frame or out. */
 CAUSTICA_API caustica_status caustica_frame_gpu(const caustica_asset* asset, const caustica_frame* frame,
                                                 const uint32_t* sample_base_words, caustica_gpu_frame* out);
 

@@ -17,6 +17,10 @@
 //     uint cb_word(uint index);  // word `index` of that buffer (caustica_bricks.glsl)
 //     #include "caustica_bricks.glsl"
 //
+//   Wavefronts: payloads as for sparse (cb_word; no other include):
+//     #define CAUSTICA_WAVEFRONT
+//     uint cb_word(uint index);
+//
 //   Shells: payloads as for sparse (cb_word, caustica_bricks.glsl's cell decoder), and the
 //   geodesic tables of caustica_shell_tables():
 //     #define CAUSTICA_SHELLS
@@ -126,11 +130,26 @@ vec3 cs_value(CausticaFrame f, uint k, vec3 rel, vec3 n_s) {
 }
 #endif
 
-// One slot's value at v (grid and sparse: cells, centres on integers; shells: p' - O) with the
-// normal n_s in its frame.
+#if defined(CAUSTICA_WAVEFRONT)
+// The wavefront evaluator, shared with HLSL: its type names and intrinsics in GLSL.
+#define CW_BITS_TO_FLOAT(x) uintBitsToFloat(x)
+float cw_half_to_float(uint h) { return unpackHalf2x16(h).x; }
+#define CW_HALF_TO_FLOAT(x) cw_half_to_float(x)
+#define CW_POPCOUNT(x) uint(bitCount(x))
+#define CW_CONST_UINT const uint
+#include "caustica_wavefront.inc"
+#endif
+
+// One slot's value at v (grid and sparse: cells, centres on integers; shells and wavefronts:
+// p' - O) with the normal n_s in its frame.
 vec3 caustica_slot_value(CausticaFrame f, uint k, vec3 v, vec3 n_s) {
 #if defined(CAUSTICA_SHELLS)
   return cs_value(f, k, v, n_s);
+#elif defined(CAUSTICA_WAVEFRONT)
+  // waveValue(): zero beyond the reach; the slot's derivative angles ride in the normal map's w.
+  if (!(dot(v, v) <= f.lattice.w * f.lattice.w)) return vec3(0.0);
+  const vec2 a = vec2(f.normal_from_world[3u * k].w, f.normal_from_world[3u * k + 1u].w);
+  return cw_value(f.base[k], f.info.w, v, n_s, a, f.lattice.z);
 #else
   const float n = f.lattice.y;
   const vec3 rel = (v + 0.5) * f.lattice.z - f.lattice.w;
@@ -142,7 +161,7 @@ vec3 caustica_slot_value(CausticaFrame f, uint k, vec3 v, vec3 n_s) {
 #elif defined(CAUSTICA_SPARSE)
   cb_sample_at(f.base[k], uint(n) / CB_BRICK_EDGE, f.info.w, v, rgb, dir);
 #else
-#error "define CAUSTICA_GRID, CAUSTICA_SPARSE or CAUSTICA_SHELLS before including caustica_lookup.glsl"
+#error "define CAUSTICA_GRID, CAUSTICA_SPARSE, CAUSTICA_SHELLS or CAUSTICA_WAVEFRONT before including caustica_lookup.glsl"
 #endif
   return rgb * caustica_normal_factor(rel, n_s, dir, f.info.z, f.lattice.x);
 #endif

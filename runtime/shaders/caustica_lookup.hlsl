@@ -10,6 +10,9 @@
 //   uint cb_word(uint index);
 //   #include "caustica_bricks.hlsl"
 // or
+//   #define CAUSTICA_WAVEFRONT
+//   uint cb_word(uint index);
+// or
 //   #define CAUSTICA_SHELLS
 //   uint cb_word(uint index);
 //   uint caustica_shell_word(uint index);
@@ -113,9 +116,26 @@ float3 cs_value(CausticaFrame f, uint k, float3 rel, float3 n_s) {
 }
 #endif
 
+#if defined(CAUSTICA_WAVEFRONT)
+// The wavefront evaluator, shared with GLSL: its type names and intrinsics in HLSL.
+#define vec2 float2
+#define vec3 float3
+#define CW_BITS_TO_FLOAT(x) asfloat(x)
+#define CW_HALF_TO_FLOAT(x) f16tof32(x)
+#define CW_POPCOUNT(x) countbits(x)
+#define CW_CONST_UINT static const uint
+#include "caustica_wavefront.inc"
+#undef vec2
+#undef vec3
+#endif
+
 float3 caustica_slot_value(CausticaFrame f, uint k, float3 v, float3 n_s) {
 #if defined(CAUSTICA_SHELLS)
   return cs_value(f, k, v, n_s);
+#elif defined(CAUSTICA_WAVEFRONT)
+  if (!(dot(v, v) <= f.lattice.w * f.lattice.w)) return float3(0.0, 0.0, 0.0);
+  const float2 a = float2(f.normal_from_world[3u * k].w, f.normal_from_world[3u * k + 1u].w);
+  return cw_value(f.base[k], f.info.w, v, n_s, a, f.lattice.z);
 #else
   const float n = f.lattice.y;
   const float3 rel = (v + 0.5) * f.lattice.z - f.lattice.w;
@@ -127,7 +147,7 @@ float3 caustica_slot_value(CausticaFrame f, uint k, float3 v, float3 n_s) {
 #elif defined(CAUSTICA_SPARSE)
   cb_sample_at(f.base[k], uint(n) / CB_BRICK_EDGE, f.info.w, v, rgb, dir);
 #else
-#error "define CAUSTICA_GRID, CAUSTICA_SPARSE or CAUSTICA_SHELLS before including caustica_lookup.hlsl"
+#error "define CAUSTICA_GRID, CAUSTICA_SPARSE, CAUSTICA_SHELLS or CAUSTICA_WAVEFRONT before including caustica_lookup.hlsl"
 #endif
   return rgb * caustica_normal_factor(rel, n_s, dir, f.info.z, f.lattice.x);
 #endif

@@ -277,8 +277,8 @@ caustica_status caustica_frame_gpu(const caustica_asset* asset, const caustica_f
   if (asset == nullptr || frame == nullptr || out == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
   std::memset(out, 0, sizeof *out);
   const caustica::format::AssetHeader& h = asset->asset.view().header();
-  if (h.volume_type == caustica::format::VolumeType::Wavefront) return CAUSTICA_ERROR_INVALID_ARGUMENT;
   const bool shells = h.volume_type == caustica::format::VolumeType::Shells;
+  const bool wavefront = h.volume_type == caustica::format::VolumeType::Wavefront;
   const caustica::CausticFrame& f = *frameOf(frame);
   const bool usable = f.valid && f.asset == asset->asset.id();
   out->info[0] = usable ? uint32_t(std::clamp(f.count, 0, caustica::CausticFrame::kMaxSamples)) : 0u;
@@ -288,8 +288,8 @@ caustica_status caustica_frame_gpu(const caustica_asset* asset, const caustica_f
   const float n = float(shells ? h.shell_count : h.grid_resolution);
   out->lattice[0] = f.options.delta;
   out->lattice[1] = n;
-  out->lattice[2] = shells ? 0.0f : 2.0f * h.volume_radius / n;
-  out->lattice[3] = shells ? asset->asset.view().shellRadii().back() : h.volume_radius;
+  out->lattice[2] = shells ? 0.0f : wavefront ? 2.0f * h.bounding_radius / n : 2.0f * h.volume_radius / n;  // wavefront: ray spacing
+  out->lattice[3] = shells ? asset->asset.view().shellRadii().back() : h.volume_radius;  // wavefront: the reach
   for (uint32_t k = 0; k < out->info[0]; ++k) {
     out->samples[k] = f.sample[k];
     out->weight[k] = f.weight[k] * f.falloff;  // the shader's blend weights carry a point light's falloff
@@ -297,6 +297,8 @@ caustica_status caustica_frame_gpu(const caustica_asset* asset, const caustica_f
     for (int c = 0; c < 3; ++c)
       for (int r = 0; r < 3; ++r) out->volume_from_world[k][c][r] = f.point[k][c][r], out->normal_from_world[k][c][r] = f.normal[k][c][r];
     for (int r = 0; r < 3; ++r) out->offset[k][r] = f.offset[k][r];
+    // Wavefronts: the slot's derivative angles in the normal map's spare w components.
+    if (wavefront) out->normal_from_world[k][0][3] = f.angle[k][0], out->normal_from_world[k][1][3] = f.angle[k][1];
   }
   return CAUSTICA_OK;
 }
