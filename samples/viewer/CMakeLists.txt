@@ -10,7 +10,7 @@ function(viewer_shader source out)  # extra arguments: glslc flags
     COMMAND ${GLSLC} --target-env=vulkan1.2 -O -mfmt=num ${ARGN} -I ${CMAKE_CURRENT_SOURCE_DIR}/shaders
             -I ${PROJECT_SOURCE_DIR}/runtime/shaders ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${source} -o ${path}
     DEPENDS shaders/${source} shaders/scene.glsl ${PROJECT_SOURCE_DIR}/runtime/shaders/caustica_lookup.glsl
-            ${PROJECT_SOURCE_DIR}/runtime/shaders/caustica_bricks.glsl
+            ${PROJECT_SOURCE_DIR}/runtime/shaders/caustica_bricks.glsl ${PROJECT_SOURCE_DIR}/runtime/shaders/caustica_wavefront.inc
     COMMENT "glslc ${out}")
   set(viewer_spirv ${viewer_spirv} ${path} PARENT_SCOPE)
 endfunction()
@@ -19,6 +19,7 @@ viewer_shader(caster.frag caster.frag)
 viewer_shader(receiver.frag receiver_grid.frag -DCAUSTICA_GRID)
 viewer_shader(receiver.frag receiver_sparse.frag -DCAUSTICA_SPARSE)
 viewer_shader(receiver.frag receiver_shells.frag -DCAUSTICA_SHELLS)
+viewer_shader(receiver.frag receiver_wavefront.frag -DCAUSTICA_WAVEFRONT)
 add_custom_target(caustica_viewer_shaders DEPENDS ${viewer_spirv})
 
 add_executable(caustica-viewer main.cpp viewer_renderer.cpp)

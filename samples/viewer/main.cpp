@@ -79,7 +79,7 @@ int run(int argc, char** argv) {
   int frames = 0, width = 640;
   float orbit = -1.0f;
   app.add_option("scene", scene_path, "scene file (JSON) of the caster")->required();
-  app.add_option("asset", asset_path, "its baked asset (.caustic: grid, shells or vdb)")->required();
+  app.add_option("asset", asset_path, "its baked asset (.caustic)")->required();
   app.add_option("--light", light_text, "direction towards the light, world space (y up): X,Y,Z");
   app.add_option("--orbit", orbit, "degrees the light turns about the vertical each frame (default 0.5; 0 with --screenshot)");
   app.add_option("--frames", frames, "render this many frames, then exit (0: until the window closes)")->check(CLI::NonNegativeNumber);

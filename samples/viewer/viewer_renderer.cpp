@@ -31,6 +31,9 @@ const std::uint32_t kReceiverSparse[] = {
 const std::uint32_t kReceiverShells[] = {
 #include "receiver_shells.frag.spv.inc"
 };
+const std::uint32_t kReceiverWavefront[] = {
+#include "receiver_wavefront.frag.spv.inc"
+};
 
 // std140 mirror of `Scene` in shaders/scene.glsl.
 struct SceneUniforms {
@@ -414,7 +417,6 @@ struct ViewerRenderer::Impl {
       tables = buffer(16, storage);
       return;
     }
-    if (info.volume_type == CAUSTICA_VOLUME_WAVEFRONT) throw std::runtime_error("wavefront assets have no GPU lookup yet: bake a grid, shells or vdb volume");
     std::uint64_t words = 0;
     base.resize(info.light_samples);
     for (std::uint32_t s = 0; s < info.light_samples; ++s) {
@@ -507,8 +509,15 @@ struct ViewerRenderer::Impl {
     w[2].pImageInfo = &tex[0], w[3].pImageInfo = &tex[samples], w[4].pImageInfo = &sampler_info;
     vkUpdateDescriptorSets(device, 7, w, 0, nullptr);
 
-    const std::uint32_t* receiver = grid ? kReceiverGrid : info.volume_type == CAUSTICA_VOLUME_SHELLS ? kReceiverShells : kReceiverSparse;
-    const std::size_t receiver_bytes = grid ? sizeof kReceiverGrid : info.volume_type == CAUSTICA_VOLUME_SHELLS ? sizeof kReceiverShells : sizeof kReceiverSparse;
+    const caustica_volume_type kind = info.volume_type;
+    const std::uint32_t* receiver = grid                                 ? kReceiverGrid
+                                    : kind == CAUSTICA_VOLUME_SHELLS    ? kReceiverShells
+                                    : kind == CAUSTICA_VOLUME_WAVEFRONT ? kReceiverWavefront
+                                                                        : kReceiverSparse;
+    const std::size_t receiver_bytes = grid                                 ? sizeof kReceiverGrid
+                                       : kind == CAUSTICA_VOLUME_SHELLS    ? sizeof kReceiverShells
+                                       : kind == CAUSTICA_VOLUME_WAVEFRONT ? sizeof kReceiverWavefront
+                                                                           : sizeof kReceiverSparse;
     VkShaderModule vert = module(kSceneVert, sizeof kSceneVert), rfrag = module(receiver, receiver_bytes),
                    cfrag = module(kCasterFrag, sizeof kCasterFrag);
     for (int which = 0; which < 2; ++which) {
@@ -669,7 +678,6 @@ ViewerRenderer::ViewerRenderer(int width, int height, const caustica_asset* asse
   Impl& I = *impl_;
   caustica_asset_info info;
   if (caustica_asset_get_info(asset, &info, sizeof info) != CAUSTICA_OK) throw std::runtime_error("no asset");
-  if (info.volume_type == CAUSTICA_VOLUME_WAVEFRONT) throw std::runtime_error("wavefront assets have no GPU lookup yet: bake a grid, shells or vdb volume");
   I.scene = scene;
   I.createDevice(width, height);
   I.createSwapchain();

@@ -2,7 +2,7 @@
 // The viewer's Vulkan renderer: a GLFW window and its swapchain, receivers (floor and walls) lit
 // per pixel by caustica_lookup (runtime/shaders/caustica_lookup.glsl) and the caster drawn as
 // simple glass. What an engine integration looks like: the asset's GPU data is uploaded once
-// (grid: two 3D textures per light sample; sparse and shells: every payload in one buffer), and
+// (grid: two 3D textures per light sample; the other kinds: every payload in one buffer), and
 // each frame only caustica_prepare + caustica_frame_gpu and a uniform buffer change.
 #include <cstdint>
 #include <memory>
@@ -47,7 +47,7 @@ struct FrameTimes {
 class ViewerRenderer {
  public:
   // The window (width x height), the device, and the asset's GPU data; throws std::runtime_error
-  // with the reason (no Vulkan device, no window system, a wavefront asset).
+  // with the reason (no Vulkan device, no window system).
   ViewerRenderer(int width, int height, const caustica_asset* asset, const ViewerScene& scene);
   ~ViewerRenderer();
   ViewerRenderer(const ViewerRenderer&) = delete;

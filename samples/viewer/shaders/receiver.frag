@@ -1,7 +1,7 @@
 #version 450
 // A floor or wall lit per pixel: direct light (shadowed by the analytic caster) plus the caustic
 // from caustica_lookup, shaded exactly as `caustica view` shades its floor (tools/cmd_view.cpp).
-// Compiled once per asset kind (-DCAUSTICA_GRID, -DCAUSTICA_SPARSE, -DCAUSTICA_SHELLS).
+// Compiled once per asset kind (-DCAUSTICA_GRID, _SPARSE, _SHELLS, _WAVEFRONT).
 #include "scene.glsl"
 #if defined(CAUSTICA_GRID)
 // The frame's three light samples' textures (the renderer points these at them each frame),
@@ -26,7 +26,9 @@ layout(std430, set = 0, binding = 5) readonly buffer Payloads { uint payload_wor
 layout(std430, set = 0, binding = 6) readonly buffer Tables { uint table_words[]; };
 uint cb_word(uint index) { return payload_words[index]; }
 uint caustica_shell_word(uint index) { return table_words[index]; }
+#if !defined(CAUSTICA_WAVEFRONT)
 #include "caustica_bricks.glsl"
+#endif
 #endif
 #include "caustica_lookup.glsl"
 layout(std140, set = 0, binding = 1) uniform Frame { CausticaFrame frame; };
