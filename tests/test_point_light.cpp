@@ -89,4 +89,30 @@ TEST_F(PointLight, ReferencePointSourceReachesItsDirectionalLimit) {
   EXPECT_EQ(both.code, 2);
 }
 
+// The live mode traces a true point light too (rays from S through the light plane's grid, each
+// carrying cos(theta) / |x - S|^2 of a unit intensity): at 5 r_b, where the runtime's approximation
+// is ~60 % off, live (CPU and Vulkan) agrees with the reference as closely as at a directional
+// light. Measured (M = 512, 64^2 pixels, 4e6 photons): 0.24 %; here M = 256 and 1e6 photons, held
+// to 2 % (the reference's noise is ~0.5 %, the ray grid's sampling of the lens about as much).
+TEST_F(PointLight, LiveTracesATruePointLight) {
+  const std::string scene = write("ball.json", R"({"caster": {"shape": {"type": "sphere", "radius": 1},
+    "material": {"type": "dielectric", "ior": 1.5}}, "bake": {"fresnel": false}})");
+  const std::string light = "--light-position " + at(5.0) + " " + plane;
+  ASSERT_EQ(run("reference " + scene + " " + light + " --photons 1000000 --quiet -o " + path("t.exr")).code, 0);
+  for (const char* device : {"cpu", "vulkan"}) {
+    const CliResult r = run("live " + scene + " " + light + " --rays 256 --device " + device + " -o " + path("l.exr"));
+    if (std::string(device) == "vulkan" && r.code != 0 && r.err.find("vulkan") != std::string::npos) {
+      std::printf("NO VULKAN DEVICE: live --device vulkan with a point light NOT TESTED: %s\n", r.err.c_str());
+      continue;
+    }
+    ASSERT_EQ(r.code, 0) << r.err;
+    const nlohmann::json c = compare(path("l.exr"), path("t.exr"));
+    std::printf("live %s, point light at 5 r_b: rel. L1 %.4f, energy %.4f\n", device, c.value("rel_l1", 1.0), c.value("energy_ratio", 0.0));
+    EXPECT_LT(c.value("rel_l1", 1.0), 0.02) << device;
+    EXPECT_NEAR(c.value("energy_ratio", 0.0), 1.0, 0.01) << device;
+  }
+  // The vertex splat's characteristic equation starts from a plane wave: refused, not wrong.
+  EXPECT_EQ(run("live " + scene + " " + light + " --splat vertex -o " + path("v.exr")).code, 2);
+}
+
 }  // namespace

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "caustica/baker/error.h"
+#include "caustica/baker/light_plane.h"
 #include "caustica/live/cpu_tracer.h"
 #include "caustica/live/vulkan_live.h"
 #include "commands.h"
@@ -62,7 +63,7 @@ Run addLive(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   app.add_option("scene", o->scene, "scene file (JSON)")->required();
-  o->receiver.add(app, true, false);
+  o->receiver.add(app, true, false, true);
   o->receiver.addSpp(app);
   o->live.add(app);
   app.add_flag("--points", o->points,
@@ -73,7 +74,15 @@ Run addLive(CLI::App& app) {
     const Caster caster(scene.caster);
     if (!caster.geometry().analytic_sphere) warnAboutMesh(scene.caster.mesh_path, caster.geometry().report, scene.caster.material.type);
     const glm::mat4 world_to_object = glm::inverse(o->receiver.objectToWorld());
-    const glm::vec3 light = glm::normalize(glm::mat3(world_to_object) * o->receiver.lightDirection());
+    // A point light: traced as one (rays from it through the light plane facing it; E / I).
+    const CasterGeometry& g = caster.geometry();
+    const glm::vec3 S = o->receiver.pointLight() ? glm::vec3(world_to_object * glm::vec4(o->receiver.lightPosition(), 1.0f)) : glm::vec3(0.0f);
+    if (o->receiver.pointLight() && !(glm::length(S - g.bound_centre) > kLightPlaneDistance * g.bound_radius))
+      throw Error("--light-position must lie outside the caster's light plane (" + std::to_string(kLightPlaneDistance) + " r_b from its centre)");
+    if (o->receiver.pointLight() && (o->points || o->live.splat == "vertex"))
+      throw Error("--light-position takes the flux splat onto a plane (no --points, no --splat vertex)");
+    const glm::vec3 light = o->receiver.pointLight() ? glm::normalize(S - g.bound_centre)
+                                                     : glm::normalize(glm::mat3(world_to_object) * o->receiver.lightDirection());
     if (o->points) {
       std::vector<glm::vec3> p, n;
       readReceiverPoints(std::cin, p, n);
@@ -88,7 +97,9 @@ Run addLive(CLI::App& app) {
     if (o->receiver.plane.empty() || o->receiver.output.empty() || !(o->receiver.extent > 0.0f))
       throw Error("live needs --plane, --extent and -o (or --points)");
     ReceiverPlane plane = o->receiver.receiver().transformed(world_to_object);
-    const live::LiveSettings settings = o->live.settings(scene);
+    live::LiveSettings settings = o->live.settings(scene);
+    settings.point_light = o->receiver.pointLight();
+    settings.light_position = S;
     // --spp k^2: the vertex splat (values at pixel centres) at k times the resolution, then each
     // k x k block averaged: a k x k grid of sub-samples per pixel. The flux splat already gives
     // every pixel its exact mean.
@@ -109,13 +120,16 @@ Run addLive(CLI::App& app) {
       fine = gpu.render(light, plane, settings);
     }
     image.pixels.assign(std::size_t(res) * std::size_t(res), glm::vec3(0.0f));
+    // E / I of a point light is per world area (as reference's): an object-space pixel is s^2 smaller.
+    const float pose_scale = std::cbrt(std::fabs(glm::determinant(glm::mat3(o->receiver.objectToWorld()))));
+    const float unit = o->receiver.pointLight() ? 1.0f / (pose_scale * pose_scale) : 1.0f;
     for (int y = 0; y < res * k; ++y)
       for (int x = 0; x < res * k; ++x)
         image.pixels[std::size_t(y / k) * std::size_t(res) + std::size_t(x / k)] +=
-            fine[std::size_t(y) * std::size_t(res * k) + std::size_t(x)] / float(k * k);
+            unit * fine[std::size_t(y) * std::size_t(res * k) + std::size_t(x)] / float(k * k);
     writeImage(o->receiver.output, image,
                {{"source", o->scene}, {"command", "live"}, {"device", o->live.device}, {"splat", o->live.splat},
-                {"rays", std::to_string(o->live.rays)}, {"light", o->receiver.light},
+                {"rays", std::to_string(o->live.rays)}, {"light", o->receiver.describeLight()},
                 {"pose", o->receiver.pose.empty() ? "identity" : o->receiver.pose},
                 {"receiver", o->receiver.describePlane()}});
     return 0;

@@ -57,9 +57,18 @@ RayGrid traceRayGrid(const Caster& caster, const LightPlane& plane, const ExitRa
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, grid.m), [&](const tbb::blocked_range<int>& rows) {
       for (int j = rows.begin(); j != rows.end(); ++j)
-        for (int i = 0; i < grid.m; ++i)
-          grid.rays[std::size_t(j) * std::size_t(grid.m) + std::size_t(i)] =
-              traceExitRay(caster, s, plane.gridPoint(i, j, grid.m), plane.direction, channel);
+        for (int i = 0; i < grid.m; ++i) {
+          const glm::vec3 x = plane.gridPoint(i, j, grid.m);
+          ExitRay& out = grid.rays[std::size_t(j) * std::size_t(grid.m) + std::size_t(i)];
+          if (!s.point_light) {
+            out = traceExitRay(caster, s, x, plane.direction, channel);
+            continue;
+          }
+          const glm::vec3 from_light = x - s.light_position;
+          const glm::vec3 dir = glm::normalize(from_light);
+          out = traceExitRay(caster, s, x, dir, channel);
+          out.transmittance *= glm::dot(dir, plane.direction) / glm::dot(from_light, from_light);
+        }
     });
   });
   return grid;

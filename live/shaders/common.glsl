@@ -15,4 +15,5 @@ layout(std140, binding = 3) uniform Params {
   vec4 plane_normal; // w: res
   vec4 plane_right;
   vec4 plane_up;
+  vec4 point_light;  // xyz: a point light's position (object space), w: 1 for a point light (exit_rays.h)
 } P;

@@ -48,6 +48,11 @@ void main() {
   vec3 o = P.centre.xyz + rb * ((-1.0 + (float(i) + 0.5) * s) * P.basis_u.xyz + (-1.0 + (float(j) + 0.5) * s) * P.basis_v.xyz);
   vec3 d = -P.light.xyz;
   vec3 T = vec3(1.0);
+  if (P.point_light.w > 0.5) {  // towards x - S, carrying cos(theta) / |x - S|^2 (exit_rays.h)
+    const vec3 from_light = o - P.point_light.xyz;
+    d = normalize(from_light);
+    T = vec3(dot(d, -P.light.xyz) / dot(from_light, from_light));
+  }
   uint sig = 0x811C9DC5u;
   bool metal = P.reflectance.w > 0.5;
   float ior = P.absorption.w;

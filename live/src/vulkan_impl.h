@@ -47,11 +47,12 @@ struct GpuParams {
   glm::vec4 light, basis_u, basis_v, centre, sphere, absorption, reflectance;
   glm::ivec4 grid;
   glm::vec4 misc, plane_centre, plane_normal, plane_right, plane_up;
+  glm::vec4 point_light;  // xyz: position, w: 1 for a point light
 };
 struct GpuRay {
   glm::vec4 origin, dir, T;
 };
-static_assert(sizeof(GpuParams) == 13 * 16, "GpuParams must match common.glsl");
+static_assert(sizeof(GpuParams) == 14 * 16, "GpuParams must match common.glsl");
 static_assert(sizeof(GpuRay) == 48, "GpuRay must match common.glsl");
 
 inline const char* resultName(VkResult r) {
@@ -349,6 +350,7 @@ struct VulkanLive::Impl {
     p.reflectance = glm::vec4(material.reflectance, material.type == format::MaterialType::Metal ? 1.0f : 0.0f);
     p.grid = glm::ivec4(s.rays, int(s.max_bounces), s.fresnel ? 1 : 0, int(g.mesh.triangles.size()));
     p.misc = glm::vec4(2.0f * g.bound_radius / float(s.rays), live_caster->rayOffset(), s.epsilon, s.splat == Splat::Flux ? 1.0f : 0.0f);
+    p.point_light = glm::vec4(s.light_position, s.point_light ? 1.0f : 0.0f);
     if (plane) {
       p.plane_centre = glm::vec4(plane->centre, plane->extent);
       p.plane_normal = glm::vec4(plane->normal, float(plane->res));

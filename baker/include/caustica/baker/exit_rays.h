@@ -21,6 +21,12 @@ struct ExitRaySettings {
   std::uint32_t sheet = 0;       // with fresnel: 0 the transmitted path; k >= 1 the path that
                                  // reflects (keeping F) at its k-th event where refraction was
                                  // possible and transmits at the others (no ray if it has fewer)
+  // A point light at `light_position` (object space, beyond the light plane) instead of the
+  // directional one: ray (i, j) leaves the light plane's grid point x towards x - S, and its
+  // transmittance carries the flux of a unit intensity through its cell over a unit irradiance's,
+  // cos(theta) / |x - S|^2 (theta from the plane's normal), so that the splat gives E / I.
+  bool point_light = false;
+  glm::vec3 light_position{0.0f};
 };
 
 // FNV-1a over (event kind | patch << 2) of each event, and over the triangle index of an event

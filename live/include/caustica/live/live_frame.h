@@ -24,7 +24,16 @@ struct LiveSettings {
   std::uint32_t max_bounces = 8;
   bool fresnel = true;     // transmittance includes (1 - F) at each refraction
   NonBeams non_beams = NonBeams::Photons;  // what the splat does with triangles that are no beam
-  [[nodiscard]] ExitRaySettings exitRays() const { return ExitRaySettings{rays, max_bounces, fresnel}; }
+  // A true point light (ExitRaySettings): the light direction given to render() must then be
+  // (S - O) / |S - O|, the light plane facing it; results are E / I. The flux splat only.
+  bool point_light = false;
+  glm::vec3 light_position{0.0f};  // object space
+  [[nodiscard]] ExitRaySettings exitRays() const {
+    ExitRaySettings e{rays, max_bounces, fresnel};
+    e.point_light = point_light;
+    e.light_position = light_position;
+    return e;
+  }
 };
 
 // Turns exit rays into the receiver map (E/E0 per pixel, row by row from the top): the runtime's
