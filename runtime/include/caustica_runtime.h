@@ -245,9 +245,9 @@ typedef struct caustica_gpu_frame {
                                buffer of payloads (caustica_frame_gpu's sample_base_words) */
 } caustica_gpu_frame;
 
-/* Fills `out` from a prepared frame of a grid, shells or sparse asset (an invalid frame gives
+/* Fills `out` from a prepared frame of any asset (an invalid frame gives
  * count 0). sample_base_words (may be NULL: all 0): per light sample, where the caller put its
- * payload, in 32-bit words, in the buffer the shader reads through cb_word (sparse and shells).
+ * payload, in 32-bit words, in the buffer the shader reads through cb_word (all kinds but grids).
  * For shells, lattice is (delta, shell count, 0, outermost radius) and the maps give p' - O; for
  * wavefronts (delta, rays per side M, ray spacing 2 r_b / M, reach) and the maps give p' - O.
  * CAUSTICA_ERROR_INVALID_ARGUMENT for NULL asset, frame or out. */

@@ -51,10 +51,10 @@ class VulkanLive {
                     std::vector<glm::vec3>& rgb, std::vector<glm::vec3>& dir);
 
   // The runtime's GPU lookup, runtime/shaders/caustica_lookup.glsl or .hlsl (compiled by glslc
-  // -x hlsl), of a grid, shells or sparse asset at world points with unit world normals, for the
-  // frame `gpu` (caustica_frame_gpu): a grid's light samples as the 3D textures of
-  // caustica_grid_texture_fill under a linear, clamp-to-edge sampler (hardware trilinear), the
-  // others' payloads in one buffer at the frame's base offsets (shells: and caustica_shell_tables). What an engine's shader
+  // -x hlsl), of any asset at world points with unit world normals, for the frame `gpu`
+  // (caustica_frame_gpu): a grid's light samples as the 3D textures of caustica_grid_texture_fill
+  // under a linear, clamp-to-edge sampler (hardware trilinear), the others' payloads in one buffer
+  // at the frame's base offsets (shells: and caustica_shell_tables). What an engine's shader
   // does (live/shaders/lookup_*.comp, .hlsl). `dispatch_ms`: the lookup pass alone, on the device.
   enum class ShaderLanguage { Glsl, Hlsl };
   [[nodiscard]] std::vector<glm::vec3> lookupAsset(const caustica_asset* asset, const caustica_gpu_frame& gpu,
