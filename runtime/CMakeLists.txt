@@ -60,7 +60,7 @@ install(TARGETS ${installed_runtime} EXPORT caustica-targets
 install(DIRECTORY include/ ${PROJECT_SOURCE_DIR}/formats/include/ ${CMAKE_CURRENT_BINARY_DIR}/include/
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
 install(DIRECTORY shaders/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/caustica/shaders
-  FILES_MATCHING PATTERN "*.glsl" PATTERN "*.hlsl")
+  FILES_MATCHING PATTERN "*.glsl" PATTERN "*.hlsl" PATTERN "*.inc")
 set(config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/caustica)
 install(EXPORT caustica-targets NAMESPACE caustica:: DESTINATION ${config_dir})
 configure_package_config_file(caustica-config.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/caustica-config.cmake

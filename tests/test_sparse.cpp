@@ -272,14 +272,14 @@ TEST(SparseBake, ByteIdenticalForAnyThreadCount) {
 
 // Every layout constant of the GLSL include equals the C++ one.
 TEST(SparseGlsl, ConstantsMatchTheCppLayout) {
-  std::ifstream f(std::string(CAUSTICA_SOURCE_DIR) + "/runtime/shaders/caustica_bricks.glsl");
-  ASSERT_TRUE(f) << "runtime/shaders/caustica_bricks.glsl";
+  std::ifstream f(std::string(CAUSTICA_SOURCE_DIR) + "/runtime/shaders/caustica_bricks.inc");
+  ASSERT_TRUE(f) << "runtime/shaders/caustica_bricks.inc";
   std::stringstream text;
   text << f.rdbuf();
   const std::string src = text.str();
   auto constant = [&](const char* name) -> long long {
     std::smatch m;
-    const std::regex re(std::string("const uint ") + name + " = (0x[0-9A-Fa-f]+|[0-9]+)u;");
+    const std::regex re(std::string("CAUSTICA_CONST_UINT ") + name + " = (0x[0-9A-Fa-f]+|[0-9]+)u;");
     if (!std::regex_search(src, m, re)) return -1;
     return std::stoll(m[1].str(), nullptr, 0);
   };

@@ -1,5 +1,5 @@
 // Caustica: a wavefront light sample evaluated at a point on the GPU, written once for GLSL and
-// HLSL (caustica_lookup.glsl and .hlsl include it after defining the CW_* type macros):
+// HLSL (caustica_lookup.inc includes it for CAUSTICA_WAVEFRONT):
 // wavefrontValue() of runtime/src/wavefront_lookup.cpp line for line, on the payload bytes of
 // formats/SPEC.md "Wavefront payload" read through cb_word(), each sample at a word offset
 // `base` of the caller's buffer. The flux density of every beam (ray-grid triangle of one path,
@@ -10,8 +10,8 @@
 // Ray records are 16 or 32 bytes plus 14 of derivatives, so they are not word aligned: every
 // field is read through cw_u8 / cw_u16 / cw_u32 at a byte offset.
 
-CW_CONST_UINT CW_NO_RAYS = 0xFFFFFFFFu;
-CW_CONST_UINT CW_STACK = 64u;  // the baker's quadtrees need depth x 3 + 32 (M = 4096: 62)
+CAUSTICA_CONST_UINT CW_NO_RAYS = 0xFFFFFFFFu;
+CAUSTICA_CONST_UINT CW_STACK = 64u;  // the baker's quadtrees need depth x 3 + 32 (M = 4096: 62)
 
 uint cw_u8(uint base, uint at) { return (cb_word(base + (at >> 2u)) >> (8u * (at & 3u))) & 0xFFu; }
 uint cw_u16(uint base, uint at) {
@@ -22,8 +22,8 @@ uint cw_u32(uint base, uint at) {
   if ((at & 3u) == 0u) return cb_word(base + (at >> 2u));
   return cw_u16(base, at) | (cw_u16(base, at + 2u) << 16u);
 }
-float cw_f32(uint base, uint at) { return CW_BITS_TO_FLOAT(cw_u32(base, at)); }
-float cw_half(uint base, uint at) { return CW_HALF_TO_FLOAT(cw_u16(base, at)); }
+float cw_f32(uint base, uint at) { return CAUSTICA_BITS_TO_FLOAT(cw_u32(base, at)); }
+float cw_half(uint base, uint at) { return CAUSTICA_HALF_TO_FLOAT(cw_u16(base, at)); }
 vec3 cw_f32x3(uint base, uint at) { return vec3(cw_f32(base, at), cw_f32(base, at + 4u), cw_f32(base, at + 8u)); }
 
 // The payload's header and one sheet's arrays (byte offsets from the payload's start).
@@ -65,7 +65,7 @@ uint cw_record(CwPayload w, CwSheet h, uint i, uint j) {
   const uint first = cw_u32(w.base, entry), mask = cw_u16(w.base, entry + 4u);
   const uint bit = (j % 4u) * 4u + (i % 4u);
   if (first == CW_NO_RAYS || ((mask >> bit) & 1u) == 0u) return CW_NO_RAYS;
-  return h.records + w.ray_bytes * (first + CW_POPCOUNT(mask & ((1u << bit) - 1u)));
+  return h.records + w.ray_bytes * (first + CAUSTICA_POPCOUNT(mask & ((1u << bit) - 1u)));
 }
 uint cw_signature(CwPayload w, uint record) { return cw_u16(w.base, record + (w.encoding == 1u ? 30u : 14u)); }
 

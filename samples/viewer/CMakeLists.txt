@@ -3,14 +3,14 @@ find_package(glfw3 3.3 REQUIRED)
 find_package(Vulkan REQUIRED)
 
 set(viewer_spirv)
+file(GLOB runtime_shader_sources ${PROJECT_SOURCE_DIR}/runtime/shaders/*)
 function(viewer_shader source out)  # extra arguments: glslc flags
   set(path ${CMAKE_CURRENT_BINARY_DIR}/shaders/${out}.spv.inc)
   add_custom_command(OUTPUT ${path}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/shaders
     COMMAND ${GLSLC} --target-env=vulkan1.2 -O -mfmt=num ${ARGN} -I ${CMAKE_CURRENT_SOURCE_DIR}/shaders
             -I ${PROJECT_SOURCE_DIR}/runtime/shaders ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${source} -o ${path}
-    DEPENDS shaders/${source} shaders/scene.glsl ${PROJECT_SOURCE_DIR}/runtime/shaders/caustica_lookup.glsl
-            ${PROJECT_SOURCE_DIR}/runtime/shaders/caustica_bricks.glsl ${PROJECT_SOURCE_DIR}/runtime/shaders/caustica_wavefront.inc
+    DEPENDS shaders/${source} shaders/scene.glsl ${runtime_shader_sources}
     COMMENT "glslc ${out}")
   set(viewer_spirv ${viewer_spirv} ${path} PARENT_SCOPE)
 endfunction()
