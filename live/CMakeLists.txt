@@ -3,8 +3,8 @@ find_package(Vulkan REQUIRED)
 find_program(GLSLC glslc REQUIRED)
 
 # GLSL compute shaders -> SPIR-V words (glslc -mfmt=num), included by src/vulkan_live.cpp.
-set(CAUSTICA_SHADERS trace intensity splat curvature bricks events beam_splat lookup_grid lookup_sparse lookup_shells lookup_wavefront frame_layout)
-set(CAUSTICA_HLSL_SHADERS lookup_grid lookup_sparse lookup_shells lookup_wavefront frame_layout)  # the runtime's HLSL include, tested
+set(CAUSTICA_SHADERS trace intensity splat curvature bricks events beam_splat lookup_grid frame_layout)
+set(CAUSTICA_HLSL_SHADERS lookup_grid frame_layout)  # the runtime's HLSL include, tested
 file(GLOB shader_includes ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.glsl ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.hlsl
      ${PROJECT_SOURCE_DIR}/runtime/shaders/*.glsl ${PROJECT_SOURCE_DIR}/runtime/shaders/*.hlsl
      ${PROJECT_SOURCE_DIR}/runtime/shaders/*.inc)
@@ -29,6 +29,20 @@ foreach(shader ${CAUSTICA_HLSL_SHADERS})
     DEPENDS shaders/${shader}.hlsl ${shader_includes}
     COMMENT "glslc -x hlsl ${shader}.hlsl")
   list(APPEND spirv_includes ${out})
+endforeach()
+# The payload kinds' lookups: one source per language, one binary per kind.
+foreach(kind sparse shells wavefront)
+  string(TOUPPER ${kind} KIND)
+  set(glsl_out ${CMAKE_CURRENT_BINARY_DIR}/shaders/lookup_${kind}.spv.inc)
+  set(hlsl_out ${CMAKE_CURRENT_BINARY_DIR}/shaders/lookup_${kind}_hlsl.spv.inc)
+  add_custom_command(OUTPUT ${glsl_out} ${hlsl_out}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/shaders
+    COMMAND ${GLSLC} --target-env=vulkan1.2 ${glslc_flags} -DCAUSTICA_${KIND} ${CMAKE_CURRENT_SOURCE_DIR}/shaders/lookup_payloads.comp -o ${glsl_out}
+    COMMAND ${GLSLC} -x hlsl -fshader-stage=compute --target-env=vulkan1.0 ${glslc_flags} -DCAUSTICA_${KIND}
+            ${CMAKE_CURRENT_SOURCE_DIR}/shaders/lookup_payloads.hlsl -o ${hlsl_out}
+    DEPENDS shaders/lookup_payloads.comp shaders/lookup_payloads.hlsl ${shader_includes}
+    COMMENT "glslc lookup_payloads (${kind})")
+  list(APPEND spirv_includes ${glsl_out} ${hlsl_out})
 endforeach()
 add_custom_target(caustica_shaders DEPENDS ${spirv_includes})
 

@@ -1,12 +1,14 @@
 #version 450
-// The runtime's shells lookup on the GPU at a list of points: payloads in one buffer at the
-// frame's base offsets, the geodesic tables in another.
-#define CAUSTICA_SHELLS
+// The runtime's lookup on the GPU at a list of points, for the asset kinds read from payload
+// bytes (compiled once each with -DCAUSTICA_SPARSE, _SHELLS or _WAVEFRONT): every light sample's
+// payload in one buffer at the frame's base offsets; shells also read the geodesic tables.
 layout(std430, binding = 5) readonly buffer Payloads { uint words[]; };
 layout(std430, binding = 7) readonly buffer Tables { uint table_words[]; };
 uint cb_word(uint index) { return words[index]; }
 uint caustica_shell_word(uint index) { return table_words[index]; }
+#if !defined(CAUSTICA_WAVEFRONT)
 #include "caustica_bricks.glsl"
+#endif
 #include "caustica_lookup.glsl"
 #include "lookup_common.glsl"
 

@@ -1,8 +1,11 @@
-// The runtime's sparse (vdb) lookup on the GPU at a list of points, in HLSL (lookup_sparse.comp's twin).
-#define CAUSTICA_SPARSE
+// lookup_payloads.comp's twin in HLSL (compiled once each with -DCAUSTICA_SPARSE, _SHELLS or _WAVEFRONT).
 [[vk::binding(5)]] StructuredBuffer<uint> words;
+[[vk::binding(7)]] StructuredBuffer<uint> table_words;
 uint cb_word(uint index) { return words[index]; }
+uint caustica_shell_word(uint index) { return table_words[index]; }
+#if !defined(CAUSTICA_WAVEFRONT)
 #include "caustica_bricks.hlsl"
+#endif
 #include "caustica_lookup.hlsl"
 #include "lookup_common.hlsl"
 
