@@ -117,6 +117,63 @@ TEST_F(Viewer, HeadlessFrameMatchesTheCpuViewInTheCausticRegion) {
   EXPECT_GT(peak_gpu, 0.5);
 }
 
+// A mesh caster (the prism, grid volume): its shadow comes from the viewer's shadow map, not the
+// exact ray test `caustica view` makes. Over the floor outside the caster's bounding sphere's
+// image (lit floor, shadow and caustic; the same asset on both sides), the two pictures agree to
+// what a 2048^2 shadow map with a 3 x 3 filter and one sample a pixel resolve: measured 1.35 %,
+// held to 2 %; without the shadow map (the floor lit through the caster) it is 3.05 %, so the
+// test sees a missing shadow.
+TEST_F(Viewer, MeshCasterShadowMatchesTheCpuView) {
+  if (shell("command -v xvfb-run").code != 0) GTEST_SKIP() << "NO xvfb-run (Debian: xvfb, xauth): the viewer test NOT RUN";
+  const std::string scene = write("prism.json", std::string(R"({"caster": {"mesh": ")") + CAUSTICA_SAMPLES +
+                                                    R"(/meshes/prism.obj", "material": {"type": "dielectric", "ior": 1.5}},
+    "bake": {"lights": {"level": 0}, "fresnel": false, "symmetry": "none", "photons": 50000,
+             "volume": {"type": "grid", "resolution": 32, "radius": 3.0}}})");
+  const std::string asset = path("prism.caustic"), light = "-1,1.1,-0.7";
+  ASSERT_EQ(run("bake " + scene + " -o " + asset + " --quiet").code, 0);
+  const nlohmann::json info = nlohmann::json::parse(run("info " + asset).out);
+  const std::vector<float> c = info.value("centre", std::vector<float>{0, 0, 0});
+  const glm::vec3 O(c[0], c[1], c[2]);
+  const float r = info.value("bounding_radius", 1.0f);
+  ASSERT_EQ(run("view " + scene + " " + asset + " --light " + light + " -o " + path("cpu.png")).code, 0);
+  const CliResult v = shell("xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(CAUSTICA_VIEWER) + " " + scene + " " + asset +
+                            " --light " + light + " --frames 2 --screenshot " + path("gpu.png"));
+  ASSERT_EQ(v.code, 0) << v.err;
+  int w = 0, h = 0, w2 = 0, h2 = 0;
+  const std::vector<float> gpu = readLinear(path("gpu.png"), w, h), cpu = readLinear(path("cpu.png"), w2, h2);
+  ASSERT_TRUE(w == w2 && h == h2 && w > 0);
+  // The camera of `caustica view`. Floor pixels: rays that miss the caster's bounding sphere and
+  // meet the plane y = O.y - r (below the mesh's lowest point, so the real floor is met sooner)
+  // in front of the viewer's walls (6 r behind O on -x and -z; `caustica view` has none).
+  const glm::vec3 eye = O + r * glm::vec3(2.6f, 2.0f, 3.4f), target = O - glm::vec3(0, 0.35f * r, 0);
+  const glm::vec3 fwd = glm::normalize(target - eye), right = glm::normalize(glm::cross(fwd, glm::vec3(0, 1, 0)));
+  const glm::vec3 up = glm::cross(right, fwd);
+  const float tan_half = std::tan(glm::radians(40.0f) * 0.5f);
+  double diff = 0.0, sum = 0.0;
+  int pixels = 0;
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const float u = (2.0f * (float(i) + 0.5f) / float(w) - 1.0f) * tan_half * float(w) / float(h);
+      const float vv = (1.0f - 2.0f * (float(j) + 0.5f) / float(h)) * tan_half;
+      const glm::vec3 d = glm::normalize(fwd + u * right + vv * up);
+      const glm::vec3 oc = eye - O;
+      const float b = glm::dot(oc, d), cc = glm::dot(oc, oc) - 1.1f * 1.1f * r * r;
+      if (d.y >= 0.0f || b * b - cc > 0.0f) continue;  // the sky, or the caster's sphere
+      const glm::vec3 q = eye + ((O.y - r - eye.y) / d.y) * d;
+      if (q.x < O.x - 5.5f * r || q.z < O.z - 5.5f * r) continue;  // the walls' side
+      ++pixels;
+      for (int k = 0; k < 3; ++k) {
+        const std::size_t q = 3 * (std::size_t(j) * std::size_t(w) + std::size_t(i)) + std::size_t(k);
+        diff += std::fabs(double(gpu[q]) - double(cpu[q]));
+        sum += double(cpu[q]);
+      }
+    }
+  const double rel = diff / sum;
+  std::printf("mesh caster: %d floor pixels, rel. L1 %.4f against caustica view\n", pixels, rel);
+  EXPECT_GT(pixels, 50000);
+  EXPECT_LT(rel, 0.02);
+}
+
 // Bad input is an error with exit code 2, as for the command line.
 TEST_F(Viewer, RefusesBadInput) {
   const CliResult missing = shell(std::string(CAUSTICA_VIEWER) + " " + path("none.json") + " " + path("none.caustic"));

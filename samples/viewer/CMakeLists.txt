@@ -15,6 +15,7 @@ function(viewer_shader source out)  # extra arguments: glslc flags
   set(viewer_spirv ${viewer_spirv} ${path} PARENT_SCOPE)
 endfunction()
 viewer_shader(scene.vert scene.vert)
+viewer_shader(shadow.vert shadow.vert)
 viewer_shader(caster.frag caster.frag)
 viewer_shader(receiver.frag receiver_grid.frag -DCAUSTICA_GRID)
 viewer_shader(receiver.frag receiver_sparse.frag -DCAUSTICA_SPARSE)

@@ -59,6 +59,8 @@ caustica::viewer::ViewerScene buildScene(const caustica::Caster& caster) {
       for (int k = 0; k < 3; ++k) s.caster.push_back(Vertex{g.mesh.positions[t[k]], g.mesh.normals[t[k]]});
   }
   s.checker = 0.5f * r;
+  s.bound_centre = O;
+  s.bound_radius = r;
   const float half = 6.0f * r;
   const glm::vec3 floor_centre(O.x, s.floor_y, O.z);
   quad(s.receivers, floor_centre, glm::vec3(half, 0, 0), glm::vec3(0, 0, half), glm::vec3(0, 1, 0));
@@ -114,7 +116,7 @@ int run(int argc, char** argv) {
   const glm::vec3 O = g.bound_centre;
   const float r = g.bound_radius;
   const glm::vec3 eye = O + r * glm::vec3(2.6f, 2.0f, 3.4f), target = O - glm::vec3(0, 0.35f * r, 0);
-  glm::mat4 projection = glm::perspective(glm::radians(40.0f), float(width) / float(height), 0.05f * r, 60.0f * r);
+  glm::mat4 projection = glm::perspectiveRH_ZO(glm::radians(40.0f), float(width) / float(height), 0.05f * r, 60.0f * r);
   projection[1][1] *= -1.0f;  // Vulkan's y points down
   const glm::mat4 view = glm::lookAt(eye, target, glm::vec3(0, 1, 0));
   glm::vec3 light = glm::normalize(parseVector(light_text, "--light"));

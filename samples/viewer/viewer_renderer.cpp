@@ -10,6 +10,9 @@
 #include <cstring>
 #include <stdexcept>
 
+#include <glm/ext/matrix_clip_space.hpp>
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/vec4.hpp>
 
 namespace caustica::viewer {
@@ -18,6 +21,9 @@ namespace {
 // SPIR-V compiled by glslc at build time (samples/viewer/CMakeLists.txt).
 const std::uint32_t kSceneVert[] = {
 #include "scene.vert.spv.inc"
+};
+const std::uint32_t kShadowVert[] = {
+#include "shadow.vert.spv.inc"
 };
 const std::uint32_t kCasterFrag[] = {
 #include "caster.frag.spv.inc"
@@ -37,7 +43,7 @@ const std::uint32_t kReceiverWavefront[] = {
 
 // std140 mirror of `Scene` in shaders/scene.glsl.
 struct SceneUniforms {
-  glm::mat4 view_projection;
+  glm::mat4 view_projection, light_view_projection;
   glm::vec4 eye, light, sphere, floor_info;
 };
 
@@ -78,7 +84,13 @@ struct ViewerRenderer::Impl {
   VkRenderPass render_pass = VK_NULL_HANDLE;
   VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
   VkPipelineLayout layout = VK_NULL_HANDLE;
-  VkPipeline receiver_pipeline = VK_NULL_HANDLE, caster_pipeline = VK_NULL_HANDLE;
+  VkPipeline receiver_pipeline = VK_NULL_HANDLE, caster_pipeline = VK_NULL_HANDLE, shadow_pipeline = VK_NULL_HANDLE;
+  // The shadow map (mesh casters): the caster's depth seen from the light.
+  static constexpr std::uint32_t kShadowSize = 2048;
+  Image shadow;
+  VkRenderPass shadow_pass = VK_NULL_HANDLE;
+  VkFramebuffer shadow_framebuffer = VK_NULL_HANDLE;
+  VkSampler shadow_sampler = VK_NULL_HANDLE;
   VkDescriptorPool pool = VK_NULL_HANDLE;
   VkDescriptorSet set = VK_NULL_HANDLE;
   VkSampler sampler = VK_NULL_HANDLE;
@@ -101,6 +113,11 @@ struct ViewerRenderer::Impl {
       for (Buffer* b : {&scene_ubo, &frame_ubo, &receivers, &caster, &payloads, &tables, &readback}) release(*b);
       for (Image& im : textures) release(im);
       release(depth);
+      release(shadow);
+      vkDestroyFramebuffer(device, shadow_framebuffer, nullptr);
+      vkDestroyRenderPass(device, shadow_pass, nullptr);
+      vkDestroySampler(device, shadow_sampler, nullptr);
+      vkDestroyPipeline(device, shadow_pipeline, nullptr);
       for (VkFramebuffer f : framebuffers) vkDestroyFramebuffer(device, f, nullptr);
       for (VkImageView v : swap_views) vkDestroyImageView(device, v, nullptr);
       vkDestroySwapchainKHR(device, swapchain, nullptr);
@@ -304,7 +321,7 @@ struct ViewerRenderer::Impl {
     check(vkCreateSemaphore(device, &si, nullptr, &rendered), "vkCreateSemaphore");
     VkQueryPoolCreateInfo qpi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
     qpi.queryType = VK_QUERY_TYPE_TIMESTAMP;
-    qpi.queryCount = 3;
+    qpi.queryCount = 4;  // start, main pass, after the receivers, end
     check(vkCreateQueryPool(device, &qpi, nullptr, &queries), "vkCreateQueryPool");
   }
 
@@ -449,32 +466,83 @@ struct ViewerRenderer::Impl {
     return m;
   }
 
-  // 4. Descriptors (scene, frame, the asset's textures or buffers) and the two pipelines.
+  // The shadow map's depth image, its depth-only pass (left readable by the fragment shader) and
+  // a nearest sampler.
+  void createShadowMap() {
+    shadow = image(VK_IMAGE_TYPE_2D, VK_FORMAT_D32_SFLOAT, {kShadowSize, kShadowSize, 1},
+                   VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
+    VkAttachmentDescription att{};
+    att.format = VK_FORMAT_D32_SFLOAT;
+    att.samples = VK_SAMPLE_COUNT_1_BIT;
+    att.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    att.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    att.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+    att.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    att.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    att.finalLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+    const VkAttachmentReference ref{0, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
+    VkSubpassDescription sub{};
+    sub.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+    sub.pDepthStencilAttachment = &ref;
+    VkSubpassDependency dep[2]{};
+    dep[0].srcSubpass = VK_SUBPASS_EXTERNAL, dep[0].dstSubpass = 0;
+    dep[0].srcStageMask = VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, dep[0].dstStageMask = VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT;
+    dep[0].srcAccessMask = VK_ACCESS_SHADER_READ_BIT, dep[0].dstAccessMask = VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+    dep[1].srcSubpass = 0, dep[1].dstSubpass = VK_SUBPASS_EXTERNAL;
+    dep[1].srcStageMask = VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT, dep[1].dstStageMask = VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT;
+    dep[1].srcAccessMask = VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, dep[1].dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
+    VkRenderPassCreateInfo rpi{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
+    rpi.attachmentCount = 1, rpi.pAttachments = &att, rpi.subpassCount = 1, rpi.pSubpasses = &sub;
+    rpi.dependencyCount = 2, rpi.pDependencies = dep;
+    check(vkCreateRenderPass(device, &rpi, nullptr, &shadow_pass), "vkCreateRenderPass");
+    VkFramebufferCreateInfo fbi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
+    fbi.renderPass = shadow_pass, fbi.attachmentCount = 1, fbi.pAttachments = &shadow.view;
+    fbi.width = fbi.height = kShadowSize, fbi.layers = 1;
+    check(vkCreateFramebuffer(device, &fbi, nullptr, &shadow_framebuffer), "vkCreateFramebuffer");
+    VkSamplerCreateInfo smp{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    smp.magFilter = smp.minFilter = VK_FILTER_NEAREST;
+    smp.addressModeU = smp.addressModeV = smp.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    check(vkCreateSampler(device, &smp, nullptr, &shadow_sampler), "vkCreateSampler");
+    // Readable before the first frame draws into it (the analytic ball never does).
+    beginOneTime();
+    VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.image = shadow.image;
+    b.subresourceRange = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1};
+    b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED, b.newLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+    b.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
+    vkCmdPipelineBarrier(commands, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, 0, 0, nullptr, 0, nullptr, 1, &b);
+    submitAndWait();
+  }
+
+  // 4. Descriptors (scene, frame, the asset's textures or buffers, the shadow map) and the pipelines.
   void createPipelines(const caustica_asset_info& info) {
     const std::uint32_t samples = 3;  // texture slots: the frame's three light samples
     light_samples = info.light_samples;
     const VkShaderStageFlags both = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-    const VkDescriptorSetLayoutBinding b[7] = {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, both, nullptr},
+    const VkDescriptorSetLayoutBinding b[8] = {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, both, nullptr},
                                                {1, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
                                                {2, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, samples, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
                                                {3, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, samples, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
                                                {4, VK_DESCRIPTOR_TYPE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
                                                {5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
-                                               {6, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
+                                               {6, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+                                               {7, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
     grid = info.volume_type == CAUSTICA_VOLUME_GRID;
     VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    li.bindingCount = 7;
+    li.bindingCount = 8;
     li.pBindings = b;
     check(vkCreateDescriptorSetLayout(device, &li, nullptr, &set_layout), "vkCreateDescriptorSetLayout");
     VkPipelineLayoutCreateInfo pli{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
     pli.setLayoutCount = 1;
     pli.pSetLayouts = &set_layout;
     check(vkCreatePipelineLayout(device, &pli, nullptr, &layout), "vkCreatePipelineLayout");
-    const VkDescriptorPoolSize sizes[4] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 2}, {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, 2 * samples},
-                                           {VK_DESCRIPTOR_TYPE_SAMPLER, 1}, {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2}};
+    const VkDescriptorPoolSize sizes[5] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 2}, {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, 2 * samples},
+                                           {VK_DESCRIPTOR_TYPE_SAMPLER, 1}, {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2},
+                                           {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1}};
     VkDescriptorPoolCreateInfo dpi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     dpi.maxSets = 1;
-    dpi.poolSizeCount = 4;
+    dpi.poolSizeCount = 5;
     dpi.pPoolSizes = sizes;
     check(vkCreateDescriptorPool(device, &dpi, nullptr, &pool), "vkCreateDescriptorPool");
     VkDescriptorSetAllocateInfo dai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
@@ -497,8 +565,9 @@ struct ViewerRenderer::Impl {
     const VkDescriptorBufferInfo bufs[4] = {{scene_ubo.buffer, 0, VK_WHOLE_SIZE}, {frame_ubo.buffer, 0, VK_WHOLE_SIZE},
                                             {payloads.buffer, 0, VK_WHOLE_SIZE}, {tables.buffer, 0, VK_WHOLE_SIZE}};
     const VkDescriptorImageInfo sampler_info{sampler, VK_NULL_HANDLE, VK_IMAGE_LAYOUT_UNDEFINED};
-    VkWriteDescriptorSet w[7];
-    for (int i = 0; i < 7; ++i) {
+    const VkDescriptorImageInfo shadow_info{shadow_sampler, shadow.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    VkWriteDescriptorSet w[8];
+    for (int i = 0; i < 8; ++i) {
       w[i] = VkWriteDescriptorSet{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
       w[i].dstSet = set;
       w[i].dstBinding = std::uint32_t(i);
@@ -506,8 +575,8 @@ struct ViewerRenderer::Impl {
       w[i].descriptorType = b[i].descriptorType;
     }
     w[0].pBufferInfo = &bufs[0], w[1].pBufferInfo = &bufs[1], w[5].pBufferInfo = &bufs[2], w[6].pBufferInfo = &bufs[3];
-    w[2].pImageInfo = &tex[0], w[3].pImageInfo = &tex[samples], w[4].pImageInfo = &sampler_info;
-    vkUpdateDescriptorSets(device, 7, w, 0, nullptr);
+    w[2].pImageInfo = &tex[0], w[3].pImageInfo = &tex[samples], w[4].pImageInfo = &sampler_info, w[7].pImageInfo = &shadow_info;
+    vkUpdateDescriptorSets(device, 8, w, 0, nullptr);
 
     const caustica_volume_type kind = info.volume_type;
     const std::uint32_t* receiver = grid                                 ? kReceiverGrid
@@ -565,7 +634,38 @@ struct ViewerRenderer::Impl {
       check(vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &gpi, nullptr, which == 0 ? &receiver_pipeline : &caster_pipeline),
             "vkCreateGraphicsPipelines");
     }
-    for (VkShaderModule m : {vert, rfrag, cfrag}) vkDestroyShaderModule(device, m, nullptr);
+    // The shadow pass: the caster's depth only (no fragment stage), with the shadow map's viewport.
+    VkShaderModule svert = module(kShadowVert, sizeof kShadowVert);
+    {
+      VkPipelineShaderStageCreateInfo st{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+      st.stage = VK_SHADER_STAGE_VERTEX_BIT, st.module = svert, st.pName = "main";
+      const VkVertexInputBindingDescription vb{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
+      const VkVertexInputAttributeDescription va[2] = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
+                                                       {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)}};
+      VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+      vi.vertexBindingDescriptionCount = 1, vi.pVertexBindingDescriptions = &vb;
+      vi.vertexAttributeDescriptionCount = 2, vi.pVertexAttributeDescriptions = va;
+      VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+      ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+      const VkViewport viewport{0, 0, float(kShadowSize), float(kShadowSize), 0, 1};
+      const VkRect2D scissor{{0, 0}, {kShadowSize, kShadowSize}};
+      VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+      vp.viewportCount = 1, vp.pViewports = &viewport, vp.scissorCount = 1, vp.pScissors = &scissor;
+      VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+      rs.polygonMode = VK_POLYGON_MODE_FILL, rs.cullMode = VK_CULL_MODE_NONE, rs.lineWidth = 1.0f;
+      VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+      ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+      VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+      ds.depthTestEnable = ds.depthWriteEnable = VK_TRUE, ds.depthCompareOp = VK_COMPARE_OP_LESS;
+      VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+      VkGraphicsPipelineCreateInfo gpi{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
+      gpi.stageCount = 1, gpi.pStages = &st;
+      gpi.pVertexInputState = &vi, gpi.pInputAssemblyState = &ia, gpi.pViewportState = &vp, gpi.pRasterizationState = &rs;
+      gpi.pMultisampleState = &ms, gpi.pDepthStencilState = &ds, gpi.pColorBlendState = &cb;
+      gpi.layout = layout, gpi.renderPass = shadow_pass;
+      check(vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &gpi, nullptr, &shadow_pipeline), "vkCreateGraphicsPipelines");
+    }
+    for (VkShaderModule m : {vert, rfrag, cfrag, svert}) vkDestroyShaderModule(device, m, nullptr);
   }
 
   // The presented image, read back (B8G8R8A8, already sRGB-encoded) and written as PNG.
@@ -618,15 +718,37 @@ struct ViewerRenderer::Impl {
 
   FrameTimes draw(const ViewerFrame& f, const std::string& shot) {
     bindSlots(f.caustic);
-    SceneUniforms u{f.view_projection, glm::vec4(f.eye, 1.0f), glm::vec4(f.light, 0.0f),
+    // The light's orthographic view of the caster's bounding sphere (Vulkan depth 0..1; the
+    // shader maps NDC to texels as the rasteriser does, so no flip).
+    const glm::vec3 O = scene.bound_centre, L = glm::normalize(f.light);
+    const float r = scene.bound_radius;
+    const glm::vec3 up = std::fabs(L.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+    const glm::mat4 light_vp = glm::orthoRH_ZO(-r, r, -r, r, r, 5.0f * r) * glm::lookAt(O + 3.0f * r * L, O, up);
+    SceneUniforms u{f.view_projection, light_vp, glm::vec4(f.eye, 1.0f), glm::vec4(f.light, 0.0f),
                     glm::vec4(scene.sphere_centre, scene.sphere_radius), glm::vec4(scene.checker, scene.floor_y, 0.0f, 0.0f)};
     std::memcpy(scene_ubo.mapped, &u, sizeof u);
     std::memcpy(frame_ubo.mapped, &f.caustic, sizeof f.caustic);
     std::uint32_t index = 0;
     check(vkAcquireNextImageKHR(device, swapchain, UINT64_MAX, acquired, VK_NULL_HANDLE, &index), "vkAcquireNextImageKHR");
     beginOneTime();
-    vkCmdResetQueryPool(commands, queries, 0, 3);
+    vkCmdResetQueryPool(commands, queries, 0, 4);
     vkCmdWriteTimestamp(commands, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries, 0);
+    const VkDeviceSize zero = 0;
+    if (scene.sphere_radius <= 0.0f) {  // a mesh: its shadow map first
+      VkClearValue depth_clear;
+      depth_clear.depthStencil = {1.0f, 0};
+      VkRenderPassBeginInfo sb{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+      sb.renderPass = shadow_pass, sb.framebuffer = shadow_framebuffer;
+      sb.renderArea = {{0, 0}, {kShadowSize, kShadowSize}};
+      sb.clearValueCount = 1, sb.pClearValues = &depth_clear;
+      vkCmdBeginRenderPass(commands, &sb, VK_SUBPASS_CONTENTS_INLINE);
+      vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &set, 0, nullptr);
+      vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_GRAPHICS, shadow_pipeline);
+      vkCmdBindVertexBuffers(commands, 0, 1, &caster.buffer, &zero);
+      vkCmdDraw(commands, caster_vertices, 1, 0, 0);
+      vkCmdEndRenderPass(commands);
+    }
+    vkCmdWriteTimestamp(commands, VK_PIPELINE_STAGE_ALL_GRAPHICS_BIT, queries, 1);
     VkClearValue clear[2];
     clear[0].color = {{0.55f, 0.7f, 0.9f, 1.0f}};
     clear[1].depthStencil = {1.0f, 0};
@@ -638,16 +760,15 @@ struct ViewerRenderer::Impl {
     rb.pClearValues = clear;
     vkCmdBeginRenderPass(commands, &rb, VK_SUBPASS_CONTENTS_INLINE);
     vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &set, 0, nullptr);
-    const VkDeviceSize zero = 0;
     vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_GRAPHICS, receiver_pipeline);
     vkCmdBindVertexBuffers(commands, 0, 1, &receivers.buffer, &zero);
     vkCmdDraw(commands, receiver_vertices, 1, 0, 0);
-    vkCmdWriteTimestamp(commands, VK_PIPELINE_STAGE_ALL_GRAPHICS_BIT, queries, 1);
+    vkCmdWriteTimestamp(commands, VK_PIPELINE_STAGE_ALL_GRAPHICS_BIT, queries, 2);
     vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_GRAPHICS, caster_pipeline);
     vkCmdBindVertexBuffers(commands, 0, 1, &caster.buffer, &zero);
     vkCmdDraw(commands, caster_vertices, 1, 0, 0);
     vkCmdEndRenderPass(commands);
-    vkCmdWriteTimestamp(commands, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, 2);
+    vkCmdWriteTimestamp(commands, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries, 3);
     vkEndCommandBuffer(commands);
     const VkPipelineStageFlags wait = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
     VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
@@ -657,8 +778,8 @@ struct ViewerRenderer::Impl {
     vkResetFences(device, 1, &fence);
     check(vkQueueSubmit(queue, 1, &si, fence), "vkQueueSubmit");
     check(vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
-    std::uint64_t t[3] = {0, 0, 0};
-    vkGetQueryPoolResults(device, queries, 0, 3, sizeof t, t, 8, VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT);
+    std::uint64_t t[4] = {0, 0, 0, 0};
+    vkGetQueryPoolResults(device, queries, 0, 4, sizeof t, t, 8, VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT);
     if (!shot.empty()) screenshot(index, shot);
     VkPresentInfoKHR pi{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
     pi.waitSemaphoreCount = 1, pi.pWaitSemaphores = &rendered;
@@ -667,8 +788,8 @@ struct ViewerRenderer::Impl {
     if (pr != VK_SUCCESS && pr != VK_SUBOPTIMAL_KHR) check(pr, "vkQueuePresentKHR");
     vkQueueWaitIdle(queue);
     FrameTimes times;
-    times.frame_ms = double(t[2] - t[0]) * timestamp_ns * 1e-6;
-    times.lookup_ms = double(t[1] - t[0]) * timestamp_ns * 1e-6;
+    times.frame_ms = double(t[3] - t[0]) * timestamp_ns * 1e-6;
+    times.lookup_ms = double(t[2] - t[1]) * timestamp_ns * 1e-6;
     return times;
   }
 };
@@ -684,6 +805,7 @@ ViewerRenderer::ViewerRenderer(int width, int height, const caustica_asset* asse
   I.scene_ubo = I.buffer(sizeof(SceneUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
   I.frame_ubo = I.buffer(sizeof(caustica_gpu_frame), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
   I.uploadAsset(asset, info);
+  I.createShadowMap();
   I.createPipelines(info);
   for (auto [buf, vertices, count] : {std::tuple{&I.receivers, &scene.receivers, &I.receiver_vertices},
                                       std::tuple{&I.caster, &scene.caster, &I.caster_vertices}}) {

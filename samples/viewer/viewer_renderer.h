@@ -26,8 +26,10 @@ struct Vertex {
 struct ViewerScene {
   std::vector<Vertex> receivers;  // triangles: the floor and the walls
   std::vector<Vertex> caster;     // triangles
-  glm::vec3 sphere_centre{0.0f};  // the analytic caster's shadow (radius 0: no shadow test)
+  glm::vec3 sphere_centre{0.0f};  // the analytic caster's exact shadow (radius 0: the shadow map)
   float sphere_radius = 0.0f;
+  glm::vec3 bound_centre{0.0f};   // the caster's bounding sphere: what the shadow map covers
+  float bound_radius = 1.0f;
   float checker = 0.5f, floor_y = 0.0f;
 };
 

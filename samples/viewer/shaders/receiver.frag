@@ -33,15 +33,29 @@ uint caustica_shell_word(uint index) { return table_words[index]; }
 #include "caustica_lookup.glsl"
 layout(std140, set = 0, binding = 1) uniform Frame { CausticaFrame frame; };
 
+layout(set = 0, binding = 7) uniform sampler2D shadow_map;
+
 layout(location = 0) in vec3 world_position;
 layout(location = 1) in vec3 world_normal;
 layout(location = 0) out vec4 colour;
 
-bool shadowed(vec3 q, vec3 l) {
-  if (scene.sphere.w <= 0.0) return false;
-  const vec3 oc = q - scene.sphere.xyz;
-  const float b = dot(oc, l), c = dot(oc, oc) - scene.sphere.w * scene.sphere.w;
-  return b * b - c > 0.0 && -b + sqrt(b * b - c) > 0.0;
+// How much of the direct light reaches q: the analytic ball's exact shadow (as `caustica view`
+// casts it), else the shadow map's 3 x 3 percentage-closer filter.
+float visibility(vec3 q, vec3 l) {
+  if (scene.sphere.w > 0.0) {
+    const vec3 oc = q - scene.sphere.xyz;
+    const float b = dot(oc, l), c = dot(oc, oc) - scene.sphere.w * scene.sphere.w;
+    return b * b - c > 0.0 && -b + sqrt(b * b - c) > 0.0 ? 0.0 : 1.0;
+  }
+  const vec4 clip = scene.light_view_projection * vec4(q, 1.0);
+  const vec3 ndc = clip.xyz / clip.w;
+  const vec2 uv = ndc.xy * 0.5 + 0.5;
+  if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || ndc.z > 1.0) return 1.0;
+  const vec2 texel = 1.0 / vec2(textureSize(shadow_map, 0));
+  float lit = 0.0;
+  for (int y = -1; y <= 1; ++y)
+    for (int x = -1; x <= 1; ++x) lit += ndc.z <= textureLod(shadow_map, uv + vec2(x, y) * texel, 0.0).r + 0.002 ? 1.0 : 0.0;
+  return lit / 9.0;
 }
 
 void main() {
@@ -52,7 +66,7 @@ void main() {
   const ivec2 cell = ivec2(floor(uv / scene.floor_info.x));
   const vec3 albedo = ((cell.x + cell.y) & 1) != 0 ? vec3(0.75) : vec3(0.35);
   const vec3 l = scene.light.xyz;
-  const float direct = shadowed(world_position, l) ? 0.0 : max(0.0, dot(n, l));
+  const float direct = visibility(world_position, l) * max(0.0, dot(n, l));
   const vec3 caustic = caustica_lookup(frame, world_position, n);
   colour = vec4(albedo / 3.14159265 * (vec3(direct) + caustic) * 2.5 + 0.08 * albedo, 1.0);
 }
