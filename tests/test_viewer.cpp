@@ -22,6 +22,17 @@ namespace {
 
 using caustica::testing::CliResult;
 
+// `caustica view`'s camera ray through the centre of pixel (i, j) of a w x h picture, 40 degrees
+// vertical field of view, y up (tools/cmd_view.cpp).
+glm::vec3 viewRay(const glm::vec3& eye, const glm::vec3& target, int i, int j, int w, int h) {
+  const glm::vec3 fwd = glm::normalize(target - eye), right = glm::normalize(glm::cross(fwd, glm::vec3(0, 1, 0)));
+  const glm::vec3 up = glm::cross(right, fwd);
+  const float tan_half = std::tan(glm::radians(40.0f) * 0.5f);
+  const float u = (2.0f * (float(i) + 0.5f) / float(w) - 1.0f) * tan_half * float(w) / float(h);
+  const float v = (1.0f - 2.0f * (float(j) + 0.5f) / float(h)) * tan_half;
+  return glm::normalize(fwd + u * right + v * up);
+}
+
 class Viewer : public caustica::testing::CliFixture {
  protected:
   // A shell command, stdout and stderr captured.
@@ -73,10 +84,8 @@ TEST_F(Viewer, HeadlessFrameMatchesTheCpuViewInTheCausticRegion) {
   ASSERT_EQ(w2, w);
   ASSERT_EQ(h2, h);
   // `caustica view`'s camera and floor for this caster (tools/cmd_view.cpp): O = 0, r = 1.
-  const glm::vec3 eye(2.6f, 2.0f, 3.4f), target(0.0f, -0.35f, 0.0f);
-  const glm::vec3 fwd = glm::normalize(target - eye), right = glm::normalize(glm::cross(fwd, glm::vec3(0, 1, 0)));
-  const glm::vec3 up = glm::cross(right, fwd), L = glm::normalize(glm::vec3(-0.5f, 0.55f, -0.7f));
-  const float tan_half = std::tan(glm::radians(40.0f) * 0.5f), floor_y = -1.0f;
+  const glm::vec3 eye(2.6f, 2.0f, 3.4f), target(0.0f, -0.35f, 0.0f), L = glm::normalize(glm::vec3(-0.5f, 0.55f, -0.7f));
+  const float floor_y = -1.0f;
   auto hitsBall = [](const glm::vec3& o, const glm::vec3& d) {  // unit sphere at the origin, t > 0
     const float b = glm::dot(o, d), c = glm::dot(o, o) - 1.0f;
     return b * b - c > 0.0f && -b + std::sqrt(b * b - c) > 0.0f;
@@ -85,9 +94,7 @@ TEST_F(Viewer, HeadlessFrameMatchesTheCpuViewInTheCausticRegion) {
   int pixels = 0;
   for (int j = 0; j < h; ++j)
     for (int i = 0; i < w; ++i) {
-      const float u = (2.0f * (float(i) + 0.5f) / float(w) - 1.0f) * tan_half * float(w) / float(h);
-      const float vv = (1.0f - 2.0f * (float(j) + 0.5f) / float(h)) * tan_half;
-      const glm::vec3 d = glm::normalize(fwd + u * right + vv * up);
+      const glm::vec3 d = viewRay(eye, target, i, j, w, h);
       if (d.y >= 0.0f || hitsBall(eye, d)) continue;  // sky, or the ball in front of the floor
       const glm::vec3 q = eye + ((floor_y - eye.y) / d.y) * d;
       if (!hitsBall(q, L)) continue;  // lit directly: not the caustic region
@@ -146,16 +153,11 @@ TEST_F(Viewer, MeshCasterShadowMatchesTheCpuView) {
   // meet the plane y = O.y - r (below the mesh's lowest point, so the real floor is met sooner)
   // in front of the viewer's walls (6 r behind O on -x and -z; `caustica view` has none).
   const glm::vec3 eye = O + r * glm::vec3(2.6f, 2.0f, 3.4f), target = O - glm::vec3(0, 0.35f * r, 0);
-  const glm::vec3 fwd = glm::normalize(target - eye), right = glm::normalize(glm::cross(fwd, glm::vec3(0, 1, 0)));
-  const glm::vec3 up = glm::cross(right, fwd);
-  const float tan_half = std::tan(glm::radians(40.0f) * 0.5f);
   double diff = 0.0, sum = 0.0;
   int pixels = 0;
   for (int j = 0; j < h; ++j)
     for (int i = 0; i < w; ++i) {
-      const float u = (2.0f * (float(i) + 0.5f) / float(w) - 1.0f) * tan_half * float(w) / float(h);
-      const float vv = (1.0f - 2.0f * (float(j) + 0.5f) / float(h)) * tan_half;
-      const glm::vec3 d = glm::normalize(fwd + u * right + vv * up);
+      const glm::vec3 d = viewRay(eye, target, i, j, w, h);
       const glm::vec3 oc = eye - O;
       const float b = glm::dot(oc, d), cc = glm::dot(oc, oc) - 1.1f * 1.1f * r * r;
       if (d.y >= 0.0f || b * b - cc > 0.0f) continue;  // the sky, or the caster's sphere

@@ -515,6 +515,54 @@ struct ViewerRenderer::Impl {
     submitAndWait();
   }
 
+  // A pipeline over the Vertex layout, no culling, depth tested: opaque (depth written) or glass
+  // (alpha-blended over what is drawn, depth not written); no fragment stage for a depth pass.
+  enum class Blend { Opaque, Glass };
+  VkPipeline graphicsPipeline(VkShaderModule vert, VkShaderModule frag, VkRenderPass pass, VkExtent2D size, Blend mode) {
+    VkPipelineShaderStageCreateInfo st[2]{};
+    st[0].sType = st[1].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+    st[0].stage = VK_SHADER_STAGE_VERTEX_BIT, st[0].module = vert, st[0].pName = "main";
+    st[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT, st[1].module = frag, st[1].pName = "main";
+    const VkVertexInputBindingDescription vb{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
+    const VkVertexInputAttributeDescription va[2] = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
+                                                     {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)}};
+    VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    vi.vertexBindingDescriptionCount = 1, vi.pVertexBindingDescriptions = &vb;
+    vi.vertexAttributeDescriptionCount = 2, vi.pVertexAttributeDescriptions = va;
+    VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+    ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+    const VkViewport viewport{0, 0, float(size.width), float(size.height), 0, 1};
+    const VkRect2D scissor{{0, 0}, size};
+    VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+    vp.viewportCount = 1, vp.pViewports = &viewport, vp.scissorCount = 1, vp.pScissors = &scissor;
+    VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+    rs.polygonMode = VK_POLYGON_MODE_FILL, rs.cullMode = VK_CULL_MODE_NONE, rs.lineWidth = 1.0f;
+    VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+    ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+    VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+    ds.depthTestEnable = VK_TRUE;
+    ds.depthWriteEnable = mode == Blend::Opaque ? VK_TRUE : VK_FALSE;  // the glass is drawn over the receivers
+    ds.depthCompareOp = VK_COMPARE_OP_LESS;
+    VkPipelineColorBlendAttachmentState blend{};
+    blend.colorWriteMask = 0xF;
+    if (mode == Blend::Glass) {
+      blend.blendEnable = VK_TRUE;
+      blend.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA, blend.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+      blend.colorBlendOp = VK_BLEND_OP_ADD;
+      blend.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE, blend.dstAlphaBlendFactor = VK_BLEND_FACTOR_ZERO, blend.alphaBlendOp = VK_BLEND_OP_ADD;
+    }
+    VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+    cb.attachmentCount = frag != VK_NULL_HANDLE ? 1u : 0u, cb.pAttachments = &blend;
+    VkGraphicsPipelineCreateInfo gpi{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
+    gpi.stageCount = frag != VK_NULL_HANDLE ? 2u : 1u, gpi.pStages = st;
+    gpi.pVertexInputState = &vi, gpi.pInputAssemblyState = &ia, gpi.pViewportState = &vp, gpi.pRasterizationState = &rs;
+    gpi.pMultisampleState = &ms, gpi.pDepthStencilState = &ds, gpi.pColorBlendState = &cb;
+    gpi.layout = layout, gpi.renderPass = pass;
+    VkPipeline pipeline;
+    check(vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &gpi, nullptr, &pipeline), "vkCreateGraphicsPipelines");
+    return pipeline;
+  }
+
   // 4. Descriptors (scene, frame, the asset's textures or buffers, the shadow map) and the pipelines.
   void createPipelines(const caustica_asset_info& info) {
     const std::uint32_t samples = 3;  // texture slots: the frame's three light samples
@@ -589,82 +637,11 @@ struct ViewerRenderer::Impl {
                                                                            : sizeof kReceiverSparse;
     VkShaderModule vert = module(kSceneVert, sizeof kSceneVert), rfrag = module(receiver, receiver_bytes),
                    cfrag = module(kCasterFrag, sizeof kCasterFrag);
-    for (int which = 0; which < 2; ++which) {
-      VkPipelineShaderStageCreateInfo st[2]{};
-      st[0].sType = st[1].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-      st[0].stage = VK_SHADER_STAGE_VERTEX_BIT, st[0].module = vert, st[0].pName = "main";
-      st[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT, st[1].module = which == 0 ? rfrag : cfrag, st[1].pName = "main";
-      const VkVertexInputBindingDescription vb{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
-      const VkVertexInputAttributeDescription va[2] = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
-                                                       {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)}};
-      VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-      vi.vertexBindingDescriptionCount = 1, vi.pVertexBindingDescriptions = &vb;
-      vi.vertexAttributeDescriptionCount = 2, vi.pVertexAttributeDescriptions = va;
-      VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-      ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-      const VkViewport viewport{0, 0, float(extent.width), float(extent.height), 0, 1};
-      const VkRect2D scissor{{0, 0}, extent};
-      VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
-      vp.viewportCount = 1, vp.pViewports = &viewport, vp.scissorCount = 1, vp.pScissors = &scissor;
-      VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
-      rs.polygonMode = VK_POLYGON_MODE_FILL;
-      rs.cullMode = VK_CULL_MODE_NONE;
-      rs.lineWidth = 1.0f;
-      VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
-      ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
-      VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
-      ds.depthTestEnable = VK_TRUE;
-      ds.depthWriteEnable = which == 0 ? VK_TRUE : VK_FALSE;  // the glass is drawn over the receivers
-      ds.depthCompareOp = VK_COMPARE_OP_LESS;
-      VkPipelineColorBlendAttachmentState blend{};
-      blend.colorWriteMask = 0xF;
-      if (which == 1) {
-        blend.blendEnable = VK_TRUE;
-        blend.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA, blend.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
-        blend.colorBlendOp = VK_BLEND_OP_ADD;
-        blend.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE, blend.dstAlphaBlendFactor = VK_BLEND_FACTOR_ZERO, blend.alphaBlendOp = VK_BLEND_OP_ADD;
-      }
-      VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-      cb.attachmentCount = 1, cb.pAttachments = &blend;
-      VkGraphicsPipelineCreateInfo gpi{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
-      gpi.stageCount = 2, gpi.pStages = st;
-      gpi.pVertexInputState = &vi, gpi.pInputAssemblyState = &ia, gpi.pViewportState = &vp, gpi.pRasterizationState = &rs;
-      gpi.pMultisampleState = &ms, gpi.pDepthStencilState = &ds, gpi.pColorBlendState = &cb;
-      gpi.layout = layout, gpi.renderPass = render_pass;
-      check(vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &gpi, nullptr, which == 0 ? &receiver_pipeline : &caster_pipeline),
-            "vkCreateGraphicsPipelines");
-    }
-    // The shadow pass: the caster's depth only (no fragment stage), with the shadow map's viewport.
+    receiver_pipeline = graphicsPipeline(vert, rfrag, render_pass, extent, Blend::Opaque);
+    caster_pipeline = graphicsPipeline(vert, cfrag, render_pass, extent, Blend::Glass);
+    // The shadow pass: the caster's depth only (no fragment stage), the shadow map's viewport.
     VkShaderModule svert = module(kShadowVert, sizeof kShadowVert);
-    {
-      VkPipelineShaderStageCreateInfo st{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
-      st.stage = VK_SHADER_STAGE_VERTEX_BIT, st.module = svert, st.pName = "main";
-      const VkVertexInputBindingDescription vb{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
-      const VkVertexInputAttributeDescription va[2] = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
-                                                       {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)}};
-      VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-      vi.vertexBindingDescriptionCount = 1, vi.pVertexBindingDescriptions = &vb;
-      vi.vertexAttributeDescriptionCount = 2, vi.pVertexAttributeDescriptions = va;
-      VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-      ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-      const VkViewport viewport{0, 0, float(kShadowSize), float(kShadowSize), 0, 1};
-      const VkRect2D scissor{{0, 0}, {kShadowSize, kShadowSize}};
-      VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
-      vp.viewportCount = 1, vp.pViewports = &viewport, vp.scissorCount = 1, vp.pScissors = &scissor;
-      VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
-      rs.polygonMode = VK_POLYGON_MODE_FILL, rs.cullMode = VK_CULL_MODE_NONE, rs.lineWidth = 1.0f;
-      VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
-      ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
-      VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
-      ds.depthTestEnable = ds.depthWriteEnable = VK_TRUE, ds.depthCompareOp = VK_COMPARE_OP_LESS;
-      VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-      VkGraphicsPipelineCreateInfo gpi{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
-      gpi.stageCount = 1, gpi.pStages = &st;
-      gpi.pVertexInputState = &vi, gpi.pInputAssemblyState = &ia, gpi.pViewportState = &vp, gpi.pRasterizationState = &rs;
-      gpi.pMultisampleState = &ms, gpi.pDepthStencilState = &ds, gpi.pColorBlendState = &cb;
-      gpi.layout = layout, gpi.renderPass = shadow_pass;
-      check(vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &gpi, nullptr, &shadow_pipeline), "vkCreateGraphicsPipelines");
-    }
+    shadow_pipeline = graphicsPipeline(svert, VK_NULL_HANDLE, shadow_pass, {kShadowSize, kShadowSize}, Blend::Opaque);
     for (VkShaderModule m : {vert, rfrag, cfrag, svert}) vkDestroyShaderModule(device, m, nullptr);
   }
 
