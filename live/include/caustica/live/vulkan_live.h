@@ -2,7 +2,7 @@
 // The live mode in Vulkan compute (Vulkan 1.2 + VK_EXT_shader_atomic_float): Mesa's lavapipe on
 // machines without a GPU, NVIDIA's driver where there is one. The GPU traverses a BVH built on
 // the CPU (no ray-tracing extensions needed) and runs the same surface event and characteristic-
-// equation splat as the CPU path (live/shaders/*.comp). Vulkan headers stay in src/vulkan_live.cpp.
+// equation splat as the CPU path (live/shaders/*.comp). Vulkan headers stay in src/ (vulkan_impl.h).
 #include <memory>
 #include <string>
 #include <vector>
