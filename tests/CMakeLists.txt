@@ -62,10 +62,16 @@ caustica_test(test_wavefront_tree test_wavefront_tree.cpp)
 caustica_test(test_wavefront_bake test_wavefront_bake.cpp)
 target_link_libraries(test_curvature PRIVATE caustica_live)
 caustica_test(test_symmetry test_symmetry.cpp)
+# These run lavapipe (in process, or in the tools they start): under the sanitizers without the
+# leak check, as the live tests above (its LLVM JIT is unloaded before its leaks can be symbolised).
+if(CAUSTICA_SANITIZE)
+  set(CAUSTICA_TEST_ENV "ASAN_OPTIONS=detect_leaks=0")
+endif()
 caustica_test(test_point_light test_point_light.cpp)
 add_dependencies(test_point_light caustica)
 caustica_test(test_gpu_lookup test_gpu_lookup.cpp)
 target_link_libraries(test_gpu_lookup PRIVATE caustica_live)
+unset(CAUSTICA_TEST_ENV)
 caustica_test(test_wavefront test_wavefront.cpp)
 add_dependencies(test_wavefront caustica)
 caustica_test(test_export test_export.cpp)
@@ -83,8 +89,12 @@ add_test(NAME package.install
           ${CMAKE_CURRENT_BINARY_DIR}/tiny_sphere.caustic $<TARGET_FILE:caustica>)
 set_tests_properties(package.install PROPERTIES FIXTURES_REQUIRED tiny_asset TIMEOUT 900)
 
-# The real-time viewer, headless under Xvfb, against `caustica view`.
+# The real-time viewer, headless under Xvfb, against `caustica view` (lavapipe: no leak check).
+if(CAUSTICA_SANITIZE)
+  set(CAUSTICA_TEST_ENV "ASAN_OPTIONS=detect_leaks=0")
+endif()
 caustica_test(test_viewer test_viewer.cpp)
+unset(CAUSTICA_TEST_ENV)
 target_link_libraries(test_viewer PRIVATE OpenImageIO::OpenImageIO)
 target_compile_definitions(test_viewer PRIVATE CAUSTICA_VIEWER="$<TARGET_FILE:caustica-viewer>")
 add_dependencies(test_viewer caustica caustica-viewer)
