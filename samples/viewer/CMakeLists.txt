@@ -1,5 +1,4 @@
 # caustica-viewer: the runtime in a real-time Vulkan renderer (GLFW window and swapchain).
-find_package(glfw3 3.3 REQUIRED)
 find_package(Vulkan REQUIRED)
 
 set(viewer_spirv)
