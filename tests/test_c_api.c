@@ -171,6 +171,25 @@ int main(int argc, char** argv) {
   }
   CHECK(caustica_asset_payload(asset, 12, &payload, &payload_size) == CAUSTICA_ERROR_INVALID_ARGUMENT);
   CHECK(payload == NULL && payload_size == 0);
+  /* All payloads in one buffer of words: each sample's bytes at its base, in order, padded. */
+  {
+    uint64_t words = 0, short_words = 0;
+    uint32_t bases[12];
+    CHECK(caustica_asset_pack_payloads(asset, NULL, &words, bases) == CAUSTICA_OK && words > 0 && bases[0] == 0);
+    uint32_t* packed = (uint32_t*)malloc(words * 4);
+    short_words = words - 1;
+    CHECK(caustica_asset_pack_payloads(asset, packed, &short_words, NULL) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+    CHECK(caustica_asset_pack_payloads(asset, packed, &words, NULL) == CAUSTICA_OK);
+    int same = 1;
+    for (uint32_t k = 0; k < 12; ++k) {
+      CHECK(caustica_asset_payload(asset, k, &payload, &payload_size) == CAUSTICA_OK);
+      same &= memcmp(packed + bases[k], payload, payload_size) == 0;
+      same &= (k + 1 < 12 ? bases[k + 1] : words) == bases[k] + (payload_size + 3) / 4;
+    }
+    CHECK(same);
+    free(packed);
+    CHECK(caustica_asset_pack_payloads(NULL, NULL, &words, NULL) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+  }
 
   /* The GPU's frame and textures (tests/test_gpu_lookup.cpp runs them on the device). */
   caustica_gpu_frame gpu;

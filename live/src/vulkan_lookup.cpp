@@ -293,23 +293,13 @@ std::string lookupOnDevice(VulkanLive::Impl& I, const caustica_asset* asset, con
     if (shells && caustica_shell_tables(asset, nullptr, &table_bytes) != CAUSTICA_OK) return "no shell tables";
     if (std::string e = I.ensure(pass.tables, table_bytes, storage); !e.empty()) return e;
     if (shells && caustica_shell_tables(asset, pass.tables.mapped, &table_bytes) != CAUSTICA_OK) return "no shell tables";
-    // Every light sample's payload back to back, each at a word offset the frame names.
+    // Every light sample's payload in one buffer, each at a word offset the frame names.
     std::uint64_t words = 0;
     std::vector<std::uint32_t> base(info.light_samples);
-    for (std::uint32_t s = 0; s < info.light_samples; ++s) {
-      const void* d;
-      std::uint64_t bytes;
-      if (caustica_asset_payload(asset, s, &d, &bytes) != CAUSTICA_OK) return "a light sample fails its checksum";
-      base[s] = std::uint32_t(words);
-      words += (bytes + 3) / 4;
-    }
+    if (caustica_asset_pack_payloads(asset, nullptr, &words, base.data()) != CAUSTICA_OK) return "a light sample fails its checksum";
     if (std::string e = I.ensure(pass.payloads, 4 * words, storage); !e.empty()) return e;
-    for (std::uint32_t s = 0; s < info.light_samples; ++s) {
-      const void* d;
-      std::uint64_t bytes;
-      if (caustica_asset_payload(asset, s, &d, &bytes) != CAUSTICA_OK) return "a light sample fails its checksum";
-      std::memcpy(static_cast<std::uint32_t*>(pass.payloads.mapped) + base[s], d, bytes);
-    }
+    if (caustica_asset_pack_payloads(asset, static_cast<std::uint32_t*>(pass.payloads.mapped), &words, nullptr) != CAUSTICA_OK)
+      return "cannot pack the payloads";
     caustica_gpu_frame with_base = gpu;
     for (std::uint32_t k = 0; k < gpu.info[0]; ++k) with_base.base[k] = base[gpu.samples[k]];
     std::memcpy(pass.frame.mapped, &with_base, sizeof with_base);

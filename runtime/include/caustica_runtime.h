@@ -193,6 +193,14 @@ CAUSTICA_API caustica_status caustica_asset_shell_radius(const caustica_asset* a
 CAUSTICA_API caustica_status caustica_asset_payload(const caustica_asset* asset, uint32_t index, const void** data,
                                                     uint64_t* size);
 
+/* Every light sample's payload back to back, for the one storage buffer the GPU lookup of vdb,
+ * shells and wavefront assets reads (cb_word): sample s starts at word base_words[s] (the table
+ * caustica_frame_gpu takes; base_words may be NULL), each padded to whole words. With out NULL
+ * only *words is set (the buffer's size in 32-bit words); else *words must hold at least that.
+ * Each sample's checksum is taken first, as for caustica_asset_payload. */
+CAUSTICA_API caustica_status caustica_asset_pack_payloads(const caustica_asset* asset, uint32_t* out, uint64_t* words,
+                                                          uint32_t* base_words);
+
 /* Once per frame: light direction (towards the light) in world space, the object's pose (affine,
  * uniform scale: CAUSTICA_ERROR_INVALID_ARGUMENT otherwise). CAUSTICA_ERROR_CORRUPTED when a light
  * sample the frame needs fails its checksum. A frame works with the asset that prepared it only:

@@ -183,6 +183,35 @@ caustica_status caustica_asset_payload(const caustica_asset* asset, uint32_t ind
   return CAUSTICA_OK;
 }
 
+caustica_status caustica_asset_pack_payloads(const caustica_asset* asset, uint32_t* out, uint64_t* words, uint32_t* base_words) {
+  if (asset == nullptr || words == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  const caustica::format::AssetView& v = asset->asset.view();
+  // 1. Where each sample goes (and its checksum, before its bytes leave the runtime).
+  uint64_t need = 0;
+  for (uint32_t s = 0; s < v.sampleCount(); ++s) {
+    const caustica::Status st = asset->asset.verifySample(s);
+    if (!st.ok()) return toC(st, nullptr, 0);
+    if (need > UINT32_MAX) return CAUSTICA_ERROR_INVALID_ARGUMENT;  // word offsets are 32-bit on the GPU
+    if (base_words != nullptr) base_words[s] = uint32_t(need);
+    need += (v.payloadSize(s) + 3) / 4;
+  }
+  if (out == nullptr) {
+    *words = need;
+    return CAUSTICA_OK;
+  }
+  if (*words < need) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  // 2. The bytes, each sample's last word zero-padded.
+  uint64_t at = 0;
+  for (uint32_t s = 0; s < v.sampleCount(); ++s) {
+    const uint64_t bytes = v.payloadSize(s), padded = (bytes + 3) / 4;
+    if (padded > 0) out[at + padded - 1] = 0;
+    std::memcpy(out + at, v.payloadBytes(s), bytes);
+    at += padded;
+  }
+  *words = need;
+  return CAUSTICA_OK;
+}
+
 caustica_lookup_options caustica_lookup_options_default(void) { return toC(caustica::LookupOptions{}); }
 
 namespace {

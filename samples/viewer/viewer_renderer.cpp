@@ -436,20 +436,11 @@ struct ViewerRenderer::Impl {
     }
     std::uint64_t words = 0;
     base.resize(info.light_samples);
-    for (std::uint32_t s = 0; s < info.light_samples; ++s) {
-      const void* d;
-      std::uint64_t bytes;
-      if (caustica_asset_payload(asset, s, &d, &bytes) != CAUSTICA_OK) throw std::runtime_error("a light sample fails its checksum");
-      base[s] = std::uint32_t(words);
-      words += (bytes + 3) / 4;
-    }
+    if (caustica_asset_pack_payloads(asset, nullptr, &words, base.data()) != CAUSTICA_OK)
+      throw std::runtime_error("a light sample fails its checksum");
     payloads = buffer(4 * words, storage);
-    for (std::uint32_t s = 0; s < info.light_samples; ++s) {
-      const void* d;
-      std::uint64_t bytes;
-      (void)caustica_asset_payload(asset, s, &d, &bytes);
-      std::memcpy(static_cast<std::uint32_t*>(payloads.mapped) + base[s], d, bytes);
-    }
+    if (caustica_asset_pack_payloads(asset, static_cast<std::uint32_t*>(payloads.mapped), &words, nullptr) != CAUSTICA_OK)
+      throw std::runtime_error("cannot pack the payloads");
     std::uint64_t table_bytes = 16;
     const bool shells = info.volume_type == CAUSTICA_VOLUME_SHELLS;
     if (shells && caustica_shell_tables(asset, nullptr, &table_bytes) != CAUSTICA_OK) throw std::runtime_error("no shell tables");
