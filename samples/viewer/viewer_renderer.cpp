@@ -593,7 +593,7 @@ struct ViewerRenderer::Impl {
     smp.magFilter = smp.minFilter = VK_FILTER_LINEAR;  // hardware trilinear over the 3D textures
     smp.addressModeU = smp.addressModeV = smp.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
     check(vkCreateSampler(device, &smp, nullptr, &sampler), "vkCreateSampler");
-    // Grids without textures of their own (the other kinds) bind a 1^3 placeholder everywhere.
+    // Assets without textures (every kind but grids) bind a 1^3 placeholder to the texture slots.
     if (!grid) {
       const std::uint16_t zero[4] = {0, 0, 0, 0};
       textures.push_back(texture3D(VK_FORMAT_R16G16B16A16_SFLOAT, 1, zero, sizeof zero));
