@@ -19,6 +19,7 @@ add_library(caustica_baker STATIC
   src/baker.cpp
   src/adaptive_lights.cpp
   src/receiver_reference.cpp
+  src/inscatter_reference.cpp
   src/obj_reader.cpp
   src/symmetry.cpp)
 target_include_directories(caustica_baker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -62,10 +62,35 @@ std::vector<std::uint8_t> writeSmallAsset(const std::string& path) {
   return readAll(path);
 }
 
-TEST(AssetFormat, HeaderIs128Bytes) {
+TEST(AssetFormat, HeaderIs144Bytes) {
   std::vector<std::uint8_t> bytes;
   encodeHeader(smallShellHeader(), bytes);
   EXPECT_EQ(bytes.size(), kHeaderBytes);
+  EXPECT_EQ(kHeaderBytes, 144u);
+}
+
+// The same asset as format `version` (1 to 4) writes it: every section copied in order, the
+// header cut to its 128 bytes of v1-v4, the table of contents and the preamble rebuilt.
+std::vector<std::uint8_t> asOldVersion(const std::vector<std::uint8_t>& v5, std::uint32_t version) {
+  const std::uint64_t toc_offset = loadU64(&v5[16]);
+  const std::uint32_t count = loadU32(&v5[24]);
+  std::vector<std::uint8_t> out(kPreambleBytes, 0), toc;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    TocEntry e = decodeTocEntry(&v5[toc_offset + kTocEntryBytes * i]);
+    const std::uint64_t size = e.tag == kTagHeader ? kHeaderBytesV4 : e.size;
+    out.resize((out.size() + 15) / 16 * 16, 0);
+    const std::uint64_t offset = out.size();
+    out.insert(out.end(), v5.begin() + std::ptrdiff_t(e.offset), v5.begin() + std::ptrdiff_t(e.offset + size));
+    e.offset = offset, e.size = size, e.crc = crc32(&out[offset], size);
+    encodeTocEntry(e, toc);
+  }
+  const std::uint64_t new_toc = out.size();
+  out.insert(out.end(), toc.begin(), toc.end());
+  std::vector<std::uint8_t> preamble;
+  encodePreamble(new_toc, count, crc32(toc.data(), toc.size()), preamble);
+  std::copy(preamble.begin(), preamble.end(), out.begin());
+  out[8] = std::uint8_t(version);
+  return out;
 }
 
 TEST(AssetFormat, RoundTrip) {
@@ -148,13 +173,19 @@ TEST(AssetFormat, RejectsForeignFilesAndOtherVersions) {
   EXPECT_EQ(AssetFile::fromBytes(bytes, f).code, ErrorCode::UnsupportedVersion);
   bytes[8] = 0;
   EXPECT_EQ(AssetFile::fromBytes(bytes, f).code, ErrorCode::UnsupportedVersion);
-  // Versions 1 (before the MESH section) and 2 (before wavefronts) still read: this asset has no
+  // A v5 file labelled v4 has a header of the wrong size.
+  bytes[8] = 4;
+  EXPECT_EQ(AssetFile::fromBytes(bytes, f).code, ErrorCode::Corrupted);
+  bytes[8] = std::uint8_t(format::kFormatVersion);
+  // Versions 1 (before the MESH section) to 4 (the 128-byte header) still read: this asset has no
   // section of a later version.
-  bytes[8] = 2;
-  EXPECT_TRUE(AssetFile::fromBytes(bytes, f).ok());
-  EXPECT_EQ(f.view().version(), 2u);
-  bytes[8] = 1;
-  const Status v1 = AssetFile::fromBytes(bytes, f);
+  for (std::uint32_t v : {4u, 3u, 2u}) {
+    const Status s = AssetFile::fromBytes(asOldVersion(bytes, v), f);
+    EXPECT_TRUE(s.ok()) << v << ": " << s.message;
+    EXPECT_EQ(f.view().version(), v);
+    EXPECT_EQ(f.view().header().channels, 0u);
+  }
+  const Status v1 = AssetFile::fromBytes(asOldVersion(bytes, 1), f);
   EXPECT_TRUE(v1.ok()) << v1.message;
   EXPECT_EQ(f.view().version(), 1u);
   EXPECT_EQ(f.view().mesh(), nullptr);

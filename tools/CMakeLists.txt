@@ -4,6 +4,7 @@ add_executable(caustica
   main.cpp
   progress_bar.cpp
   receiver_options.cpp
+  inscatter_options.cpp
   scene_options.cpp
   cmd_inspect.cpp
   image_io.cpp

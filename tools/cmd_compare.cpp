@@ -1,4 +1,4 @@
-// caustica compare A B [--block N] [-o diff.png]: error metrics of A against the reference B, one
+// caustica compare A B [--block N] [--row J] [-o diff.png]: error metrics of A against the reference B, one
 // JSON line; with --block N both images are first averaged over N x N pixel blocks (the error of
 // a caustic's structure rather than of its sharpest pixels).
 #include <cmath>
@@ -19,6 +19,7 @@ Run addCompare(CLI::App& app) {
     std::string a, b, output;
     std::vector<std::string> panels;
     int block = 1;
+    int row = -1;
   };
   auto o = std::make_shared<Options>();
   app.add_option("a", o->a, "image to measure (.exr or .csv)")->required();
@@ -27,11 +28,23 @@ Run addCompare(CLI::App& app) {
   app.add_option("--panel", o->panels, "another image shown between A and B in the picture (repeatable; not measured)");
   app.add_option("--block", o->block, "average both images over N x N pixel blocks first (N divides the size)")
       ->check(CLI::Range(1, 4096));
+  app.add_option("--row", o->row, "measure row J alone (from the top; an in-scattering closed form holds one row)")
+      ->check(CLI::NonNegativeNumber);
   return [o]() {
     Image A = readImage(o->a), B = readImage(o->b);
     if (A.width != B.width || A.height != B.height)
       throw Error("images differ in size: " + std::to_string(A.width) + "x" + std::to_string(A.height) + " and " +
                        std::to_string(B.width) + "x" + std::to_string(B.height));
+    if (o->row >= 0) {
+      if (o->row >= A.height) throw Error("--row " + std::to_string(o->row) + " is outside the images' " + std::to_string(A.height) + " rows");
+      auto row = [&](const Image& in) {
+        Image out;
+        out.width = in.width, out.height = 1;
+        out.pixels.assign(in.pixels.begin() + std::ptrdiff_t(o->row) * in.width, in.pixels.begin() + std::ptrdiff_t(o->row + 1) * in.width);
+        return out;
+      };
+      A = row(A), B = row(B);
+    }
     if (o->block > 1) {
       const int N = o->block;
       if (A.width % N != 0 || A.height % N != 0)

@@ -1,5 +1,6 @@
 // caustica query ASSET --light X,Y,Z [--method M] [--normal N] [--pose ...] < points
 // caustica render ASSET --light ... --plane ... --up ... --extent E --res N -o OUT [...]
+// caustica render ASSET --light ... --inscatter --camera EX,EY,EZ,TX,TY,TZ,FOV --res N --medium JSON -o OUT
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -13,6 +14,7 @@
 #include "commands.h"
 #include "image_io.h"
 #include "lookup_options.h"
+#include "inscatter_options.h"
 #include "receiver_options.h"
 
 namespace caustica::cli {
@@ -22,6 +24,46 @@ CausticAsset openAsset(const std::string& path) {
   CausticAsset asset;
   if (Status s = asset.openFile(path, toolOpenOptions()); !s.ok()) throw Error(s.message);
   return asset;
+}
+
+// render --inscatter: the runtime's march of the fluence channel (CausticAsset::inscatter) along
+// each pixel's rays, the mean over --spp sub-samples.
+int renderInscatter(const CausticAsset& asset, const ReceiverOptions& receiver, const LookupChoice& lookup,
+                    const InscatterOptions& inscatter, const std::string& source) {
+  receiver.requireOutput();
+  const format::AssetHeader& h = asset.view().header();
+  if (h.volume_type == format::VolumeType::Wavefront)
+    throw Error("render --inscatter of a wavefront asset integrates its beams: not available yet (use a grid, shells or vdb asset)");
+  if (!asset.view().hasFluence())
+    throw Error("the asset has no fluence channel: bake it from a scene with a \"medium\" or with bake.volume.fluence true");
+  const PinholeCamera camera = inscatter.pinhole(receiver.res);
+  const Medium medium = inscatter.resolve(nullptr);
+  const CausticFrame frame = receiver.pointLight()
+                                 ? asset.preparePoint(receiver.lightPosition(), receiver.objectToWorld(), lookup.options())
+                                 : asset.prepare(receiver.lightDirection(), receiver.objectToWorld(), lookup.options());
+  if (receiver.pointLight() && !frame.valid && !frame.corrupted) throw Error("--light-position is inside the caster's bounding sphere");
+  checkFrame(frame);
+  caustica::InscatterOptions march;
+  if (inscatter.step > 0.0f) march.step = inscatter.step;
+  const std::vector<glm::vec2> sub = subPixelOffsets(receiver.spp);
+  Image image;
+  image.width = image.height = camera.res;
+  image.pixels.resize(std::size_t(camera.res) * camera.res);
+  tbb::parallel_for(tbb::blocked_range<int>(0, camera.res), [&](const tbb::blocked_range<int>& rows) {
+    for (int j = rows.begin(); j != rows.end(); ++j)
+      for (int i = 0; i < camera.res; ++i) {
+        glm::vec3 sum(0.0f);
+        for (const glm::vec2& d : sub)
+          sum += asset.inscatter(frame, camera.eye, camera.direction(float(i) + 0.5f + d.x, float(j) + 0.5f + d.y), INFINITY,
+                                 medium, march);
+        image.pixels[std::size_t(j) * camera.res + i] = sum / float(sub.size());
+      }
+  });
+  writeImage(receiver.output, image,
+             {{"source", source}, {"command", "render --inscatter"}, {"light", receiver.describeLight()},
+              {"pose", receiver.pose.empty() ? "identity" : receiver.pose}, {"method", lookup.method},
+              {"inscatter", inscatter.describe()}, {"spp", std::to_string(receiver.spp)}});
+  return 0;
 }
 
 }  // namespace
@@ -96,10 +138,12 @@ Run addRender(CLI::App& app) {
     ReceiverOptions receiver;
     LookupChoice lookup;
     bool points = false;
+    InscatterOptions inscatter;
   };
   auto o = std::make_shared<Options>();
   app.add_option("asset", o->asset, "asset file (.caustic)")->required();
-  o->receiver.add(app, true, true, true);
+  o->receiver.add(app, true, false, true);
+  o->inscatter.add(app);
   o->receiver.addSpp(app);
   o->lookup.add(app);
   o->lookup.addWaveBlend(app);
@@ -108,6 +152,8 @@ Run addRender(CLI::App& app) {
                "the exact mean of the lookup over each pixel");
   return [o]() {
     const CausticAsset asset = openAsset(o->asset);
+    if (o->inscatter.on) return renderInscatter(asset, o->receiver, o->lookup, o->inscatter, o->asset);
+    o->receiver.requirePlane();
     const ReceiverPlane plane = o->receiver.receiver();
     const std::vector<glm::vec2> sub = subPixelOffsets(o->receiver.spp);
     const float px = 2.0f * plane.extent / float(plane.res);

@@ -116,6 +116,15 @@ ReceiverPlane ReceiverOptions::receiver() const {
 
 glm::mat4 ReceiverOptions::objectToWorld() const { return parsePose(pose); }
 
+void ReceiverOptions::requirePlane() const {
+  if (plane.empty() || !(extent > 0.0f)) throw Error("--plane and --extent are required (or --inscatter with --camera)");
+  requireOutput();
+}
+
+void ReceiverOptions::requireOutput() const {
+  if (output.empty()) throw Error("-o,--output is required");
+}
+
 std::string ReceiverOptions::describePlane() const {
   std::ostringstream s;
   s << "plane " << plane << " up " << up << " extent " << extent << " res " << res;

@@ -31,6 +31,10 @@ struct ReceiverOptions {
   [[nodiscard]] ReceiverPlane receiver() const;   // world space
   [[nodiscard]] glm::mat4 objectToWorld() const;  // from --pose, identity by default
   [[nodiscard]] std::string describePlane() const;
+  // For commands whose receiver square is optional (--inscatter draws a camera's view instead):
+  // Error unless --plane and --extent were given; and unless -o was.
+  void requirePlane() const;
+  void requireOutput() const;
   // Registers --spp (render's lookups, live's vertex splat).
   void addSpp(CLI::App& app);
 };

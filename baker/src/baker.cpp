@@ -102,6 +102,7 @@ std::uint64_t sceneHash(const CasterGeometry& caster, const SceneDesc& scene, st
     h.value(v.rays), h.value(v.sheets), h.value(v.derivatives), h.value(v.derivative_step_deg);
   h.value(photons), h.value(scene.bake.seed), h.value(scene.bake.max_bounces), h.value(scene.bake.fresnel);
   h.value(roulette);
+  if (v.fluence) h.value(v.fluence);  // (hashed only when on: assets without it keep their hashes)
   return h.digest();
 }
 

@@ -17,19 +17,22 @@ std::unique_ptr<VolumeBuilder> makeGridBuilder(const VolumeDesc& desc, const Vol
   header.grid_resolution = desc.resolution;
   header.volume_radius = desc.radius * frame.bound_radius;
   return std::make_unique<GridDeposit>(frame.centre, header.volume_radius, header.grid_resolution,
-                                       fluxPerPhoton(frame.bound_radius, frame.photons), header.encoding);
+                                       fluxPerPhoton(frame.bound_radius, frame.photons), header.encoding,
+                                       format::cellSets(header) > 1);
 }
 
 GridDeposit::GridDeposit(const glm::vec3& centre, float half_width, std::uint32_t n, double flux_per_photon,
-                         format::Encoding encoding)
+                         format::Encoding encoding, bool fluence)
     : DenseVolumeBuilder(encoding),
       lattice_{centre - glm::vec3(half_width), centre, 2.0f * half_width / float(n), float(n) / (2.0f * half_width), int(n)},
       n_(n),
       half_width_(half_width),
       flux_per_photon_(flux_per_photon),
       deposit_scale_(flux_per_photon / (double(lattice_.h) * lattice_.h * lattice_.h)),
+      fluence_(fluence),
+      stride_(fluence ? 12 : 6),
       bricks_((n + kBrick - 1) / kBrick),
-      acc_(std::size_t(bricks_) * bricks_ * bricks_ * kBrick * kBrick * kBrick * 6, 0) {}
+      acc_(std::size_t(bricks_) * bricks_ * bricks_ * kBrick * kBrick * kBrick * std::size_t(stride_), 0) {}
 
 // Accumulators are stored in 4^3-cell bricks: the cells a ray walks through in a row mostly
 // share a brick (3 KB), so the walk touches far fewer cache lines than in x-fastest order.
@@ -44,7 +47,7 @@ void GridDeposit::clear() {
 }
 
 std::unique_ptr<VolumeBuilder> GridDeposit::emptyCopy() const {
-  return std::make_unique<GridDeposit>(lattice_.centre, half_width_, n_, flux_per_photon_, encoding_);
+  return std::make_unique<GridDeposit>(lattice_.centre, half_width_, n_, flux_per_photon_, encoding_, fluence_);
 }
 
 void GridDeposit::add(const VolumeBuilder& other_builder) {
@@ -56,26 +59,33 @@ void GridDeposit::add(const VolumeBuilder& other_builder) {
 void GridDeposit::segment(const glm::vec3& origin, const glm::vec3& dir, float length, const glm::vec3& weight) {
   const glm::vec3 w = weight * float(deposit_scale_);
   const float lum_w = (w.x + w.y + w.z) * (1.0f / 3.0f);
-  walkGridSegment(lattice_, origin, dir, length, [&](int x, int y, int z, float k) {
-    std::int64_t* cell = &acc_[6 * slot(x, y, z)];
-    cell[0] += toFixed(w.x * k);
-    cell[1] += toFixed(w.y * k);
-    cell[2] += toFixed(w.z * k);
+  // The same six sums for g (track length times the cosine to n_c) and the fluence (track length).
+  auto add = [&](std::int64_t* sums, float k) {
+    sums[0] += toFixed(w.x * k);
+    sums[1] += toFixed(w.y * k);
+    sums[2] += toFixed(w.z * k);
     const float lk = lum_w * k;
-    cell[3] += toFixed(lk * dir.x);
-    cell[4] += toFixed(lk * dir.y);
-    cell[5] += toFixed(lk * dir.z);
+    sums[3] += toFixed(lk * dir.x);
+    sums[4] += toFixed(lk * dir.y);
+    sums[5] += toFixed(lk * dir.z);
+  };
+  walkGridSegment(lattice_, origin, dir, length, fluence_, [&](int x, int y, int z, float k, float len) {
+    std::int64_t* cell = &acc_[std::size_t(stride_) * slot(x, y, z)];
+    if (k > 0.0f) add(cell, k);
+    if (fluence_) add(cell + 6, len);
     ++updates_;
   });
 }
 
 bool GridDeposit::cells(std::vector<format::Cell>& cells) const {
-  cells.resize(std::size_t(n_) * n_ * n_);
+  const std::size_t count = std::size_t(n_) * n_ * n_;
+  cells.resize(count * (fluence_ ? 2 : 1));
   std::size_t i = 0;
+  for (int set = 0; set < (fluence_ ? 2 : 1); ++set)
   for (int z = 0; z < int(n_); ++z)
     for (int y = 0; y < int(n_); ++y)
       for (int x = 0; x < int(n_); ++x, ++i) {
-        const std::int64_t* a = &acc_[6 * slot(x, y, z)];
+        const std::int64_t* a = &acc_[std::size_t(stride_) * slot(x, y, z) + std::size_t(6 * set)];
         format::Cell& c = cells[i];
         for (int k = 0; k < 3; ++k) c.rgb[k] = float(fromFixed(a[k]));
         const glm::u16vec2 e =

@@ -1,15 +1,8 @@
 #include "caustica/baker/receiver_reference.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/info.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
-#include <atomic>
-
 #include "caustica/baker/error.h"
 #include "caustica/baker/fixed_point.h"
+#include "caustica/baker/photon_loop.h"
 
 namespace caustica {
 namespace {
@@ -51,34 +44,11 @@ ReferenceImage trace(const Caster& caster, const PathSettings& path, const Sourc
     std::uint64_t hits = 0;
   };
   tbb::enumerable_thread_specific<Local> locals([&] { return Local{std::vector<std::int64_t>(n_acc, 0), {}, 0}; });
-  std::atomic<std::uint64_t> done{0};
-  std::atomic<bool> cancelled{false};
-  tbb::task_arena arena(threads > 0 ? threads : tbb::info::default_concurrency());
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::uint64_t>(0, photons, 4096), [&](const auto& r) {
-      if (cancelled) return;
-      Local& local = locals.local();
-      ReceiverSink sink{plane, scale, local.acc};
-      for (std::uint64_t i = r.begin(); i != r.end(); ++i) {
-        glm::vec3 origin, dir;
-        source.photon(i, origin, dir);
-        Pcg32 rng(hashIds(seed, 0xFFFFFFFFull, i));
-        if (caster.material().dispersive()) {
-          for (int c = 0; c < 3; ++c) {
-            glm::vec3 w(0.0f);
-            w[c] = 1.0f;
-            tracePhotonPath(caster, path, origin, dir, w, c, rng, sink, local.stats);
-          }
-        } else {
-          tracePhotonPath(caster, path, origin, dir, glm::vec3(1.0f), 3, rng, sink, local.stats);
-        }
-      }
-      local.hits += sink.hits;
-      const std::uint64_t now = done.fetch_add(r.size()) + r.size();
-      if (observer != nullptr && !observer->progress(now, photons, 0, 1)) cancelled = true;
-    });
+  forEachPhoton(caster, path, source, photons, seed, threads, observer, locals, [&](Local& local, std::uint64_t, auto&& trace) {
+    ReceiverSink sink{plane, scale, local.acc};
+    trace(sink);
+    local.hits += sink.hits;
   });
-  if (cancelled) throw Error("reference cancelled", Error::Kind::Cancelled);
 
   // Integer sums: thread order does not matter.
   std::vector<std::int64_t> total(n_acc, 0);

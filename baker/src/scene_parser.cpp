@@ -189,16 +189,16 @@ VolumeDesc parseVolume(const Node& n) {
                             "default 0.1) or, for vdb volumes, 'prune' (E/E0 below which voxels are dropped, default 1e-3)");
   const std::string type = n.at("type").string();
   if (type == "grid") {
-    n.onlyKeys({"type", "resolution", "radius", "encoding", "auto_tolerance"});
+    n.onlyKeys({"type", "resolution", "radius", "encoding", "auto_tolerance", "fluence"});
     v.type = format::VolumeType::Grid;
     if (n.has("resolution")) v.resolution = std::uint32_t(n.at("resolution").count(1, format::kMaxGridResolution));
   } else if (type == "shells") {
-    n.onlyKeys({"type", "shells", "level", "radius", "encoding", "auto_tolerance"});
+    n.onlyKeys({"type", "shells", "level", "radius", "encoding", "auto_tolerance", "fluence"});
     v.type = format::VolumeType::Shells;
     if (n.has("shells")) v.shells = std::uint32_t(n.at("shells").count(1, format::kMaxShells));
     if (n.has("level")) v.level = std::uint32_t(n.at("level").count(0, format::kMaxShellLevel));
   } else if (type == "vdb") {
-    n.onlyKeys({"type", "voxel", "radius", "auto_tolerance", "prune", "half", "encoding", "coarsen", "levels"});
+    n.onlyKeys({"type", "voxel", "radius", "auto_tolerance", "prune", "half", "encoding", "coarsen", "levels", "fluence"});
     v.type = format::VolumeType::Sparse;
     if (n.has("voxel")) {
       v.voxel = float(n.at("voxel").positive());
@@ -245,6 +245,7 @@ VolumeDesc parseVolume(const Node& n) {
     }
   }
   if (n.has("auto_tolerance") && !v.radius_auto) n.at("auto_tolerance").error("needs \"radius\": \"auto\"");
+  if (n.has("fluence")) v.fluence = n.at("fluence").boolean();
   return v;
 }
 
@@ -332,20 +333,85 @@ glm::mat4 TransformDesc::matrix() const {
   return glm::scale(m, glm::vec3(scale));
 }
 
-SceneDesc parseScene(const std::string& json_text, const std::string& base_dir) {
-  json j;
+namespace {
+
+// "medium": a homogeneous single-scattering medium (medium.h).
+Medium parseMediumNode(const Node& n) {
+  n.onlyKeys({"scattering", "absorption", "g", "region"});
+  Medium m;
+  if (!n.has("scattering")) n.error("needs 'scattering' (per metre, a number or [r, g, b])");
+  m.scattering = n.at("scattering").rgb();
+  if (n.has("absorption")) m.absorption = n.at("absorption").rgb();
+  for (int c = 0; c < 3; ++c) {
+    if (!(m.scattering[c] >= 0.0f)) n.at("scattering").error("must be >= 0");
+    if (!(m.absorption[c] >= 0.0f)) n.at("absorption").error("must be >= 0");
+  }
+  if (n.has("g")) {
+    m.g = float(n.at("g").number());
+    if (!(m.g > -1.0f && m.g < 1.0f)) n.at("g").error("must be in (-1, 1)");
+  }
+  if (n.has("region")) {
+    const Node r = n.at("region");
+    if (!r.j.is_object() || !r.has("type")) r.error("needs a 'type' (everywhere, box or below)");
+    const std::string type = r.at("type").string();
+    if (type == "everywhere") {
+      r.onlyKeys({"type"});
+    } else if (type == "box") {
+      r.onlyKeys({"type", "min", "max"});
+      if (!r.has("min") || !r.has("max")) r.error("needs 'min' and 'max'");
+      m.region.type = MediumRegion::Type::Box;
+      m.region.min = r.at("min").vec3();
+      m.region.max = r.at("max").vec3();
+      for (int a = 0; a < 3; ++a)
+        if (!(m.region.min[a] < m.region.max[a])) r.at("max").error("must be above 'min' on every axis");
+    } else if (type == "below") {
+      r.onlyKeys({"type", "point", "normal"});
+      if (!r.has("point") || !r.has("normal")) r.error("needs 'point' and 'normal'");
+      m.region.type = MediumRegion::Type::Below;
+      m.region.point = r.at("point").vec3();
+      const std::array<float, 3> up = unitVector(r.at("normal"));
+      m.region.normal = glm::vec3(up[0], up[1], up[2]);
+    } else {
+      r.at("type").error("must be 'everywhere', 'box' or 'below', not '" + type + "'");
+    }
+  }
+  return m;
+}
+
+json parseJson(const std::string& json_text) {
   try {
-    j = json::parse(json_text);
+    return json::parse(json_text);
   } catch (const json::exception& e) {  // parse errors, and numbers too large for a double
     std::string what = e.what();
     throw Error("malformed JSON: " + what.substr(what.find(']') + 2));
   }
+}
+
+}  // namespace
+
+Medium parseMedium(const std::string& json_text) {
+  const json j = parseJson(json_text);
+  return parseMediumNode(Node{j, "medium"});
+}
+
+SceneDesc parseScene(const std::string& json_text, const std::string& base_dir) {
+  const json j = parseJson(json_text);
   const Node root{j, ""};
-  root.onlyKeys({"caster", "bake"});
+  root.onlyKeys({"caster", "bake", "medium"});
   if (!root.has("caster")) throw Error("scene needs a 'caster'");
   SceneDesc scene;
   scene.caster = parseCaster(root.at("caster"), base_dir);
   if (root.has("bake")) scene.bake = parseBake(root.at("bake"));
+  if (root.has("medium")) {
+    scene.has_medium = true;
+    scene.medium = parseMediumNode(root.at("medium"));
+    // A scene with a medium bakes the fluence it scatters, unless its volume says otherwise.
+    const json* volume = j.contains("bake") && j["bake"].contains("volume") ? &j["bake"]["volume"] : nullptr;
+    if (scene.bake.volume.type != format::VolumeType::Wavefront && (volume == nullptr || !volume->contains("fluence")))
+      scene.bake.volume.fluence = true;
+  }
+  if (scene.bake.volume.fluence && scene.bake.volume.type == format::VolumeType::Wavefront)
+    throw Error("bake.volume.fluence is for grid, shells and vdb volumes (a wavefront's beams are the light)");
   return scene;
 }
 

@@ -33,11 +33,12 @@ std::unique_ptr<VolumeBuilder> makeShellBuilder(const VolumeDesc& desc, const Vo
   // Phi/E0 of a photon over r_b^2: pi / N, dimensionless.
   return std::make_unique<ShellDeposit>(frame.centre, frame.bound_radius, shell_radii,
                                         std::make_shared<const GeodesicSphere>(desc.level),
-                                        fluxPerPhoton(1.0f, frame.photons), header.encoding);
+                                        fluxPerPhoton(1.0f, frame.photons), header.encoding, format::cellSets(header) > 1);
 }
 
 ShellDeposit::ShellDeposit(const glm::vec3& centre, float bound_radius, std::vector<float> radii,
-                           std::shared_ptr<const GeodesicSphere> sphere, double photon_share, format::Encoding encoding)
+                           std::shared_ptr<const GeodesicSphere> sphere, double photon_share, format::Encoding encoding,
+                           bool fluence)
     : DenseVolumeBuilder(encoding),
       centre_(centre),
       bound_radius_(bound_radius),
@@ -45,10 +46,12 @@ ShellDeposit::ShellDeposit(const glm::vec3& centre, float bound_radius, std::vec
       sphere_(std::move(sphere)),
       share_(photon_share),
       vertices_(sphere_->vertices().size()),
-      acc_(radii_.size() * vertices_ * 6, 0) {}
+      fluence_(fluence),
+      stride_(fluence ? 12 : 6),
+      acc_(radii_.size() * vertices_ * stride_, 0) {}
 
 std::unique_ptr<VolumeBuilder> ShellDeposit::emptyCopy() const {
-  return std::make_unique<ShellDeposit>(centre_, bound_radius_, radii_, sphere_, share_, encoding_);
+  return std::make_unique<ShellDeposit>(centre_, bound_radius_, radii_, sphere_, share_, encoding_, fluence_);
 }
 
 void ShellDeposit::clear() {
@@ -72,38 +75,52 @@ void ShellDeposit::segment(const glm::vec3& origin, const glm::vec3& dir, float 
   const double closest2 = glm::dot(oxd, oxd);  // squared distance of the line from O
   const glm::dvec3 w = glm::dvec3(weight) * share_;
   const double lum = (w.x + w.y + w.z) * (1.0 / 3.0);
+  // The six sums of one crossing at q, weighted f, to the three vertices around it.
+  auto add = [&](std::size_t shell, const glm::dvec3& q, double f, std::size_t set) {
+    const GeodesicSphere::Location loc = sphere_->locate(glm::vec3(q));
+    for (int k = 0; k < 3; ++k) {
+      std::int64_t* a = &acc_[stride_ * (shell * vertices_ + loc.vertex[k]) + 6 * set];
+      const double fk = f * loc.weight[k];
+      a[0] += toFixed(w.x * fk);
+      a[1] += toFixed(w.y * fk);
+      a[2] += toFixed(w.z * fk);
+      a[3] += toFixed(lum * fk * d.x);
+      a[4] += toFixed(lum * fk * d.y);
+      a[5] += toFixed(lum * fk * d.z);
+    }
+  };
   for (std::size_t s = 0; s < radii_.size(); ++s) {
     const double r = radii_[s];
     const double disc = r * r - closest2;  // = b^2 - c, without cancellation
     if (disc < 0.0) continue;
-    const double t = -b + std::sqrt(disc);
-    if (!(t >= 0.0) || !(t < double(length))) continue;
-    const glm::dvec3 q = o + t * d;
-    const GeodesicSphere::Location loc = sphere_->locate(glm::vec3(q));
-    for (int k = 0; k < 3; ++k) {
-      std::int64_t* a = &acc_[6 * (s * vertices_ + loc.vertex[k])];
-      const double f = loc.weight[k];
-      a[0] += toFixed(w.x * f);
-      a[1] += toFixed(w.y * f);
-      a[2] += toFixed(w.z * f);
-      a[3] += toFixed(lum * f * d.x);
-      a[4] += toFixed(lum * f * d.y);
-      a[5] += toFixed(lum * f * d.z);
+    const double root = std::sqrt(disc);
+    const double t = -b + root;  // the outward crossing comes second
+    const bool out = t >= 0.0 && t < double(length);
+    if (out) {
+      add(s, o + t * d, 1.0, 0);
+      ++updates_;
     }
-    ++updates_;
+    if (!fluence_) continue;
+    // Fluence: both crossings, each by 1 / |mu|, |mu| = root / r (the same at both).
+    const double mu = root / r, inv_mu = mu < 0.1 ? 1.0 / 0.05 : 1.0 / mu;
+    if (out) add(s, o + t * d, inv_mu, 1);
+    const double t_in = -b - root;
+    if (t_in >= 0.0 && t_in < double(length)) add(s, o + t_in * d, inv_mu, 1);
   }
 }
 
 bool ShellDeposit::cells(std::vector<format::Cell>& cells) const {
   const std::vector<double> dual = sphere_->dualAreas();
-  cells.resize(radii_.size() * vertices_);
+  const std::size_t count = radii_.size() * vertices_, sets = fluence_ ? 2 : 1;
+  cells.resize(count * sets);
+  for (std::size_t set = 0; set < sets; ++set)
   for (std::size_t s = 0; s < radii_.size(); ++s) {
     const double rel = double(radii_[s]) / bound_radius_;  // the share was divided by r_b^2
     for (std::size_t v = 0; v < vertices_; ++v) {
       const std::size_t i = s * vertices_ + v;
-      const std::int64_t* a = &acc_[6 * i];
+      const std::int64_t* a = &acc_[stride_ * i + 6 * set];
       const double inv_area = 1.0 / (dual[v] * rel * rel);
-      format::Cell& c = cells[i];
+      format::Cell& c = cells[set * count + i];
       for (int k = 0; k < 3; ++k) c.rgb[k] = float(fromFixed(a[k]) * inv_area);
       const glm::u16vec2 e = encodeOctahedral(glm::vec3(float(fromFixed(a[3])), float(fromFixed(a[4])), float(fromFixed(a[5]))));
       c.dir[0] = e.x;

@@ -30,8 +30,11 @@ constexpr int kEdge = int(format::kBrickEdge);
 
 struct FineVoxel {
   glm::vec3 rgb{0.0f};
-  glm::vec3 dir{0.0f};  // luminance-weighted direction sum
+  glm::vec3 dir{0.0f};   // luminance-weighted direction sum
+  glm::vec3 frgb{0.0f};  // the fluence channel (kChannelFluence), and its direction sum
+  glm::vec3 fdir{0.0f};
   [[nodiscard]] float lum() const { return (rgb.x + rgb.y + rgb.z) * (1.0f / 3.0f); }
+  [[nodiscard]] float flum() const { return (frgb.x + frgb.y + frgb.z) * (1.0f / 3.0f); }
 };
 
 format::Cell toCell(const glm::vec3& rgb, const glm::vec3& dir) {
@@ -45,21 +48,28 @@ format::Cell toCell(const glm::vec3& rgb, const glm::vec3& dir) {
 // One tile of T^3 fine voxels (T = 8 * 2^(levels-1)) being cooked into bricks.
 class TileCook {
  public:
-  TileCook(int tile_edge, const SparseCookSettings& s) : t_(tile_edge), s_(s), fine_(std::size_t(t_) * t_ * t_) {}
+  TileCook(int tile_edge, const SparseCookSettings& s, bool fluence)
+      : t_(tile_edge), s_(s), fluence_(fluence), fine_(std::size_t(t_) * t_ * t_) {}
   FineVoxel& at(int x, int y, int z) { return fine_[(std::size_t(z) * t_ + y) * t_ + x]; }
 
-  // Decides block (bx, by, bz) of level l (2^l leaves a side) in the tile; appends its bricks and
-  // names them in `slot(x, y, z, entry)` (leaf coordinates within the tile).
+  // Decides block (bx, by, bz) of level l (2^l leaves a side) in the tile; appends its bricks
+  // (and their fluence cells to `fbricks`) and names them in `slot(x, y, z, entry)` (leaf
+  // coordinates within the tile). With the fluence channel a block is coarsened only when both
+  // channels pass the test.
   template <class SlotFn>
-  void block(int l, int bx, int by, int bz, std::vector<format::Cell>& bricks, VolumeStats& stats, SlotFn&& slot) {
+  void block(int l, int bx, int by, int bz, std::vector<format::Cell>& bricks, std::vector<format::Cell>& fbricks,
+             VolumeStats& stats, SlotFn&& slot) {
     const int S = 1 << l, edge = kEdge * S;  // fine voxels a side
     const int x0 = bx * edge, y0 = by * edge, z0 = bz * edge;
     // 1. Nothing above the prune threshold here: the slots stay empty.
-    double total = 0.0;
+    double total = 0.0, ftotal = 0.0;
     for (int z = 0; z < edge; ++z)
       for (int y = 0; y < edge; ++y)
-        for (int x = 0; x < edge; ++x) total += at(x0 + x, y0 + y, z0 + z).lum();
-    if (!(total > 0.0)) return;
+        for (int x = 0; x < edge; ++x) {
+          total += at(x0 + x, y0 + y, z0 + z).lum();
+          ftotal += at(x0 + x, y0 + y, z0 + z).flum();
+        }
+    if (!(total > 0.0) && !(ftotal > 0.0)) return;
     // 2. The level-l brick of box averages (and summed directions).
     coarse_.assign(format::kBrickCells, FineVoxel{});
     const float inv = 1.0f / float(S * S * S);
@@ -70,16 +80,22 @@ class TileCook {
           FineVoxel& c = coarse_[std::size_t(((z / S) * kEdge + y / S) * kEdge + x / S)];
           c.rgb += f.rgb * inv;
           c.dir += f.dir;
+          c.frgb += f.frgb * inv;
+          c.fdir += f.fdir;
         }
     // 3. Keep it when its trilinear reconstruction is within `coarsen` (relative L1) of the
     //    fine voxels; a leaf (l = 0) is kept as it is.
-    if (l > 0 && !(s_.coarsen > 0.0f && reconstructionError(l, x0, y0, z0) <= double(s_.coarsen) * total)) {
+    const bool coarse_ok = s_.coarsen > 0.0f && reconstructionError(l, x0, y0, z0, false) <= double(s_.coarsen) * total &&
+                           (!fluence_ || reconstructionError(l, x0, y0, z0, true) <= double(s_.coarsen) * ftotal);
+    if (l > 0 && !coarse_ok) {
       for (int k = 0; k < 8; ++k)
-        block(l - 1, 2 * bx + (k & 1), 2 * by + ((k >> 1) & 1), 2 * bz + ((k >> 2) & 1), bricks, stats, slot);
+        block(l - 1, 2 * bx + (k & 1), 2 * by + ((k >> 1) & 1), 2 * bz + ((k >> 2) & 1), bricks, fbricks, stats, slot);
       return;
     }
     const std::uint32_t id = std::uint32_t(bricks.size() / format::kBrickCells);
     for (const FineVoxel& c : coarse_) bricks.push_back(toCell(c.rgb, c.dir));
+    if (fluence_)
+      for (const FineVoxel& c : coarse_) fbricks.push_back(toCell(c.frgb, c.fdir));
     ++stats.bricks[std::size_t(l)];
     for (int z = 0; z < S; ++z)
       for (int y = 0; y < S; ++y)
@@ -87,13 +103,15 @@ class TileCook {
   }
 
  private:
-  // sum over the block's fine voxels of |lum(fine) - lum(trilinear of coarse_ at its centre)|.
-  double reconstructionError(int l, int x0, int y0, int z0) {
+  // sum over the block's fine voxels of |lum(fine) - lum(trilinear of coarse_ at its centre)|, of
+  // g or (`fluence`) of the fluence.
+  double reconstructionError(int l, int x0, int y0, int z0, bool fluence) {
     const int S = 1 << l, edge = kEdge * S;
     double err = 0.0;
     auto lum = [&](int i, int j, int k) {
-      return coarse_[std::size_t((std::clamp(k, 0, kEdge - 1) * kEdge + std::clamp(j, 0, kEdge - 1)) * kEdge +
-                                 std::clamp(i, 0, kEdge - 1))].lum();
+      const FineVoxel& c = coarse_[std::size_t((std::clamp(k, 0, kEdge - 1) * kEdge + std::clamp(j, 0, kEdge - 1)) * kEdge +
+                                               std::clamp(i, 0, kEdge - 1))];
+      return fluence ? c.flum() : c.lum();
     };
     for (int z = 0; z < edge; ++z)
       for (int y = 0; y < edge; ++y)
@@ -108,13 +126,15 @@ class TileCook {
             const int dx = c & 1, dy = (c >> 1) & 1, dz = (c >> 2) & 1;
             rec += (dx ? fu : 1 - fu) * (dy ? fv : 1 - fv) * (dz ? fw : 1 - fw) * lum(i + dx, j + dy, k + dz);
           }
-          err += std::fabs(double(at(x0 + x, y0 + y, z0 + z).lum()) - double(rec));
+          const FineVoxel& f = at(x0 + x, y0 + y, z0 + z);
+          err += std::fabs(double(fluence ? f.flum() : f.lum()) - double(rec));
         }
     return err;
   }
 
   int t_;
   SparseCookSettings s_;
+  bool fluence_;
   std::vector<FineVoxel> fine_;
   std::vector<FineVoxel> coarse_;
 };
@@ -124,6 +144,8 @@ class TileCook {
 struct VdbDeposit::Trees {
   SumTree irradiance{SumVec(0)};
   SumTree direction{SumVec(0)};
+  SumTree fluence{SumVec(0)};            // kChannelFluence only
+  SumTree fluence_direction{SumVec(0)};
 };
 
 std::unique_ptr<VolumeBuilder> makeVdbBuilder(const VolumeDesc& v, const VolumeFrame& frame, format::AssetHeader& header) {
@@ -141,7 +163,8 @@ std::unique_ptr<VolumeBuilder> makeVdbBuilder(const VolumeDesc& v, const VolumeF
   const float voxel = 2.0f * header.volume_radius / float(header.grid_resolution);
   return std::make_unique<VdbDeposit>(frame.centre - glm::vec3(header.volume_radius), voxel, header.grid_resolution,
                                       frame.centre, fluxPerPhoton(r_b, frame.photons),
-                                      SparseCookSettings{v.prune, v.coarsen, v.levels, header.encoding});
+                                      SparseCookSettings{v.prune, v.coarsen, v.levels, header.encoding,
+                                                         format::cellSets(header) > 1});
 }
 
 VdbDeposit::VdbDeposit(const glm::vec3& lo, float h, std::uint32_t n, const glm::vec3& centre, double flux_per_photon,
@@ -161,6 +184,8 @@ std::unique_ptr<VolumeBuilder> VdbDeposit::emptyCopy() const {
 void VdbDeposit::clear() {
   trees_->irradiance.clear();
   trees_->direction.clear();
+  trees_->fluence.clear();
+  trees_->fluence_direction.clear();
   updates_ = 0;
 }
 
@@ -169,14 +194,18 @@ void VdbDeposit::segment(const glm::vec3& origin, const glm::vec3& dir, float le
   const float lum_w = (w.x + w.y + w.z) * (1.0f / 3.0f);
   // The accessors cache the last leaf: a walk stays in one 8^3 leaf for several cells.
   openvdb::tree::ValueAccessor<SumTree> ia(trees_->irradiance), da(trees_->direction);
-  walkGridSegment(lattice_, origin, dir, length, [&](int x, int y, int z, float k) {
-    const openvdb::Coord c(x, y, z);
-    SumLeaf* il = ia.touchLeaf(c);
-    SumLeaf* dl = da.touchLeaf(c);
+  openvdb::tree::ValueAccessor<SumTree> fa(trees_->fluence), fda(trees_->fluence_direction);
+  auto add = [&](openvdb::tree::ValueAccessor<SumTree>& value, openvdb::tree::ValueAccessor<SumTree>& direction,
+                 const openvdb::Coord& c, float k) {
     const openvdb::Index i = SumLeaf::coordToOffset(c);
-    il->buffer().data()[i] += SumVec(toFixed(w.x * k), toFixed(w.y * k), toFixed(w.z * k));
+    value.touchLeaf(c)->buffer().data()[i] += SumVec(toFixed(w.x * k), toFixed(w.y * k), toFixed(w.z * k));
     const float lk = lum_w * k;
-    dl->buffer().data()[i] += SumVec(toFixed(lk * dir.x), toFixed(lk * dir.y), toFixed(lk * dir.z));
+    direction.touchLeaf(c)->buffer().data()[i] += SumVec(toFixed(lk * dir.x), toFixed(lk * dir.y), toFixed(lk * dir.z));
+  };
+  walkGridSegment(lattice_, origin, dir, length, cook_.fluence, [&](int x, int y, int z, float k, float len) {
+    const openvdb::Coord c(x, y, z);
+    if (k > 0.0f) add(ia, da, c, k);
+    if (cook_.fluence) add(fa, fda, c, len);
     ++updates_;
   });
 }
@@ -184,7 +213,9 @@ void VdbDeposit::segment(const glm::vec3& origin, const glm::vec3& dir, float le
 void VdbDeposit::add(const VolumeBuilder& other_builder) {
   const auto& other = static_cast<const VdbDeposit&>(other_builder);
   for (auto [dst, src] : {std::pair{&trees_->irradiance, &other.trees_->irradiance},
-                          std::pair{&trees_->direction, &other.trees_->direction}}) {
+                          std::pair{&trees_->direction, &other.trees_->direction},
+                          std::pair{&trees_->fluence, &other.trees_->fluence},
+                          std::pair{&trees_->fluence_direction, &other.trees_->fluence_direction}}) {
     openvdb::tree::ValueAccessor<SumTree> acc(*dst);
     for (auto it = src->cbeginLeaf(); it; ++it) {
       SumLeaf* leaf = acc.touchLeaf(it->origin());
@@ -204,15 +235,26 @@ void VdbDeposit::payload(std::vector<std::uint8_t>& payload, VolumeStats& stats)
   const int slots = n / kEdge;
 
   // 1. g per voxel; voxels below the prune threshold inactive, then the leaves left empty pruned.
+  //    With the fluence channel a voxel stays when either channel reaches the threshold (the
+  //    fluence, never below g, holds light travelling towards O that g does not count).
+  auto sumsToRgb = [](const SumVec& v) {
+    return openvdb::Vec3s(float(fromFixed(v[0])), float(fromFixed(v[1])), float(fromFixed(v[2])));
+  };
+  auto passes = [&](const openvdb::Vec3s& v) {
+    return (v[0] + v[1] + v[2]) * (1.0f / 3.0f) >= s.prune && v[0] >= 0.0f && v[1] >= 0.0f && v[2] >= 0.0f;
+  };
   openvdb::Vec3SGrid::Ptr g = openvdb::Vec3SGrid::create(openvdb::Vec3s(0.0f));
   {
     openvdb::Vec3SGrid::Accessor ga = g->getAccessor();
-    for (auto it = trees_->irradiance.cbeginLeaf(); it; ++it) {
+    openvdb::tree::ValueAccessor<const SumTree> irr(trees_->irradiance), flu(trees_->fluence);
+    const SumTree& leaves = s.fluence ? trees_->fluence : trees_->irradiance;  // the fluence's leaves hold g's
+    for (auto it = leaves.cbeginLeaf(); it; ++it) {
       openvdb::Vec3SGrid::TreeType::LeafNodeType* out = ga.touchLeaf(it->origin());
-      const SumVec* sums = it->buffer().data();
+      const SumLeaf* gl = irr.probeConstLeaf(it->origin());
+      const SumLeaf* fl = s.fluence ? flu.probeConstLeaf(it->origin()) : nullptr;
       for (openvdb::Index i = 0; i < SumLeaf::SIZE; ++i) {
-        const openvdb::Vec3s v(float(fromFixed(sums[i][0])), float(fromFixed(sums[i][1])), float(fromFixed(sums[i][2])));
-        if ((v[0] + v[1] + v[2]) * (1.0f / 3.0f) >= s.prune && v[0] >= 0.0f && v[1] >= 0.0f && v[2] >= 0.0f)
+        const openvdb::Vec3s v = gl != nullptr ? sumsToRgb(gl->buffer().data()[i]) : openvdb::Vec3s(0.0f);
+        if (passes(v) || (fl != nullptr && passes(sumsToRgb(fl->buffer().data()[i]))))
           out->setValueOn(i, v);
         else
           out->setValueOff(i, openvdb::Vec3s(0.0f));
@@ -232,10 +274,10 @@ void VdbDeposit::payload(std::vector<std::uint8_t>& payload, VolumeStats& stats)
 
   // 3. Each tile: its fine voxels, then the blocks from the coarsest level down.
   std::vector<std::uint32_t> index(std::size_t(slots) * slots * slots, format::kEmptySlot);
-  std::vector<format::Cell> bricks;
-  TileCook tile(tile_edge, s);
+  std::vector<format::Cell> bricks, fbricks;
+  TileCook tile(tile_edge, s, s.fluence);
   const auto& gt = g->tree();
-  openvdb::tree::ValueAccessor<const SumTree> da(trees_->direction);
+  openvdb::tree::ValueAccessor<const SumTree> da(trees_->direction), fa(trees_->fluence), fda(trees_->fluence_direction);
   for (const auto& [key, unused] : tiles) {
     const auto [tz, ty, tx] = key;
     const int x0 = tx * tile_edge, y0 = ty * tile_edge, z0 = tz * tile_edge;
@@ -249,6 +291,8 @@ void VdbDeposit::payload(std::vector<std::uint8_t>& payload, VolumeStats& stats)
           const auto* leaf = gt.probeConstLeaf(o);
           if (leaf == nullptr) continue;
           const SumLeaf* dleaf = da.probeConstLeaf(o);
+          const SumLeaf* fleaf = s.fluence ? fa.probeConstLeaf(o) : nullptr;
+          const SumLeaf* fdleaf = s.fluence ? fda.probeConstLeaf(o) : nullptr;
           for (openvdb::Index i = 0; i < SumLeaf::SIZE; ++i) {
             if (!leaf->isValueOn(i)) continue;
             const openvdb::Coord c = SumLeaf::offsetToLocalCoord(i);
@@ -259,14 +303,23 @@ void VdbDeposit::payload(std::vector<std::uint8_t>& payload, VolumeStats& stats)
               const SumVec& d = dleaf->buffer().data()[i];
               f.dir = glm::vec3(float(fromFixed(d[0])), float(fromFixed(d[1])), float(fromFixed(d[2])));
             }
+            if (fleaf != nullptr) {
+              const openvdb::Vec3s fv = sumsToRgb(fleaf->buffer().data()[i]);
+              f.frgb = glm::vec3(fv[0], fv[1], fv[2]);
+            }
+            if (fdleaf != nullptr) {
+              const openvdb::Vec3s fd = sumsToRgb(fdleaf->buffer().data()[i]);
+              f.fdir = glm::vec3(fd[0], fd[1], fd[2]);
+            }
           }
         }
     const int sx0 = x0 / kEdge, sy0 = y0 / kEdge, sz0 = z0 / kEdge;
-    tile.block(int(levels) - 1, 0, 0, 0, bricks, stats, [&](int x, int y, int z, std::uint32_t entry) {
+    tile.block(int(levels) - 1, 0, 0, 0, bricks, fbricks, stats, [&](int x, int y, int z, std::uint32_t entry) {
       index[(std::size_t(sz0 + z) * slots + std::size_t(sy0 + y)) * slots + std::size_t(sx0 + x)] = entry;
     });
   }
-  format::encodeBrickPayload(std::uint32_t(slots), index, bricks, s.encoding, payload);
+  bricks.insert(bricks.end(), fbricks.begin(), fbricks.end());  // the fluence cells after all the g cells
+  format::encodeBrickPayload(std::uint32_t(slots), index, bricks, s.encoding, payload, s.fluence ? 2u : 1u);
 }
 
 }  // namespace caustica

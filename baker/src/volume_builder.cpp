@@ -15,6 +15,7 @@ std::unique_ptr<VolumeBuilder> makeVolumeBuilder(const VolumeDesc& desc, const V
                                                  std::vector<float>& shell_radii) {
   header.volume_type = desc.type;
   header.encoding = desc.encoding;
+  header.channels = desc.fluence ? format::kChannelFluence : 0u;
   shell_radii.clear();
   switch (desc.type) {
     case format::VolumeType::Grid: return makeGridBuilder(desc, frame, header);

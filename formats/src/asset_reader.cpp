@@ -48,6 +48,9 @@ Status checkHeader(const AssetHeader& h) {
     if (!std::isfinite(c)) return fail(ErrorCode::Corrupted, "header centre is not finite");
   if (h.geodesic_level > kMaxLightLevel)
     return fail(ErrorCode::Corrupted, "geodesic level above " + std::to_string(kMaxLightLevel));
+  if ((h.channels & ~kChannelFluence) != 0) return fail(ErrorCode::Corrupted, "unknown channels in the header");
+  if (h.channels != 0 && h.volume_type == VolumeType::Wavefront)
+    return fail(ErrorCode::Corrupted, "a wavefront asset has no fluence channel (its beams are the light)");
   if ((h.volume_type == VolumeType::Sparse) != (h.lod_levels != 0))
     return fail(ErrorCode::Corrupted, "levels of detail given for a dense volume or missing for a sparse one");
   switch (h.volume_type) {
@@ -141,8 +144,8 @@ Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out, Pa
     return fail(ErrorCode::Corrupted, "corrupted: header or light table missing");
 
   // 3. Header and light samples.
-  if (head->size != kHeaderBytes) return fail(ErrorCode::Corrupted, "corrupted: header size");
-  out.header_ = decodeHeader(data + head->offset);
+  if (head->size != (version >= 5 ? kHeaderBytes : kHeaderBytesV4)) return fail(ErrorCode::Corrupted, "corrupted: header size");
+  out.header_ = decodeHeader(data + head->offset, version >= 5);
   if (Status s = checkHeader(out.header_); !s.ok()) return s;
   const AssetHeader& h = out.header_;
   if (ldir->size == 0 || ldir->size % kLightSampleBytes != 0)
@@ -267,7 +270,7 @@ Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out, Pa
       out.payloads_[e.index] = data + e.offset;
       continue;
     }
-    const std::uint64_t cell_bytes = cellBytes(h.encoding);
+    const std::uint64_t cell_bytes = cellBytes(h.encoding) * cellSets(h);
     if (out.cells_per_sample_ > std::numeric_limits<std::uint64_t>::max() / cell_bytes ||
         e.size != out.cells_per_sample_ * cell_bytes || e.offset % alignof(Cell) != 0)
       return fail(ErrorCode::Corrupted, "corrupted: payload " + std::to_string(e.index) + " size");

@@ -80,6 +80,8 @@ Status AssetWriter::open(const std::string& path, const AssetHeader& header, con
 Status AssetWriter::open(const std::string& path, const AssetMetadata& meta, WriteMode mode) {
   abandon();
   const AssetHeader& header = meta.header;
+  if (header.channels != 0 && (header.channels != kChannelFluence || header.volume_type == VolumeType::Wavefront))
+    return Status{ErrorCode::InvalidArgument, "channels: only the fluence channel, and not for wavefront assets"};
   if (meta.lights.empty()) return Status{ErrorCode::InvalidArgument, "an asset needs at least one light sample"};
   if ((header.volume_type == VolumeType::Shells) != !meta.shell_radii.empty() ||
       (header.volume_type == VolumeType::Shells && meta.shell_radii.size() != header.shell_count))
@@ -251,7 +253,7 @@ Status AssetWriter::writeSample(std::uint32_t index, const Cell* cells, std::uin
   if (file_ == nullptr) return Status{ErrorCode::InvalidArgument, "writer is not open"};
   if (header_.volume_type == VolumeType::Sparse || header_.volume_type == VolumeType::Wavefront)
     return Status{ErrorCode::InvalidArgument, "sparse and wavefront payloads are written encoded (writeEncodedSample)"};
-  if (index >= written_.size() || written_[index] || count != cells_per_sample_)
+  if (index >= written_.size() || written_[index] || count != cells_per_sample_ * cellSets(header_))
     return Status{ErrorCode::InvalidArgument, "bad payload index or size"};
   // No NaN or Inf may reach an asset.
   for (std::uint64_t i = 0; i < count; ++i)
@@ -272,7 +274,7 @@ Status AssetWriter::writeEncodedSample(std::uint32_t index, const std::uint8_t* 
     BrickPayload bricks;
     if (Status s = parseBrickPayload(bytes, size, header_, bricks); !s.ok())
       return Status{ErrorCode::InvalidArgument, "payload " + std::to_string(index) + ": " + s.message};
-    for (std::uint64_t i = 0; i < std::uint64_t(bricks.brick_count) * kBrickCells; ++i)
+    for (std::uint64_t i = 0; i < std::uint64_t(bricks.brick_count) * kBrickCells * cellSets(header_); ++i)
       for (float v : decodeCell(encoding_, bricks.bricks, i).rgb)
         if (!std::isfinite(v))
           return Status{ErrorCode::InvalidArgument, "payload " + std::to_string(index) + " holds a non-finite value"};
@@ -283,8 +285,9 @@ Status AssetWriter::writeEncodedSample(std::uint32_t index, const std::uint8_t* 
     if (wave.rays != header_.grid_resolution || wave.sheets != header_.shell_count)
       return Status{ErrorCode::InvalidArgument, "payload " + std::to_string(index) + ": rays or sheets differ from the header"};
   } else {
-    if (size != cells_per_sample_ * cellBytes(encoding_)) return Status{ErrorCode::InvalidArgument, "bad payload size"};
-    for (std::uint64_t i = 0; i < cells_per_sample_; ++i)
+    if (size != cells_per_sample_ * cellBytes(encoding_) * cellSets(header_))
+      return Status{ErrorCode::InvalidArgument, "bad payload size"};
+    for (std::uint64_t i = 0; i < cells_per_sample_ * cellSets(header_); ++i)
       for (float v : decodeCell(encoding_, bytes, i).rgb)
         if (!std::isfinite(v))
           return Status{ErrorCode::InvalidArgument, "payload " + std::to_string(index) + " holds a non-finite value"};

@@ -16,7 +16,8 @@ Status parseBrickPayload(const std::uint8_t* data, std::uint64_t size, const Ass
     return corrupted("index size does not match the header");
   const std::uint64_t slot_count = std::uint64_t(slots) * slots * slots;
   if (bricks > slot_count) return corrupted("has more bricks than slots");
-  const std::uint64_t expected = brickDataOffset(slots) + std::uint64_t(bricks) * kBrickCells * cellBytes(h.encoding);
+  const std::uint64_t set_bytes = std::uint64_t(bricks) * kBrickCells * cellBytes(h.encoding);
+  const std::uint64_t expected = brickDataOffset(slots) + set_bytes * cellSets(h);
   if (size != expected) return corrupted("size");
   for (std::uint64_t i = 0; i < slot_count; ++i) {
     const std::uint32_t e = loadU32(data + kBrickPayloadHeaderBytes + 4 * i);
@@ -27,15 +28,17 @@ Status parseBrickPayload(const std::uint8_t* data, std::uint64_t size, const Ass
   out.brick_count = bricks;
   out.index = data + kBrickPayloadHeaderBytes;
   out.bricks = data + brickDataOffset(slots);
+  out.fluence = cellSets(h) > 1 ? out.bricks + set_bytes : nullptr;
   out.encoding = h.encoding;
   return Status::success();
 }
 
 void encodeBrickPayload(std::uint32_t slots_per_axis, const std::vector<std::uint32_t>& index,
-                        const std::vector<Cell>& cells, Encoding encoding, std::vector<std::uint8_t>& out) {
+                        const std::vector<Cell>& cells, Encoding encoding, std::vector<std::uint8_t>& out,
+                        std::uint32_t cell_sets) {
   out.assign(brickDataOffset(slots_per_axis), 0);
   storeU32(&out[0], slots_per_axis);
-  storeU32(&out[4], std::uint32_t(cells.size() / kBrickCells));
+  storeU32(&out[4], std::uint32_t(cells.size() / (kBrickCells * cell_sets)));
   for (std::size_t i = 0; i < index.size(); ++i) storeU32(&out[kBrickPayloadHeaderBytes + 4 * i], index[i]);
   std::vector<std::uint8_t> encoded;
   encodeCells(encoding, cells.data(), cells.size(), encoded);

@@ -52,10 +52,12 @@ void encodeHeader(const AssetHeader& h, std::vector<std::uint8_t>& out) {
   putU32(out, h.fresnel);
   putU32(out, std::uint32_t(h.symmetry));
   putU32(out, h.lod_levels);
-  putU64(out, h.scene_hash);  // kHeaderBytes in all (AssetFormat.HeaderIs128Bytes)
+  putU64(out, h.scene_hash);  // kHeaderBytesV4 up to here
+  putU32(out, h.channels);    // v5
+  for (int k = 0; k < 3; ++k) putU32(out, 0);  // reserved: kHeaderBytes in all (AssetFormat.HeaderIs144Bytes)
 }
 
-AssetHeader decodeHeader(const std::uint8_t* p) noexcept {
+AssetHeader decodeHeader(const std::uint8_t* p, bool v5) noexcept {
   AssetHeader h;
   h.centre = loadF32x3(p + 0);
   h.bounding_radius = loadF32(p + 12);
@@ -78,6 +80,7 @@ AssetHeader decodeHeader(const std::uint8_t* p) noexcept {
   h.symmetry = Symmetry(loadU32(p + 112));
   h.lod_levels = loadU32(p + 116);
   h.scene_hash = loadU64(p + 120);
+  if (v5) h.channels = loadU32(p + 128);
   return h;
 }
 

@@ -256,7 +256,13 @@ struct CausticAsset::Impl {
     if (!(v.x >= -0.5f && v.y >= -0.5f && v.z >= -0.5f && v.x <= hi && v.y <= hi && v.z <= hi)) return glm::vec3(0.0f);
     const glm::vec3 rel = lo + (v + 0.5f) * cell - centre;
     if (o.normal == NormalMode::Cosine && !(glm::dot(n_s, rel) < 0.0f)) return glm::vec3(0.0f);  // faces away: no fetch
-    const std::uint8_t* cells = asset->payloadBytes(s);
+    glm::vec3 dir(0.0f);
+    const glm::vec3 rgb = gridCells(asset->payloadBytes(s), v, dir);  // fills dir first
+    return rgb * normalFactor(rel, n_s, dir, o);
+  }
+
+  // The trilinear value and luminance-weighted direction of a dense lattice of cells at v (inside).
+  glm::vec3 gridCells(const std::uint8_t* cells, const glm::vec3& v, glm::vec3& dir) const {
     // The two cells per axis (clamped at the border) and their linear weights.
     const glm::vec3 f0 = glm::floor(v);
     const glm::vec3 f = v - f0;
@@ -267,7 +273,8 @@ struct CausticAsset::Impl {
       zs[k] = std::size_t(std::clamp(int(f0.z) + k, 0, n - 1)) * std::size_t(n) * std::size_t(n);
     }
     const float wx[2] = {1 - f.x, f.x}, wy[2] = {1 - f.y, f.y}, wz[2] = {1 - f.z, f.z};
-    glm::vec3 rgb(0.0f), dir(0.0f);
+    glm::vec3 rgb(0.0f);
+    dir = glm::vec3(0.0f);
     for (int k = 0; k < 8; ++k) {
       // Straight-line code: on random points a data-dependent branch mispredicts half the time.
       const int dx = k & 1, dy = (k >> 1) & 1, dz = (k >> 2) & 1;
@@ -276,7 +283,7 @@ struct CausticAsset::Impl {
       rgb += w * glm::vec3(c.rgb[0], c.rgb[1], c.rgb[2]);
       dir += (w * luminance(c.rgb)) * decodeOctahedral(c.dir[0], c.dir[1]);
     }
-    return rgb * normalFactor(rel, n_s, dir, o);
+    return rgb;
   }
 
   // Sparse: the same lattice and normal factor as the grid; the bricks give the raw value.
@@ -325,14 +332,23 @@ struct CausticAsset::Impl {
     const std::vector<float>& radii = asset->shellRadii();
     const float r = glm::length(rel);
     if (!(r >= radii.front() && r <= radii.back())) return glm::vec3(0.0f);
+    if (o.normal == NormalMode::Cosine && !(glm::dot(n_s, rel) < 0.0f)) return glm::vec3(0.0f);  // faces away: no fetch
+    glm::vec3 dir(0.0f);
+    const glm::vec3 rgb = shellCells(asset->payloadBytes(s), rel, r, dir);  // fills dir first
+    return rgb * normalFactor(rel, n_s, dir, o);
+  }
+
+  // The interpolated value and luminance-weighted direction of a set of shell cells at rel (|rel|
+  // = r between the innermost and outermost shells).
+  glm::vec3 shellCells(const std::uint8_t* cells, const glm::vec3& rel, float r, glm::vec3& dir) const {
+    const std::vector<float>& radii = asset->shellRadii();
     std::size_t i = std::size_t(std::upper_bound(radii.begin(), radii.end(), r) - radii.begin());
     i = std::min(std::max<std::size_t>(i, 1), radii.size() - 1) - 1;  // radii[i] <= r <= radii[i+1]
     const std::size_t i1 = std::min(i + 1, radii.size() - 1);
     const float t = i1 > i ? (r - radii[i]) / (radii[i1] - radii[i]) : 0.0f;
-    if (o.normal == NormalMode::Cosine && !(glm::dot(n_s, rel) < 0.0f)) return glm::vec3(0.0f);  // faces away: no fetch
     const GeodesicSphere::Location loc = shell_sphere->locate(rel);
-    const std::uint8_t* cells = asset->payloadBytes(s);
-    glm::vec3 rgb(0.0f), dir(0.0f);
+    glm::vec3 rgb(0.0f);
+    dir = glm::vec3(0.0f);
     for (int k = 0; k < 3; ++k) {
       for (int side = 0; side < 2; ++side) {
         const float w = loc.weight[k] * (side ? t : 1.0f - t);
@@ -341,7 +357,29 @@ struct CausticAsset::Impl {
         dir += (w * luminance(c.rgb)) * decodeOctahedral(c.dir[0], c.dir[1]);
       }
     }
-    return rgb * normalFactor(rel, n_s, dir, o);
+    return rgb;
+  }
+
+  // The fluence channel of sample s at its volume coordinates v (lattice: cells; shells: rel = p'
+  // - O), with the luminance-weighted direction in the sample's frame; zero outside the volume.
+  glm::vec3 fluenceValue(std::uint32_t s, const glm::vec3& v, glm::vec3& dir) const {
+    dir = glm::vec3(0.0f);
+    if (n > 0 && sparse) {
+      format::BrickPayload b = asset->bricks(s);
+      b.bricks = b.fluence;  // the same bricks, their fluence cells
+      const BrickValue value = sampleBricks(b, v);
+      dir = value.dir;
+      return value.rgb;
+    }
+    if (n > 0) {
+      const float hi = float(n) - 0.5f;
+      if (!(v.x >= -0.5f && v.y >= -0.5f && v.z >= -0.5f && v.x <= hi && v.y <= hi && v.z <= hi)) return glm::vec3(0.0f);
+      return gridCells(asset->fluenceBytes(s), v, dir);
+    }
+    const std::vector<float>& radii = asset->shellRadii();
+    const float r = glm::length(v);
+    if (!(r >= radii.front() && r <= radii.back())) return glm::vec3(0.0f);
+    return shellCells(asset->fluenceBytes(s), v, r, dir);
   }
 };
 
@@ -563,6 +601,8 @@ CausticFrame CausticAsset::prepareSamples(const glm::vec3& light_dir_world, cons
       }
     }
   }
+  frame.centre_world = scale * (R * I.centre) + t;
+  frame.world_per_object = scale;
   frame.count = count;
   frame.valid = true;
   return frame;
@@ -644,6 +684,43 @@ bool CausticAsset::frameBlendedBeams(const CausticFrame& frame, std::vector<Wave
   } catch (...) {
     return false;
   }
+}
+
+int CausticAsset::fluenceAt(const CausticFrame& frame, const glm::vec3& p, FluenceSample out[CausticFrame::kMaxSamples]) const noexcept {
+  if (!frame.valid || !impl_ || frame.asset != impl_->id || !view().hasFluence()) return 0;
+  const Impl& I = *impl_;
+  // Per sample: its volume coordinates, the fluence there, and the direction back in world space
+  // (normal[k] is the orthonormal sample-from-world rotation, so its transpose inverts it).
+  const float density = frame.falloff;  // F/E0 has no unit (track length per volume times Phi/E0, an area)
+  for (int k = 0; k < frame.count; ++k) {
+    const glm::vec3 v = frame.point[k] * p + frame.offset[k];
+    glm::vec3 dir(0.0f);
+    out[k].rgb = frame.weight[k] * density * I.fluenceValue(frame.sample[k], v, dir);
+    const float len = glm::length(dir);
+    out[k].dir = len > 0.0f ? glm::transpose(frame.normal[k]) * (dir / len) : glm::vec3(0.0f);
+  }
+  return frame.count;
+}
+
+float CausticAsset::fluenceStep(const CausticFrame& frame, const glm::vec3& p) const noexcept {
+  if (!impl_ || !frame.valid) return 0.0f;
+  const Impl& I = *impl_;
+  if (I.n > 0) return I.cell * frame.world_per_object;
+  // Shells: the radial spacing of the two shells around p (geometric spacing: r (q - 1)), or the
+  // innermost one's radius inside it.
+  const std::vector<float>& radii = view().shellRadii();
+  const float r = glm::length(p - frame.centre_world) / frame.world_per_object;
+  std::size_t i = std::size_t(std::upper_bound(radii.begin(), radii.end(), r) - radii.begin());
+  i = std::min(std::max<std::size_t>(i, 1), radii.size() - 1);
+  const float spacing = radii.size() > 1 ? radii[i] - radii[i - 1] : radii[0];
+  return spacing * frame.world_per_object;
+}
+
+float CausticAsset::volumeReach() const noexcept {
+  if (!impl_) return 0.0f;
+  const format::AssetHeader& h = view().header();
+  // A lattice's cube reaches its corners; shells their outermost radius.
+  return impl_->n > 0 ? h.volume_radius * std::sqrt(3.0f) : h.volume_radius;
 }
 
 void CausticAsset::lookupBatch(const CausticFrame& frame, const glm::vec3* p, const glm::vec3* n, glm::vec3* rgb,

@@ -32,6 +32,7 @@
 
 #include "caustica/format/asset_reader.h"
 #include "caustica/geodesic_sphere.h"
+#include "caustica/medium.h"
 #include "caustica/wavefront_lookup.h"
 
 namespace caustica {
@@ -96,6 +97,22 @@ struct CausticFrame {
   bool non_uniform = false;  // the pose has non-uniform scale or shear (invalid frame)
   float falloff = 1.0f;      // preparePoint: 1 / |S - O|^2 (world units) times the spot's profile at O;
                              //   1 for a directional light. Every lookup is multiplied by it.
+  glm::vec3 centre_world{0.0f};  // O, the caster's bounding centre, in world space
+  float world_per_object = 1.0f; // the pose's uniform scale
+};
+
+// One light sample's share of the fluence channel at a point (CausticAsset::fluenceAt): F/E0
+// times the sample's weight (and the frame's falloff), and the unit mean propagation direction of
+// that light in world space (zero where there is none).
+struct FluenceSample {
+  glm::vec3 rgb{0.0f};
+  glm::vec3 dir{0.0f};
+};
+
+// How inscatter() marches a view ray (docs/DESIGN.md "Volume caustics").
+struct InscatterOptions {
+  float step = 0.5f;           // the step, in volume cells (grid, vdb: finest voxels; shells: local shell spacing)
+  int max_steps = 1 << 16;     // per ray: past this the step grows so that the ray still ends
 };
 
 // A spot light's cone (preparePoint): full intensity within acos(cos_inner) of `axis` (unit,
@@ -168,6 +185,26 @@ class CausticAsset {
   // CrossFade the union of frameBeams() over its samples, with PerRay the per-ray blend
   // (wavefront_blend.h). `fell_back` (may be null): the share of the flux in cross-faded beams.
   [[nodiscard]] bool frameBlendedBeams(const CausticFrame& frame, std::vector<WaveBeam>& out, double* fell_back = nullptr) const noexcept;
+
+  // The fluence channel (format/asset.h kChannelFluence) at world point p, per light sample of the
+  // frame: what a medium scatters. Returns the samples written (frame.count), 0 for an asset
+  // without the channel (or a wavefront asset, whose beams are integrated by wavefront_inscatter.h).
+  [[nodiscard]] int fluenceAt(const CausticFrame& frame, const glm::vec3& p,
+                              FluenceSample out[CausticFrame::kMaxSamples]) const noexcept;
+  // The in-scattered radiance of the caustic along the world ray origin + t dir, t in [0, t_max]
+  // (dir need not be unit; t_max may be +inf), per unit E0, through `medium` (coefficients per
+  // world unit): paper 002 eq. 4, R = int exp(-c_e (l1 + l2)) c_s f_p(w . -dir) F dt, with F the
+  // fluence channel, w its mean direction per sample, l2 the ray's path in the medium from the
+  // origin, and l1 the light's path in the medium since it left the caster's bounding sphere
+  // (back along -w: exact for light that left it in a straight line). Midpoint rule on steps of
+  // options.step cells, the ray clipped to the medium and the volume. Zero without the channel.
+  [[nodiscard]] glm::vec3 inscatter(const CausticFrame& frame, const glm::vec3& origin, const glm::vec3& dir, float t_max,
+                                    const Medium& medium, const InscatterOptions& options = {}) const noexcept;
+  // The world length of one volume cell near p (grid, vdb: the finest voxel; shells: the local
+  // shell spacing): inscatter()'s step unit.
+  [[nodiscard]] float fluenceStep(const CausticFrame& frame, const glm::vec3& p) const noexcept;
+  // The distance from O beyond which the volume holds nothing (object units).
+  [[nodiscard]] float volumeReach() const noexcept;
 
   // One light sample's value in its own frame (object space), with the receiver normal n: the
   // building block of lookup(), exposed for tests and tools.

@@ -18,10 +18,11 @@ struct GridLattice {
   int n = 1;               // cells per axis
 };
 
-// visit(x, y, z, k) for each crossed cell with k = length inside it * max(0, -omega . n_c) > 0.
+// visit(x, y, z, k, len) for each crossed cell, len > 0 the length inside it and k = len *
+// max(0, -omega . n_c); with `all` false only the cells where k > 0 (light leaving O) are visited.
 template <class Visit>
 inline void walkGridSegment(const GridLattice& g, const glm::vec3& origin, const glm::vec3& dir, float length,
-                            Visit&& visit) {
+                            bool all, Visit&& visit) {
   const float n = float(g.n);
   // 1. Clip the segment [0, length) to the grid cube (slab test in grid coordinates).
   const glm::vec3 g0 = (origin - g.lo) * g.inv_h;  // start, in cells
@@ -69,7 +70,8 @@ inline void walkGridSegment(const GridLattice& g, const glm::vec3& origin, const
     const float t_next = std::min(t_max[axis], t_exit);
     const float len = t_next - t;
     const float along = glm::dot(dir, rc);
-    if (len > 0.0f && along > 0.0f) visit(idx[0], idx[1], idx[2], len * along / std::sqrt(glm::dot(rc, rc)));
+    if (len > 0.0f && (along > 0.0f || all))
+      visit(idx[0], idx[1], idx[2], along > 0.0f ? len * along / std::sqrt(glm::dot(rc, rc)) : 0.0f, len);
     if (t_next >= t_exit) break;
     t = t_next;
     idx[axis] += step[axis];

@@ -8,6 +8,7 @@
 #include <glm/vec3.hpp>
 
 #include "caustica/format/asset.h"
+#include "caustica/medium.h"
 
 namespace caustica {
 
@@ -75,6 +76,9 @@ struct VolumeDesc {
                                   //   every level measured: README "Wavefront light samples")
   float derivative_step_deg = 2.0f;  // wavefront: the finite-difference step of the derivatives
   format::Encoding encoding = format::Encoding::HalfRgbOct16;  // "half" (default), "float", "rgb9e5"
+  // Grid, shells, vdb: also store the fluence channel (format/asset.h kChannelFluence), what a
+  // medium scatters. Default: on when the scene has a medium, else off (it doubles the payload).
+  bool fluence = false;
 };
 
 // Adaptive light samples (scene key bake.lights.adaptive; docs/DESIGN.md "Adaptive light
@@ -102,7 +106,14 @@ struct BakeDesc {
 struct SceneDesc {
   CasterDesc caster;
   BakeDesc bake;
+  bool has_medium = false;  // scene key "medium" (runtime/include/caustica/medium.h)
+  Medium medium;            // per scene unit (the metre)
 };
+
+// The scene key "medium" as a JSON text (the CLI's --medium): scattering, absorption (a number or
+// [r, g, b], per metre, >= 0), g in (-1, 1), region {"type": "everywhere" | "box" (min, max) |
+// "below" (point, normal)}. Throws Error naming the key.
+[[nodiscard]] Medium parseMedium(const std::string& json_text);
 
 // Parse a scene file; throws Error with a one-line message naming the problem.
 [[nodiscard]] SceneDesc loadScene(const std::string& path);

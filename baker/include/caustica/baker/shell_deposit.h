@@ -2,7 +2,10 @@
 // Concentric shell volume: surface-crossing estimator (docs/DESIGN.md "Shells"). A photon crossing
 // shell s outwards at q adds Phi/E0 to the three vertices of the shell triangle holding q, by
 // barycentric weight; each vertex then divides by its dual area on the sphere of radius r_s.
-// The result is exactly the irradiance on a surface facing O.
+// The result is exactly the irradiance on a surface facing O. The fluence channel (format/asset.h
+// kChannelFluence) is the surface-crossing fluence estimator: every crossing, in or out, adds
+// Phi/E0 / |mu| (mu the cosine to the shell's normal) to the same vertices; |mu| < 0.1 counts as
+// 0.05, MCNP's grazing rule (exact for light isotropic over the grazing band, and bounded).
 #include <cstdint>
 #include <vector>
 
@@ -28,13 +31,15 @@ class ShellDeposit final : public DenseVolumeBuilder {
  public:
   // `radii` in object units; `photon_share` = (Phi/E0) / r_b^2 = pi / N (kept dimensionless).
   ShellDeposit(const glm::vec3& centre, float bound_radius, std::vector<float> radii,
-               std::shared_ptr<const GeodesicSphere> sphere, double photon_share, format::Encoding encoding);
+               std::shared_ptr<const GeodesicSphere> sphere, double photon_share, format::Encoding encoding,
+               bool fluence = false);
 
   [[nodiscard]] std::unique_ptr<VolumeBuilder> emptyCopy() const override;
   void segment(const glm::vec3& origin, const glm::vec3& dir, float length, const glm::vec3& weight) override;
   void clear() override;
   void add(const VolumeBuilder& other) override;
-  // g per vertex, shell after shell (innermost first), vertices in geodesic order.
+  // g per vertex, shell after shell (innermost first), vertices in geodesic order (then the
+  // fluence, in the same order).
   bool cells(std::vector<format::Cell>& out) const override;
 
  private:
@@ -44,7 +49,9 @@ class ShellDeposit final : public DenseVolumeBuilder {
   std::shared_ptr<const GeodesicSphere> sphere_;  // shared by the threads' copies
   double share_;
   std::size_t vertices_;
-  std::vector<std::int64_t> acc_;  // per (shell, vertex): r, g, b, direction x, y, z
+  bool fluence_;
+  std::size_t stride_;             // 6, or 12 with the fluence
+  std::vector<std::int64_t> acc_;  // per (shell, vertex): r, g, b, direction x, y, z (then the fluence's six)
 };
 
 }  // namespace caustica

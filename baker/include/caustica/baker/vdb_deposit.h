@@ -35,6 +35,7 @@ struct SparseCookSettings {
   float coarsen = 0.05f;    // relative L1 error allowed for a coarser level
   std::uint32_t levels = 3; // voxel sizes h * {1, 2, 4}[0, levels)
   format::Encoding encoding = format::Encoding::HalfRgbOct16;
+  bool fluence = false;     // the fluence channel (format/asset.h kChannelFluence)
 };
 
 class VdbDeposit final : public VolumeBuilder {

@@ -1,5 +1,5 @@
 #pragma once
-// Caustica asset format v4 (v1 to v3 still read): the in-memory model of a baked caustic asset.
+// Caustica asset format v5 (v1 to v4 still read): the in-memory model of a baked caustic asset.
 // The byte layout is specified in formats/SPEC.md; asset_reader.h and asset_writer.h move it
 // between bytes and this model. Standard library only: a game engine links this.
 #include <array>
@@ -11,7 +11,8 @@
 namespace caustica::format {
 
 inline constexpr char kMagic[8] = {'C', 'A', 'U', 'S', 'T', 'I', 'C', 'A'};
-inline constexpr std::uint32_t kFormatVersion = 4;        // what the writer writes (v3: wavefront samples; v4: frustum nodes)
+inline constexpr std::uint32_t kFormatVersion = 5;        // what the writer writes (v3: wavefront samples; v4: frustum
+                                                           //   nodes; v5: the header's channels, the fluence channel)
 inline constexpr std::uint32_t kOldestReadableVersion = 1;  // v1: no MESH section
 
 // Limits shared by the scene parser, the baker and the reader (one constant each).
@@ -113,10 +114,23 @@ struct AssetHeader {
   Symmetry symmetry = Symmetry::None;
   std::uint32_t lod_levels = 0;  // sparse: voxel sizes used, 1..3 (voxel, 2 voxel, 4 voxel)
   std::uint64_t scene_hash = 0;  // hash of everything that affects one light sample's payload
+  std::uint32_t channels = 0;    // v5: kChannelFluence, or 0 (v1-v4 assets: 0)
 };
 
-// Serialized size of AssetHeader in v1 (SPEC.md, section HEAD).
-inline constexpr std::size_t kHeaderBytes = 128;
+// Channels beyond the irradiance g (header field `channels`, v5). With kChannelFluence a volume's
+// payload (grid, shells, sparse) holds a second set of cells after the first, in the same order
+// (sparse: the same bricks): the fluence F/E0, the track length per unit volume without the
+// cosine, per channel, and the mean propagation direction. What a participating medium scatters
+// (docs/DESIGN.md "Volume caustics").
+inline constexpr std::uint32_t kChannelFluence = 1u;
+
+// Serialized size of AssetHeader: 128 bytes in v1 to v4, 144 from v5 (SPEC.md, section HEAD).
+inline constexpr std::size_t kHeaderBytesV4 = 128;
+inline constexpr std::size_t kHeaderBytes = 144;
+// The cell sets one payload of a dense or sparse volume holds: 1, or 2 with the fluence channel.
+[[nodiscard]] constexpr std::uint32_t cellSets(const AssetHeader& h) noexcept {
+  return (h.channels & kChannelFluence) != 0 ? 2u : 1u;
+}
 
 struct LightSample {
   std::uint32_t geodesic_index = 0;     // vertex index on the geodesic sphere of geodesic_level

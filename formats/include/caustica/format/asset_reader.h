@@ -1,5 +1,5 @@
 #pragma once
-// Validating reader for asset formats v1 to v3 (formats/SPEC.md). It checks magic, version,
+// Validating reader for asset formats v1 to v5 (formats/SPEC.md). It checks magic, version,
 // bounds, sizes, checksums and the header's consistency, and reports a Status; it never throws,
 // never aborts and never reads outside the buffer.
 //
@@ -16,6 +16,7 @@
 
 #include "caustica/format/asset.h"
 #include "caustica/format/brick_layout.h"
+#include "caustica/format/cell_encoding.h"
 #include "caustica/format/file_io.h"
 #include "caustica/format/wavefront_layout.h"
 
@@ -47,6 +48,13 @@ class AssetView {
   // The encoded bytes of light sample i (dense: cellsPerSample() * cellBytes(encoding)) and one
   // value of a dense payload.
   [[nodiscard]] const std::uint8_t* payloadBytes(std::size_t i) const noexcept { return payloads_[i]; }
+  // The fluence channel (header channels & kChannelFluence): whether the asset has it, and dense
+  // payload i's fluence cells (cellsPerSample() of them, after its g cells; null without the
+  // channel or for a sparse volume, whose bricks(i).fluence holds them).
+  [[nodiscard]] bool hasFluence() const noexcept { return (header_.channels & kChannelFluence) != 0; }
+  [[nodiscard]] const std::uint8_t* fluenceBytes(std::size_t i) const noexcept {
+    return hasFluence() && cells_per_sample_ > 0 ? payloads_[i] + cells_per_sample_ * cellBytes(header_.encoding) : nullptr;
+  }
   [[nodiscard]] Cell cell(std::size_t i, std::size_t index) const noexcept;
   [[nodiscard]] std::uint64_t cellsPerSample() const noexcept { return cells_per_sample_; }
   [[nodiscard]] std::size_t totalBytes() const noexcept { return total_bytes_; }

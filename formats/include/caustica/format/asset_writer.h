@@ -1,5 +1,5 @@
 #pragma once
-// Streaming writer for asset format v2. Everything goes to `<path>.partial`; finish() writes the
+// Streaming writer for the asset format (v5). Everything goes to `<path>.partial`; finish() writes the
 // table of contents and renames the file into place, so a killed writer never leaves a partial
 // file under the final name. Payloads may be written in any order, each exactly once.
 //

@@ -46,6 +46,7 @@ struct BrickPayload {
   std::uint32_t brick_count = 0;
   const std::uint8_t* index = nullptr;   // slots_per_axis^3 little-endian u32, x fastest
   const std::uint8_t* bricks = nullptr;  // brick_count * 512 cells in the header's encoding
+  const std::uint8_t* fluence = nullptr; // kChannelFluence: the same bricks' fluence cells; else null
   Encoding encoding = Encoding::Float32RgbOct16;
   [[nodiscard]] std::uint32_t slot(std::uint32_t bx, std::uint32_t by, std::uint32_t bz) const noexcept {
     return loadU32(index + 4ull * ((std::size_t(bz) * slots_per_axis + by) * slots_per_axis + bx));
@@ -57,9 +58,11 @@ struct BrickPayload {
 [[nodiscard]] Status parseBrickPayload(const std::uint8_t* data, std::uint64_t size, const AssetHeader& header,
                                        BrickPayload& out);
 
-// Serialises a payload: `index` holds slots_per_axis^3 entries, `cells` brick_count * 512 cells
-// (brick-local order x fastest).
+// Serialises a payload: `index` holds slots_per_axis^3 entries, `cells` cell_sets * brick_count *
+// 512 cells (brick-local order x fastest; with the fluence channel every brick's g cells, then
+// every brick's fluence cells).
 void encodeBrickPayload(std::uint32_t slots_per_axis, const std::vector<std::uint32_t>& index,
-                        const std::vector<Cell>& cells, Encoding encoding, std::vector<std::uint8_t>& out);
+                        const std::vector<Cell>& cells, Encoding encoding, std::vector<std::uint8_t>& out,
+                        std::uint32_t cell_sets = 1);
 
 }  // namespace caustica::format

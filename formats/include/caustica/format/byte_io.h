@@ -35,7 +35,8 @@ void encodePreamble(std::uint64_t toc_offset, std::uint32_t toc_count, std::uint
                     std::vector<std::uint8_t>& out);
 
 // Decoders read exactly the record's size from `p`; the caller checks bounds first.
-[[nodiscard]] AssetHeader decodeHeader(const std::uint8_t* p) noexcept;
+// `v5`: the 144-byte header of format v5 (channels); else the 128 bytes of v1 to v4.
+[[nodiscard]] AssetHeader decodeHeader(const std::uint8_t* p, bool v5 = true) noexcept;
 [[nodiscard]] LightSample decodeLightSample(const std::uint8_t* p) noexcept;
 [[nodiscard]] TocEntry decodeTocEntry(const std::uint8_t* p) noexcept;
 [[nodiscard]] MeshRecord decodeMeshRecord(const std::uint8_t* p) noexcept;

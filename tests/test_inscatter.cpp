@@ -1,0 +1,330 @@
+// Volume caustics (docs/DESIGN.md "Volume caustics"): the medium, the closed form of the glass
+// ball in fog, the brute-force reference and the baked fluence channel, each against the truth.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "caustica/baker/ball_lens_inscatter.h"
+#include "caustica/baker/inscatter_reference.h"
+#include "caustica/medium.h"
+#include "caustica/pinhole_camera.h"
+#include "caustica/runtime.h"
+#include "support/bake_fixture.h"
+#include "support/cli_fixture.h"
+#include "support/sphere_assets.h"
+
+namespace caustica {
+namespace {
+
+// The glass ball (R = 1, n = 1.5, no Fresnel) lit along -z (L = +z) in a thin fog, seen from the
+// side: the camera's central row lies in the plane y = 0, which holds the optical axis, and its
+// rays cross the axis between z = -3.6 and -1.9, beyond the paraxial focus (z = -1.5).
+constexpr int kRes = 65, kRow = kRes / 2;
+const glm::vec3 kLight(0.0f, 0.0f, 1.0f);
+
+PinholeCamera sideCamera() {
+  PinholeCamera c;
+  EXPECT_TRUE(PinholeCamera::make(glm::vec3(4.0f, 0.0f, -2.75f), glm::vec3(0.0f, 0.0f, -2.75f), 24.0f, kRes, c));
+  return c;
+}
+
+Medium fog(float scattering = 0.05f, float absorption = 0.0f, float g = 0.0f) {
+  Medium m;
+  m.scattering = glm::vec3(scattering);
+  m.absorption = glm::vec3(absorption);
+  m.g = g;
+  return m;
+}
+
+// The closed form along the central row: each pixel the mean over `columns` rays across its
+// width, `zones` pupil zones each (ConvergedInZonesAndColumns: within 1e-5 of 8 x 100000).
+std::vector<double> closedFormRow(const PinholeCamera& camera, const Medium& medium, int columns = 4, int zones = 20000) {
+  std::vector<double> row(std::size_t(camera.res));
+  for (int i = 0; i < camera.res; ++i) {
+    double sum = 0.0;
+    for (int k = 0; k < columns; ++k) {
+      const glm::vec3 v = camera.direction(float(i) + (float(k) + 0.5f) / float(columns), float(kRow) + 0.5f);
+      sum += analytic::ballLensInscatter(glm::dvec3(0.0), glm::dvec3(kLight), glm::dvec3(camera.eye), glm::dvec3(v), INFINITY,
+                                         1.0, 1.5, medium, zones).x;
+    }
+    row[std::size_t(i)] = sum / double(columns);
+  }
+  return row;
+}
+
+
+double relL1(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0.0, s = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) d += std::fabs(a[i] - b[i]), s += std::fabs(b[i]);
+  return d / s;
+}
+
+double energyRatio(const std::vector<double>& a, const std::vector<double>& b) {
+  double sa = 0.0, sb = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) sa += a[i], sb += b[i];
+  return sa / sb;
+}
+
+TEST(InscatterClosedForm, ConvergedInZonesAndColumns) {
+  const PinholeCamera camera = sideCamera();
+  const std::vector<double> fine = closedFormRow(camera, fog(), 8, 100000), used = closedFormRow(camera, fog());
+  const double e = relL1(used, fine);
+  std::printf("closed form: 4 columns x 20000 zones against 8 x 100000: rel L1 %.2e\n", e);
+  EXPECT_LT(e, 2e-3);
+}
+
+TEST(Medium, HenyeyGreensteinIsANormalisedPhaseFunctionWithMeanCosineG) {
+  // 2 pi int p(mu) dmu = 1 and 2 pi int mu p(mu) dmu = g (the definition of g); midpoint rule on
+  // 400000 cosines, exact to ~1e-6 even for the peak of g = 0.9 (width 1 - g = 0.1 in mu).
+  for (float g : {-0.7f, 0.0f, 0.5f, 0.9f}) {
+    double total = 0.0, mean = 0.0;
+    const int n = 400000;
+    for (int k = 0; k < n; ++k) {
+      const double mu = -1.0 + (k + 0.5) * 2.0 / n;
+      const double p = henyeyGreenstein(float(mu), g);
+      total += 2.0 * kPi * p * 2.0 / n;
+      mean += 2.0 * kPi * mu * p * 2.0 / n;
+    }
+    EXPECT_NEAR(total, 1.0, 1e-4) << g;
+    EXPECT_NEAR(mean, g, 1e-4) << g;
+  }
+  EXPECT_FLOAT_EQ(henyeyGreenstein(0.3f, 0.0f), float(1.0 / (4.0 * kPi)));
+}
+
+TEST(Medium, RegionsClipRaysToWhereTheMediumIs) {
+  Medium m = fog();
+  const glm::vec3 o(0.0f, 5.0f, 0.0f), down(0.0f, -1.0f, 0.0f);
+  float t0 = 0.0f, t1 = 100.0f;
+  EXPECT_TRUE(m.region.clip(o, down, t0, t1));  // everywhere
+  EXPECT_EQ(t0, 0.0f);
+  EXPECT_EQ(t1, 100.0f);
+  // Water below y = 1: a ray down from y = 5 enters it at t = 4.
+  m.region.type = MediumRegion::Type::Below;
+  m.region.point = glm::vec3(0.0f, 1.0f, 0.0f);
+  m.region.normal = glm::vec3(0.0f, 1.0f, 0.0f);
+  t0 = 0.0f, t1 = 100.0f;
+  EXPECT_TRUE(m.region.clip(o, down, t0, t1));
+  EXPECT_FLOAT_EQ(t0, 4.0f);
+  EXPECT_EQ(t1, 100.0f);
+  t0 = 0.0f, t1 = 100.0f;
+  EXPECT_FALSE(m.region.clip(o, -down, t0, t1));  // upwards from above the water: never in it
+  EXPECT_FLOAT_EQ(m.region.lengthInside(glm::vec3(0, 3, 0), glm::vec3(0, -1, 0)), 2.0f);
+  // A box: [-1, 1]^3 crossed along x from x = -3: inside for t in [2, 4].
+  m.region.type = MediumRegion::Type::Box;
+  m.region.min = glm::vec3(-1.0f), m.region.max = glm::vec3(1.0f);
+  t0 = 0.0f, t1 = INFINITY;
+  EXPECT_TRUE(m.region.clip(glm::vec3(-3, 0, 0), glm::vec3(1, 0, 0), t0, t1));
+  EXPECT_FLOAT_EQ(t0, 2.0f);
+  EXPECT_FLOAT_EQ(t1, 4.0f);
+  EXPECT_TRUE(m.region.contains(glm::vec3(0.5f)));
+  EXPECT_FALSE(m.region.contains(glm::vec3(1.5f, 0, 0)));
+  // Beer-Lambert per channel.
+  m.absorption = glm::vec3(0.1f, 0.2f, 0.3f);
+  const glm::vec3 a = attenuation(m, 2.0f);
+  for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(a[c], std::exp(-(0.05f + m.absorption[c]) * 2.0f));
+}
+
+// The reference converges to the closed form: per pixel of the central row a z-test against its
+// (conservative, per-photon) standard deviation, and the row's relative L1. The tolerance: the
+// reference averages each pixel over its height too, where the closed form holds the row's plane
+// alone; the in-scattered light varies across the 0.02-unit pixel by well under 1 % (measured
+// 0.7 % energy difference at 2M photons), and 1M photons leave ~0.4 % noise per pixel.
+TEST(InscatterClosedForm, ReferenceConvergesToIt) {
+  const Caster caster(testing::glassSphereScene().caster);
+  const PinholeCamera camera = sideCamera();
+  const Medium medium = fog();
+  const InscatterImage ref = traceInscatterReference(caster, PathSettings{false, 8}, kLight, camera, medium, 1000000, 7);
+  const std::vector<double> exact = closedFormRow(camera, medium);
+  std::vector<double> row(kRes);
+  double peak = 0.0;
+  for (double e : exact) peak = std::max(peak, e);
+  int tested = 0, outliers = 0;
+  for (int i = 0; i < kRes; ++i) {
+    const std::size_t p = std::size_t(kRow) * kRes + std::size_t(i);
+    row[std::size_t(i)] = ref.pixels[p].x;
+    if (exact[std::size_t(i)] < 0.05 * peak) continue;
+    ++tested;
+    // The bias allowance (1 % of the value) added to the noise in quadrature.
+    const double sigma = std::sqrt(double(ref.variance[p].x) + std::pow(0.01 * exact[std::size_t(i)], 2));
+    outliers += std::fabs(row[std::size_t(i)] - exact[std::size_t(i)]) > 3.0 * sigma;
+  }
+  EXPECT_GT(tested, 40);
+  std::printf("reference, 1M photons: rel L1 %.4f, energy %.4f, %d of %d pixels beyond 3 sigma\n", relL1(row, exact),
+              energyRatio(row, exact), outliers, tested);
+  EXPECT_LE(outliers, 1) << "pixels beyond 3 sigma of " << tested;
+  EXPECT_LT(relL1(row, exact), 0.015);
+  EXPECT_NEAR(energyRatio(row, exact), 1.0, 0.012);
+}
+
+// Beer-Lambert inside the caustic region: with absorption the reference keeps matching the
+// closed form, whose every path carries exp(-c_e (t + s)) exactly; the ratio to the medium
+// without absorption must be the closed form's, far from 1 (the light travels ~3-6 units).
+TEST(InscatterClosedForm, ReferenceAttenuatesAsBeerLambert) {
+  const Caster caster(testing::glassSphereScene().caster);
+  const PinholeCamera camera = sideCamera();
+  const Medium clear = fog(), murky = fog(0.05f, 0.3f);
+  const std::vector<double> exact_clear = closedFormRow(camera, clear), exact_murky = closedFormRow(camera, murky);
+  const double expected = energyRatio(exact_murky, exact_clear);
+  EXPECT_LT(expected, 0.4);
+  const InscatterImage ref = traceInscatterReference(caster, PathSettings{false, 8}, kLight, camera, murky, 500000, 3);
+  std::vector<double> row(kRes);
+  for (int i = 0; i < kRes; ++i) row[std::size_t(i)] = ref.pixels[std::size_t(kRow) * kRes + std::size_t(i)].x;
+  std::printf("absorbing: closed-form ratio %.4f; reference rel L1 %.4f, energy %.4f\n", expected, relL1(row, exact_murky),
+              energyRatio(row, exact_murky));
+  EXPECT_LT(relL1(row, exact_murky), 0.02);
+  EXPECT_NEAR(energyRatio(row, exact_murky), 1.0, 0.015);
+}
+
+TEST(InscatterReference, SameBitsForAnyThreadCount) {
+  const Caster caster(testing::glassSphereScene().caster);
+  PinholeCamera camera;
+  ASSERT_TRUE(PinholeCamera::make(glm::vec3(4.0f, 1.0f, -2.0f), glm::vec3(0.0f, 0.0f, -2.0f), 40.0f, 24, camera));
+  const InscatterImage one = traceInscatterReference(caster, PathSettings{true, 8}, kLight, camera, fog(0.1f, 0.1f, 0.4f), 20000, 5, {}, 1);
+  const InscatterImage two = traceInscatterReference(caster, PathSettings{true, 8}, kLight, camera, fog(0.1f, 0.1f, 0.4f), 20000, 5, {}, 2);
+  ASSERT_EQ(one.pixels.size(), two.pixels.size());
+  double total = 0.0;
+  for (std::size_t p = 0; p < one.pixels.size(); ++p) {
+    EXPECT_EQ(one.pixels[p], two.pixels[p]) << p;
+    EXPECT_EQ(one.variance[p], two.variance[p]) << p;
+    total += one.pixels[p].x;
+  }
+  EXPECT_GT(total, 0.0);
+}
+
+// A baked asset of the ball in fog with the fluence channel.
+CausticAsset bakeFogAsset(format::VolumeType type, const std::string& name) {
+  SceneDesc s = testing::glassSphereScene(1.5f, 80, 5.0f);
+  s.bake.volume.type = type;
+  s.bake.volume.fluence = true;
+  s.bake.volume.shells = 48;
+  s.bake.volume.level = 5;
+  s.bake.volume.voxel = 0.0625f;
+  s.bake.symmetry = "sphere";
+  return testing::bakeRuntimeAsset(s, name);
+}
+
+std::vector<double> bakedRow(const CausticAsset& asset, const CausticFrame& frame, const PinholeCamera& camera,
+                             const Medium& medium) {
+  std::vector<double> row(std::size_t(camera.res));
+  for (int i = 0; i < camera.res; ++i)
+    row[std::size_t(i)] = asset.inscatter(frame, camera.eye, camera.direction(float(i) + 0.5f, float(kRow) + 0.5f), INFINITY, medium).x;
+  return row;
+}
+
+// The baked fluence channel marched by the runtime (CausticAsset::inscatter) against the closed
+// form. Tolerances from the volumes' resolution: a cell averages the fluence over its volume, and
+// the view ray crosses the light cone through its axis, so the blur across the ray moves light
+// out of it: measured 3.7 % low for the grid's 0.125 cells, 3.1 % for the vdb's 0.0625 voxels
+// (coarsened to 2 and 4 voxels where the light is smooth) and 1.5 % for 48 shells of level 5;
+// each allowed 1.5 times that. Anisotropic scattering (g = 0.5) weighs each cell's light by its
+// mean direction: exact where the light in a cell comes from one direction.
+TEST(InscatterBaked, GridShellsAndVdbMatchTheClosedForm) {
+  const PinholeCamera camera = sideCamera();
+  const Medium iso = fog(), forward = fog(0.05f, 0.0f, 0.5f), murky = fog(0.05f, 0.3f);
+  const std::vector<double> exact = closedFormRow(camera, iso);
+  const std::vector<double> exact_forward = closedFormRow(camera, forward), exact_murky = closedFormRow(camera, murky);
+  struct Case {
+    format::VolumeType type;
+    const char* name;
+    double tolerance;
+  };
+  for (const Case& c : {Case{format::VolumeType::Grid, "grid", 0.055}, Case{format::VolumeType::Shells, "shells", 0.025},
+                        Case{format::VolumeType::Sparse, "vdb", 0.045}}) {
+    const CausticAsset asset = bakeFogAsset(c.type, std::string("fog_") + c.name + ".caustic");
+    ASSERT_TRUE(asset.view().hasFluence()) << c.name;
+    const CausticFrame frame = asset.prepare(kLight, glm::mat4(1.0f));
+    ASSERT_TRUE(frame.valid);
+    const std::vector<double> row = bakedRow(asset, frame, camera, iso);
+    const double e_fwd = relL1(bakedRow(asset, frame, camera, forward), exact_forward);
+    const double e_murky = relL1(bakedRow(asset, frame, camera, murky), exact_murky);
+    std::printf("%s: rel L1 %.4f, energy %.4f; g = 0.5: %.4f; absorbing: %.4f\n", c.name, relL1(row, exact),
+                energyRatio(row, exact), e_fwd, e_murky);
+    EXPECT_LT(relL1(row, exact), c.tolerance) << c.name;
+    EXPECT_NEAR(energyRatio(row, exact), 1.0, c.tolerance) << c.name;
+    EXPECT_LT(e_fwd, c.tolerance + 0.02) << c.name << " g = 0.5";
+    EXPECT_LT(e_murky, c.tolerance + 0.02) << c.name << " absorbing";
+  }
+}
+
+// The same caustic in a posed world: the object moved, turned and scaled by 2, the camera moved
+// with it and the medium's coefficients per world unit halved. Radiance per unit E0 is the same.
+TEST(InscatterBaked, PoseInvariant) {
+  const CausticAsset asset = bakeFogAsset(format::VolumeType::Grid, "fog_pose.caustic");
+  const PinholeCamera camera = sideCamera();
+  const Medium medium = fog(0.05f, 0.1f, 0.3f);
+  const CausticFrame frame = asset.prepare(kLight, glm::mat4(1.0f));
+  glm::mat4 pose = glm::translate(glm::mat4(1.0f), glm::vec3(3.0f, -1.0f, 2.0f));
+  pose = glm::rotate(pose, 0.7f, glm::normalize(glm::vec3(1.0f, 2.0f, 0.5f)));
+  pose = glm::scale(pose, glm::vec3(2.0f));
+  const CausticFrame posed = asset.prepare(glm::mat3(pose) * kLight, pose);
+  ASSERT_TRUE(posed.valid);
+  Medium world = medium;
+  world.scattering /= 2.0f, world.absorption /= 2.0f;
+  double max_rel = 0.0, peak = 0.0;
+  for (int i = 0; i < kRes; i += 4) {
+    const glm::vec3 v = camera.direction(float(i) + 0.5f, float(kRow) + 0.5f);
+    const float a = asset.inscatter(frame, camera.eye, v, INFINITY, medium).x;
+    const float b = asset.inscatter(posed, glm::vec3(pose * glm::vec4(camera.eye, 1.0f)), glm::mat3(pose) * v, INFINITY, world).x;
+    peak = std::max(peak, double(a));
+    max_rel = std::max(max_rel, std::fabs(double(b) - double(a)));
+  }
+  ASSERT_GT(peak, 0.0);
+  // The march's steps land on other points of the cells in the posed frame: 1 % of the peak.
+  EXPECT_LT(max_rel / peak, 0.01);
+}
+
+// The fluence channel of a grid: per cell at least g (g is F times a cosine <= 1 for light
+// leaving O, and counts none travelling towards it); where the light leaves O radially (on the
+// axis behind the ball, beyond the focus) F equals g.
+TEST(InscatterBaked, FluenceIsAtLeastTheIrradianceAndEqualsItForRadialLight) {
+  SceneDesc s = testing::glassSphereScene(1.5f, 32, 4.0f);
+  s.bake.volume.fluence = true;
+  s.bake.symmetry = "sphere";
+  const testing::FirstSample sample = testing::bakeFirstSample(s, 200000);
+  const std::size_t n = 32 * 32 * 32;
+  ASSERT_EQ(sample.cells.size(), 2 * n);
+  double g_sum = 0.0, f_sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) {
+      const float g = sample.cells[i].rgb[c], f = sample.cells[n + i].rgb[c];
+      EXPECT_GE(f, g * (1.0f - 1e-5f) - 1e-9f) << i;
+      g_sum += g, f_sum += f;
+    }
+  EXPECT_GT(f_sum, g_sum);
+  // Cell (16, 16, 2): on the axis at z = -3.25, where the light from beyond the focus travels
+  // within ~10 degrees of radially.
+  const std::size_t axis = (std::size_t(2) * 32 + 16) * 32 + 16;
+  ASSERT_GT(sample.cells[axis].rgb[0], 0.0f);
+  EXPECT_NEAR(sample.cells[n + axis].rgb[0] / sample.cells[axis].rgb[0], 1.0, 0.03);
+}
+
+class InscatterCli : public testing::CliFixture {};
+
+TEST_F(InscatterCli, BadRequestsAreOneLineErrors) {
+  const std::string scene = std::string(CAUSTICA_SAMPLES) + "/glass_sphere.json";
+  // A scene without a medium and no --medium.
+  testing::CliResult r = run("reference " + scene + " --light 0,0,1 --inscatter --camera 4,0,-3,0,0,-3,30 --res 9 -o " + path("a.exr"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("needs a medium"), std::string::npos) << r.err;
+  r = run("reference " + scene + " --light 0,0,1 --inscatter --res 9 --medium '{\"scattering\": 0.1}' -o " + path("a.exr"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--camera"), std::string::npos) << r.err;
+  r = run("reference " + scene + " --light 0,0,1 --inscatter --camera 4,0,-3,0,0,-3,30 --res 9 --medium '{\"scattering\": -1}' -o " +
+          path("a.exr"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("medium.scattering must be >= 0"), std::string::npos) << r.err;
+  // An asset baked without the fluence channel.
+  ASSERT_EQ(run("bake " + std::string(CAUSTICA_SOURCE_DIR) + "/tests/data/tiny_sphere.json -o " + path("t.caustic") + " --quiet").code, 0);
+  r = run("render " + path("t.caustic") + " --light 0,0,1 --inscatter --camera 4,0,-3,0,0,-3,30 --res 9 --medium '{\"scattering\": 0.1}' -o " +
+          path("b.exr"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no fluence channel"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(path("b.exr")));
+}
+
+}  // namespace
+}  // namespace caustica
