@@ -48,6 +48,7 @@ add_custom_target(caustica_shaders DEPENDS ${spirv_includes})
 
 add_library(caustica_live STATIC
   src/cpu_tracer.cpp
+  src/beam_pass.cpp
   src/splat.cpp
   src/gpu_bvh.cpp
   src/curvature.cpp

@@ -10,6 +10,9 @@
 
 #include "caustica/baker/ball_lens_inscatter.h"
 #include "caustica/baker/inscatter_reference.h"
+#include "caustica/beam_inscatter.h"
+#include "caustica/characteristic.h"
+#include "caustica/live/beam_pass.h"
 #include "caustica/medium.h"
 #include "caustica/pinhole_camera.h"
 #include "caustica/runtime.h"
@@ -195,6 +198,8 @@ TEST(InscatterReference, SameBitsForAnyThreadCount) {
   EXPECT_GT(total, 0.0);
 }
 
+Caster caster(const SceneDesc& scene) { return Caster(scene.caster); }
+
 // A baked asset of the ball in fog with the fluence channel.
 CausticAsset bakeFogAsset(format::VolumeType type, const std::string& name) {
   SceneDesc s = testing::glassSphereScene(1.5f, 80, 5.0f);
@@ -300,6 +305,115 @@ TEST(InscatterBaked, FluenceIsAtLeastTheIrradianceAndEqualsItForRadialLight) {
   const std::size_t axis = (std::size_t(2) * 32 + 16) * 32 + 16;
   ASSERT_GT(sample.cells[axis].rgb[0], 0.0f);
   EXPECT_NEAR(sample.cells[n + axis].rgb[0] / sample.cells[axis].rgb[0], 1.0, 0.03);
+}
+
+// One beam converging towards a focus 2 units past its exit, seen along a view ray that runs
+// inside it: the integrated form (eq. 4) against a brute-force midpoint sum over 2e6 steps of
+// the fluence Phi / (|a(lambda)| / 2 cos) from the characteristic polynomial of characteristic.h
+// (an independent computation: its own two-plane frame) and a barycentric inside test of each
+// point; and the one-sample form (eq. 5), which misses the 1/a growth along the ray by far more.
+TEST(InscatterBeams, IntegratedFormIsExactAlongAConvergingBeam) {
+  WaveBeam beam;
+  const glm::vec3 focus(0.0f, 0.0f, -2.0f);
+  const glm::vec3 corner[3] = {{0.1f, 0.0f, 0.0f}, {-0.05f, 0.09f, 0.0f}, {-0.05f, -0.08f, 0.0f}};
+  for (int k = 0; k < 3; ++k) beam.x[k] = corner[k], beam.w[k] = glm::normalize(focus - corner[k]);
+  beam.flux = glm::vec3(0.01f);
+  const Medium medium = fog(0.1f, 0.05f, 0.3f);
+  BeamInscatterSettings s;
+  s.pieces = 64;  // T varies by exp(-0.15 * 1.7): the midpoint rule on 64 parts is exact to ~1e-6
+  // The view ray: from beside the beam's exit, slightly across its axis, stopping short of the focus.
+  const glm::vec3 o(0.01f, 0.005f, 0.5f), v = glm::normalize(glm::vec3(0.005f, -0.004f, -1.0f));
+  const float t1 = 2.2f;
+  const glm::vec3 integrated = beamInscatter(beam, o, v, 0.0f, t1, 0.0f, medium, s);
+  s.integral = BeamIntegral::OneSample;
+  const glm::vec3 one = beamInscatter(beam, o, v, 0.0f, t1, 0.0f, medium, s);
+  // Brute force.
+  const glm::dvec3 S(beam.x[0]), d(beam.w[0]);
+  const Characteristic<double> ch = tripletCharacteristic(S, d, glm::dvec3(beam.x[1]), glm::dvec3(beam.w[1]), glm::dvec3(beam.x[2]), glm::dvec3(beam.w[2]));
+  glm::dvec3 wm(0.0), xm(0.0);
+  for (int k = 0; k < 3; ++k) wm += glm::dvec3(beam.w[k]), xm += glm::dvec3(beam.x[k]) / 3.0;
+  wm = glm::normalize(wm);
+  const double phase = henyeyGreenstein(float(glm::dot(wm, -glm::dvec3(v))), medium.g);
+  const int steps = 2000000;
+  double brute = 0.0;
+  for (int n = 0; n < steps; ++n) {
+    const double t = (n + 0.5) * t1 / steps;
+    const glm::dvec3 x = glm::dvec3(o) + t * glm::dvec3(v);
+    const double lambda = glm::dot(x - S, d);
+    glm::dvec3 p[3];
+    bool past = true;
+    for (int k = 0; k < 3; ++k) {
+      const double mu = (lambda - glm::dot(glm::dvec3(beam.x[k]) - S, d)) / glm::dot(glm::dvec3(beam.w[k]), d);
+      past = past && mu >= 0.0;
+      p[k] = glm::dvec3(beam.x[k]) + mu * glm::dvec3(beam.w[k]);
+    }
+    if (!past) continue;
+    // Barycentric inside test in the plane (normal d).
+    const double total = glm::dot(glm::cross(p[1] - p[0], p[2] - p[0]), d);
+    const double b0 = glm::dot(glm::cross(p[1] - x, p[2] - x), d) / total, b1 = glm::dot(glm::cross(p[2] - x, p[0] - x), d) / total;
+    if (b0 < 0.0 || b1 < 0.0 || 1.0 - b0 - b1 < 0.0) continue;
+    const double fluence = 2.0 * 0.01 / (std::fabs(ch.area2(lambda)) * glm::dot(wm, d));
+    const double light = std::max(0.0, glm::dot(x - xm, wm));
+    brute += 0.1 * phase * fluence * std::exp(-0.15 * (t + light)) * t1 / steps;
+  }
+  ASSERT_GT(brute, 0.0);
+  std::printf("converging beam: integrated %.6g, one-sample %.6g, brute force %.6g\n", integrated.x, one.x, brute);
+  EXPECT_NEAR(integrated.x / brute, 1.0, 1e-3);
+  EXPECT_GT(std::fabs(one.x / brute - 1.0), 0.05);
+}
+
+// The live beam pass (paper 002's beams: the ray grid's triangles) against the closed form, at
+// M = 64 with both integrals. Tolerance: the triangles that are no beam (2.7 % of the flux at
+// M = 64, at the ball's silhouette) are dropped, and the piecewise-linear wavefront is off by
+// O(delta^2); measured 0.57 % (eq. 4) and 0.60 % (eq. 5), allowed 1.5 %.
+TEST(InscatterBeams, LiveMatchesTheClosedForm) {
+  const Caster caster(testing::glassSphereScene().caster);
+  const PinholeCamera camera = sideCamera();
+  const Medium medium = fog();
+  const std::vector<double> exact = closedFormRow(camera, medium);
+  live::LiveSettings settings;
+  settings.rays = 64;
+  settings.fresnel = false;
+  for (BeamIntegral integral : {BeamIntegral::Integrated, BeamIntegral::OneSample}) {
+    live::BeamPassStats stats;
+    const std::vector<glm::vec3> image = live::renderBeamsCpu(caster, kLight, camera, medium, settings, integral, 6.0f, &stats);
+    std::vector<double> row(kRes);
+    for (int i = 0; i < kRes; ++i) row[std::size_t(i)] = image[std::size_t(kRow) * kRes + std::size_t(i)].x;
+    std::printf("live beams M = 64, %s: rel L1 %.4f, energy %.4f; %zu beams\n",
+                integral == BeamIntegral::Integrated ? "eq. 4" : "eq. 5", relL1(row, exact), energyRatio(row, exact), stats.beams);
+    EXPECT_LT(relL1(row, exact), 0.015);
+    EXPECT_NEAR(energyRatio(row, exact), 1.0, 0.015);
+  }
+}
+
+// A wavefront asset's beams are the live mode's (one evaluator): at its own light sample its
+// in-scattering equals live's for the same M.
+TEST(InscatterBeams, WavefrontAssetEqualsLiveAtItsSample) {
+  SceneDesc scene = testing::glassSphereScene();
+  scene.bake.volume.type = format::VolumeType::Wavefront;
+  scene.bake.volume.rays = 64;
+  scene.bake.volume.radius = 6.0f;
+  scene.bake.symmetry = "sphere";
+  const CausticAsset asset = testing::bakeRuntimeAsset(scene, "fog_wave.caustic");
+  const CausticFrame frame = asset.prepare(kLight, glm::mat4(1.0f));
+  ASSERT_TRUE(frame.valid);
+  std::vector<WaveBeam> beams;
+  ASSERT_TRUE(asset.frameBlendedBeams(frame, beams));
+  const PinholeCamera camera = sideCamera();
+  const Medium medium = fog();
+  BeamInscatterSettings s;
+  s.reach = 6.0f;
+  std::vector<glm::vec3> baked(std::size_t(kRes) * kRes, glm::vec3(0.0f));
+  (void)inscatterBeamsImage(beams.data(), beams.size(), camera, medium, s, baked.data(), 0, kRes);
+  live::LiveSettings settings;
+  settings.rays = 64;
+  settings.fresnel = false;
+  const std::vector<glm::vec3> live_image = live::renderBeamsCpu(caster(scene), kLight, camera, medium, settings, BeamIntegral::Integrated, 6.0f);
+  double diff = 0.0, sum = 0.0;
+  for (std::size_t p = 0; p < baked.size(); ++p) diff += std::fabs(baked[p].x - live_image[p].x), sum += live_image[p].x;
+  ASSERT_GT(sum, 0.0);
+  // The asset stores rays in half floats: 1e-3 relative.
+  EXPECT_LT(diff / sum, 2e-3);
 }
 
 class InscatterCli : public testing::CliFixture {};

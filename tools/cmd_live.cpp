@@ -1,5 +1,6 @@
 // caustica live SCENE.json --light ... --plane ... --up ... --extent ... --res N --rays M
 //               [--device cpu|vulkan] [--splat vertex|flux] [--epsilon E] -o OUT
+// caustica live SCENE.json --light ... --inscatter --camera ... --res N --rays M [--beam-integral B] -o OUT
 // caustica bench live SCENE.json --rays M [--device cpu|vulkan]
 #include <algorithm>
 #include <chrono>
@@ -13,10 +14,12 @@
 
 #include "caustica/baker/error.h"
 #include "caustica/baker/light_plane.h"
+#include "caustica/live/beam_pass.h"
 #include "caustica/live/cpu_tracer.h"
 #include "caustica/live/vulkan_live.h"
 #include "commands.h"
 #include "image_io.h"
+#include "inscatter_options.h"
 #include "receiver_options.h"
 #include "scene_options.h"
 
@@ -60,12 +63,17 @@ Run addLive(CLI::App& app) {
     LiveChoice live;
     bool points = false;
     SceneOptions scene_options;
+    InscatterOptions inscatter;
+    float reach = 0.0f;
   };
   auto o = std::make_shared<Options>();
   app.add_option("scene", o->scene, "scene file (JSON)")->required();
   o->receiver.add(app, true, false, true);
   o->receiver.addSpp(app);
   o->live.add(app);
+  o->inscatter.add(app, true);
+  app.add_option("--reach", o->reach, "--inscatter: beams followed to this distance from the caster's centre (default 6 r_b)")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--points", o->points,
                "arbitrary receivers instead of the plane: 'px py pz nx ny nz' lines on stdin, 'r g b' lines out (CPU)");
   o->scene_options.add(app);
@@ -83,6 +91,26 @@ Run addLive(CLI::App& app) {
       throw Error("--light-position takes the flux splat onto a plane (no --points, no --splat vertex)");
     const glm::vec3 light = o->receiver.pointLight() ? glm::normalize(S - g.bound_centre)
                                                      : glm::normalize(glm::mat3(world_to_object) * o->receiver.lightDirection());
+    if (o->inscatter.on) {
+      o->receiver.requireOutput();
+      if (!o->receiver.pose.empty() || o->receiver.pointLight() || o->live.device != "cpu")
+        throw Error("live --inscatter: a directional --light, no --pose, --device cpu (the Vulkan beam pass is not written yet)");
+      const PinholeCamera camera = o->inscatter.pinhole(o->receiver.res);
+      const Medium medium = o->inscatter.resolve(&scene);
+      live::BeamPassStats stats;
+      const float reach = o->reach > 0.0f ? o->reach : 6.0f * g.bound_radius;
+      Image image;
+      image.width = image.height = camera.res;
+      image.pixels = live::renderBeamsCpu(caster, light, camera, medium, o->live.settings(scene),
+                                          o->inscatter.beamIntegral(), reach, &stats);
+      writeImage(o->receiver.output, image,
+                 {{"source", o->scene}, {"command", "live --inscatter"}, {"rays", std::to_string(o->live.rays)},
+                  {"beam_integral", o->inscatter.integral}, {"light", o->receiver.light}, {"inscatter", o->inscatter.describe()}});
+      const double all = double(stats.beam_flux.x + stats.dropped_flux.x);
+      std::fprintf(stderr, "live --inscatter: %zu beams, %zu beam-pixel integrals, %.2f %% of the flux in triangles that are no beam\n",
+                   stats.beams, stats.evaluations, all > 0.0 ? 100.0 * double(stats.dropped_flux.x) / all : 0.0);
+      return 0;
+    }
     if (o->points) {
       std::vector<glm::vec3> p, n;
       readReceiverPoints(std::cin, p, n);

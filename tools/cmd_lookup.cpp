@@ -9,6 +9,7 @@
 #include <tbb/parallel_for.h>
 
 #include "caustica/baker/error.h"
+#include "caustica/beam_inscatter.h"
 #include "caustica/wavefront_splat.h"
 #include "caustica/runtime.h"
 #include "commands.h"
@@ -32,9 +33,8 @@ int renderInscatter(const CausticAsset& asset, const ReceiverOptions& receiver, 
                     const InscatterOptions& inscatter, const std::string& source) {
   receiver.requireOutput();
   const format::AssetHeader& h = asset.view().header();
-  if (h.volume_type == format::VolumeType::Wavefront)
-    throw Error("render --inscatter of a wavefront asset integrates its beams: not available yet (use a grid, shells or vdb asset)");
-  if (!asset.view().hasFluence())
+  const bool beams = h.volume_type == format::VolumeType::Wavefront;
+  if (!beams && !asset.view().hasFluence())
     throw Error("the asset has no fluence channel: bake it from a scene with a \"medium\" or with bake.volume.fluence true");
   const PinholeCamera camera = inscatter.pinhole(receiver.res);
   const Medium medium = inscatter.resolve(nullptr);
@@ -49,7 +49,21 @@ int renderInscatter(const CausticAsset& asset, const ReceiverOptions& receiver, 
   Image image;
   image.width = image.height = camera.res;
   image.pixels.resize(std::size_t(camera.res) * camera.res);
-  tbb::parallel_for(tbb::blocked_range<int>(0, camera.res), [&](const tbb::blocked_range<int>& rows) {
+  if (beams) {
+    // A wavefront asset: the frame's beams (its samples blended as --wave-blend says), each
+    // integrated along the pixel rays, out to the asset's reach.
+    if (receiver.spp > 1) throw Error("render --inscatter of a wavefront asset takes one ray per pixel (no --spp)");
+    std::vector<WaveBeam> frame_beams;
+    if (!asset.frameBlendedBeams(frame, frame_beams)) throw Error("cannot build the frame's beams (out of memory?)");
+    BeamInscatterSettings s;
+    s.integral = inscatter.beamIntegral();
+    s.centre = frame.centre_world;
+    s.reach = h.volume_radius * frame.world_per_object;
+    tbb::parallel_for(tbb::blocked_range<int>(0, (camera.res + 3) / 4), [&](const tbb::blocked_range<int>& bands) {
+      for (int band = bands.begin(); band != bands.end(); ++band)
+        (void)inscatterBeamsImage(frame_beams.data(), frame_beams.size(), camera, medium, s, image.pixels.data(), 4 * band, 4 * band + 4);
+    });
+  } else tbb::parallel_for(tbb::blocked_range<int>(0, camera.res), [&](const tbb::blocked_range<int>& rows) {
     for (int j = rows.begin(); j != rows.end(); ++j)
       for (int i = 0; i < camera.res; ++i) {
         glm::vec3 sum(0.0f);
@@ -62,7 +76,8 @@ int renderInscatter(const CausticAsset& asset, const ReceiverOptions& receiver, 
   writeImage(receiver.output, image,
              {{"source", source}, {"command", "render --inscatter"}, {"light", receiver.describeLight()},
               {"pose", receiver.pose.empty() ? "identity" : receiver.pose}, {"method", lookup.method},
-              {"inscatter", inscatter.describe()}, {"spp", std::to_string(receiver.spp)}});
+              {"inscatter", inscatter.describe()}, {"spp", std::to_string(receiver.spp)},
+              {"integral", beams ? "beams, " + inscatter.integral : "fluence channel marched"}});
   return 0;
 }
 
@@ -143,7 +158,7 @@ Run addRender(CLI::App& app) {
   auto o = std::make_shared<Options>();
   app.add_option("asset", o->asset, "asset file (.caustic)")->required();
   o->receiver.add(app, true, false, true);
-  o->inscatter.add(app);
+  o->inscatter.add(app, true);
   o->receiver.addSpp(app);
   o->lookup.add(app);
   o->lookup.addWaveBlend(app);

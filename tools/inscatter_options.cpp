@@ -5,7 +5,7 @@
 
 namespace caustica::cli {
 
-void InscatterOptions::add(CLI::App& app) {
+void InscatterOptions::add(CLI::App& app, bool beams) {
   app.add_flag("--inscatter", on,
                "the caustic's in-scattered radiance in the medium, seen by --camera (per unit E0), instead of a receiver square");
   app.add_option("--camera", camera, "EX,EY,EZ,TX,TY,TZ,FOV: eye, target, field of view in degrees (square image of --res pixels)");
@@ -15,6 +15,11 @@ void InscatterOptions::add(CLI::App& app) {
   app.add_option("--step", step, "in-scattering: the march or point spacing (render: in volume cells, default 0.5; "
                                  "reference: object units, default r_b / 32)")
       ->check(CLI::PositiveNumber);
+  if (beams)
+    app.add_option("--beam-integral", integral,
+                   "--inscatter with beams (live, wavefront assets): each beam integrated along the view ray (paper 002 eq. 4) or "
+                   "from one sample (eq. 5)")
+        ->check(CLI::IsMember({"integrated", "one-sample"}));
 }
 
 PinholeCamera InscatterOptions::pinhole(int res) const {

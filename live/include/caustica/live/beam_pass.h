@@ -1,0 +1,31 @@
+#pragma once
+// The live mode's in-scattering (`caustica live --inscatter`): each frame the ray grid is traced
+// (cpu_tracer.h), its triangles become beams (beam_inscatter.h) and every beam is integrated along
+// the camera's pixel rays through the medium (paper 002 eq. 4 or eq. 5). CPU; TBB over row bands.
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "caustica/baker/caster.h"
+#include "caustica/beam_inscatter.h"
+#include "caustica/live/live_frame.h"
+#include "caustica/medium.h"
+#include "caustica/pinhole_camera.h"
+
+namespace caustica::live {
+
+struct BeamPassStats {
+  std::size_t beams = 0;               // beams integrated (all channels)
+  std::size_t evaluations = 0;         // beam-pixel pairs
+  glm::vec3 dropped_flux{0.0f};        // Phi/E0 of the triangles that are no beam (not scattered)
+  glm::vec3 beam_flux{0.0f};           // Phi/E0 of the beams
+};
+
+// Everything in the caster's object space; `light_object` towards the light. Per channel when the
+// material is dispersive. `reach` (object units from O) bounds the beams as the reference's reach does.
+[[nodiscard]] std::vector<glm::vec3> renderBeamsCpu(const Caster& caster, const glm::vec3& light_object,
+                                                    const PinholeCamera& camera, const Medium& medium,
+                                                    const LiveSettings& settings, BeamIntegral integral, float reach,
+                                                    BeamPassStats* stats = nullptr, int threads = 0);
+
+}  // namespace caustica::live

@@ -1,0 +1,60 @@
+#pragma once
+// In-scattering of caustic beams (papers 001 and 002; docs/DESIGN.md "Volume caustics"): the live
+// mode's ray-grid triangles and a wavefront asset's beams (WaveBeam), each a warped prism of three
+// rays, integrated along view rays. Standard library and GLM only; serial (callers parallelise
+// over image rows).
+//
+// A beam (x_k, w_k), k = 0..2, flux Phi (Phi/E0): in the frame of ray 0 (origin x_0, z along
+// w_0) the three rays cut the plane z = lambda in a triangle of twice-signed area a(lambda), the
+// characteristic polynomial of [000] (characteristic.h). A point is inside the beam when it lies
+// in the triangle of its own plane, past the three exit points. Along a view ray o + t v, lambda
+// and the triangle's corners are linear in t, so the three edge functions and a are quadratics in
+// t: the view ray's intervals inside the beam lie between their roots, exactly (paper 001's warped
+// volume, bounded by its three bilinear sides; paper 002's prism is its planar approximation).
+// Inside, the beam's fluence is F = Phi / (|a| / 2 cos), cos = w_mean . w_0 (the light crosses
+// the plane at that angle), varying along the ray as the characteristic equation says; it is
+// scattered towards the eye with the phase function of w_mean . -v and attenuated by
+// exp(-c_e (l1 + l2)), l1 the light's path in the medium from the beam's mean exit point, l2 the
+// view ray's from its origin.
+//   Integrated (eq. 4): int F c_s f_p T dt over each inside interval, 1/|a| integrated exactly
+//     (its antiderivative: the integral stays finite and right where a view ray passes near a
+//     focus), T at the midpoint of each of `pieces` parts.
+//   OneSample (eq. 5): delta_l F(t_mid) c_s f_p T(t_mid), delta_l the interval's length.
+#include <cstddef>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "caustica/medium.h"
+#include "caustica/pinhole_camera.h"
+#include "caustica/ray_grid.h"
+#include "caustica/wavefront_lookup.h"
+
+namespace caustica {
+
+enum class BeamIntegral : unsigned { OneSample = 0, Integrated = 1 };
+
+struct BeamInscatterSettings {
+  BeamIntegral integral = BeamIntegral::Integrated;
+  int pieces = 4;              // Integrated: parts of an inside interval, each with its own T
+  glm::vec3 centre{0.0f};      // beams are gathered within `reach` of this point (the caster's O)
+  float reach = 1e30f;
+};
+
+// L / E0 of one beam along o + t v (v unit), t in [t0, t1]; `medium_start` the t where the view
+// ray enters the medium (l2 = t - medium_start). The caller clips [t0, t1] to the medium and the reach.
+[[nodiscard]] glm::vec3 beamInscatter(const WaveBeam& beam, const glm::vec3& o, const glm::vec3& v, float t0, float t1,
+                                      float medium_start, const Medium& medium, const BeamInscatterSettings& s) noexcept;
+
+// Every beam's in-scattering into the pixel rows [row_begin, row_end) of `image` (res x res of
+// the camera, added to), one ray through each pixel centre: each beam only over the pixels its
+// bounding box (exit points to the reach) projects to. Returns the beam-pixel pairs evaluated.
+std::size_t inscatterBeamsImage(const WaveBeam* beams, std::size_t count, const PinholeCamera& camera, const Medium& medium,
+                                const BeamInscatterSettings& s, glm::vec3* image, int row_begin, int row_end) noexcept;
+
+// The beams of a live ray grid (the splat's triangles, wavefront_splat.h): each triangle whose three
+// rays share a signature, flux delta^2 / 2 times their mean transmittance. Triangles that are no
+// beam are dropped; their flux is added up in `dropped` (may be null). May throw bad_alloc.
+void rayGridBeams(const RayGrid& grid, std::vector<WaveBeam>& out, glm::vec3* dropped = nullptr);
+
+}  // namespace caustica

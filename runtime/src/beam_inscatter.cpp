@@ -1,0 +1,274 @@
+// In-scattering of caustic beams along view rays (beam_inscatter.h states the method).
+#include "caustica/beam_inscatter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
+
+#include "caustica/basis.h"
+
+namespace caustica {
+namespace {
+
+// q(t) = c0 + c1 t + c2 t^2.
+struct Quadratic {
+  double c0 = 0, c1 = 0, c2 = 0;
+  [[nodiscard]] double at(double t) const { return (c2 * t + c1) * t + c0; }
+};
+
+// A 2D point moving linearly with t: p + t q.
+struct Linear2 {
+  glm::dvec2 p{0.0}, q{0.0};
+};
+double cross2(const glm::dvec2& a, const glm::dvec2& b) { return a.x * b.y - a.y * b.x; }
+Linear2 minus(const Linear2& a, const Linear2& b) { return {a.p - b.p, a.q - b.q}; }
+// cross(a(t), b(t)): the product of two linear vectors, a quadratic.
+Quadratic cross2(const Linear2& a, const Linear2& b) {
+  return {cross2(a.p, b.p), cross2(a.p, b.q) + cross2(a.q, b.p), cross2(a.q, b.q)};
+}
+
+// Whether q's t^2 term is negligible over an interval of length `span` near t (relative 1e-12).
+bool nearlyLinear(const Quadratic& q, double span, double t) {
+  const double w = span + std::fabs(t);
+  return std::fabs(q.c2) * w * w <= 1e-12 * (std::fabs(q.c1) * w + std::fabs(q.c0));
+}
+
+// The real roots of q strictly inside (lo, hi), appended to `out`; without cancellation.
+void rootsInside(const Quadratic& q, double lo, double hi, std::vector<double>& out) {
+  auto keep = [&](double r) {
+    if (r > lo && r < hi) out.push_back(r);
+  };
+  if (nearlyLinear(q, hi - lo, lo)) {
+    if (q.c1 != 0.0) keep(-q.c0 / q.c1);
+    return;
+  }
+  const double disc = q.c1 * q.c1 - 4.0 * q.c2 * q.c0;
+  if (disc < 0.0) return;
+  const double h = -0.5 * (q.c1 + std::copysign(std::sqrt(disc), q.c1));
+  keep(h / q.c2);
+  if (h != 0.0) keep(q.c0 / h);
+}
+
+// int_{s0}^{s1} dt / |q(t)| where q keeps one sign on (s0, s1): its antiderivative, the distances
+// to a root floored at `floor_t` (at a focus crossed exactly the integral diverges as a log).
+double inverseIntegral(const Quadratic& q, double s0, double s1) {
+  const double floor_t = 1e-9 * (1.0 + std::fabs(s0) + std::fabs(s1));
+  auto flog = [&](double x) { return std::log(std::max(std::fabs(x), floor_t)); };
+  if (nearlyLinear(q, s1 - s0, s0)) {
+    if (std::fabs(q.c1) * (s1 - s0) <= 1e-12 * std::fabs(q.c0)) return (s1 - s0) / std::fabs(q.c0);
+    const double r = -q.c0 / q.c1;  // q = c1 (t - r)
+    return std::fabs((flog(s1 - r) - flog(s0 - r)) / q.c1);
+  }
+  const double disc = q.c1 * q.c1 - 4.0 * q.c2 * q.c0;
+  if (disc < 0.0) {
+    const double k = std::sqrt(-disc);
+    return std::fabs(2.0 / k * (std::atan((2.0 * q.c2 * s1 + q.c1) / k) - std::atan((2.0 * q.c2 * s0 + q.c1) / k)));
+  }
+  const double h = -0.5 * (q.c1 + std::copysign(std::sqrt(disc), q.c1));
+  const double r1 = h / q.c2, r2 = h != 0.0 ? q.c0 / h : r1;
+  if (std::fabs(r1 - r2) <= 1e-9 * (1.0 + std::fabs(r1))) {
+    // A double root (a point focus): q = c2 (t - r)^2.
+    auto inv = [&](double t) { return -1.0 / (q.c2 * std::copysign(std::max(std::fabs(t - r1), floor_t), t - r1)); };
+    return std::fabs(inv(s1) - inv(s0));
+  }
+  // 1 / (c2 (t - r1)(t - r2)) = (1 / (c2 (r1 - r2))) (1 / (t - r1) - 1 / (t - r2)).
+  auto prim = [&](double t) { return (flog(t - r1) - flog(t - r2)) / (q.c2 * (r1 - r2)); };
+  return std::fabs(prim(s1) - prim(s0));
+}
+
+// The interval of o + t v (v unit) inside the sphere (c, r).
+bool sphereInterval(const glm::vec3& o, const glm::vec3& v, const glm::vec3& c, float r, float& t0, float& t1) {
+  const glm::vec3 oc = o - c;
+  const float b = glm::dot(oc, v);
+  const glm::vec3 perp = oc - b * v;
+  const float disc = r * r - glm::dot(perp, perp);
+  if (!(disc >= 0.0f)) return false;
+  const float h = std::sqrt(disc);
+  t0 = -b - h, t1 = -b + h;
+  return true;
+}
+
+}  // namespace
+
+glm::vec3 beamInscatter(const WaveBeam& beam, const glm::vec3& o, const glm::vec3& v, float t0, float t1, float medium_start,
+                        const Medium& medium, const BeamInscatterSettings& s) noexcept {
+  if (!(t0 < t1)) return glm::vec3(0.0f);
+  // 1. The frame of ray 0: origin S, z along d; the plane basis (e1, e2).
+  const glm::dvec3 S(beam.x[0]), d = glm::normalize(glm::dvec3(beam.w[0]));
+  glm::dvec3 e1, e2;
+  orthonormalBasis(d, e1, e2);
+  glm::dvec3 mean_w(0.0), mean_x(0.0);
+  double lambda_min = 0.0;
+  double cos_k[3];
+  for (int k = 0; k < 3; ++k) {
+    cos_k[k] = glm::dot(glm::dvec3(beam.w[k]), d);
+    if (!(cos_k[k] > 0.1)) return glm::vec3(0.0f);  // rays that diverge by more than ~84 degrees: no beam
+    lambda_min = std::max(lambda_min, glm::dot(glm::dvec3(beam.x[k]) - S, d));
+    mean_w += glm::dvec3(beam.w[k]);
+    mean_x += glm::dvec3(beam.x[k]) / 3.0;
+  }
+  mean_w = glm::normalize(mean_w);
+  const double cos_mean = glm::dot(mean_w, d);
+
+  // 2. Along the view ray: lambda(t) = l0 + l1 t; the view point and the corners in the plane's 2D
+  //    coordinates, each linear in t (corner k at mu_k = (lambda - (x_k - S) . d) / (w_k . d)).
+  const glm::dvec3 od(o), vd(v);
+  const double l0 = glm::dot(od - S, d), l1 = glm::dot(vd, d);
+  auto planar = [&](const glm::dvec3& p, const glm::dvec3& q) {  // p + t q, projected on (e1, e2)
+    return Linear2{glm::dvec2(glm::dot(p, e1), glm::dot(p, e2)), glm::dvec2(glm::dot(q, e1), glm::dot(q, e2))};
+  };
+  const Linear2 x = planar(od - S, vd);
+  Linear2 corner[3];
+  for (int k = 0; k < 3; ++k) {
+    const glm::dvec3 xk = glm::dvec3(beam.x[k]) - S, wk(beam.w[k]);
+    // mu_k(t) = (l0 + l1 t - xk . d) / cos_k
+    const double m0 = (l0 - glm::dot(xk, d)) / cos_k[k], m1 = l1 / cos_k[k];
+    corner[k] = planar(xk + m0 * wk, m1 * wk);
+  }
+  Quadratic edge[3];
+  for (int k = 0; k < 3; ++k) edge[k] = cross2(minus(corner[(k + 1) % 3], corner[k]), minus(x, corner[k]));
+  const Quadratic area2 = cross2(minus(corner[1], corner[0]), minus(corner[2], corner[0]));  // a(lambda(t))
+
+  // 3. The view ray past the three exit planes: lambda(t) >= lambda_min.
+  double lo = t0, hi = t1;
+  if (l1 > 0.0) lo = std::max(lo, (lambda_min - l0) / l1);
+  else if (l1 < 0.0) hi = std::min(hi, (lambda_min - l0) / l1);
+  else if (l0 < lambda_min) return glm::vec3(0.0f);
+  if (!(lo < hi)) return glm::vec3(0.0f);
+
+  // 4. The breakpoints: every root of the edge functions and of a; inside between two of them
+  //    where the three edge functions share a's sign.
+  std::vector<double> cuts{lo, hi};
+  cuts.reserve(12);
+  for (const Quadratic& q : edge) rootsInside(q, lo, hi, cuts);
+  rootsInside(area2, lo, hi, cuts);
+  std::sort(cuts.begin(), cuts.end());
+
+  const glm::vec3 flux2 = 2.0f * beam.flux / float(cos_mean);  // Phi / (|a| / 2 cos) = flux2 / |a|
+  const float phase = henyeyGreenstein(float(glm::dot(mean_w, -vd)), medium.g);
+  const glm::vec3 scatter = medium.scattering * phase;
+  auto transmittance = [&](double t) {
+    const glm::dvec3 p = od + t * vd;
+    const double back = std::max(0.0, glm::dot(p - mean_x, mean_w));  // the light's path since the beam left
+    const float light = medium.region.lengthInside(glm::vec3(p - back * mean_w), glm::vec3(p));
+    return attenuation(medium, float(t - double(medium_start)) + light);
+  };
+  glm::vec3 sum(0.0f);
+  // Roundoff: roots of an edge function and of a that coincide (where the triangle degenerates)
+  // leave slivers whose signs are noise; slivers and triangles degenerate to 1e-6 of the beam's
+  // exit area are skipped (the beam's light crossed there exactly is a set of measure zero).
+  const double a_exit = std::fabs(glm::dot(glm::cross(glm::dvec3(beam.x[1] - beam.x[0]), glm::dvec3(beam.x[2] - beam.x[0])), d));
+  for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
+    const double s0 = cuts[c], s1 = cuts[c + 1];
+    if (!(s1 - s0 > 1e-7 * (1.0 + std::fabs(s0)))) continue;
+    const double mid = 0.5 * (s0 + s1), a = area2.at(mid);
+    if (!(std::fabs(a) > 1e-6 * a_exit)) continue;
+    bool inside = true;
+    for (const Quadratic& q : edge) inside = inside && q.at(mid) * a >= 0.0;
+    if (!inside) continue;
+    if (s.integral == BeamIntegral::OneSample) {
+      // Eq. 5: the interval's length times the integrand at its middle.
+      sum += float((s1 - s0) / std::fabs(a)) * flux2 * scatter * transmittance(mid);
+      continue;
+    }
+    // Eq. 4: 1/|a| exactly over each part, T at the part's middle.
+    const int parts = std::max(1, s.pieces);
+    for (int p = 0; p < parts; ++p) {
+      const double u0 = s0 + (s1 - s0) * p / parts, u1 = s0 + (s1 - s0) * (p + 1) / parts;
+      sum += float(inverseIntegral(area2, u0, u1)) * flux2 * scatter * transmittance(0.5 * (u0 + u1));
+    }
+  }
+  return sum;
+}
+
+std::size_t inscatterBeamsImage(const WaveBeam* beams, std::size_t count, const PinholeCamera& camera, const Medium& medium,
+                                const BeamInscatterSettings& s, glm::vec3* image, int row_begin, int row_end) noexcept {
+  const int res = camera.res;
+  row_begin = std::max(row_begin, 0), row_end = std::min(row_end, res);
+  if (row_begin >= row_end || medium.empty()) return 0;
+  // 1. Per pixel of the rows: its ray, clipped to the medium (from m0) and to the reach ([a, b]).
+  struct PixelRay {
+    glm::vec3 v;
+    float a, b, m0;
+  };
+  std::vector<PixelRay> rays;
+  try {
+    rays.resize(std::size_t(row_end - row_begin) * std::size_t(res));
+  } catch (...) {
+    return 0;
+  }
+  for (int j = row_begin; j < row_end; ++j)
+    for (int i = 0; i < res; ++i) {
+      PixelRay& r = rays[std::size_t(j - row_begin) * std::size_t(res) + std::size_t(i)];
+      r.v = camera.direction(float(i) + 0.5f, float(j) + 0.5f);
+      float m0 = 0.0f, m1 = INFINITY, v0, v1;
+      r.a = 0.0f, r.b = -1.0f, r.m0 = 0.0f;
+      if (!medium.region.clip(camera.eye, r.v, m0, m1) || !sphereInterval(camera.eye, r.v, s.centre, s.reach, v0, v1)) continue;
+      r.a = std::max(m0, v0), r.b = std::min(m1, v1), r.m0 = m0;
+    }
+  // 2. Per beam: the pixels its bounding points (exit points and where its rays leave the reach)
+  //    project to, all of them when one lies behind the eye.
+  std::size_t evaluated = 0;
+  for (std::size_t b = 0; b < count; ++b) {
+    const WaveBeam& beam = beams[b];
+    float x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+    bool all = false;
+    for (int k = 0; k < 3 && !all; ++k) {
+      float r0, r1;
+      const float len = sphereInterval(beam.x[k], beam.w[k], s.centre, s.reach, r0, r1) ? std::max(0.0f, r1) : 0.0f;
+      for (const glm::vec3& p : {beam.x[k], beam.x[k] + len * beam.w[k]}) {
+        const glm::vec3 q = p - camera.eye;
+        const float z = glm::dot(q, camera.forward);
+        if (!(z > 1e-6f)) {
+          all = true;
+          break;
+        }
+        const float px = (glm::dot(q, camera.right) / (z * camera.tan_half) + 1.0f) * 0.5f * float(res);
+        const float py = (1.0f - glm::dot(q, camera.up) / (z * camera.tan_half)) * 0.5f * float(res);
+        x0 = std::min(x0, px), x1 = std::max(x1, px), y0 = std::min(y0, py), y1 = std::max(y1, py);
+      }
+    }
+    const int i0 = all ? 0 : std::max(0, int(std::floor(x0 - 0.5f))), i1 = all ? res - 1 : std::min(res - 1, int(std::ceil(x1 + 0.5f)));
+    const int j0 = all ? row_begin : std::max(row_begin, int(std::floor(y0 - 0.5f)));
+    const int j1 = all ? row_end - 1 : std::min(row_end - 1, int(std::ceil(y1 + 0.5f)));
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) {
+        const PixelRay& r = rays[std::size_t(j - row_begin) * std::size_t(res) + std::size_t(i)];
+        if (!(r.a < r.b)) continue;
+        image[std::size_t(j) * std::size_t(res) + std::size_t(i)] += beamInscatter(beam, camera.eye, r.v, r.a, r.b, r.m0, medium, s);
+        ++evaluated;
+      }
+  }
+  return evaluated;
+}
+
+void rayGridBeams(const RayGrid& grid, std::vector<WaveBeam>& out, glm::vec3* dropped) {
+  const float tri_flux = 0.5f * grid.spacing * grid.spacing;
+  glm::vec3 lost(0.0f);
+  for (int j = 0; j + 1 < grid.m; ++j)
+    for (int i = 0; i + 1 < grid.m; ++i) {
+      const ExitRay* tri[2][3] = {{&grid.at(i, j), &grid.at(i + 1, j), &grid.at(i + 1, j + 1)},
+                                  {&grid.at(i, j), &grid.at(i + 1, j + 1), &grid.at(i, j + 1)}};
+      for (int t = 0; t < 2; ++t) {
+        const ExitRay* const* r = tri[t];
+        const glm::vec3 flux = tri_flux * (r[0]->transmittance + r[1]->transmittance + r[2]->transmittance) / 3.0f;
+        if (r[0]->signature == 0 || r[0]->signature != r[1]->signature || r[0]->signature != r[2]->signature) {
+          // Not one beam (its rays left on different paths, or one never left): counted, dropped.
+          if (r[0]->signature != 0 || r[1]->signature != 0 || r[2]->signature != 0) lost += flux;
+          continue;
+        }
+        WaveBeam b;
+        for (int k = 0; k < 3; ++k) b.x[k] = r[k]->origin, b.w[k] = r[k]->direction;
+        b.flux = flux;
+        b.grid[0] = float(i) + (t == 0 ? 2.0f / 3.0f : 1.0f / 3.0f);  // the triangle's centroid
+        b.grid[1] = float(j) + (t == 0 ? 1.0f / 3.0f : 2.0f / 3.0f);
+        out.push_back(b);
+      }
+    }
+  if (dropped != nullptr) *dropped = lost;
+}
+
+}  // namespace caustica
