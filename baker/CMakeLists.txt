@@ -7,6 +7,7 @@ add_library(caustica_baker STATIC
   src/mesh_topology.cpp
   src/shading_normals.cpp
   src/caster_geometry.cpp
+  src/free_form.cpp
   src/caster_scene.cpp
   src/caster.cpp
   src/exit_rays.cpp

@@ -58,7 +58,7 @@ Run addBake(CLI::App& app) {
     options.keep_partial = true;  // a killed or interrupted bake can be resumed
     Baker baker(scene, options);
     const CasterGeometry& g = baker.caster().geometry();
-    if (!g.analytic_sphere) {
+    if (g.isMesh()) {
       const MeshReport& r = g.report;
       std::printf("mesh: %llu triangles, %llu vertices welded from %llu, %llu pieces, %s; boundary edges %llu, "
                   "non-manifold %llu, inconsistent %llu (%llu triangles turned), degenerate %llu, dropped %llu; "

@@ -65,6 +65,7 @@ Run addLive(CLI::App& app) {
     SceneOptions scene_options;
     InscatterOptions inscatter;
     float reach = 0.0f;
+    double time = NAN;
   };
   auto o = std::make_shared<Options>();
   app.add_option("scene", o->scene, "scene file (JSON)")->required();
@@ -72,15 +73,17 @@ Run addLive(CLI::App& app) {
   o->receiver.addSpp(app);
   o->live.add(app);
   o->inscatter.add(app, true);
+  addTimeOption(app, o->time);
   app.add_option("--reach", o->reach, "--inscatter: beams followed to this distance from the caster's centre (default 6 r_b)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--points", o->points,
                "arbitrary receivers instead of the plane: 'px py pz nx ny nz' lines on stdin, 'r g b' lines out (CPU)");
   o->scene_options.add(app);
   return [o]() {
-    const SceneDesc scene = o->scene_options.load(o->scene);
+    SceneDesc scene = o->scene_options.load(o->scene);
+    applyTime(scene, o->time);
     const Caster caster(scene.caster);
-    if (!caster.geometry().analytic_sphere) warnAboutMesh(scene.caster.mesh_path, caster.geometry().report, scene.caster.material.type);
+    if (caster.geometry().isMesh()) warnAboutMesh(scene.caster.mesh_path, caster.geometry().report, scene.caster.material.type);
     const glm::mat4 world_to_object = glm::inverse(o->receiver.objectToWorld());
     // A point light: traced as one (rays from it through the light plane facing it; E / I).
     const CasterGeometry& g = caster.geometry();
@@ -232,7 +235,7 @@ Run addBenchLive(CLI::App& app) {
         j["splat"] = o->splat;
         j["frames_per_s"] = 1.0 / frame;
         j["trace_only_per_s"] = 1.0 / trace;
-        j["triangles"] = g.analytic_sphere ? 0 : g.mesh.triangles.size();
+        j["triangles"] = g.isMesh() ? g.mesh.triangles.size() : 0;
         std::printf("%s\n", j.dump().c_str());
         std::fflush(stdout);
       }

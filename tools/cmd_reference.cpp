@@ -100,6 +100,7 @@ Run addReference(CLI::App& app) {
     InscatterOptions inscatter;
     float reach = 0.0f;
     std::string variance;
+    double time = NAN;
   };
   auto o = std::make_shared<Options>();
   app.add_option("scene", o->scene, "scene file (JSON)")->required();
@@ -108,6 +109,7 @@ Run addReference(CLI::App& app) {
   app.add_option("--reach", o->reach, "--inscatter: photons gathered to this distance from the caster's centre (default 6 r_b)")
       ->check(CLI::PositiveNumber);
   app.add_option("--variance", o->variance, "--inscatter: also write each pixel's variance to this image");
+  addTimeOption(app, o->time);
   app.add_option("--photons", o->photons, "photons traced")->check(CLI::Range(std::uint64_t(1), std::uint64_t(1) << 40));
   app.add_option("--seed", o->seed, "random seed (default: the scene's)");
   app.add_option("--threads", o->threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
@@ -124,7 +126,7 @@ Run addReference(CLI::App& app) {
     const PinholeCamera camera = opt.inscatter.pinhole(opt.receiver.res);
     const Medium medium = opt.inscatter.resolve(&scene);
     const Caster caster(scene.caster);
-    if (!caster.geometry().analytic_sphere) warnAboutMesh(scene.caster.mesh_path, caster.geometry().report, scene.caster.material.type);
+    if (caster.geometry().isMesh()) warnAboutMesh(scene.caster.mesh_path, caster.geometry().report, scene.caster.material.type);
     const glm::vec3 L = opt.receiver.lightDirection();
     const std::map<std::string, std::string> attributes{
         {"source", opt.scene}, {"light", opt.receiver.light}, {"inscatter", opt.inscatter.describe()},
@@ -155,14 +157,15 @@ Run addReference(CLI::App& app) {
     return 0;
   };
   return [o, inscatterReference]() {
-    const SceneDesc scene = o->scene_options.load(o->scene);
+    SceneDesc scene = o->scene_options.load(o->scene);
+    applyTime(scene, o->time);
     if (o->inscatter.on) return inscatterReference(*o, scene);
     o->receiver.requirePlane();
     const ReceiverPlane plane_world = o->receiver.receiver();
     const glm::mat4 object_to_world = o->receiver.objectToWorld();
     const glm::mat4 world_to_object = glm::inverse(object_to_world);
     const Caster caster(scene.caster);
-    if (!caster.geometry().analytic_sphere) warnAboutMesh(scene.caster.mesh_path, caster.geometry().report, scene.caster.material.type);
+    if (caster.geometry().isMesh()) warnAboutMesh(scene.caster.mesh_path, caster.geometry().report, scene.caster.material.type);
     if (o->closed_form) {
       const glm::vec3 light_object = glm::normalize(glm::mat3(world_to_object) * o->receiver.lightDirection());
       writeImage(o->receiver.output, closedFormImage(caster, scene, light_object, plane_world.transformed(world_to_object)),

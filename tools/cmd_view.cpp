@@ -146,7 +146,7 @@ Run addView(CLI::App& app) {
   return [o]() {
     const SceneDesc scene = o->scene_options.load(o->scene);
     const Caster caster(scene.caster);
-    if (!caster.geometry().analytic_sphere) warnAboutMesh(scene.caster.mesh_path, caster.geometry().report, scene.caster.material.type);
+    if (caster.geometry().isMesh()) warnAboutMesh(scene.caster.mesh_path, caster.geometry().report, scene.caster.material.type);
     CausticAsset asset;
     if (Status st = asset.openFile(o->asset, toolOpenOptions()); !st.ok()) throw Error(st.message);
     const std::vector<float> lv = parseNumbers(o->light, 3, "--light");
@@ -156,7 +156,7 @@ Run addView(CLI::App& app) {
     const glm::vec3 O(pose * glm::vec4(g.bound_centre, 1.0f));
     const float r = g.bound_radius * std::cbrt(std::fabs(glm::determinant(glm::mat3(pose))));
     float lowest = O.y - r;
-    if (!g.analytic_sphere) {
+    if (g.isMesh()) {
       lowest = INFINITY;
       for (const glm::vec3& p : g.mesh.positions) lowest = std::min(lowest, glm::vec3(pose * glm::vec4(p, 1.0f)).y);
     }

@@ -1,5 +1,6 @@
 #include "scene_options.h"
 
+#include <cmath>
 #include <cstdio>
 
 #include "caustica/baker/error.h"
@@ -79,6 +80,17 @@ const char* volumeTypeName(format::VolumeType type) {
     case format::VolumeType::Wavefront: return "wavefront";
   }
   return "unknown";
+}
+
+void addTimeOption(CLI::App& app, double& time) {
+  app.add_option("--time", time, "seconds: the instant of a free_form caster's moving perturbations (default: the scene's)");
+}
+
+void applyTime(SceneDesc& scene, double time) {
+  if (std::isnan(time)) return;
+  if (scene.caster.shape != CasterDesc::Shape::FreeForm) throw Error("--time applies to a free_form caster only");
+  if (!std::isfinite(time)) throw Error("--time must be finite");
+  scene.caster.free_form.time = float(time);
 }
 
 }  // namespace caustica::cli

@@ -33,6 +33,11 @@ struct SceneOptions {
 // dielectric, broken faces); nothing otherwise.
 void warnAboutMesh(const std::string& mesh_path, const MeshReport& report, format::MaterialType material);
 
+// --time T: the instant of a free_form caster's moving perturbations (its shape's "time").
+void addTimeOption(CLI::App& app, double& time);
+// Sets the scene's free_form time when `time` was given (not NaN); Error for another caster.
+void applyTime(SceneDesc& scene, double time);
+
 [[nodiscard]] const char* normalsName(NormalsMode mode);
 // The scene's name of a volume type: grid, shells, vdb, wavefront.
 [[nodiscard]] const char* volumeTypeName(format::VolumeType type);

@@ -87,6 +87,11 @@ std::uint64_t sceneHash(const CasterGeometry& caster, const SceneDesc& scene, st
   if (caster.analytic_sphere) {
     h.value(caster.sphere_centre);
     h.value(caster.sphere_radius);
+  } else if (caster.free_form) {
+    const FreeFormDesc& f = caster.free_form_desc;
+    h.value(f.A), h.value(f.b), h.value(f.c), h.value(f.bounds_min), h.value(f.bounds_max), h.value(f.time), h.value(f.open_interior);
+    for (const Perturbation& p : f.perturbations)
+      h.value(p.centre), h.value(p.radius), h.value(p.amplitude), h.value(p.velocity), h.value(p.frequency), h.value(p.phase);
   } else {
     h.bytes(caster.mesh.positions.data(), caster.mesh.positions.size() * sizeof(glm::vec3));
     h.bytes(caster.mesh.normals.data(), caster.mesh.normals.size() * sizeof(glm::vec3));
@@ -132,7 +137,7 @@ Baker::Baker(const SceneDesc& scene, const BakeOptions& options)
   //    mesh so that the lookup's rotations about it are exact.
   glm::vec3 O = g.bound_centre;
   float r_b = g.bound_radius;
-  if (sym.type != format::Symmetry::None && !g.analytic_sphere) {
+  if (sym.type != format::Symmetry::None && g.isMesh()) {
     O = sym.centre;
     float r2 = 0.0f;
     for (const glm::vec3& p : g.mesh.positions) r2 = std::max(r2, glm::dot(p - O, p - O));
@@ -307,7 +312,7 @@ format::AssetMetadata Baker::metadata(const std::vector<format::LightSample>& li
   meta.axis = axis_;
   meta.hierarchy.adaptive = adaptive_;
   meta.hierarchy.base_level = adaptive_ ? 1u : 0u;
-  if (!caster_->geometry().analytic_sphere) {
+  if (caster_->geometry().isMesh()) {
     meta.has_mesh = true;
     meta.mesh = toMeshRecord(caster_->geometry().report);
   }

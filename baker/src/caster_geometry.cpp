@@ -66,6 +66,15 @@ CasterGeometry buildCaster(const CasterDesc& desc) {
     g.bound_radius = g.sphere_radius;
     return g;
   }
+  if (desc.shape == CasterDesc::Shape::FreeForm) {
+    // The patch's box frames the bake: O its centre, r_b its half-diagonal.
+    CasterGeometry g;
+    g.free_form = true;
+    g.free_form_desc = desc.free_form;
+    g.bound_centre = 0.5f * (desc.free_form.bounds_min + desc.free_form.bounds_max);
+    g.bound_radius = 0.5f * glm::length(desc.free_form.bounds_max - desc.free_form.bounds_min);
+    return g;
+  }
   CasterGeometry g = buildMeshCaster(desc.mesh_path, desc.transform, desc.normals, desc.crease_deg, desc.import);
   if (desc.strict_mesh) {
     const std::vector<std::string> problems = meshProblems(g.report, desc.material.type);

@@ -13,6 +13,7 @@
 #include <glm/geometric.hpp>
 
 #include "caustica/baker/error.h"
+#include "caustica/baker/free_form.h"
 
 namespace caustica {
 namespace {
@@ -77,6 +78,38 @@ void sphereOccluded(const RTCOccludedFunctionNArguments* args) {
   (void)args;  // the baker never asks occlusion queries
 }
 
+// A free-form patch (free_form.h): its box as the bounds, its exact intersector in double. A
+// clip face is marked by u = 1.
+void freeFormBounds(const RTCBoundsFunctionArguments* args) {
+  const auto* s = static_cast<const FreeFormSurface*>(args->geometryUserPtr);
+  RTCBounds* b = args->bounds_o;
+  b->lower_x = s->boundsMin().x, b->lower_y = s->boundsMin().y, b->lower_z = s->boundsMin().z;
+  b->upper_x = s->boundsMax().x, b->upper_y = s->boundsMax().y, b->upper_z = s->boundsMax().z;
+}
+
+void freeFormIntersect(const RTCIntersectFunctionNArguments* args) {
+  const auto* s = static_cast<const FreeFormSurface*>(args->geometryUserPtr);
+  RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
+  RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, args->N);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] == 0) continue;
+    const glm::dvec3 o(RTCRayN_org_x(ray, args->N, i), RTCRayN_org_y(ray, args->N, i), RTCRayN_org_z(ray, args->N, i));
+    const glm::dvec3 d(RTCRayN_dir_x(ray, args->N, i), RTCRayN_dir_y(ray, args->N, i), RTCRayN_dir_z(ray, args->N, i));
+    float& tfar = RTCRayN_tfar(ray, args->N, i);
+    FreeFormHit h;
+    if (!s->intersect(o, d, double(RTCRayN_tnear(ray, args->N, i)), double(tfar), h)) continue;
+    tfar = float(h.t);
+    RTCHitN_Ng_x(hit, args->N, i) = float(h.normal.x);
+    RTCHitN_Ng_y(hit, args->N, i) = float(h.normal.y);
+    RTCHitN_Ng_z(hit, args->N, i) = float(h.normal.z);
+    RTCHitN_u(hit, args->N, i) = h.clip_face ? 1.0f : 0.0f;
+    RTCHitN_v(hit, args->N, i) = 0.0f;
+    RTCHitN_primID(hit, args->N, i) = args->primID;
+    RTCHitN_geomID(hit, args->N, i) = args->geomID;
+    RTCHitN_instID(hit, args->N, i, 0) = args->context->instID[0];
+  }
+}
+
 }  // namespace
 
 struct CasterScene::Impl {
@@ -85,6 +118,7 @@ struct CasterScene::Impl {
   std::string first_error;
   SphereData sphere{};
   bool analytic = false;
+  std::unique_ptr<FreeFormSurface> free_form;
   const TriangleMesh* mesh = nullptr;
 
   ~Impl() {
@@ -103,7 +137,16 @@ CasterScene::CasterScene(const CasterGeometry& geometry) : geometry_(geometry), 
   rtcSetSceneFlags(I.scene, RTC_SCENE_FLAG_ROBUST);
 
   RTCGeometry geom;
-  if (geometry.analytic_sphere) {
+  if (geometry.free_form) {
+    I.analytic = true;
+    I.free_form = std::make_unique<FreeFormSurface>(geometry.free_form_desc);
+    geom = rtcNewGeometry(I.device, RTC_GEOMETRY_TYPE_USER);
+    rtcSetGeometryUserPrimitiveCount(geom, 1);
+    rtcSetGeometryUserData(geom, I.free_form.get());
+    rtcSetGeometryBoundsFunction(geom, freeFormBounds, nullptr);
+    rtcSetGeometryIntersectFunction(geom, freeFormIntersect);
+    rtcSetGeometryOccludedFunction(geom, sphereOccluded);
+  } else if (geometry.analytic_sphere) {
     I.analytic = true;
     I.sphere = SphereData{geometry.sphere_centre, geometry.sphere_radius};
     geom = rtcNewGeometry(I.device, RTC_GEOMETRY_TYPE_USER);
@@ -159,6 +202,8 @@ bool CasterScene::intersect(const glm::vec3& origin, const glm::vec3& direction,
   if (I.analytic) {
     out.geometric_normal = glm::vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);  // already unit
     out.shading_normal = out.geometric_normal;
+    out.passthrough = rh.hit.u == 1.0f;  // a free-form clip face
+    out.patch = out.passthrough ? 1u : 0u;
     return true;
   }
   // The geometric normal from the winding, (p1 - p0) x (p2 - p0): outwards for an oriented mesh.

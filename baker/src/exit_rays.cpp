@@ -17,12 +17,17 @@ ExitRay traceExitRay(const Caster& caster, const ExitRaySettings& s, glm::vec3 o
   glm::vec3 T(1.0f);
   std::uint32_t signature = kSignatureSeed;
   bool inside = false;
+  std::uint32_t specular = 0;  // events that are no free-form clip face
+  // Where the exit ray starts: after the last event, or (an open interior) the last specular one,
+  // so that the light below a water surface leaves from the surface, not from the patch's floor.
+  const bool open = caster.openInterior();
+  glm::vec3 exit_origin = origin;
   for (std::uint32_t events = 0;; ++events) {
     SurfaceHit hit;
     if (!caster.intersect(origin, dir, hit)) {
-      if (events == 0 || inside) return out;  // missed the caster, or lost from an open mesh
+      if (specular == 0 || inside) return out;  // missed the caster, or lost from an open mesh
       if (partials < reflect_at) return out;  // never reached the event its sheet reflects at
-      out.origin = origin;
+      out.origin = open ? exit_origin : origin;
       out.direction = dir;
       out.transmittance = T;
       out.signature = signature == 0 ? 1u : signature;
@@ -32,6 +37,7 @@ ExitRay traceExitRay(const Caster& caster, const ExitRaySettings& s, glm::vec3 o
     const FresnelMode mode = partials + 1 == reflect_at ? FresnelMode::Reflect : fresnel;
     const SurfaceEvent e = caster.scatter(origin, dir, hit, channel, mode, [] { return 0.0f; });
     partials += e.partial ? 1u : 0u;
+    specular += e.passthrough ? 0u : 1u;
     T *= e.weight;
     mixSignature(signature, std::uint32_t(e.kind) | (hit.patch << 2));
     // A geometric-normal fallback turns the ray by the flat normal of the triangle it hit: rays on
@@ -40,6 +46,7 @@ ExitRay traceExitRay(const Caster& caster, const ExitRaySettings& s, glm::vec3 o
     origin = e.origin;
     dir = e.direction;
     inside = e.inside;
+    if (!e.passthrough) exit_origin = origin;
   }
 }
 

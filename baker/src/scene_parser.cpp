@@ -137,16 +137,117 @@ ImportLimits parseImport(const Node& n) {
   return l;
 }
 
+std::array<float, 3> unitVector(const Node& n);
+
+// shape "free_form" (free_form.h): a base quadric, the patch's box and its perturbations.
+FreeFormDesc parseFreeForm(const Node& s) {
+  s.onlyKeys({"type", "base", "bounds", "perturbations", "time", "interior"});
+  FreeFormDesc f;
+  if (!s.has("base")) s.error("needs a 'base' (plane, sphere or quadric)");
+  const Node base = s.at("base");
+  if (!base.j.is_object() || !base.has("type")) base.error("needs a 'type' (plane, sphere or quadric)");
+  const std::string type = base.at("type").string();
+  bool auto_bounds = false;
+  glm::vec3 sphere_centre(0.0f);
+  float sphere_radius = 0.0f;
+  if (type == "plane") {
+    // F = n . (x - p): inside below the plane (the side n points away from).
+    base.onlyKeys({"type", "point", "normal"});
+    if (!base.has("point") || !base.has("normal")) base.error("needs 'point' and 'normal'");
+    const std::array<float, 3> nn = unitVector(base.at("normal"));
+    f.b = glm::vec3(nn[0], nn[1], nn[2]);
+    f.c = -glm::dot(f.b, base.at("point").vec3());
+  } else if (type == "sphere") {
+    // F = |x - c|^2 - r^2.
+    base.onlyKeys({"type", "centre", "radius"});
+    if (!base.has("radius")) base.error("needs 'radius'");
+    sphere_centre = base.has("centre") ? base.at("centre").vec3() : glm::vec3(0.0f);
+    sphere_radius = float(base.at("radius").positive());
+    f.A = glm::mat3(1.0f);
+    f.b = -2.0f * sphere_centre;
+    f.c = glm::dot(sphere_centre, sphere_centre) - sphere_radius * sphere_radius;
+    auto_bounds = true;
+  } else if (type == "quadric") {
+    base.onlyKeys({"type", "A", "b", "c"});
+    if (!base.has("A")) base.error("needs 'A' (3 rows of 3 numbers)");
+    const Node a = base.at("A");
+    if (!a.j.is_array() || a.j.size() != 3) a.error("must be 3 rows of 3 numbers");
+    for (int r = 0; r < 3; ++r) {
+      const glm::vec3 row = Node{a.j[std::size_t(r)], a.path + "[" + std::to_string(r) + "]"}.vec3();
+      for (int k = 0; k < 3; ++k) f.A[k][r] = row[k];
+    }
+    f.A = 0.5f * (f.A + glm::transpose(f.A));  // x^T A x sees only the symmetric part
+    if (base.has("b")) f.b = base.at("b").vec3();
+    if (base.has("c")) f.c = float(base.at("c").number());
+  } else {
+    base.at("type").error("must be 'plane', 'sphere' or 'quadric', not '" + type + "'");
+  }
+  if (s.has("perturbations")) {
+    const Node list = s.at("perturbations");
+    if (!list.j.is_array()) list.error("must be an array");
+    if (list.j.size() > 4096) list.error("holds more than 4096 perturbations");
+    for (std::size_t i = 0; i < list.j.size(); ++i) {
+      const Node q{list.j[i], list.path + "[" + std::to_string(i) + "]"};
+      q.onlyKeys({"centre", "radius", "amplitude", "velocity", "frequency", "phase"});
+      if (!q.has("centre") || !q.has("radius") || !q.has("amplitude")) q.error("needs 'centre', 'radius' and 'amplitude'");
+      Perturbation p;
+      p.centre = q.at("centre").vec3();
+      p.radius = float(q.at("radius").positive());
+      p.amplitude = float(q.at("amplitude").number());
+      if (q.has("velocity")) p.velocity = q.at("velocity").vec3();
+      if (q.has("frequency")) p.frequency = float(q.at("frequency").number());
+      if (q.has("phase")) p.phase = float(q.at("phase").number());
+      f.perturbations.push_back(p);
+    }
+  }
+  if (s.has("time")) f.time = float(s.at("time").number());
+  f.open_interior = type == "plane";
+  if (s.has("interior")) {
+    const std::string interior = s.at("interior").string();
+    if (interior != "open" && interior != "solid") s.at("interior").error("must be 'open' or 'solid', not '" + interior + "'");
+    f.open_interior = interior == "open";
+  }
+  if (s.has("bounds")) {
+    const Node b = s.at("bounds");
+    b.onlyKeys({"min", "max"});
+    if (!b.has("min") || !b.has("max")) b.error("needs 'min' and 'max'");
+    f.bounds_min = b.at("min").vec3();
+    f.bounds_max = b.at("max").vec3();
+    for (int a = 0; a < 3; ++a)
+      if (!(f.bounds_min[a] < f.bounds_max[a])) b.at("max").error("must be above 'min' on every axis");
+  } else if (auto_bounds) {
+    // A sphere base: F' >= 0 wherever |x - c|^2 >= r^2 + the positive amplitudes, so the surface
+    // lies within that radius.
+    float grow = 0.0f;
+    for (const Perturbation& p : f.perturbations) grow += std::fabs(p.amplitude);
+    const float r = std::sqrt(sphere_radius * sphere_radius + grow) * 1.001f;
+    f.bounds_min = sphere_centre - glm::vec3(r);
+    f.bounds_max = sphere_centre + glm::vec3(r);
+  } else {
+    s.error("needs 'bounds' {min, max}: the patch's box (a " + type + " base is unbounded)");
+  }
+  return f;
+}
+
 CasterDesc parseCaster(const Node& n, const std::string& base_dir) {
   n.onlyKeys({"shape", "mesh", "transform", "material", "normals", "crease_deg", "mesh_check", "import"});
   CasterDesc c;
   if (n.has("shape") == n.has("mesh")) n.error("needs exactly one of 'shape' and 'mesh'");
   if (n.has("shape")) {
     const Node s = n.at("shape");
-    s.onlyKeys({"type", "radius"});
-    if (!s.has("type") || s.at("type").string() != "sphere") s.error("type must be 'sphere'");
-    c.shape = CasterDesc::Shape::Sphere;
-    if (s.has("radius")) c.sphere_radius = float(s.at("radius").positive());
+    if (!s.j.is_object() || !s.has("type")) s.error("needs a 'type' (sphere or free_form)");
+    const std::string type = s.at("type").string();
+    if (type == "sphere") {
+      s.onlyKeys({"type", "radius"});
+      c.shape = CasterDesc::Shape::Sphere;
+      if (s.has("radius")) c.sphere_radius = float(s.at("radius").positive());
+    } else if (type == "free_form") {
+      c.shape = CasterDesc::Shape::FreeForm;
+      c.free_form = parseFreeForm(s);
+      if (n.has("transform")) n.at("transform").error("does not apply to a free_form shape (give it in scene coordinates)");
+    } else {
+      s.at("type").error("must be 'sphere' or 'free_form', not '" + type + "'");
+    }
     for (const char* key : {"normals", "crease_deg", "mesh_check", "import"})
       if (n.has(key)) n.at(key).error("applies to a mesh caster only");
   } else {

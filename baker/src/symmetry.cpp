@@ -89,6 +89,7 @@ DetectedSymmetry detectSymmetry(const CasterGeometry& g) {
     out.centre = g.sphere_centre;
     return out;
   }
+  if (g.free_form) return out;  // a free-form patch: none detected (its bumps break any)
   const TriangleMesh& m = g.mesh;
   std::vector<glm::dvec3> pts;
   std::vector<bool> used(m.positions.size(), false);

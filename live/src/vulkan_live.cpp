@@ -46,6 +46,8 @@ VulkanLive::VulkanLive() = default;
 VulkanLive::~VulkanLive() = default;
 
 void VulkanLive::init(const Caster& caster) {
+  if (caster.geometry().free_form)
+    throw Error("the Vulkan tracer takes spheres and meshes; trace a free_form shape with --device cpu", Error::Kind::Input);
   impl_ = std::make_unique<Impl>();
   std::string e = impl_->init(caster.geometry(), &caster);
   if (!e.empty()) impl_.reset();

@@ -25,6 +25,9 @@ class Caster {
   // Origin offset off the surface after an event: 1e-5 of the scene's extent (r_b + |O|_inf), so
   // that scenes of 1e-3 m and 1e4 m behave alike.
   [[nodiscard]] float rayOffset() const noexcept { return ray_offset_; }
+  // Whether light inside the caster after its first event is caustic light too: a free-form
+  // patch with an open interior (water below its surface), never a sphere or a mesh.
+  [[nodiscard]] bool openInterior() const noexcept { return geometry_->free_form && geometry_->free_form_desc.open_interior; }
 
   [[nodiscard]] bool intersect(const glm::vec3& origin, const glm::vec3& dir, SurfaceHit& hit) const {
     return scene_->intersect(origin, dir, hit);

@@ -1,5 +1,6 @@
 #pragma once
-// The caster in object space: an exact analytic sphere or a triangle mesh with vertex normals,
+// The caster in object space: an exact analytic sphere, a free-form patch (free_form.h) or a
+// triangle mesh with vertex normals,
 // and the bounding sphere (O, r_b) that frames the bake.
 #include <cstdint>
 #include <string>
@@ -23,12 +24,15 @@ struct TriangleMesh {
 
 struct CasterGeometry {
   bool analytic_sphere = false;
+  bool free_form = false;          // a free-form patch (free_form.h): free_form_desc
+  FreeFormDesc free_form_desc;
   glm::vec3 sphere_centre{0.0f};
   float sphere_radius = 1.0f;
   TriangleMesh mesh;
   MeshReport report;             // mesh casters: what the file was and what was repaired
   glm::vec3 bound_centre{0.0f};  // O
   float bound_radius = 1.0f;     // r_b
+  [[nodiscard]] bool isMesh() const noexcept { return !analytic_sphere && !free_form; }
 };
 
 // Builds the caster of a scene: imports its mesh (mesh_import.h), welds, checks and orients it

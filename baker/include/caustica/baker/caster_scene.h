@@ -1,7 +1,7 @@
 #pragma once
 // Ray queries against the caster, backed by Embree 3 (the only file that includes Embree is
-// src/caster_scene.cpp). The analytic sphere is an Embree user geometry with an exact
-// intersector; meshes are Embree triangle geometry with interpolated vertex normals.
+// src/caster_scene.cpp). The analytic sphere and free-form patches are Embree user geometry with
+// exact intersectors; meshes are Embree triangle geometry with interpolated vertex normals.
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -18,6 +18,7 @@ struct SurfaceHit {
   glm::vec3 shading_normal{0.0f};    // unit, interpolated, on the same side as geometric_normal
   std::uint32_t patch = 0;           // smooth patch of the surface hit (TriangleMesh::patch)
   std::uint32_t triangle = 0;        // the mesh's triangle index (0 for the analytic sphere)
+  bool passthrough = false;          // a free-form patch's clip face: light crosses it unchanged
 };
 
 struct RayRecord {

@@ -127,6 +127,7 @@ void tracePhotonPath(const Caster& caster, const PathSettings& s, glm::vec3 orig
   const FresnelMode fresnel = s.fresnel ? FresnelMode::Sample : FresnelMode::Off;
   ++stats.photons;
   bool inside = false;
+  const bool open = caster.openInterior();
   std::uint32_t events = 0;
   for (;;) {
     // 1. Next surface along the ray.
@@ -135,8 +136,9 @@ void tracePhotonPath(const Caster& caster, const PathSettings& s, glm::vec3 orig
     ++stats.rays;
     const bool found = caster.intersect(origin, dir, hit);
     if (events == 0 && found) ++stats.entered;
-    // 2. A segment outside the caster after the first event carries caustic light.
-    if (events > 0 && !inside) {
+    // 2. A segment outside the caster after the first event carries caustic light (inside too
+    //    for an open interior: water below a free-form surface).
+    if (events > 0 && (!inside || open)) {
       ++stats.deposited;
       const float length = found ? hit.t : std::numeric_limits<float>::infinity();
       // A sink returning bool may absorb the photon (an opaque receiver); false ends the path.
@@ -154,9 +156,9 @@ void tracePhotonPath(const Caster& caster, const PathSettings& s, glm::vec3 orig
       ++stats.truncated;
       return;
     }
-    ++events;
-    // 3. The specular event (surface_event.h).
+    // 3. The specular event (surface_event.h); a free-form patch's clip face is none.
     const SurfaceEvent e = caster.scatter(origin, dir, hit, channel, fresnel, [&] { return rng.uniform(); });
+    if (!e.passthrough) ++events;
     weight *= e.weight;
     // 4. Russian roulette on a negligible throughput (absorbed, or a dim metal's many bounces).
     const float w_max = std::max(weight.x, std::max(weight.y, weight.z));

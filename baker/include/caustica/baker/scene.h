@@ -7,6 +7,7 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
+#include "caustica/baker/free_form.h"
 #include "caustica/format/asset.h"
 #include "caustica/medium.h"
 
@@ -45,9 +46,10 @@ struct ImportLimits {
 };
 
 struct CasterDesc {
-  enum class Shape { Sphere, Mesh };
+  enum class Shape { Sphere, Mesh, FreeForm };
   Shape shape = Shape::Sphere;
   float sphere_radius = 1.0f;
+  FreeFormDesc free_form;  // Shape::FreeForm (free_form.h), in scene coordinates
   std::string mesh_path;  // resolved against the scene file's folder
   NormalsMode normals = NormalsMode::Auto;
   float crease_deg = 30.0f;

@@ -49,6 +49,7 @@ struct SurfaceEvent {
   bool geometric = false;     // step 4 redid the event about n_g (the ray's direction then
                               // jumps from one triangle to the next: exit_rays.h splits beams)
   bool partial = false;       // a dielectric event where refraction was possible: Fresnel splits it
+  bool passthrough = false;   // a free-form patch's clip face: crossed unchanged, no specular event
 };
 
 // `ior` is the channel's index of refraction; `uniform()` returns a number in [0, 1) and is
@@ -63,6 +64,17 @@ template <class Uniform>
   const glm::vec3 p = origin + hit.t * dir;
   const glm::vec3& ng = hit.geometric_normal;
   const bool entering = glm::dot(dir, ng) < 0.0f;
+
+  // 0. A clip face: the ray goes on unchanged (Beer-Lambert when it leaves the material).
+  if (hit.passthrough) {
+    e.passthrough = true;
+    if (!entering && !metal) e.weight = glm::exp(-material.absorption * hit.t);
+    e.direction = dir;
+    e.kind = entering ? SurfaceEventKind::Enter : SurfaceEventKind::Exit;
+    e.inside = entering && !metal;
+    e.origin = p + offset * dir;
+    return e;
+  }
 
   // 1. Beer-Lambert over the segment inside the material.
   if (!entering && !metal) e.weight = glm::exp(-material.absorption * hit.t);
