@@ -255,6 +255,26 @@ TEST(InscatterBaked, GridShellsAndVdbMatchTheClosedForm) {
   }
 }
 
+// The bake's medium attenuates the fluence channel's light along each photon's path exactly
+// (AssetHeader::light_extinction), and the runtime then applies the view path's alone: against
+// the closed form in the absorbing medium, as accurate as the clear one (the grid's 5.5 %).
+TEST(InscatterBaked, TheBakesMediumAttenuatesTheLightExactly) {
+  SceneDesc s = testing::glassSphereScene(1.5f, 80, 5.0f);
+  s.bake.volume.fluence = true;
+  s.bake.symmetry = "sphere";
+  s.has_medium = true;
+  s.medium = fog(0.05f, 0.3f);
+  const CausticAsset asset = testing::bakeRuntimeAsset(s, "fog_murky.caustic");
+  EXPECT_FLOAT_EQ(asset.view().header().light_extinction[0], 0.35f);
+  const PinholeCamera camera = sideCamera();
+  const CausticFrame frame = asset.prepare(kLight, glm::mat4(1.0f));
+  const std::vector<double> exact = closedFormRow(camera, s.medium);
+  const std::vector<double> row = bakedRow(asset, frame, camera, s.medium);
+  std::printf("grid, the bake's medium: rel L1 %.4f, energy %.4f\n", relL1(row, exact), energyRatio(row, exact));
+  EXPECT_LT(relL1(row, exact), 0.055);
+  EXPECT_NEAR(energyRatio(row, exact), 1.0, 0.055);
+}
+
 // The same caustic in a posed world: the object moved, turned and scaled by 2, the camera moved
 // with it and the medium's coefficients per world unit halved. Radiance per unit E0 is the same.
 TEST(InscatterBaked, PoseInvariant) {

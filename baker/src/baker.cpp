@@ -25,6 +25,7 @@ namespace {
 constexpr std::uint64_t kPhotonBlock = 2048;  // photons per task: the unit of progress
 
 struct NullSink {
+  void beginPath() {}
   void segment(const glm::vec3&, const glm::vec3&, float, const glm::vec3&) {}
 };
 
@@ -32,6 +33,7 @@ struct NullSink {
 struct RecordingSink {
   std::vector<RayRecord>* segments;
   std::vector<float>* lengths;
+  void beginPath() {}
   void segment(const glm::vec3& o, const glm::vec3& d, float len, const glm::vec3&) {
     segments->push_back(RayRecord{o, d});
     lengths->push_back(len);
@@ -66,17 +68,26 @@ void tracePhoton(const Caster& caster, const PathSettings& path, const PhotonSou
     for (int c = 0; c < 3; ++c) {
       glm::vec3 w(0.0f);
       w[c] = 1.0f;
+      sink.beginPath();
       tracePhotonPath(caster, path, origin, dir, w, c, rng, sink, stats, rays);
     }
   } else {
+    sink.beginPath();
     tracePhotonPath(caster, path, origin, dir, glm::vec3(1.0f), 3, rng, sink, stats, rays);
   }
 }
 
-// A builder as a photon sink (the virtual call per segment costs nothing beside its cell walk).
+// A builder as a photon sink (the virtual call per segment costs nothing beside its cell walk),
+// with the scene medium's attenuation of the light along its path for the fluence channel.
 struct BuilderSink {
   VolumeBuilder& builder;
-  void segment(const glm::vec3& o, const glm::vec3& d, float len, const glm::vec3& w) { builder.segment(o, d, len, w); }
+  LightPathMedium medium;
+  void beginPath() { medium.beginPath(); }
+  void segment(const glm::vec3& o, const glm::vec3& d, float len, const glm::vec3& w) {
+    if (!medium.on()) return builder.segment(o, d, len, w);
+    const SegmentMedium s = medium.segment(o, d, len);
+    builder.segment(o, d, len, w, &s);
+  }
 };
 
 }  // namespace
@@ -90,6 +101,7 @@ std::uint64_t sceneHash(const CasterGeometry& caster, const SceneDesc& scene, st
   } else if (caster.free_form) {
     const FreeFormDesc& f = caster.free_form_desc;
     h.value(f.A), h.value(f.b), h.value(f.c), h.value(f.bounds_min), h.value(f.bounds_max), h.value(f.time), h.value(f.open_interior);
+    h.value(f.bound_centre), h.value(f.bound_radius);
     for (const Perturbation& p : f.perturbations)
       h.value(p.centre), h.value(p.radius), h.value(p.amplitude), h.value(p.velocity), h.value(p.frequency), h.value(p.phase);
   } else {
@@ -107,7 +119,14 @@ std::uint64_t sceneHash(const CasterGeometry& caster, const SceneDesc& scene, st
     h.value(v.rays), h.value(v.sheets), h.value(v.derivatives), h.value(v.derivative_step_deg);
   h.value(photons), h.value(scene.bake.seed), h.value(scene.bake.max_bounces), h.value(scene.bake.fresnel);
   h.value(roulette);
-  if (v.fluence) h.value(v.fluence);  // (hashed only when on: assets without it keep their hashes)
+  if (v.fluence) {  // (hashed only when on: assets without it keep their hashes)
+    h.value(v.fluence), h.value(scene.has_medium);
+    if (scene.has_medium) {
+      const Medium& m = scene.medium;
+      h.value(m.scattering), h.value(m.absorption), h.value(m.region.type), h.value(m.region.min), h.value(m.region.max);
+      h.value(m.region.point), h.value(m.region.normal);
+    }
+  }
   return h.digest();
 }
 
@@ -239,6 +258,13 @@ Baker::Baker(const SceneDesc& scene, const BakeOptions& options)
   } else {
     total_ = makeVolumeBuilder(desc_.bake.volume, VolumeFrame{O, r_b, photons_}, h, radii_);
   }
+  // 7. The medium's attenuation of the light along its path, in the fluence channel (and named in
+  //    the header, so that the runtime does not apply it again).
+  if (format::cellSets(h) > 1 && scene.has_medium) {
+    light_medium_ = LightPathMedium(scene.medium);
+    const glm::vec3 ce = scene.medium.extinction();
+    h.light_extinction = {ce.x, ce.y, ce.z};
+  }
   h.scene_hash = sceneHash(g, desc_, photons_, path_.roulette_threshold);
 }
 
@@ -262,7 +288,7 @@ void Baker::traceSample(std::uint32_t index, PhotonStats& stats, BakeObserver* o
       // Each worker slot of the arena has a builder of its own, made on its first block.
       std::unique_ptr<VolumeBuilder>& mine = locals_[std::size_t(tbb::this_task_arena::current_thread_index())];
       if (!mine) mine = total_->emptyCopy();
-      BuilderSink sink{*mine};
+      BuilderSink sink{*mine, light_medium_};
       PhotonStats& st = local_stats.local();
       for (std::uint64_t i = r.begin(); i != r.end(); ++i)
         tracePhoton(*caster_, path_, source, desc_.bake.seed, light.geodesic_index, i, sink, st);

@@ -73,6 +73,8 @@ CasterGeometry buildCaster(const CasterDesc& desc) {
     g.free_form_desc = desc.free_form;
     g.bound_centre = 0.5f * (desc.free_form.bounds_min + desc.free_form.bounds_max);
     g.bound_radius = 0.5f * glm::length(desc.free_form.bounds_max - desc.free_form.bounds_min);
+    if (desc.free_form.bound_radius > 0.0f && desc.free_form.bound_radius < g.bound_radius)
+      g.bound_centre = desc.free_form.bound_centre, g.bound_radius = desc.free_form.bound_radius;
     return g;
   }
   CasterGeometry g = buildMeshCaster(desc.mesh_path, desc.transform, desc.normals, desc.crease_deg, desc.import);

@@ -56,23 +56,24 @@ void GridDeposit::add(const VolumeBuilder& other_builder) {
   updates_ += other.updates_;
 }
 
-void GridDeposit::segment(const glm::vec3& origin, const glm::vec3& dir, float length, const glm::vec3& weight) {
+void GridDeposit::segment(const glm::vec3& origin, const glm::vec3& dir, float length, const glm::vec3& weight,
+                          const SegmentMedium* medium) {
   const glm::vec3 w = weight * float(deposit_scale_);
   const float lum_w = (w.x + w.y + w.z) * (1.0f / 3.0f);
   // The same six sums for g (track length times the cosine to n_c) and the fluence (track length).
-  auto add = [&](std::int64_t* sums, float k) {
-    sums[0] += toFixed(w.x * k);
-    sums[1] += toFixed(w.y * k);
-    sums[2] += toFixed(w.z * k);
-    const float lk = lum_w * k;
+  auto add = [&](std::int64_t* sums, float k, const glm::vec3& t = glm::vec3(1.0f)) {
+    sums[0] += toFixed(w.x * t.x * k);
+    sums[1] += toFixed(w.y * t.y * k);
+    sums[2] += toFixed(w.z * t.z * k);
+    const float lk = lum_w * (t.x + t.y + t.z) * (1.0f / 3.0f) * k;
     sums[3] += toFixed(lk * dir.x);
     sums[4] += toFixed(lk * dir.y);
     sums[5] += toFixed(lk * dir.z);
   };
-  walkGridSegment(lattice_, origin, dir, length, fluence_, [&](int x, int y, int z, float k, float len) {
+  walkGridSegment(lattice_, origin, dir, length, fluence_, [&](int x, int y, int z, float k, float len, float t) {
     std::int64_t* cell = &acc_[std::size_t(stride_) * slot(x, y, z)];
     if (k > 0.0f) add(cell, k);
-    if (fluence_) add(cell + 6, len);
+    if (fluence_) add(cell + 6, len, medium != nullptr ? medium->mean(t, t + len) : glm::vec3(1.0f));
     ++updates_;
   });
 }

@@ -220,9 +220,10 @@ FreeFormDesc parseFreeForm(const Node& s) {
     // lies within that radius.
     float grow = 0.0f;
     for (const Perturbation& p : f.perturbations) grow += std::fabs(p.amplitude);
-    const float r = std::sqrt(sphere_radius * sphere_radius + grow) * 1.001f;
+    const float r = std::sqrt(sphere_radius * sphere_radius + grow) * (grow > 0.0f ? 1.001f : 1.0f);
     f.bounds_min = sphere_centre - glm::vec3(r);
     f.bounds_max = sphere_centre + glm::vec3(r);
+    f.bound_centre = sphere_centre, f.bound_radius = r;
   } else {
     s.error("needs 'bounds' {min, max}: the patch's box (a " + type + " base is unbounded)");
   }

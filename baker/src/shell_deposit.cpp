@@ -65,7 +65,8 @@ void ShellDeposit::add(const VolumeBuilder& other_builder) {
   updates_ += other.updates_;
 }
 
-void ShellDeposit::segment(const glm::vec3& origin, const glm::vec3& dir, float length, const glm::vec3& weight) {
+void ShellDeposit::segment(const glm::vec3& origin, const glm::vec3& dir, float length, const glm::vec3& weight,
+                           const SegmentMedium* medium) {
   // |o + t d|^2 = r^2 with o = origin - O: the outward crossing is the larger root
   // t = -b + sqrt(b^2 - c), b = o . d, c = |o|^2 - r^2; counted when it lies in [0, length).
   const glm::dvec3 o = glm::dvec3(origin - centre_);
@@ -76,17 +77,18 @@ void ShellDeposit::segment(const glm::vec3& origin, const glm::vec3& dir, float 
   const glm::dvec3 w = glm::dvec3(weight) * share_;
   const double lum = (w.x + w.y + w.z) * (1.0 / 3.0);
   // The six sums of one crossing at q, weighted f, to the three vertices around it.
-  auto add = [&](std::size_t shell, const glm::dvec3& q, double f, std::size_t set) {
+  auto add = [&](std::size_t shell, const glm::dvec3& q, double f, std::size_t set, const glm::dvec3& tr = glm::dvec3(1.0)) {
     const GeodesicSphere::Location loc = sphere_->locate(glm::vec3(q));
     for (int k = 0; k < 3; ++k) {
       std::int64_t* a = &acc_[stride_ * (shell * vertices_ + loc.vertex[k]) + 6 * set];
       const double fk = f * loc.weight[k];
-      a[0] += toFixed(w.x * fk);
-      a[1] += toFixed(w.y * fk);
-      a[2] += toFixed(w.z * fk);
-      a[3] += toFixed(lum * fk * d.x);
-      a[4] += toFixed(lum * fk * d.y);
-      a[5] += toFixed(lum * fk * d.z);
+      a[0] += toFixed(w.x * tr.x * fk);
+      a[1] += toFixed(w.y * tr.y * fk);
+      a[2] += toFixed(w.z * tr.z * fk);
+      const double lum_t = (tr.x + tr.y + tr.z) / 3.0;
+      a[3] += toFixed(lum * lum_t * fk * d.x);
+      a[4] += toFixed(lum * lum_t * fk * d.y);
+      a[5] += toFixed(lum * lum_t * fk * d.z);
     }
   };
   for (std::size_t s = 0; s < radii_.size(); ++s) {
@@ -103,9 +105,10 @@ void ShellDeposit::segment(const glm::vec3& origin, const glm::vec3& dir, float 
     if (!fluence_) continue;
     // Fluence: both crossings, each by 1 / |mu|, |mu| = root / r (the same at both).
     const double mu = root / r, inv_mu = mu < 0.1 ? 1.0 / 0.05 : 1.0 / mu;
-    if (out) add(s, o + t * d, inv_mu, 1);
+    auto transmittance = [&](double at) { return medium != nullptr ? glm::dvec3(medium->at(float(at))) : glm::dvec3(1.0); };
+    if (out) add(s, o + t * d, inv_mu, 1, transmittance(t));
     const double t_in = -b - root;
-    if (t_in >= 0.0 && t_in < double(length)) add(s, o + t_in * d, inv_mu, 1);
+    if (t_in >= 0.0 && t_in < double(length)) add(s, o + t_in * d, inv_mu, 1, transmittance(t_in));
   }
 }
 

@@ -189,23 +189,24 @@ void VdbDeposit::clear() {
   updates_ = 0;
 }
 
-void VdbDeposit::segment(const glm::vec3& origin, const glm::vec3& dir, float length, const glm::vec3& weight) {
+void VdbDeposit::segment(const glm::vec3& origin, const glm::vec3& dir, float length, const glm::vec3& weight,
+                         const SegmentMedium* medium) {
   const glm::vec3 w = weight * float(deposit_scale_);
   const float lum_w = (w.x + w.y + w.z) * (1.0f / 3.0f);
   // The accessors cache the last leaf: a walk stays in one 8^3 leaf for several cells.
   openvdb::tree::ValueAccessor<SumTree> ia(trees_->irradiance), da(trees_->direction);
   openvdb::tree::ValueAccessor<SumTree> fa(trees_->fluence), fda(trees_->fluence_direction);
   auto add = [&](openvdb::tree::ValueAccessor<SumTree>& value, openvdb::tree::ValueAccessor<SumTree>& direction,
-                 const openvdb::Coord& c, float k) {
+                 const openvdb::Coord& c, float k, const glm::vec3& t) {
     const openvdb::Index i = SumLeaf::coordToOffset(c);
-    value.touchLeaf(c)->buffer().data()[i] += SumVec(toFixed(w.x * k), toFixed(w.y * k), toFixed(w.z * k));
-    const float lk = lum_w * k;
+    value.touchLeaf(c)->buffer().data()[i] += SumVec(toFixed(w.x * t.x * k), toFixed(w.y * t.y * k), toFixed(w.z * t.z * k));
+    const float lk = lum_w * (t.x + t.y + t.z) * (1.0f / 3.0f) * k;
     direction.touchLeaf(c)->buffer().data()[i] += SumVec(toFixed(lk * dir.x), toFixed(lk * dir.y), toFixed(lk * dir.z));
   };
-  walkGridSegment(lattice_, origin, dir, length, cook_.fluence, [&](int x, int y, int z, float k, float len) {
+  walkGridSegment(lattice_, origin, dir, length, cook_.fluence, [&](int x, int y, int z, float k, float len, float t) {
     const openvdb::Coord c(x, y, z);
-    if (k > 0.0f) add(ia, da, c, k);
-    if (cook_.fluence) add(fa, fda, c, len);
+    if (k > 0.0f) add(ia, da, c, k, glm::vec3(1.0f));
+    if (cook_.fluence) add(fa, fda, c, len, medium != nullptr ? medium->mean(t, t + len) : glm::vec3(1.0f));
     ++updates_;
   });
 }

@@ -49,6 +49,10 @@ Status checkHeader(const AssetHeader& h) {
   if (h.geodesic_level > kMaxLightLevel)
     return fail(ErrorCode::Corrupted, "geodesic level above " + std::to_string(kMaxLightLevel));
   if ((h.channels & ~kChannelFluence) != 0) return fail(ErrorCode::Corrupted, "unknown channels in the header");
+  for (float k : h.light_extinction)
+    if (!(std::isfinite(k) && k >= 0.0f)) return fail(ErrorCode::Corrupted, "header light extinction is negative or not finite");
+  if (h.channels == 0 && (h.light_extinction[0] != 0.0f || h.light_extinction[1] != 0.0f || h.light_extinction[2] != 0.0f))
+    return fail(ErrorCode::Corrupted, "header light extinction without a fluence channel");
   if (h.channels != 0 && h.volume_type == VolumeType::Wavefront)
     return fail(ErrorCode::Corrupted, "a wavefront asset has no fluence channel (its beams are the light)");
   if ((h.volume_type == VolumeType::Sparse) != (h.lod_levels != 0))

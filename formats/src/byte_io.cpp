@@ -54,7 +54,7 @@ void encodeHeader(const AssetHeader& h, std::vector<std::uint8_t>& out) {
   putU32(out, h.lod_levels);
   putU64(out, h.scene_hash);  // kHeaderBytesV4 up to here
   putU32(out, h.channels);    // v5
-  for (int k = 0; k < 3; ++k) putU32(out, 0);  // reserved: kHeaderBytes in all (AssetFormat.HeaderIs144Bytes)
+  putF32x3(out, h.light_extinction);  // kHeaderBytes in all (AssetFormat.HeaderIs144Bytes)
 }
 
 AssetHeader decodeHeader(const std::uint8_t* p, bool v5) noexcept {
@@ -80,7 +80,10 @@ AssetHeader decodeHeader(const std::uint8_t* p, bool v5) noexcept {
   h.symmetry = Symmetry(loadU32(p + 112));
   h.lod_levels = loadU32(p + 116);
   h.scene_hash = loadU64(p + 120);
-  if (v5) h.channels = loadU32(p + 128);
+  if (v5) {
+    h.channels = loadU32(p + 128);
+    h.light_extinction = loadF32x3(p + 132);
+  }
   return h;
 }
 

@@ -58,6 +58,10 @@ glm::vec3 CausticAsset::inscatter(const CausticFrame& frame, const glm::vec3& or
   // 2. March: midpoint rule on steps of options.step cells, with the cell size where the step
   //    starts (shells widen outwards); never more than max_steps steps.
   const float r_b = view().header().bounding_radius * frame.world_per_object;
+  // The bake attenuated the light along its path already (AssetHeader::light_extinction): then l1
+  // is not applied again.
+  const auto& baked = view().header().light_extinction;
+  const bool light_baked = baked[0] > 0.0f || baked[1] > 0.0f || baked[2] > 0.0f;
   const float min_step = (b - a) / float(std::max(options.max_steps, 1));
   const float phase_iso = 1.0f / (4.0f * kPiF);
   glm::vec3 sum(0.0f);
@@ -73,7 +77,7 @@ glm::vec3 CausticAsset::inscatter(const CausticFrame& frame, const glm::vec3& or
       // The phase function of the angle between the light's direction and the way to the eye.
       const bool has_dir = glm::dot(f[k].dir, f[k].dir) > 0.0f;
       const float phase = has_dir ? henyeyGreenstein(glm::dot(f[k].dir, -d), medium.g) : phase_iso;
-      const float l1 = lightPathInMedium(medium, x, f[k].dir, frame.centre_world, r_b);
+      const float l1 = light_baked ? 0.0f : lightPathInMedium(medium, x, f[k].dir, frame.centre_world, r_b);
       sum += (phase * dt) * medium.scattering * f[k].rgb * attenuation(medium, (tm - m0) + l1);
     }
     if (!(dt > 0.0f)) break;

@@ -195,9 +195,12 @@ class CausticAsset {
   // (dir need not be unit; t_max may be +inf), per unit E0, through `medium` (coefficients per
   // world unit): paper 002 eq. 4, R = int exp(-c_e (l1 + l2)) c_s f_p(w . -dir) F dt, with F the
   // fluence channel, w its mean direction per sample, l2 the ray's path in the medium from the
-  // origin, and l1 the light's path in the medium since it left the caster's bounding sphere
-  // (back along -w: exact for light that left it in a straight line). Midpoint rule on steps of
-  // options.step cells, the ray clipped to the medium and the volume. Zero without the channel.
+  // origin, and l1 the light's path in the medium since it left the caster: baked into the
+  // fluence, exactly per photon, when the bake's scene had a medium (AssetHeader::light_extinction;
+  // `medium` then sets the scattering, the phase function and the view's attenuation), else
+  // estimated back along -w to the caster's bounding sphere (exact for light that left it in a
+  // straight line). Midpoint rule on steps of options.step cells, the ray clipped to the medium
+  // and the volume. Zero without the channel.
   [[nodiscard]] glm::vec3 inscatter(const CausticFrame& frame, const glm::vec3& origin, const glm::vec3& dir, float t_max,
                                     const Medium& medium, const InscatterOptions& options = {}) const noexcept;
   // The world length of one volume cell near p (grid, vdb: the finest voxel; shells: the local

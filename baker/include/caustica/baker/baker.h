@@ -14,6 +14,7 @@
 #include "caustica/baker/observer.h"
 #include "caustica/baker/photon_path.h"
 #include "caustica/baker/pilot.h"
+#include "caustica/baker/light_path_medium.h"
 #include "caustica/baker/scene.h"
 #include "caustica/baker/volume_builder.h"
 #include "caustica/baker/wavefront_sampler.h"
@@ -115,6 +116,7 @@ class Baker {
   bool radius_auto_ = false;
   PilotResult pilot_;
   format::AssetHeader header_;
+  LightPathMedium light_medium_;  // the scene's medium, attenuating the fluence channel's light (off without one)
   std::vector<format::LightSample> lights_;
   std::vector<float> radii_;
   format::SymmetryAxis axis_;

@@ -47,6 +47,10 @@ struct FreeFormDesc {
   // is caustic light as outside is (deposited, scattered by a medium there), and exit rays start at
   // their last specular event, not at a clip face. Default: a plane base (a water surface).
   bool open_interior = false;
+  // A bounding sphere known from the base (a sphere base: its radius grown by the bumps), else
+  // bound_radius 0 and the box's circumsphere frames the bake.
+  glm::vec3 bound_centre{0.0f};
+  float bound_radius = 0.0f;
 };
 
 // The relative precision of a hit's distance (times the box diagonal).

@@ -21,7 +21,8 @@ class GridDeposit final : public DenseVolumeBuilder {
               bool fluence = false);
 
   [[nodiscard]] std::unique_ptr<VolumeBuilder> emptyCopy() const override;
-  void segment(const glm::vec3& origin, const glm::vec3& dir, float length, const glm::vec3& weight) override;
+  void segment(const glm::vec3& origin, const glm::vec3& dir, float length, const glm::vec3& weight,
+               const SegmentMedium* medium = nullptr) override;
   void clear() override;
   void add(const VolumeBuilder& other) override;
   // g per cell and the mean propagation direction, in the asset's cell order (x fastest); with the

@@ -18,8 +18,9 @@ struct GridLattice {
   int n = 1;               // cells per axis
 };
 
-// visit(x, y, z, k, len) for each crossed cell, len > 0 the length inside it and k = len *
-// max(0, -omega . n_c); with `all` false only the cells where k > 0 (light leaving O) are visited.
+// visit(x, y, z, k, len, t) for each crossed cell, len > 0 the length inside it from t on along the
+// segment and k = len * max(0, -omega . n_c); with `all` false only the cells where k > 0 (light
+// leaving O) are visited.
 template <class Visit>
 inline void walkGridSegment(const GridLattice& g, const glm::vec3& origin, const glm::vec3& dir, float length,
                             bool all, Visit&& visit) {
@@ -71,7 +72,7 @@ inline void walkGridSegment(const GridLattice& g, const glm::vec3& origin, const
     const float len = t_next - t;
     const float along = glm::dot(dir, rc);
     if (len > 0.0f && (along > 0.0f || all))
-      visit(idx[0], idx[1], idx[2], along > 0.0f ? len * along / std::sqrt(glm::dot(rc, rc)) : 0.0f, len);
+      visit(idx[0], idx[1], idx[2], along > 0.0f ? len * along / std::sqrt(glm::dot(rc, rc)) : 0.0f, len, t);
     if (t_next >= t_exit) break;
     t = t_next;
     idx[axis] += step[axis];

@@ -35,7 +35,8 @@ class ShellDeposit final : public DenseVolumeBuilder {
                bool fluence = false);
 
   [[nodiscard]] std::unique_ptr<VolumeBuilder> emptyCopy() const override;
-  void segment(const glm::vec3& origin, const glm::vec3& dir, float length, const glm::vec3& weight) override;
+  void segment(const glm::vec3& origin, const glm::vec3& dir, float length, const glm::vec3& weight,
+               const SegmentMedium* medium = nullptr) override;
   void clear() override;
   void add(const VolumeBuilder& other) override;
   // g per vertex, shell after shell (innermost first), vertices in geodesic order (then the

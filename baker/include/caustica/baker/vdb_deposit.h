@@ -49,7 +49,8 @@ class VdbDeposit final : public VolumeBuilder {
   ~VdbDeposit() override;
 
   [[nodiscard]] std::unique_ptr<VolumeBuilder> emptyCopy() const override;
-  void segment(const glm::vec3& origin, const glm::vec3& dir, float length, const glm::vec3& weight) override;
+  void segment(const glm::vec3& origin, const glm::vec3& dir, float length, const glm::vec3& weight,
+               const SegmentMedium* medium = nullptr) override;
   void clear() override;
   void add(const VolumeBuilder& other) override;  // integer sums: any order gives the same bits
   // The payload bytes of brick_layout.h for this accumulation, cooked as above.

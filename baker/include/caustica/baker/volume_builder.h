@@ -14,6 +14,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "caustica/baker/light_path_medium.h"
 #include "caustica/baker/scene.h"
 #include "caustica/format/asset.h"
 
@@ -46,8 +47,10 @@ class VolumeBuilder {
   [[nodiscard]] virtual std::unique_ptr<VolumeBuilder> emptyCopy() const = 0;
   virtual void clear() = 0;
   // One straight segment of caustic light: unit `dir`, `length` (+inf: to infinity), per-channel
-  // photon weight.
-  virtual void segment(const glm::vec3& origin, const glm::vec3& dir, float length, const glm::vec3& weight) = 0;
+  // photon weight; `medium` (may be null) the light's transmittance along it, which the fluence
+  // channel carries (light_path_medium.h; g, a surface's irradiance, does not).
+  virtual void segment(const glm::vec3& origin, const glm::vec3& dir, float length, const glm::vec3& weight,
+                       const SegmentMedium* medium = nullptr) = 0;
   // Adds the sums of a builder of the same volume.
   virtual void add(const VolumeBuilder& other) = 0;
   // The light sample's payload in the header's encoding (formats/SPEC.md).

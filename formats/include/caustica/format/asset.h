@@ -115,6 +115,10 @@ struct AssetHeader {
   std::uint32_t lod_levels = 0;  // sparse: voxel sizes used, 1..3 (voxel, 2 voxel, 4 voxel)
   std::uint64_t scene_hash = 0;  // hash of everything that affects one light sample's payload
   std::uint32_t channels = 0;    // v5: kChannelFluence, or 0 (v1-v4 assets: 0)
+  // v5: the extinction per object unit of the medium the fluence channel's light was attenuated by
+  // along its path since it left the caster (the bake scene's medium; 0: none, the runtime
+  // estimates that path itself).
+  std::array<float, 3> light_extinction{0, 0, 0};
 };
 
 // Channels beyond the irradiance g (header field `channels`, v5). With kChannelFluence a volume's
