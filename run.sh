@@ -111,6 +111,36 @@ case "$cmd" in
     log "baking samples/glass_sphere_vdb.json (sparse, multiresolution) and exporting it to OpenVDB"
     "$bin" bake samples/glass_sphere_vdb.json -o "$out/glass_sphere_vdb.caustic" --quiet
     "$bin" export "$out/glass_sphere_vdb.caustic" -o "$out/glass_sphere_vdb.vdb" --slices "$out/vdb_slices"
+    log "volume caustics: the glass ball in fog (samples/glass_ball_fog.json), seen from the side"
+    fog=samples/glass_ball_fog.json fogm='{"scattering": 0.05, "absorption": 0.01, "g": 0.3}'
+    fogcam=(--camera 4.5,0.6,-2.2,0,0,-2.4,50 --res 129)
+    "$bin" bake "$fog" -o "$out/glass_ball_fog.caustic" --quiet
+    "$bin" render "$out/glass_ball_fog.caustic" --light 0,0,1 --inscatter "${fogcam[@]}" --medium "$fogm" -o "$out/fog_baked.exr"
+    "$bin" live "$fog" --light 0,0,1 --inscatter "${fogcam[@]}" --rays 128 -o "$out/fog_beams.exr"
+    "$bin" reference "$fog" --light 0,0,1 --inscatter "${fogcam[@]}" --photons 2000000 --quiet -o "$out/fog_reference.exr"
+    log "baked fluence | beams (eq. 4) against the reference, then each against the closed form along a view row"
+    "$bin" compare "$out/fog_baked.exr" "$out/fog_reference.exr" --panel "$out/fog_beams.exr" -o "$out/fog_baked_beams_reference.png"
+    "$bin" compare "$out/fog_beams.exr" "$out/fog_reference.exr"
+    rowcam=(--camera 4,0,-2.75,0,0,-2.75,24 --res 65)
+    "$bin" reference "$fog" --light 0,0,1 --inscatter "${rowcam[@]}" --closed-form -o "$out/fog_row_closed.exr"
+    "$bin" render "$out/glass_ball_fog.caustic" --light 0,0,1 --inscatter "${rowcam[@]}" --medium "$fogm" -o "$out/fog_row_baked.exr"
+    "$bin" live "$fog" --light 0,0,1 --inscatter "${rowcam[@]}" --rays 128 -o "$out/fog_row_beams.exr"
+    "$bin" compare "$out/fog_row_baked.exr" "$out/fog_row_closed.exr" --row 32
+    "$bin" compare "$out/fog_row_beams.exr" "$out/fog_row_closed.exr" --row 32
+    log "the water pool (samples/water_surface.json, a free-form surface): light shafts from under water at t = 0 and"
+    log "t = 1 s (live beams), the reference at t = 0, and the pool floor's caustic (live against the reference)"
+    pool=samples/water_surface.json poolcam=(--camera 3.5,-0.9,0.5,0,-0.9,0,60 --res 128) sun=0.2,1,0.1
+    "$bin" live "$pool" --light $sun --inscatter "${poolcam[@]}" --rays 128 --reach 3 -o "$out/pool_shafts_t0.exr"
+    "$bin" live "$pool" --light $sun --inscatter "${poolcam[@]}" --rays 128 --reach 3 --time 1 -o "$out/pool_shafts_t1.exr"
+    "$bin" reference "$pool" --light $sun --inscatter "${poolcam[@]}" --photons 2000000 --reach 3 --quiet -o "$out/pool_shafts_reference.exr"
+    "$bin" compare "$out/pool_shafts_t0.exr" "$out/pool_shafts_reference.exr" --block 2 --panel "$out/pool_shafts_t1.exr" \
+        -o "$out/pool_shafts.png"
+    poolfloor=(--plane 0,-1.501,0,0,1,0 --up 0,0,-1 --extent 2 --res 160)
+    "$bin" live "$pool" --light $sun "${poolfloor[@]}" --rays 256 -o "$out/pool_floor_live.exr"
+    "$bin" reference "$pool" --light $sun "${poolfloor[@]}" --photons 2000000 --quiet -o "$out/pool_floor_reference.exr"
+    "$bin" compare "$out/pool_floor_live.exr" "$out/pool_floor_reference.exr" --block 4 -o "$out/pool_floor.png"
+    log "pictures: $out/fog_baked_beams_reference.png (baked | beams | reference | error), $out/pool_shafts.png"
+    log "          (beams t = 0 | t = 1 | reference | error), $out/pool_floor.png"
     log "pictures: $out/bunny_wavefront_volume_reference.png (wavefront | grid volume | reference | the"
     log "          wavefront's signed error), $out/bunny_render_reference_error.png (grid | reference | error),"
     log "          $out/bunny_view_wavefront.png and bunny_view.png (what a player sees: wavefront, grid),"

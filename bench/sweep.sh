@@ -25,6 +25,13 @@
 #              closed form
 #   reference  the brute-force reference's own convergence with photon count (seed 1 against
 #              the seed-99 truth)
+#   inscatter  volume caustics (issue 13): the in-scattered radiance seen by a camera. Scene fog:
+#              the ball in a thin medium, its camera's central row against the closed form
+#              (reference --inscatter --closed-form; compare --row); scene pool: the water surface
+#              (samples/water_surface.json) seen from under water, against a 4e6-photon
+#              in-scattering reference (cached). Variants: baked-grid/shells/vdb (bake seconds),
+#              beams-eq4 / beams-eq5 (live --inscatter, param M: seconds per frame of the beam
+#              pass, trace included), reference (photons)
 # Every row: wall and CPU seconds and peak resident memory of the command that made the result
 # (GNU time), and the metrics of `caustica compare` (rel_l1, rel_l2, max_abs, psnr, energy_ratio).
 set -euo pipefail
@@ -224,6 +231,50 @@ for s in sphere bunny ring; do
   done
 done
 
+# --- In-scattering: baked, beams (eq. 4 and eq. 5), reference --------------------------------------
+FOG="$ROOT/samples/glass_ball_fog.json"
+FOG_MEDIUM='{"scattering": 0.05, "absorption": 0.01, "g": 0.3}'
+FOG_CAM="--camera 4,0,-2.75,0,0,-2.75,24 --res 65"
+POOL="$ROOT/samples/water_surface.json"
+POOL_MEDIUM='{"scattering": 0.15, "absorption": [0.45, 0.08, 0.03], "g": 0.6, "region": {"type": "below", "point": [0, 0, 0], "normal": [0, 1, 0]}}'
+POOL_LIGHT=0,1,1.6180339887  # a light sample of the pool's bake (level 0), so that baked is not blending
+POOL_CAM="--camera 3.5,-0.9,0.5,0,-0.9,0,60 --res 96"
+"$B" reference "$FOG" --light 0,0,1 --inscatter $FOG_CAM --closed-form -o "$TRUTH/fog_closed.exr"
+if [ ! -f "$TRUTH/pool_inscatter.exr" ]; then
+  echo "[sweep] pool: 4e6-photon in-scattering truth (once; cached in $TRUTH)"
+  "$B" reference "$POOL" --light $POOL_LIGHT --inscatter $POOL_CAM --photons 4000000 --seed 99 --reach 3 --quiet -o "$TRUTH/pool_inscatter.exr"
+fi
+fog_row() { "$B" compare "$1" "$TRUTH/fog_closed.exr" --row 32 | sed 's/.*"rel_l1":\([^,]*\),"rel_l2":\([^,]*\),"max_abs":\([^,]*\),"psnr":\([^,]*\),"energy_ratio":\([^}]*\)}.*/\1,\2,\3,\4,\5/'; }
+pool_row() { metrics "$1" "$TRUTH/pool_inscatter.exr"; }
+for v in "grid:{\"type\": \"grid\", \"resolution\": 80, \"radius\": 5}" "shells:{\"type\": \"shells\", \"shells\": 48, \"level\": 5, \"radius\": 5}" \
+         "vdb:{\"type\": \"vdb\", \"voxel\": 0.0625, \"radius\": 5}"; do
+  json=$W/fog_${v%%:*}.json
+  python3 -c "import json,sys; s=json.load(open('$FOG')); s['bake']['volume']=json.loads(sys.argv[1]); json.dump(s, open('$json','w'))" "${v#*:}"
+  measure "$B" bake "$json" -o "$W/fog.caustic" --photons 1000000 --quiet
+  wall=$WALL cpu=$CPU peak=$PEAK
+  "$B" render "$W/fog.caustic" --light 0,0,1 --inscatter $FOG_CAM --medium "$FOG_MEDIUM" -o "$W/inscatter.exr"
+  row "fog,inscatter,baked-${v%%:*},1000000,$wall,$cpu,$peak,$("$B" info "$W/fog.caustic" | json_field bytes),,$(fog_row "$W/inscatter.exr")"
+done
+measure "$B" bake "$POOL" -o "$W/pool.caustic" --quiet
+wall=$WALL cpu=$CPU peak=$PEAK
+"$B" render "$W/pool.caustic" --light $POOL_LIGHT --inscatter $POOL_CAM --medium "$POOL_MEDIUM" -o "$W/inscatter.exr"
+row "pool,inscatter,baked-grid,1000000,$wall,$cpu,$peak,$("$B" info "$W/pool.caustic" | json_field bytes),,$(pool_row "$W/inscatter.exr")"
+if [ $QUICK = 1 ]; then BEAM_M="64 128"; else BEAM_M="64 128 256 512"; fi
+for m in $BEAM_M; do
+  for integral in integrated:eq4 one-sample:eq5; do
+    measure "$B" live "$FOG" --light 0,0,1 --inscatter $FOG_CAM --rays $m --beam-integral ${integral%%:*} -o "$W/inscatter.exr"
+    row "fog,inscatter,beams-${integral#*:},$m,$WALL,$CPU,$PEAK,,,$(fog_row "$W/inscatter.exr")"
+    measure "$B" live "$POOL" --light $POOL_LIGHT --inscatter $POOL_CAM --rays $m --reach 3 --beam-integral ${integral%%:*} -o "$W/inscatter.exr"
+    row "pool,inscatter,beams-${integral#*:},$m,$WALL,$CPU,$PEAK,,,$(pool_row "$W/inscatter.exr")"
+  done
+done
+for p in 250000 1000000; do
+  measure "$B" reference "$FOG" --light 0,0,1 --inscatter $FOG_CAM --photons $p --quiet -o "$W/inscatter.exr"
+  row "fog,inscatter,reference,$p,$WALL,$CPU,$PEAK,,,$(fog_row "$W/inscatter.exr")"
+  measure "$B" reference "$POOL" --light $POOL_LIGHT --inscatter $POOL_CAM --photons $p --reach 3 --quiet -o "$W/inscatter.exr"
+  row "pool,inscatter,reference,$p,$WALL,$CPU,$PEAK,,,$(pool_row "$W/inscatter.exr")"
+done
+
 # --- Plots ----------------------------------------------------------------------------------------
 plot() {  # name filter-awk x y title
   { head -1 "$CSV"; awk -F, "NR > 1 && $2" "$CSV"; } > "$W/$1.csv"
@@ -235,4 +286,5 @@ plot lookup_bytes '$2 == "lookup" && $10 != ""' bytes rel_l1 "lookup: rel. L1 vs
 plot live '$2 == "live"' wall_s rel_l1 "live: rel. L1 vs seconds per frame (rays along each curve)"
 plot reference '$2 == "reference"' wall_s rel_l1 "reference: rel. L1 vs seconds (photons along each curve)"
 plot wavefront_bytes '$2 == "wavefront"' bytes rel_l1 "wavefront: rel. L1 vs bytes per light sample (light levels along each curve)"
-echo "[sweep] wrote $CSV and $OUT/{bake,lookup_speed,lookup_bytes,live,reference,wavefront_bytes}.png on $(nproc) cores: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2)"
+plot inscatter '$2 == "inscatter"' wall_s rel_l1 "in-scattering: rel. L1 vs seconds (baked: bake; beams: a frame; reference: photons)"
+echo "[sweep] wrote $CSV and $OUT/{bake,lookup_speed,lookup_bytes,live,reference,wavefront_bytes,inscatter}.png on $(nproc) cores: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2)"

@@ -184,6 +184,31 @@ glm::vec3 beamInscatter(const WaveBeam& beam, const glm::vec3& o, const glm::vec
   return sum;
 }
 
+void beamScreenRect(const WaveBeam& beam, const PinholeCamera& camera, const BeamInscatterSettings& s, int rect[4]) noexcept {
+  const int res = camera.res;
+  float x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  for (int k = 0; k < 3; ++k) {
+    float r0, r1;
+    const float len = sphereInterval(beam.x[k], beam.w[k], s.centre, s.reach, r0, r1) ? std::max(0.0f, r1) : 0.0f;
+    for (const glm::vec3& p : {beam.x[k], beam.x[k] + len * beam.w[k]}) {
+      const glm::vec3 q = p - camera.eye;
+      const float z = glm::dot(q, camera.forward);
+      if (!(z > 1e-6f)) {  // behind the eye: every pixel
+        rect[0] = 0, rect[1] = res - 1, rect[2] = 0, rect[3] = res - 1;
+        return;
+      }
+      const float px = (glm::dot(q, camera.right) / (z * camera.tan_half) + 1.0f) * 0.5f * float(res);
+      const float py = (1.0f - glm::dot(q, camera.up) / (z * camera.tan_half)) * 0.5f * float(res);
+      x0 = std::min(x0, px), x1 = std::max(x1, px), y0 = std::min(y0, py), y1 = std::max(y1, py);
+    }
+  }
+  // Pixel centres within half a pixel of the projected box (clamped; empty when it is off-screen).
+  rect[0] = std::max(0, int(std::floor(std::max(x0 - 0.5f, -1.0f))));
+  rect[1] = std::min(res - 1, int(std::ceil(std::min(x1 + 0.5f, float(res)))));
+  rect[2] = std::max(0, int(std::floor(std::max(y0 - 0.5f, -1.0f))));
+  rect[3] = std::min(res - 1, int(std::ceil(std::min(y1 + 0.5f, float(res)))));
+}
+
 std::size_t inscatterBeamsImage(const WaveBeam* beams, std::size_t count, const PinholeCamera& camera, const Medium& medium,
                                 const BeamInscatterSettings& s, glm::vec3* image, int row_begin, int row_end) noexcept {
   const int res = camera.res;
@@ -209,31 +234,13 @@ std::size_t inscatterBeamsImage(const WaveBeam* beams, std::size_t count, const 
       if (!medium.region.clip(camera.eye, r.v, m0, m1) || !sphereInterval(camera.eye, r.v, s.centre, s.reach, v0, v1)) continue;
       r.a = std::max(m0, v0), r.b = std::min(m1, v1), r.m0 = m0;
     }
-  // 2. Per beam: the pixels its bounding points (exit points and where its rays leave the reach)
-  //    project to, all of them when one lies behind the eye.
+  // 2. Per beam, the pixels of its screen rectangle.
   std::size_t evaluated = 0;
   for (std::size_t b = 0; b < count; ++b) {
     const WaveBeam& beam = beams[b];
-    float x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-    bool all = false;
-    for (int k = 0; k < 3 && !all; ++k) {
-      float r0, r1;
-      const float len = sphereInterval(beam.x[k], beam.w[k], s.centre, s.reach, r0, r1) ? std::max(0.0f, r1) : 0.0f;
-      for (const glm::vec3& p : {beam.x[k], beam.x[k] + len * beam.w[k]}) {
-        const glm::vec3 q = p - camera.eye;
-        const float z = glm::dot(q, camera.forward);
-        if (!(z > 1e-6f)) {
-          all = true;
-          break;
-        }
-        const float px = (glm::dot(q, camera.right) / (z * camera.tan_half) + 1.0f) * 0.5f * float(res);
-        const float py = (1.0f - glm::dot(q, camera.up) / (z * camera.tan_half)) * 0.5f * float(res);
-        x0 = std::min(x0, px), x1 = std::max(x1, px), y0 = std::min(y0, py), y1 = std::max(y1, py);
-      }
-    }
-    const int i0 = all ? 0 : std::max(0, int(std::floor(x0 - 0.5f))), i1 = all ? res - 1 : std::min(res - 1, int(std::ceil(x1 + 0.5f)));
-    const int j0 = all ? row_begin : std::max(row_begin, int(std::floor(y0 - 0.5f)));
-    const int j1 = all ? row_end - 1 : std::min(row_end - 1, int(std::ceil(y1 + 0.5f)));
+    int rect[4];
+    beamScreenRect(beam, camera, s, rect);
+    const int i0 = rect[0], i1 = rect[1], j0 = std::max(row_begin, rect[2]), j1 = std::min(row_end - 1, rect[3]);
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i) {
         const PixelRay& r = rays[std::size_t(j - row_begin) * std::size_t(res) + std::size_t(i)];

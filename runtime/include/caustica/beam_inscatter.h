@@ -46,6 +46,11 @@ struct BeamInscatterSettings {
 [[nodiscard]] glm::vec3 beamInscatter(const WaveBeam& beam, const glm::vec3& o, const glm::vec3& v, float t0, float t1,
                                       float medium_start, const Medium& medium, const BeamInscatterSettings& s) noexcept;
 
+// The pixels (columns rect[0]..rect[1], rows rect[2]..rect[3], inclusive; empty when rect[0] >
+// rect[1] or rect[2] > rect[3]) whose centre ray can meet the beam: its bounding points (exit
+// points and where its rays leave the reach) projected, every pixel when one lies behind the eye.
+void beamScreenRect(const WaveBeam& beam, const PinholeCamera& camera, const BeamInscatterSettings& s, int rect[4]) noexcept;
+
 // Every beam's in-scattering into the pixel rows [row_begin, row_end) of `image` (res x res of
 // the camera, added to), one ray through each pixel centre: each beam only over the pixels its
 // bounding box (exit points to the reach) projects to. Returns the beam-pixel pairs evaluated.
