@@ -92,6 +92,10 @@ Run addInfo(CLI::App& app) {
     j["seed"] = h.seed;
     j["max_bounces"] = h.max_bounces;
     j["fresnel"] = h.fresnel != 0;
+    // v5: the fluence channel (volume caustics) and the medium its light was attenuated by.
+    j["channels"] = (h.channels & format::kChannelFluence) != 0 ? nlohmann::ordered_json::array({"irradiance", "fluence"})
+                                                                : nlohmann::ordered_json::array({"irradiance"});
+    if ((h.channels & format::kChannelFluence) != 0) j["light_extinction"] = h.light_extinction;
     j["symmetry"] = h.symmetry == format::Symmetry::Sphere ? "sphere" : h.symmetry == format::Symmetry::Axial ? "axial" : "none";
     if (h.symmetry == format::Symmetry::Axial) {
       j["symmetry_axis"] = v.symmetryAxis().axis;

@@ -25,6 +25,7 @@ struct InscatterSink {
   const std::vector<double>& inv_omega;  // per pixel
   glm::vec3 centre;
   float reach, step;
+  float pixel_angle;               // half a pixel's angle at the image centre
   double flux;                     // Phi/E0 of one photon
   Pcg32& rng;
   std::vector<PixelValue>& points;
@@ -40,22 +41,31 @@ struct InscatterSink {
     const glm::vec3 perp = oc - bq * d;
     const float disc = reach * reach - glm::dot(perp, perp);
     if (disc > 0.0f) {
-      const float h = std::sqrt(disc), a = std::max(r0, -bq - h), b = std::min(r1, -bq + h);
-      // 2. Points stratified along [a, b], one per step, each jittered; each stands for ds of it.
-      if (a < b) {
-        const int k = std::max(1, int(std::ceil((b - a) / step)));
-        const float ds = (b - a) / float(k);
+      const float half = std::sqrt(disc), a = std::max(r0, -bq - half), b = std::min(r1, -bq + half);
+      // 2. Points stratified in the angle the segment subtends at the eye: with s0 the closest
+      //    approach of the line to the eye and h its distance, s = s0 + h tan(theta) turns
+      //    ds / |x - e|^2 into dtheta / h, so each point carries (theta_b - theta_a) / (k h) and
+      //    nothing grows as a photon passes next to the eye (uniform points in s would splat
+      //    1 / |x - e|^2: a heavy tail). k: one point per half pixel of angle, and per `step`.
+      const glm::vec3 eo = camera.eye - o;
+      const float s0 = glm::dot(eo, d);
+      const float h = glm::length(o + s0 * d - camera.eye);
+      if (a < b && h > 1e-6f * reach) {
+        const float th_a = std::atan((a - s0) / h), th_b = std::atan((b - s0) / h);
+        const float span = th_b - th_a;
+        const int k = std::clamp(std::max(int(std::ceil(span / pixel_angle)), int(std::ceil((b - a) / step))), 1, 1 << 16);
+        const double per_point = flux * double(span) / (double(k) * double(h));
         for (int m = 0; m < k; ++m) {
-          const float s = a + (float(m) + rng.uniform()) * ds;
+          const float th = th_a + (float(m) + rng.uniform()) * span / float(k);
+          const float s = s0 + h * std::tan(th);
           const glm::vec3 x = o + s * d;
           int i, j;
           if (!camera.pixelOf(x, i, j)) continue;
           const glm::vec3 to_eye = camera.eye - x;
-          const float dist2 = glm::dot(to_eye, to_eye);
-          const float cos_theta = glm::dot(d, to_eye) / std::sqrt(dist2);
-          const float l1 = s - r0, l2 = medium.region.lengthInside(camera.eye, x);
+          const float cos_theta = glm::dot(d, glm::normalize(to_eye));
+          const float l1 = std::clamp(s, r0, r1) - r0, l2 = medium.region.lengthInside(camera.eye, x);
           const std::uint32_t pixel = std::uint32_t(j * camera.res + i);
-          const double scale = flux * double(henyeyGreenstein(cos_theta, medium.g)) * double(ds) / double(dist2) * inv_omega[pixel];
+          const double scale = per_point * double(henyeyGreenstein(cos_theta, medium.g)) * inv_omega[pixel];
           points.push_back(PixelValue{pixel, glm::vec3(float(scale)) * w * medium.scattering * through * attenuation(medium, l1 + l2)});
           ++splats;
         }
@@ -77,6 +87,7 @@ InscatterImage traceInscatterReference(const Caster& caster, const PathSettings&
   const float step = settings.step > 0.0f ? settings.step : g.bound_radius / 32.0f;
   const float reach = settings.reach > 0.0f ? settings.reach : 6.0f * g.bound_radius;
   const std::size_t n_pix = std::size_t(camera.res) * camera.res;
+  const float pixel_angle = camera.tan_half / float(camera.res);  // half of 2 tan(fov/2) / res
   std::vector<double> inv_omega(n_pix);
   for (int j = 0; j < camera.res; ++j)
     for (int i = 0; i < camera.res; ++i) inv_omega[std::size_t(j) * camera.res + i] = 1.0 / camera.pixelSolidAngle(i, j);
@@ -96,7 +107,7 @@ InscatterImage traceInscatterReference(const Caster& caster, const PathSettings&
     forEachPhoton(caster, path, source, photons, seed, threads, observer, locals, [&](Local& local, std::uint64_t i, auto&& trace) {
       Pcg32 rng(hashIds(seed, i, 0x1A5C));
       local.points.clear();
-      InscatterSink sink{camera, medium, inv_omega, g.bound_centre, reach, step, source.fluxPerPhoton(), rng, local.points};
+      InscatterSink sink{camera, medium, inv_omega, g.bound_centre, reach, step, pixel_angle, source.fluxPerPhoton(), rng, local.points};
       trace(sink);
       local.splats += sink.splats;
       // The photon's per-pixel sums: each point into the sum, each pixel's total squared once.

@@ -8,8 +8,10 @@
 // the pixel's cone and e the eye (radiance integrated along each ray, dV = t^2 dt dw). Fluence
 // integrated over a volume is the photons' flux times their track length in it, so each segment
 // contributes Phi_k int c_s f_p T / |x - e|^2 ds over its length inside the medium: estimated at
-// points stratified along the segment (one per `step`, each jittered), every point splatted into
-// the pixel it projects to. Unbiased for any step; T = exp(-c_e (l1 + l2)), l1 the photon's path
+// points stratified in the angle the segment subtends at the eye (s = s0 + h tan(theta), so that
+// ds / |x - e|^2 = dtheta / h: no heavy tail from photons passing next to the eye), one per half
+// pixel of angle and at least one per `step`, each jittered, every point splatted into the pixel
+// it projects to. Unbiased for any step; T = exp(-c_e (l1 + l2)), l1 the photon's path
 // in the medium since it left the caster (over all its segments), l2 the eye's to x. Segments are
 // followed to `reach` from O (light beyond it is not gathered). The caster does not hide points
 // behind it from the eye (as for every in-scattering method here: the caustic alone).
