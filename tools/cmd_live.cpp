@@ -63,7 +63,7 @@ Run addLive(CLI::App& app) {
     LiveChoice live;
     bool points = false;
     SceneOptions scene_options;
-    InscatterOptions inscatter;
+    InscatterChoice inscatter;
     float reach = 0.0f;
     double time = NAN;
   };

@@ -30,7 +30,7 @@ CausticAsset openAsset(const std::string& path) {
 // render --inscatter: the runtime's march of the fluence channel (CausticAsset::inscatter) along
 // each pixel's rays, the mean over --spp sub-samples.
 int renderInscatter(const CausticAsset& asset, const ReceiverOptions& receiver, const LookupChoice& lookup,
-                    const InscatterOptions& inscatter, const std::string& source) {
+                    const InscatterChoice& inscatter, const std::string& source) {
   receiver.requireOutput();
   const format::AssetHeader& h = asset.view().header();
   const bool beams = h.volume_type == format::VolumeType::Wavefront;
@@ -153,7 +153,7 @@ Run addRender(CLI::App& app) {
     ReceiverOptions receiver;
     LookupChoice lookup;
     bool points = false;
-    InscatterOptions inscatter;
+    InscatterChoice inscatter;
   };
   auto o = std::make_shared<Options>();
   app.add_option("asset", o->asset, "asset file (.caustic)")->required();

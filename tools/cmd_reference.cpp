@@ -97,7 +97,7 @@ Run addReference(CLI::App& app) {
     bool quiet = false;
     bool closed_form = false;
     SceneOptions scene_options;
-    InscatterOptions inscatter;
+    InscatterChoice inscatter;
     float reach = 0.0f;
     std::string variance;
     double time = NAN;

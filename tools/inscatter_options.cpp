@@ -5,7 +5,7 @@
 
 namespace caustica::cli {
 
-void InscatterOptions::add(CLI::App& app, bool beams) {
+void InscatterChoice::add(CLI::App& app, bool beams) {
   app.add_flag("--inscatter", on,
                "the caustic's in-scattered radiance in the medium, seen by --camera (per unit E0), instead of a receiver square");
   app.add_option("--camera", camera, "EX,EY,EZ,TX,TY,TZ,FOV: eye, target, field of view in degrees (square image of --res pixels)");
@@ -22,7 +22,7 @@ void InscatterOptions::add(CLI::App& app, bool beams) {
         ->check(CLI::IsMember({"integrated", "one-sample"}));
 }
 
-PinholeCamera InscatterOptions::pinhole(int res) const {
+PinholeCamera InscatterChoice::pinhole(int res) const {
   if (camera.empty()) throw Error("--inscatter needs --camera EX,EY,EZ,TX,TY,TZ,FOV");
   const std::vector<float> v = parseNumbers(camera, 7, "--camera");
   PinholeCamera c;
@@ -31,7 +31,7 @@ PinholeCamera InscatterOptions::pinhole(int res) const {
   return c;
 }
 
-Medium InscatterOptions::resolve(const SceneDesc* scene) const {
+Medium InscatterChoice::resolve(const SceneDesc* scene) const {
   if (!medium.empty()) {
     try {
       return parseMedium(medium);
@@ -44,7 +44,7 @@ Medium InscatterOptions::resolve(const SceneDesc* scene) const {
                                : "--inscatter needs --medium JSON (an asset holds no medium)");
 }
 
-std::string InscatterOptions::describe() const {
+std::string InscatterChoice::describe() const {
   return "camera " + camera + (medium.empty() ? std::string(" medium of the scene") : " medium " + medium);
 }
 

@@ -13,7 +13,7 @@
 
 namespace caustica::cli {
 
-struct InscatterOptions {
+struct InscatterChoice {
   bool on = false;
   std::string camera;  // EX,EY,EZ,TX,TY,TZ,FOV
   std::string medium;  // JSON, as the scene key

@@ -188,7 +188,7 @@ class CausticAsset {
 
   // The fluence channel (format/asset.h kChannelFluence) at world point p, per light sample of the
   // frame: what a medium scatters. Returns the samples written (frame.count), 0 for an asset
-  // without the channel (or a wavefront asset, whose beams are integrated by wavefront_inscatter.h).
+  // without the channel (or a wavefront asset, whose beams beam_inscatter.h integrates).
   [[nodiscard]] int fluenceAt(const CausticFrame& frame, const glm::vec3& p,
                               FluenceSample out[CausticFrame::kMaxSamples]) const noexcept;
   // The in-scattered radiance of the caustic along the world ray origin + t dir, t in [0, t_max]
