@@ -460,5 +460,29 @@ TEST_F(InscatterCli, BadRequestsAreOneLineErrors) {
   EXPECT_FALSE(std::filesystem::exists(path("b.exr")));
 }
 
+// compare --row J measures one row; --block and --row reduce the --panel images as A and B.
+TEST_F(InscatterCli, CompareRowAndPanelsReducedLikeTheImages) {
+  auto image = [&](const std::string& name, float scale) {
+    std::string text;
+    for (int y = 0; y < 4; ++y) {
+      for (int x = 0; x < 4; ++x) {
+        const float v = scale * float(1 + x + 4 * y);
+        text += (x ? "," : "") + std::to_string(v) + "," + std::to_string(v) + "," + std::to_string(v);
+      }
+      text += "\n";
+    }
+    return write(name, text);
+  };
+  const std::string a = image("a.csv", 1.0f), b = image("b.csv", 1.0f), c = image("c.csv", 2.0f);
+  testing::CliResult r = run("compare " + c + " " + b + " --row 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"energy_ratio\":2.0"), std::string::npos) << r.out;
+  r = run("compare " + a + " " + b + " --block 2 --panel " + c + " -o " + path("p.png"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"rel_l1\":0.0"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(path("p.png")));
+  EXPECT_EQ(run("compare " + a + " " + b + " --row 4").code, 2);
+}
+
 }  // namespace
 }  // namespace caustica

@@ -35,22 +35,20 @@ Run addCompare(CLI::App& app) {
     if (A.width != B.width || A.height != B.height)
       throw Error("images differ in size: " + std::to_string(A.width) + "x" + std::to_string(A.height) + " and " +
                        std::to_string(B.width) + "x" + std::to_string(B.height));
-    if (o->row >= 0) {
-      if (o->row >= A.height) throw Error("--row " + std::to_string(o->row) + " is outside the images' " + std::to_string(A.height) + " rows");
-      auto row = [&](const Image& in) {
+    // The same reduction for A, B and every panel: one row (--row), then N x N blocks (--block).
+    auto reduce = [&](Image in) {
+      if (o->row >= 0) {
+        if (o->row >= in.height) throw Error("--row " + std::to_string(o->row) + " is outside the images' " + std::to_string(in.height) + " rows");
         Image out;
         out.width = in.width, out.height = 1;
         out.pixels.assign(in.pixels.begin() + std::ptrdiff_t(o->row) * in.width, in.pixels.begin() + std::ptrdiff_t(o->row + 1) * in.width);
-        return out;
-      };
-      A = row(A), B = row(B);
-    }
-    if (o->block > 1) {
-      const int N = o->block;
-      if (A.width % N != 0 || A.height % N != 0)
-        throw Error("--block " + std::to_string(N) + " does not divide the images' " + std::to_string(A.width) + "x" +
-                    std::to_string(A.height) + " pixels");
-      auto average = [N](const Image& in) {
+        in = std::move(out);
+      }
+      if (o->block > 1) {
+        const int N = o->block;
+        if (in.width % N != 0 || in.height % N != 0)
+          throw Error("--block " + std::to_string(N) + " does not divide the images' " + std::to_string(in.width) + "x" +
+                      std::to_string(in.height) + " pixels");
         Image out;
         out.width = in.width / N, out.height = in.height / N;
         out.pixels.assign(std::size_t(out.width) * std::size_t(out.height), glm::vec3(0.0f));
@@ -58,10 +56,11 @@ Run addCompare(CLI::App& app) {
           for (int x = 0; x < in.width; ++x)
             out.pixels[std::size_t(y / N) * std::size_t(out.width) + std::size_t(x / N)] +=
                 in.pixels[std::size_t(y) * std::size_t(in.width) + std::size_t(x)] / float(N * N);
-        return out;
-      };
-      A = average(A), B = average(B);
-    }
+        in = std::move(out);
+      }
+      return in;
+    };
+    A = reduce(std::move(A)), B = reduce(std::move(B));
     // Over every pixel and channel: rel_l1 = sum|a-b| / sum|b|, rel_l2 = ||a-b|| / ||b||,
     // psnr against the reference's peak, energy_ratio = sum a / sum b.
     double l1 = 0, l2 = 0, b1 = 0, b2 = 0, sa = 0, sb = 0, max_abs = 0, peak = 0;
@@ -85,9 +84,9 @@ Run addCompare(CLI::App& app) {
     if (!o->output.empty()) {
       std::vector<Image> shown{A};
       for (const std::string& p : o->panels) {
-        Image P = readImage(p);
+        const Image P = reduce(readImage(p));  // as A and B were
         if (P.width != A.width || P.height != A.height) throw Error("--panel '" + p + "' differs in size from '" + o->a + "'");
-        shown.push_back(std::move(P));
+        shown.push_back(P);
       }
       shown.push_back(B);
       writeComparison(o->output, shown, &err);
