@@ -3,7 +3,7 @@ find_package(Vulkan REQUIRED)
 find_program(GLSLC glslc REQUIRED)
 
 # GLSL compute shaders -> SPIR-V words (glslc -mfmt=num), included by src/vulkan_live.cpp and src/vulkan_lookup.cpp.
-set(CAUSTICA_SHADERS trace intensity splat curvature bricks events beam_splat lookup_grid frame_layout)
+set(CAUSTICA_SHADERS trace intensity splat curvature bricks events beam_splat inscatter_beams lookup_grid frame_layout)
 set(CAUSTICA_HLSL_SHADERS lookup_grid frame_layout)  # the runtime's HLSL include, tested
 file(GLOB shader_includes ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.glsl ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.hlsl
      ${PROJECT_SOURCE_DIR}/runtime/shaders/*.glsl ${PROJECT_SOURCE_DIR}/runtime/shaders/*.hlsl

@@ -13,6 +13,9 @@
 #include "caustica/beam_inscatter.h"
 #include "caustica/characteristic.h"
 #include "caustica/live/beam_pass.h"
+#include "caustica/live/cpu_tracer.h"
+#include "caustica/live/vulkan_live.h"
+#include "support/vulkan.h"
 #include "caustica/medium.h"
 #include "caustica/pinhole_camera.h"
 #include "caustica/runtime.h"
@@ -434,6 +437,45 @@ TEST(InscatterBeams, WavefrontAssetEqualsLiveAtItsSample) {
   ASSERT_GT(sum, 0.0);
   // The asset stores rays in half floats: 1e-3 relative.
   EXPECT_LT(diff / sum, 2e-3);
+}
+
+// The Vulkan beam pass (live/shaders/inscatter_beams.comp, float) against the CPU's (double) on the
+// same beams, both integrals, with and without absorption and anisotropy; and the whole live frame
+// on the GPU (traced there too) against the closed form. Tolerance: float roundoff in the
+// quadratics' coefficients (edges ~delta against positions ~1) and in the antiderivative (log1p of
+// ratios): measured 3e-6 to 1.1e-5, allowed 1e-4 over the image.
+TEST(InscatterBeams, VulkanMatchesTheCpu) {
+  const Caster caster(testing::glassSphereScene().caster);
+  live::VulkanLive gpu;
+  const std::string why = testing::vulkanUnavailable([&] { gpu.init(caster); });
+  if (!why.empty()) GTEST_SKIP() << "no Vulkan device: " << why;
+  const PinholeCamera camera = sideCamera();
+  live::LiveSettings settings;
+  settings.rays = 64;
+  settings.fresnel = false;
+  std::vector<WaveBeam> beams;
+  rayGridBeams(live::traceRayGridCpu(caster, kLight, settings), beams);
+  BeamInscatterSettings s;
+  s.reach = 6.0f;
+  for (const Medium& medium : {fog(), fog(0.1f, 0.2f, 0.6f)})
+    for (BeamIntegral integral : {BeamIntegral::Integrated, BeamIntegral::OneSample}) {
+      s.integral = integral;
+      std::vector<glm::vec3> cpu(std::size_t(kRes) * kRes, glm::vec3(0.0f));
+      (void)inscatterBeamsImage(beams.data(), beams.size(), camera, medium, s, cpu.data(), 0, kRes);
+      const std::vector<glm::vec3> vk = gpu.inscatterBeams(beams, camera, medium, s);
+      double diff = 0.0, sum = 0.0;
+      for (std::size_t p = 0; p < cpu.size(); ++p)
+        for (int c = 0; c < 3; ++c) diff += std::fabs(vk[p][c] - cpu[p][c]), sum += cpu[p][c];
+      ASSERT_GT(sum, 0.0);
+      std::printf("vulkan beams against the cpu's (%s): rel L1 %.2e\n", integral == BeamIntegral::Integrated ? "eq. 4" : "eq. 5", diff / sum);
+      EXPECT_LT(diff / sum, 1e-4);
+    }
+  const std::vector<double> exact = closedFormRow(camera, fog());
+  const std::vector<glm::vec3> frame = live::renderBeamsVulkan(gpu, caster, kLight, camera, fog(), settings, BeamIntegral::Integrated, 6.0f);
+  std::vector<double> row(kRes);
+  for (int i = 0; i < kRes; ++i) row[std::size_t(i)] = frame[std::size_t(kRow) * kRes + std::size_t(i)].x;
+  std::printf("vulkan live frame, M = 64: rel L1 %.4f against the closed form\n", relL1(row, exact));
+  EXPECT_LT(relL1(row, exact), 0.015);  // as the CPU's live frame (LiveMatchesTheClosedForm)
 }
 
 class InscatterCli : public testing::CliFixture {};

@@ -96,18 +96,24 @@ Run addLive(CLI::App& app) {
                                                      : glm::normalize(glm::mat3(world_to_object) * o->receiver.lightDirection());
     if (o->inscatter.on) {
       o->receiver.requireOutput();
-      if (!o->receiver.pose.empty() || o->receiver.pointLight() || o->live.device != "cpu")
-        throw Error("live --inscatter: a directional --light, no --pose, --device cpu (the Vulkan beam pass is not written yet)");
+      if (!o->receiver.pose.empty() || o->receiver.pointLight())
+        throw Error("live --inscatter takes the scene as it is: a directional --light, no --pose");
       const PinholeCamera camera = o->inscatter.pinhole(o->receiver.res);
       const Medium medium = o->inscatter.resolve(&scene);
       live::BeamPassStats stats;
       const float reach = o->reach > 0.0f ? o->reach : 6.0f * g.bound_radius;
       Image image;
       image.width = image.height = camera.res;
-      image.pixels = live::renderBeamsCpu(caster, light, camera, medium, o->live.settings(scene),
-                                          o->inscatter.beamIntegral(), reach, &stats);
+      if (o->live.device == "cpu") {
+        image.pixels = live::renderBeamsCpu(caster, light, camera, medium, o->live.settings(scene), o->inscatter.beamIntegral(), reach, &stats);
+      } else {
+        live::VulkanLive gpu;
+        gpu.init(caster);
+        image.pixels = live::renderBeamsVulkan(gpu, caster, light, camera, medium, o->live.settings(scene), o->inscatter.beamIntegral(),
+                                               reach, &stats);
+      }
       writeImage(o->receiver.output, image,
-                 {{"source", o->scene}, {"command", "live --inscatter"}, {"rays", std::to_string(o->live.rays)},
+                 {{"source", o->scene}, {"command", "live --inscatter"}, {"device", o->live.device}, {"rays", std::to_string(o->live.rays)},
                   {"beam_integral", o->inscatter.integral}, {"light", o->receiver.light}, {"inscatter", o->inscatter.describe()}});
       const double all = double(stats.beam_flux.x + stats.dropped_flux.x);
       std::fprintf(stderr, "live --inscatter: %zu beams, %zu beam-pixel integrals, %.2f %% of the flux in triangles that are no beam\n",

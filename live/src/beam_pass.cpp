@@ -8,6 +8,7 @@
 #include <atomic>
 
 #include "caustica/live/cpu_tracer.h"
+#include "caustica/live/vulkan_live.h"
 
 namespace caustica::live {
 
@@ -46,6 +47,34 @@ std::vector<glm::vec3> renderBeamsCpu(const Caster& caster, const glm::vec3& lig
       });
     });
     total.evaluations += evaluations;
+  }
+  if (stats != nullptr) *stats = total;
+  return image;
+}
+
+std::vector<glm::vec3> renderBeamsVulkan(VulkanLive& gpu, const Caster& caster, const glm::vec3& light_object,
+                                         const PinholeCamera& camera, const Medium& medium, const LiveSettings& settings,
+                                         BeamIntegral integral, float reach, BeamPassStats* stats) {
+  BeamInscatterSettings s;
+  s.integral = integral;
+  s.centre = caster.geometry().bound_centre;
+  s.reach = reach;
+  std::vector<glm::vec3> image(std::size_t(camera.res) * std::size_t(camera.res), glm::vec3(0.0f));
+  BeamPassStats total;
+  const bool dispersive = caster.material().dispersive();
+  for (int c = 0; c < (dispersive ? 3 : 1); ++c) {
+    const RayGrid grid = gpu.traceOnly(light_object, settings, dispersive ? c : 3);
+    std::vector<WaveBeam> beams;
+    glm::vec3 dropped(0.0f);
+    rayGridBeams(grid, beams, &dropped);
+    total.beams += beams.size();
+    for (const WaveBeam& b : beams) total.beam_flux += b.flux;
+    total.dropped_flux += dropped;
+    const std::vector<glm::vec3> one = gpu.inscatterBeams(beams, camera, medium, s);
+    for (std::size_t p = 0; p < image.size(); ++p) {
+      if (dispersive) image[p][c] = one[p][c];
+      else image[p] = one[p];
+    }
   }
   if (stats != nullptr) *stats = total;
   return image;

@@ -36,6 +36,8 @@ extern const std::uint32_t kEventsSpv[];
 extern const std::size_t kEventsSpvBytes;
 extern const std::uint32_t kBeamSplatSpv[];
 extern const std::size_t kBeamSplatSpvBytes;
+extern const std::uint32_t kInscatterBeamsSpv[];
+extern const std::size_t kInscatterBeamsSpvBytes;
 
 // std140 mirror of `Camera` in live/shaders/curvature.comp.
 struct GpuCamera {
@@ -85,7 +87,7 @@ struct VulkanLive::Impl {
   VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
   VkPipelineLayout layout = VK_NULL_HANDLE;
   VkPipeline trace = VK_NULL_HANDLE, intensity = VK_NULL_HANDLE, splat = VK_NULL_HANDLE, curvature = VK_NULL_HANDLE,
-             bricks = VK_NULL_HANDLE, events = VK_NULL_HANDLE, beam_splat = VK_NULL_HANDLE;
+             bricks = VK_NULL_HANDLE, events = VK_NULL_HANDLE, beam_splat = VK_NULL_HANDLE, inscatter_beams = VK_NULL_HANDLE;
   VkDescriptorPool pool = VK_NULL_HANDLE;
   VkDescriptorSet set = VK_NULL_HANDLE;
   VkCommandPool command_pool = VK_NULL_HANDLE;
@@ -103,7 +105,8 @@ struct VulkanLive::Impl {
       vkDestroyFence(device, fence, nullptr);
       vkDestroyCommandPool(device, command_pool, nullptr);
       vkDestroyDescriptorPool(device, pool, nullptr);
-      for (VkPipeline p : {trace, intensity, splat, curvature, bricks, events, beam_splat}) vkDestroyPipeline(device, p, nullptr);
+      for (VkPipeline p : {trace, intensity, splat, curvature, bricks, events, beam_splat, inscatter_beams})
+        vkDestroyPipeline(device, p, nullptr);
       vkDestroyPipelineLayout(device, layout, nullptr);
       vkDestroyDescriptorSetLayout(device, set_layout, nullptr);
       vkDestroyDevice(device, nullptr);
@@ -259,7 +262,8 @@ struct VulkanLive::Impl {
                                     std::tuple{&kCurvatureSpv[0], kCurvatureSpvBytes, &curvature},
                                     std::tuple{&kBricksSpv[0], kBricksSpvBytes, &bricks},
                                     std::tuple{&kEventsSpv[0], kEventsSpvBytes, &events},
-                                    std::tuple{&kBeamSplatSpv[0], kBeamSplatSpvBytes, &beam_splat}})
+                                    std::tuple{&kBeamSplatSpv[0], kBeamSplatSpvBytes, &beam_splat},
+                                    std::tuple{&kInscatterBeamsSpv[0], kInscatterBeamsSpvBytes, &inscatter_beams}})
       if (std::string e = pipeline(code, bytes, *out); !e.empty()) return "cannot create a pipeline: " + e;
     const VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 6}, {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}};
     VkDescriptorPoolCreateInfo dpi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
@@ -463,6 +467,57 @@ std::string splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& 
   vkCmdDispatch(commands, std::uint32_t((n + 63) / 64), 1, 1);
   barrier();
   if (std::string e = submitAndWait(); !e.empty()) return e;
+  const auto* v = static_cast<const float*>(image.mapped);
+  out.resize(px);
+  for (std::size_t k = 0; k < px; ++k) out[k] = glm::vec3(v[3 * k], v[3 * k + 1], v[3 * k + 2]);
+  return {};
+}
+
+// Beams integrated along a camera's pixel rays through a medium (inscatter_beams.comp; the CPU's
+// inscatterBeamsImage()): each beam with its screen rectangle, one invocation per pixel.
+std::string inscatterBeams(const std::vector<WaveBeam>& beams, const PinholeCamera& camera, const Medium& medium,
+                           const BeamInscatterSettings& s, std::vector<glm::vec3>& out) {
+  const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+  const std::size_t n = beams.size(), px = std::size_t(camera.res) * std::size_t(camera.res);
+  if (n >= (1u << 24)) return "more than 2^24 beams";
+  for (auto [buf, size] : {std::pair{&rays, std::max<std::size_t>(n, 1) * 128}, std::pair{&image, px * 12}, std::pair{&nodes, std::size_t(16)},
+                           std::pair{&tris, std::size_t(16)}, std::pair{&hits, std::size_t(16)}, std::pair{&intensity_buf, std::size_t(16)}})
+    if (std::string e = ensure(*buf, size, storage); !e.empty()) return e;
+  if (std::string e = ensure(params, std::max<std::size_t>(sizeof(GpuParams), 10 * 16), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT); !e.empty())
+    return e;
+  bindAll();
+  auto* b = static_cast<glm::vec4*>(rays.mapped);
+  for (std::size_t k = 0; k < n; ++k) {
+    for (int c = 0; c < 3; ++c) b[8 * k + std::size_t(c)] = glm::vec4(beams[k].x[c], 1.0f), b[8 * k + 3 + std::size_t(c)] = glm::vec4(beams[k].w[c], 0.0f);
+    b[8 * k + 6] = glm::vec4(beams[k].flux, 0.0f);
+    int rect[4];
+    beamScreenRect(beams[k], camera, s, rect);
+    b[8 * k + 7] = glm::vec4(float(rect[0]), float(rect[1]), float(rect[2]), float(rect[3]));
+  }
+  // Beams in chunks of 1024, one submission each, adding into the image: lavapipe ends an
+  // invocation's loop early past some 3000 heavy iterations (the pixels then came out low).
+  std::memset(image.mapped, 0, px * 12);
+  constexpr std::size_t kChunk = 1024;
+  for (std::size_t first = 0; first < std::max<std::size_t>(n, 1); first += kChunk) {
+    const std::size_t end = std::min(n, first + kChunk);
+    const glm::vec4 u[10] = {glm::vec4(camera.eye, camera.tan_half),
+                             glm::vec4(camera.forward, float(camera.res)),
+                             glm::vec4(camera.right, float(end)),  // (exact below 2^24)
+                             glm::vec4(camera.up, s.integral == BeamIntegral::Integrated ? 1.0f : 0.0f),
+                             glm::vec4(medium.scattering, medium.g),
+                             glm::vec4(medium.absorption, float(unsigned(medium.region.type))),
+                             glm::vec4(medium.region.type == MediumRegion::Type::Box ? medium.region.min : medium.region.point, 0.0f),
+                             glm::vec4(medium.region.type == MediumRegion::Type::Box ? medium.region.max : medium.region.normal, 0.0f),
+                             glm::vec4(s.centre, s.reach),
+                             glm::vec4(float(s.pieces), float(first), 0.0f, 0.0f)};
+    std::memcpy(params.mapped, u, sizeof u);
+    beginCommands();
+    vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, inscatter_beams);
+    const std::uint32_t groups = std::uint32_t((camera.res + 7) / 8);
+    vkCmdDispatch(commands, groups, groups, 1);
+    barrier();
+    if (std::string e = submitAndWait(); !e.empty()) return e;
+  }
   const auto* v = static_cast<const float*>(image.mapped);
   out.resize(px);
   for (std::size_t k = 0; k < px; ++k) out[k] = glm::vec3(v[3 * k], v[3 * k + 1], v[3 * k + 2]);

@@ -34,6 +34,10 @@ const std::uint32_t kBeamSplatSpv[] = {
 #include "beam_splat.spv.inc"
 };
 const std::size_t kBeamSplatSpvBytes = sizeof kBeamSplatSpv;
+const std::uint32_t kInscatterBeamsSpv[] = {
+#include "inscatter_beams.spv.inc"
+};
+const std::size_t kInscatterBeamsSpvBytes = sizeof kInscatterBeamsSpv;
 
 namespace {
 // The library's error convention (error.h): a device failure becomes Error (Kind::Device).
@@ -90,6 +94,14 @@ void VulkanLive::sampleBricks(const format::AssetView& asset, std::size_t sample
     throw Error("vulkan: not a sample of a vdb asset");
   check(impl_->sampleBricks(asset.payloadBytes(sample), asset.payloadSize(sample), asset.bricks(sample).slots_per_axis,
                             std::uint32_t(asset.header().encoding), points, rgb, dir));
+}
+
+std::vector<glm::vec3> VulkanLive::inscatterBeams(const std::vector<WaveBeam>& beams, const PinholeCamera& camera,
+                                                  const Medium& medium, const BeamInscatterSettings& settings) {
+  requireInit(impl_.get());
+  std::vector<glm::vec3> out;
+  check(impl_->inscatterBeams(beams, camera, medium, settings, out));
+  return out;
 }
 
 std::vector<glm::vec3> VulkanLive::splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane) {

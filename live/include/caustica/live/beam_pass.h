@@ -1,7 +1,8 @@
 #pragma once
 // The live mode's in-scattering (`caustica live --inscatter`): each frame the ray grid is traced
 // (cpu_tracer.h), its triangles become beams (beam_inscatter.h) and every beam is integrated along
-// the camera's pixel rays through the medium (paper 002 eq. 4 or eq. 5). CPU; TBB over row bands.
+// the camera's pixel rays through the medium (paper 002 eq. 4 or eq. 5). CPU (TBB over row bands)
+// or Vulkan.
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -27,5 +28,15 @@ struct BeamPassStats {
                                                     const PinholeCamera& camera, const Medium& medium,
                                                     const LiveSettings& settings, BeamIntegral integral, float reach,
                                                     BeamPassStats* stats = nullptr, int threads = 0);
+
+class VulkanLive;
+
+// The same on a Vulkan device (`gpu`, initialised with the caster): the ray grid traced and the
+// beams integrated there (live/shaders/trace.comp, inscatter_beams.comp), the beams gathered from
+// the grid on the CPU in between (O(M^2), rayGridBeams()). Throws Error (Kind::Device).
+[[nodiscard]] std::vector<glm::vec3> renderBeamsVulkan(VulkanLive& gpu, const Caster& caster, const glm::vec3& light_object,
+                                                       const PinholeCamera& camera, const Medium& medium,
+                                                       const LiveSettings& settings, BeamIntegral integral, float reach,
+                                                       BeamPassStats* stats = nullptr);
 
 }  // namespace caustica::live

@@ -10,6 +10,7 @@
 #include "caustica/baker/caster.h"
 #include "caustica/baker/surface_event.h"
 #include "caustica/format/asset_reader.h"
+#include "caustica/beam_inscatter.h"
 #include "caustica/live/live_frame.h"
 #include "caustica/wavefront_lookup.h"
 #include "caustica_runtime.h"
@@ -70,6 +71,12 @@ class VulkanLive {
   // the receiver (live/shaders/beam_splat.comp): E/E0 per pixel, row by row from the top, as
   // splatWaveBeams() gives on the CPU. The GPU light map of a wavefront asset.
   [[nodiscard]] std::vector<glm::vec3> splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane);
+
+  // Beams (a ray grid's, rayGridBeams(), or a wavefront frame's) integrated along the camera's
+  // pixel-centre rays through the medium (live/shaders/inscatter_beams.comp): L/E0 per pixel, row
+  // by row from the top, as inscatterBeamsImage() gives on the CPU (in float here).
+  [[nodiscard]] std::vector<glm::vec3> inscatterBeams(const std::vector<WaveBeam>& beams, const PinholeCamera& camera,
+                                                      const Medium& medium, const BeamInscatterSettings& settings);
 
   // The GLSL surface event (live/shaders/surface_event.glsl) on each case.
   [[nodiscard]] std::vector<SurfaceEvent> surfaceEvents(const std::vector<SurfaceEventCase>& cases);
