@@ -439,6 +439,13 @@ std::string sampleBricks(const std::uint8_t* payload, std::uint64_t bytes, std::
   return {};
 }
 
+// The image buffer's first px RGB float triplets.
+void readImage(std::size_t px, std::vector<glm::vec3>& out) const {
+  const auto* v = static_cast<const float*>(image.mapped);
+  out.resize(px);
+  for (std::size_t k = 0; k < px; ++k) out[k] = glm::vec3(v[3 * k], v[3 * k + 1], v[3 * k + 2]);
+}
+
 // A wavefront frame's beams splatted exactly onto the receiver (beam_splat.comp).
 std::string splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane, std::vector<glm::vec3>& out) {
   const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
@@ -467,9 +474,7 @@ std::string splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& 
   vkCmdDispatch(commands, std::uint32_t((n + 63) / 64), 1, 1);
   barrier();
   if (std::string e = submitAndWait(); !e.empty()) return e;
-  const auto* v = static_cast<const float*>(image.mapped);
-  out.resize(px);
-  for (std::size_t k = 0; k < px; ++k) out[k] = glm::vec3(v[3 * k], v[3 * k + 1], v[3 * k + 2]);
+  readImage(px, out);
   return {};
 }
 
@@ -518,9 +523,7 @@ std::string inscatterBeams(const std::vector<WaveBeam>& beams, const PinholeCame
     barrier();
     if (std::string e = submitAndWait(); !e.empty()) return e;
   }
-  const auto* v = static_cast<const float*>(image.mapped);
-  out.resize(px);
-  for (std::size_t k = 0; k < px; ++k) out[k] = glm::vec3(v[3 * k], v[3 * k + 1], v[3 * k + 2]);
+  readImage(px, out);
   return {};
 }
 
