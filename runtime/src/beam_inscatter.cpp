@@ -9,6 +9,7 @@
 #include <glm/vec2.hpp>
 
 #include "caustica/basis.h"
+#include "caustica/ray_sphere.h"
 
 namespace caustica {
 namespace {
@@ -77,18 +78,6 @@ double inverseIntegral(const Quadratic& q, double s0, double s1) {
   // 1 / (c2 (t - r1)(t - r2)) = (1 / (c2 (r1 - r2))) (1 / (t - r1) - 1 / (t - r2)).
   auto prim = [&](double t) { return (flog(t - r1) - flog(t - r2)) / (q.c2 * (r1 - r2)); };
   return std::fabs(prim(s1) - prim(s0));
-}
-
-// The interval of o + t v (v unit) inside the sphere (c, r).
-bool sphereInterval(const glm::vec3& o, const glm::vec3& v, const glm::vec3& c, float r, float& t0, float& t1) {
-  const glm::vec3 oc = o - c;
-  const float b = glm::dot(oc, v);
-  const glm::vec3 perp = oc - b * v;
-  const float disc = r * r - glm::dot(perp, perp);
-  if (!(disc >= 0.0f)) return false;
-  const float h = std::sqrt(disc);
-  t0 = -b - h, t1 = -b + h;
-  return true;
 }
 
 }  // namespace
@@ -189,7 +178,7 @@ void beamScreenRect(const WaveBeam& beam, const PinholeCamera& camera, const Bea
   float x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
   for (int k = 0; k < 3; ++k) {
     float r0, r1;
-    const float len = sphereInterval(beam.x[k], beam.w[k], s.centre, s.reach, r0, r1) ? std::max(0.0f, r1) : 0.0f;
+    const float len = raySphereInterval(beam.x[k], beam.w[k], s.centre, s.reach, r0, r1) ? std::max(0.0f, r1) : 0.0f;
     for (const glm::vec3& p : {beam.x[k], beam.x[k] + len * beam.w[k]}) {
       const glm::vec3 q = p - camera.eye;
       const float z = glm::dot(q, camera.forward);
@@ -231,7 +220,7 @@ std::size_t inscatterBeamsImage(const WaveBeam* beams, std::size_t count, const 
       r.v = camera.direction(float(i) + 0.5f, float(j) + 0.5f);
       float m0 = 0.0f, m1 = INFINITY, v0, v1;
       r.a = 0.0f, r.b = -1.0f, r.m0 = 0.0f;
-      if (!medium.region.clip(camera.eye, r.v, m0, m1) || !sphereInterval(camera.eye, r.v, s.centre, s.reach, v0, v1)) continue;
+      if (!medium.region.clip(camera.eye, r.v, m0, m1) || !raySphereInterval(camera.eye, r.v, s.centre, s.reach, v0, v1)) continue;
       r.a = std::max(m0, v0), r.b = std::min(m1, v1), r.m0 = m0;
     }
   // 2. Per beam, the pixels of its screen rectangle.

@@ -6,22 +6,11 @@
 #include <glm/geometric.hpp>
 
 #include "caustica/medium.h"
+#include "caustica/ray_sphere.h"
 #include "caustica/runtime.h"
 
 namespace caustica {
 namespace {
-
-// The interval of o + t d (d unit) inside the sphere (c, r); false where the line misses it.
-bool sphereInterval(const glm::vec3& o, const glm::vec3& d, const glm::vec3& c, float r, float& t0, float& t1) {
-  const glm::vec3 oc = o - c;
-  const float b = glm::dot(oc, d);
-  const glm::vec3 perp = oc - b * d;  // the closest approach, without the cancellation of b^2 - c
-  const float disc = r * r - glm::dot(perp, perp);
-  if (!(disc >= 0.0f)) return false;
-  const float h = std::sqrt(disc);
-  t0 = -b - h, t1 = -b + h;
-  return true;
-}
 
 // l1 of eq. 4: the path in the medium of light at x travelling along unit w since it left the
 // caster's bounding sphere (c, r): back along -w to where that ray meets the sphere. Inside the
@@ -32,7 +21,7 @@ float lightPathInMedium(const Medium& m, const glm::vec3& x, const glm::vec3& w,
   if (!(from_centre > r)) return 0.0f;
   float s0, s1;
   glm::vec3 exit = c + (x - c) * (r / from_centre);
-  if (glm::dot(w, w) > 0.0f && sphereInterval(x, -w, c, r, s0, s1) && s0 > 0.0f) exit = x - s0 * w;
+  if (glm::dot(w, w) > 0.0f && raySphereInterval(x, -w, c, r, s0, s1) && s0 > 0.0f) exit = x - s0 * w;
   return m.region.lengthInside(exit, x);
 }
 
@@ -51,7 +40,7 @@ glm::vec3 CausticAsset::inscatter(const CausticFrame& frame, const glm::vec3& or
   if (!medium.region.clip(origin, d, m0, m1)) return glm::vec3(0.0f);
   float v0, v1;
   const float reach = volumeReach() * frame.world_per_object;
-  if (!sphereInterval(origin, d, frame.centre_world, reach, v0, v1)) return glm::vec3(0.0f);
+  if (!raySphereInterval(origin, d, frame.centre_world, reach, v0, v1)) return glm::vec3(0.0f);
   const float a = std::max(m0, v0), b = std::min(m1, v1);
   if (!(a < b)) return glm::vec3(0.0f);
 

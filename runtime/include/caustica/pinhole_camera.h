@@ -11,6 +11,8 @@
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 
+#include "caustica/constants.h"
+
 namespace caustica {
 
 struct PinholeCamera {
@@ -29,7 +31,7 @@ struct PinholeCamera {
     const glm::vec3 hint = std::fabs(out.forward.y) > 0.999f ? glm::vec3(0, 0, 1) : glm::vec3(0, 1, 0);
     out.right = glm::normalize(glm::cross(out.forward, hint));
     out.up = glm::cross(out.right, out.forward);
-    out.tan_half = std::tan(fov_deg * 0.5f * 3.14159265358979f / 180.0f);
+    out.tan_half = std::tan(fov_deg * 0.5f * kPiF / 180.0f);
     out.res = res;
     return true;
   }
