@@ -3,6 +3,7 @@ set(CAUSTICA_RUNTIME_SOURCES
   src/geodesic_sphere.cpp
   src/caustic_asset.cpp
   src/inscatter.cpp
+  src/beam_footprint.cpp
   src/beam_inscatter.cpp
   src/light_domain.cpp
   src/brick_volume.cpp

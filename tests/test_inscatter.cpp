@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
 
 #include "caustica/baker/ball_lens_inscatter.h"
 #include "caustica/baker/inscatter_reference.h"
@@ -18,6 +20,7 @@
 #include "support/vulkan.h"
 #include "caustica/medium.h"
 #include "caustica/pinhole_camera.h"
+#include "caustica/ray_sphere.h"
 #include "caustica/runtime.h"
 #include "support/bake_fixture.h"
 #include "support/cli_fixture.h"
@@ -439,6 +442,56 @@ TEST(InscatterBeams, WavefrontAssetEqualsLiveAtItsSample) {
   EXPECT_LT(diff / sum, 2e-3);
 }
 
+// The footprint (beam_footprint.h) only culls: every beam over every pixel ray gives the same image,
+// for the side camera, for one looking up the axis into the beams (their footprints seen end-on)
+// and for one among them (corners behind the eye: every pixel).
+// The footprint is a provable bound with a 1/64-pixel margin, so a culled beam's integral is an
+// exact zero and the sums are added in the same order: the images are equal to the bit. It also
+// evaluates fewer beam-pixel pairs than the box of the same points (the GPU's test).
+TEST(InscatterBeams, FootprintCullsNoLight) {
+  const Caster caster(testing::glassSphereScene().caster);
+  live::LiveSettings settings;
+  settings.rays = 24;
+  settings.fresnel = false;
+  std::vector<WaveBeam> beams;
+  rayGridBeams(live::traceRayGridCpu(caster, kLight, settings), beams);
+  ASSERT_GT(beams.size(), 500u);
+  const Medium medium = fog(0.05f, 0.02f, 0.4f);
+  BeamInscatterSettings s;
+  s.reach = 6.0f;
+  PinholeCamera end_on, inside;
+  ASSERT_TRUE(PinholeCamera::make(glm::vec3(0.5f, 0.3f, -8.0f), glm::vec3(0.0f), 30.0f, 33, end_on));
+  ASSERT_TRUE(PinholeCamera::make(glm::vec3(0.3f, 0.2f, -2.0f), glm::vec3(0.0f, 0.0f, -4.0f), 70.0f, 17, inside));
+  for (const PinholeCamera& camera : {sideCamera(), end_on, inside}) {
+    const int res = camera.res;
+    std::vector<glm::vec3> culled(std::size_t(res) * std::size_t(res), glm::vec3(0.0f)), all = culled;
+    const std::size_t evaluated = inscatterBeamsImage(beams.data(), beams.size(), camera, medium, s, culled.data(), 0, res);
+    std::size_t in_boxes = 0;
+    for (const WaveBeam& beam : beams) {
+      int rect[4];
+      beamScreenRect(beam, camera, s, rect);
+      in_boxes += std::size_t(std::max(0, rect[1] - rect[0] + 1)) * std::size_t(std::max(0, rect[3] - rect[2] + 1));
+    }
+    for (int j = 0; j < res; ++j)
+      for (int i = 0; i < res; ++i) {
+        const glm::vec3 v = camera.direction(float(i) + 0.5f, float(j) + 0.5f);
+        float m0 = 0.0f, m1 = INFINITY, v0, v1;
+        if (!medium.region.clip(camera.eye, v, m0, m1) || !raySphereInterval(camera.eye, v, s.centre, s.reach, v0, v1)) continue;
+        for (const WaveBeam& beam : beams)
+          all[std::size_t(j) * std::size_t(res) + std::size_t(i)] +=
+              beamInscatter(beam, camera.eye, v, std::max(m0, v0), std::min(m1, v1), m0, medium, s);
+      }
+    double sum = 0.0;
+    std::size_t differ = 0;
+    for (std::size_t p = 0; p < all.size(); ++p) differ += culled[p] != all[p], sum += all[p].x;
+    std::printf("footprint: %zu of %zu beam-pixel pairs evaluated (%zu in the boxes); %zu pixels differ\n", evaluated,
+                beams.size() * all.size(), in_boxes, differ);
+    EXPECT_GT(sum, 0.0);
+    EXPECT_EQ(differ, 0u);
+    EXPECT_LE(evaluated, in_boxes);
+  }
+}
+
 // The Vulkan beam pass (live/shaders/inscatter_beams.comp, float) against the CPU's (double) on the
 // same beams, both integrals, with and without absorption and anisotropy; and the whole live frame
 // on the GPU (traced there too) against the closed form. Tolerance: float roundoff in the
@@ -500,6 +553,62 @@ TEST_F(InscatterCli, BadRequestsAreOneLineErrors) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("no fluence channel"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(path("b.exr")));
+}
+
+// `caustica view` with a medium: its beams and reference layers are live's and reference's images
+// (one code path: the same bits when nothing hides the medium), and a floor that hides part of
+// the cone hides the same share of it from both. The share: the ratio of the in-scattered light
+// with the floor cutting the cone (y = -0.25) to that without (y = -50), per method; the two ratios
+// agree to 1 %: the reference's noise on an image total at 400000 photons is about 0.1 % (its
+// points are many per photon), and the beams' dropped non-beam triangles (about 2 % of the flux at
+// M = 64) cancel in the ratio, as they are dropped alike above and below the floor.
+TEST_F(InscatterCli, ViewLayersAreLiveAndReferenceAndTheFloorHidesAlike) {
+  const std::string scene = std::string(CAUSTICA_SAMPLES) + "/glass_ball_fog.json";
+  const std::string cam = " --light 0,0,1 --camera 4,1.2,-2.75,0,-0.1,-2.75,30";
+  const std::string common = scene + cam;
+  auto view = [&](const std::string& floor, const std::string& dir) {
+    std::filesystem::create_directories(path(dir));
+    const testing::CliResult r = run("view " + common + " --rays 64 --photons 400000 --method beams,reference --width 33 --floor " + floor + " --layers " +
+                                     path(dir) + " -o " + path(dir + ".png"));
+    EXPECT_EQ(r.code, 0) << r.err;
+    return r;
+  };
+  (void)view("-50", "open");
+  const testing::CliResult cut = view("-0.25", "cut");
+  EXPECT_NE(cut.out.find("\"method\":\"beams\""), std::string::npos) << cut.out;
+  // 1. With nothing in the way, the layers are live's and reference's images, to the bit.
+  ASSERT_EQ(run("live " + common + " --rays 64 --inscatter --res 33 -o " + path("live.exr")).code, 0);
+  ASSERT_EQ(run("reference " + common + " --photons 400000 --inscatter --res 33 --quiet -o " + path("ref.exr")).code, 0);
+  EXPECT_NE(run("compare " + path("open/beams_inscatter.exr") + " " + path("live.exr")).out.find("\"rel_l1\":0.0,"), std::string::npos);
+  EXPECT_NE(run("compare " + path("open/reference_inscatter.exr") + " " + path("ref.exr")).out.find("\"rel_l1\":0.0,"),
+            std::string::npos);
+  // 2. The floor hides the same share of the cone from both.
+  auto energy = [&](const std::string& a, const std::string& b) {
+    return nlohmann::json::parse(run("compare " + path(a) + " " + path(b)).out).value("energy_ratio", 0.0);
+  };
+  const double beams = energy("cut/beams_inscatter.exr", "open/beams_inscatter.exr"),
+               reference = energy("cut/reference_inscatter.exr", "open/reference_inscatter.exr");
+  std::printf("view: the floor leaves %.4f of the beams' in-scattering, %.4f of the reference's\n", beams, reference);
+  EXPECT_LT(beams, 0.9);
+  EXPECT_NEAR(beams / reference, 1.0, 0.01);
+}
+
+TEST_F(InscatterCli, ViewRefusesWhatItCannotShow) {
+  const std::string fog = std::string(CAUSTICA_SAMPLES) + "/glass_ball_fog.json";
+  testing::CliResult r = run("view " + fog + " --method baked -o " + path("a.png"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("needs the ASSET"), std::string::npos) << r.err;
+  r = run("view " + fog + " --method beams,fog -o " + path("a.png"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("'fog' is none of"), std::string::npos) << r.err;
+  r = run("view " + fog + " --method beams --pose 0,0,0,0,30,0,1 -o " + path("a.png"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("take the scene as it is"), std::string::npos) << r.err;
+  ASSERT_EQ(run("bake " + std::string(CAUSTICA_SOURCE_DIR) + "/tests/data/tiny_sphere.json -o " + path("t.caustic") + " --quiet").code, 0);
+  r = run("view " + fog + " " + path("t.caustic") + " --width 16 -o " + path("b.png"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no fluence channel"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(path("a.png")) || std::filesystem::exists(path("b.png")));
 }
 
 // compare --row J measures one row; --block and --row reduce the --panel images as A and B.

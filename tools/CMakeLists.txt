@@ -8,6 +8,8 @@ add_executable(caustica
   scene_options.cpp
   cmd_inspect.cpp
   image_io.cpp
+  image_metrics.cpp
+  view_layers.cpp
   cmd_bake.cpp
   cmd_info.cpp
   cmd_lookup.cpp

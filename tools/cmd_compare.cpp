@@ -11,6 +11,7 @@
 #include "caustica/baker/error.h"
 #include "commands.h"
 #include "image_io.h"
+#include "image_metrics.h"
 
 namespace caustica::cli {
 
@@ -61,25 +62,8 @@ Run addCompare(CLI::App& app) {
       return in;
     };
     A = reduce(std::move(A)), B = reduce(std::move(B));
-    // Over every pixel and channel: rel_l1 = sum|a-b| / sum|b|, rel_l2 = ||a-b|| / ||b||,
-    // psnr against the reference's peak, energy_ratio = sum a / sum b.
-    double l1 = 0, l2 = 0, b1 = 0, b2 = 0, sa = 0, sb = 0, max_abs = 0, peak = 0;
     Image err = A;
-    for (std::size_t p = 0; p < A.pixels.size(); ++p)
-      for (int c = 0; c < 3; ++c) {
-        const double a = A.pixels[p][c], b = B.pixels[p][c], d = a - b;
-        l1 += std::fabs(d), l2 += d * d, b1 += std::fabs(b), b2 += b * b, sa += a, sb += b;
-        max_abs = std::max(max_abs, std::fabs(d));
-        peak = std::max(peak, std::fabs(b));
-        err.pixels[p][c] = float(d);
-      }
-    const double n = double(A.pixels.size()) * 3.0;
-    nlohmann::ordered_json j;
-    j["rel_l1"] = b1 > 0 ? l1 / b1 : (l1 > 0 ? INFINITY : 0.0);
-    j["rel_l2"] = b2 > 0 ? std::sqrt(l2 / b2) : (l2 > 0 ? INFINITY : 0.0);
-    j["max_abs"] = max_abs;
-    j["psnr"] = l2 > 0 && peak > 0 ? 10.0 * std::log10(peak * peak / (l2 / n)) : INFINITY;
-    j["energy_ratio"] = sb != 0 ? sa / sb : (sa == 0 ? 1.0 : INFINITY);
+    const nlohmann::ordered_json j = toJson(measureImage(A.pixels, B.pixels, &err.pixels));
     std::printf("%s\n", j.dump().c_str());
     if (!o->output.empty()) {
       std::vector<Image> shown{A};

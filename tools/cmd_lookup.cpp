@@ -59,9 +59,12 @@ int renderInscatter(const CausticAsset& asset, const ReceiverOptions& receiver, 
     s.integral = inscatter.beamIntegral();
     s.centre = frame.centre_world;
     s.reach = h.volume_radius * frame.world_per_object;
+    std::vector<BeamFootprint> footprints;
+    beamFootprints(frame_beams.data(), frame_beams.size(), camera, s, footprints);
     tbb::parallel_for(tbb::blocked_range<int>(0, (camera.res + 3) / 4), [&](const tbb::blocked_range<int>& bands) {
       for (int band = bands.begin(); band != bands.end(); ++band)
-        (void)inscatterBeamsImage(frame_beams.data(), frame_beams.size(), camera, medium, s, image.pixels.data(), 4 * band, 4 * band + 4);
+        (void)inscatterBeamsImage(frame_beams.data(), frame_beams.size(), camera, medium, s, image.pixels.data(), 4 * band, 4 * band + 4,
+                                  footprints.data());
     });
   } else tbb::parallel_for(tbb::blocked_range<int>(0, camera.res), [&](const tbb::blocked_range<int>& rows) {
     for (int j = rows.begin(); j != rows.end(); ++j)

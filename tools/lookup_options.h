@@ -1,5 +1,5 @@
 #pragma once
-// --method and --normal for the runtime lookup.
+// --method (or another name) and --normal for the runtime lookup.
 #include <string>
 #include <vector>
 
@@ -12,8 +12,9 @@ namespace caustica::cli {
 
 struct LookupChoice {
   std::string method = "rotated", normal = "direction", wave_blend = "cross-fade";
-  void add(CLI::App& app) {
-    app.add_option("--method", method, "light-sample blending: nearest, blend or rotated")
+  // `method_flag`: the option's name (view's --method chooses where the caustic comes from).
+  void add(CLI::App& app, const std::string& method_flag = "--method") {
+    app.add_option(method_flag, method, "light-sample blending: nearest, blend or rotated")
         ->check(CLI::IsMember({"nearest", "blend", "rotated"}));
     app.add_option("--normal", normal, "receiver normal handling: cosine or direction")
         ->check(CLI::IsMember({"cosine", "direction"}));

@@ -8,6 +8,7 @@
 
 #include "caustica/baker/fixed_point.h"
 #include "caustica/baker/photon_loop.h"
+#include "caustica/ray_sphere.h"
 
 namespace caustica {
 namespace {
@@ -27,6 +28,7 @@ struct InscatterSink {
   float reach, step;
   float pixel_angle;               // half a pixel's angle at the image centre
   double flux;                     // Phi/E0 of one photon
+  const float* depth;              // per pixel, or null (InscatterSettings::depth)
   Pcg32& rng;
   std::vector<PixelValue>& points;
   glm::vec3 through{1.0f};         // exp(-c_e l1) so far along the photon's path outside the caster
@@ -36,12 +38,9 @@ struct InscatterSink {
     // 1. The segment inside the medium ([r0, r1]) and, within it, inside the reach ([a, b]).
     float r0 = 0.0f, r1 = length;
     if (!medium.region.clip(o, d, r0, r1)) return;
-    const glm::vec3 oc = o - centre;
-    const float bq = glm::dot(oc, d);
-    const glm::vec3 perp = oc - bq * d;
-    const float disc = reach * reach - glm::dot(perp, perp);
-    if (disc > 0.0f) {
-      const float half = std::sqrt(disc), a = std::max(r0, -bq - half), b = std::min(r1, -bq + half);
+    float q0, q1;
+    if (raySphereInterval(o, d, centre, reach, q0, q1)) {
+      const float a = std::max(r0, q0), b = std::min(r1, q1);
       // 2. Points stratified in the angle the segment subtends at the eye: with s0 the closest
       //    approach of the line to the eye and h its distance, s = s0 + h tan(theta) turns
       //    ds / |x - e|^2 into dtheta / h, so each point carries (theta_b - theta_a) / (k h) and
@@ -62,6 +61,7 @@ struct InscatterSink {
           int i, j;
           if (!camera.pixelOf(x, i, j)) continue;
           const glm::vec3 to_eye = camera.eye - x;
+          if (depth != nullptr && glm::length(to_eye) > depth[std::size_t(j) * std::size_t(camera.res) + std::size_t(i)]) continue;
           const float cos_theta = glm::dot(d, glm::normalize(to_eye));
           const float l1 = std::clamp(s, r0, r1) - r0, l2 = medium.region.lengthInside(camera.eye, x);
           const std::uint32_t pixel = std::uint32_t(j * camera.res + i);
@@ -107,7 +107,7 @@ InscatterImage traceInscatterReference(const Caster& caster, const PathSettings&
     forEachPhoton(caster, path, source, photons, seed, threads, observer, locals, [&](Local& local, std::uint64_t i, auto&& trace) {
       Pcg32 rng(hashIds(seed, i, 0x1A5C));
       local.points.clear();
-      InscatterSink sink{camera, medium, inv_omega, g.bound_centre, reach, step, pixel_angle, source.fluxPerPhoton(), rng, local.points};
+      InscatterSink sink{camera, medium, inv_omega, g.bound_centre, reach, step, pixel_angle, source.fluxPerPhoton(), settings.depth, rng, local.points};
       trace(sink);
       local.splats += sink.splats;
       // The photon's per-pixel sums: each point into the sum, each pixel's total squared once.

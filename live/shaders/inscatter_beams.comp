@@ -1,15 +1,16 @@
 #version 450
 // The live mode's in-scattering on the GPU: runtime/src/beam_inscatter.cpp in float, one
-// invocation per pixel of the camera, each integrating every beam whose screen rectangle (from
-// beamScreenRect() on the CPU) holds it, along its pixel-centre ray (beam_inscatter.h states the
+// invocation per pixel of the camera, each integrating every beam whose screen footprint (the
+// convex polygon of beamFootprint() on the CPU, within its box) holds it, along its pixel-centre ray (beam_inscatter.h states the
 // method: the view ray's intervals inside the warped prism between the roots of three edge
 // quadratics and of the characteristic polynomial a; eq. 4 with 1/|a| integrated exactly, or eq. 5).
 layout(local_size_x = 8, local_size_y = 8) in;
 struct Beam {
   vec4 x[3];  // exit points
   vec4 w[3];  // unit directions
-  vec4 flux;  // Phi / E0
+  vec4 flux;  // Phi / E0; w: corners of the footprint (0: its box alone)
   vec4 rect;  // pixel columns x..y, rows z..w it can reach (inclusive)
+  vec4 hull[3];  // the footprint's corners (xy, zw), counter-clockwise, in pixel coordinates
 };
 layout(std430, binding = 2) readonly buffer Beams { Beam beams[]; };
 layout(std430, binding = 6) buffer Image { float image[]; };
@@ -239,6 +240,20 @@ vec3 beamInscatterBody(Beam beam, vec3 o, vec3 v, float t0, float t1, float medi
   return sum;
 }
 
+// Whether point p lies in the beam's convex footprint, within 1/64 pixel (footprintRow()'s margin).
+bool inFootprint(const Beam beam, const vec2 p) {
+  const int n = int(beam.flux.w);
+  if (n < 3) return true;
+  for (int c = 0; c < n; ++c) {
+    const int e = (c + 1) % n;
+    const vec4 hc = beam.hull[c / 2], he = beam.hull[e / 2];
+    const vec2 a = (c & 1) == 0 ? hc.xy : hc.zw, b = (e & 1) == 0 ? he.xy : he.zw;
+    const vec2 ab = b - a, ap = p - a;
+    if (ab.x * ap.y - ab.y * ap.x < -(1.0 / 64.0) * length(ab)) return false;
+  }
+  return true;
+}
+
 void main() {
   const int res = int(U.forward.w);
   const ivec2 px = ivec2(gl_GlobalInvocationID.xy);
@@ -256,6 +271,7 @@ void main() {
       for (uint k = first; k < count; ++k) {
         const vec4 r = beams[k].rect;
         if (float(px.x) < r.x || float(px.x) > r.y || float(px.y) < r.z || float(px.y) > r.w) continue;
+        if (!inFootprint(beams[k], vec2(px) + 0.5)) continue;
         sum += beamInscatter(beams[k], U.eye.xyz, v, a, b, m0);
       }
   }

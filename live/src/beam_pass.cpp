@@ -14,7 +14,7 @@ namespace caustica::live {
 
 std::vector<glm::vec3> renderBeamsCpu(const Caster& caster, const glm::vec3& light_object, const PinholeCamera& camera,
                                       const Medium& medium, const LiveSettings& settings, BeamIntegral integral, float reach,
-                                      BeamPassStats* stats, int threads) {
+                                      BeamPassStats* stats, int threads, const float* depth) {
   const CasterGeometry& g = caster.geometry();
   BeamInscatterSettings s;
   s.integral = integral;
@@ -39,11 +39,14 @@ std::vector<glm::vec3> renderBeamsCpu(const Caster& caster, const glm::vec3& lig
                                      : dropped;
     // 2. Bands of 4 rows, each thread integrating every beam over its own rows: the same sums in
     //    the same order for any thread count.
+    std::vector<BeamFootprint> footprints;
+    beamFootprints(beams.data(), beams.size(), camera, s, footprints);
     std::atomic<std::size_t> evaluations{0};
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<int>(0, (camera.res + 3) / 4), [&](const tbb::blocked_range<int>& bands) {
         for (int band = bands.begin(); band != bands.end(); ++band)
-          evaluations += inscatterBeamsImage(beams.data(), beams.size(), camera, medium, s, image.data(), 4 * band, 4 * band + 4);
+          evaluations += inscatterBeamsImage(beams.data(), beams.size(), camera, medium, s, image.data(), 4 * band, 4 * band + 4,
+                                             footprints.data(), depth);
       });
     });
     total.evaluations += evaluations;

@@ -479,13 +479,13 @@ std::string splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& 
 }
 
 // Beams integrated along a camera's pixel rays through a medium (inscatter_beams.comp; the CPU's
-// inscatterBeamsImage()): each beam with its screen rectangle, one invocation per pixel.
+// inscatterBeamsImage()): each beam with its screen box and footprint, one invocation per pixel.
 std::string inscatterBeams(const std::vector<WaveBeam>& beams, const PinholeCamera& camera, const Medium& medium,
                            const BeamInscatterSettings& s, std::vector<glm::vec3>& out) {
   const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
   const std::size_t n = beams.size(), px = std::size_t(camera.res) * std::size_t(camera.res);
   if (n >= (1u << 24)) return "more than 2^24 beams";
-  for (auto [buf, size] : {std::pair{&rays, std::max<std::size_t>(n, 1) * 128}, std::pair{&image, px * 12}, std::pair{&nodes, std::size_t(16)},
+  for (auto [buf, size] : {std::pair{&rays, std::max<std::size_t>(n, 1) * 176}, std::pair{&image, px * 12}, std::pair{&nodes, std::size_t(16)},
                            std::pair{&tris, std::size_t(16)}, std::pair{&hits, std::size_t(16)}, std::pair{&intensity_buf, std::size_t(16)}})
     if (std::string e = ensure(*buf, size, storage); !e.empty()) return e;
   if (std::string e = ensure(params, std::max<std::size_t>(sizeof(GpuParams), 10 * 16), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT); !e.empty())
@@ -493,11 +493,17 @@ std::string inscatterBeams(const std::vector<WaveBeam>& beams, const PinholeCame
   bindAll();
   auto* b = static_cast<glm::vec4*>(rays.mapped);
   for (std::size_t k = 0; k < n; ++k) {
-    for (int c = 0; c < 3; ++c) b[8 * k + std::size_t(c)] = glm::vec4(beams[k].x[c], 1.0f), b[8 * k + 3 + std::size_t(c)] = glm::vec4(beams[k].w[c], 0.0f);
-    b[8 * k + 6] = glm::vec4(beams[k].flux, 0.0f);
+    glm::vec4* beam = b + 11 * k;  // inscatter_beams.comp's Beam
+    for (int c = 0; c < 3; ++c) beam[c] = glm::vec4(beams[k].x[c], 1.0f), beam[3 + c] = glm::vec4(beams[k].w[c], 0.0f);
     int rect[4];
     beamScreenRect(beams[k], camera, s, rect);
-    b[8 * k + 7] = glm::vec4(float(rect[0]), float(rect[1]), float(rect[2]), float(rect[3]));
+    beam[7] = glm::vec4(float(rect[0]), float(rect[1]), float(rect[2]), float(rect[3]));
+    // The footprint's polygon (an empty or everywhere one: the box alone decides).
+    const BeamFootprint f = beamFootprint(beams[k], camera, s.centre, s.reach);
+    const int corners = f.everywhere ? 0 : f.count;
+    beam[6] = glm::vec4(beams[k].flux, float(corners));
+    for (int c = 0; c < 3; ++c)
+      beam[8 + c] = glm::vec4(f.corner[2 * c].x, f.corner[2 * c].y, f.corner[2 * c + 1].x, f.corner[2 * c + 1].y);
   }
   // Beams in chunks of 1024, one submission each, adding into the image: lavapipe ends an
   // invocation's loop early past some 3000 heavy iterations (the pixels then came out low).

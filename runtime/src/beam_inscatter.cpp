@@ -37,10 +37,16 @@ bool nearlyLinear(const Quadratic& q, double span, double t) {
   return std::fabs(q.c2) * w * w <= 1e-12 * (std::fabs(q.c1) * w + std::fabs(q.c0));
 }
 
+// The breakpoints of a view ray's interval: its two ends and at most eight roots.
+struct Cuts {
+  double t[10];
+  int n = 0;
+};
+
 // The real roots of q strictly inside (lo, hi), appended to `out`; without cancellation.
-void rootsInside(const Quadratic& q, double lo, double hi, std::vector<double>& out) {
+void rootsInside(const Quadratic& q, double lo, double hi, Cuts& out) {
   auto keep = [&](double r) {
-    if (r > lo && r < hi) out.push_back(r);
+    if (r > lo && r < hi) out.t[out.n++] = r;
   };
   if (nearlyLinear(q, hi - lo, lo)) {
     if (q.c1 != 0.0) keep(-q.c0 / q.c1);
@@ -130,11 +136,11 @@ glm::vec3 beamInscatter(const WaveBeam& beam, const glm::vec3& o, const glm::vec
 
   // 4. The breakpoints: every root of the edge functions and of a; inside between two of them
   //    where the three edge functions share a's sign.
-  std::vector<double> cuts{lo, hi};
-  cuts.reserve(12);
+  Cuts cuts;
+  cuts.t[cuts.n++] = lo, cuts.t[cuts.n++] = hi;
   for (const Quadratic& q : edge) rootsInside(q, lo, hi, cuts);
   rootsInside(area2, lo, hi, cuts);
-  std::sort(cuts.begin(), cuts.end());
+  std::sort(cuts.t, cuts.t + cuts.n);
 
   const glm::vec3 flux2 = 2.0f * beam.flux / float(cos_mean);  // Phi / (|a| / 2 cos) = flux2 / |a|
   const float phase = henyeyGreenstein(float(glm::dot(mean_w, -vd)), medium.g);
@@ -150,8 +156,8 @@ glm::vec3 beamInscatter(const WaveBeam& beam, const glm::vec3& o, const glm::vec
   // leave slivers whose signs are noise; slivers and triangles degenerate to 1e-6 of the beam's
   // exit area are skipped (the beam's light crossed there exactly is a set of measure zero).
   const double a_exit = std::fabs(glm::dot(glm::cross(glm::dvec3(beam.x[1] - beam.x[0]), glm::dvec3(beam.x[2] - beam.x[0])), d));
-  for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
-    const double s0 = cuts[c], s1 = cuts[c + 1];
+  for (int c = 0; c + 1 < cuts.n; ++c) {
+    const double s0 = cuts.t[c], s1 = cuts.t[c + 1];
     if (!(s1 - s0 > 1e-7 * (1.0 + std::fabs(s0)))) continue;
     const double mid = 0.5 * (s0 + s1), a = area2.at(mid);
     if (!(std::fabs(a) > 1e-6 * a_exit)) continue;
@@ -175,31 +181,31 @@ glm::vec3 beamInscatter(const WaveBeam& beam, const glm::vec3& o, const glm::vec
 
 void beamScreenRect(const WaveBeam& beam, const PinholeCamera& camera, const BeamInscatterSettings& s, int rect[4]) noexcept {
   const int res = camera.res;
-  float x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-  for (int k = 0; k < 3; ++k) {
-    float r0, r1;
-    const float len = raySphereInterval(beam.x[k], beam.w[k], s.centre, s.reach, r0, r1) ? std::max(0.0f, r1) : 0.0f;
-    for (const glm::vec3& p : {beam.x[k], beam.x[k] + len * beam.w[k]}) {
-      const glm::vec3 q = p - camera.eye;
-      const float z = glm::dot(q, camera.forward);
-      if (!(z > 1e-6f)) {  // behind the eye: every pixel
-        rect[0] = 0, rect[1] = res - 1, rect[2] = 0, rect[3] = res - 1;
-        return;
-      }
-      const float px = (glm::dot(q, camera.right) / (z * camera.tan_half) + 1.0f) * 0.5f * float(res);
-      const float py = (1.0f - glm::dot(q, camera.up) / (z * camera.tan_half)) * 0.5f * float(res);
-      x0 = std::min(x0, px), x1 = std::max(x1, px), y0 = std::min(y0, py), y1 = std::max(y1, py);
-    }
+  const BeamFootprint f = beamFootprint(beam, camera, s.centre, s.reach);
+  rect[0] = 0, rect[1] = res - 1, rect[2] = 0, rect[3] = res - 1;
+  if (f.everywhere) return;
+  if (f.count == 0) {
+    rect[1] = -1;
+    return;
   }
-  // Pixel centres within half a pixel of the projected box (clamped; empty when it is off-screen).
+  // Pixel centres within half a pixel of the polygon's box (clamped; empty when it is off-screen).
+  float x0 = f.corner[0].x, x1 = x0;
+  for (int c = 1; c < f.count; ++c) x0 = std::min(x0, f.corner[c].x), x1 = std::max(x1, f.corner[c].x);
   rect[0] = std::max(0, int(std::floor(std::max(x0 - 0.5f, -1.0f))));
   rect[1] = std::min(res - 1, int(std::ceil(std::min(x1 + 0.5f, float(res)))));
-  rect[2] = std::max(0, int(std::floor(std::max(y0 - 0.5f, -1.0f))));
-  rect[3] = std::min(res - 1, int(std::ceil(std::min(y1 + 0.5f, float(res)))));
+  rect[2] = std::max(0, int(std::floor(std::max(f.y_min - 0.5f, -1.0f))));
+  rect[3] = std::min(res - 1, int(std::ceil(std::min(f.y_max + 0.5f, float(res)))));
+}
+
+void beamFootprints(const WaveBeam* beams, std::size_t count, const PinholeCamera& camera, const BeamInscatterSettings& s,
+                    std::vector<BeamFootprint>& out) {
+  out.resize(count);
+  for (std::size_t b = 0; b < count; ++b) out[b] = beamFootprint(beams[b], camera, s.centre, s.reach);
 }
 
 std::size_t inscatterBeamsImage(const WaveBeam* beams, std::size_t count, const PinholeCamera& camera, const Medium& medium,
-                                const BeamInscatterSettings& s, glm::vec3* image, int row_begin, int row_end) noexcept {
+                                const BeamInscatterSettings& s, glm::vec3* image, int row_begin, int row_end,
+                                const BeamFootprint* footprints, const float* depth) noexcept {
   const int res = camera.res;
   row_begin = std::max(row_begin, 0), row_end = std::min(row_end, res);
   if (row_begin >= row_end || medium.empty()) return 0;
@@ -222,21 +228,26 @@ std::size_t inscatterBeamsImage(const WaveBeam* beams, std::size_t count, const 
       r.a = 0.0f, r.b = -1.0f, r.m0 = 0.0f;
       if (!medium.region.clip(camera.eye, r.v, m0, m1) || !raySphereInterval(camera.eye, r.v, s.centre, s.reach, v0, v1)) continue;
       r.a = std::max(m0, v0), r.b = std::min(m1, v1), r.m0 = m0;
+      if (depth != nullptr) r.b = std::min(r.b, depth[std::size_t(j) * std::size_t(res) + std::size_t(i)]);
     }
-  // 2. Per beam, the pixels of its screen rectangle.
+  // 2. Per beam, the pixels of its footprint's rows.
   std::size_t evaluated = 0;
   for (std::size_t b = 0; b < count; ++b) {
     const WaveBeam& beam = beams[b];
-    int rect[4];
-    beamScreenRect(beam, camera, s, rect);
-    const int i0 = rect[0], i1 = rect[1], j0 = std::max(row_begin, rect[2]), j1 = std::min(row_end - 1, rect[3]);
-    for (int j = j0; j <= j1; ++j)
+    const BeamFootprint f = footprints != nullptr ? footprints[b] : beamFootprint(beam, camera, s.centre, s.reach);
+    if (f.count == 0 && !f.everywhere) continue;
+    const int j0 = f.everywhere ? row_begin : std::max(row_begin, int(std::floor(f.y_min - 0.5f))),
+              j1 = f.everywhere ? row_end - 1 : std::min(row_end - 1, int(std::ceil(f.y_max - 0.5f)));
+    for (int j = j0; j <= j1; ++j) {
+      int i0, i1;
+      footprintRow(f, j, res, i0, i1);
       for (int i = i0; i <= i1; ++i) {
         const PixelRay& r = rays[std::size_t(j - row_begin) * std::size_t(res) + std::size_t(i)];
         if (!(r.a < r.b)) continue;
         image[std::size_t(j) * std::size_t(res) + std::size_t(i)] += beamInscatter(beam, camera.eye, r.v, r.a, r.b, r.m0, medium, s);
         ++evaluated;
       }
+    }
   }
   return evaluated;
 }

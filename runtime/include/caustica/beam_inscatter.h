@@ -25,6 +25,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "caustica/beam_footprint.h"
 #include "caustica/medium.h"
 #include "caustica/pinhole_camera.h"
 #include "caustica/ray_grid.h"
@@ -47,15 +48,23 @@ struct BeamInscatterSettings {
                                       float medium_start, const Medium& medium, const BeamInscatterSettings& s) noexcept;
 
 // The pixels (columns rect[0]..rect[1], rows rect[2]..rect[3], inclusive; empty when rect[0] >
-// rect[1] or rect[2] > rect[3]) whose centre ray can meet the beam: its bounding points (exit
-// points and where its rays leave the reach) projected, every pixel when one lies behind the eye.
+// rect[1] or rect[2] > rect[3]) whose centre ray can meet the beam: the box of its footprint
+// (beam_footprint.h), every pixel when a corner lies behind the eye. The GPU pass's test.
 void beamScreenRect(const WaveBeam& beam, const PinholeCamera& camera, const BeamInscatterSettings& s, int rect[4]) noexcept;
 
+// Every beam's footprint in the camera (computed once when several calls cut the image in bands).
+// May throw bad_alloc.
+void beamFootprints(const WaveBeam* beams, std::size_t count, const PinholeCamera& camera, const BeamInscatterSettings& s,
+                    std::vector<BeamFootprint>& out);
+
 // Every beam's in-scattering into the pixel rows [row_begin, row_end) of `image` (res x res of
-// the camera, added to), one ray through each pixel centre: each beam only over the pixels its
-// bounding box (exit points to the reach) projects to. Returns the beam-pixel pairs evaluated.
+// the camera, added to), one ray through each pixel centre: each beam only along the rays whose
+// centre lies in its footprint (`footprints`, one per beam, or computed here when null). `depth`
+// (res x res, may be null): each pixel ray gathered only to that distance from the eye (an
+// opaque surface). Returns the beam-pixel pairs evaluated.
 std::size_t inscatterBeamsImage(const WaveBeam* beams, std::size_t count, const PinholeCamera& camera, const Medium& medium,
-                                const BeamInscatterSettings& s, glm::vec3* image, int row_begin, int row_end) noexcept;
+                                const BeamInscatterSettings& s, glm::vec3* image, int row_begin, int row_end,
+                                const BeamFootprint* footprints = nullptr, const float* depth = nullptr) noexcept;
 
 // The beams of a live ray grid (the splat's triangles, wavefront_splat.h): each triangle whose three
 // rays share a signature, flux delta^2 / 2 times their mean transmittance. Triangles that are no

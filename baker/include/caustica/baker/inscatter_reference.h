@@ -14,7 +14,8 @@
 // it projects to. Unbiased for any step; T = exp(-c_e (l1 + l2)), l1 the photon's path
 // in the medium since it left the caster (over all its segments), l2 the eye's to x. Segments are
 // followed to `reach` from O (light beyond it is not gathered). The caster does not hide points
-// behind it from the eye (as for every in-scattering method here: the caustic alone).
+// behind it from the eye (as for every in-scattering method here: the caustic alone), unless a
+// depth buffer says how far each pixel sees (`caustica view`: points beyond it are not splatted).
 // Variance per pixel from the photons' per-pixel sums (the photons are stratified, so this
 // overestimates the estimator's variance: a conservative error bar).
 #include <cstdint>
@@ -40,6 +41,7 @@ struct InscatterImage {
 struct InscatterSettings {
   float step = 0.0f;   // spacing of the points along a segment (object units); 0: r_b / 32
   float reach = 0.0f;  // segments followed to this distance from O; 0: 6 r_b
+  const float* depth = nullptr;  // res x res, or null: a pixel gathers points to this distance from the eye
 };
 
 // Everything in the caster's object space; `light_object` towards the light (directional).

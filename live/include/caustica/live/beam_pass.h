@@ -24,10 +24,12 @@ struct BeamPassStats {
 
 // Everything in the caster's object space; `light_object` towards the light. Per channel when the
 // material is dispersive. `reach` (object units from O) bounds the beams as the reference's reach does.
+// `depth` (res x res, may be null): each pixel ray gathered only that far (inscatterBeamsImage()).
 [[nodiscard]] std::vector<glm::vec3> renderBeamsCpu(const Caster& caster, const glm::vec3& light_object,
                                                     const PinholeCamera& camera, const Medium& medium,
                                                     const LiveSettings& settings, BeamIntegral integral, float reach,
-                                                    BeamPassStats* stats = nullptr, int threads = 0);
+                                                    BeamPassStats* stats = nullptr, int threads = 0,
+                                                    const float* depth = nullptr);
 
 class VulkanLive;
 

@@ -1,0 +1,103 @@
+// The screen footprint of a caustic beam (beam_footprint.h states the bound).
+#include "caustica/beam_footprint.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+namespace caustica {
+namespace {
+
+float cross2(const glm::vec2& o, const glm::vec2& a, const glm::vec2& b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
+// Andrew's monotone chain on at most six points: the hull's corners in `out`, returns their count.
+int convexHull(glm::vec2* p, int n, glm::vec2* out) {
+  std::sort(p, p + n, [](const glm::vec2& a, const glm::vec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  glm::vec2 chain[12];
+  int k = 0;
+  for (int i = 0; i < n; ++i) {  // lower chain
+    while (k >= 2 && cross2(chain[k - 2], chain[k - 1], p[i]) <= 0.0f) --k;
+    chain[k++] = p[i];
+  }
+  for (int i = n - 2, lower = k + 1; i >= 0; --i) {  // upper chain
+    while (k >= lower && cross2(chain[k - 2], chain[k - 1], p[i]) <= 0.0f) --k;
+    chain[k++] = p[i];
+  }
+  const int count = std::max(1, k - 1);  // the last point repeats the first
+  std::copy(chain, chain + count, out);
+  return count;
+}
+
+}  // namespace
+
+BeamFootprint beamFootprint(const WaveBeam& beam, const PinholeCamera& camera, const glm::vec3& centre, float reach) noexcept {
+  BeamFootprint f;
+  // 1. The extent of the gathered beam along ray 0: lambda in [lambda_min, lambda_max].
+  const glm::vec3 S = beam.x[0], d = glm::normalize(beam.w[0]);
+  float cos_k[3], lambda_min = 0.0f;
+  for (int k = 0; k < 3; ++k) {
+    cos_k[k] = glm::dot(beam.w[k], d);
+    if (!(cos_k[k] > 0.09f)) return f;  // beamInscatter() takes none past 0.1 (in double; a margin for float)
+    lambda_min = std::max(lambda_min, glm::dot(beam.x[k] - S, d));
+  }
+  if (!(reach < 1e15f)) {
+    f.everywhere = true;
+    return f;
+  }
+  const float lambda_max = glm::dot(centre - S, d) + reach;
+  if (!(lambda_max > lambda_min)) return f;
+  // 2. The six corners, projected; one behind the eye: every pixel.
+  glm::vec2 p[6];
+  for (int e = 0; e < 2; ++e)
+    for (int k = 0; k < 3; ++k) {
+      const float lambda = e == 0 ? lambda_min : lambda_max;
+      const glm::vec3 c = beam.x[k] + (lambda - glm::dot(beam.x[k] - S, d)) / cos_k[k] * beam.w[k];
+      const glm::vec3 q = c - camera.eye;
+      const float z = glm::dot(q, camera.forward);
+      if (!(z > 1e-6f)) {
+        f.everywhere = true;
+        return f;
+      }
+      p[3 * e + k] = glm::vec2((glm::dot(q, camera.right) / (z * camera.tan_half) + 1.0f) * 0.5f * float(camera.res),
+                               (1.0f - glm::dot(q, camera.up) / (z * camera.tan_half)) * 0.5f * float(camera.res));
+      if (!std::isfinite(p[3 * e + k].x) || !std::isfinite(p[3 * e + k].y)) {
+        f.everywhere = true;
+        return f;
+      }
+    }
+  // 3. Their convex hull and its rows.
+  f.count = convexHull(p, 6, f.corner);
+  f.y_min = f.corner[0].y, f.y_max = f.corner[0].y;
+  for (int c = 1; c < f.count; ++c) f.y_min = std::min(f.y_min, f.corner[c].y), f.y_max = std::max(f.y_max, f.corner[c].y);
+  return f;
+}
+
+void footprintRow(const BeamFootprint& f, int j, int res, int& i0, int& i1) noexcept {
+  i0 = 0, i1 = -1;
+  if (f.everywhere) {
+    i1 = res - 1;
+    return;
+  }
+  constexpr float kMargin = 1.0f / 64.0f;
+  const float y = float(j) + 0.5f;
+  if (f.count == 0 || y < f.y_min - kMargin || y > f.y_max + kMargin) return;
+  // The row's span: where it crosses the polygon's edges (a corner within the margin counts).
+  float x0 = INFINITY, x1 = -INFINITY;
+  for (int c = 0; c < f.count; ++c) {
+    const glm::vec2 a = f.corner[c], b = f.corner[(c + 1) % f.count];
+    if (std::fabs(a.y - y) <= kMargin) x0 = std::min(x0, a.x), x1 = std::max(x1, a.x);
+    if ((a.y - y) * (b.y - y) < 0.0f) {
+      const float x = a.x + (y - a.y) / (b.y - a.y) * (b.x - a.x);
+      x0 = std::min(x0, x), x1 = std::max(x1, x);
+    }
+  }
+  if (!(x0 <= x1)) return;
+  // Pixel centres i + 1/2 in [x0, x1], widened by the margin.
+  i0 = std::max(0, int(std::ceil(std::max(x0 - 0.5f - kMargin, -1.0f))));
+  i1 = std::min(res - 1, int(std::floor(std::min(x1 - 0.5f + kMargin, float(res)))));
+}
+
+}  // namespace caustica
