@@ -139,8 +139,15 @@ case "$cmd" in
     "$bin" live "$pool" --light $sun "${poolfloor[@]}" --rays 256 -o "$out/pool_floor_live.exr"
     "$bin" reference "$pool" --light $sun "${poolfloor[@]}" --photons 2000000 --quiet -o "$out/pool_floor_reference.exr"
     "$bin" compare "$out/pool_floor_live.exr" "$out/pool_floor_reference.exr" --block 4 -o "$out/pool_floor.png"
+    log "what a player sees (caustica view): the pool from under water and the ball in fog, baked | beams | reference,"
+    log "each caustic layer's error against the reference's"
+    "$bin" bake "$pool" -o "$out/water_surface.caustic" --quiet
+    "$bin" view "$pool" "$out/water_surface.caustic" --light 0,1,1.618 --camera 1.9,-0.7,1.9,-0.6,-1.25,-0.6,75 --width 256 \
+        --method baked,beams,reference --rays 128 --photons 2000000 --reach 3 --exposure 6 --block 4 -o "$out/pool_view.png"
+    "$bin" view "$fog" "$out/glass_ball_fog.caustic" --light 0,0.35,1 --camera 5,1.2,-0.5,0,-0.3,-2.2,45 --width 256 \
+        --method baked,beams,reference --rays 128 --photons 2000000 --exposure 20 --block 4 -o "$out/fog_view.png"
     log "pictures: $out/fog_baked_beams_reference.png (baked | beams | reference | error), $out/pool_shafts.png"
-    log "          (beams t = 0 | t = 1 | reference | error), $out/pool_floor.png"
+    log "          (beams t = 0 | t = 1 | reference | error), $out/pool_floor.png, $out/pool_view.png, $out/fog_view.png"
     log "pictures: $out/bunny_wavefront_volume_reference.png (wavefront | grid volume | reference | the"
     log "          wavefront's signed error), $out/bunny_render_reference_error.png (grid | reference | error),"
     log "          $out/bunny_view_wavefront.png and bunny_view.png (what a player sees: wavefront, grid),"

@@ -21,6 +21,7 @@ add_library(caustica_baker STATIC
   src/adaptive_lights.cpp
   src/receiver_reference.cpp
   src/inscatter_reference.cpp
+  src/segment_splat.cpp
   src/obj_reader.cpp
   src/symmetry.cpp)
 target_include_directories(caustica_baker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -413,7 +413,8 @@ TEST(InscatterBeams, LiveMatchesTheClosedForm) {
 }
 
 // A wavefront asset's beams are the live mode's (one evaluator): at its own light sample its
-// in-scattering equals live's for the same M.
+// in-scattering equals live's for the same M (live's triangles that are no beam dropped, as the
+// asset's in-scattering drops them).
 TEST(InscatterBeams, WavefrontAssetEqualsLiveAtItsSample) {
   SceneDesc scene = testing::glassSphereScene();
   scene.bake.volume.type = format::VolumeType::Wavefront;
@@ -434,12 +435,48 @@ TEST(InscatterBeams, WavefrontAssetEqualsLiveAtItsSample) {
   live::LiveSettings settings;
   settings.rays = 64;
   settings.fresnel = false;
+  settings.non_beams = NonBeams::Dropped;
   const std::vector<glm::vec3> live_image = live::renderBeamsCpu(caster(scene), kLight, camera, medium, settings, BeamIntegral::Integrated, 6.0f);
   double diff = 0.0, sum = 0.0;
   for (std::size_t p = 0; p < baked.size(); ++p) diff += std::fabs(baked[p].x - live_image[p].x), sum += live_image[p].x;
   ASSERT_GT(sum, 0.0);
   // The asset stores rays in half floats: 1e-3 relative.
   EXPECT_LT(diff / sum, 2e-3);
+}
+
+// The ray-grid triangles that are no beam (their rays left on different paths: the ball's rim)
+// carry light the beams alone miss; as photon segments (segment_splat.h, the reference's own
+// estimator) the live frame keeps it. The ball in fog lit off-axis, seen from above and aside, at
+// M = 64 against 1M reference photons: dropped, the beams are 4.9 % low in total; as photons
+// 0.2 % high here. Allowed 3 %: the discretisation left at M = 64 (2.2 % on the view of
+// `caustica view`'s demo, falling as 1/M), against the reference's own noise on a total of
+// about 0.1 %; the dropped frame must be 3 % lower still.
+TEST(InscatterBeams, TrianglesThatAreNoBeamGoDownAsPhotons) {
+  const SceneDesc scene = testing::glassSphereScene();
+  const Caster caster(scene.caster);
+  const glm::vec3 light = glm::normalize(glm::vec3(0.0f, 0.35f, 1.0f));
+  PinholeCamera camera;
+  ASSERT_TRUE(PinholeCamera::make(glm::vec3(5.0f, 1.2f, -0.5f), glm::vec3(0.0f, -0.3f, -2.2f), 45.0f, 48, camera));
+  const Medium medium = fog(0.05f, 0.01f, 0.3f);
+  live::LiveSettings settings;
+  settings.rays = 64;
+  settings.fresnel = false;
+  auto total = [](const std::vector<glm::vec3>& image) {
+    double t = 0.0;
+    for (const glm::vec3& v : image) t += v.x;
+    return t;
+  };
+  const double reference =
+      total(traceInscatterReference(caster, PathSettings{false, 8}, light, camera, medium, 1000000, 7, InscatterSettings{0.0f, 5.0f}).pixels);
+  live::BeamPassStats stats;
+  const double photons = total(live::renderBeamsCpu(caster, light, camera, medium, settings, BeamIntegral::Integrated, 5.0f, &stats));
+  settings.non_beams = NonBeams::Dropped;
+  const double dropped = total(live::renderBeamsCpu(caster, light, camera, medium, settings, BeamIntegral::Integrated, 5.0f));
+  std::printf("beams against the reference's total: %.4f with the non-beams as photons (%zu points), %.4f dropped\n",
+              photons / reference, stats.photon_points, dropped / reference);
+  EXPECT_GT(stats.photon_points, 0u);
+  EXPECT_NEAR(photons / reference, 1.0, 0.03);
+  EXPECT_LT(dropped / reference, photons / reference - 0.03);
 }
 
 // The footprint (beam_footprint.h) only culls: every beam over every pixel ray gives the same image,

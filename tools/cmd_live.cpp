@@ -86,8 +86,11 @@ Run addLive(CLI::App& app) {
                  {{"source", o->scene}, {"command", "live --inscatter"}, {"device", o->live.device}, {"rays", std::to_string(o->live.rays)},
                   {"beam_integral", o->inscatter.integral}, {"light", o->receiver.light}, {"inscatter", o->inscatter.describe()}});
       const double all = double(stats.beam_flux.x + stats.dropped_flux.x);
-      std::fprintf(stderr, "live --inscatter: %zu beams, %zu beam-pixel integrals, %.2f %% of the flux in triangles that are no beam\n",
-                   stats.beams, stats.evaluations, all > 0.0 ? 100.0 * double(stats.dropped_flux.x) / all : 0.0);
+      std::fprintf(stderr,
+                   "live --inscatter: %zu beams, %zu beam-pixel integrals, %.2f %% of the flux in triangles that are no beam "
+                   "(%s; %zu points)\n",
+                   stats.beams, stats.evaluations, all > 0.0 ? 100.0 * double(stats.dropped_flux.x) / all : 0.0,
+                   o->live.non_beams == "dropped" ? "dropped" : "their rays as photon segments", stats.photon_points);
       return 0;
     }
     if (o->points) {

@@ -7,10 +7,32 @@
 
 #include <atomic>
 
+#include "caustica/baker/segment_splat.h"
 #include "caustica/live/cpu_tracer.h"
 #include "caustica/live/vulkan_live.h"
 
 namespace caustica::live {
+namespace {
+
+// The rays of ray-grid triangles that are no beam go down as photon segments (the reference's
+// estimator, segment_splat.h), as the receiver splat takes them; serial, in grid order, each with
+// its own jitter: the same bits for any thread count. Channel `c` (3: all) of `mask`.
+void splatLooseRays(const std::vector<LooseRay>& loose, int c, const glm::vec3& mask, const CasterGeometry& g, const PinholeCamera& camera,
+                    const Medium& medium, float reach, const float* depth, std::vector<glm::vec3>& image, BeamPassStats& stats) {
+  if (loose.empty()) return;
+  const SegmentSplatter splatter(camera, medium, g.bound_centre, reach, g.bound_radius / 32.0f, depth);
+  std::vector<PixelValue> points;
+  for (std::size_t k = 0; k < loose.size(); ++k) {
+    Pcg32 rng(hashIds(0xB3A5, std::uint64_t(c), k));
+    points.clear();
+    (void)splatter.splat(loose[k].origin, loose[k].direction, INFINITY, 1.0, mask * loose[k].flux, rng, points);
+    for (const PixelValue& p : points) image[p.pixel] += p.value;
+    stats.photon_points += points.size();
+    stats.photon_flux += mask * loose[k].flux;
+  }
+}
+
+}  // namespace
 
 std::vector<glm::vec3> renderBeamsCpu(const Caster& caster, const glm::vec3& light_object, const PinholeCamera& camera,
                                       const Medium& medium, const LiveSettings& settings, BeamIntegral integral, float reach,
@@ -29,14 +51,14 @@ std::vector<glm::vec3> renderBeamsCpu(const Caster& caster, const glm::vec3& lig
     // 1. This frame's exit rays and their beams.
     const RayGrid grid = traceRayGridCpu(caster, light_object, settings, dispersive ? c : 3, threads);
     std::vector<WaveBeam> beams;
+    std::vector<LooseRay> loose;
     glm::vec3 dropped(0.0f);
-    rayGridBeams(grid, beams, &dropped);
-    if (dispersive)
-      for (WaveBeam& b : beams) b.flux = glm::vec3(c == 0 ? b.flux.x : 0.0f, c == 1 ? b.flux.y : 0.0f, c == 2 ? b.flux.z : 0.0f);
+    rayGridBeams(grid, beams, &dropped, settings.non_beams == NonBeams::Photons ? &loose : nullptr);
+    const glm::vec3 mask = dispersive ? glm::vec3(c == 0, c == 1, c == 2) : glm::vec3(1.0f);
+    for (WaveBeam& b : beams) b.flux *= mask;
     total.beams += beams.size();
     for (const WaveBeam& b : beams) total.beam_flux += b.flux;
-    total.dropped_flux += dispersive ? glm::vec3(c == 0 ? dropped.x : 0.0f, c == 1 ? dropped.y : 0.0f, c == 2 ? dropped.z : 0.0f)
-                                     : dropped;
+    total.dropped_flux += mask * dropped;
     // 2. Bands of 4 rows, each thread integrating every beam over its own rows: the same sums in
     //    the same order for any thread count.
     std::vector<BeamFootprint> footprints;
@@ -50,6 +72,8 @@ std::vector<glm::vec3> renderBeamsCpu(const Caster& caster, const glm::vec3& lig
       });
     });
     total.evaluations += evaluations;
+    // 3. The triangles that are no beam, as photon segments.
+    splatLooseRays(loose, c, mask, g, camera, medium, reach, depth, image, total);
   }
   if (stats != nullptr) *stats = total;
   return image;
@@ -68,12 +92,15 @@ std::vector<glm::vec3> renderBeamsVulkan(VulkanLive& gpu, const Caster& caster, 
   for (int c = 0; c < (dispersive ? 3 : 1); ++c) {
     const RayGrid grid = gpu.traceOnly(light_object, settings, dispersive ? c : 3);
     std::vector<WaveBeam> beams;
+    std::vector<LooseRay> loose;
     glm::vec3 dropped(0.0f);
-    rayGridBeams(grid, beams, &dropped);
+    rayGridBeams(grid, beams, &dropped, settings.non_beams == NonBeams::Photons ? &loose : nullptr);
     total.beams += beams.size();
     for (const WaveBeam& b : beams) total.beam_flux += b.flux;
     total.dropped_flux += dropped;
-    const std::vector<glm::vec3> one = gpu.inscatterBeams(beams, camera, medium, s);
+    std::vector<glm::vec3> one = gpu.inscatterBeams(beams, camera, medium, s);
+    // The triangles that are no beam, as photon segments on the CPU (as renderBeamsCpu()).
+    splatLooseRays(loose, c, glm::vec3(1.0f), caster.geometry(), camera, medium, reach, nullptr, one, total);
     for (std::size_t p = 0; p < image.size(); ++p) {
       if (dispersive) image[p][c] = one[p][c];
       else image[p] = one[p];

@@ -252,7 +252,7 @@ std::size_t inscatterBeamsImage(const WaveBeam* beams, std::size_t count, const 
   return evaluated;
 }
 
-void rayGridBeams(const RayGrid& grid, std::vector<WaveBeam>& out, glm::vec3* dropped) {
+void rayGridBeams(const RayGrid& grid, std::vector<WaveBeam>& out, glm::vec3* dropped, std::vector<LooseRay>* loose) {
   const float tri_flux = 0.5f * grid.spacing * grid.spacing;
   glm::vec3 lost(0.0f);
   for (int j = 0; j + 1 < grid.m; ++j)
@@ -265,6 +265,9 @@ void rayGridBeams(const RayGrid& grid, std::vector<WaveBeam>& out, glm::vec3* dr
         if (r[0]->signature == 0 || r[0]->signature != r[1]->signature || r[0]->signature != r[2]->signature) {
           // Not one beam (its rays left on different paths, or one never left): counted, dropped.
           if (r[0]->signature != 0 || r[1]->signature != 0 || r[2]->signature != 0) lost += flux;
+          if (loose != nullptr)
+            for (int k = 0; k < 3; ++k)
+              if (r[k]->signature != 0) loose->push_back(LooseRay{r[k]->origin, r[k]->direction, r[k]->transmittance * (tri_flux / 3.0f)});
           continue;
         }
         WaveBeam b;

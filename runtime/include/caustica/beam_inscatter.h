@@ -66,9 +66,16 @@ std::size_t inscatterBeamsImage(const WaveBeam* beams, std::size_t count, const 
                                 const BeamInscatterSettings& s, glm::vec3* image, int row_begin, int row_end,
                                 const BeamFootprint* footprints = nullptr, const float* depth = nullptr) noexcept;
 
+// A ray of a ray-grid triangle that is no beam, to go down as a photon: its exit point, direction
+// and a third of the triangle's flux times its own transmittance (the splat's rule, wavefront_splat.h).
+struct LooseRay {
+  glm::vec3 origin, direction, flux;
+};
+
 // The beams of a live ray grid (the splat's triangles, wavefront_splat.h): each triangle whose three
 // rays share a signature, flux delta^2 / 2 times their mean transmittance. Triangles that are no
-// beam are dropped; their flux is added up in `dropped` (may be null). May throw bad_alloc.
-void rayGridBeams(const RayGrid& grid, std::vector<WaveBeam>& out, glm::vec3* dropped = nullptr);
+// beam: their flux is added up in `dropped` (may be null), and their rays that left the caster
+// appended to `loose` (may be null). May throw bad_alloc.
+void rayGridBeams(const RayGrid& grid, std::vector<WaveBeam>& out, glm::vec3* dropped = nullptr, std::vector<LooseRay>* loose = nullptr);
 
 }  // namespace caustica

@@ -2,7 +2,8 @@
 // The live mode's in-scattering (`caustica live --inscatter`): each frame the ray grid is traced
 // (cpu_tracer.h), its triangles become beams (beam_inscatter.h) and every beam is integrated along
 // the camera's pixel rays through the medium (paper 002 eq. 4 or eq. 5). CPU (TBB over row bands)
-// or Vulkan.
+// or Vulkan. Triangles that are no beam (their rays left on different paths) go down as photon
+// segments (settings.non_beams, as the receiver splat; segment_splat.h), on the CPU in both.
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -18,8 +19,10 @@ namespace caustica::live {
 struct BeamPassStats {
   std::size_t beams = 0;               // beams integrated (all channels)
   std::size_t evaluations = 0;         // beam-pixel pairs
-  glm::vec3 dropped_flux{0.0f};        // Phi/E0 of the triangles that are no beam (not scattered)
+  glm::vec3 dropped_flux{0.0f};        // Phi/E0 of the triangles that are no beam
   glm::vec3 beam_flux{0.0f};           // Phi/E0 of the beams
+  glm::vec3 photon_flux{0.0f};         // Phi/E0 of those triangles' rays that went down as photon segments
+  std::size_t photon_points = 0;       // their points splatted
 };
 
 // Everything in the caster's object space; `light_object` towards the light. Per channel when the
