@@ -11,8 +11,10 @@
 #include "caustica/baker/receiver_reference.h"
 #include "caustica/live/cpu_tracer.h"
 #include "caustica/live/beam_pass.h"
+#include "caustica/live/vulkan_live.h"
 #include "caustica/baker/inscatter_reference.h"
 #include "support/bake_fixture.h"
+#include "support/vulkan.h"
 
 namespace caustica {
 namespace {
@@ -236,6 +238,36 @@ TEST(FreeForm, WaterLightShaftsLiveMatchesTheReference) {
     std::printf("water shafts, channel %d: beams against reference rel L1 %.4f\n", c, diff / sum);
     EXPECT_LT(diff / sum, 0.05) << c;
   }
+}
+
+// The water's light shafts on Vulkan: the patch traced by Embree on the CPU (the GPU tracer takes
+// spheres and meshes), the beams integrated by inscatter_beams.comp, against the CPU's frame. Float
+// against double, as InscatterBeams.VulkanMatchesTheCpu: allowed 1e-4 over the image.
+TEST(FreeForm, WaterLightShaftsOnVulkanMatchTheCpu) {
+  const Caster caster(waterScene().caster);
+  live::VulkanLive gpu;
+  const std::string why = testing::vulkanUnavailable([&] { gpu.initCompute(); });
+  if (!why.empty()) GTEST_SKIP() << "no Vulkan device: " << why;
+  const glm::vec3 L = glm::normalize(glm::vec3(0.2f, 1.0f, 0.1f));
+  Medium water;
+  water.scattering = glm::vec3(0.15f);
+  water.absorption = glm::vec3(0.45f, 0.08f, 0.03f);
+  water.g = 0.6f;
+  water.region.type = MediumRegion::Type::Below;
+  water.region.normal = glm::vec3(0, 1, 0);
+  PinholeCamera camera;
+  ASSERT_TRUE(PinholeCamera::make(glm::vec3(3.5f, -0.9f, 0.5f), glm::vec3(0.0f, -0.9f, 0.0f), 60.0f, 32, camera));
+  live::LiveSettings settings;
+  settings.rays = 48;
+  settings.fresnel = false;
+  const std::vector<glm::vec3> cpu = live::renderBeamsCpu(caster, L, camera, water, settings, BeamIntegral::Integrated, 3.0f);
+  const std::vector<glm::vec3> vk = live::renderBeamsVulkan(gpu, caster, L, camera, water, settings, BeamIntegral::Integrated, 3.0f);
+  double diff = 0.0, sum = 0.0;
+  for (std::size_t p = 0; p < cpu.size(); ++p)
+    for (int c = 0; c < 3; ++c) diff += std::fabs(vk[p][c] - cpu[p][c]), sum += cpu[p][c];
+  ASSERT_GT(sum, 0.0);
+  std::printf("water shafts on vulkan against the cpu: rel L1 %.2e\n", diff / sum);
+  EXPECT_LT(diff / sum, 1e-4);
 }
 
 }  // namespace

@@ -78,7 +78,8 @@ Run addLive(CLI::App& app) {
         image.pixels = live::renderBeamsCpu(caster, light, camera, medium, o->live.settings(scene), o->inscatter.beamIntegral(), reach, &stats);
       } else {
         live::VulkanLive gpu;
-        gpu.init(caster);
+        if (g.free_form) gpu.initCompute();  // the patch traced by Embree, its beams integrated on the GPU
+        else gpu.init(caster);
         image.pixels = live::renderBeamsVulkan(gpu, caster, light, camera, medium, o->live.settings(scene), o->inscatter.beamIntegral(),
                                                reach, &stats);
       }

@@ -36,6 +36,20 @@ void sphereBounds(const RTCBoundsFunctionArguments* args) {
   b->upper_x = s->centre.x + s->radius, b->upper_y = s->centre.y + s->radius, b->upper_z = s->centre.z + s->radius;
 }
 
+// Records a user geometry's hit of ray i of the packet: its distance, unit normal and the u
+// coordinate that says what was hit (a free-form clip face: 1).
+void recordHit(const RTCIntersectFunctionNArguments* args, RTCRayN* ray, RTCHitN* hit, unsigned i, double t, const glm::dvec3& n, float u) {
+  RTCRayN_tfar(ray, args->N, i) = float(t);
+  RTCHitN_Ng_x(hit, args->N, i) = float(n.x);
+  RTCHitN_Ng_y(hit, args->N, i) = float(n.y);
+  RTCHitN_Ng_z(hit, args->N, i) = float(n.z);
+  RTCHitN_u(hit, args->N, i) = u;
+  RTCHitN_v(hit, args->N, i) = 0.0f;
+  RTCHitN_primID(hit, args->N, i) = args->primID;
+  RTCHitN_geomID(hit, args->N, i) = args->geomID;
+  RTCHitN_instID(hit, args->N, i, 0) = args->context->instID[0];
+}
+
 // Exact ray-sphere intersection, both roots, in double precision relative to the centre
 // (stable for rays that start on the surface).
 void sphereIntersect(const RTCIntersectFunctionNArguments* args) {
@@ -57,20 +71,10 @@ void sphereIntersect(const RTCIntersectFunctionNArguments* args) {
     const double q = b > 0 ? -(b + sq) : -(b - sq);  // cancellation-free pair of roots
     double t0 = q / a, t1 = q != 0 ? c / q : t0;
     if (t0 > t1) std::swap(t0, t1);
-    const float tnear = RTCRayN_tnear(ray, args->N, i);
-    float& tfar = RTCRayN_tfar(ray, args->N, i);
+    const float tnear = RTCRayN_tnear(ray, args->N, i), tfar = RTCRayN_tfar(ray, args->N, i);
     double t = t0 > tnear ? t0 : t1;
     if (!(t > tnear) || !(t < tfar)) continue;
-    const glm::dvec3 n = (o + t * d) / r;
-    tfar = float(t);
-    RTCHitN_Ng_x(hit, args->N, i) = float(n.x);
-    RTCHitN_Ng_y(hit, args->N, i) = float(n.y);
-    RTCHitN_Ng_z(hit, args->N, i) = float(n.z);
-    RTCHitN_u(hit, args->N, i) = 0.0f;
-    RTCHitN_v(hit, args->N, i) = 0.0f;
-    RTCHitN_primID(hit, args->N, i) = args->primID;
-    RTCHitN_geomID(hit, args->N, i) = args->geomID;
-    RTCHitN_instID(hit, args->N, i, 0) = args->context->instID[0];
+    recordHit(args, ray, hit, i, t, (o + t * d) / r, 0.0f);
   }
 }
 
@@ -95,18 +99,9 @@ void freeFormIntersect(const RTCIntersectFunctionNArguments* args) {
     if (args->valid[i] == 0) continue;
     const glm::dvec3 o(RTCRayN_org_x(ray, args->N, i), RTCRayN_org_y(ray, args->N, i), RTCRayN_org_z(ray, args->N, i));
     const glm::dvec3 d(RTCRayN_dir_x(ray, args->N, i), RTCRayN_dir_y(ray, args->N, i), RTCRayN_dir_z(ray, args->N, i));
-    float& tfar = RTCRayN_tfar(ray, args->N, i);
     FreeFormHit h;
-    if (!s->intersect(o, d, double(RTCRayN_tnear(ray, args->N, i)), double(tfar), h)) continue;
-    tfar = float(h.t);
-    RTCHitN_Ng_x(hit, args->N, i) = float(h.normal.x);
-    RTCHitN_Ng_y(hit, args->N, i) = float(h.normal.y);
-    RTCHitN_Ng_z(hit, args->N, i) = float(h.normal.z);
-    RTCHitN_u(hit, args->N, i) = h.clip_face ? 1.0f : 0.0f;
-    RTCHitN_v(hit, args->N, i) = 0.0f;
-    RTCHitN_primID(hit, args->N, i) = args->primID;
-    RTCHitN_geomID(hit, args->N, i) = args->geomID;
-    RTCHitN_instID(hit, args->N, i, 0) = args->context->instID[0];
+    if (!s->intersect(o, d, double(RTCRayN_tnear(ray, args->N, i)), double(RTCRayN_tfar(ray, args->N, i)), h)) continue;
+    recordHit(args, ray, hit, i, h.t, h.normal, h.clip_face ? 1.0f : 0.0f);
   }
 }
 

@@ -70,15 +70,19 @@ bool firstRoot(const Poly& p, double a, double b, double tol, double& root) {
     std::array<double, n + 1> beta;
     double u0, u1;
   };
-  std::vector<Node> stack{{beta, 0.0, 1.0}};
+  // Depth first, so the stack holds one node per level and one more: 64 levels reach widths of
+  // 2^-63 of [a, b], far below any tolerance; a node that deep is taken as a leaf.
+  constexpr int kStack = 64;
+  std::array<Node, kStack + 1> stack;
+  int top = 0;
+  stack[top++] = Node{beta, 0.0, 1.0};
   const double tol_u = tol / (b - a);
-  while (!stack.empty()) {
-    const Node node = stack.back();
-    stack.pop_back();
+  while (top > 0) {
+    const Node node = stack[std::size_t(--top)];
     double mn = node.beta[0], mx = node.beta[0];
     for (double v : node.beta) mn = std::min(mn, v), mx = std::max(mx, v);
     if (mn > 0.0 || mx < 0.0) continue;
-    if (node.u1 - node.u0 <= tol_u) {
+    if (node.u1 - node.u0 <= tol_u || top >= kStack - 1) {
       if (node.beta[0] * node.beta[n] <= 0.0 && !(node.beta[0] == 0.0 && node.beta[n] == 0.0)) {
         root = a + (b - a) * 0.5 * (node.u0 + node.u1);
         return true;
@@ -93,8 +97,8 @@ bool firstRoot(const Poly& p, double a, double b, double tol, double& root) {
       for (int k = 0; k < n - r; ++k) w[std::size_t(k)] = 0.5 * (w[std::size_t(k)] + w[std::size_t(k + 1)]);
     }
     const double mid = 0.5 * (node.u0 + node.u1);
-    stack.push_back({right, mid, node.u1});
-    stack.push_back({left, node.u0, mid});
+    stack[std::size_t(top++)] = Node{right, mid, node.u1};
+    stack[std::size_t(top++)] = Node{left, node.u0, mid};
   }
   return false;
 }
@@ -168,13 +172,15 @@ bool FreeFormSurface::intersect(const glm::dvec3& o, const glm::dvec3& d, double
   base[0] = glm::dot(o, A_ * o) + glm::dot(b_, o) + c_;
   base[1] = 2.0 * glm::dot(o, A_ * d) + glm::dot(b_, d);
   base[2] = glm::dot(d, A_ * d);
-  std::vector<double> cuts{start, end};
+  // Per-thread scratch (Embree calls this from its threads): no allocation once warm.
   struct BumpAlong {
     Poly q3;        // a Q^3 along the ray
     double c0, c1, c2;  // Q along the ray
   };
-  std::vector<BumpAlong> along;
-  along.reserve(bumps_.size());
+  thread_local std::vector<double> cuts;
+  thread_local std::vector<BumpAlong> along;
+  cuts.assign({start, end});
+  along.clear();
   for (const Bump& bump : bumps_) {
     const glm::dvec3 r = o - bump.centre;
     // Q(t) = 1 - |r + t d|^2 / r_i^2

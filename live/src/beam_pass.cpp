@@ -90,7 +90,9 @@ std::vector<glm::vec3> renderBeamsVulkan(VulkanLive& gpu, const Caster& caster, 
   BeamPassStats total;
   const bool dispersive = caster.material().dispersive();
   for (int c = 0; c < (dispersive ? 3 : 1); ++c) {
-    const RayGrid grid = gpu.traceOnly(light_object, settings, dispersive ? c : 3);
+    // A free-form patch is traced by Embree on the CPU (the GPU tracer takes spheres and meshes).
+    const RayGrid grid = caster.geometry().free_form ? traceRayGridCpu(caster, light_object, settings, dispersive ? c : 3)
+                                                     : gpu.traceOnly(light_object, settings, dispersive ? c : 3);
     std::vector<WaveBeam> beams;
     std::vector<LooseRay> loose;
     glm::vec3 dropped(0.0f);

@@ -36,9 +36,11 @@ struct BeamPassStats {
 
 class VulkanLive;
 
-// The same on a Vulkan device (`gpu`, initialised with the caster): the ray grid traced and the
-// beams integrated there (live/shaders/trace.comp, inscatter_beams.comp), the beams gathered from
-// the grid on the CPU in between (O(M^2), rayGridBeams()). Throws Error (Kind::Device).
+// The same on a Vulkan device (`gpu`, initialised with the caster; for a free-form patch with
+// initCompute()): the ray grid traced and the beams integrated there (live/shaders/trace.comp,
+// inscatter_beams.comp), the beams gathered from the grid on the CPU in between (O(M^2),
+// rayGridBeams()). A free-form patch's grid is traced on the CPU (Embree): the GPU tracer takes
+// spheres and meshes. Throws Error (Kind::Device).
 [[nodiscard]] std::vector<glm::vec3> renderBeamsVulkan(VulkanLive& gpu, const Caster& caster, const glm::vec3& light_object,
                                                        const PinholeCamera& camera, const Medium& medium,
                                                        const LiveSettings& settings, BeamIntegral integral, float reach,
