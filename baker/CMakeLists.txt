@@ -22,6 +22,7 @@ add_library(caustica_baker STATIC
   src/receiver_reference.cpp
   src/inscatter_reference.cpp
   src/segment_splat.cpp
+  src/shard_merge.cpp
   src/obj_reader.cpp
   src/symmetry.cpp)
 target_include_directories(caustica_baker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -24,6 +24,8 @@ caustica_test(test_energy test_energy.cpp)
 caustica_test(test_determinism test_determinism.cpp)
 caustica_test(test_cli test_cli.cpp)
 add_dependencies(test_cli caustica)
+caustica_test(test_shards test_shards.cpp)
+add_dependencies(test_shards caustica)
 caustica_test(test_mesh_loader test_mesh_loader.cpp)
 caustica_test(test_runtime test_runtime.cpp)
 

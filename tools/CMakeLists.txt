@@ -11,6 +11,7 @@ add_executable(caustica
   image_metrics.cpp
   view_layers.cpp
   cmd_bake.cpp
+  cmd_merge.cpp
   cmd_info.cpp
   cmd_lookup.cpp
   cmd_reference.cpp

@@ -1,5 +1,5 @@
 // caustica bake SCENE.json -o ASSET.caustic [--threads N] [--photons N] [--quiet] [--reuse OLD] [--resume]
-//                [--strict] [--import-memory-gib G] [--import-seconds S] [--in-process-import]
+//                [--shard I/N] [--strict] [--import-memory-gib G] [--import-seconds S] [--in-process-import]
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -38,6 +38,7 @@ Run addBake(CLI::App& app) {
     std::string reuse;
     bool no_roulette = false;
     bool resume = false;
+    std::string shard;
     SceneOptions scene_options;
   };
   auto o = std::make_shared<Options>();
@@ -50,8 +51,18 @@ Run addBake(CLI::App& app) {
   app.add_flag("--no-roulette", o->no_roulette, "trace negligible paths to the end (to measure what roulette saves)");
   app.add_option("--reuse", o->reuse, "copy the light samples an earlier asset of the same scene already holds");
   app.add_flag("--resume", o->resume, "continue an interrupted bake of the same scene from ASSET.partial (same bytes as one never interrupted)");
+  app.add_option("--shard", o->shard,
+                 "bake shard I of N (1 <= I <= N): the light samples i with i mod N = I - 1, into a shard file for caustica merge");
   o->scene_options.add(app);
   return [o]() {
+    ShardSpec shard;
+    if (!o->shard.empty()) {
+      unsigned i = 0, n = 0;
+      char tail = 0;
+      if (std::sscanf(o->shard.c_str(), "%u/%u%c", &i, &n, &tail) != 2 || i < 1 || i > n)
+        throw Error("--shard '" + o->shard + "': give I/N with 1 <= I <= N, e.g. 2/8");
+      shard = ShardSpec{i - 1, n};
+    }
     const SceneDesc scene = o->scene_options.load(o->scene);
     BakeOptions options{o->threads, o->photons};
     options.roulette = !o->no_roulette;
@@ -86,7 +97,7 @@ Run addBake(CLI::App& app) {
     }
     BakeSummary s;
     try {
-      s = baker.bakeToFile(o->output, &progress, o->reuse.empty() ? nullptr : &old.view(), o->resume);
+      s = baker.bakeToFile(o->output, &progress, o->reuse.empty() ? nullptr : &old.view(), o->resume, o->shard.empty() ? nullptr : &shard);
     } catch (const Error& e) {
       progress.finish();
       if (e.kind() != Error::Kind::Cancelled) throw;
@@ -149,6 +160,8 @@ Run addBake(CLI::App& app) {
                     k, a.samples[k], a.tested[k], a.median_error[k], a.split[k], a.balance[k]);
       if (a.budget_reached) std::printf("  the budget of %.1f MB stopped the refinement\n", scene.bake.adaptive.budget_mb);
     }
+    if (!o->shard.empty())
+      std::printf("shard %s: %u of the bake's %zu light samples\n", o->shard.c_str(), s.samples, baker.lights().size());
     std::printf("wrote %s: %.2f MB, %.1f KB per light sample\n", o->output.c_str(), double(s.bytes) * 1e-6,
                 double(s.bytes) / s.samples * 1e-3);
     return 0;

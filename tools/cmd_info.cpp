@@ -112,6 +112,8 @@ Run addInfo(CLI::App& app) {
     }
     j["light_domain"] = d;
     if (const format::MeshRecord* mesh = v.mesh()) j["mesh"] = meshReportJson(fromMeshRecord(*mesh), h.material);
+    if (v.shard().present)
+      j["shard"] = {{"index", v.shard().index + 1}, {"count", v.shard().count}, {"samples_of_the_bake", v.shard().total}};
     char hash[17];
     std::snprintf(hash, sizeof hash, "%016llx", (unsigned long long)h.scene_hash);
     j["scene_hash"] = hash;

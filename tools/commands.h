@@ -10,6 +10,7 @@ namespace caustica::cli {
 using Run = std::function<int()>;
 
 Run addBake(CLI::App& app);
+Run addMerge(CLI::App& app);
 Run addInfo(CLI::App& app);
 Run addInspect(CLI::App& app);
 Run addQuery(CLI::App& app);

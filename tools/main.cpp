@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
     commands.emplace_back(sub, make(*sub));
   };
   add(&app, "bake", "bake a scene's caustic volumes into an asset", caustica::cli::addBake);
+  add(&app, "merge", "join the shards of one bake (bake --shard I/N) into its asset", caustica::cli::addMerge);
   add(&app, "info", "print an asset's header (and its mesh report) as one JSON object", caustica::cli::addInfo);
   add(&app, "inspect", "what the baker makes of a mesh file (topology, repairs, normals), one JSON object",
       caustica::cli::addInspect);

@@ -345,8 +345,16 @@ format::AssetMetadata Baker::metadata(const std::vector<format::LightSample>& li
   return meta;
 }
 
+std::vector<std::uint32_t> shardSamples(std::uint32_t total, const ShardSpec& spec) {
+  std::vector<std::uint32_t> out;
+  for (std::uint32_t i = spec.index; spec.count > 0 && i < total; i += spec.count) out.push_back(i);
+  return out;
+}
+
 BakeSummary Baker::bakeToFile(const std::string& path, BakeObserver* observer, const format::AssetView* reuse,
-                              bool resume) {
+                              bool resume, const ShardSpec* shard) {
+  if (adaptive_ && shard != nullptr)
+    throw Error("--shard does not work with adaptive light samples (which samples a bake keeps depends on all of them)");
   if (adaptive_) {
     if (reuse != nullptr || resume)
       throw Error("--reuse and --resume do not work with adaptive light samples yet (which samples an adaptive bake keeps "
@@ -377,25 +385,42 @@ BakeSummary Baker::bakeToFile(const std::string& path, BakeObserver* observer, c
           reusable[i] = reuse->payloadBytes(k), reusable_size[i] = reuse->payloadSize(k);
         }
   }
+  // The samples to write: all, or one shard's (written as its samples 0, 1, ...).
+  std::vector<std::uint32_t> todo;
+  format::AssetMetadata meta = metadata(lights_);
+  if (shard != nullptr) {
+    if (shard->count == 0 || shard->index >= shard->count)
+      throw Error("--shard I/N needs 1 <= I <= N (the shards are numbered from 1)");
+    todo = shardSamples(std::uint32_t(lights_.size()), *shard);
+    if (todo.empty())
+      throw Error("--shard " + std::to_string(shard->index + 1) + "/" + std::to_string(shard->count) + ": the bake has only " +
+                  std::to_string(lights_.size()) + " light samples, so this shard would hold none; use at most that many shards");
+    meta.lights.clear();
+    for (std::uint32_t i : todo) meta.lights.push_back(lights_[i]);
+    meta.shard = format::ShardRecord{true, shard->index, shard->count, std::uint32_t(lights_.size()), todo};
+  } else {
+    todo.resize(lights_.size());
+    for (std::uint32_t i = 0; i < todo.size(); ++i) todo[i] = i;
+  }
   format::AssetWriter writer;
   writer.keepPartial(keep_partial_);
-  const format::AssetMetadata meta = metadata(lights_);
   if (format::Status s = writer.open(path, meta, resume ? format::WriteMode::Resume : format::WriteMode::Fresh); !s.ok())
     throw Error(s.message, Error::Kind::Io);
   BakeSummary summary;
   summary.resumed = writer.resumedSamples();
-  summary.samples = std::uint32_t(lights_.size());
+  summary.samples = std::uint32_t(todo.size());
   summary.photons_per_sample = photons_;
   std::vector<std::uint8_t> payload;
-  for (std::uint32_t i = 0; i < lights_.size(); ++i) {
-    if (writer.hasSample(i)) continue;  // finished before the interruption (resume)
+  for (std::uint32_t k = 0; k < todo.size(); ++k) {
+    const std::uint32_t i = todo[k];
+    if (writer.hasSample(k)) continue;  // finished before the interruption (resume)
     if (reusable[i] != nullptr) {
       ++summary.reused;
-      if (format::Status s = writer.writeEncodedSample(i, reusable[i], reusable_size[i]); !s.ok()) throw Error(s.message, Error::Kind::Io);
+      if (format::Status s = writer.writeEncodedSample(k, reusable[i], reusable_size[i]); !s.ok()) throw Error(s.message, Error::Kind::Io);
       continue;
     }
     bakeSamplePayload(i, payload, summary, observer);
-    if (format::Status s = writer.writeEncodedSample(i, payload.data(), payload.size()); !s.ok()) throw Error(s.message, Error::Kind::Io);
+    if (format::Status s = writer.writeEncodedSample(k, payload.data(), payload.size()); !s.ok()) throw Error(s.message, Error::Kind::Io);
   }
   if (format::Status s = writer.finish(); !s.ok()) throw Error(s.message, Error::Kind::Io);
   summary.bytes = writer.bytesWritten();

@@ -125,6 +125,7 @@ Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out, Pa
   const TocEntry* axis = nullptr;
   const TocEntry* mesh = nullptr;
   const TocEntry* lhie = nullptr;
+  const TocEntry* shrd = nullptr;
   for (std::uint32_t i = 0; i < toc_count; ++i) {
     toc[i] = decodeTocEntry(data + toc_offset + std::uint64_t(i) * kTocEntryBytes);
     const TocEntry& e = toc[i];
@@ -136,7 +137,8 @@ Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out, Pa
     const TocEntry** slot = e.tag == kTagHeader ? &head : e.tag == kTagLights ? &ldir
                           : e.tag == kTagRadii  ? &radi : e.tag == kTagDomain ? &domn : e.tag == kTagAxis ? &axis
                           : e.tag == kTagMesh && version >= 2 ? &mesh : e.tag == kTagHierarchy && version >= 3 ? &lhie
-                                                                                                        : nullptr;
+                          : e.tag == kTagShard && version >= 5 ? &shrd
+                                                               : nullptr;
     if (slot != nullptr) {
       if (*slot != nullptr) return fail(ErrorCode::Corrupted, "corrupted: duplicate section");
       *slot = &e;
@@ -241,6 +243,23 @@ Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out, Pa
     if (mesh->size != kMeshRecordBytes) return fail(ErrorCode::Corrupted, "corrupted: mesh record size");
     out.mesh_ = decodeMeshRecord(data + mesh->offset);
     out.has_mesh_ = true;
+  }
+
+  // 7b. A shard's record (v5, optional): one whole-asset index per light sample, increasing.
+  if (shrd != nullptr) {
+    const std::uint8_t* d = data + shrd->offset;
+    if (shrd->size != 16 + 4ull * n_lights) return fail(ErrorCode::Corrupted, "corrupted: shard record size");
+    ShardRecord& r = out.shard_;
+    r.present = true;
+    r.index = loadU32(d), r.count = loadU32(d + 4), r.total = loadU32(d + 8);
+    if (r.count == 0 || r.index >= r.count || r.total < n_lights || loadU32(d + 12) != 0)
+      return fail(ErrorCode::Corrupted, "corrupted: shard record");
+    r.indices.resize(n_lights);
+    for (std::size_t k = 0; k < n_lights; ++k) {
+      r.indices[k] = loadU32(d + 16 + 4 * k);
+      if (r.indices[k] >= r.total || (k > 0 && r.indices[k] <= r.indices[k - 1]))
+        return fail(ErrorCode::Corrupted, "corrupted: shard record's sample indices");
+    }
   }
 
   // 8. One payload per light sample, of exactly the expected size.

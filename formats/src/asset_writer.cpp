@@ -144,6 +144,21 @@ Status AssetWriter::open(const std::string& path, const AssetMetadata& meta, Wri
     encodeMeshRecord(meta.mesh, bytes);
     section(kTagMesh, bytes);
   }
+  if (meta.shard.present) {
+    const ShardRecord& r = meta.shard;
+    if (r.indices.size() != meta.lights.size() || r.count == 0 || r.index >= r.count || r.total < meta.lights.size())
+      return Status{ErrorCode::InvalidArgument, "shard record does not match its light samples"};
+    for (std::size_t k = 0; k < r.indices.size(); ++k)
+      if (r.indices[k] >= r.total || (k > 0 && r.indices[k] <= r.indices[k - 1]))
+        return Status{ErrorCode::InvalidArgument, "shard record: sample indices must increase and lie below the total"};
+    bytes.clear();
+    putU32(bytes, r.index);
+    putU32(bytes, r.count);
+    putU32(bytes, r.total);
+    putU32(bytes, 0);
+    for (std::uint32_t i : r.indices) putU32(bytes, i);
+    section(kTagShard, bytes);
+  }
 
   // 2. Resume: continue a partial file of the same metadata, if there is one.
   if (mode == WriteMode::Resume) {

@@ -392,6 +392,14 @@ namespace {
 format::PayloadCheck payloadCheck(const OpenOptions& o) {
   return o.verify == PayloadVerification::UpFront ? format::PayloadCheck::UpFront : format::PayloadCheck::Deferred;
 }
+
+// A shard holds some of a bake's light samples: no asset to look up until it is merged.
+Status refuseShard(const format::AssetView& v) {
+  if (!v.shard().present) return Status::success();
+  return Status{format::ErrorCode::InvalidArgument, "this is shard " + std::to_string(v.shard().index + 1) + " of " +
+                                                        std::to_string(v.shard().count) +
+                                                        " of a bake, not an asset: join the shards with caustica merge"};
+}
 }  // namespace
 
 Status CausticAsset::openFile(const std::string& path, const OpenOptions& options) noexcept {
@@ -399,6 +407,7 @@ Status CausticAsset::openFile(const std::string& path, const OpenOptions& option
     close();
     auto impl = std::make_unique<Impl>();
     if (Status s = format::AssetFile::open(path, impl->file, payloadCheck(options)); !s.ok()) return s;
+    if (Status s = refuseShard(impl->file.view()); !s.ok()) return s;
     impl->init(impl->file.view(), options);
     impl_ = std::move(impl);
     return Status::success();
@@ -418,6 +427,7 @@ Status CausticAsset::openMemory(const void* data, std::size_t size, const OpenOp
     if (Status s = format::AssetFile::fromBytes(std::vector<std::uint8_t>(bytes, bytes + size), impl->file, payloadCheck(options));
         !s.ok())
       return s;
+    if (Status s = refuseShard(impl->file.view()); !s.ok()) return s;
     impl->init(impl->file.view(), options);
     impl_ = std::move(impl);
     return Status::success();
@@ -434,6 +444,7 @@ Status CausticAsset::openBorrowed(const void* data, std::size_t size, const Open
     if (Status s = format::parseAsset(static_cast<const std::uint8_t*>(data), size, impl->borrowed, payloadCheck(options));
         !s.ok())
       return s;
+    if (Status s = refuseShard(impl->borrowed); !s.ok()) return s;
     impl->init(impl->borrowed, options);
     impl_ = std::move(impl);
     return Status::success();

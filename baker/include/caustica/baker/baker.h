@@ -44,6 +44,18 @@ struct AdaptiveStats {
   bool budget_reached = false;            // budget_mb stopped a split
 };
 
+// A shard of a bake (`caustica bake --shard I/N`, docs/DESIGN.md "Sharded bakes"): the light
+// samples i with i mod N = I, in order. Interleaving spreads every region of the sphere (and so
+// every cost: a light direction's paths are longer where it meets more of the mesh) over all
+// shards alike; the whole bake's metadata goes into every shard, so that `caustica merge` can write
+// the asset without the scene.
+struct ShardSpec {
+  std::uint32_t index = 0, count = 1;
+};
+
+// The whole-asset indices of shard `spec`'s samples out of `total`.
+[[nodiscard]] std::vector<std::uint32_t> shardSamples(std::uint32_t total, const ShardSpec& spec);
+
 struct BakeSummary {
   std::uint32_t samples = 0;
   std::uint32_t reused = 0;  // samples copied from a previous asset (--reuse)
@@ -84,8 +96,11 @@ class Baker {
   // Error. The result is byte-identical to a bake from scratch. With `resume`, the light samples
   // an interrupted bake of the same scene left finished in `<path>.partial` are kept
   // (asset_writer.h) and the bake continues after them, again to the same bytes.
+  // With `shard`, only that shard's samples, into a shard file (format::ShardRecord); Error for
+  // adaptive light samples (which samples a bake keeps depends on all of them) and for a shard
+  // that would hold no sample.
   BakeSummary bakeToFile(const std::string& path, BakeObserver* observer = nullptr,
-                         const format::AssetView* reuse = nullptr, bool resume = false);
+                         const format::AssetView* reuse = nullptr, bool resume = false, const ShardSpec* shard = nullptr);
 
   // Bakes light sample `index` (into lights()) into its payload bytes.
   void bakeSamplePayload(std::uint32_t index, std::vector<std::uint8_t>& payload, BakeSummary& summary,

@@ -48,6 +48,7 @@ inline constexpr std::uint32_t kTagDomain = fourcc("DOMN");
 inline constexpr std::uint32_t kTagAxis = fourcc("AXIS");
 inline constexpr std::uint32_t kTagMesh = fourcc("MESH");  // v2
 inline constexpr std::uint32_t kTagHierarchy = fourcc("LHIE");  // v3: adaptive light samples
+inline constexpr std::uint32_t kTagShard = fourcc("SHRD");      // v5: a shard of a bake (caustica merge)
 
 struct SymmetryAxis {
   std::array<float, 3> axis{0, 0, 1};       // unit
@@ -75,6 +76,18 @@ struct LightDomain {
 struct LightHierarchy {
   bool adaptive = false;        // false: no LHIE section, uniform samples
   std::uint32_t base_level = 0;  // every vertex of this level is a sample
+};
+
+// A shard of a bake (section SHRD, v5; `caustica bake --shard I/N`): a container holding the light
+// samples of one shard, with the whole bake's header and metadata. Sample k of the shard (its
+// k-th LDIR entry and SMPL section) is sample indices[k] of the whole asset of `total` samples.
+// `caustica merge` joins the shards of one bake into the asset; the runtime refuses a shard.
+struct ShardRecord {
+  bool present = false;           // false: a whole asset, no SHRD section
+  std::uint32_t index = 0;        // I, 0 <= I < count
+  std::uint32_t count = 1;        // N
+  std::uint32_t total = 0;        // light samples of the whole asset
+  std::vector<std::uint32_t> indices;  // strictly increasing, < total, one per light sample of the shard
 };
 
 // What the caster's mesh file was and what the baker repaired (section MESH, v2; mesh casters

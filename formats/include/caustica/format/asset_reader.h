@@ -61,6 +61,8 @@ class AssetView {
   [[nodiscard]] std::uint32_t version() const noexcept { return version_; }
   // The caster's mesh report (v2 assets of mesh casters); null when absent.
   [[nodiscard]] const MeshRecord* mesh() const noexcept { return has_mesh_ ? &mesh_ : nullptr; }
+  // A shard of a bake (SHRD, `caustica bake --shard`): which samples of the whole asset it holds.
+  [[nodiscard]] const ShardRecord& shard() const noexcept { return shard_; }
   // Checks payload i against its checksum, and a wavefront payload's whole structure (cheap to
   // call again: it recomputes). With PayloadCheck::Deferred a wavefront payload must pass it
   // before wavefront(i) is followed past its section pointers.
@@ -79,6 +81,7 @@ class AssetView {
   std::vector<std::uint32_t> payload_crcs_;
   MeshRecord mesh_;
   bool has_mesh_ = false;
+  ShardRecord shard_;
   std::uint32_t version_ = 0;
   std::vector<BrickPayload> bricks_;
   std::vector<WavefrontPayload> waves_;

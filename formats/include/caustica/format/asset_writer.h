@@ -31,6 +31,7 @@ struct AssetMetadata {
   SymmetryAxis axis;               // axial symmetry only
   bool has_mesh = false;           // the caster's mesh report (MESH section)
   MeshRecord mesh;
+  ShardRecord shard;               // present: a shard (SHRD section), `lights` its own samples
 };
 
 class AssetWriter {
