@@ -114,7 +114,7 @@ TEST_F(Shards, BadShardSetsAreOneLineErrorsNamingTheShard) {
   }
   const testing::CliResult r = run("bake " + file + " --shard 13/13 -o " + path("bad.part") + " --quiet");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("only 12 light samples"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the bake has 12 light samples, fewer than the shards"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(path("bad.part")));
 }
 
@@ -147,6 +147,65 @@ TEST_F(Shards, AKilledShardResumes) {
   }
   std::printf("shard resume: %d of its 6 samples kept from the killed run (try %d)\n", resumed, tries);
   EXPECT_GT(resumed, 0) << "no kill left a partial shard with finished samples";
+}
+
+// bake-all: a library baked here (one asset in 3 shards, one whole; -j 2), byte-identical to single
+// bakes; a second run bakes nothing; a changed scene re-bakes that asset alone; --emit-jobs writes
+// the same tasks for a batch engine; a bad library is a one-line error.
+TEST_F(Shards, BakeAllBakesWhatIsOutOfDate) {
+  const std::string a = scene("a", sphere(), R"({"type": "grid", "resolution": 10, "radius": 3.0})");
+  const std::string b = scene("b", sphere(), R"({"type": "wavefront", "rays": 16, "radius": 4.0})");
+  const std::string lib = write("lib.json", R"({"assets": [{"scene": "a.json", "output": "out/a.caustic", "shards": 3},
+                                                           {"scene": "b.json", "output": "out/b.caustic"}]})");
+  testing::CliResult r = run("bake-all " + lib + " -j 2");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  ASSERT_EQ(run("bake " + a + " -o " + path("a_whole.caustic") + " --quiet").code, 0);
+  ASSERT_EQ(run("bake " + b + " -o " + path("b_whole.caustic") + " --quiet").code, 0);
+  EXPECT_EQ(slurp(path("out/a.caustic")), slurp(path("a_whole.caustic")));
+  EXPECT_EQ(slurp(path("out/b.caustic")), slurp(path("b_whole.caustic")));
+  EXPECT_FALSE(fs::exists(path("out/a.caustic.shard-1-of-3"))) << "merged shards are removed";
+  // Nothing to do.
+  const auto a_time = fs::last_write_time(path("out/a.caustic"));
+  r = run("bake-all " + lib);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("up to date: " + path("out/a.caustic")), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("up to date: " + path("out/b.caustic")), std::string::npos) << r.out;
+  EXPECT_EQ(fs::last_write_time(path("out/a.caustic")), a_time);
+  // b's scene changes (the same JSON reformatted does not count): b alone is out of date.
+  (void)scene("b", sphere(), R"({"type": "wavefront", "rays": 18, "radius": 4.0})");
+  r = run("bake-all " + lib + " --dry-run");
+  EXPECT_NE(r.out.find("out of date: " + path("out/b.caustic") + " (the scene or its mesh changed)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("up to date: " + path("out/a.caustic")), std::string::npos) << r.out;
+  r = run("bake-all " + lib + " --emit-jobs " + path("jobs"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(slurp(path("jobs/bake.tasks")), "'bake' '" + b + "' '-o' '" + path("out/b.caustic") + "' '--quiet'\n");
+  EXPECT_NE(slurp(path("jobs/merge.tasks")).find("'stamp' '" + path("out/b.caustic") + "' '--inputs'"), std::string::npos);
+  r = run("bake-all " + lib);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(fs::last_write_time(path("out/a.caustic")), a_time);
+  EXPECT_NE(r.out.find("up to date: " + path("out/a.caustic")), std::string::npos) << r.out;
+  // A shard that fails (a scene the baker refuses) fails its asset, named; the rest still bakes.
+  const std::string bad = write("bad.json", R"({"caster": {"shape": {"type": "sphere", "radius": 1.0}, "material": {"type": "dielectric", "ior": 1.5}},
+    "bake": {"lights": {"level": 0}, "volume": {"type": "grid", "resolution": 10}, "photons": 100}})");
+  const std::string lib2 = write("lib2.json", R"({"assets": [{"scene": "bad.json", "output": "out/bad.caustic", "shards": 20},
+                                                            {"scene": "a.json", "output": "out/a2.caustic"}]})");
+  r = run("bake-all " + lib2 + " -j 2");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("FAILED"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the bake has 1 light samples, fewer than the shards"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(path("out/a2.caustic")));
+  EXPECT_FALSE(fs::exists(path("out/bad.caustic")));
+  // Bad libraries.
+  for (const auto& [text, message] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"assets": [{"scene": "a.json"}]})", "needs \"scene\" and \"output\""},
+           {R"({"assets": [{"scene": "a.json", "output": "x", "shard": 2}]})", "unknown key 'shard'"},
+           {R"({"assets": [{"scene": "a.json", "output": "x"}, {"scene": "b.json", "output": "x"}]})", "is named twice"},
+           {R"({"assets": [{"scene": "missing.json", "output": "x"}]})", "missing.json"},
+           {R"([1, 2])", "expected {\"assets\""}}) {
+    r = run("bake-all " + write("badlib.json", text));
+    EXPECT_EQ(r.code, 2) << text;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  }
 }
 
 }  // namespace

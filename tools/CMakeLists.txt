@@ -12,6 +12,10 @@ add_executable(caustica
   view_layers.cpp
   cmd_bake.cpp
   cmd_merge.cpp
+  cmd_bake_all.cpp
+  asset_library.cpp
+  task_pool.cpp
+  text_file.cpp
   cmd_info.cpp
   cmd_lookup.cpp
   cmd_reference.cpp
@@ -23,5 +27,6 @@ add_executable(caustica
   cmd_plot.cpp
   cmd_bench_trace.cpp
   cmd_bench_lookup.cpp)
+target_compile_definitions(caustica PRIVATE CAUSTICA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(caustica PRIVATE caustica_live caustica_baker caustica_runtime caustica_formats
   CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json TBB::tbb OpenImageIO::OpenImageIO OpenVDB::openvdb)

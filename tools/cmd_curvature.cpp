@@ -16,6 +16,7 @@
 #include "caustica/baker/mesh_topology.h"
 #include "caustica/live/vulkan_live.h"
 #include "commands.h"
+#include "text_file.h"
 #include "image_io.h"
 #include "receiver_options.h"
 
@@ -93,20 +94,14 @@ Run addCurvature(CLI::App& app) {
     }
     if (m.normals.empty()) m.normals = live::averagedFaceNormals(m.positions, m.triangles);
     const std::vector<live::VertexCurvature> c = live::normalRayCurvature(m.positions, m.normals, m.triangles);
-    const std::string tmp = o->output + ".partial";
-    {
-      std::ofstream out(tmp);
-      char line[64];
-      for (const live::VertexCurvature& v : c) {
-        if (v.valid) std::snprintf(line, sizeof line, "%.9g %.9g\n", v.H, v.K);
-        else std::snprintf(line, sizeof line, "nan nan\n");
-        out << line;
-      }
-      if (!out) throw Error("cannot write '" + o->output + "'");
+    std::string text;
+    char line[64];
+    for (const live::VertexCurvature& v : c) {
+      if (v.valid) std::snprintf(line, sizeof line, "%.9g %.9g\n", v.H, v.K);
+      else std::snprintf(line, sizeof line, "nan nan\n");
+      text += line;
     }
-    std::error_code ec;
-    std::filesystem::rename(tmp, o->output, ec);
-    if (ec) throw Error("cannot rename to '" + o->output + "': " + ec.message());
+    writeTextFile(o->output, text);
     return 0;
   };
 }

@@ -11,6 +11,8 @@ using Run = std::function<int()>;
 
 Run addBake(CLI::App& app);
 Run addMerge(CLI::App& app);
+Run addBakeAll(CLI::App& app);
+Run addStamp(CLI::App& app);
 Run addInfo(CLI::App& app);
 Run addInspect(CLI::App& app);
 Run addQuery(CLI::App& app);

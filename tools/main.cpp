@@ -17,6 +17,9 @@ int main(int argc, char** argv) {
     commands.emplace_back(sub, make(*sub));
   };
   add(&app, "bake", "bake a scene's caustic volumes into an asset", caustica::cli::addBake);
+  add(&app, "bake-all", "bake what is out of date in a library of assets (here, or as jobs for a batch engine)",
+      caustica::cli::addBakeAll);
+  add(&app, "stamp", "record an asset as up to date for its inputs (bake-all's emitted jobs)", caustica::cli::addStamp);
   add(&app, "merge", "join the shards of one bake (bake --shard I/N) into its asset", caustica::cli::addMerge);
   add(&app, "info", "print an asset's header (and its mesh report) as one JSON object", caustica::cli::addInfo);
   add(&app, "inspect", "what the baker makes of a mesh file (topology, repairs, normals), one JSON object",

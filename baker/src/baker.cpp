@@ -12,6 +12,7 @@
 #include <cstring>
 
 #include "caustica/baker/error.h"
+#include "caustica/baker/fnv1a.h"
 #include "caustica/baker/symmetry.h"
 #include "caustica/basis.h"
 #include "caustica/constants.h"
@@ -38,22 +39,6 @@ struct RecordingSink {
     segments->push_back(RayRecord{o, d});
     lengths->push_back(len);
   }
-};
-
-class Fnv1a {
- public:
-  void bytes(const void* p, std::size_t n) {
-    const auto* b = static_cast<const unsigned char*>(p);
-    for (std::size_t i = 0; i < n; ++i) h_ = (h_ ^ b[i]) * 0x100000001B3ull;
-  }
-  template <class T>
-  void value(const T& v) {
-    bytes(&v, sizeof v);
-  }
-  [[nodiscard]] std::uint64_t digest() const { return h_; }
-
- private:
-  std::uint64_t h_ = 0xCBF29CE484222325ull;
 };
 
 // Traces photon `i` of `source` (three single-channel paths when the IOR is dispersive).
@@ -393,8 +378,8 @@ BakeSummary Baker::bakeToFile(const std::string& path, BakeObserver* observer, c
       throw Error("--shard I/N needs 1 <= I <= N (the shards are numbered from 1)");
     todo = shardSamples(std::uint32_t(lights_.size()), *shard);
     if (todo.empty())
-      throw Error("--shard " + std::to_string(shard->index + 1) + "/" + std::to_string(shard->count) + ": the bake has only " +
-                  std::to_string(lights_.size()) + " light samples, so this shard would hold none; use at most that many shards");
+      throw Error("--shard " + std::to_string(shard->index + 1) + "/" + std::to_string(shard->count) + ": the bake has " +
+                  std::to_string(lights_.size()) + " light samples, fewer than the shards, so this shard would hold none");
     meta.lights.clear();
     for (std::uint32_t i : todo) meta.lights.push_back(lights_[i]);
     meta.shard = format::ShardRecord{true, shard->index, shard->count, std::uint32_t(lights_.size()), todo};
