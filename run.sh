@@ -9,6 +9,9 @@
 #   ./run.sh bench   the run-time-against-error sweep: out/bench/*.csv and *.png (see bench/sweep.sh)
 #   ./run.sh viewer  the real-time viewer (samples/viewer) on the glass ball; headless under Xvfb
 #                    without a display
+#   ./run.sh cluster-test   a single-node Slurm started here (munge, slurmctld, slurmd, in a
+#                    temporary folder, stopped afterwards) bakes a sample scene in 4 shards through
+#                    deploy/slurm/submit.sh; the asset must equal a local bake (ctest runs it too)
 # Idempotent: with nothing changed, a second run only checks and takes seconds.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -26,6 +29,7 @@ DEBIAN_PACKAGES=(
   mesa-vulkan-drivers libvulkan-dev glslc libglfw3-dev xvfb xauth
   fonts-dejavu-core bc time
   assimp-testmodels
+  slurmctld slurmd slurm-client munge
 )
 
 log() { printf '[run.sh] %s\n' "$*"; }
@@ -197,5 +201,9 @@ case "$cmd" in
       xvfb-run -a -s "-screen 0 1280x1024x24" "${viewer[@]}" --frames 120 --orbit 0.5 --screenshot "$out/viewer.png"
     fi
     ;;
-  *) echo "usage: ./run.sh demo|test [--sanitize]|build|fuzz [seconds]|bench|viewer [viewer options]" >&2; exit 2 ;;
+  cluster-test)
+    setup
+    bash "$ROOT/deploy/slurm/cluster_test.sh" "$BUILD_DIR/bin/caustica"
+    ;;
+  *) echo "usage: ./run.sh demo|test [--sanitize]|build|fuzz [seconds]|bench|viewer [viewer options]|cluster-test" >&2; exit 2 ;;
 esac

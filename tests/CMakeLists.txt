@@ -107,3 +107,9 @@ if(TARGET caustica-viewer)
   target_compile_definitions(test_viewer PRIVATE CAUSTICA_VIEWER="$<TARGET_FILE:caustica-viewer>")
   add_dependencies(test_viewer caustica caustica-viewer)
 endif()
+
+# The Slurm deployment for real (deploy/slurm/cluster_test.sh): a single-node cluster started on
+# this machine bakes a sample scene in 4 shards; skipped (77) without Slurm, munge or root.
+add_test(NAME Cluster.SlurmShardsEqualTheLocalBake
+         COMMAND bash ${PROJECT_SOURCE_DIR}/deploy/slurm/cluster_test.sh $<TARGET_FILE:caustica>)
+set_tests_properties(Cluster.SlurmShardsEqualTheLocalBake PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)

@@ -178,7 +178,7 @@ TEST_F(Shards, BakeAllBakesWhatIsOutOfDate) {
   EXPECT_NE(r.out.find("up to date: " + path("out/a.caustic")), std::string::npos) << r.out;
   r = run("bake-all " + lib + " --emit-jobs " + path("jobs"));
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(slurp(path("jobs/bake.tasks")), "'bake' '" + b + "' '-o' '" + path("out/b.caustic") + "' '--quiet'\n");
+  EXPECT_EQ(slurp(path("jobs/bake.tasks")), "'bake' '" + b + "' '-o' '" + path("out/b.caustic") + "' '--quiet' '--resume'\n");
   EXPECT_NE(slurp(path("jobs/merge.tasks")).find("'stamp' '" + path("out/b.caustic") + "' '--inputs'"), std::string::npos);
   r = run("bake-all " + lib);
   ASSERT_EQ(r.code, 0) << r.err;

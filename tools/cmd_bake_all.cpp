@@ -39,8 +39,9 @@ struct AssetPlan {
 
 AssetPlan plan(const LibraryEntry& e, std::uint32_t shards, int threads, const std::string& inputs) {
   AssetPlan p{e, inputs, {}, {}};
-  const std::vector<std::string> common = threads > 0 ? std::vector<std::string>{"--quiet", "--threads", std::to_string(threads)}
-                                                      : std::vector<std::string>{"--quiet"};
+  // --resume: a bake killed or requeued (a farm's preemption) continues its partial file.
+  std::vector<std::string> common{"--quiet", "--resume"};
+  if (threads > 0) common.insert(common.end(), {"--threads", std::to_string(threads)});
   if (shards <= 1) {
     p.bakes.push_back({"bake", e.scene, "-o", e.output});
   } else {

@@ -249,6 +249,7 @@ Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out, Pa
   if (shrd != nullptr) {
     const std::uint8_t* d = data + shrd->offset;
     if (shrd->size != 16 + 4ull * n_lights) return fail(ErrorCode::Corrupted, "corrupted: shard record size");
+    if (lhie != nullptr) return fail(ErrorCode::Corrupted, "corrupted: a shard of adaptive light samples");
     ShardRecord& r = out.shard_;
     r.present = true;
     r.index = loadU32(d), r.count = loadU32(d + 4), r.total = loadU32(d + 8);
