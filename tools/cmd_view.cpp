@@ -252,6 +252,8 @@ Run addView(CLI::App& app) {
     const bool baked = std::find(methods.begin(), methods.end(), ViewMethod::Baked) != methods.end();
     const bool only_baked = baked && methods.size() == 1;
     if (baked && o->asset.empty()) throw Error("--method baked needs the ASSET");
+    if (o->floor_res % o->block != 0 || o->width % o->block != 0)
+      throw Error("--block " + std::to_string(o->block) + " does not divide --floor-res and --width");
     if (!only_baked && !o->pose.empty()) throw Error("--method beams and reference take the scene as it is: no --pose");
     const bool has_medium = scene.has_medium || !o->inscatter.medium.empty();
     const Medium medium = has_medium ? o->inscatter.resolve(&scene) : Medium{};
@@ -280,8 +282,7 @@ Run addView(CLI::App& app) {
                 has_medium ? &medium : nullptr, ReceiverPlane{}, {}};
 
     // 1. Where the caustic layers come from.
-    ViewSources src{scene, caster, light, nullptr, CausticFrame{}, glm::mat4(1.0f), live::LiveSettings{}, BeamIntegral::Integrated,
-                    2000000, 1, 0.0f, InscatterOptions{}};
+    ViewSources src(scene, caster, light);
     if (baked) {
       src.asset = &asset;
       src.frame = asset.prepare(light, pose, o->lookup.options());
@@ -366,8 +367,6 @@ Run addView(CLI::App& app) {
     // 4. Each layer's error against the reference's, when it was rendered too.
     const auto ref = std::find(methods.begin(), methods.end(), ViewMethod::Reference);
     if (methods.size() > 1 && ref != methods.end()) {
-      if (o->floor_res % o->block != 0 || width % o->block != 0)
-        throw Error("--block " + std::to_string(o->block) + " does not divide --floor-res and --width");
       const Layers& R = layers[std::size_t(ref - methods.begin())];
       for (std::size_t m = 0; m < methods.size(); ++m) {
         nlohmann::ordered_json j;

@@ -32,6 +32,7 @@ enum class ViewMethod { Baked, Beams, Reference };
 [[nodiscard]] const char* methodName(ViewMethod m);
 
 struct ViewSources {
+  ViewSources(const SceneDesc& scene_, const Caster& caster_, const glm::vec3& light_) : scene(scene_), caster(caster_), light(light_) {}
   const SceneDesc& scene;
   const Caster& caster;
   glm::vec3 light;                        // world, towards the light
