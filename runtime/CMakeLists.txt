@@ -4,6 +4,7 @@ set(CAUSTICA_RUNTIME_SOURCES
   src/caustic_asset.cpp
   src/inscatter.cpp
   src/beam_footprint.cpp
+  src/coverage_accumulation.cpp
   src/beam_inscatter.cpp
   src/light_domain.cpp
   src/brick_volume.cpp

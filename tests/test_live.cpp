@@ -12,6 +12,8 @@
 #include "caustica/baker/receiver_reference.h"
 #include "caustica/baker/surface_event.h"
 #include "caustica/live/cpu_tracer.h"
+#include "caustica/coverage_accumulation.h"
+#include "caustica/wavefront_splat.h"
 #include "caustica/baker/sampling.h"
 #include "caustica/live/vulkan_live.h"
 #include "support/vulkan.h"
@@ -104,6 +106,64 @@ TEST(LiveSphere, FluxSplatConservesEnergy) {
   }
   // Exact but for triangles straddling the square's border or leaving it (< 0.3 % here).
   EXPECT_NEAR(on_plane / expected, 1.0, 3e-3);
+}
+
+// The flux splat's share of each pixel is the exact overlap of the footprint with it (as a
+// fraction of the footprint): small footprints (within 3 x 3 pixels, split into columns and
+// pixels) and large ones (row spans, their edge pixels clipped; or signed-area accumulation,
+// coverage_accumulation.h) against Sutherland-Hodgman in double. 3000 random triangles of 0.05 to 200 px^2, a third reaching out of the image: all the
+// flux of those inside lands (to 1e-5), and no pixel's share is off
+// by more than 2e-5 of the flux (float corners within ~10 px of their box's corner: area rounding
+// ~1e-6 px^2, against footprints >= 0.05 px^2). Measured 1.9e-6 and 1.1e-5.
+TEST(FluxSplat, SharesAreTheExactOverlaps) {
+  ReceiverPlane plane;
+  ASSERT_TRUE(ReceiverPlane::make(glm::vec3(0.0f), glm::vec3(0, 0, 1), glm::vec3(0, 1, 0), 8.0f, 16, plane));  // 1 px = 1 unit
+  auto overlap = [](const glm::dvec2 tri[3], double x0, double y0) {
+    std::vector<glm::dvec2> poly(tri, tri + 3);
+    for (int side = 0; side < 4; ++side) {
+      const int axis = side / 2;
+      const double b = side % 2 == 0 ? (axis == 0 ? x0 : y0) : (axis == 0 ? x0 + 1 : y0 + 1);
+      std::vector<glm::dvec2> next;
+      for (std::size_t k = 0; k < poly.size(); ++k) {
+        const glm::dvec2 p = poly[k], q = poly[(k + 1) % poly.size()];
+        const bool pin = side % 2 == 0 ? p[axis] >= b : p[axis] <= b, qin = side % 2 == 0 ? q[axis] >= b : q[axis] <= b;
+        if (pin) next.push_back(p);
+        if (pin != qin) next.push_back(p + (b - p[axis]) / (q[axis] - p[axis]) * (q - p));
+      }
+      poly = next;
+    }
+    double a = 0.0;
+    for (std::size_t k = 0; k < poly.size(); ++k) a += poly[k].x * poly[(k + 1) % poly.size()].y - poly[(k + 1) % poly.size()].x * poly[k].y;
+    return 0.5 * std::fabs(a);
+  };
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  double worst = 0.0, worst_energy = 0.0;
+  for (int t = 0; t < 3000; ++t) {
+    // A third within 3 x 3 pixels, a third larger, a third reaching out of the 16 x 16 image.
+    const float size = t % 3 == 0 ? 0.3f + 2.4f * u(rng) : t % 3 == 1 ? 2.0f + 8.0f * u(rng) : 4.0f + 16.0f * u(rng);
+    const glm::vec2 base = t % 3 == 2 ? glm::vec2(-6.0f + 14.0f * u(rng), -6.0f + 14.0f * u(rng)) : glm::vec2(2.0f + 3.0f * u(rng), 2.0f + 3.0f * u(rng));
+    glm::vec2 p[3];
+    for (glm::vec2& c : p) c = base + size * glm::vec2(u(rng), u(rng));
+    const double area = 0.5 * std::fabs(double((p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (p[1].y - p[0].y)));
+    if (area < 0.05) continue;
+    // Odd triangles straight into the image, even ones (the large of them) through a coverage buffer.
+    std::vector<glm::vec3> img(16 * 16, glm::vec3(0.0f)), coverage(coverageBufferSize(16), glm::vec3(0.0f));
+    splatBeamFlux(p, glm::vec3(1.0f), plane, img.data(), 0, 1 << 30, t % 2 == 0 ? coverage.data() : nullptr);
+    resolveCoverage(coverage.data(), 16, 0, 16, img.data());
+    const glm::dvec2 tri[3] = {glm::dvec2(p[0]), glm::dvec2(p[1]), glm::dvec2(p[2])};
+    double landed = 0.0;
+    for (int y = 0; y < 16; ++y)
+      for (int x = 0; x < 16; ++x) {
+        const double got = double(img[std::size_t(y) * 16 + std::size_t(x)].x) * plane.pixelArea();
+        landed += got;
+        worst = std::max(worst, std::fabs(got - overlap(tri, x, y) / area));
+      }
+    if (t % 3 != 2) worst_energy = std::max(worst_energy, std::fabs(landed - 1.0));
+  }
+  std::printf("flux splat: worst pixel share off by %.2e, worst total by %.2e\n", worst, worst_energy);
+  EXPECT_LT(worst, 2e-5);
+  EXPECT_LT(worst_energy, 3e-5);  // float prefix sums of the coverage buffer's rows
 }
 
 TEST(LiveSphere, AgainstReferenceAndBake) {

@@ -3,14 +3,52 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <mutex>
+
+#include "caustica/coverage_accumulation.h"
 #include "caustica/live/live_frame.h"
 
 namespace caustica::live {
+namespace {
+
+// The splat's chunk buffers, kept between frames: at 256^2 a frame's fresh buffers cost more in
+// page faults than its whole splat. At most one frame's worth is kept, of the latest size.
+class BufferPool {
+ public:
+  std::unique_ptr<glm::vec3[]> take(std::size_t size) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      if (size == size_ && !free_.empty()) {
+        std::unique_ptr<glm::vec3[]> b = std::move(free_.back());
+        free_.pop_back();
+        return b;
+      }
+    }
+    return std::unique_ptr<glm::vec3[]>(new glm::vec3[size]);  // uninitialised: the caller clears what it uses
+  }
+  void give(std::unique_ptr<glm::vec3[]> buffer, std::size_t size) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (size != size_) free_.clear(), size_ = size;
+    if (free_.size() < kKeep) free_.push_back(std::move(buffer));
+  }
+
+ private:
+  static constexpr std::size_t kKeep = 8;
+  std::mutex mutex_;
+  std::size_t size_ = 0;
+  std::vector<std::unique_ptr<glm::vec3[]>> free_;
+};
+BufferPool g_buffers;
+
+}  // namespace
 
 std::vector<glm::vec3> splatRayGrid(const RayGrid& grid, const ReceiverPlane& plane, const LiveSettings& settings) {
   const int m = grid.m, res = plane.res;
   std::vector<ReceiverHit> hits(grid.rays.size());
-  std::vector<glm::vec3> intensity(grid.rays.size(), glm::vec3(0.0f));
+  std::vector<glm::vec3> intensity(settings.splat == Splat::Vertex ? grid.rays.size() : 0, glm::vec3(0.0f));  // the vertex splat's
   tbb::parallel_for(tbb::blocked_range<int>(0, m), [&](const tbb::blocked_range<int>& rows) {
     for (int j = rows.begin(); j != rows.end(); ++j)
       for (int i = 0; i < m; ++i) {
@@ -19,19 +57,44 @@ std::vector<glm::vec3> splatRayGrid(const RayGrid& grid, const ReceiverPlane& pl
         if (settings.splat == Splat::Vertex) intensity[k] = rayIntensity(grid, i, j, plane, settings.epsilon);
       }
   });
-  // Fixed row chunks, each with its own image, summed in chunk order: the same bits for any
-  // thread count.
-  constexpr int kChunks = 16;
-  std::vector<std::vector<glm::vec3>> images(kChunks);
-  tbb::parallel_for(0, kChunks, [&](int chunk) {
-    std::vector<glm::vec3>& img = images[std::size_t(chunk)];
-    img.assign(std::size_t(res) * std::size_t(res), glm::vec3(0.0f));
-    splatRows(grid, plane, settings.splat, hits.data(), intensity.data(), (m - 1) * chunk / kChunks,
-              (m - 1) * (chunk + 1) / kChunks, img.data(), settings.non_beams);
+  // Fixed chunks of grid rows, each into a buffer of its own, added in chunk order: the same bits
+  // for any thread count. The flux splat writes coverage buffers (coverage_accumulation.h: a large
+  // footprint costs its perimeter, not its area), the vertex splat images. A chunk writes only the
+  // image rows its rays' hits span, and only those rows of its buffer are cleared and added.
+  constexpr int kChunks = 8;
+  const bool flux = settings.splat == Splat::Flux;
+  const std::size_t stride = flux ? std::size_t(res + 2) : std::size_t(res), size = stride * std::size_t(res);
+  struct Chunk {
+    std::unique_ptr<glm::vec3[]> buffer;
+    int y0 = 0, y1 = -1;  // the image rows it writes
+  };
+  std::vector<Chunk> chunks(kChunks);
+  tbb::parallel_for(0, kChunks, [&](int c) {
+    Chunk& chunk = chunks[std::size_t(c)];
+    const int j_begin = (m - 1) * c / kChunks, j_end = (m - 1) * (c + 1) / kChunks;
+    // 1. The rows its triangles and photons can reach: those of its rays' hits.
+    float lo = INFINITY, hi = -INFINITY;
+    for (int j = j_begin; j <= std::min(j_end, m - 1); ++j)
+      for (int i = 0; i < m; ++i)
+        if (const ReceiverHit& h = hits[std::size_t(j) * std::size_t(m) + std::size_t(i)]; h.ok) lo = std::min(lo, h.y), hi = std::max(hi, h.y);
+    if (!(lo <= hi) || hi < 0.0f || lo >= float(res)) return;
+    chunk.y0 = std::max(0, int(std::floor(lo))), chunk.y1 = std::min(res - 1, int(std::floor(hi)));
+    // 2. Its buffer (kept from earlier frames: fresh pages cost more than the splat), those rows cleared.
+    chunk.buffer = g_buffers.take(size);
+    std::fill(chunk.buffer.get() + std::size_t(chunk.y0) * stride, chunk.buffer.get() + std::size_t(chunk.y1 + 1) * stride, glm::vec3(0.0f));
+    splatRows(grid, plane, settings.splat, hits.data(), intensity.data(), j_begin, j_end, flux ? nullptr : chunk.buffer.get(),
+              settings.non_beams, flux ? chunk.buffer.get() : nullptr);
   });
   std::vector<glm::vec3> out(std::size_t(res) * std::size_t(res), glm::vec3(0.0f));
-  for (const auto& img : images)
-    for (std::size_t p = 0; p < out.size(); ++p) out[p] += img[p];
+  for (Chunk& chunk : chunks) {
+    if (chunk.y1 < chunk.y0) continue;
+    if (flux) {
+      resolveCoverage(chunk.buffer.get(), res, chunk.y0, chunk.y1 + 1, out.data());
+    } else {
+      for (std::size_t p = std::size_t(chunk.y0) * stride; p < std::size_t(chunk.y1 + 1) * stride; ++p) out[p] += chunk.buffer[p];
+    }
+    g_buffers.give(std::move(chunk.buffer), size);
+  }
   return out;
 }
 

@@ -1,6 +1,8 @@
 // The characteristic-equation evaluation of a wavefront (wavefront_splat.h).
 #include "caustica/wavefront_splat.h"
 
+#include "caustica/coverage_accumulation.h"
+
 #include "caustica/wavefront_lookup.h"
 
 #include <algorithm>
@@ -51,6 +53,51 @@ float clippedArea(const glm::vec2 tri[3], float x0, float y0) {
     area += p.x * q.y - q.x * p.y;
   }
   return 0.5f * std::fabs(area);
+}
+
+// A convex polygon of at most 10 corners: a triangle cut by up to four lines (splitTriangle).
+struct Piece {
+  glm::vec2 v[10];
+  int n = 0;
+};
+
+// Cuts convex `in` by the line {p[axis] = c} into the parts below (`lo`) and above (`hi`), both
+// other than `in`.
+void cut(const Piece& in, int axis, float c, Piece& lo, Piece& hi) {
+  lo.n = hi.n = 0;
+  for (int k = 0; k < in.n; ++k) {
+    const glm::vec2& p = in.v[k];
+    const glm::vec2& q = in.v[(k + 1) % in.n];
+    const float dp = p[axis] - c, dq = q[axis] - c;
+    if (dp <= 0.0f) lo.v[lo.n++] = p;
+    if (dp >= 0.0f) hi.v[hi.n++] = p;
+    if ((dp < 0.0f && dq > 0.0f) || (dp > 0.0f && dq < 0.0f)) {
+      glm::vec2 x = p + (dp / (dp - dq)) * (q - p);
+      x[axis] = c;  // exactly on the line
+      lo.v[lo.n++] = x, hi.v[hi.n++] = x;
+    }
+  }
+}
+
+float shoelace(const Piece& p) {
+  float area = 0.0f;
+  for (int k = 0; k < p.n; ++k) {
+    const glm::vec2& a = p.v[k];
+    const glm::vec2& b = p.v[(k + 1) % p.n];
+    area += a.x * b.y - b.x * a.y;
+  }
+  return 0.5f * std::fabs(area);
+}
+
+// Adds v to pixel (x, y): of the image, or of a coverage buffer (coverage_accumulation.h), where a
+// pixel's own value is the step of the row's prefix sum at x, taken back at x + 1.
+void addToPixel(glm::vec3* image, glm::vec3* coverage, int res, int x, int y, const glm::vec3& v) {
+  if (coverage == nullptr) {
+    image[std::size_t(y) * std::size_t(res) + std::size_t(x)] += v;
+    return;
+  }
+  glm::vec3* row = coverage + std::size_t(y) * std::size_t(res + 2);
+  row[x] += v, row[x + 1] -= v;
 }
 
 }  // namespace
@@ -143,16 +190,17 @@ void splatWaveBeams(const WaveBeam* beams, std::size_t count, const ReceiverPlan
 }
 
 void splatBeamFlux(const glm::vec2 p[3], const glm::vec3& flux, const ReceiverPlane& plane, glm::vec3* img, int row_begin,
-                   int row_end) noexcept {
+                   int row_end, glm::vec3* coverage) noexcept {
   const int res = plane.res;
   row_begin = std::max(row_begin, 0), row_end = std::min(row_end, res);
   const float pixel_area = plane.pixelArea();
-  auto pixel = [&](int x, int y) -> glm::vec3& { return img[std::size_t(y) * std::size_t(res) + std::size_t(x)]; };
+  // A pixel's share: into the image, or (with a coverage buffer) as the step its prefix sum takes there.
+  auto deposit = [&](int x, int y, const glm::vec3& v) { addToPixel(img, coverage, res, x, y, v); };
   const float area2 = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (p[1].y - p[0].y);
   const float footprint = 0.5f * std::fabs(area2);  // pixels
   if (!(footprint > 1e-6f)) {  // collapsed onto a caustic point: all of it in one pixel
     const int x = int(std::floor((p[0].x + p[1].x + p[2].x) / 3.0f)), y = int(std::floor((p[0].y + p[1].y + p[2].y) / 3.0f));
-    if (x >= 0 && y >= row_begin && x < res && y < row_end) pixel(x, y) += flux / pixel_area;
+    if (x >= 0 && y >= row_begin && x < res && y < row_end) deposit(x, y, flux / pixel_area);
     return;
   }
   const float fx0 = std::floor(std::min({p[0].x, p[1].x, p[2].x})), fx1 = std::floor(std::max({p[0].x, p[1].x, p[2].x}));
@@ -161,34 +209,101 @@ void splatBeamFlux(const glm::vec2 p[3], const glm::vec3& flux, const ReceiverPl
   const int x0 = std::max(0, int(fx0)), x1 = std::min(res - 1, int(fx1));
   const int y0 = std::max(row_begin, int(fy0)), y1 = std::min(row_end - 1, int(fy1));
   if (fx0 == fx1 && fy0 == fy1) {  // inside one pixel of the receiver: all of it there
-    pixel(x0, y0) += flux / pixel_area;
+    deposit(x0, y0, flux / pixel_area);
     return;
   }
-  // Pixels wholly inside the footprint take a full share, wholly outside one edge none; only the
-  // pixels its edges cross are clipped.
-  const float orient = area2 > 0.0f ? 1.0f : -1.0f;
-  auto edge = [&](int k, float x, float y) {
-    const glm::vec2& e0 = p[(k + 1) % 3];
-    const glm::vec2& e1 = p[(k + 2) % 3];
-    return orient * ((e1.x - e0.x) * (y - e0.y) - (e1.y - e0.y) * (x - e0.x));
-  };
-  for (int y = y0; y <= y1; ++y)
-    for (int x = x0; x <= x1; ++x) {
-      bool all_in = true, all_out = false;
-      for (int k = 0; k < 3 && !all_out; ++k) {
-        const float e00 = edge(k, float(x), float(y)), e10 = edge(k, float(x + 1), float(y));
-        const float e01 = edge(k, float(x), float(y + 1)), e11 = edge(k, float(x + 1), float(y + 1));
-        all_in = all_in && e00 >= 0.0f && e10 >= 0.0f && e01 >= 0.0f && e11 >= 0.0f;
-        all_out = e00 < 0.0f && e10 < 0.0f && e01 < 0.0f && e11 < 0.0f;
+  // A footprint within 3 x 3 pixels, wholly in the image (most of them, away from the receiver's
+  // largest beams): cut into its columns, each column into its pixels, every piece's area once
+  // (two cuts a pixel instead of four clips), in coordinates relative to its box's corner; the
+  // flux shared in proportion to the pieces' areas, so that all of it lands.
+  if (x1 - x0 <= 2 && y1 - y0 <= 2 && int(fx0) >= 0 && int(fy0) >= row_begin && int(fx1) < res && int(fy1) < row_end) {
+    const glm::vec2 origin(fx0, fy0);
+    // Pieces by pointer (no copies): the rest of the footprint right of the cut so far, the
+    // column left of it, and in the column the pixel below the cut and the rest above it.
+    Piece buf[6];
+    Piece *rest = &buf[0], *next_rest = &buf[1], *column = &buf[2], *below = &buf[3], *above = &buf[4], *next_above = &buf[5];
+    rest->n = 3;
+    for (int k = 0; k < 3; ++k) rest->v[k] = p[k] - origin;
+    float share[9] = {};
+    float total = 0.0f;
+    for (int x = x0; x <= x1 && rest->n > 0; ++x) {
+      const Piece* col = rest;
+      if (x < x1) {
+        cut(*rest, 0, float(x - x0 + 1), *column, *next_rest);
+        std::swap(rest, next_rest);
+        col = column;
+      } else {
+        rest = next_rest, rest->n = 0;  // the last column is all that was left
       }
-      if (all_out) continue;
-      const float overlap = all_in ? 1.0f : clippedArea(p, float(x), float(y));
-      if (overlap > 0.0f) pixel(x, y) += flux * (overlap / footprint) / pixel_area;
+      const Piece* cell = col;
+      for (int y = y0; y <= y1 && cell->n > 0; ++y) {
+        const Piece* pixel_piece = cell;
+        if (y < y1) {
+          cut(*cell, 1, float(y - y0 + 1), *below, *next_above);
+          std::swap(above, next_above);
+          pixel_piece = below, cell = above;
+        } else {
+          cell = nullptr;
+        }
+        const float a = pixel_piece->n >= 3 ? shoelace(*pixel_piece) : 0.0f;
+        share[3 * (y - y0) + (x - x0)] = a, total += a;
+        if (cell == nullptr) break;
+      }
     }
+    if (!(total > 0.0f)) {  // rounding left no area: all of it at the centroid
+      deposit(int((p[0].x + p[1].x + p[2].x) / 3.0f), int((p[0].y + p[1].y + p[2].y) / 3.0f), flux / pixel_area);
+      return;
+    }
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x)
+        if (const float a = share[3 * (y - y0) + (x - x0)]; a > 0.0f) deposit(x, y, flux * (a / total) / pixel_area);
+    return;
+  }
+  // Larger ones into the coverage buffer when there is one: their perimeters, not their areas.
+  if (coverage != nullptr) {
+    accumulateTriangle(p, flux / (footprint * pixel_area), res, row_begin, row_end, coverage);
+    return;
+  }
+  // Else row by row: in the strip [y, y + 1] the footprint spans [xa, xb]; the pixels
+  // between the largest left and the smallest right bound of its top and bottom lines are wholly
+  // inside (a convex shape's left bound is convex, its right bound concave: their extremes over the
+  // strip are at its ends) and take a full share; only the pixels its edges cross are clipped.
+  const float ty0 = std::min({p[0].y, p[1].y, p[2].y}), ty1 = std::max({p[0].y, p[1].y, p[2].y});
+  auto span = [&](float yl, float& xl, float& xr) {  // the footprint on the line y = yl
+    xl = INFINITY, xr = -INFINITY;
+    for (int k = 0; k < 3; ++k) {
+      const glm::vec2& a = p[k];
+      const glm::vec2& b = p[(k + 1) % 3];
+      if (a.y == b.y) {
+        if (a.y == yl) xl = std::min({xl, a.x, b.x}), xr = std::max({xr, a.x, b.x});
+      } else if ((a.y - yl) * (b.y - yl) <= 0.0f) {
+        const float x = a.x + (yl - a.y) / (b.y - a.y) * (b.x - a.x);
+        xl = std::min(xl, x), xr = std::max(xr, x);
+      }
+    }
+  };
+  for (int y = y0; y <= y1; ++y) {
+    const float s0 = std::max(float(y), ty0), s1 = std::min(float(y + 1), ty1);
+    float l0, r0, l1, r1;
+    span(s0, l0, r0);
+    span(s1, l1, r1);
+    float xa = std::min(l0, l1), xb = std::max(r0, r1);
+    for (int k = 0; k < 3; ++k)
+      if (p[k].y > s0 && p[k].y < s1) xa = std::min(xa, p[k].x), xb = std::max(xb, p[k].x);
+    if (!(xa <= xb)) continue;
+    // Wholly covered columns [f0, f1): only where the footprint spans the whole strip.
+    int f0 = 1, f1 = 0;
+    if (ty0 <= float(y) && ty1 >= float(y + 1)) f0 = int(std::ceil(std::max(l0, l1))), f1 = int(std::floor(std::min(r0, r1)));
+    const int c0 = std::max(x0, int(std::floor(xa))), c1 = std::min(x1, int(std::floor(xb)));
+    for (int x = c0; x <= c1; ++x) {
+      const float overlap = x >= f0 && x + 1 <= f1 ? 1.0f : clippedArea(p, float(x), float(y));
+      if (overlap > 0.0f) deposit(x, y, flux * (overlap / footprint) / pixel_area);
+    }
+  }
 }
 
 void splatRows(const RayGrid& grid, const ReceiverPlane& plane, Splat splat, const ReceiverHit* hits,
-               const glm::vec3* intensity, int j_begin, int j_end, glm::vec3* img, NonBeams non_beams) noexcept {
+               const glm::vec3* intensity, int j_begin, int j_end, glm::vec3* img, NonBeams non_beams, glm::vec3* coverage) noexcept {
   const int m = grid.m, res = plane.res;
   const float tri_flux = 0.5f * grid.spacing * grid.spacing;  // Phi/E0 of a half cell of the ray grid
   const float pixel_area = plane.pixelArea();
@@ -196,7 +311,7 @@ void splatRows(const RayGrid& grid, const ReceiverPlane& plane, Splat splat, con
   auto ray = [&](int i, int j) { return std::size_t(j) * std::size_t(m) + std::size_t(i); };
   auto photon = [&](const ReceiverHit& h, const glm::vec3& flux) {
     const int x = int(std::floor(h.x)), y = int(std::floor(h.y));
-    if (x >= 0 && y >= 0 && x < res && y < res) pixel(x, y) += flux / pixel_area;
+    if (x >= 0 && y >= 0 && x < res && y < res) addToPixel(img, coverage, res, x, y, flux / pixel_area);
   };
   for (int j = j_begin; j < j_end; ++j)
     for (int i = 0; i + 1 < m; ++i) {
@@ -227,7 +342,7 @@ void splatRows(const RayGrid& grid, const ReceiverPlane& plane, Splat splat, con
                   y0 = std::max(0, int(std::floor(std::min({p[0].y, p[1].y, p[2].y})))),
                   y1 = std::min(res - 1, int(std::floor(std::max({p[0].y, p[1].y, p[2].y}))));
         if (splat == Splat::Flux) {
-          splatBeamFlux(p, tri_flux * (a->transmittance + b->transmittance + c->transmittance) / 3.0f, plane, img);
+          splatBeamFlux(p, tri_flux * (a->transmittance + b->transmittance + c->transmittance) / 3.0f, plane, img, 0, 1 << 30, coverage);
         } else {
           if (area2 == 0.0f) continue;
           // Edge functions with a top-left rule: a pixel centre on an edge shared by two

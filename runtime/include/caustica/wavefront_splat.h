@@ -39,8 +39,12 @@ struct ReceiverHit {
 // pixels it covers, each its share of the footprint's area (exact clipping): what the flux splat
 // does for every beam. Only pixel rows [row_begin, row_end) are written (threads that own bands of
 // rows splat every beam, each into its own rows: the same sums in the same order for any count).
+// With `coverage` (a buffer of coverageBufferSize(res), coverage_accumulation.h) the flux goes
+// there instead of into `image` (which may then be null): a footprint larger than 3 x 3 pixels
+// by its edges alone, its interior at no cost; the caller adds it to an image with
+// resolveCoverage() once every beam is in.
 void splatBeamFlux(const glm::vec2 p[3], const glm::vec3& flux, const ReceiverPlane& plane, glm::vec3* image,
-                   int row_begin = 0, int row_end = 1 << 30) noexcept;
+                   int row_begin = 0, int row_end = 1 << 30, glm::vec3* coverage = nullptr) noexcept;
 
 // Adds beams[0..count) (world space, CausticAsset::frameBeams) to `image` (res x res): each
 // beam's footprint on the plane, all three rays on its front and none grazing it far outside,
@@ -60,9 +64,11 @@ enum class NonBeams : std::uint32_t {
 
 // Splats the beams of cell rows [j_begin, j_end) into `image` (res x res, row by row from the top,
 // added to), given every ray's receiver hit and (vertex splat) intensity.
+// `coverage` (may be null): the flux splat into a coverage buffer instead of `image`, as
+// splatBeamFlux() takes it (the vertex splat always writes `image`).
 void splatRows(const RayGrid& grid, const ReceiverPlane& plane, Splat splat, const ReceiverHit* hits,
                const glm::vec3* intensity, int j_begin, int j_end, glm::vec3* image,
-               NonBeams non_beams = NonBeams::Photons) noexcept;
+               NonBeams non_beams = NonBeams::Photons, glm::vec3* coverage = nullptr) noexcept;
 
 // A point receiver: the plane through p facing along n, in a frame (right, up) of its own that
 // every beam evaluated at p shares, so that the top-left rule sees an edge two beams share the
