@@ -293,6 +293,23 @@ TEST(FileIo, OffsetsAndMapsBeyondTwoGibibytes) {
 namespace caustica::format {
 namespace {
 
+// Every one of the 65536 halves decodes to its IEEE value: sign, (1 + m / 1024) 2^(e - 15) for
+// normal ones, m 2^-24 for subnormal ones, infinities and NaNs as such.
+TEST(CellEncoding, EveryHalfDecodesExactly) {
+  for (std::uint32_t h = 0; h < 65536; ++h) {
+    const std::uint32_t e = (h >> 10) & 0x1Fu, m = h & 0x3FFu;
+    const double sign = (h & 0x8000u) != 0 ? -1.0 : 1.0;
+    const float f = halfToFloat(std::uint16_t(h));
+    if (e == 31) {
+      EXPECT_TRUE(m == 0 ? std::isinf(f) && std::signbit(f) == (sign < 0) : std::isnan(f)) << h;
+      continue;
+    }
+    const double want = sign * (e == 0 ? std::ldexp(double(m), -24) : std::ldexp(1.0 + double(m) / 1024.0, int(e) - 15));
+    ASSERT_EQ(double(f), want) << h;
+    ASSERT_EQ(std::signbit(f), sign < 0) << h;  // -0 too
+  }
+}
+
 TEST(CellEncoding, HalfAndSharedExponentRoundTrip) {
   // Exactly representable halves come back exactly; others within half an ulp (2^-11 relative).
   for (float v : {0.0f, 1.0f, 0.5f, 2.0f, 1024.0f, 65504.0f, 6.1035156e-05f, 5.9604645e-08f}) EXPECT_EQ(halfToFloat(floatToHalf(v)), v);

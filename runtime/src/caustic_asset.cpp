@@ -273,13 +273,25 @@ struct CausticAsset::Impl {
       zs[k] = std::size_t(std::clamp(int(f0.z) + k, 0, n - 1)) * std::size_t(n) * std::size_t(n);
     }
     const float wx[2] = {1 - f.x, f.x}, wy[2] = {1 - f.y, f.y}, wz[2] = {1 - f.z, f.z};
+    // The encoding chosen once, not per cell.
+    switch (encoding) {
+      case format::Encoding::HalfRgbOct16: return corners<format::Encoding::HalfRgbOct16>(cells, xs, ys, zs, wx, wy, wz, dir);
+      case format::Encoding::Rgb9e5Oct16: return corners<format::Encoding::Rgb9e5Oct16>(cells, xs, ys, zs, wx, wy, wz, dir);
+      default: return corners<format::Encoding::Float32RgbOct16>(cells, xs, ys, zs, wx, wy, wz, dir);
+    }
+  }
+
+  // The eight corners' weighted sum, for one encoding.
+  template <format::Encoding E>
+  static glm::vec3 corners(const std::uint8_t* cells, const std::size_t xs[2], const std::size_t ys[2], const std::size_t zs[2],
+                           const float wx[2], const float wy[2], const float wz[2], glm::vec3& dir) {
     glm::vec3 rgb(0.0f);
     dir = glm::vec3(0.0f);
     for (int k = 0; k < 8; ++k) {
       // Straight-line code: on random points a data-dependent branch mispredicts half the time.
       const int dx = k & 1, dy = (k >> 1) & 1, dz = (k >> 2) & 1;
       const float w = wx[dx] * wy[dy] * wz[dz];
-      const format::Cell c = format::decodeCell(encoding, cells, zs[dz] + ys[dy] + xs[dx]);
+      const format::Cell c = format::decodeCell(E, cells, zs[dz] + ys[dy] + xs[dx]);
       rgb += w * glm::vec3(c.rgb[0], c.rgb[1], c.rgb[2]);
       dir += (w * luminance(c.rgb)) * decodeOctahedral(c.dir[0], c.dir[1]);
     }

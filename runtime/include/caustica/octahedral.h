@@ -38,7 +38,7 @@ namespace caustica {
   const float x = float(ex) * (2.0f / 65535.0f) - 1.0f;
   const float y = float(ey) * (2.0f / 65535.0f) - 1.0f;
   const float z = 1.0f - std::fabs(x) - std::fabs(y);
-  const float t = std::fmax(-z, 0.0f);
+  const float t = -z > 0.0f ? -z : 0.0f;  // (not std::fmax: a library call where NaNs are honoured)
   return glm::vec3(x - std::copysign(t, x), y - std::copysign(t, y), z);
 }
 

@@ -44,23 +44,20 @@ namespace caustica::format {
   return std::uint16_t(sign | out);
 }
 
+// Branch-free (a lookup's cells mix zeros and values at random): the half's exponent and mantissa
+// moved into a float's and rescaled by 2^112, exact for normal and subnormal halves alike; the
+// all-ones exponent (infinity, NaN) selected apart.
 [[nodiscard]] inline float halfToFloat(std::uint16_t h) noexcept {
   const std::uint32_t sign = std::uint32_t(h & 0x8000u) << 16;
-  const std::uint32_t e = (h >> 10) & 0x1Fu, m = h & 0x3FFu;
+  const std::uint32_t bits = std::uint32_t(h & 0x7FFFu) << 13;
+  float magnitude;
+  std::memcpy(&magnitude, &bits, 4);
+  magnitude *= 0x1p112f;
   std::uint32_t x;
-  if (e == 0) {
-    if (m == 0) {
-      x = sign;
-    } else {
-      const float v = std::ldexp(float(m), -24);
-      std::memcpy(&x, &v, 4);
-      x |= sign;
-    }
-  } else if (e == 31) {
-    x = sign | 0x7F800000u | (m << 13);
-  } else {
-    x = sign | ((e + 112u) << 23) | (m << 13);
-  }
+  std::memcpy(&x, &magnitude, 4);
+  const std::uint32_t special = 0x7F800000u | (std::uint32_t(h & 0x3FFu) << 13);
+  x = (h & 0x7C00u) == 0x7C00u ? special : x;
+  x |= sign;
   float f;
   std::memcpy(&f, &x, 4);
   return f;
