@@ -66,8 +66,12 @@ struct Errors {
   double H, K;  // mean absolute error over interior vertices, relative to the mean |exact|
 };
 
-Errors measure(const Surface& f, const GridMesh& m) {
-  const auto c = normalRayCurvature(m.p, averagedFaceNormals(m.p, m.t), m.t);
+// The normals: averaged from the faces (the paper's), or exact (to split the error between the
+// normals and the stencil).
+std::vector<glm::dvec3> exactNormals(const Surface& f, const GridMesh& m);
+
+Errors measure(const Surface& f, const GridMesh& m, bool exact_normals = false) {
+  const auto c = normalRayCurvature(m.p, exact_normals ? exactNormals(f, m) : averagedFaceNormals(m.p, m.t), m.t);
   double eh = 0, ek = 0, sh = 0, sk = 0;
   int n = 0;
   for (std::size_t k = 0; k < m.p.size(); ++k) {
@@ -79,6 +83,31 @@ Errors measure(const Surface& f, const GridMesh& m) {
     ++n;
   }
   return {eh / sh, ek / sk};
+}
+
+std::vector<glm::dvec3> exactNormals(const Surface& f, const GridMesh& m) {
+  std::vector<glm::dvec3> n;
+  const double h = 1e-5;
+  for (const glm::dvec2& uv : m.uv)
+    n.push_back(glm::normalize(glm::cross(f(uv.x + h, uv.y) - f(uv.x - h, uv.y), f(uv.x, uv.y + h) - f(uv.x, uv.y - h))));
+  return n;
+}
+
+// The paper's own resolution, 32 x 32 over the same domain (its Figure 8): the one-ring's triplets
+// summed (A, B, C over the ring, normalRayCurvature) with face-averaged normals. Measured H 2.29 %,
+// K 2.88 %; fed the exact normals 2.57 % and 3.01 %: at this step the averaged normals are not
+// what bounds the error, the stencil is (the one-ring spans 0.4 rad of u). Bounds: issue 15's
+// goal, H 6 % and K 3 % (the computation is deterministic: no noise to allow for).
+TEST(Curvature, DiniAtThePapersResolution) {
+  const Surface dini = [](double u, double v) {
+    return glm::dvec3(std::cos(u) * std::sin(v), std::sin(u) * std::sin(v), std::cos(v) + std::log(std::tan(v / 2)) + 0.2 * u);
+  };
+  const GridMesh m = sample(dini, 0.0, 4 * kPi, 32, 0.2, 1.5, 32);
+  const Errors averaged = measure(dini, m), exact = measure(dini, m, true);
+  std::printf("Dini 32 x 32: H %.4f, K %.4f (face-averaged normals); H %.4f, K %.4f (exact normals)\n", averaged.H, averaged.K,
+              exact.H, exact.K);
+  EXPECT_LT(averaged.H, 0.06);
+  EXPECT_LT(averaged.K, 0.03);
 }
 
 TEST(Curvature, DiniSurface) {
