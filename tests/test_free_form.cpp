@@ -202,19 +202,26 @@ TEST(FreeForm, TimeMovesThePerturbations) {
   EXPECT_GT(ac / sum, 0.05);  // and not the surface of time 0
 }
 
-// The light shafts in the water (the medium below the surface, absorbing red): live's beams
-// against the reference, 2 x 2 blocks of a 64^2 view from under water. Measured 2.3 % at 192^2
-// with 2M photons (M = 256); here 1M photons at 64^2, M = 128: allowed 5 % (reference noise per
-// block ~1.5 %, and the 2.5 % of the flux in triangles that are no beam at M = 128).
-TEST(FreeForm, WaterLightShaftsLiveMatchesTheReference) {
-  const Caster caster(waterScene().caster);
-  const glm::vec3 L = glm::normalize(glm::vec3(0.2f, 1.0f, 0.1f));
+// The pool's sun and its water (samples/water_surface.json): below the surface, absorbing red.
+glm::vec3 poolSun() { return glm::normalize(glm::vec3(0.2f, 1.0f, 0.1f)); }
+Medium poolWater() {
   Medium water;
   water.scattering = glm::vec3(0.15f);
   water.absorption = glm::vec3(0.45f, 0.08f, 0.03f);
   water.g = 0.6f;
   water.region.type = MediumRegion::Type::Below;
   water.region.normal = glm::vec3(0, 1, 0);
+  return water;
+}
+
+// The light shafts in the water (the medium below the surface, absorbing red): live's beams
+// against the reference, 2 x 2 blocks of a 64^2 view from under water. Measured 2.3 % at 192^2
+// with 2M photons (M = 256); here 1M photons at 64^2, M = 128: allowed 5 % (reference noise per
+// block ~1.5 %, and the 2.5 % of the flux in triangles that are no beam at M = 128).
+TEST(FreeForm, WaterLightShaftsLiveMatchesTheReference) {
+  const Caster caster(waterScene().caster);
+  const glm::vec3 L = poolSun();
+  const Medium water = poolWater();
   PinholeCamera camera;
   ASSERT_TRUE(PinholeCamera::make(glm::vec3(3.5f, -0.9f, 0.5f), glm::vec3(0.0f, -0.9f, 0.0f), 60.0f, 64, camera));
   InscatterSettings rs;
@@ -248,13 +255,8 @@ TEST(FreeForm, WaterLightShaftsOnVulkanMatchTheCpu) {
   live::VulkanLive gpu;
   const std::string why = testing::vulkanUnavailable([&] { gpu.initCompute(); });
   if (!why.empty()) GTEST_SKIP() << "no Vulkan device: " << why;
-  const glm::vec3 L = glm::normalize(glm::vec3(0.2f, 1.0f, 0.1f));
-  Medium water;
-  water.scattering = glm::vec3(0.15f);
-  water.absorption = glm::vec3(0.45f, 0.08f, 0.03f);
-  water.g = 0.6f;
-  water.region.type = MediumRegion::Type::Below;
-  water.region.normal = glm::vec3(0, 1, 0);
+  const glm::vec3 L = poolSun();
+  const Medium water = poolWater();
   PinholeCamera camera;
   ASSERT_TRUE(PinholeCamera::make(glm::vec3(3.5f, -0.9f, 0.5f), glm::vec3(0.0f, -0.9f, 0.0f), 60.0f, 32, camera));
   live::LiveSettings settings;

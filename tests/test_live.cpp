@@ -114,7 +114,7 @@ TEST(LiveSphere, FluxSplatConservesEnergy) {
 // coverage_accumulation.h) against Sutherland-Hodgman in double. 3000 random triangles of 0.05 to 200 px^2, a third reaching out of the image: all the
 // flux of those inside lands (to 1e-5), and no pixel's share is off
 // by more than 2e-5 of the flux (float corners within ~10 px of their box's corner: area rounding
-// ~1e-6 px^2, against footprints >= 0.05 px^2). Measured 1.9e-6 and 1.1e-5.
+// ~1e-6 px^2, against footprints >= 0.05 px^2). Measured 1.9e-6 and 2.0e-6.
 TEST(FluxSplat, SharesAreTheExactOverlaps) {
   ReceiverPlane plane;
   ASSERT_TRUE(ReceiverPlane::make(glm::vec3(0.0f), glm::vec3(0, 0, 1), glm::vec3(0, 1, 0), 8.0f, 16, plane));  // 1 px = 1 unit
@@ -148,7 +148,8 @@ TEST(FluxSplat, SharesAreTheExactOverlaps) {
     const double area = 0.5 * std::fabs(double((p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (p[1].y - p[0].y)));
     if (area < 0.05) continue;
     // Odd triangles straight into the image, even ones (the large of them) through a coverage buffer.
-    std::vector<glm::vec3> img(16 * 16, glm::vec3(0.0f)), coverage(coverageBufferSize(16), glm::vec3(0.0f));
+    std::vector<glm::vec3> img(16 * 16, glm::vec3(0.0f));
+    std::vector<glm::dvec3> coverage(coverageBufferSize(16), glm::dvec3(0.0));
     splatBeamFlux(p, glm::vec3(1.0f), plane, img.data(), 0, 1 << 30, t % 2 == 0 ? coverage.data() : nullptr);
     resolveCoverage(coverage.data(), 16, 0, 16, img.data());
     const glm::dvec2 tri[3] = {glm::dvec2(p[0]), glm::dvec2(p[1]), glm::dvec2(p[2])};
@@ -163,7 +164,7 @@ TEST(FluxSplat, SharesAreTheExactOverlaps) {
   }
   std::printf("flux splat: worst pixel share off by %.2e, worst total by %.2e\n", worst, worst_energy);
   EXPECT_LT(worst, 2e-5);
-  EXPECT_LT(worst_energy, 3e-5);  // float prefix sums of the coverage buffer's rows
+  EXPECT_LT(worst_energy, 1e-5);
 }
 
 TEST(LiveSphere, AgainstReferenceAndBake) {

@@ -16,20 +16,22 @@ namespace {
 
 // The splat's chunk buffers, kept between frames: at 256^2 a frame's fresh buffers cost more in
 // page faults than its whole splat. At most one frame's worth is kept, of the latest size.
+template <class T>
 class BufferPool {
  public:
-  std::unique_ptr<glm::vec3[]> take(std::size_t size) {
+  std::unique_ptr<T[]> take(std::size_t size) {
     {
       const std::lock_guard<std::mutex> lock(mutex_);
       if (size == size_ && !free_.empty()) {
-        std::unique_ptr<glm::vec3[]> b = std::move(free_.back());
+        std::unique_ptr<T[]> b = std::move(free_.back());
         free_.pop_back();
         return b;
       }
     }
-    return std::unique_ptr<glm::vec3[]>(new glm::vec3[size]);  // uninitialised: the caller clears what it uses
+    return std::unique_ptr<T[]>(new T[size]);  // uninitialised: the caller clears what it uses
   }
-  void give(std::unique_ptr<glm::vec3[]> buffer, std::size_t size) {
+  void give(std::unique_ptr<T[]> buffer, std::size_t size) {
+    if (!buffer) return;
     const std::lock_guard<std::mutex> lock(mutex_);
     if (size != size_) free_.clear(), size_ = size;
     if (free_.size() < kKeep) free_.push_back(std::move(buffer));
@@ -39,9 +41,10 @@ class BufferPool {
   static constexpr std::size_t kKeep = 8;
   std::mutex mutex_;
   std::size_t size_ = 0;
-  std::vector<std::unique_ptr<glm::vec3[]>> free_;
+  std::vector<std::unique_ptr<T[]>> free_;
 };
-BufferPool g_buffers;
+BufferPool<glm::vec3> g_images;       // the vertex splat's
+BufferPool<glm::dvec3> g_coverage;    // the flux splat's
 
 }  // namespace
 
@@ -65,8 +68,9 @@ std::vector<glm::vec3> splatRayGrid(const RayGrid& grid, const ReceiverPlane& pl
   const bool flux = settings.splat == Splat::Flux;
   const std::size_t stride = flux ? std::size_t(res + 2) : std::size_t(res), size = stride * std::size_t(res);
   struct Chunk {
-    std::unique_ptr<glm::vec3[]> buffer;
-    int y0 = 0, y1 = -1;  // the image rows it writes
+    std::unique_ptr<glm::vec3[]> image;      // vertex splat
+    std::unique_ptr<glm::dvec3[]> coverage;  // flux splat
+    int y0 = 0, y1 = -1;                     // the image rows it writes
   };
   std::vector<Chunk> chunks(kChunks);
   tbb::parallel_for(0, kChunks, [&](int c) {
@@ -80,20 +84,27 @@ std::vector<glm::vec3> splatRayGrid(const RayGrid& grid, const ReceiverPlane& pl
     if (!(lo <= hi) || hi < 0.0f || lo >= float(res)) return;
     chunk.y0 = std::max(0, int(std::floor(lo))), chunk.y1 = std::min(res - 1, int(std::floor(hi)));
     // 2. Its buffer (kept from earlier frames: fresh pages cost more than the splat), those rows cleared.
-    chunk.buffer = g_buffers.take(size);
-    std::fill(chunk.buffer.get() + std::size_t(chunk.y0) * stride, chunk.buffer.get() + std::size_t(chunk.y1 + 1) * stride, glm::vec3(0.0f));
-    splatRows(grid, plane, settings.splat, hits.data(), intensity.data(), j_begin, j_end, flux ? nullptr : chunk.buffer.get(),
-              settings.non_beams, flux ? chunk.buffer.get() : nullptr);
+    const std::size_t first = std::size_t(chunk.y0) * stride, last = std::size_t(chunk.y1 + 1) * stride;
+    if (flux) {
+      chunk.coverage = g_coverage.take(size);
+      std::fill(chunk.coverage.get() + first, chunk.coverage.get() + last, glm::dvec3(0.0));
+    } else {
+      chunk.image = g_images.take(size);
+      std::fill(chunk.image.get() + first, chunk.image.get() + last, glm::vec3(0.0f));
+    }
+    splatRows(grid, plane, settings.splat, hits.data(), intensity.data(), j_begin, j_end, chunk.image.get(), settings.non_beams,
+              chunk.coverage.get());
   });
   std::vector<glm::vec3> out(std::size_t(res) * std::size_t(res), glm::vec3(0.0f));
   for (Chunk& chunk : chunks) {
     if (chunk.y1 < chunk.y0) continue;
     if (flux) {
-      resolveCoverage(chunk.buffer.get(), res, chunk.y0, chunk.y1 + 1, out.data());
+      resolveCoverage(chunk.coverage.get(), res, chunk.y0, chunk.y1 + 1, out.data());
     } else {
-      for (std::size_t p = std::size_t(chunk.y0) * stride; p < std::size_t(chunk.y1 + 1) * stride; ++p) out[p] += chunk.buffer[p];
+      for (std::size_t p = std::size_t(chunk.y0) * stride; p < std::size_t(chunk.y1 + 1) * stride; ++p) out[p] += chunk.image[p];
     }
-    g_buffers.give(std::move(chunk.buffer), size);
+    g_coverage.give(std::move(chunk.coverage), size);
+    g_images.give(std::move(chunk.image), size);
   }
   return out;
 }

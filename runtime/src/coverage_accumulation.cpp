@@ -4,16 +4,18 @@
 #include <algorithm>
 #include <cmath>
 
+#include <glm/common.hpp>
+
 namespace caustica {
 namespace {
 
 // One edge's piece within row y, from x = xs to x = xe (both in [0, res]), covering height d
 // (signed: its direction): font-rs's exact per-pixel areas.
-void rowPiece(double xs, double xe, double d, glm::vec3* row, const glm::vec3& weight) {
+void rowPiece(double xs, double xe, double d, glm::dvec3* row, const glm::dvec3& weight) {
   const double x0 = std::min(xs, xe), x1 = std::max(xs, xe);
   const int x0i = int(std::floor(x0));
   const int x1i = int(std::ceil(x1));
-  auto add = [&](int x, double v) { row[x] += float(v) * weight; };
+  auto add = [&](int x, double v) { row[x] += v * weight; };
   if (x1i <= x0i + 1) {  // within one pixel: its share by the mean x, the rest to the next
     const double xmf = 0.5 * (xs + xe) - double(x0i);
     add(x0i, d * (1.0 - xmf));
@@ -38,7 +40,7 @@ void rowPiece(double xs, double xe, double d, glm::vec3* row, const glm::vec3& w
 // The piece of row y between heights ya < yb of the line through (xa at ya) with slope dxdy,
 // split at x = 0 and x = res: left of the image it covers all of the row (clamped to x = 0),
 // right of it none of it (clamped to x = res).
-void rowSegment(double xa, double xb, double d, int res, glm::vec3* row, const glm::vec3& weight) {
+void rowSegment(double xa, double xb, double d, int res, glm::dvec3* row, const glm::dvec3& weight) {
   const double w = double(res);
   if (xa == xb || (xa >= 0.0 && xb >= 0.0 && xa <= w && xb <= w)) {
     rowPiece(std::clamp(xa, 0.0, w), std::clamp(xb, 0.0, w), d, row, weight);
@@ -63,7 +65,8 @@ void rowSegment(double xa, double xb, double d, int res, glm::vec3* row, const g
 
 }  // namespace
 
-void accumulateTriangle(const glm::vec2 p[3], const glm::vec3& weight, int res, int row_begin, int row_end, glm::vec3* buffer) noexcept {
+void accumulateTriangle(const glm::vec2 p[3], const glm::vec3& weight_f, int res, int row_begin, int row_end, glm::dvec3* buffer) noexcept {
+  const glm::dvec3 weight(weight_f);
   row_begin = std::max(row_begin, 0), row_end = std::min(row_end, res);
   const std::size_t stride = std::size_t(res + 2);
   // Either orientation: the interior must accumulate +1, as it does for edges going down on the left.
@@ -84,15 +87,15 @@ void accumulateTriangle(const glm::vec2 p[3], const glm::vec3& weight, int res, 
   }
 }
 
-void resolveCoverage(const glm::vec3* buffer, int res, int row_begin, int row_end, glm::vec3* image) noexcept {
+void resolveCoverage(const glm::dvec3* buffer, int res, int row_begin, int row_end, glm::vec3* image) noexcept {
   row_begin = std::max(row_begin, 0), row_end = std::min(row_end, res);
   const std::size_t stride = std::size_t(res + 2);
   for (int y = row_begin; y < row_end; ++y) {
-    const glm::vec3* row = buffer + std::size_t(y) * stride;
-    glm::vec3 sum(0.0f);
+    const glm::dvec3* row = buffer + std::size_t(y) * stride;
+    glm::dvec3 sum(0.0);
     for (int x = 0; x < res; ++x) {
       sum += row[x];
-      image[std::size_t(y) * std::size_t(res) + std::size_t(x)] += sum;
+      image[std::size_t(y) * std::size_t(res) + std::size_t(x)] += glm::vec3(glm::max(sum, glm::dvec3(0.0)));
     }
   }
 }

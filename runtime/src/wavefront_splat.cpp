@@ -91,13 +91,13 @@ float shoelace(const Piece& p) {
 
 // Adds v to pixel (x, y): of the image, or of a coverage buffer (coverage_accumulation.h), where a
 // pixel's own value is the step of the row's prefix sum at x, taken back at x + 1.
-void addToPixel(glm::vec3* image, glm::vec3* coverage, int res, int x, int y, const glm::vec3& v) {
+void addToPixel(glm::vec3* image, glm::dvec3* coverage, int res, int x, int y, const glm::vec3& v) {
   if (coverage == nullptr) {
     image[std::size_t(y) * std::size_t(res) + std::size_t(x)] += v;
     return;
   }
-  glm::vec3* row = coverage + std::size_t(y) * std::size_t(res + 2);
-  row[x] += v, row[x + 1] -= v;
+  glm::dvec3* row = coverage + std::size_t(y) * std::size_t(res + 2);
+  row[x] += glm::dvec3(v), row[x + 1] -= glm::dvec3(v);
 }
 
 }  // namespace
@@ -190,7 +190,7 @@ void splatWaveBeams(const WaveBeam* beams, std::size_t count, const ReceiverPlan
 }
 
 void splatBeamFlux(const glm::vec2 p[3], const glm::vec3& flux, const ReceiverPlane& plane, glm::vec3* img, int row_begin,
-                   int row_end, glm::vec3* coverage) noexcept {
+                   int row_end, glm::dvec3* coverage) noexcept {
   const int res = plane.res;
   row_begin = std::max(row_begin, 0), row_end = std::min(row_end, res);
   const float pixel_area = plane.pixelArea();
@@ -303,7 +303,7 @@ void splatBeamFlux(const glm::vec2 p[3], const glm::vec3& flux, const ReceiverPl
 }
 
 void splatRows(const RayGrid& grid, const ReceiverPlane& plane, Splat splat, const ReceiverHit* hits,
-               const glm::vec3* intensity, int j_begin, int j_end, glm::vec3* img, NonBeams non_beams, glm::vec3* coverage) noexcept {
+               const glm::vec3* intensity, int j_begin, int j_end, glm::vec3* img, NonBeams non_beams, glm::dvec3* coverage) noexcept {
   const int m = grid.m, res = plane.res;
   const float tri_flux = 0.5f * grid.spacing * grid.spacing;  // Phi/E0 of a half cell of the ray grid
   const float pixel_area = plane.pixelArea();

@@ -44,7 +44,7 @@ struct ReceiverHit {
 // by its edges alone, its interior at no cost; the caller adds it to an image with
 // resolveCoverage() once every beam is in.
 void splatBeamFlux(const glm::vec2 p[3], const glm::vec3& flux, const ReceiverPlane& plane, glm::vec3* image,
-                   int row_begin = 0, int row_end = 1 << 30, glm::vec3* coverage = nullptr) noexcept;
+                   int row_begin = 0, int row_end = 1 << 30, glm::dvec3* coverage = nullptr) noexcept;
 
 // Adds beams[0..count) (world space, CausticAsset::frameBeams) to `image` (res x res): each
 // beam's footprint on the plane, all three rays on its front and none grazing it far outside,
@@ -68,7 +68,7 @@ enum class NonBeams : std::uint32_t {
 // splatBeamFlux() takes it (the vertex splat always writes `image`).
 void splatRows(const RayGrid& grid, const ReceiverPlane& plane, Splat splat, const ReceiverHit* hits,
                const glm::vec3* intensity, int j_begin, int j_end, glm::vec3* image,
-               NonBeams non_beams = NonBeams::Photons, glm::vec3* coverage = nullptr) noexcept;
+               NonBeams non_beams = NonBeams::Photons, glm::dvec3* coverage = nullptr) noexcept;
 
 // A point receiver: the plane through p facing along n, in a frame (right, up) of its own that
 // every beam evaluated at p shares, so that the top-left rule sees an edge two beams share the
