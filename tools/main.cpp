@@ -28,7 +28,8 @@ int main(int argc, char** argv) {
   add(&app, "render", "look up the caustic on a receiver square", caustica::cli::addRender);
   add(&app, "reference", "brute-force photon tracing onto a receiver square (ground truth)", caustica::cli::addReference);
   add(&app, "compare", "error of image A against reference B, one JSON line", caustica::cli::addCompare);
-  add(&app, "view", "what a player sees: caster, checkered floor, shadow and the looked-up caustic", caustica::cli::addView);
+  add(&app, "view", "what a player sees: caster, floor, shadow, the caustic and (in a medium) its light shafts; baked, beams or reference",
+      caustica::cli::addView);
   add(&app, "live", "the caustic from the ray characteristic equation, this frame (CPU or Vulkan)", caustica::cli::addLive);
   add(&app, "curvature", "mean and Gaussian curvature per vertex from normal rays", caustica::cli::addCurvature);
   add(&app, "export", "write an asset's light samples as OpenVDB grids (and EXR slices)", caustica::cli::addExport);
