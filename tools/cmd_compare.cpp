@@ -45,21 +45,7 @@ Run addCompare(CLI::App& app) {
         out.pixels.assign(in.pixels.begin() + std::ptrdiff_t(o->row) * in.width, in.pixels.begin() + std::ptrdiff_t(o->row + 1) * in.width);
         in = std::move(out);
       }
-      if (o->block > 1) {
-        const int N = o->block;
-        if (in.width % N != 0 || in.height % N != 0)
-          throw Error("--block " + std::to_string(N) + " does not divide the images' " + std::to_string(in.width) + "x" +
-                      std::to_string(in.height) + " pixels");
-        Image out;
-        out.width = in.width / N, out.height = in.height / N;
-        out.pixels.assign(std::size_t(out.width) * std::size_t(out.height), glm::vec3(0.0f));
-        for (int y = 0; y < in.height; ++y)
-          for (int x = 0; x < in.width; ++x)
-            out.pixels[std::size_t(y / N) * std::size_t(out.width) + std::size_t(x / N)] +=
-                in.pixels[std::size_t(y) * std::size_t(in.width) + std::size_t(x)] / float(N * N);
-        in = std::move(out);
-      }
-      return in;
+      return blockMeans(in, o->block);
     };
     A = reduce(std::move(A)), B = reduce(std::move(B));
     Image err = A;

@@ -189,16 +189,6 @@ std::vector<ViewMethod> parseMethods(const std::string& text) {
   return out;
 }
 
-// Each N x N block's mean (compare --block); N divides the side.
-std::vector<glm::vec3> blockMeans(const std::vector<glm::vec3>& in, int res, int N) {
-  if (N <= 1) return in;
-  const int r = res / N;
-  std::vector<glm::vec3> out(std::size_t(r) * std::size_t(r), glm::vec3(0.0f));
-  for (int y = 0; y < r * N; ++y)
-    for (int x = 0; x < r * N; ++x)
-      out[std::size_t(y / N) * std::size_t(r) + std::size_t(x / N)] += in[std::size_t(y) * std::size_t(res) + std::size_t(x)] / float(N * N);
-  return out;
-}
 
 }  // namespace
 
@@ -373,9 +363,10 @@ Run addView(CLI::App& app) {
         j["method"] = methodName(methods[m]);
         j["seconds"] = layers[m].seconds;
         if (methods[m] != ViewMethod::Reference) {
-          j["floor"] = toJson(measureImage(blockMeans(layers[m].floor, o->floor_res, o->block), blockMeans(R.floor, o->floor_res, o->block)));
+          const auto blocks = [&](const std::vector<glm::vec3>& layer, int side) { return blockMeans(Image{side, side, layer}, o->block).pixels; };
+          j["floor"] = toJson(measureImage(blocks(layers[m].floor, o->floor_res), blocks(R.floor, o->floor_res)));
           if (has_medium)
-            j["inscatter"] = toJson(measureImage(blockMeans(layers[m].inscatter, width, o->block), blockMeans(R.inscatter, width, o->block)));
+            j["inscatter"] = toJson(measureImage(blocks(layers[m].inscatter, width), blocks(R.inscatter, width)));
         }
         std::printf("%s\n", j.dump().c_str());
       }

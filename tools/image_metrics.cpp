@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "caustica/baker/error.h"
 
 namespace caustica::cli {
 
@@ -24,6 +27,21 @@ ImageMetrics measureImage(const std::vector<glm::vec3>& a, const std::vector<glm
   m.psnr = l2 > 0 && peak > 0 ? 10.0 * std::log10(peak * peak / (l2 / n)) : INFINITY;
   m.energy_ratio = sb != 0 ? sa / sb : (sa == 0 ? 1.0 : INFINITY);
   return m;
+}
+
+Image blockMeans(const Image& in, int N) {
+  if (N <= 1) return in;
+  if (in.width % N != 0 || in.height % N != 0)
+    throw Error("--block " + std::to_string(N) + " does not divide the images' " + std::to_string(in.width) + "x" +
+                std::to_string(in.height) + " pixels");
+  Image out;
+  out.width = in.width / N, out.height = in.height / N;
+  out.pixels.assign(std::size_t(out.width) * std::size_t(out.height), glm::vec3(0.0f));
+  for (int y = 0; y < in.height; ++y)
+    for (int x = 0; x < in.width; ++x)
+      out.pixels[std::size_t(y / N) * std::size_t(out.width) + std::size_t(x / N)] +=
+          in.pixels[std::size_t(y) * std::size_t(in.width) + std::size_t(x)] / float(N * N);
+  return out;
 }
 
 nlohmann::ordered_json toJson(const ImageMetrics& m) {

@@ -7,6 +7,8 @@
 #include <glm/vec3.hpp>
 #include <nlohmann/json.hpp>
 
+#include "image_io.h"
+
 namespace caustica::cli {
 
 struct ImageMetrics {
@@ -16,6 +18,9 @@ struct ImageMetrics {
 // `a` and `b` of the same size; `signed_error` (may be null) gets a - b per pixel.
 [[nodiscard]] ImageMetrics measureImage(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b,
                                         std::vector<glm::vec3>* signed_error = nullptr);
+
+// Each N x N block's mean (compare --block, view --block); Error unless N divides both sides.
+[[nodiscard]] Image blockMeans(const Image& in, int N);
 
 // {"rel_l1": .., "rel_l2": .., "max_abs": .., "psnr": .., "energy_ratio": ..}
 [[nodiscard]] nlohmann::ordered_json toJson(const ImageMetrics& m);

@@ -48,9 +48,10 @@ float SegmentSplatter::splat(const glm::vec3& o, const glm::vec3& d, float lengt
         int i, j;
         if (!camera_.pixelOf(x, i, j)) continue;
         const glm::vec3 to_eye = camera_.eye - x;
+        const float distance = glm::length(to_eye);
         const std::size_t pixel = std::size_t(j) * std::size_t(camera_.res) + std::size_t(i);
-        if (depth_ != nullptr && glm::length(to_eye) > depth_[pixel]) continue;
-        const float cos_theta = glm::dot(d, glm::normalize(to_eye));
+        if (depth_ != nullptr && distance > depth_[pixel]) continue;
+        const float cos_theta = glm::dot(d, to_eye / distance);
         const float l1 = std::clamp(s, r0, r1) - r0, l2 = medium_.region.lengthInside(camera_.eye, x);
         const double scale = per_point * double(henyeyGreenstein(cos_theta, medium_.g)) * inv_omega_[pixel];
         out.push_back(PixelValue{std::uint32_t(pixel), glm::vec3(float(scale)) * tint * medium_.scattering * attenuation(medium_, l1 + l2)});

@@ -6,6 +6,7 @@
 #include <tbb/task_arena.h>
 
 #include <atomic>
+#include <optional>
 
 #include "caustica/baker/segment_splat.h"
 #include "caustica/live/cpu_tracer.h"
@@ -17,10 +18,8 @@ namespace {
 // The rays of ray-grid triangles that are no beam go down as photon segments (the reference's
 // estimator, segment_splat.h), as the receiver splat takes them; serial, in grid order, each with
 // its own jitter: the same bits for any thread count. Channel `c` (3: all) of `mask`.
-void splatLooseRays(const std::vector<LooseRay>& loose, int c, const glm::vec3& mask, const CasterGeometry& g, const PinholeCamera& camera,
-                    const Medium& medium, float reach, const float* depth, std::vector<glm::vec3>& image, BeamPassStats& stats) {
-  if (loose.empty()) return;
-  const SegmentSplatter splatter(camera, medium, g.bound_centre, reach, g.bound_radius / 32.0f, depth);
+void splatLooseRays(const std::vector<LooseRay>& loose, int c, const glm::vec3& mask, const SegmentSplatter& splatter,
+                    std::vector<glm::vec3>& image, BeamPassStats& stats) {
   std::vector<PixelValue> points;
   for (std::size_t k = 0; k < loose.size(); ++k) {
     Pcg32 rng(hashIds(0xB3A5, std::uint64_t(c), k));
@@ -47,6 +46,9 @@ std::vector<glm::vec3> renderBeamsCpu(const Caster& caster, const glm::vec3& lig
   BeamPassStats total;
   const bool dispersive = caster.material().dispersive();
   tbb::task_arena arena(threads > 0 ? threads : tbb::info::default_concurrency());
+  // The non-beam photons' splatter (its pixels' solid angles), once for every channel.
+  std::optional<SegmentSplatter> photons;
+  if (settings.non_beams == NonBeams::Photons) photons.emplace(camera, medium, g.bound_centre, reach, g.bound_radius / 32.0f, depth);
   for (int c = 0; c < (dispersive ? 3 : 1); ++c) {
     // 1. This frame's exit rays and their beams.
     const RayGrid grid = traceRayGridCpu(caster, light_object, settings, dispersive ? c : 3, threads);
@@ -73,7 +75,7 @@ std::vector<glm::vec3> renderBeamsCpu(const Caster& caster, const glm::vec3& lig
     });
     total.evaluations += evaluations;
     // 3. The triangles that are no beam, as photon segments.
-    splatLooseRays(loose, c, mask, g, camera, medium, reach, depth, image, total);
+    if (photons) splatLooseRays(loose, c, mask, *photons, image, total);
   }
   if (stats != nullptr) *stats = total;
   return image;
@@ -89,6 +91,9 @@ std::vector<glm::vec3> renderBeamsVulkan(VulkanLive& gpu, const Caster& caster, 
   std::vector<glm::vec3> image(std::size_t(camera.res) * std::size_t(camera.res), glm::vec3(0.0f));
   BeamPassStats total;
   const bool dispersive = caster.material().dispersive();
+  const CasterGeometry& g = caster.geometry();
+  std::optional<SegmentSplatter> photons;
+  if (settings.non_beams == NonBeams::Photons) photons.emplace(camera, medium, g.bound_centre, reach, g.bound_radius / 32.0f, nullptr);
   for (int c = 0; c < (dispersive ? 3 : 1); ++c) {
     // A free-form patch is traced by Embree on the CPU (the GPU tracer takes spheres and meshes).
     const RayGrid grid = caster.geometry().free_form ? traceRayGridCpu(caster, light_object, settings, dispersive ? c : 3)
@@ -102,7 +107,7 @@ std::vector<glm::vec3> renderBeamsVulkan(VulkanLive& gpu, const Caster& caster, 
     total.dropped_flux += dropped;
     std::vector<glm::vec3> one = gpu.inscatterBeams(beams, camera, medium, s);
     // The triangles that are no beam, as photon segments on the CPU (as renderBeamsCpu()).
-    splatLooseRays(loose, c, glm::vec3(1.0f), caster.geometry(), camera, medium, reach, nullptr, one, total);
+    if (photons) splatLooseRays(loose, c, glm::vec3(1.0f), *photons, one, total);
     for (std::size_t p = 0; p < image.size(); ++p) {
       if (dispersive) image[p][c] = one[p][c];
       else image[p] = one[p];
