@@ -2,6 +2,7 @@
 set(CAUSTICA_RUNTIME_SOURCES
   src/geodesic_sphere.cpp
   src/caustic_asset.cpp
+  src/grid_lookup_simd.cpp
   src/inscatter.cpp
   src/beam_footprint.cpp
   src/coverage_accumulation.cpp

@@ -28,6 +28,7 @@ caustica_test(test_shards test_shards.cpp)
 add_dependencies(test_shards caustica)
 caustica_test(test_mesh_loader test_mesh_loader.cpp)
 caustica_test(test_runtime test_runtime.cpp)
+caustica_test(test_lookup_batch test_lookup_batch.cpp)
 
 # The C interface, compiled as C99 against caustica_runtime.h alone, on an asset baked by the CLI.
 add_executable(test_c_api test_c_api.c)

@@ -2,7 +2,9 @@
 // on the same random points inside the volume:
 //   dense_trilinear_per_s  a plain trilinear fetch of all channels (value and direction) of one
 //                          payload, no light blending, no transform: the baseline
-//   rotated_per_s, blend_per_s, nearest_per_s   the runtime's methods (direction normals)
+//   rotated_per_s, blend_per_s, nearest_per_s   the runtime's methods (direction normals) through
+//                          lookupBatch (grids: eight points at once with AVX2, batch_simd)
+//   rotated_scalar_per_s   the rotated lookup one point at a time (lookup()); batch_vs_scalar
 //   prepare_us             the median time of prepare() over random light directions
 //   light_map_ms           wavefront assets: a frame's exact light map (every beam of its three
 //                          samples splatted, lookup_options.h exactWavefrontMeans) on a 256^2
@@ -164,9 +166,13 @@ Run addBenchLookup(CLI::App& app) {
     std::vector<glm::vec3> lit_out(lit_p.size());
     // Rounds interleave the measurements, so that a shared machine's drift hits them alike; each
     // figure is the median over the rounds.
-    std::vector<double> rates[5];
+    std::vector<double> rates[6];
     for (int r = 0; r < o->repeats; ++r) {
       rates[0].push_back(medianRate(1, o->points, dense_run));
+      rates[5].push_back(medianRate(1, o->points, [&] {
+        for (std::size_t i = 0; i < o->points; ++i) out[i] = asset.lookup(frames[0], p[i], n[i]);
+        guard += out[o->points / 2].x;
+      }));
       for (int m = 0; m < 3; ++m)
         rates[m + 1].push_back(medianRate(1, o->points, [&] {
           asset.lookupBatch(frames[m], p.data(), n.data(), out.data(), o->points);
@@ -193,6 +199,7 @@ Run addBenchLookup(CLI::App& app) {
       return x[x.size() / 2];
     };
     const double dense = median(rates[0]), rotated = median(rates[1]), blend = median(rates[2]), nearest = median(rates[3]);
+    const double rotated_scalar = median(rates[5]);
 
     nlohmann::ordered_json j;
     j["asset"] = o->asset;
@@ -204,6 +211,10 @@ Run addBenchLookup(CLI::App& app) {
     j["blend_per_s"] = blend;
     j["nearest_per_s"] = nearest;
     j["rotated_vs_dense"] = rotated / dense;
+    j["rotated_scalar_per_s"] = rotated_scalar;
+    j["rotated_scalar_vs_dense"] = rotated_scalar / dense;
+    j["batch_vs_scalar"] = rotated / rotated_scalar;
+    j["batch_simd"] = !wavefront && h.volume_type == format::VolumeType::Grid && CausticAsset::lookupBatchIsSimd();
     if (!lit_p.empty()) j["lit_points"] = lit_p.size(), j["lit_rotated_per_s"] = median(rates[4]);
     j["prepare_us"] = median(prepare_s) * 1e6;
     if (wavefront) {

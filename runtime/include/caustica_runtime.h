@@ -229,6 +229,8 @@ CAUSTICA_API caustica_status caustica_frame_get_info(const caustica_frame* frame
 /* Per receiver point: world position and unit world normal. */
 CAUSTICA_API void caustica_lookup(const caustica_asset* asset, const caustica_frame* frame, const float p[3], const float n[3],
                      float rgb[3]);
+/* caustica_lookup for count points (3 floats each, packed); grid assets go eight points at a time
+ * with SIMD where the CPU has AVX2, with the same results to the bit. */
 CAUSTICA_API void caustica_lookup_batch(const caustica_asset* asset, const caustica_frame* frame, size_t count, const float* p,
                            const float* n, float* rgb);
 

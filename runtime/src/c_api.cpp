@@ -298,7 +298,14 @@ void caustica_lookup(const caustica_asset* asset, const caustica_frame* frame, c
 void caustica_lookup_batch(const caustica_asset* asset, const caustica_frame* frame, size_t count, const float* p,
                            const float* n, float* rgb) {
   if (rgb == nullptr || p == nullptr || n == nullptr) return;
-  for (size_t i = 0; i < count; ++i) caustica_lookup(asset, frame, p + 3 * i, n + 3 * i, rgb + 3 * i);
+  if (asset == nullptr || frame == nullptr) {
+    std::fill(rgb, rgb + 3 * count, 0.0f);
+    return;
+  }
+  // Three packed floats per point are glm::vec3's layout: lookupBatch (eight at a time on grids).
+  static_assert(sizeof(glm::vec3) == 3 * sizeof(float), "glm::vec3 is three packed floats");
+  asset->asset.lookupBatch(*frameOf(frame), reinterpret_cast<const glm::vec3*>(p), reinterpret_cast<const glm::vec3*>(n),
+                           reinterpret_cast<glm::vec3*>(rgb), count);
 }
 
 caustica_status caustica_frame_gpu(const caustica_asset* asset, const caustica_frame* frame, const uint32_t* sample_base_words,

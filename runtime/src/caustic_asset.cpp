@@ -22,6 +22,7 @@
 #include "caustica/wavefront_blend.h"
 #include "caustica/wavefront_lookup.h"
 #include "caustica/wavefront_rays.h"
+#include "grid_lookup_simd.h"
 
 namespace caustica {
 namespace {
@@ -746,9 +747,24 @@ float CausticAsset::volumeReach() const noexcept {
   return impl_->n > 0 ? h.volume_radius * std::sqrt(3.0f) : h.volume_radius;
 }
 
+bool CausticAsset::lookupBatchIsSimd() noexcept { return gridLookupSimdAvailable(); }
+
 void CausticAsset::lookupBatch(const CausticFrame& frame, const glm::vec3* p, const glm::vec3* n, glm::vec3* rgb,
                                std::size_t count) const noexcept {
-  for (std::size_t i = 0; i < count; ++i) rgb[i] = lookup(frame, p[i], n[i]);
+  std::size_t done = 0;
+  // A dense grid: eight points at a time where the CPU can (grid_lookup_simd.h, equal to lookup()
+  // to the bit), the rest one by one.
+  if (frame.valid && impl_ && frame.asset == impl_->id && impl_->n > 0 && !impl_->sparse) {
+    const Impl& I = *impl_;
+    GridBatch g;
+    g.count = frame.count;
+    for (int k = 0; k < frame.count; ++k)
+      g.sample[k] = GridBatch::Sample{I.asset->payloadBytes(frame.sample[k]), frame.point[k], frame.offset[k], frame.normal[k], frame.weight[k]};
+    g.n = I.n, g.cell = I.cell, g.lo = I.lo, g.centre = I.centre, g.encoding = I.encoding;
+    g.normal = frame.options.normal, g.delta = frame.options.delta, g.falloff = frame.falloff;
+    done = gridLookupSimd(g, p, n, rgb, count);
+  }
+  for (std::size_t i = done; i < count; ++i) rgb[i] = lookup(frame, p[i], n[i]);
 }
 
 }  // namespace caustica

@@ -172,8 +172,12 @@ class CausticAsset {
 
   // E_spec/E0 at world point p on a receiver with unit world normal n (steps E-G).
   [[nodiscard]] glm::vec3 lookup(const CausticFrame& frame, const glm::vec3& p, const glm::vec3& n) const noexcept;
+  // lookup() for count points; on a dense grid, eight at a time with SIMD where the CPU has it
+  // (lookupBatchIsSimd), with results equal to lookup()'s to the bit.
   void lookupBatch(const CausticFrame& frame, const glm::vec3* p, const glm::vec3* n, glm::vec3* rgb,
                    std::size_t count) const noexcept;
+  // Whether lookupBatch takes grid assets eight points at a time on this CPU (x86-64 with AVX2).
+  [[nodiscard]] static bool lookupBatchIsSimd() noexcept;
 
   // Wavefront assets: every beam of the frame's k-th sample (all sheets, ghost beams included) as
   // lookup() sees it, rays moved by its derivatives, rotated and posed, in world space, flux in
