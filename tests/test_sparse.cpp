@@ -239,13 +239,55 @@ TEST(SparseBake, MultiresolutionKeepsEnergyAndBoundsTheErrorItTrades) {
   // Finest voxels everywhere: the grid's accuracy at this voxel (a 64^3 grid of voxel 0.094 gives
   // 0.6 %, README memory table); measured 0.3 % at 5e5 photons. Bound 1 %.
   EXPECT_LT(errors[0].rel_l1, 0.01);
-  // Coarsened where the block's own relative L1 stays within 5 %: the plane's error stays below
-  // that budget (measured 0.7 %), and the asset shrinks (measured 2.6x here; 10x at 2e6 photons,
-  // where photon noise in single voxels vetoes fewer blocks: README memory table). Box averages
-  // keep the energy (measured 0.9988 and 0.9979).
+  // Coarsened where the detail dropped stays within 5 % (vdb_deposit.h): the plane's error stays
+  // below that budget (measured 0.70 %), and the asset shrinks (measured 16x here, 8.8 MB ->
+  // 0.54 MB; 2.6x before the detail test and its noise allowance). Box averages keep the energy
+  // (measured 0.9988 and 0.9979).
   EXPECT_LT(errors[1].rel_l1, 0.05);
   EXPECT_LT(bytes[1], bytes[0] / 2);
   EXPECT_NEAR(errors[1].energy_ratio, errors[0].energy_ratio, 0.01);
+}
+
+// Near the focus (issue 15): the plane 1.3 behind the ball crosses the caustic's needle, whose
+// fold ring has a radius of 0.038 r_b (a fine voxel of 0.025 gives 3 %). A finest voxel of
+// 0.0125 with four levels (up to 0.1) and the detail test of vdb_deposit.h: fine bricks stay
+// along the caustic, the smooth cone coarsens, and photon noise no longer vetoes it.
+TEST(SparseBake, RefinesTheFocusAndCoarsensTheRest) {
+  ReceiverPlane plane;
+  ASSERT_TRUE(ReceiverPlane::make(glm::vec3(0, 0, -1.3f), glm::vec3(0, 0, 1), glm::vec3(0, 1, 0), 0.8f, 64, plane));
+  std::vector<std::uint64_t> bytes;
+  std::vector<PlaneError> errors;
+  for (float coarsen : {0.0f, 0.05f}) {
+    SceneDesc s = sparseSphereScene(0.0125f, coarsen, 4, Encoding::HalfRgbOct16);
+    s.bake.volume.radius = 1.5f;
+    s.bake.photons = 1000000;
+    const CausticAsset a = bakeRuntimeAsset(s, "sparse_focus.caustic");
+    // Against the exact mean over each pixel (BallLensPupil, as `reference --closed-form`): point
+    // values miss the ring's mass inside the central pixels.
+    const CausticFrame frame = a.prepare(glm::vec3(0, 0, 1), glm::mat4(1.0f));
+    const analytic::BallLensPupil pupil(1.3, 1.0, 1.5, 40000);
+    double l1 = 0.0, ref = 0.0, sum = 0.0;
+    for (int j = 0; j < plane.res; ++j)
+      for (int i = 0; i < plane.res; ++i) {
+        const glm::vec3 q = plane.pixelCentre(i, j);
+        const double exact = pupil.squareMean(q.x, q.y, double(plane.extent) / plane.res), v = a.lookup(frame, q, plane.normal).x;
+        l1 += std::fabs(v - exact), ref += exact, sum += v;
+      }
+    errors.push_back(PlaneError{l1 / ref, sum / ref, 0.0});
+    bytes.push_back(a.view().payloadSize(0));
+    std::printf("vdb voxel 0.0125, 4 levels, coarsen %.2f, plane 1.3: %llu bytes, rel L1 %.4f, energy %.4f\n", coarsen,
+                (unsigned long long)bytes.back(), errors.back().rel_l1, errors.back().energy_ratio);
+  }
+  // The goal: within 1 % of the closed form at no more than 4 MiB. Measured 0.75 % (the finest
+  // voxels everywhere give 0.70 %: the error is the voxel's, not the coarsening's) and 1.4 MB
+  // against 40.5 MB.
+  EXPECT_LT(errors[1].rel_l1, 0.01);
+  EXPECT_LE(bytes[1], 4u << 20);
+  // Coarsening where it is smooth costs this plane next to nothing: at most 0.1 % more (measured
+  // 0.05 %); a focus coarsened by one level would cost ~2 % (the 0.025 voxel gives 2.9 %).
+  EXPECT_LT(errors[1].rel_l1, errors[0].rel_l1 + 0.001);
+  EXPECT_LT(bytes[1], bytes[0] / 10);
+  EXPECT_NEAR(errors[1].energy_ratio, errors[0].energy_ratio, 0.005);
 }
 
 TEST(SparseBake, ByteIdenticalForAnyThreadCount) {

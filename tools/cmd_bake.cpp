@@ -127,10 +127,10 @@ Run addBake(CLI::App& app) {
     if (baker.header().volume_type == format::VolumeType::Sparse) {
       const format::AssetHeader& h = baker.header();
       std::printf("vdb: %u^3 voxels of %.4g; over all samples %llu voxels above the prune threshold, bricks of 8^3 by voxel "
-                  "size x1 / x2 / x4: %llu / %llu / %llu\n",
+                  "size x1 / x2 / x4 / x8: %llu / %llu / %llu / %llu\n",
                   h.grid_resolution, 2.0 * h.volume_radius / h.grid_resolution, (unsigned long long)s.volume.active_voxels,
                   (unsigned long long)s.volume.bricks[0], (unsigned long long)s.volume.bricks[1],
-                  (unsigned long long)s.volume.bricks[2]);
+                  (unsigned long long)s.volume.bricks[2], (unsigned long long)s.volume.bricks[3]);
     }
     if (s.wave.rays_traced > 0) {
       const WavefrontStats& w = s.wave;

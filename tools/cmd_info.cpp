@@ -52,7 +52,7 @@ Run addInfo(CLI::App& app) {
       j["grid_resolution"] = h.grid_resolution;
       j["voxel"] = 2.0f * h.volume_radius / float(h.grid_resolution);
       j["lod_levels"] = h.lod_levels;
-      std::uint64_t bricks[3] = {0, 0, 0};
+      std::uint64_t bricks[format::kMaxLodLevels] = {};
       for (std::size_t i = 0; i < v.sampleCount(); ++i) {
         const format::BrickPayload& b = v.bricks(i);
         const std::uint64_t slots = std::uint64_t(b.slots_per_axis) * b.slots_per_axis * b.slots_per_axis;
@@ -62,7 +62,8 @@ Run addInfo(CLI::App& app) {
           if (e != format::kEmptySlot) ++bricks[e >> format::kSlotBrickBits];  // slots; a level-l brick has 8^l
         }
       }
-      j["bricks_by_level"] = {bricks[0], bricks[1] / 8, bricks[2] / 64};
+      j["bricks_by_level"] = nlohmann::json::array();
+      for (std::uint32_t l = 0; l < h.lod_levels; ++l) j["bricks_by_level"].push_back(bricks[l] >> (3 * l));
     } else if (h.volume_type == format::VolumeType::Wavefront) {
       // Rays, sheets, derivatives, and what the samples hold.
       j["rays"] = h.grid_resolution;

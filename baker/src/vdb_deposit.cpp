@@ -13,6 +13,7 @@
 #include "caustica/baker/error.h"
 #include "caustica/baker/fixed_point.h"
 #include "caustica/baker/photon_path.h"
+#include "caustica/constants.h"
 #include "caustica/format/brick_layout.h"
 #include "caustica/octahedral.h"
 
@@ -27,6 +28,13 @@ using SumLeaf = SumTree::LeafNodeType;
 static_assert(SumLeaf::DIM == format::kBrickEdge, "OpenVDB leaves must be the runtime's bricks");
 
 constexpr int kEdge = int(format::kBrickEdge);
+
+// The share of independent photons' noise that the coarsening test forgives (TileCook::detail).
+// The baker's stratified photons are less noisy than independent ones, so the full allowance
+// over-coarsens (glass ball, voxel 0.05, plane 2.5 behind: 3.1 % off the closed form against 0.7 %
+// without); a quarter keeps that plane at 0.70 % and the asset 5x smaller (2.7 MB -> 0.54 MB),
+// and takes the near-focus bake of RefinesTheFocusAndCoarsensTheRest from 105 to 21 MB at radius 3.
+constexpr double kStratifiedNoiseShare = 0.25;
 
 struct FineVoxel {
   glm::vec3 rgb{0.0f};
@@ -48,8 +56,9 @@ format::Cell toCell(const glm::vec3& rgb, const glm::vec3& dir) {
 // One tile of T^3 fine voxels (T = 8 * 2^(levels-1)) being cooked into bricks.
 class TileCook {
  public:
-  TileCook(int tile_edge, const SparseCookSettings& s, bool fluence)
-      : t_(tile_edge), s_(s), fluence_(fluence), fine_(std::size_t(t_) * t_ * t_) {}
+  // `photon_g`: what one photon crossing a fine voxel adds to its g, Phi/E0 / h^2.
+  TileCook(int tile_edge, const SparseCookSettings& s, bool fluence, double photon_g)
+      : t_(tile_edge), s_(s), fluence_(fluence), photon_g_(photon_g), fine_(std::size_t(t_) * t_ * t_) {}
   FineVoxel& at(int x, int y, int z) { return fine_[(std::size_t(z) * t_ + y) * t_ + x]; }
 
   // Decides block (bx, by, bz) of level l (2^l leaves a side) in the tile; appends its bricks
@@ -85,8 +94,11 @@ class TileCook {
         }
     // 3. Keep it when its trilinear reconstruction is within `coarsen` (relative L1) of the
     //    fine voxels; a leaf (l = 0) is kept as it is.
-    const bool coarse_ok = s_.coarsen > 0.0f && reconstructionError(l, x0, y0, z0, false) <= double(s_.coarsen) * total &&
-                           (!fluence_ || reconstructionError(l, x0, y0, z0, true) <= double(s_.coarsen) * ftotal);
+    auto passes = [&](bool fluence, double energy) {
+      const Detail d = detail(l, x0, y0, z0, fluence);
+      return d.dropped <= double(s_.coarsen) * energy + kStratifiedNoiseShare * d.noise;
+    };
+    const bool coarse_ok = l > 0 && s_.coarsen > 0.0f && passes(false, total) && (!fluence_ || passes(true, ftotal));
     if (l > 0 && !coarse_ok) {
       for (int k = 0; k < 8; ++k)
         block(l - 1, 2 * bx + (k & 1), 2 * by + ((k >> 1) & 1), 2 * bz + ((k >> 2) & 1), bricks, fbricks, stats, slot);
@@ -103,22 +115,39 @@ class TileCook {
   }
 
  private:
-  // sum over the block's fine voxels of |lum(fine) - lum(trilinear of coarse_ at its centre)|, of
-  // g or (`fluence`) of the fluence.
-  double reconstructionError(int l, int x0, int y0, int z0, bool fluence) {
-    const int S = 1 << l, edge = kEdge * S;
-    double err = 0.0;
+  // The detail the level-l brick drops: the sum, over the block's cells one level finer (l - 1,
+  // the fine voxels for l = 1), of |box average - trilinear of coarse_ at its centre|, each
+  // counted for the fine voxels it holds; of g or (`fluence`) of the fluence. Against the next
+  // finer level rather than the finest voxels, as a wavelet detail test. And the part of it that
+  // photon noise explains: a cell of 2^(l-1) voxels a side holding c is crossed by about
+  // N = c 4^(l-1) / photon_g photons, so its average is off by sqrt(2/pi) c / sqrt(N) on average
+  // for independent photons; kStratifiedNoiseShare of it is forgiven.
+  struct Detail {
+    double dropped = 0.0;
+    double noise = 0.0;
+  };
+  Detail detail(int l, int x0, int y0, int z0, bool fluence) {
+    const int S = 1 << l, child = S / 2, edge = kEdge * S, cells = 2 * kEdge;  // cells: level l-1 per side
+    child_.assign(std::size_t(cells) * cells * cells, 0.0);
+    const double per_child = 1.0 / double(child * child * child);
+    for (int z = 0; z < edge; ++z)
+      for (int y = 0; y < edge; ++y)
+        for (int x = 0; x < edge; ++x) {
+          const FineVoxel& f = at(x0 + x, y0 + y, z0 + z);
+          child_[std::size_t(((z / child) * cells + y / child) * cells + x / child)] += double(fluence ? f.flum() : f.lum()) * per_child;
+        }
     auto lum = [&](int i, int j, int k) {
       const FineVoxel& c = coarse_[std::size_t((std::clamp(k, 0, kEdge - 1) * kEdge + std::clamp(j, 0, kEdge - 1)) * kEdge +
                                                std::clamp(i, 0, kEdge - 1))];
       return fluence ? c.flum() : c.lum();
     };
-    for (int z = 0; z < edge; ++z)
-      for (int y = 0; y < edge; ++y)
-        for (int x = 0; x < edge; ++x) {
-          // Fine centre in level-l cell units, coarse centres on integers.
-          const float u = (float(x) + 0.5f) / float(S) - 0.5f, v = (float(y) + 0.5f) / float(S) - 0.5f,
-                      w = (float(z) + 0.5f) / float(S) - 0.5f;
+    Detail d;
+    const double child_voxels = double(child) * child * child, noise_per_sqrt_c = std::sqrt(2.0 / kPi * photon_g_) / double(child);
+    for (int z = 0; z < cells; ++z)
+      for (int y = 0; y < cells; ++y)
+        for (int x = 0; x < cells; ++x) {
+          // The child's centre in level-l cell units, coarse centres on integers.
+          const float u = (float(x) + 0.5f) * 0.5f - 0.5f, v = (float(y) + 0.5f) * 0.5f - 0.5f, w = (float(z) + 0.5f) * 0.5f - 0.5f;
           const int i = int(std::floor(u)), j = int(std::floor(v)), k = int(std::floor(w));
           const float fu = u - float(i), fv = v - float(j), fw = w - float(k);
           float rec = 0.0f;
@@ -126,17 +155,20 @@ class TileCook {
             const int dx = c & 1, dy = (c >> 1) & 1, dz = (c >> 2) & 1;
             rec += (dx ? fu : 1 - fu) * (dy ? fv : 1 - fv) * (dz ? fw : 1 - fw) * lum(i + dx, j + dy, k + dz);
           }
-          const FineVoxel& f = at(x0 + x, y0 + y, z0 + z);
-          err += std::fabs(double(fluence ? f.flum() : f.lum()) - double(rec));
+          const double c = child_[std::size_t((z * cells + y) * cells + x)];
+          d.dropped += std::fabs(c - double(rec)) * child_voxels;
+          d.noise += noise_per_sqrt_c * std::sqrt(std::max(c, 0.0)) * child_voxels;
         }
-    return err;
+    return d;
   }
 
   int t_;
   SparseCookSettings s_;
   bool fluence_;
+  double photon_g_;
   std::vector<FineVoxel> fine_;
   std::vector<FineVoxel> coarse_;
+  std::vector<double> child_;  // detail()'s level l-1 box averages
 };
 
 }  // namespace
@@ -276,7 +308,7 @@ void VdbDeposit::payload(std::vector<std::uint8_t>& payload, VolumeStats& stats)
   // 3. Each tile: its fine voxels, then the blocks from the coarsest level down.
   std::vector<std::uint32_t> index(std::size_t(slots) * slots * slots, format::kEmptySlot);
   std::vector<format::Cell> bricks, fbricks;
-  TileCook tile(tile_edge, s, s.fluence);
+  TileCook tile(tile_edge, s, s.fluence, flux_per_photon_ / (double(lattice_.h) * lattice_.h));
   const auto& gt = g->tree();
   openvdb::tree::ValueAccessor<const SumTree> da(trees_->direction), fa(trees_->fluence), fda(trees_->fluence_direction);
   for (const auto& [key, unused] : tiles) {

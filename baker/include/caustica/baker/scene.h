@@ -70,7 +70,7 @@ struct VolumeDesc {
   float prune = 1e-3f;            // vdb: voxels below this E/E0 are not stored
   float voxel = 0.05f;            // vdb: finest voxel, in units of the caster's bounding radius
   float coarsen = 0.05f;          // vdb: relative L1 error allowed for a coarser level (0: never)
-  std::uint32_t levels = 3;       // vdb: voxel sizes voxel * {1, 2, 4}[0, levels)
+  std::uint32_t levels = 3;       // vdb: voxel sizes voxel * {1, 2, 4, 8}[0, levels)
   std::uint32_t rays = 256;       // wavefront: rays per side M of the ray grid
   std::uint32_t sheets = 0;       // wavefront: paths stored (0: with fresnel 3, the transmitted one and
                                   //   the two that reflect once first; without 1)

@@ -6,16 +6,21 @@
 // Cooking, per light sample (SPEC.md "Sparse payload" states the result):
 //  1. g per voxel from the fixed-point sums; voxels whose luminance is below `prune` are
 //     made inactive and OpenVDB prunes the leaves left without active voxels.
-//  2. Multiresolution: the volume is cut into tiles of 2^(levels-1) leaves a side. A block of
-//     2^l leaves a side (level l, voxel 2^l h) is stored as one 8^3 brick of box averages when
-//     trilinear interpolation of that brick reproduces the block's fine voxels to within
-//     `coarsen` in relative L1 of luminance, sum |g_fine - g_coarse| <= coarsen * sum g_fine;
-//     otherwise its eight sub-blocks are tried at level l-1, down to the leaves themselves.
-//     Box averages keep every block's energy; coarsen = 0 keeps the finest voxels everywhere.
-//     Photon noise in single voxels counts against coarsening. An allowance for it (the voxel's
-//     variance over independent photons, the sum of its squared deposits) was tried and
-//     over-coarsened: the baker's stratified photons are far less noisy than independent ones
-//     (glass ball, voxel 0.05: 22x smaller at 3.1 % error, against 2.6x at 0.7 % without it).
+//  2. Multiresolution: the volume is cut into tiles of 2^(levels-1) leaves a side (levels 1..4).
+//     A block of 2^l leaves a side (level l, voxel 2^l h) is stored as one 8^3 brick of box
+//     averages when the detail it drops is small: trilinear interpolation of that brick at the
+//     centres of the block's level l-1 cells (the fine voxels for l = 1) reproduces their box
+//     averages within `coarsen` in relative L1 of luminance, plus a quarter of what photon noise
+//     explains (vdb_deposit.cpp kStratifiedNoiseShare):
+//       sum |g_(l-1) - g_l| <= coarsen * sum g_fine + 1/4 sum sqrt(2/pi) sqrt(g_(l-1) photon_g) / 2^(l-1),
+//     each term counted for the fine voxels it holds, photon_g = Phi/E0 / h^2 what one photon adds
+//     to a voxel it crosses. Otherwise its eight sub-blocks are tried at level l-1, down to the
+//     leaves themselves. So the bricks refine where the light concentrates (a caustic sharper than
+//     the brick's cells keeps its detail at every level) and coarsen where it is smooth, and a
+//     dim, noisy region no longer keeps its finest voxels for the noise's sake. Box averages keep
+//     every block's energy; coarsen = 0 keeps the finest voxels everywhere. Near a focus: a fine
+//     voxel of 0.0125 r_b with four levels holds the glass ball's plane 1.3 behind (fold ring of
+//     radius 0.038) to 0.75 % in 1.4 MB over radius 1.5 (tests/test_sparse.cpp).
 //  3. Bricks in tile order (z, y, x), then depth first, encoded as the header says.
 #include <array>
 #include <cstdint>
@@ -33,7 +38,7 @@ namespace caustica {
 struct SparseCookSettings {
   float prune = 1e-3f;      // E/E0 below which a voxel is pruned
   float coarsen = 0.05f;    // relative L1 error allowed for a coarser level
-  std::uint32_t levels = 3; // voxel sizes h * {1, 2, 4}[0, levels)
+  std::uint32_t levels = 3; // voxel sizes h * {1, 2, 4, 8}[0, levels)
   format::Encoding encoding = format::Encoding::HalfRgbOct16;
   bool fluence = false;     // the fluence channel (format/asset.h kChannelFluence)
 };

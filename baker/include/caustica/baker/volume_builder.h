@@ -23,7 +23,7 @@ namespace caustica {
 // What a payload holds (printed in the bake summary).
 struct VolumeStats {
   std::uint64_t cell_updates = 0;
-  std::array<std::uint64_t, 3> bricks{0, 0, 0};  // vdb: bricks stored, by level (voxel, 2 voxel, 4 voxel)
+  std::array<std::uint64_t, 4> bricks{0, 0, 0, 0};  // vdb: bricks stored, by level (voxel, 2, 4, 8 voxels)
   std::uint64_t active_voxels = 0;               // vdb: finest voxels at or above the prune threshold
   VolumeStats& operator+=(const VolumeStats& o) {
     cell_updates += o.cell_updates, active_voxels += o.active_voxels;

@@ -17,7 +17,7 @@ namespace caustica::format {
 inline constexpr std::uint32_t kBrickLog2 = 3;                 // bricks are 8 cells a side
 inline constexpr std::uint32_t kBrickEdge = 1u << kBrickLog2;  // 8
 inline constexpr std::uint32_t kBrickCells = kBrickEdge * kBrickEdge * kBrickEdge;  // 512
-inline constexpr std::uint32_t kMaxLodLevels = 3;              // voxel, 2 voxel, 4 voxel
+inline constexpr std::uint32_t kMaxLodLevels = 4;              // voxel, 2, 4, 8 voxels
 inline constexpr std::uint32_t kEmptySlot = 0xFFFFFFFFu;       // index entry: no light here
 inline constexpr std::uint32_t kSlotBrickBits = 28;            // entry: brick id in bits 0..27,
 inline constexpr std::uint32_t kSlotBrickMask = (1u << kSlotBrickBits) - 1u;  // level in bits 28..29
