@@ -97,7 +97,8 @@ TEST(Scene, VdbVolume) {
   EXPECT_FLOAT_EQ(d.bake.volume.prune, 1e-3f);
   EXPECT_FLOAT_EQ(d.bake.volume.auto_tolerance, 0.1f);
   const std::string sphere = R"({"caster": {"shape": {"type": "sphere"}}, "bake": {"volume": )";
-  EXPECT_NE(errorOf(sphere + R"({"type": "vdb", "levels": 4}}})").find("bake.volume.levels must be in"), std::string::npos);
+  EXPECT_EQ(parseScene(sphere + R"({"type": "vdb", "levels": 4}}})", "/base").bake.volume.levels, 4u);  // voxel to 8 voxels
+  EXPECT_NE(errorOf(sphere + R"({"type": "vdb", "levels": 5}}})").find("bake.volume.levels must be in"), std::string::npos);
   EXPECT_NE(errorOf(sphere + R"({"type": "vdb", "voxel": 1e-4}}})").find("bake.volume.voxel must be >= 0.001"), std::string::npos);
   EXPECT_NE(errorOf(sphere + R"({"type": "vdb", "coarsen": 2}}})").find("bake.volume.coarsen must be in [0, 1]"), std::string::npos);
   EXPECT_NE(errorOf(sphere + R"({"type": "vdb", "half": true, "encoding": "half"}}})").find("not both"), std::string::npos);
