@@ -76,8 +76,10 @@ template <class Uniform>
     return e;
   }
 
-  // 1. Beer-Lambert over the segment inside the material.
-  if (!entering && !metal) e.weight = glm::exp(-material.absorption * hit.t);
+  // 1. Beer-Lambert over the segment inside the material (exp(-0) = 1 exactly: a clear material
+  //    skips the three exponentials).
+  const bool absorbs = material.absorption.x != 0.0f || material.absorption.y != 0.0f || material.absorption.z != 0.0f;
+  if (!entering && !metal && absorbs) e.weight = glm::exp(-material.absorption * hit.t);
 
   // 2-3. The event about the shading normal facing the incoming ray.
   const glm::vec3 n = entering ? hit.shading_normal : -hit.shading_normal;
