@@ -279,7 +279,7 @@ TEST(SparseBake, RefinesTheFocusAndCoarsensTheRest) {
                 (unsigned long long)bytes.back(), errors.back().rel_l1, errors.back().energy_ratio);
   }
   // The goal: within 1 % of the closed form at no more than 4 MiB. Measured 0.75 % (the finest
-  // voxels everywhere give 0.70 %: the error is the voxel's, not the coarsening's) and 1.4 MB
+  // voxels everywhere give 0.70 %: the error is the voxel's, not the coarsening's) and 1.3 MB
   // against 40.5 MB.
   EXPECT_LT(errors[1].rel_l1, 0.01);
   EXPECT_LE(bytes[1], 4u << 20);

@@ -33,7 +33,8 @@ constexpr int kEdge = int(format::kBrickEdge);
 // The baker's stratified photons are less noisy than independent ones, so the full allowance
 // over-coarsens (glass ball, voxel 0.05, plane 2.5 behind: 3.1 % off the closed form against 0.7 %
 // without); a quarter keeps that plane at 0.70 % and the asset 5x smaller (2.7 MB -> 0.54 MB),
-// and takes the near-focus bake of RefinesTheFocusAndCoarsensTheRest from 105 to 21 MB at radius 3.
+// and takes the near-focus bake of RefinesTheFocusAndCoarsensTheRest from 105 to 21 MB at radius 3
+// (to 3.3 MB with the prune allowance of TileCook::block).
 constexpr double kStratifiedNoiseShare = 0.25;
 
 struct FineVoxel {
@@ -94,9 +95,13 @@ class TileCook {
         }
     // 3. Keep it when its trilinear reconstruction is within `coarsen` (relative L1) of the
     //    fine voxels; a leaf (l = 0) is kept as it is.
+    // The prune threshold already counts E/E0 below `prune` as nothing: detail of less than that
+    // per fine voxel is no more than what pruning discards (and pruning's own edges, in dim light,
+    // are such detail).
+    const double pruned = double(s_.prune) * double(edge) * edge * edge;
     auto passes = [&](bool fluence, double energy) {
       const Detail d = detail(l, x0, y0, z0, fluence);
-      return d.dropped <= double(s_.coarsen) * energy + kStratifiedNoiseShare * d.noise;
+      return d.dropped <= double(s_.coarsen) * energy + kStratifiedNoiseShare * d.noise + pruned;
     };
     const bool coarse_ok = l > 0 && s_.coarsen > 0.0f && passes(false, total) && (!fluence_ || passes(true, ftotal));
     if (l > 0 && !coarse_ok) {

@@ -11,16 +11,20 @@
 //     averages when the detail it drops is small: trilinear interpolation of that brick at the
 //     centres of the block's level l-1 cells (the fine voxels for l = 1) reproduces their box
 //     averages within `coarsen` in relative L1 of luminance, plus a quarter of what photon noise
-//     explains (vdb_deposit.cpp kStratifiedNoiseShare):
-//       sum |g_(l-1) - g_l| <= coarsen * sum g_fine + 1/4 sum sqrt(2/pi) sqrt(g_(l-1) photon_g) / 2^(l-1),
-//     each term counted for the fine voxels it holds, photon_g = Phi/E0 / h^2 what one photon adds
-//     to a voxel it crosses. Otherwise its eight sub-blocks are tried at level l-1, down to the
+//     explains (vdb_deposit.cpp kStratifiedNoiseShare), plus the prune threshold per fine voxel:
+//       sum |g_(l-1) - g_l| <= coarsen * sum g_fine + 1/4 sum sqrt(2/pi) sqrt(g_(l-1) photon_g) / 2^(l-1)
+//                              + prune * (fine voxels of the block),
+//     each sum's term counted for the fine voxels it holds, photon_g = Phi/E0 / h^2 what one photon
+//     adds to a voxel it crosses. (Detail below `prune` per voxel is what pruning discards anyway;
+//     in dim light the pruned voxels' own edges are such detail: on the glass ball at radius 3 a
+//     sheet of grazing rays beside it, 0.02 % of the light, kept 3541 fine slots without this.)
+//     Otherwise its eight sub-blocks are tried at level l-1, down to the
 //     leaves themselves. So the bricks refine where the light concentrates (a caustic sharper than
 //     the brick's cells keeps its detail at every level) and coarsen where it is smooth, and a
 //     dim, noisy region no longer keeps its finest voxels for the noise's sake. Box averages keep
 //     every block's energy; coarsen = 0 keeps the finest voxels everywhere. Near a focus: a fine
 //     voxel of 0.0125 r_b with four levels holds the glass ball's plane 1.3 behind (fold ring of
-//     radius 0.038) to 0.75 % in 1.4 MB over radius 1.5 (tests/test_sparse.cpp).
+//     radius 0.038) to 0.75 % in 1.3 MB over radius 1.5 (tests/test_sparse.cpp), 3.3 MB over 3.
 //  3. Bricks in tile order (z, y, x), then depth first, encoded as the header says.
 #include <array>
 #include <cstdint>
