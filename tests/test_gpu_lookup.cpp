@@ -344,6 +344,15 @@ TEST_F(GpuLookup, SparseMatchesTheCpuLookup) {
     s.bake.photons = 100000;
     expectPayloadLookupsMatch(gpu, s, "sparse");
   }
+  // Four levels (voxel to 8 voxels): the shader's level arithmetic beyond three.
+  SceneDesc s = glassSphereScene(1.5f, 64, 3.0f);
+  s.bake.volume.type = format::VolumeType::Sparse;
+  s.bake.volume.voxel = 0.04f;
+  s.bake.volume.coarsen = 0.05f;
+  s.bake.volume.levels = 4;
+  s.bake.volume.prune = 1e-3f;
+  s.bake.photons = 100000;
+  expectPayloadLookupsMatch(gpu, s, "sparse, four levels");
 }
 
 TEST_F(GpuLookup, ShellsMatchTheCpuLookup) {
