@@ -332,27 +332,24 @@ void expectPayloadLookupsMatch(live::VulkanLive& gpu, const SceneDesc& s, const 
   }
 }
 
-TEST_F(GpuLookup, SparseMatchesTheCpuLookup) {
-  for (format::Encoding e : {format::Encoding::HalfRgbOct16, format::Encoding::Float32RgbOct16, format::Encoding::Rgb9e5Oct16}) {
-    SceneDesc s = glassSphereScene(1.5f, 64, 3.0f);
-    s.bake.volume.type = format::VolumeType::Sparse;
-    s.bake.volume.voxel = 0.08f;
-    s.bake.volume.coarsen = 0.05f;
-    s.bake.volume.levels = 3;
-    s.bake.volume.prune = 1e-3f;
-    s.bake.volume.encoding = e;
-    s.bake.photons = 100000;
-    expectPayloadLookupsMatch(gpu, s, "sparse");
-  }
-  // Four levels (voxel to 8 voxels): the shader's level arithmetic beyond three.
+// The glass ball as a vdb volume: `levels` voxel sizes from `voxel`, coarsened at 5 %.
+SceneDesc sparseBall(float voxel, std::uint32_t levels, format::Encoding e) {
   SceneDesc s = glassSphereScene(1.5f, 64, 3.0f);
   s.bake.volume.type = format::VolumeType::Sparse;
-  s.bake.volume.voxel = 0.04f;
+  s.bake.volume.voxel = voxel;
   s.bake.volume.coarsen = 0.05f;
-  s.bake.volume.levels = 4;
+  s.bake.volume.levels = levels;
   s.bake.volume.prune = 1e-3f;
+  s.bake.volume.encoding = e;
   s.bake.photons = 100000;
-  expectPayloadLookupsMatch(gpu, s, "sparse, four levels");
+  return s;
+}
+
+TEST_F(GpuLookup, SparseMatchesTheCpuLookup) {
+  for (format::Encoding e : {format::Encoding::HalfRgbOct16, format::Encoding::Float32RgbOct16, format::Encoding::Rgb9e5Oct16})
+    expectPayloadLookupsMatch(gpu, sparseBall(0.08f, 3, e), "sparse");
+  // Four levels (voxel to 8 voxels, all four used here): the shader's level arithmetic beyond three.
+  expectPayloadLookupsMatch(gpu, sparseBall(0.04f, 4, format::Encoding::HalfRgbOct16), "sparse, four levels");
 }
 
 TEST_F(GpuLookup, ShellsMatchTheCpuLookup) {

@@ -24,6 +24,7 @@ namespace caustica {
 namespace {
 
 constexpr std::uint64_t kPhotonBlock = 2048;  // photons per task: the unit of progress
+constexpr std::uint64_t kSparsePasses = 16;    // a sparse volume's photons in this many passes (traceSample)
 
 struct NullSink {
   void beginPath() {}
@@ -267,28 +268,42 @@ void Baker::traceSample(std::uint32_t index, PhotonStats& stats, BakeObserver* o
 
   tbb::enumerable_thread_specific<PhotonStats> local_stats;
   std::atomic<std::uint64_t> done{0};
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::uint64_t>(0, photons_, kPhotonBlock), [&](const auto& r) {
-      if (cancelled_.load(std::memory_order_relaxed)) return;
-      // Each worker slot of the arena has a builder of its own, made on its first block.
-      std::unique_ptr<VolumeBuilder>& mine = locals_[std::size_t(tbb::this_task_arena::current_thread_index())];
-      if (!mine) mine = total_->emptyCopy();
-      BuilderSink sink{*mine, light_medium_};
-      PhotonStats& st = local_stats.local();
-      for (std::uint64_t i = r.begin(); i != r.end(); ++i)
-        tracePhoton(*caster_, path_, source, desc_.bake.seed, light.geodesic_index, i, sink, st);
-      const std::uint64_t now = done.fetch_add(r.size()) + r.size();
-      if (observer != nullptr && !observer->progress(std::uint64_t(index) * photons_ + now,
-                                                     std::uint64_t(lights_.size()) * photons_, index,
-                                                     std::uint32_t(lights_.size())))
-        cancelled_ = true;
+  auto tracePass = [&](std::uint64_t first, std::uint64_t last) {
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::uint64_t>(first, last, kPhotonBlock), [&](const auto& r) {
+        if (cancelled_.load(std::memory_order_relaxed)) return;
+        // Each worker slot of the arena has a builder of its own, made on its first block.
+        std::unique_ptr<VolumeBuilder>& mine = locals_[std::size_t(tbb::this_task_arena::current_thread_index())];
+        if (!mine) mine = total_->emptyCopy();
+        BuilderSink sink{*mine, light_medium_};
+        PhotonStats& st = local_stats.local();
+        for (std::uint64_t i = r.begin(); i != r.end(); ++i)
+          tracePhoton(*caster_, path_, source, desc_.bake.seed, light.geodesic_index, i, sink, st);
+        const std::uint64_t now = done.fetch_add(r.size()) + r.size();
+        if (observer != nullptr && !observer->progress(std::uint64_t(index) * photons_ + now,
+                                                       std::uint64_t(lights_.size()) * photons_, index,
+                                                       std::uint32_t(lights_.size())))
+          cancelled_ = true;
+      });
     });
-  });
-  if (cancelled_) throw Error("bake cancelled", Error::Kind::Cancelled);
-  // Integer sums: the order of this reduction does not change a bit.
+  };
+  // A sparse builder grows with the voxels its photons cross: the photons go in passes, and
+  // after each the threads' builders are merged into the total and emptied, so that a thread
+  // holds one pass's voxels (consecutive photons start in one strip of the disk: their paths
+  // make a sheet, not the volume). A dense builder is its whole lattice anyway: one pass.
+  // Integer sums: neither the passes nor the order of the merges change a bit.
+  const bool sparse = total_->sparse();
+  const std::uint64_t per_pass = sparse ? (photons_ + kSparsePasses - 1) / kSparsePasses : photons_;
   total_->clear();
-  for (const auto& l : locals_)
-    if (l) total_->add(*l);
+  for (std::uint64_t first = 0; first < photons_ && !cancelled_; first += per_pass) {
+    tracePass(first, std::min(photons_, first + per_pass));
+    for (const auto& l : locals_)
+      if (l) {
+        total_->add(*l);
+        if (sparse) l->clear();
+      }
+  }
+  if (cancelled_) throw Error("bake cancelled", Error::Kind::Cancelled);
   for (const PhotonStats& s : local_stats) stats += s;
 }
 

@@ -93,11 +93,11 @@ class TileCook {
           c.frgb += f.frgb * inv;
           c.fdir += f.fdir;
         }
-    // 3. Keep it when its trilinear reconstruction is within `coarsen` (relative L1) of the
-    //    fine voxels; a leaf (l = 0) is kept as it is.
-    // The prune threshold already counts E/E0 below `prune` as nothing: detail of less than that
-    // per fine voxel is no more than what pruning discards (and pruning's own edges, in dim light,
-    // are such detail).
+    // 3. Keep it when the detail it drops (detail()) is within `coarsen` of its energy, plus the
+    //    share of photon noise forgiven, plus `prune` per fine voxel: the prune threshold already
+    //    counts E/E0 below it as nothing, so detail of less than that per voxel is no more than
+    //    what pruning discards (and pruning's own edges, in dim light, are such detail). A leaf
+    //    (l = 0) is kept as it is.
     const double pruned = double(s_.prune) * double(edge) * edge * edge;
     auto passes = [&](bool fluence, double energy) {
       const Detail d = detail(l, x0, y0, z0, fluence);

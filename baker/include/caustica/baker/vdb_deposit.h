@@ -62,6 +62,7 @@ class VdbDeposit final : public VolumeBuilder {
                const SegmentMedium* medium = nullptr) override;
   void clear() override;
   void add(const VolumeBuilder& other) override;  // integer sums: any order gives the same bits
+  [[nodiscard]] bool sparse() const override { return true; }
   // The payload bytes of brick_layout.h for this accumulation, cooked as above.
   void payload(std::vector<std::uint8_t>& out, VolumeStats& stats) const override;
 

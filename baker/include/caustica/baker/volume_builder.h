@@ -53,6 +53,9 @@ class VolumeBuilder {
                        const SegmentMedium* medium = nullptr) = 0;
   // Adds the sums of a builder of the same volume.
   virtual void add(const VolumeBuilder& other) = 0;
+  // Whether its memory grows with the cells the photons cross (a vdb tree), rather than being
+  // its whole lattice from the start: the baker then merges the threads' builders often.
+  [[nodiscard]] virtual bool sparse() const { return false; }
   // The light sample's payload in the header's encoding (formats/SPEC.md).
   virtual void payload(std::vector<std::uint8_t>& out, VolumeStats& stats) const = 0;
   // Dense volumes: the float cells in the asset's order (tests and tools read them); false for
