@@ -72,7 +72,9 @@ TEST(LookupBatch, EqualsTheScalarLookupToTheBit) {
               << one.x << " " << one.y << " " << one.z << ", batch " << batch[i].x << " " << batch[i].y << " " << batch[i].z;
           lit += one.x > 0.0f;
         }
-        // Not a comparison of zeros: the ball's caustic lights a good part of the volume.
+        // Not a comparison of zeros: the ball's caustic lights a good part of the volume. Measured
+        // 2296-4223 of the 20003 points over the 18 cases (deterministic: fixed seeds, one bake per
+        // encoding); bound 2000, a tenth of the points.
         EXPECT_GT(lit, 2000) << "encoding " << int(e) << " mode " << int(mode) << " method " << int(method);
       }
     // A frame prepared by another asset: zeros, as lookup() gives.

@@ -18,6 +18,7 @@
 #include "caustica/runtime.h"
 #include "commands.h"
 #include "image_io.h"
+#include "text_file.h"
 
 namespace caustica::cli {
 namespace {
@@ -161,9 +162,7 @@ Run addExport(CLI::App& app) {
       std::filesystem::remove(tmp);
       throw Error(std::string("cannot write '") + o->output + "': " + e.what());
     }
-    std::error_code ec;
-    std::filesystem::rename(tmp, o->output, ec);
-    if (ec) throw Error("cannot rename to '" + o->output + "': " + ec.message());
+    moveIntoPlace(tmp, o->output);
     return 0;
   };
 }

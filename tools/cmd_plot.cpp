@@ -13,6 +13,7 @@
 
 #include "caustica/baker/error.h"
 #include "commands.h"
+#include "text_file.h"
 
 namespace caustica::cli {
 namespace {
@@ -113,8 +114,11 @@ Run addPlot(CLI::App& app) {
       ++row;
     }
     const std::string tmp = o->output + ".partial.png";
-    if (!img.write(tmp)) throw Error("cannot write '" + o->output + "': " + img.geterror());
-    std::filesystem::rename(tmp, o->output);
+    if (!img.write(tmp)) {
+      std::remove(tmp.c_str());
+      throw Error("cannot write '" + o->output + "': " + img.geterror());
+    }
+    moveIntoPlace(tmp, o->output);
     return 0;
   };
 }

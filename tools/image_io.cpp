@@ -13,6 +13,7 @@
 
 #include "caustica/baker/error.h"
 #include "receiver_options.h"
+#include "text_file.h"
 
 namespace caustica::cli {
 namespace {
@@ -46,12 +47,7 @@ void writeBuffer(const std::string& path, const OIIO::ImageBuf& buf) {
     std::remove(tmp.c_str());
     throw Error("cannot write '" + path + "': " + buf.geterror());
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw Error("cannot rename to '" + path + "': " + ec.message());
-  }
+  moveIntoPlace(tmp, path);
 }
 
 // An 8-bit sRGB picture of linear values divided by `scale`, with a colour bar below it.
@@ -99,15 +95,7 @@ void writeImage(const std::string& path, const Image& image, const std::map<std:
       }
       out << "\n";
     }
-    const std::string tmp = path + ".partial";
-    {
-      std::ofstream f(tmp, std::ios::binary);
-      f << out.str();
-      if (!f) throw Error("cannot write '" + path + "'");
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) throw Error("cannot rename to '" + path + "': " + ec.message());
+    writeTextFile(path, out.str());
   } else if (ext == ".exr") {
     OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::FLOAT);
     spec.channelnames = {"R", "G", "B"};

@@ -8,6 +8,15 @@
 
 namespace caustica::cli {
 
+void moveIntoPlace(const std::string& tmp, const std::string& path) {
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw Error("cannot rename to '" + path + "': " + ec.message(), Error::Kind::Io);
+  }
+}
+
 void writeTextFile(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".partial";
   {
@@ -18,12 +27,7 @@ void writeTextFile(const std::string& path, const std::string& text) {
       throw Error("cannot write '" + path + "'", Error::Kind::Io);
     }
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw Error("cannot rename to '" + path + "': " + ec.message(), Error::Kind::Io);
-  }
+  moveIntoPlace(tmp, path);
 }
 
 std::string readTextFile(const std::string& path) {
