@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <new>
 #include <fstream>
 #include <iterator>
 #include <random>
@@ -18,6 +20,25 @@
 #include "caustica/format/file_io.h"
 #include "caustica/format/wavefront_layout.h"
 #include "support/bake_fixture.h"
+
+// Heap allocations made by this thread while counting (a replaced global operator new): what a
+// noexcept encoder must not do, since a std::bad_alloc inside it would terminate the program.
+namespace {
+thread_local bool g_counting = false;
+thread_local int g_allocations = 0;
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_counting) ++g_allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+// (GCC sees the free() of a new'd pointer once these are inlined: the pair is this file's own.)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace caustica::format {
 namespace {
@@ -554,6 +575,110 @@ TEST(WavefrontPayload, ReaderRefusesEachBrokenField) {
     WavefrontPayload out;
     if (parseWavefrontPayload(bad.data(), bad.size(), h, out).ok()) (void)out.node(0, 0);
   }
+}
+
+// encodeWaveNode is noexcept: it writes the 48 bytes in place and allocates nothing (it once built
+// each node in a std::vector). Both node kinds, and the bytes decode to the node.
+TEST(WavefrontPayload, NodesEncodeInPlaceWithoutAllocating) {
+  WaveNode cone;
+  cone.centre[0] = 0.5f, cone.radius = 0.25f, cone.cos_theta = 0.9f, cone.sin_theta = std::sqrt(1.0f - 0.81f);
+  cone.dx_max = 0.125f, cone.dw_max = 0.0625f, cone.link = 7, cone.leaf = 0, cone.children = 4;
+  WaveNode frustum = cone;
+  frustum.frustum = true, frustum.radius = 0.0f, frustum.axis[0] = 0.5f;
+  for (int k = 0; k < 4; ++k) frustum.slope[k] = 0.25f * float(k + 1), frustum.offset[k] = 0.5f;
+  std::uint8_t bytes[2][kWaveNodeBytes];
+  g_allocations = 0;
+  g_counting = true;
+  encodeWaveNode(cone, 1.0f, bytes[0]);
+  encodeWaveNode(frustum, 1.0f, bytes[1]);
+  g_counting = false;
+  EXPECT_EQ(g_allocations, 0);
+  // Decoded through a payload-free view: WavefrontPayload::node reads sheet s's node array.
+  WavefrontPayload w;
+  w.sheets = 1;
+  w.position_scale = 1.0f;
+  w.sheet[0].nodes = &bytes[0][0];
+  w.sheet[0].node_count = 2;
+  const WaveNode a = w.node(0, 0), b = w.node(0, 1);
+  EXPECT_EQ(a.radius, 0.25f);
+  EXPECT_EQ(a.link, 7u);
+  EXPECT_EQ(a.children, 4);
+  EXPECT_FALSE(a.frustum);
+  EXPECT_TRUE(b.frustum);
+  EXPECT_EQ(b.slope[3], 1.0f);
+  EXPECT_EQ(b.offset[2], 0.5f);
+  EXPECT_EQ(b.dw_max, 0.0625f);
+}
+
+// The sheets of a parsed payload as the encoder's input, sheet 0's tree replaced by `nodes`.
+std::vector<std::uint8_t> withTree(const WavefrontPayload& w, const std::vector<WaveNode>& nodes) {
+  const std::size_t B = waveBlocksPerSide(w.rays);
+  std::vector<WaveSheetBytes> sheets(w.sheets);
+  for (std::uint32_t s = 0; s < w.sheets; ++s) {
+    const WaveSheet& h = w.sheet[s];
+    WaveSheetBytes& o = sheets[s];
+    for (std::uint32_t k = 1; k <= h.signature_count; ++k) o.signatures.push_back(w.signature(s, k));
+    o.blocks.assign(h.blocks, h.blocks + B * B * kBlockEntryBytes);
+    o.rays.assign(h.rays, h.rays + std::size_t(h.ray_count) * w.ray_bytes);
+    o.ghost_blocks.assign(h.ghost_blocks, h.ghost_blocks + B * B * kBlockEntryBytes);
+    o.ghosts.assign(h.ghosts, h.ghosts + std::size_t(h.ghost_count) * w.ghost_bytes);
+    for (std::uint32_t k = 0; k < h.node_count; ++k) o.nodes.push_back(w.node(s, k));
+  }
+  sheets[0].nodes = nodes;
+  std::vector<std::uint8_t> out;
+  encodeWavefrontPayload(w.rays, w.derivatives, w.position_scale, sheets, w.ray_bytes, out);
+  return out;
+}
+
+// A tree within the reader's depth (16) and fan-out (32) whose depth-first walk needs a stack
+// deeper than the lookups keep is refused, so that no walk, on the CPU or in the shaders, drops a
+// subtree of a valid asset; one that needs exactly the stack is read. (The reader once accepted any
+// tree 16 deep, a 497-entry walk, while the shaders kept 64 entries.) The shaders' CW_STACK is the
+// format's kWaveStackSize.
+TEST(WavefrontPayload, ShadersWalkTheTreesTheReaderAccepts) {
+  std::ifstream inc(std::string(CAUSTICA_SOURCE_DIR) + "/runtime/shaders/caustica_wavefront.inc");
+  const std::string text((std::istreambuf_iterator<char>(inc)), std::istreambuf_iterator<char>());
+  const std::string decl = "CAUSTICA_CONST_UINT CW_STACK = ";
+  const std::size_t at = text.find(decl);
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_EQ(std::stoul(text.substr(at + decl.size())), kWaveStackSize);
+
+  AssetHeader h;
+  const std::vector<std::uint8_t> good = prismWavefrontPayload(h);
+  WavefrontPayload w;
+  ASSERT_TRUE(parseWavefrontPayload(good.data(), good.size(), h, w).ok());
+  std::vector<WaveNode> leaves;
+  for (std::uint32_t k = 0; k < w.sheet[0].node_count; ++k)
+    if (w.node(0, k).leaf) leaves.push_back(w.node(0, k));
+  ASSERT_FALSE(leaves.empty());
+  // Three levels of 32 children in breadth-first order: the root's last child and that child's
+  // child `inner` are internal, every other node a leaf; each internal node bounds as the root.
+  // The walk then waits under 31 + inner siblings when `inner`'s 32 children are pushed.
+  auto chain = [&](std::uint32_t inner) {
+    std::vector<WaveNode> nodes;
+    WaveNode internal = w.node(0, 0);
+    auto add_internal = [&](std::uint32_t link) {
+      internal.link = link, internal.children = 32, internal.leaf = 0, internal.path = 0;
+      nodes.push_back(internal);
+    };
+    add_internal(1);
+    for (std::uint32_t c = 0; c < 32; ++c) {
+      if (c == 31) add_internal(33);
+      else nodes.push_back(leaves[c % leaves.size()]);
+    }
+    for (std::uint32_t c = 0; c < 32; ++c) {
+      if (c == inner) add_internal(65);
+      else nodes.push_back(leaves[c % leaves.size()]);
+    }
+    for (std::uint32_t c = 0; c < 32; ++c) nodes.push_back(leaves[c % leaves.size()]);
+    return withTree(w, nodes);
+  };
+  const std::vector<std::uint8_t> fits = chain(1), deep = chain(2);  // 31 + 1 + 32 = 64 entries; 65
+  WavefrontPayload out;
+  EXPECT_TRUE(parseWavefrontPayload(fits.data(), fits.size(), h, out).ok());
+  const Status refused = parseWavefrontPayload(deep.data(), deep.size(), h, out);
+  EXPECT_FALSE(refused.ok());
+  EXPECT_NE(refused.message.find("deeper than a lookup's stack"), std::string::npos) << refused.message;
 }
 
 }  // namespace

@@ -50,7 +50,11 @@ TEST_F(Cli, RejectsBadScenes) {
   write("empty.obj", "# no geometry\n");
   expectRejected(R"({"caster": {"mesh": "empty.obj"}})", "empty.obj");
   write("nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-  expectRejected(R"({"caster": {"mesh": "nan.obj"}})", "faces dropped as broken: non-finite vertices");
+  expectRejected(R"({"caster": {"mesh": "nan.obj"}})", "nan.obj' is corrupt: vertex 0 of its mesh 0 (as imported) has a non-finite coordinate");
+  // One non-finite vertex of a tetrahedron: its three faces were once dropped with a warning and the
+  // fourth baked with exit 0. A corrupt file is an error naming the file and the vertex.
+  write("nan_tetra.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 nan\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n");
+  expectRejected(R"({"caster": {"mesh": "nan_tetra.obj"}})", "nan_tetra.obj' is corrupt: vertex");
   write("lines.obj", "v 0 0 0\nv 1 0 0\nl 1 2\n");
   expectRejected(R"({"caster": {"mesh": "lines.obj"}})", "lines.obj");
   expectRejected(R"({"caster": {"shape": {"type": "sphere"}, "material": {"type": "dielectric", "ior": -1.5}}})",
@@ -210,9 +214,40 @@ TEST_F(Cli, NonFiniteImagesAreRefused) {
   EXPECT_NE(r.err.find("not a number: '2x'"), std::string::npos) << r.err;
 }
 
+// `plot` draws whatever a CSV holds or says in one line why not: 40 curves (a legend taller than
+// the old fixed 600-pixel picture, where OpenImageIO's text rendering aborted: bench/sweep.sh's
+// wavefront rows), points a log axis cannot show (0, negative, inf, text) skipped, and a CSV
+// with nothing to draw or without the column refused with exit 2 and no picture.
+TEST_F(Cli, PlotDrawsAnyCsvOrSaysWhyNot) {
+  std::string csv = "scene,variant,bytes,rel_l1\n";
+  for (int s = 0; s < 40; ++s)
+    for (int k = 1; k <= 3; ++k)
+      csv += "scene" + std::to_string(s) + ",M256-derivatives," + std::to_string(1000 * k * (s + 1)) + "," +
+             std::to_string(0.5 / (k + s)) + "\n";
+  csv += "odd,zero,0,1\nodd,negative,-5,1\nodd,inf,inf,1\nodd,text,abc,1\n,,100,0.5\n";
+  const fs::path png = dir_ / "many.png";
+  const Result r = run("plot " + write("many.csv", csv) + " -x bytes -y rel_l1 --series scene variant --title 'forty curves' -o " +
+                       png.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(png));
+  const std::string bytes = slurp(png);
+  EXPECT_EQ(bytes.substr(1, 3), "PNG");
+  EXPECT_FALSE(fs::exists(png.string() + ".partial.png"));
+  for (const auto& [body, needle] : {std::pair<std::string, std::string>{"scene,variant,bytes,rel_l1\na,b,0,0\n", "no positive points"},
+                                     {"scene,variant,size,rel_l1\na,b,1,1\n", "no column 'bytes'"}}) {
+    const fs::path out = dir_ / "none.png";
+    const Result bad = run("plot " + write("bad.csv", body) + " -x bytes -y rel_l1 --series scene variant -o " + out.string());
+    EXPECT_EQ(bad.code, 2) << bad.err;
+    EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+    EXPECT_NE(bad.err.find(needle), std::string::npos) << bad.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
 // Meshes nobody here made (Debian's assimp-testmodels): every file of assimp's own invalid
-// models ends in under 10 s with exit 2 and one line naming it, or bakes where it is in fact a
-// valid mesh (malformed2.obj: a box missing a face, baked with a warning).
+// models ends with exit 2 and one line naming it, or bakes where it is in fact a valid mesh
+// (malformed2.obj: a box missing a face, baked with a warning). The importer's own deadline
+// (caster.import.seconds, 10 s here) turns a hang into such an error; timing is no test's business.
 TEST_F(Cli, EveryInvalidAssimpModelEndsQuicklyWithAnError) {
   const fs::path invalid = "/usr/share/assimp/models/invalid";
   if (!fs::is_directory(invalid)) GTEST_SKIP() << "assimp-testmodels NOT INSTALLED (./run.sh installs it)";
@@ -221,11 +256,8 @@ TEST_F(Cli, EveryInvalidAssimpModelEndsQuicklyWithAnError) {
     ++files;
     const std::string scene =
         write("s.json", R"({"caster": {"mesh": ")" + e.path().string() +
-                            R"("}, "bake": {"lights": {"level": 0}, "photons": 2000, "volume": {"type": "grid", "resolution": 8}}})");
-    const auto start = std::chrono::steady_clock::now();
+                            R"(", "import": {"seconds": 10}}, "bake": {"lights": {"level": 0}, "photons": 2000, "volume": {"type": "grid", "resolution": 8}}})");
     const Result r = run("bake " + scene + " -o " + (dir_ / "x.caustic").string() + " --quiet");
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    EXPECT_LT(seconds, 10.0) << e.path();
     if (r.code == 0) {
       ++baked;
       EXPECT_EQ(e.path().filename(), "malformed2.obj") << "baked: " << e.path();

@@ -616,9 +616,13 @@ TEST_F(InscatterCli, ViewLayersAreLiveAndReferenceAndTheFloorHidesAlike) {
   // 1. With nothing in the way, the layers are live's and reference's images, to the bit.
   ASSERT_EQ(run("live " + common + " --rays 64 --inscatter --res 33 -o " + path("live.exr")).code, 0);
   ASSERT_EQ(run("reference " + common + " --photons 400000 --inscatter --res 33 --quiet -o " + path("ref.exr")).code, 0);
-  EXPECT_NE(run("compare " + path("open/beams_inscatter.exr") + " " + path("live.exr")).out.find("\"rel_l1\":0.0,"), std::string::npos);
-  EXPECT_NE(run("compare " + path("open/reference_inscatter.exr") + " " + path("ref.exr")).out.find("\"rel_l1\":0.0,"),
-            std::string::npos);
+  auto relL1 = [&](const std::string& a, const std::string& b) {
+    const testing::CliResult r = run("compare " + path(a) + " " + path(b));
+    EXPECT_EQ(r.code, 0) << r.err;
+    return r.code == 0 ? nlohmann::json::parse(r.out).value("rel_l1", -1.0) : -1.0;
+  };
+  EXPECT_EQ(relL1("open/beams_inscatter.exr", "live.exr"), 0.0);
+  EXPECT_EQ(relL1("open/reference_inscatter.exr", "ref.exr"), 0.0);
   // 2. The floor hides the same share of the cone from both.
   auto energy = [&](const std::string& a, const std::string& b) {
     return nlohmann::json::parse(run("compare " + path(a) + " " + path(b)).out).value("energy_ratio", 0.0);
@@ -664,10 +668,10 @@ TEST_F(InscatterCli, CompareRowAndPanelsReducedLikeTheImages) {
   const std::string a = image("a.csv", 1.0f), b = image("b.csv", 1.0f), c = image("c.csv", 2.0f);
   testing::CliResult r = run("compare " + c + " " + b + " --row 2");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("\"energy_ratio\":2.0"), std::string::npos) << r.out;
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(r.out).value("energy_ratio", 0.0), 2.0) << r.out;
   r = run("compare " + a + " " + b + " --block 2 --panel " + c + " -o " + path("p.png"));
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("\"rel_l1\":0.0"), std::string::npos) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out).value("rel_l1", -1.0), 0.0) << r.out;
   EXPECT_TRUE(std::filesystem::exists(path("p.png")));
   EXPECT_EQ(run("compare " + a + " " + b + " --row 4").code, 2);
 }

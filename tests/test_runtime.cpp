@@ -3,6 +3,7 @@
 // brute-force reference, for grid and shells and both receiver-normal modes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -14,6 +15,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "caustica/constants.h"
+#include "caustica/format/cell_encoding.h"
+#include "caustica/octahedral.h"
 #include "caustica/baker/receiver_reference.h"
 #include "caustica/receiver_plane.h"
 #include "support/ball_lens.h"
@@ -52,29 +55,89 @@ glm::vec3 randomUnit(std::mt19937& rng) {
   return glm::normalize(glm::vec3(g(rng), g(rng), g(rng)));
 }
 
+// Light sample s of a dense grid asset at object point p with normal n, decoded here from the
+// payload's bytes without the runtime's lookup code: the cell centres' trilinear interpolation
+// (indices clamped at the border, zero outside the lattice) times the receiver-normal factor of
+// docs/DESIGN.md "Conventions".
+glm::vec3 decodedGridValue(const CausticAsset& asset, std::uint32_t s, const glm::vec3& p, const glm::vec3& n, const LookupOptions& o) {
+  const format::AssetHeader& h = asset.view().header();
+  const int res = int(h.grid_resolution);
+  const glm::vec3 O(h.centre[0], h.centre[1], h.centre[2]);
+  const double cell = 2.0 * h.volume_radius / res;
+  const glm::dvec3 v = (glm::dvec3(p) - (glm::dvec3(O) - double(h.volume_radius))) / cell - 0.5;
+  for (int a = 0; a < 3; ++a)
+    if (v[a] < -0.5 || v[a] > res - 0.5) return glm::vec3(0.0f);
+  glm::dvec3 rgb(0.0), dir(0.0);
+  for (int corner = 0; corner < 8; ++corner) {
+    double w = 1.0;
+    std::size_t index = 0, stride = 1;
+    for (int a = 0; a < 3; ++a) {
+      const int bit = (corner >> a) & 1;
+      const double f = v[a] - std::floor(v[a]);
+      w *= bit ? f : 1.0 - f;
+      index += std::size_t(std::clamp(int(std::floor(v[a])) + bit, 0, res - 1)) * stride;
+      stride *= std::size_t(res);
+    }
+    const format::Cell c = format::decodeCell(h.encoding, asset.view().payloadBytes(s), index);
+    rgb += w * glm::dvec3(c.rgb[0], c.rgb[1], c.rgb[2]);
+    dir += w * (c.rgb[0] + c.rgb[1] + c.rgb[2]) / 3.0 * glm::dvec3(decodeOctahedral(c.dir[0], c.dir[1]));
+  }
+  const glm::dvec3 rel = glm::dvec3(p) - glm::dvec3(O);
+  const glm::dvec3 n_fixed = -glm::normalize(rel);
+  double factor;
+  if (o.normal == NormalMode::Cosine) {
+    factor = std::max(0.0, glm::dot(glm::dvec3(n), n_fixed));
+  } else {
+    if (!(glm::length(dir) > 0.0)) return glm::vec3(0.0f);
+    const glm::dvec3 w = glm::normalize(dir);
+    factor = std::max(0.0, -glm::dot(w, glm::dvec3(n))) / std::max(double(o.delta), -glm::dot(w, n_fixed));
+  }
+  return glm::vec3(rgb * factor);
+}
+
 TEST(Runtime, ExactAtSampleDirections) {
-  // With L on a sample, every method returns that sample's own value (weight 1, no rotation).
+  // With L on a sample, every method returns that sample's own value (weight 1, no rotation),
+  // against the payload decoded independently of the runtime (decodedGridValue).
   const CausticAsset& asset = cubeAsset();
+  ASSERT_EQ(asset.view().header().volume_type, format::VolumeType::Grid);
+  float kLargestCell = 0.0f;
+  for (std::uint32_t s = 0; s < asset.view().sampleCount(); ++s)
+    for (std::uint64_t i = 0; i < asset.view().cellsPerSample(); ++i)
+      for (float x : format::decodeCell(asset.view().header().encoding, asset.view().payloadBytes(s), i).rgb)
+        kLargestCell = std::max(kLargestCell, x);
   std::mt19937 rng(5);
   const auto points = randomPoints(rng, 300, 2.0f);
   int nonzero = 0;
   for (std::uint32_t s = 0; s < asset.view().sampleCount(); s += 5) {
     const auto& d = asset.view().lights()[s].direction;
-    for (LookupMethod m : {LookupMethod::Nearest, LookupMethod::Blend, LookupMethod::Rotated}) {
-      LookupOptions opt;
-      opt.method = m;
-      const CausticFrame frame = asset.prepare(glm::vec3(d[0], d[1], d[2]), glm::mat4(1.0f), opt);
-      ASSERT_TRUE(frame.valid);
-      for (const glm::vec3& p : points) {
-        const glm::vec3 n = randomUnit(rng);
-        const glm::vec3 got = asset.lookup(frame, p, n), want = asset.sampleValue(s, p, n, opt);
-        // float rounding of the composed transform moves the trilinear coordinate by ~1e-6 cells.
-        for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], want[c], 1e-4f * (1.0f + std::fabs(want[c])));
-        nonzero += want.x > 0.0f;
+    for (LookupMethod m : {LookupMethod::Nearest, LookupMethod::Blend, LookupMethod::Rotated})
+      for (NormalMode mode : {NormalMode::Direction, NormalMode::Cosine}) {
+        LookupOptions opt;
+        opt.method = m;
+        opt.normal = mode;
+        const CausticFrame frame = asset.prepare(glm::vec3(d[0], d[1], d[2]), glm::mat4(1.0f), opt);
+        ASSERT_TRUE(frame.valid);
+        // The sample itself, with all but a float rounding of the weight (the barycentric weights
+        // of a vertex's direction leave ~1e-7 on its neighbours).
+        float others = 1.0f;
+        for (int k = 0; k < frame.count; ++k)
+          if (frame.sample[k] == s) others = 1.0f - frame.weight[k];
+        ASSERT_LT(others, 1e-5f);
+        for (const glm::vec3& p : points) {
+          const glm::vec3 n = randomUnit(rng);
+          const glm::vec3 got = asset.lookup(frame, p, n), want = decodedGridValue(asset, s, p, n, opt);
+          // float rounding of the composed transform moves the trilinear coordinate by ~1e-6
+          // cells, and the runtime sums in float where this sums in double: 1e-4 relative; the
+          // neighbours' weights add at most `others` times the largest value (the normal factor
+          // is at most 1 / delta = 20 times a cell's).
+          const float spill = others * 20.0f * kLargestCell;
+          for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(got[c], want[c], 1e-4f * (1.0f + std::fabs(want[c])) + spill) << p.x << " " << p.y << " " << p.z;
+          nonzero += want.x > 0.0f;
+        }
       }
-    }
   }
-  EXPECT_GT(nonzero, 50) << "the test must look at lit points";
+  EXPECT_GT(nonzero, 100) << "the test must look at lit points";
 }
 
 TEST(Runtime, PoseInvariance) {
@@ -163,7 +226,7 @@ TEST(RuntimeSphere, RotatedMatchesClosedFormBetweenSamplesAndBlendGhosts) {
     // misaligned by one cell gives > 10 %).
     EXPECT_LT(rot_dir.rel_l1, 0.015) << name;
     // Cosine rule ([003]): biased where light does not arrive radially; measured 3.3 % on
-    // this plane for both volumes (docs/DESIGN.md quotes ~7 % for a larger plane). Bound 5 %, and it
+    // this plane for both volumes. Bound 5 %, and it
     // must be clearly worse than the stored direction.
     EXPECT_LT(rot_cos.rel_l1, 0.05) << name;
     EXPECT_GT(rot_cos.rel_l1, 2.0 * rot_dir.rel_l1) << name;

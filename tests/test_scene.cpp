@@ -51,6 +51,19 @@ TEST(Scene, DefaultsAndSphere) {
   EXPECT_EQ(s.bake.photons, 1000000u);
 }
 
+// Adaptive light samples over the whole sphere's "domain" restrict nothing and parse (they were
+// refused as "combined with a light domain"); a real restriction is still refused by name.
+TEST(Scene, AdaptiveLightsTakeTheWholeSphereDomain) {
+  const std::string sphere = R"("caster": {"shape": {"type": "sphere"}})";
+  const SceneDesc s = parseScene("{" + sphere + R"(, "bake": {"lights": {"level": 2, "domain": {"type": "sphere"},
+                                   "adaptive": {"tolerance": 0.2}}}})", "");
+  EXPECT_TRUE(s.bake.adaptive.on);
+  EXPECT_EQ(s.bake.domain.type, format::DomainType::Sphere);
+  EXPECT_NE(errorOf("{" + sphere + R"(, "bake": {"lights": {"level": 2, "adaptive": {},
+              "domain": {"type": "cone", "axis": [0, 1, 0], "angle_deg": 60}}}})").find("cannot be combined with a light domain"),
+            std::string::npos);
+}
+
 TEST(Scene, ErrorsNameTheProblem) {
   const std::string sphere = R"("caster": {"shape": {"type": "sphere"}})";
   EXPECT_NE(errorOf("{ \"caster\": ").find("malformed JSON"), std::string::npos);

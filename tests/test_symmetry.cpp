@@ -6,30 +6,34 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "caustica/constants.h"
 #include "caustica/baker/receiver_reference.h"
+#include "caustica/baker/error.h"
 #include "caustica/baker/symmetry.h"
+#include "caustica/format/asset_reader.h"
 #include "support/ball_lens.h"
 #include "support/sphere_assets.h"
 
 namespace caustica::testing {
 namespace {
 
-// An oblate spheroid (semi-axes 1, 1, 0.6), a UV mesh of 96 x 48: axially symmetric about z.
-std::string spheroidObj() {
-  const std::string path = tempPath("spheroid.obj");
+// An ellipsoid of revolution (semi-axes 1, 1, c; the oblate spheroid: c = 0.6), a UV mesh of
+// 96 x 48: axially symmetric about z, a sphere for c = 1.
+std::string spheroidObj(double c = 0.6, const std::string& name = "spheroid.obj") {
+  const std::string path = tempPath(name);
   std::ofstream f(path);
   const int nu = 96, nv = 48;
-  f << "v 0 0 0.6\n";
+  f << "v 0 0 " << c << "\n";
   for (int j = 1; j < nv; ++j)
     for (int i = 0; i < nu; ++i) {
       const double v = kPi * j / nv, u = 2 * kPi * i / nu;
-      f << "v " << std::sin(v) * std::cos(u) << " " << std::sin(v) * std::sin(u) << " " << 0.6 * std::cos(v) << "\n";
+      f << "v " << std::sin(v) * std::cos(u) << " " << std::sin(v) * std::sin(u) << " " << c * std::cos(v) << "\n";
     }
-  f << "v 0 0 -0.6\n";
+  f << "v 0 0 " << -c << "\n";
   auto id = [&](int j, int i) { return 2 + (j - 1) * nu + (i % nu); };
   for (int i = 0; i < nu; ++i) f << "f 1 " << id(1, i) << " " << id(1, i + 1) << "\n";
   for (int j = 1; j + 1 < nv; ++j)
@@ -87,6 +91,96 @@ TEST(Symmetry, SphereNeedsOneSampleAndIsExactEverywhere) {
       EXPECT_LT(ballLensLookupError(asset, frame, plane).rel_l1, 0.015) << "method " << int(m);
     }
   }
+}
+
+// "symmetry": "sphere" forced on a sphere mesh away from the origin rotates about the mesh's own
+// centre, as the detected symmetry does: the same frame (O, r_b) and the same lookups, to the bit.
+// (The forced mode once kept the default centre (0, 0, 0): O 3.7 away from the ball.)
+TEST(Symmetry, ForcedSphereSymmetryRotatesAboutTheMeshsCentre) {
+  const std::string obj = spheroidObj(1.0, "sym_ball.obj");
+  SceneDesc scene;
+  scene.caster.shape = CasterDesc::Shape::Mesh;
+  scene.caster.mesh_path = obj;
+  scene.caster.transform.translate = glm::vec3(3.0f, 1.5f, -1.0f);
+  scene.caster.material.ior = glm::vec3(1.5f);
+  scene.bake.photons = 20000;
+  scene.bake.fresnel = false;
+  scene.bake.volume.resolution = 24;
+  SceneDesc forced = scene;
+  scene.bake.symmetry = "auto";
+  forced.bake.symmetry = "sphere";
+  const CausticAsset detected = bakeRuntimeAsset(scene, "sym_ball_auto.caustic");
+  const CausticAsset asserted = bakeRuntimeAsset(forced, "sym_ball_forced.caustic");
+  std::remove(obj.c_str());
+  const format::AssetHeader &a = detected.view().header(), &b = asserted.view().header();
+  ASSERT_EQ(a.symmetry, format::Symmetry::Sphere);
+  ASSERT_EQ(b.symmetry, format::Symmetry::Sphere);
+  EXPECT_NEAR(a.centre[0], 3.0f, 1e-3f);  // the ball's centre, not the origin
+  EXPECT_NEAR(a.bounding_radius, 1.0f, 1e-3f);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(a.centre[std::size_t(k)], b.centre[std::size_t(k)]) << k;
+  EXPECT_EQ(a.bounding_radius, b.bounding_radius);
+  const glm::vec3 L = glm::normalize(glm::vec3(0.3f, 0.8f, -0.5f));
+  const CausticFrame fa = detected.prepare(L, glm::mat4(1.0f)), fb = asserted.prepare(L, glm::mat4(1.0f));
+  int lit = 0;
+  for (int k = 0; k < 400; ++k) {
+    const glm::vec3 p = glm::vec3(3.0f, 1.5f, -1.0f) - (1.4f + 0.004f * float(k)) * L +
+                        0.3f * glm::vec3(std::sin(0.37f * float(k)), std::cos(0.53f * float(k)), std::sin(0.71f * float(k)));
+    const glm::vec3 va = detected.lookup(fa, p, L), vb = asserted.lookup(fb, p, L);
+    EXPECT_EQ(va, vb) << k;
+    lit += va.x > 0.0f;
+  }
+  EXPECT_GT(lit, 100);  // the points sample the caustic, not empty space
+}
+
+// The scene hash (what --reuse compares) covers the frame and the samples the symmetry chose: the
+// ring under "auto" (axial) and "none" hash apart, so neither bake's samples can be copied into the
+// other's (the hash once left the symmetry out); a coarser geodesic level hashes alike (its samples
+// are the finer level's first). Every resolved header field that shapes a payload moves the hash.
+TEST(Symmetry, TheSceneHashCoversTheFrameTheSymmetryChose) {
+  SceneDesc none;
+  none.caster.shape = CasterDesc::Shape::Mesh;
+  none.caster.mesh_path = std::string(CAUSTICA_SAMPLES) + "/meshes/ring.obj";
+  none.caster.material.type = format::MaterialType::Metal;
+  none.bake.light_level = 1;
+  none.bake.photons = 2000;
+  none.bake.volume.resolution = 12;
+  none.bake.symmetry = "none";
+  SceneDesc axial = none, finer = none;
+  axial.bake.symmetry = "auto";
+  finer.bake.light_level = 2;
+  const Baker a(axial, BakeOptions{1, 0}), b(none, BakeOptions{1, 0}), c(finer, BakeOptions{1, 0});
+  ASSERT_EQ(a.header().symmetry, format::Symmetry::Axial);
+  EXPECT_NE(a.header().scene_hash, b.header().scene_hash);
+  EXPECT_EQ(b.header().scene_hash, c.header().scene_hash);
+
+  const std::string path = tempPath("hash_none.caustic");
+  (void)Baker(none, BakeOptions{1, 0}).bakeToFile(path, nullptr);
+  format::AssetFile old;
+  ASSERT_TRUE(format::AssetFile::open(path, old).ok());
+  EXPECT_THROW((void)Baker(axial, BakeOptions{1, 0}).bakeToFile(tempPath("hash_axial.caustic"), nullptr, &old.view()), Error);
+  std::remove(path.c_str());
+  EXPECT_FALSE(std::ifstream(tempPath("hash_axial.caustic")).good());
+
+  const CasterGeometry& g = b.caster().geometry();
+  const format::AssetHeader& h0 = b.header();
+  auto hash = [&](const format::AssetHeader& h) { return sceneHash(g, none, h, b.symmetryAxis(), b.shellRadii(), 0.01f); };
+  const std::uint64_t base = hash(h0);
+  const std::function<void(format::AssetHeader&)> changes[] = {
+      [](auto& h) { h.centre[1] += 1e-3f; },          [](auto& h) { h.bounding_radius *= 1.001f; },
+      [](auto& h) { h.symmetry = format::Symmetry::Sphere; }, [](auto& h) { h.volume_radius += 0.1f; },
+      [](auto& h) { h.grid_resolution += 1; },        [](auto& h) { h.encoding = format::Encoding::Float32RgbOct16; },
+      [](auto& h) { h.photons_per_sample += 1; },     [](auto& h) { h.seed += 1; },
+      [](auto& h) { h.max_bounces += 1; },            [](auto& h) { h.fresnel ^= 1u; },
+      [](auto& h) { h.ior[2] += 0.01f; },             [](auto& h) { h.channels ^= format::kChannelFluence; },
+      [](auto& h) { h.light_extinction[0] += 0.1f; }, [](auto& h) { h.lod_levels += 1; }};
+  for (std::size_t k = 0; k < std::size(changes); ++k) {
+    format::AssetHeader h = h0;
+    changes[k](h);
+    EXPECT_NE(hash(h), base) << "header change " << k;
+  }
+  format::AssetHeader level = h0;
+  level.geodesic_level += 2;
+  EXPECT_EQ(hash(level), base);
 }
 
 TEST(Symmetry, AxialCasterBakesPolarSamplesAndRotatesAboutTheAxis) {

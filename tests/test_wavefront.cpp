@@ -243,6 +243,18 @@ TEST_F(Wavefront, RefusesWhatItCannotHold) {
   EXPECT_EQ(e.code, 2);
   EXPECT_NE(e.err.find("wavefront"), std::string::npos) << e.err;
   EXPECT_FALSE(fs::exists(path("w.vdb")));
+  // The runtime's volume-only entry points on a wavefront asset: no cells, so no step and no
+  // fluence (fluenceStep once read the first of its zero shell radii); a frame of another asset
+  // gets nothing either.
+  caustica::CausticAsset w, other;
+  ASSERT_TRUE(w.openFile(path("w.caustic")).ok());
+  ASSERT_TRUE(other.openFile(path("w.caustic")).ok());
+  const caustica::CausticFrame frame = w.prepare(glm::vec3(0, 0, 1), glm::mat4(1.0f));
+  ASSERT_TRUE(frame.valid);
+  EXPECT_EQ(w.fluenceStep(frame, glm::vec3(0.0f, 0.0f, -1.5f)), 0.0f);
+  caustica::FluenceSample fluence[caustica::CausticFrame::kMaxSamples];
+  EXPECT_EQ(w.fluenceAt(frame, glm::vec3(0.0f, 0.0f, -1.5f), fluence), 0);
+  EXPECT_EQ(other.fluenceStep(frame, glm::vec3(0.0f, 0.0f, -1.5f)), 0.0f);
 }
 
 }  // namespace

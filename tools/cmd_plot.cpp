@@ -28,7 +28,9 @@ std::vector<std::string> splitCsv(const std::string& line) {
 
 const char* kFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
+// Text whose baseline lies inside the picture (OpenImageIO asserts on text it cannot place).
 void text(OIIO::ImageBuf& img, int x, int y, const std::string& s, int size, const float* colour) {
+  if (s.empty() || y - size < 0 || y >= img.spec().height || x < 0 || x >= img.spec().width) return;
   if (!OIIO::ImageBufAlgo::render_text(img, x, y, s, size, std::filesystem::exists(kFont) ? kFont : "",
                                        OIIO::cspan<float>(colour, 3)))
     (void)img.geterror();  // no font: the plot stays readable by its legend colours
@@ -67,7 +69,7 @@ Run addPlot(CLI::App& app) {
       const std::vector<std::string> f = splitCsv(line);
       if (f.size() < head.size()) continue;
       const double x = std::atof(f[cx].c_str()), y = std::atof(f[cy].c_str());
-      if (!(x > 0) || !(y > 0)) continue;
+      if (!(x > 0) || !(y > 0) || !std::isfinite(x) || !std::isfinite(y)) continue;  // a log axis shows neither
       std::string key;
       for (std::size_t c : cs) key += (key.empty() ? "" : " ") + f[c];
       curves[key].emplace_back(x, y);
@@ -80,7 +82,9 @@ Run addPlot(CLI::App& app) {
     }
     const double lx0 = std::floor(std::log10(x0)), lx1 = std::max(lx0 + 1, std::ceil(std::log10(x1)));
     const double ly0 = std::floor(std::log10(y0)), ly1 = std::max(ly0 + 1, std::ceil(std::log10(y1)));
-    const int W = 900, H = 600, L = 90, R = 260, T = 50, B = 70;
+    // The legend has a row per curve: the picture grows to hold them all.
+    const int W = 900, L = 90, R = 260, T = 50, B = 70;
+    const int H = std::max(600, T + 40 + 22 * int(curves.size()));
     OIIO::ImageBuf img(OIIO::ImageSpec(W, H, 3, OIIO::TypeDesc::UINT8));
     const float white[3] = {1, 1, 1}, grey[3] = {0.85f, 0.85f, 0.85f}, black[3] = {0, 0, 0};
     OIIO::ImageBufAlgo::fill(img, white);

@@ -17,6 +17,7 @@
 #include "caustica/basis.h"
 #include "caustica/constants.h"
 #include "caustica/format/asset_writer.h"
+#include "caustica/format/byte_io.h"
 #include "caustica/geodesic_sphere.h"
 #include "caustica/light_domain.h"
 
@@ -78,8 +79,25 @@ struct BuilderSink {
 
 }  // namespace
 
-std::uint64_t sceneHash(const CasterGeometry& caster, const SceneDesc& scene, std::uint64_t photons, float roulette) {
+std::uint64_t sceneHash(const CasterGeometry& caster, const SceneDesc& scene, const format::AssetHeader& resolved,
+                        const format::SymmetryAxis& axis, const std::vector<float>& shell_radii, float roulette) {
   Fnv1a h;
+  // 1. The resolved header, as the asset stores it: the frame (O, r_b) the symmetry chose, the
+  //    symmetry, material, volume, photons, seed, bounces, Fresnel, channels. All but its own hash
+  //    and the geodesic level (vertex i of level k is vertex i of every finer level: --reuse takes
+  //    a coarser bake's samples).
+  format::AssetHeader canonical = resolved;
+  canonical.scene_hash = 0;
+  canonical.geodesic_level = 0;
+  std::vector<std::uint8_t> bytes;
+  format::encodeHeader(canonical, bytes);
+  h.bytes(bytes.data(), bytes.size());
+  // 2. What places the samples and shells in that frame.
+  for (float f : axis.axis) h.value(f);
+  for (float f : axis.reference) h.value(f);
+  h.value(std::uint64_t(shell_radii.size()));
+  h.bytes(shell_radii.data(), shell_radii.size() * sizeof(float));
+  // 3. The caster's geometry and the scene's settings that the header does not hold.
   h.value(caster.analytic_sphere);
   if (caster.analytic_sphere) {
     h.value(caster.sphere_centre);
@@ -103,7 +121,7 @@ std::uint64_t sceneHash(const CasterGeometry& caster, const SceneDesc& scene, st
   h.value(v.voxel), h.value(v.prune), h.value(v.coarsen), h.value(v.levels);
   if (v.type == format::VolumeType::Wavefront)  // (hashed for wavefronts only: volume hashes stay as they were)
     h.value(v.rays), h.value(v.sheets), h.value(v.derivatives), h.value(v.derivative_step_deg);
-  h.value(photons), h.value(scene.bake.seed), h.value(scene.bake.max_bounces), h.value(scene.bake.fresnel);
+  h.value(resolved.photons_per_sample), h.value(scene.bake.seed), h.value(scene.bake.max_bounces), h.value(scene.bake.fresnel);
   h.value(roulette);
   if (v.fluence) {  // (hashed only when on: assets without it keep their hashes)
     h.value(v.fluence), h.value(scene.has_medium);
@@ -130,6 +148,9 @@ Baker::Baker(const SceneDesc& scene, const BakeOptions& options)
   // 1. Symmetry: detected ("auto") or taken from the scene (symmetry.h states the rules).
   DetectedSymmetry sym;
   if (scene.bake.symmetry == "sphere") {
+    // Asserted, not detected; but the centre is still the caster's own (the analytic sphere's,
+    // or a mesh's vertex centroid): the lookup rotates about it.
+    sym = detectSymmetry(g);
     sym.type = format::Symmetry::Sphere;
   } else if (scene.bake.symmetry == "auto" || scene.bake.symmetry == "axial") {
     sym = detectSymmetry(g);
@@ -251,7 +272,7 @@ Baker::Baker(const SceneDesc& scene, const BakeOptions& options)
     const glm::vec3 ce = scene.medium.extinction();
     h.light_extinction = {ce.x, ce.y, ce.z};
   }
-  h.scene_hash = sceneHash(g, desc_, photons_, path_.roulette_threshold);
+  h.scene_hash = sceneHash(g, desc_, h, axis_, radii_, path_.roulette_threshold);
 }
 
 Baker::~Baker() = default;

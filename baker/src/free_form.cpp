@@ -21,12 +21,6 @@ Poly mul(const Poly& a, const Poly& b) {
   return r;
 }
 
-double eval(const Poly& p, double t) {
-  double v = 0.0;
-  for (int k = kMaxDegree; k >= 0; --k) v = v * t + p[std::size_t(k)];
-  return v;
-}
-
 // The real roots of c0 + c1 t + c2 t^2 in (lo, hi), sorted, without cancellation.
 int quadraticRoots(double c0, double c1, double c2, double lo, double hi, double out[2]) {
   int n = 0;

@@ -65,11 +65,15 @@ RawMesh importMeshInProcess(const std::string& path) {
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* am = scene->mMeshes[m];
     const auto base = std::uint32_t(mesh.positions.size());
-    std::vector<bool> finite(am->mNumVertices, true);
     for (unsigned v = 0; v < am->mNumVertices; ++v) {
       const aiVector3D& p = am->mVertices[v];
-      finite[v] = std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
-      mesh.positions.emplace_back(finite[v] ? p.x : 0.0f, finite[v] ? p.y : 0.0f, finite[v] ? p.z : 0.0f);
+      // A non-finite coordinate is a corrupt file, not a modelling flaw: no triangle of it can be
+      // placed, and dropping them would bake what is left of the mesh as if it were the model.
+      if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)))
+        throw Error("mesh '" + path + "' is corrupt: vertex " + std::to_string(v) + " of its mesh " + std::to_string(m) +
+                    " (as imported) has a non-finite coordinate (" + std::to_string(p.x) + ", " + std::to_string(p.y) + ", " +
+                    std::to_string(p.z) + ")");
+      mesh.positions.emplace_back(p.x, p.y, p.z);
       if (!any_normals) continue;
       glm::vec3 n(0.0f);
       if (am->mNormals != nullptr) n = glm::vec3(am->mNormals[v].x, am->mNormals[v].y, am->mNormals[v].z);
@@ -79,9 +83,9 @@ RawMesh importMeshInProcess(const std::string& path) {
     for (unsigned f = 0; f < am->mNumFaces; ++f) {
       const aiFace& face = am->mFaces[f];
       // Points and lines carry no light; an index past the vertices (a broken file that the
-      // importer let through) or a non-finite corner cannot be placed: all are dropped, counted.
+      // importer let through) cannot be placed: both are dropped, counted.
       bool ok = face.mNumIndices == 3;
-      for (unsigned k = 0; ok && k < 3; ++k) ok = face.mIndices[k] < am->mNumVertices && finite[face.mIndices[k]];
+      for (unsigned k = 0; ok && k < 3; ++k) ok = face.mIndices[k] < am->mNumVertices;
       if (!ok) {
         ++mesh.dropped_faces;
         continue;
@@ -92,8 +96,7 @@ RawMesh importMeshInProcess(const std::string& path) {
   if (mesh.triangles.empty())
     throw Error("mesh '" + path + "' has no triangles" +
                 (mesh.dropped_faces > 0 ? " (" + std::to_string(mesh.dropped_faces) +
-                                              " faces dropped as broken: non-finite vertices, indices past the vertices, "
-                                              "points or lines)"
+                                              " faces dropped as broken: indices past the vertices, points or lines)"
                                         : std::string()));
   return mesh;
 }

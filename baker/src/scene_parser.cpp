@@ -409,7 +409,8 @@ BakeDesc parseBake(const Node& n) {
         if (b.adaptive.tolerance >= 10.0f) a.at("tolerance").error("must be in (0, 10) (a relative L1 error)");
       }
       if (a.has("budget_mb")) b.adaptive.budget_mb = a.at("budget_mb").positive();
-      if (l.has("domain")) a.error("cannot be combined with a light domain yet; bake the whole sphere adaptively, or a domain uniformly");
+      // The whole sphere restricts nothing; any other domain is refused.
+      if (b.domain.type != format::DomainType::Sphere) a.error("cannot be combined with a light domain yet; bake the whole sphere adaptively, or a domain uniformly");
     }
   }
   if (n.has("volume")) b.volume = parseVolume(n.at("volume"));

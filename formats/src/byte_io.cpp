@@ -17,6 +17,15 @@ void putF32(std::vector<std::uint8_t>& out, float f) {
 void storeU32(std::uint8_t* p, std::uint32_t v) noexcept {
   for (int i = 0; i < 4; ++i) p[i] = std::uint8_t(v >> (8 * i));
 }
+void storeU16(std::uint8_t* p, std::uint16_t v) noexcept {
+  p[0] = std::uint8_t(v & 0xFFu);
+  p[1] = std::uint8_t(v >> 8);
+}
+void storeF32(std::uint8_t* p, float f) noexcept {
+  std::uint32_t v;
+  std::memcpy(&v, &f, 4);
+  storeU32(p, v);
+}
 
 namespace {
 

@@ -83,29 +83,27 @@ WaveNode WavefrontPayload::node(std::uint32_t s, std::uint32_t index) const noex
 }
 
 void encodeWaveNode(const WaveNode& n, float position_scale, std::uint8_t* p) noexcept {
-  std::vector<std::uint8_t> b;
-  auto put16 = [&](std::uint16_t v) { b.push_back(std::uint8_t(v & 0xFFu)), b.push_back(std::uint8_t(v >> 8)); };
-  for (int k = 0; k < 3; ++k) putF32(b, n.centre[k]);
+  // In place, the layout decodeWaveNode() reads (SPEC.md "Node"): nothing allocates here.
+  std::memset(p, 0, kWaveNodeBytes);
+  for (int k = 0; k < 3; ++k) storeF32(p + 4 * k, n.centre[k]);
   if (n.frustum) {
-    for (int k = 0; k < 3; ++k) put16(floatToHalf(n.axis[k]));  // the baker stores an axis halves hold exactly
-    put16(0);
+    for (int k = 0; k < 3; ++k) storeU16(p + 12 + 2 * k, floatToHalf(n.axis[k]));  // the baker stores an axis halves hold exactly
     // Bounds round up: a half below the true one would let the tree cull a beam.
-    for (int k = 0; k < 4; ++k) put16(halfAtLeast(n.slope[k]));
-    for (int k = 0; k < 4; ++k) put16(halfAtLeast(n.offset[k] / position_scale));
+    for (int k = 0; k < 4; ++k) storeU16(p + 20 + 2 * k, halfAtLeast(n.slope[k]));
+    for (int k = 0; k < 4; ++k) storeU16(p + 28 + 2 * k, halfAtLeast(n.offset[k] / position_scale));
   } else {
-    putF32(b, n.radius);
-    for (int k = 0; k < 3; ++k) putF32(b, n.axis[k]);
-    putF32(b, n.cos_theta);
-    putF32(b, n.sin_theta);
+    storeF32(p + 12, n.radius);
+    for (int k = 0; k < 3; ++k) storeF32(p + 16 + 4 * k, n.axis[k]);
+    storeF32(p + 28, n.cos_theta);
+    storeF32(p + 32, n.sin_theta);
   }
   // The lookup clamps every move to 1.5 times the rigid rotation's, so a cap at the largest half loses nothing.
-  put16(halfAtLeast(std::min(n.dx_max, 65504.0f)));
-  put16(halfAtLeast(std::min(n.dw_max, 65504.0f)));
-  putU32(b, n.link);
-  b.push_back(std::uint8_t(n.leaf | (n.frustum ? kWaveNodeFrustum : 0u)));
-  b.push_back(n.children);
-  put16(n.path);
-  std::memcpy(p, b.data(), kWaveNodeBytes);
+  storeU16(p + 36, halfAtLeast(std::min(n.dx_max, 65504.0f)));
+  storeU16(p + 38, halfAtLeast(std::min(n.dw_max, 65504.0f)));
+  storeU32(p + 40, n.link);
+  p[44] = std::uint8_t(n.leaf | (n.frustum ? kWaveNodeFrustum : 0u));
+  p[45] = n.children;
+  storeU16(p + 46, n.path);
 }
 
 Status parseWavefrontPayload(const std::uint8_t* data, std::uint64_t size, const AssetHeader& h, WavefrontPayload& out,
@@ -218,8 +216,11 @@ Status parseWavefrontPayload(const std::uint8_t* data, std::uint64_t size, const
     if (next_ghost != sh.ghost_count) return corrupted("ghosts not covered by their blocks");
     // Nodes: finite bounds; a tree in breadth-first order (each internal node's children follow
     // the previous node's, so every node but the root has one parent), at most kMaxWaveDepth deep
-    // (a lookup's stack is bounded); leaves inside the grid.
+    // and walked depth-first within kWaveStackSize (a lookup's stack is bounded: children are
+    // pushed in order and popped last first, so child c of node k waits under c siblings on top
+    // of what waited under k); leaves inside the grid.
     std::vector<std::uint8_t> depth(sh.node_count, 0);
+    std::vector<std::uint32_t> waiting(sh.node_count, 0);
     std::uint64_t next_child = 1;
     for (std::uint32_t k = 0; k < sh.node_count; ++k) {
       const WaveNode n = out.node(s, k);
@@ -239,7 +240,8 @@ Status parseWavefrontPayload(const std::uint8_t* data, std::uint64_t size, const
       } else {
         if (n.children > kMaxWaveChildren || n.path != 0 || n.link != next_child || next_child + n.children > sh.node_count || depth[k] >= kMaxWaveDepth)
           return corrupted("node link");
-        for (std::uint32_t c = 0; c < n.children; ++c) depth[n.link + c] = std::uint8_t(depth[k] + 1);
+        if (waiting[k] + n.children > kWaveStackSize) return corrupted("tree deeper than a lookup's stack");
+        for (std::uint32_t c = 0; c < n.children; ++c) depth[n.link + c] = std::uint8_t(depth[k] + 1), waiting[n.link + c] = waiting[k] + c;
         next_child += n.children;
       }
     }

@@ -1,7 +1,9 @@
 // A beam's exact flux splat: its footprint (p0, p1, p2 in continuous pixel coordinates) clipped
-// to every pixel it covers, the flux shared by area (splatBeamFlux() in
-// runtime/src/wavefront_splat.cpp). Needs the `image` buffer of floats (atomic adds) declared
-// before, and RES, PIXEL_AREA set.
+// to every pixel of its bounding box (Sutherland-Hodgman, then the shoelace area), the flux
+// shared by area. The CPU's splatBeamFlux() (runtime/src/wavefront_splat.cpp) gives each pixel
+// the same exact share by another algorithm (column cuts, and coverage accumulation for large
+// footprints); the live tests compare the two frames. Needs the `image` buffer of floats (atomic
+// adds) declared before, and RES, PIXEL_AREA set.
 int RES;
 float PIXEL_AREA;
 
@@ -16,7 +18,7 @@ void addPixel(int x, int y, vec3 v) {
 // Area of triangle t inside the unit pixel square at (x0, y0) (Sutherland-Hodgman + shoelace).
 float clippedArea(vec2 t0, vec2 t1, vec2 t2, float x0, float y0) {
   vec2 poly[9], next[9];
-  vec2 origin = vec2(x0, y0);  // in the pixel's own coordinates (see splat.cpp)
+  vec2 origin = vec2(x0, y0);  // in the pixel's own coordinates: small numbers, no cancellation
   poly[0] = t0 - origin; poly[1] = t1 - origin; poly[2] = t2 - origin;
   x0 = 0.0; y0 = 0.0;
   int n = 3;

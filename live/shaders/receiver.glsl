@@ -1,5 +1,5 @@
 // Where a ray meets the receiver, in continuous pixel coordinates (x right, y down), and the
-// distance along it; w = 1 when it does. As hitReceiver() in live/src/splat.cpp.
+// distance along it; w = 1 when it does. As hitReceiver() in runtime/src/wavefront_splat.cpp.
 vec4 hitReceiver(Ray r) {
   if (floatBitsToUint(r.origin.w) == 0u) return vec4(0.0);
   vec3 N = P.plane_normal.xyz;

@@ -11,7 +11,7 @@
 // field is read through cw_u8 / cw_u16 / cw_u32 at a byte offset.
 
 CAUSTICA_CONST_UINT CW_NO_RAYS = 0xFFFFFFFFu;
-CAUSTICA_CONST_UINT CW_STACK = 64u;  // the baker's quadtrees need depth x 3 + 32 (M = 4096: 62)
+CAUSTICA_CONST_UINT CW_STACK = 64u;  // format::kWaveStackSize: the reader refuses trees that need more
 
 uint cw_u8(uint base, uint at) { return (cb_word(base + (at >> 2u)) >> (8u * (at & 3u))) & 0xFFu; }
 uint cw_u16(uint base, uint at) {

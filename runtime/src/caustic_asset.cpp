@@ -727,9 +727,10 @@ int CausticAsset::fluenceAt(const CausticFrame& frame, const glm::vec3& p, Fluen
 }
 
 float CausticAsset::fluenceStep(const CausticFrame& frame, const glm::vec3& p) const noexcept {
-  if (!impl_ || !frame.valid) return 0.0f;
+  if (!frame.valid || !impl_ || frame.asset != impl_->id) return 0.0f;  // a frame of another asset
   const Impl& I = *impl_;
   if (I.n > 0) return I.cell * frame.world_per_object;
+  if (I.wavefront) return 0.0f;  // no cells: its beams are integrated exactly (beam_inscatter.h)
   // Shells: the radial spacing of the two shells around p (geometric spacing: r (q - 1)), or the
   // innermost one's radius inside it.
   const std::vector<float>& radii = view().shellRadii();

@@ -32,8 +32,8 @@ WaveRay moveWaveRay(const format::WavefrontPayload& w, const std::uint8_t* rec, 
   if (predict) {
     // The residual's first-order move, limited to kMaxResidual times the rigid rotation's scale
     // (|a| s for a point, |a| for a direction): where a path's map folds, its derivative is large
-    // and the linear step throws rays off the receiver (README: the bunny's energy falls from 0.91
-    // to 0.86 unlimited, the error is least at a limit of 1 to 2).
+    // and the linear step throws rays off the receiver (unlimited, the bunny loses energy; a limit
+    // of 1 to 2 gives the least error: README "Wavefront light samples" has the figures).
     const WaveRayDerivatives d = decodeWaveDerivatives(w, moves_with);
     glm::vec3 dx = a.x * d.dx[0] + a.y * d.dx[1], dw = a.x * d.dw[0] + a.y * d.dw[1];
     const float a_len = glm::length(a);
@@ -236,7 +236,7 @@ glm::vec3 wavefrontValue(const format::WavefrontPayload& w, const WavefrontQuery
   const std::uint32_t B = format::waveBlocksPerSide(w.rays);
   glm::vec3 sum(0.0f);
   for (std::uint32_t s = 0; s < std::min(w.sheets, q.max_sheets); ++s) {
-    // Depth-first over the tree; the reader bounds its depth and fan-out (kWaveStackSize).
+    // Depth-first over the tree; the reader refuses trees whose walk needs more than kWaveStackSize.
     std::uint32_t stack[format::kWaveStackSize];
     int top = 0;
     stack[top++] = 0;

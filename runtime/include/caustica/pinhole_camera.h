@@ -61,8 +61,8 @@ struct PinholeCamera {
   // The exact solid angle of pixel (i, j): for the rectangle [x0, x1] x [y0, y1] of the plane at
   // unit distance, the sum over its corners of +-atan(x y / sqrt(1 + x^2 + y^2)).
   [[nodiscard]] double pixelSolidAngle(int i, int j) const {
-    const double x0 = planeX(float(i)), x1 = planeX(float(i + 1));
-    const double y0 = planeY(float(j + 1)), y1 = planeY(float(j));
+    const double x0 = double(planeX(float(i))), x1 = double(planeX(float(i + 1)));
+    const double y0 = double(planeY(float(j + 1))), y1 = double(planeY(float(j)));
     auto F = [](double x, double y) { return std::atan(x * y / std::sqrt(1.0 + x * x + y * y)); };
     return F(x1, y1) - F(x0, y1) - F(x1, y0) + F(x0, y0);
   }

@@ -208,7 +208,8 @@ class CausticAsset {
   [[nodiscard]] glm::vec3 inscatter(const CausticFrame& frame, const glm::vec3& origin, const glm::vec3& dir, float t_max,
                                     const Medium& medium, const InscatterOptions& options = {}) const noexcept;
   // The world length of one volume cell near p (grid, vdb: the finest voxel; shells: the local
-  // shell spacing): inscatter()'s step unit.
+  // shell spacing): inscatter()'s step unit. 0 for a wavefront asset (no cells) and for a frame
+  // that is invalid or of another asset.
   [[nodiscard]] float fluenceStep(const CausticFrame& frame, const glm::vec3& p) const noexcept;
   // The distance from O beyond which the volume holds nothing (object units).
   [[nodiscard]] float volumeReach() const noexcept;

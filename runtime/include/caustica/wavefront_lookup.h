@@ -3,7 +3,7 @@
 // triangle of one path signature) whose footprint on the plane through p holds p, exactly as
 // evaluatePoint() (wavefront_splat.h) defines it for the live mode's ray grid ([000]: X. Yu, F. Li,
 // J. Yu, "Image-space Caustics and Curvatures", PG 2007, eq. 8-10, as a flux splat). The sample's
-// bounding-cone tree (format/wavefront_layout.h) leaves tens of beams to test instead of M^2.
+// bounding tree of frusta and cones (format/wavefront_layout.h) leaves tens of beams to test instead of M^2.
 //
 // With derivatives, the rays are first moved to the current light: x + sum_k a_k Dx_k and
 // normalize(w + sum_k a_k Dw_k), a the angle (radians) from the sample's light to the current one

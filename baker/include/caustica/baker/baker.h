@@ -143,9 +143,13 @@ class Baker {
   std::atomic<bool> cancelled_{false};
 };
 
-// FNV-1a 64 over everything that affects one light sample's payload (caster, material, volume,
-// photons, seed, bounces, Fresnel, roulette); stored in the header for incremental bakes.
-[[nodiscard]] std::uint64_t sceneHash(const CasterGeometry& caster, const SceneDesc& scene, std::uint64_t photons,
-                                      float roulette);
+// FNV-1a 64 over everything that affects one light sample's payload, stored in the header for
+// incremental bakes (--reuse): the resolved header `resolved` as the asset stores it (the frame
+// O, r_b that the symmetry chose, the symmetry, material, volume, photons, seed, bounces, Fresnel,
+// channels; not its geodesic level, which moves no sample, nor its own hash field), the symmetry
+// axis, the shell radii, the caster's geometry, and what the header does not hold (roulette, the
+// vdb cook's prune and coarsen, the wavefront's derivatives, the medium of the fluence channel).
+[[nodiscard]] std::uint64_t sceneHash(const CasterGeometry& caster, const SceneDesc& scene, const format::AssetHeader& resolved,
+                                      const format::SymmetryAxis& axis, const std::vector<float>& shell_radii, float roulette);
 
 }  // namespace caustica

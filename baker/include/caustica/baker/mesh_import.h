@@ -30,7 +30,7 @@ struct RawMesh {
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;    // empty when the file has no normals at all
   std::vector<glm::uvec3> triangles;
-  std::uint64_t dropped_faces = 0;   // points, lines, indices past the vertices, non-finite vertices
+  std::uint64_t dropped_faces = 0;   // points, lines, indices past the vertices (a non-finite vertex is an error)
   std::vector<std::string> warnings; // the importer's own warnings and errors (distinct, at most 16):
                                      // faces it dropped itself, such as glTF indices out of range
 };

@@ -21,7 +21,7 @@ namespace caustica {
 struct DetectedSymmetry {
   format::Symmetry type = format::Symmetry::None;
   glm::vec3 axis{0.0f, 0.0f, 1.0f};  // axial: unit axis through `centre`
-  glm::vec3 centre{0.0f};
+  glm::vec3 centre{0.0f};  // whatever the type: the analytic sphere's centre, else the used vertices' centroid
 };
 
 [[nodiscard]] DetectedSymmetry detectSymmetry(const CasterGeometry& caster);

@@ -3,7 +3,7 @@
 // exit rays of an M x M ray grid over the light plane in the sample's disk frame
 // (wavefront_rays.h), one grid per sheet (the transmitted path and, with Fresnel, the paths that
 // reflect once), optionally their residual light-direction derivatives by central differences,
-// and a bounding-cone tree over the grid's cells (format/wavefront_layout.h). No photons: the
+// and a bounding tree of frusta and cones over the grid's cells (format/wavefront_layout.h). No photons: the
 // lookup evaluates the characteristic equation ([000]) on these rays, as the live mode does.
 #include <cstdint>
 #include <vector>

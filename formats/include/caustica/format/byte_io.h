@@ -26,6 +26,8 @@ void putU32(std::vector<std::uint8_t>& out, std::uint32_t v);
 void putU64(std::vector<std::uint8_t>& out, std::uint64_t v);
 void putF32(std::vector<std::uint8_t>& out, float v);
 void storeU32(std::uint8_t* p, std::uint32_t v) noexcept;
+void storeU16(std::uint8_t* p, std::uint16_t v) noexcept;
+void storeF32(std::uint8_t* p, float v) noexcept;
 
 void encodeHeader(const AssetHeader& h, std::vector<std::uint8_t>& out);
 void encodeMeshRecord(const MeshRecord& m, std::vector<std::uint8_t>& out);

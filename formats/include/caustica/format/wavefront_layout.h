@@ -2,7 +2,7 @@
 // The payload of a wavefront light sample (volume type 4; SPEC.md "Wavefront payload"): the exit
 // rays of an M x M ray grid over the light plane, per sheet (the transmitted path, and with
 // Fresnel the paths that reflect once), with optional first-order light-direction derivatives,
-// and a bounding-cone tree over the ray grid's cells so that a lookup tests tens of beams, not M^2.
+// and a bounding tree (frusta and cones) over the ray grid's cells so that a lookup tests tens of beams, not M^2.
 // Pointer-free and read in place; standard library only.
 //
 // Ray grid. Ray (i, j), 0 <= i, j < M, starts at the light plane's point (-1 + (i + 1/2) 2/M,
@@ -40,8 +40,12 @@ inline constexpr std::uint32_t kMaxWavefrontRays = 4096;  // M
 inline constexpr std::uint32_t kMaxSheets = 4;
 inline constexpr std::uint32_t kMaxWaveDepth = 16;  // tree levels below the root (M = 4096: 11)
 inline constexpr std::uint32_t kMaxWaveChildren = 32;  // a block's paths (<= 25 rays) or a quad's 4
-// A depth-first traversal keeps at most kMaxWaveChildren - 1 pending siblings per level.
-inline constexpr std::uint32_t kWaveStackSize = kMaxWaveDepth * (kMaxWaveChildren - 1) + 1;
+// The stack of a depth-first walk of a tree (the CPU lookup's and the shaders' CW_STACK in
+// runtime/shaders/caustica_wavefront.inc, which WavefrontPayload.ShadersWalkTheTreesTheReaderAccepts
+// holds equal): the reader refuses a tree whose walk would need more (waveTreeStackNeed), so no
+// walk drops a subtree. The baker's quadtrees need 3 per quad level and at most 32 at a block
+// (M = 4096: 10 levels, 62).
+inline constexpr std::uint32_t kWaveStackSize = 64;
 inline constexpr std::uint32_t kWavefrontDerivatives = 1u;  // flags bit 0
 inline constexpr std::uint32_t kNoRays = 0xFFFFFFFFu;       // block: none stored
 inline constexpr std::size_t kWavefrontHeaderBytes = 32;
