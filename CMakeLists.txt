@@ -32,6 +32,17 @@ if(CAUSTICA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# ThreadSanitizer over the runtime (what promises lookups from any thread) and its stress test
+# alone: `./run.sh test --tsan`. The baker, live mode and tools stay out (TBB and lavapipe are not
+# instrumented, and promise nothing of the kind here).
+option(CAUSTICA_TSAN "Build the runtime and tests/concurrency with ThreadSanitizer (needs every CAUSTICA_BUILD_* off)" OFF)
+if(CAUSTICA_TSAN)
+  if(CAUSTICA_BUILD_BAKER OR CAUSTICA_BUILD_TESTS)
+    message(FATAL_ERROR "CAUSTICA_TSAN builds the runtime alone: set CAUSTICA_BUILD_BAKER, _LIVE, _TOOLS and _TESTS off")
+  endif()
+  add_compile_options(-fsanitize=thread -g -O1)
+  add_link_options(-fsanitize=thread)
+endif()
 
 add_compile_options(-Wall -Wextra)
 
@@ -116,4 +127,7 @@ endif()
 if(CAUSTICA_BUILD_TESTS)
   add_subdirectory(tests)
   add_subdirectory(fuzz)
+endif()
+if(CAUSTICA_TSAN)
+  add_subdirectory(tests/concurrency)
 endif()

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Caustica set-up and entry points. On a fresh Debian 12 machine (as root, or with sudo):
 #   ./run.sh demo    install what is missing, configure, build, bake the bunny, say where the output is
-#   ./run.sh test    the same set-up, then every test (ctest)
+#   ./run.sh test    the same set-up, then every test (ctest); --sanitize: all of them under
+#                    AddressSanitizer and UBSan (build-sanitize/); --tsan: the runtime under
+#                    ThreadSanitizer, its stress test on assets of every kind (build-tsan/)
 #   ./run.sh build   set-up and build only
 #   ./run.sh fuzz [seconds]   libFuzzer (clang, ASan, UBSan) on the asset reader and the scene
 #                    parser, each for `seconds` (default 60); crash inputs land in tests/regression/,
@@ -20,7 +22,7 @@ BUILD_DIR=${CAUSTICA_BUILD_DIR:-$ROOT/build}
 JOBS=${CAUSTICA_JOBS:-2}
 
 DEBIAN_PACKAGES=(
-  cmake ninja-build ccache g++ pkg-config
+  cmake ninja-build ccache g++ clang pkg-config
   libembree-dev libtbb-dev libglm-dev
   libopenvdb-dev libboost-iostreams-dev
   libopenimageio-dev openimageio-tools libopencv-core-dev libopenexr-dev libimath-dev
@@ -83,9 +85,35 @@ shift || true
 case "$cmd" in
   build) setup ;;
   test)
-    for a in "$@"; do [ "$a" = --sanitize ] && export SANITIZE=1; done
+    tsan=0
+    for a in "$@"; do
+      case "$a" in
+        --sanitize) export SANITIZE=1 ;;
+        --tsan) tsan=1 ;;
+        *) echo "usage: ./run.sh test [--sanitize | --tsan]" >&2; exit 2 ;;
+      esac
+    done
     setup
-    ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS"
+    if [ $tsan = 1 ]; then
+      # The runtime and its stress test under ThreadSanitizer (CMakeLists.txt CAUSTICA_TSAN), on
+      # assets of every kind baked by the ordinary build's tool.
+      tsan_dir=$ROOT/build-tsan
+      if [ ! -f "$tsan_dir/build.ninja" ]; then
+        log "configuring $tsan_dir (the runtime with -fsanitize=thread)"
+        cmake -S "$ROOT" -B "$tsan_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCAUSTICA_TSAN=ON -DCAUSTICA_BUILD_BAKER=OFF \
+          -DCAUSTICA_BUILD_LIVE=OFF -DCAUSTICA_BUILD_TOOLS=OFF -DCAUSTICA_BUILD_TESTS=OFF >/dev/null
+      fi
+      cmake --build "$tsan_dir" -j "$JOBS" --target runtime_stress >/dev/null
+      assets=()
+      for kind in sphere vdb shells wavefront; do
+        "$BUILD_DIR/bin/caustica" bake "$ROOT/tests/data/tiny_$kind.json" -o "$tsan_dir/tiny_$kind.caustic" --quiet >/dev/null
+        assets+=("$tsan_dir/tiny_$kind.caustic")
+      done
+      log "the runtime under ThreadSanitizer: $tsan_dir/bin/runtime_stress"
+      TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" "$tsan_dir/bin/runtime_stress" "${assets[@]}"
+    else
+      ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS"
+    fi
     ;;
   demo)
     setup
@@ -159,7 +187,6 @@ case "$cmd" in
     ;;
   fuzz)
     seconds=${1:-60}
-    DEBIAN_PACKAGES+=(clang)
     install_packages
     fuzz_dir=$ROOT/build-fuzz
     if [ ! -f "$fuzz_dir/build.ninja" ]; then
@@ -167,8 +194,12 @@ case "$cmd" in
       CC=clang CXX=clang++ cmake -S "$ROOT" -B "$fuzz_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCAUSTICA_FUZZ=ON >/dev/null
     fi
     cmake --build "$fuzz_dir" -j "$JOBS" --target fuzz_asset_reader fuzz_scene_parser >/dev/null
+    # CAUSTICA_FUZZ_SMOKE=1 (ctest run_sh.fuzz_smoke): everything under out/fuzz-smoke, the corpus
+    # and tests/regression left as they are.
+    smoke=${CAUSTICA_FUZZ_SMOKE:-0}
     for t in asset_reader scene_parser; do
       work=$ROOT/out/fuzz/$t seeds=$ROOT/tests/fuzz_corpus/$t crashes=$ROOT/tests/regression/$t
+      [ "$smoke" = 1 ] && work=$ROOT/out/fuzz-smoke/$t crashes=$ROOT/out/fuzz-smoke/crashes/$t && rm -rf "$work" "$crashes"
       mkdir -p "$work" "$crashes"
       log "fuzzing $t for $seconds s (corpus $seeds, new inputs $work, crash inputs $crashes)"
       # New inputs go to out/fuzz/<target>; a crash input is written into tests/regression/<target>
@@ -177,10 +208,10 @@ case "$cmd" in
       "$fuzz_dir/bin/fuzz_$t" "$work" "$seeds" -max_total_time="$seconds" -max_len=65536 \
           -artifact_prefix="$crashes/" -print_final_stats=1 2>&1 | grep -E '^(#[0-9]+ +DONE|stat::number_of_executed_units|stat::peak_rss|==[0-9]+==ERROR|SUMMARY)' || true
       # Keep the inputs that add coverage in the corpus (minimised): commit them.
-      "$fuzz_dir/bin/fuzz_$t" -merge=1 "$seeds" "$work" >/dev/null 2>&1 || true
+      [ "$smoke" = 1 ] || "$fuzz_dir/bin/fuzz_$t" -merge=1 "$seeds" "$work" >/dev/null 2>&1 || true
       if ls "$crashes"/crash-* >/dev/null 2>&1; then log "CRASH inputs in $crashes: $(ls "$crashes"/crash-* | xargs -n1 basename | tr '\n' ' ')"; fi
     done
-    ! ls "$ROOT"/tests/regression/*/crash-* >/dev/null 2>&1
+    if [ "$smoke" = 1 ]; then ! ls "$ROOT"/out/fuzz-smoke/crashes/*/crash-* >/dev/null 2>&1; else ! ls "$ROOT"/tests/regression/*/crash-* >/dev/null 2>&1; fi
     ;;
   bench)
     setup
@@ -205,5 +236,5 @@ case "$cmd" in
     setup
     bash "$ROOT/deploy/slurm/cluster_test.sh" "$BUILD_DIR/bin/caustica"
     ;;
-  *) echo "usage: ./run.sh demo|test [--sanitize]|build|fuzz [seconds]|bench|viewer [viewer options]|cluster-test" >&2; exit 2 ;;
+  *) echo "usage: ./run.sh demo|test [--sanitize|--tsan]|build|fuzz [seconds]|bench|viewer [viewer options]|cluster-test" >&2; exit 2 ;;
 esac

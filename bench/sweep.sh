@@ -3,7 +3,9 @@
 # truth and for what it costs, written as out/bench/sweep.csv and log-log PNG plots.
 #
 #   ./run.sh bench            (set-up, build, then this script)
-#   bench/sweep.sh [--quick]  after ./run.sh build; --quick: a few points per curve (smoke test)
+#   bench/sweep.sh [--quick | --smoke]  after ./run.sh build; --quick: a few points per curve;
+#                   --smoke: the analytic ball and the fog alone, one point per curve, into
+#                   out/bench-smoke (ctest run_sh.bench_smoke: every section and plot runs)
 #
 # Scenes and their truth:
 #   sphere  the analytic glass ball (R = 1, n = 1.5, no Fresnel): the exact ball-lens irradiance
@@ -38,9 +40,14 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
 B=${CAUSTICA_BUILD_DIR:-$ROOT/build}/bin/caustica
-QUICK=0
+QUICK=0 SMOKE=0
 [ "${1:-}" = --quick ] && QUICK=1
+[ "${1:-}" = --smoke ] && QUICK=1 SMOKE=1
 OUT=$ROOT/out/bench
+[ $SMOKE = 1 ] && OUT=$ROOT/out/bench-smoke
+# The meshes' scenes (bunny, ring) and the pool, whose truths take minutes: not in a smoke run.
+MESHES="bunny ring"
+[ $SMOKE = 1 ] && MESHES=""
 W=$OUT/sweep
 TRUTH=$OUT/truth
 mkdir -p "$W" "$TRUTH"
@@ -84,7 +91,7 @@ scene_json() {  # file caster bake-json
 scene_json "$W/sphere_truth.json" "$SPHERE_CASTER" '{"fresnel": false}'
 "$B" reference "$W/sphere_truth.json" --light $SPHERE_LIGHT $SPHERE_PLANE --closed-form -o "$TRUTH/sphere.exr"
 "$B" reference "$W/sphere_truth.json" --light $SPHERE_L2 $SPHERE_PLANE2 --closed-form -o "$TRUTH/sphere_between.exr"
-for s in bunny ring; do
+for s in $MESHES; do
   caster_var=${s^^}_CASTER light_var=${s^^}_LIGHT plane_var=${s^^}_PLANE
   scene_json "$W/${s}_truth.json" "${!caster_var}" '{"fresnel": false, "seed": 99}'
   if [ ! -f "$TRUTH/$s.exr" ]; then
@@ -106,6 +113,7 @@ bake_point() {  # scene caster light plane truth level photons label volume-json
   row "$scene,bake,$label,$photons,$wall,$cpu,$peak,$bytes,,$(metrics "$W/render.exr" "$truth")"
 }
 if [ $QUICK = 1 ]; then SPHOTONS="100000 400000"; MPHOTONS="20000"; else SPHOTONS="100000 300000 1000000 3000000"; MPHOTONS="20000 60000 200000"; fi
+[ $SMOKE = 1 ] && SPHOTONS="20000" MPHOTONS=""
 for p in $SPHOTONS; do
   for v in "grid-48:{\"type\": \"grid\", \"resolution\": 48}" "grid-96:{\"type\": \"grid\", \"resolution\": 96}" \
            "shells-24x4:{\"type\": \"shells\", \"shells\": 24, \"level\": 4}" "shells-48x5:{\"type\": \"shells\", \"shells\": 48, \"level\": 5}" \
@@ -125,7 +133,7 @@ done
 # --- Lookup: method x representation (the last, largest bakes; the ball without symmetry) -----
 lookup_points() {  # scene asset light plane truth label
   local scene=$1 asset=$2 light=$3 plane=$4 truth=$5 label=$6
-  "$B" bench lookup "$asset" --light "$light" --points 262144 --repeats 5 > "$W/lookup.json"
+  "$B" bench lookup "$asset" --light "$light" --points $([ $SMOKE = 1 ] && echo 4096 || echo 262144) --repeats $([ $SMOKE = 1 ] && echo 1 || echo 5) > "$W/lookup.json"
   local bytes dense
   bytes=$(json_field bytes_per_sample < "$W/lookup.json")
   dense=$(json_field dense_trilinear_per_s < "$W/lookup.json")
@@ -140,12 +148,14 @@ lookup_points() {  # scene asset light plane truth label
 for v in "grid-64:{\"type\": \"grid\", \"resolution\": 64}" "shells-24x4:{\"type\": \"shells\", \"shells\": 24, \"level\": 4}" \
          "vdb-0.05:{\"type\": \"vdb\", \"voxel\": 0.05}" "grid-64-float:{\"type\": \"grid\", \"resolution\": 64, \"encoding\": \"float\"}"; do
   json=$W/sphere_lookup_${v%%:*}.json
-  scene_json "$json" "$SPHERE_CASTER" "{\"lights\": {\"level\": 1}, \"photons\": 300000, \"fresnel\": false, \"symmetry\": \"none\", \"volume\": ${v#*:}}"
+  scene_json "$json" "$SPHERE_CASTER" "{\"lights\": {\"level\": 1}, \"photons\": $([ $SMOKE = 1 ] && echo 20000 || echo 300000), \"fresnel\": false, \"symmetry\": \"none\", \"volume\": ${v#*:}}"
   "$B" bake "$json" -o "$W/sphere_lookup.caustic" --quiet > /dev/null
   lookup_points sphere "$W/sphere_lookup.caustic" $SPHERE_L2 "$SPHERE_PLANE2" "$TRUTH/sphere_between.exr" "${v%%:*}"
 done
-lookup_points bunny "$W/bunny_grid-64.caustic" $BUNNY_LIGHT "$BUNNY_PLANE" "$TRUTH/bunny.exr" grid-64
-lookup_points bunny "$W/bunny_vdb-0.1.caustic" $BUNNY_LIGHT "$BUNNY_PLANE" "$TRUTH/bunny.exr" vdb-0.1
+if [ $SMOKE = 0 ]; then
+  lookup_points bunny "$W/bunny_grid-64.caustic" $BUNNY_LIGHT "$BUNNY_PLANE" "$TRUTH/bunny.exr" grid-64
+  lookup_points bunny "$W/bunny_vdb-0.1.caustic" $BUNNY_LIGHT "$BUNNY_PLANE" "$TRUTH/bunny.exr" vdb-0.1
+fi
 
 # --- Wavefront light samples: M x derivatives x light level ---------------------------------------
 wave_point() {  # scene caster level-json volume-json label param lights planes... (light:plane:truth)
@@ -172,6 +182,7 @@ for d in 2.0 1.3 1.1; do
 done
 WAVE_M="128 256 512"
 [ $QUICK = 1 ] && WAVE_M="128"
+[ $SMOKE = 1 ] && WAVE_M="64"
 for m in $WAVE_M; do
   wave_point sphere "$SPHERE_CASTER" '{"level": 1}' "{\"type\": \"wavefront\", \"rays\": $m}" "M$m" 1 "${SPHERE_TARGETS[@]}"
 done
@@ -179,6 +190,7 @@ BUNNY_TARGET="bunny|$BUNNY_LIGHT|$BUNNY_PLANE|$TRUTH/bunny.exr"
 RING_TARGET="ring|$RING_LIGHT|$RING_PLANE|$TRUTH/ring.exr"
 WAVE_LEVELS="1 2 3"
 [ $QUICK = 1 ] && WAVE_LEVELS="1"
+[ $SMOKE = 1 ] && WAVE_LEVELS=""
 for level in $WAVE_LEVELS; do
   for d in false true; do
     label=M256$([ $d = true ] && echo -derivatives || true)
@@ -199,6 +211,7 @@ live_points() {  # scene json light plane truth
   local scene=$1 json=$2 light=$3 plane=$4 truth=$5
   local rays_cpu="64 128 256 512" rays_gpu="64 128 256"
   [ $QUICK = 1 ] && rays_cpu="64 128" rays_gpu="64"
+  [ $SMOKE = 1 ] && rays_cpu="64" rays_gpu="64"
   for device in cpu vulkan; do
     local rays=$rays_cpu
     [ $device = vulkan ] && rays=$rays_gpu
@@ -217,13 +230,16 @@ live_points() {  # scene json light plane truth
   done
 }
 live_points sphere "$W/sphere_truth.json" $SPHERE_LIGHT "$SPHERE_PLANE" "$TRUTH/sphere.exr"
-live_points bunny "$W/bunny_truth.json" $BUNNY_LIGHT "$BUNNY_PLANE" "$TRUTH/bunny.exr"
-live_points ring "$W/ring_truth.json" $RING_LIGHT "$RING_PLANE" "$TRUTH/ring.exr"
+for s in $MESHES; do
+  light_var=${s^^}_LIGHT plane_var=${s^^}_PLANE
+  live_points $s "$W/${s}_truth.json" "${!light_var}" "${!plane_var}" "$TRUTH/$s.exr"
+done
 
 # --- Reference: its own convergence ----------------------------------------------------------------
 RPHOTONS="100000 400000 1600000"
 [ $QUICK = 1 ] && RPHOTONS="100000 400000"
-for s in sphere bunny ring; do
+[ $SMOKE = 1 ] && RPHOTONS="100000"
+for s in sphere $MESHES; do
   light_var=${s^^}_LIGHT plane_var=${s^^}_PLANE
   for p in $RPHOTONS; do
     measure "$B" reference "$W/${s}_truth.json" --light "${!light_var}" ${!plane_var} --photons $p --seed 1 --quiet -o "$W/ref.exr"
@@ -240,7 +256,9 @@ POOL_MEDIUM='{"scattering": 0.15, "absorption": [0.45, 0.08, 0.03], "g": 0.6, "r
 POOL_LIGHT=0,1,1.6180339887  # a light sample of the pool's bake (level 0), so that baked is not blending
 POOL_CAM="--camera 3.5,-0.9,0.5,0,-0.9,0,60 --res 96"
 "$B" reference "$FOG" --light 0,0,1 --inscatter $FOG_CAM --closed-form -o "$TRUTH/fog_closed.exr"
-if [ ! -f "$TRUTH/pool_inscatter.exr" ]; then
+POOLS=pool FOG_PHOTONS=1000000 FOG_VOLUMES="grid shells vdb" FOG_REFERENCE="250000 1000000"
+[ $SMOKE = 1 ] && POOLS="" FOG_PHOTONS=50000 FOG_VOLUMES="grid" FOG_REFERENCE="50000"
+if [ -n "$POOLS" ] && [ ! -f "$TRUTH/pool_inscatter.exr" ]; then
   echo "[sweep] pool: 4e6-photon in-scattering truth (once; cached in $TRUTH)"
   "$B" reference "$POOL" --light $POOL_LIGHT --inscatter $POOL_CAM --photons 4000000 --seed 99 --reach 3 --quiet -o "$TRUTH/pool_inscatter.exr"
 fi
@@ -248,29 +266,35 @@ fog_row() { "$B" compare "$1" "$TRUTH/fog_closed.exr" --row 32 | sed 's/.*"rel_l
 pool_row() { metrics "$1" "$TRUTH/pool_inscatter.exr"; }
 for v in "grid:{\"type\": \"grid\", \"resolution\": 80, \"radius\": 5}" "shells:{\"type\": \"shells\", \"shells\": 48, \"level\": 5, \"radius\": 5}" \
          "vdb:{\"type\": \"vdb\", \"voxel\": 0.0625, \"radius\": 5}"; do
+  [[ " $FOG_VOLUMES " == *" ${v%%:*} "* ]] || continue
   json=$W/fog_${v%%:*}.json
   python3 -c "import json,sys; s=json.load(open('$FOG')); s['bake']['volume']=json.loads(sys.argv[1]); json.dump(s, open('$json','w'))" "${v#*:}"
-  measure "$B" bake "$json" -o "$W/fog.caustic" --photons 1000000 --quiet
+  measure "$B" bake "$json" -o "$W/fog.caustic" --photons $FOG_PHOTONS --quiet
   wall=$WALL cpu=$CPU peak=$PEAK
   "$B" render "$W/fog.caustic" --light 0,0,1 --inscatter $FOG_CAM --medium "$FOG_MEDIUM" -o "$W/inscatter.exr"
-  row "fog,inscatter,baked-${v%%:*},1000000,$wall,$cpu,$peak,$("$B" info "$W/fog.caustic" | json_field bytes),,$(fog_row "$W/inscatter.exr")"
+  row "fog,inscatter,baked-${v%%:*},$FOG_PHOTONS,$wall,$cpu,$peak,$("$B" info "$W/fog.caustic" | json_field bytes),,$(fog_row "$W/inscatter.exr")"
 done
-measure "$B" bake "$POOL" -o "$W/pool.caustic" --quiet
-wall=$WALL cpu=$CPU peak=$PEAK
-"$B" render "$W/pool.caustic" --light $POOL_LIGHT --inscatter $POOL_CAM --medium "$POOL_MEDIUM" -o "$W/inscatter.exr"
-row "pool,inscatter,baked-grid,1000000,$wall,$cpu,$peak,$("$B" info "$W/pool.caustic" | json_field bytes),,$(pool_row "$W/inscatter.exr")"
+if [ -n "$POOLS" ]; then
+  measure "$B" bake "$POOL" -o "$W/pool.caustic" --quiet
+  wall=$WALL cpu=$CPU peak=$PEAK
+  "$B" render "$W/pool.caustic" --light $POOL_LIGHT --inscatter $POOL_CAM --medium "$POOL_MEDIUM" -o "$W/inscatter.exr"
+  row "pool,inscatter,baked-grid,1000000,$wall,$cpu,$peak,$("$B" info "$W/pool.caustic" | json_field bytes),,$(pool_row "$W/inscatter.exr")"
+fi
 if [ $QUICK = 1 ]; then BEAM_M="64 128"; else BEAM_M="64 128 256 512"; fi
+[ $SMOKE = 1 ] && BEAM_M="32"
 for m in $BEAM_M; do
   for integral in integrated:eq4 one-sample:eq5; do
     measure "$B" live "$FOG" --light 0,0,1 --inscatter $FOG_CAM --rays $m --beam-integral ${integral%%:*} -o "$W/inscatter.exr"
     row "fog,inscatter,beams-${integral#*:},$m,$WALL,$CPU,$PEAK,,,$(fog_row "$W/inscatter.exr")"
+    [ -n "$POOLS" ] || continue
     measure "$B" live "$POOL" --light $POOL_LIGHT --inscatter $POOL_CAM --rays $m --reach 3 --beam-integral ${integral%%:*} -o "$W/inscatter.exr"
     row "pool,inscatter,beams-${integral#*:},$m,$WALL,$CPU,$PEAK,,,$(pool_row "$W/inscatter.exr")"
   done
 done
-for p in 250000 1000000; do
+for p in $FOG_REFERENCE; do
   measure "$B" reference "$FOG" --light 0,0,1 --inscatter $FOG_CAM --photons $p --quiet -o "$W/inscatter.exr"
   row "fog,inscatter,reference,$p,$WALL,$CPU,$PEAK,,,$(fog_row "$W/inscatter.exr")"
+  [ -n "$POOLS" ] || continue
   measure "$B" reference "$POOL" --light $POOL_LIGHT --inscatter $POOL_CAM --photons $p --reach 3 --quiet -o "$W/inscatter.exr"
   row "pool,inscatter,reference,$p,$WALL,$CPU,$PEAK,,,$(pool_row "$W/inscatter.exr")"
 done

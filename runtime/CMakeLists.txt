@@ -2,6 +2,12 @@
 set(CAUSTICA_RUNTIME_SOURCES
   src/geodesic_sphere.cpp
   src/caustic_asset.cpp
+  src/light_sample_choice.cpp
+  src/volumes/volume_registry.cpp
+  src/volumes/grid_volume.cpp
+  src/volumes/sparse_volume.cpp
+  src/volumes/shell_volume.cpp
+  src/volumes/wavefront_volume.cpp
   src/grid_lookup_simd.cpp
   src/inscatter.cpp
   src/beam_footprint.cpp
@@ -24,7 +30,7 @@ set(runtime_includes $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
 # The static library: the C and the C++ API. Everything in this build links it.
 add_library(caustica_runtime STATIC ${CAUSTICA_RUNTIME_SOURCES})
 set_target_properties(caustica_runtime PROPERTIES EXPORT_NAME runtime)
-target_include_directories(caustica_runtime PUBLIC ${runtime_includes})
+target_include_directories(caustica_runtime PUBLIC ${runtime_includes} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(caustica_runtime PUBLIC caustica_formats glm::glm)
 caustica_strict_warnings(caustica_runtime)
 
@@ -41,7 +47,7 @@ if(BUILD_SHARED_LIBS)
     C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
   target_compile_definitions(caustica_runtime_shared PRIVATE CAUSTICA_BUILDING_SHARED PUBLIC CAUSTICA_SHARED)
   target_include_directories(caustica_runtime_shared PUBLIC ${runtime_includes}
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/formats/include>)
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/formats/include> PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(caustica_runtime_shared PUBLIC glm::glm)
   target_compile_features(caustica_runtime_shared PUBLIC cxx_std_17)
   if(NOT MSVC AND NOT APPLE)

@@ -45,6 +45,19 @@ add_test(NAME c_api.bake_wavefront_fixture
 set_tests_properties(c_api.bake_wavefront_fixture PROPERTIES FIXTURES_SETUP tiny_wavefront)
 add_test(NAME c_api.runtime_wavefront COMMAND test_c_api ${CMAKE_CURRENT_BINARY_DIR}/tiny_wavefront.caustic)
 set_tests_properties(c_api.runtime_wavefront PROPERTIES FIXTURES_REQUIRED tiny_wavefront)
+# The runtime's thread-safety under contention, on an asset of every kind (concurrency/): the grid
+# and wavefront assets above, and a shells and a vdb one. `./run.sh test --tsan` runs the same
+# program under ThreadSanitizer.
+add_subdirectory(concurrency)
+foreach(kind shells vdb)
+  add_test(NAME concurrency.bake_${kind}_fixture
+    COMMAND caustica bake ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_${kind}.json -o ${CMAKE_CURRENT_BINARY_DIR}/tiny_${kind}.caustic --quiet)
+  set_tests_properties(concurrency.bake_${kind}_fixture PROPERTIES FIXTURES_SETUP tiny_${kind})
+endforeach()
+add_test(NAME Concurrency.RuntimeStress
+  COMMAND runtime_stress ${CMAKE_CURRENT_BINARY_DIR}/tiny_sphere.caustic ${CMAKE_CURRENT_BINARY_DIR}/tiny_vdb.caustic
+          ${CMAKE_CURRENT_BINARY_DIR}/tiny_shells.caustic ${CMAKE_CURRENT_BINARY_DIR}/tiny_wavefront.caustic)
+set_tests_properties(Concurrency.RuntimeStress PROPERTIES FIXTURES_REQUIRED "tiny_asset;tiny_wavefront;tiny_shells;tiny_vdb")
 caustica_test(test_characteristic test_characteristic.cpp)
 target_link_libraries(test_characteristic PRIVATE caustica_live)
 if(CAUSTICA_SANITIZE)
@@ -90,6 +103,11 @@ add_dependencies(test_export caustica)
 add_test(NAME portability.runtime_and_formats
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/portability_check.cmake)
 
+# ... and with Clang as well as GCC, every public header alone too (portability_compilers.sh).
+add_test(NAME portability.compilers
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/portability_compilers.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/portability)
+set_tests_properties(portability.compilers PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+
 # The installed package, static and shared, consumed by an outside C and C++ project
 # (tests/package/package_test.sh says what it checks).
 add_test(NAME package.install
@@ -114,3 +132,12 @@ endif()
 add_test(NAME Cluster.SlurmShardsEqualTheLocalBake
          COMMAND bash ${PROJECT_SOURCE_DIR}/deploy/slurm/cluster_test.sh $<TARGET_FILE:caustica>)
 set_tests_properties(Cluster.SlurmShardsEqualTheLocalBake PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
+
+# Every ./run.sh mode works on a fresh machine, briefly: a few seconds of fuzzing (the clang
+# build of the fuzz targets; the corpus and tests/regression untouched) and the benchmark sweep
+# on the ball alone (bench/sweep.sh --smoke: every section and plot, one point each). `test`,
+# `build`, `cluster-test` and `viewer` are the suite itself, Cluster.* and test_viewer; `demo`
+# runs the commands the tests above run, on larger scenes.
+add_test(NAME run_sh.fuzz_smoke COMMAND env CAUSTICA_FUZZ_SMOKE=1 ${PROJECT_SOURCE_DIR}/run.sh fuzz 3)
+add_test(NAME run_sh.bench_smoke COMMAND env CAUSTICA_BUILD_DIR=${CMAKE_BINARY_DIR} bash ${PROJECT_SOURCE_DIR}/bench/sweep.sh --smoke)
+set_tests_properties(run_sh.fuzz_smoke run_sh.bench_smoke PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)

@@ -128,7 +128,7 @@ glm::vec3 beamInscatter(const WaveBeam& beam, const glm::vec3& o, const glm::vec
   const Quadratic area2 = cross2(minus(corner[1], corner[0]), minus(corner[2], corner[0]));  // a(lambda(t))
 
   // 3. The view ray past the three exit planes: lambda(t) >= lambda_min.
-  double lo = t0, hi = t1;
+  double lo = double(t0), hi = double(t1);
   if (l1 > 0.0) lo = std::max(lo, (lambda_min - l0) / l1);
   else if (l1 < 0.0) hi = std::min(hi, (lambda_min - l0) / l1);
   else if (l0 < lambda_min) return glm::vec3(0.0f);

@@ -7,10 +7,10 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "caustica/format/cell_encoding.h"
-#include "caustica/geodesic_sphere.h"
 #include "caustica/octahedral.h"
 #include "caustica/runtime.h"
 #include "caustica_runtime.h"
+#include "caustic_asset_access.h"
 
 struct caustica_asset {
   caustica::CausticAsset asset;
@@ -74,6 +74,22 @@ caustica_lookup_options toC(const caustica::LookupOptions& o) {
   return c;
 }
 
+bool validOptions(const caustica_lookup_options* o) {
+  return o != nullptr && unsigned(o->method) <= CAUSTICA_METHOD_ROTATED && unsigned(o->normal_mode) <= CAUSTICA_NORMAL_DIRECTION &&
+         unsigned(o->wave_blend) <= CAUSTICA_WAVE_BLEND_PER_RAY && o->delta > 0.0f && o->delta <= 1.0f;
+}
+caustica::LookupOptions fromC(const caustica_lookup_options& c) {
+  caustica::LookupOptions o;
+  o.method = static_cast<caustica::LookupMethod>(c.method);
+  o.normal = static_cast<caustica::NormalMode>(c.normal_mode);
+  o.delta = c.delta;
+  o.wave_blend = static_cast<caustica::WaveBlend>(c.wave_blend);
+  return o;
+}
+caustica_status frameStatus(const caustica::CausticFrame& f) {
+  if (f.valid) return CAUSTICA_OK;
+  return f.corrupted ? CAUSTICA_ERROR_CORRUPTED : CAUSTICA_ERROR_INVALID_ARGUMENT;
+}
 }  // namespace
 
 extern "C" {
@@ -214,24 +230,6 @@ caustica_status caustica_asset_pack_payloads(const caustica_asset* asset, uint32
 
 caustica_lookup_options caustica_lookup_options_default(void) { return toC(caustica::LookupOptions{}); }
 
-namespace {
-bool validOptions(const caustica_lookup_options* o) {
-  return o != nullptr && unsigned(o->method) <= CAUSTICA_METHOD_ROTATED && unsigned(o->normal_mode) <= CAUSTICA_NORMAL_DIRECTION &&
-         unsigned(o->wave_blend) <= CAUSTICA_WAVE_BLEND_PER_RAY && o->delta > 0.0f && o->delta <= 1.0f;
-}
-caustica::LookupOptions fromC(const caustica_lookup_options& c) {
-  caustica::LookupOptions o;
-  o.method = static_cast<caustica::LookupMethod>(c.method);
-  o.normal = static_cast<caustica::NormalMode>(c.normal_mode);
-  o.delta = c.delta;
-  o.wave_blend = static_cast<caustica::WaveBlend>(c.wave_blend);
-  return o;
-}
-caustica_status frameStatus(const caustica::CausticFrame& f) {
-  if (f.valid) return CAUSTICA_OK;
-  return f.corrupted ? CAUSTICA_ERROR_CORRUPTED : CAUSTICA_ERROR_INVALID_ARGUMENT;
-}
-}  // namespace
 
 caustica_status caustica_prepare_options(const caustica_asset* asset, const float light_dir_world[3],
                                          const float object_to_world[16], const caustica_lookup_options* options,
@@ -313,19 +311,19 @@ caustica_status caustica_frame_gpu(const caustica_asset* asset, const caustica_f
   if (asset == nullptr || frame == nullptr || out == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
   std::memset(out, 0, sizeof *out);
   const caustica::format::AssetHeader& h = asset->asset.view().header();
-  const bool shells = h.volume_type == caustica::format::VolumeType::Shells;
-  const bool wavefront = h.volume_type == caustica::format::VolumeType::Wavefront;
+  const caustica::SampleVolume* volume = caustica::CausticAssetAccess::volume(asset->asset);
+  if (volume == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  const caustica::GpuLattice lattice = volume->gpuLattice();
   const caustica::CausticFrame& f = *frameOf(frame);
   const bool usable = f.valid && f.asset == asset->asset.id();
   out->info[0] = usable ? uint32_t(std::clamp(f.count, 0, caustica::CausticFrame::kMaxSamples)) : 0u;
   out->info[1] = uint32_t(h.volume_type);
   out->info[2] = uint32_t(f.options.normal);
   out->info[3] = uint32_t(h.encoding);
-  const float n = float(shells ? h.shell_count : h.grid_resolution);
   out->lattice[0] = f.options.delta;
-  out->lattice[1] = n;
-  out->lattice[2] = shells ? 0.0f : wavefront ? 2.0f * h.bounding_radius / n : 2.0f * h.volume_radius / n;  // wavefront: ray spacing
-  out->lattice[3] = shells ? asset->asset.view().shellRadii().back() : h.volume_radius;  // wavefront: the reach
+  out->lattice[1] = lattice.resolution;
+  out->lattice[2] = lattice.spacing;
+  out->lattice[3] = lattice.reach;
   for (uint32_t k = 0; k < out->info[0]; ++k) {
     out->samples[k] = f.sample[k];
     out->weight[k] = f.weight[k] * f.falloff;  // the shader's blend weights carry a point light's falloff
@@ -333,41 +331,25 @@ caustica_status caustica_frame_gpu(const caustica_asset* asset, const caustica_f
     for (int c = 0; c < 3; ++c)
       for (int r = 0; r < 3; ++r) out->volume_from_world[k][c][r] = f.point[k][c][r], out->normal_from_world[k][c][r] = f.normal[k][c][r];
     for (int r = 0; r < 3; ++r) out->offset[k][r] = f.offset[k][r];
-    // Wavefronts: the slot's derivative angles in the normal map's spare w components.
-    if (wavefront) out->normal_from_world[k][0][3] = f.angle[k][0], out->normal_from_world[k][1][3] = f.angle[k][1];
+    // A volume that follows the light (wavefronts): the slot's derivative angles in the normal
+    // map's spare w components.
+    if (volume->followsTheLight()) out->normal_from_world[k][0][3] = f.angle[k][0], out->normal_from_world[k][1][3] = f.angle[k][1];
   }
   return CAUSTICA_OK;
 }
 
 caustica_status caustica_shell_tables(const caustica_asset* asset, void* out, uint64_t* bytes) {
   if (asset == nullptr || bytes == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
-  const caustica::format::AssetView& v = asset->asset.view();
-  if (v.header().volume_type != caustica::format::VolumeType::Shells) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  const caustica::SampleVolume* volume = caustica::CausticAssetAccess::volume(asset->asset);
   try {
-    const caustica::GeodesicSphere sphere(v.header().shell_level);
-    const std::vector<float>& radii = v.shellRadii();
-    const std::uint32_t L = sphere.level(), V = uint32_t(sphere.vertices().size()), S = uint32_t(radii.size());
-    const std::uint32_t F = 4 + S + 4 * V;
-    std::uint64_t faces = 0;
-    for (std::uint32_t k = 0; k <= L; ++k) faces += sphere.faces(k).size();
-    const std::uint64_t need = 4ull * (F + 4 * faces);
+    std::vector<std::uint32_t> w;
+    if (volume == nullptr || !volume->shellTables(w)) return CAUSTICA_ERROR_INVALID_ARGUMENT;  // no shells
+    const std::uint64_t need = 4ull * w.size();
     if (out == nullptr) {
       *bytes = need;
       return CAUSTICA_OK;
     }
     if (*bytes < need) return CAUSTICA_ERROR_INVALID_ARGUMENT;
-    std::vector<std::uint32_t> w;
-    w.reserve(std::size_t(need / 4));
-    auto bits = [](float x) {
-      std::uint32_t u;
-      std::memcpy(&u, &x, 4);
-      return u;
-    };
-    w.insert(w.end(), {L, V, S, F});
-    for (float r : radii) w.push_back(bits(r));
-    for (const glm::vec3& p : sphere.vertices()) w.insert(w.end(), {bits(p.x), bits(p.y), bits(p.z), 0u});
-    for (std::uint32_t k = 0; k <= L; ++k)
-      for (const auto& f : sphere.faces(k)) w.insert(w.end(), {f[0], f[1], f[2], 0u});
     std::memcpy(out, w.data(), need);
     *bytes = need;
     return CAUSTICA_OK;
@@ -379,7 +361,8 @@ caustica_status caustica_shell_tables(const caustica_asset* asset, void* out, ui
 caustica_status caustica_grid_texture_layout(const caustica_asset* asset, caustica_grid_textures* out) {
   if (asset == nullptr || out == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
   const caustica::format::AssetHeader& h = asset->asset.view().header();
-  if (h.volume_type != caustica::format::VolumeType::Grid) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  const caustica::SampleVolume* volume = caustica::CausticAssetAccess::volume(asset->asset);
+  if (volume == nullptr || !volume->denseTextures()) return CAUSTICA_ERROR_INVALID_ARGUMENT;  // not a dense grid
   const uint64_t texels = asset->asset.view().cellsPerSample();
   out->resolution = h.grid_resolution;
   switch (h.encoding) {

@@ -220,6 +220,7 @@ class CausticAsset {
                                       const LookupOptions& options) const noexcept;
 
  private:
+  friend struct CausticAssetAccess;  // the runtime's own internals (runtime/src/caustic_asset_access.h)
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -1,0 +1,14 @@
+#pragma once
+// What the runtime's own C API needs of a CausticAsset beyond its public interface: its
+// representation (volumes/sample_volume.h). Internal: not installed.
+#include "caustica/runtime.h"
+#include "volumes/sample_volume.h"
+
+namespace caustica {
+
+struct CausticAssetAccess {
+  // The open asset's volume; null when nothing is open.
+  [[nodiscard]] static const SampleVolume* volume(const CausticAsset& asset) noexcept;
+};
+
+}  // namespace caustica

@@ -1,0 +1,167 @@
+// The runtime's thread-safety promise (runtime.h: "lookups from any thread"; payloads verified on
+// first use), held under contention: for each asset given (one of every kind: grid, vdb, shells,
+// wavefront), opened with PayloadVerification::OnFirstUse and shared by every thread,
+//   - three threads each prepare their own frames for a set of lights, in an order of their own,
+//     and look up points one by one and in batches (and, for a wavefront, take the frame's beams);
+//   - a fourth prepares frames for a light that moves on every call and looks up one point each;
+// so that the first use of every light sample, and its checksum, races between threads. Every
+// result must equal, to the bit, what one thread gets from the same asset opened alone with every
+// payload verified up front. Built into the test suite (ctest Concurrency.RuntimeStress) and,
+// by `./run.sh test --tsan`, under ThreadSanitizer, which must report nothing.
+//   runtime_stress ASSET...
+// Prints one line per asset and "N passed, M failed"; exit 1 on any failure.
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "caustica/runtime.h"
+
+namespace {
+
+using caustica::CausticAsset;
+using caustica::CausticFrame;
+
+constexpr int kLights = 12;       // light directions every worker prepares
+constexpr int kPoints = 512;      // receiver points per light
+constexpr int kWorkers = 3;       // threads that check results
+constexpr int kRounds = 3;        // passes of each worker over its lights
+
+glm::vec3 lightDirection(int k) {  // spread over the sphere, none on a sample (golden spiral)
+  const float z = 1.0f - 2.0f * (float(k) + 0.5f) / float(kLights), r = std::sqrt(1.0f - z * z);
+  const float phi = 2.39996323f * float(k) + 0.3f;
+  return glm::vec3(r * std::cos(phi), r * std::sin(phi), z);
+}
+
+// The asset's pose: rotated, moved and scaled, so that every frame's transforms are non-trivial.
+glm::mat4 pose() {
+  glm::mat4 m = glm::translate(glm::mat4(1.0f), glm::vec3(0.5f, -1.0f, 2.0f));
+  m = glm::rotate(m, 0.7f, glm::normalize(glm::vec3(1.0f, 2.0f, 0.5f)));
+  return glm::scale(m, glm::vec3(1.25f));
+}
+
+// Receiver points behind the caster along light k (in the caustic), with normals facing the light.
+void receivers(int k, std::vector<glm::vec3>& p, std::vector<glm::vec3>& n) {
+  const glm::mat4 P = pose();
+  const glm::vec3 L = lightDirection(k), centre(P * glm::vec4(0, 0, 0, 1));
+  p.resize(kPoints), n.resize(kPoints);
+  for (int i = 0; i < kPoints; ++i) {
+    const float a = 0.61803398f * float(i), d = 1.4f + 1.6f * float(i % 16) / 16.0f, r = 0.9f * std::sqrt(float(i) / kPoints);
+    const glm::vec3 u = glm::normalize(glm::cross(L, std::fabs(L.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0)));
+    const glm::vec3 v = glm::cross(L, u);
+    p[std::size_t(i)] = centre - 1.25f * d * L + 1.25f * r * (std::cos(6.2831853f * a) * u + std::sin(6.2831853f * a) * v);
+    n[std::size_t(i)] = L;
+  }
+}
+
+struct Expected {
+  std::vector<std::vector<glm::vec3>> single, batch;  // per light, per point
+  std::vector<std::size_t> beams;                     // wavefront: frameBeams' count per light
+};
+
+bool sameBits(const glm::vec3& a, const glm::vec3& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// What one thread gets, every payload verified up front.
+bool expectedOf(const std::string& path, Expected& e, bool& wavefront) {
+  CausticAsset a;
+  if (!a.openFile(path).ok()) return false;
+  wavefront = a.view().header().volume_type == caustica::format::VolumeType::Wavefront;
+  std::vector<glm::vec3> p, n;
+  for (int k = 0; k < kLights; ++k) {
+    receivers(k, p, n);
+    const CausticFrame f = a.prepare(lightDirection(k), pose());
+    if (!f.valid) return false;
+    e.single.emplace_back(kPoints), e.batch.emplace_back(kPoints);
+    for (int i = 0; i < kPoints; ++i) e.single.back()[std::size_t(i)] = a.lookup(f, p[std::size_t(i)], n[std::size_t(i)]);
+    a.lookupBatch(f, p.data(), n.data(), e.batch.back().data(), kPoints);
+    std::vector<caustica::WaveBeam> beams;
+    if (wavefront && !a.frameBlendedBeams(f, beams)) return false;
+    e.beams.push_back(beams.size());
+  }
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: runtime_stress ASSET...\n");
+    return 2;
+  }
+  int passed = 0, failed = 0;
+  for (int arg = 1; arg < argc; ++arg) {
+    const std::string path = argv[arg];
+    Expected e;
+    bool wavefront = false;
+    if (!expectedOf(path, e, wavefront)) {
+      std::printf("FAIL %s: cannot open or prepare it\n", path.c_str());
+      ++failed;
+      continue;
+    }
+    std::size_t lit = 0;
+    for (const auto& light : e.single)
+      for (const glm::vec3& v : light) lit += v.x > 0.0f;
+    CausticAsset shared;
+    caustica::OpenOptions lazy;
+    lazy.verify = caustica::PayloadVerification::OnFirstUse;
+    if (!shared.openFile(path, lazy).ok()) {
+      std::printf("FAIL %s: cannot open it with verification on first use\n", path.c_str());
+      ++failed;
+      continue;
+    }
+    std::atomic<int> mismatches{0}, invalid{0};
+    std::atomic<bool> stop{false};
+    std::vector<std::thread> threads;
+    for (int t = 0; t < kWorkers; ++t)
+      threads.emplace_back([&, t] {
+        std::vector<glm::vec3> p, n, out(kPoints);
+        std::vector<caustica::WaveBeam> beams;
+        for (int round = 0; round < kRounds; ++round)
+          for (int j = 0; j < kLights; ++j) {
+            const int k = (j * (2 * t + 1) + t + round) % kLights;  // each thread its own order
+            receivers(k, p, n);
+            const CausticFrame f = shared.prepare(lightDirection(k), pose());
+            if (!f.valid) {
+              ++invalid;
+              continue;
+            }
+            for (int i = 0; i < kPoints; ++i)
+              if (!sameBits(shared.lookup(f, p[std::size_t(i)], n[std::size_t(i)]), e.single[std::size_t(k)][std::size_t(i)])) ++mismatches;
+            shared.lookupBatch(f, p.data(), n.data(), out.data(), kPoints);
+            for (int i = 0; i < kPoints; ++i)
+              if (!sameBits(out[std::size_t(i)], e.batch[std::size_t(k)][std::size_t(i)])) ++mismatches;
+            if (wavefront) {
+              beams.clear();
+              if (!shared.frameBlendedBeams(f, beams) || beams.size() != e.beams[std::size_t(k)]) ++mismatches;
+            }
+          }
+      });
+    // The moving light: a new direction every frame, a lookup each, until the workers finish.
+    threads.emplace_back([&] {
+      std::vector<glm::vec3> p, n;
+      receivers(0, p, n);
+      for (int frame = 0; !stop.load(std::memory_order_relaxed); ++frame) {
+        const float t = 0.0137f * float(frame);
+        const glm::vec3 L = glm::normalize(glm::vec3(std::cos(t), 0.4f * std::sin(3.0f * t), std::sin(t)));
+        const CausticFrame f = shared.prepare(L, pose());
+        if (!f.valid) ++invalid;
+        (void)shared.lookup(f, p[std::size_t(frame % kPoints)], n[std::size_t(frame % kPoints)]);
+      }
+    });
+    for (int t = 0; t < kWorkers; ++t) threads[std::size_t(t)].join();
+    stop = true;
+    threads.back().join();
+    const bool ok = mismatches == 0 && invalid == 0 && lit > 0;
+    std::printf("%s %s: %d threads x %d lights x %d points (%zu lit), %d mismatches, %d invalid frames\n", ok ? "ok" : "FAIL",
+                path.c_str(), kWorkers + 1, kLights, kPoints, lit, mismatches.load(), invalid.load());
+    ok ? ++passed : ++failed;
+  }
+  std::printf("%d passed, %d failed\n", passed, failed);
+  return failed == 0 ? 0 : 1;
+}
