@@ -24,7 +24,8 @@ add_library(caustica_baker STATIC
   src/segment_splat.cpp
   src/shard_merge.cpp
   src/obj_reader.cpp
-  src/symmetry.cpp)
+  src/symmetry.cpp
+  src/scene_preview.cpp)
 target_include_directories(caustica_baker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(caustica_baker
   PUBLIC caustica_runtime caustica_formats glm::glm TBB::tbb

@@ -17,6 +17,7 @@ endfunction()
 
 caustica_test(test_geodesic test_geodesic.cpp)
 caustica_test(test_optics test_optics.cpp)
+caustica_test(test_scene_preview test_scene_preview.cpp)
 caustica_test(test_asset_format test_asset_format.cpp)
 caustica_test(test_scene test_scene.cpp)
 caustica_test(test_ball_lens test_ball_lens.cpp)

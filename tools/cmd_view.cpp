@@ -1,7 +1,8 @@
 // caustica view SCENE.json [ASSET] --light X,Y,Z [--camera EX,EY,EZ,TX,TY,TZ,FOV] [--pose ...]
 //               [--method baked,beams,reference] [--medium JSON] -o view.png
-// What a player would see: the caster (traced with the baker's optics), a checkered floor under
-// direct light with the caster's shadow, the caustic on the floor and, in a medium (the scene's
+// What a player would see (baker/include/caustica/baker/scene_preview.h): the caster traced with
+// the one surface event, a checkered floor under direct light with the caster's shadow, the
+// caustic on the floor and, in a medium (the scene's
 // "medium" or --medium), the caustic's light scattered towards the eye along each pixel's ray up
 // to the first surface: the light shafts. Each caustic layer by the method asked for
 // (view_layers.h); several methods side by side, with compare's metrics of each layer against
@@ -24,7 +25,7 @@
 #include "caustica/baker/caster.h"
 #include "caustica/constants.h"
 #include "caustica/baker/error.h"
-#include "caustica/baker/optics.h"
+#include "caustica/baker/scene_preview.h"
 #include "caustica/runtime.h"
 #include "commands.h"
 #include "image_io.h"
@@ -38,140 +39,6 @@
 
 namespace caustica::cli {
 namespace {
-
-struct ViewScene {
-  const Caster& caster;
-  const MaterialDesc& material;
-  glm::mat4 world_from_object, object_from_world;
-  glm::vec3 light;  // world, towards the light
-  float floor_y, checker, eps;
-  float exposure;            // picture value per unit of radiance / E0 (the floor's is albedo / pi E / E0)
-  float far;                 // a distance beyond the scene: the medium's length along rays that leave it
-  const Medium* medium;      // null: clear air
-  // The floor's caustic as a light map (view_layers.h, as an engine would hold it), read with
-  // bilinear filtering.
-  ReceiverPlane floor_map;
-  std::vector<glm::vec3> floor_texels;
-};
-
-// exp(-c_e l) over the part of the segment [a, b] inside the medium; 1 in clear air.
-glm::vec3 transmittance(const ViewScene& s, const glm::vec3& a, const glm::vec3& b) {
-  return s.medium == nullptr ? glm::vec3(1.0f) : attenuation(*s.medium, s.medium->region.lengthInside(a, b));
-}
-
-// The first specular surface of the caster along the world ray o + t d (d unit): a free-form
-// patch's clip faces are crossed unchanged. Its world distance in `t` (+inf: none).
-bool hitCaster(const ViewScene& s, const glm::vec3& o, const glm::vec3& d, SurfaceHit& hit, float& t) {
-  glm::vec3 oo(s.object_from_world * glm::vec4(o, 1.0f));
-  const glm::vec3 dd = glm::mat3(s.object_from_world) * d;
-  const float scale = glm::length(dd);
-  float travelled = 0.0f;
-  for (int face = 0; face < 8; ++face) {
-    if (!s.caster.intersect(oo, dd / scale, hit)) break;
-    if (!hit.passthrough) {
-      t = (travelled + hit.t) / scale;
-      return true;
-    }
-    travelled += hit.t + s.eps, oo += (hit.t + s.eps) * (dd / scale);
-  }
-  t = INFINITY;
-  return false;
-}
-
-// The light map at floor point q: bilinear between texel centres, zero outside.
-glm::vec3 floorMapValue(const ViewScene& s, const glm::vec3& q) {
-  const ReceiverPlane& m = s.floor_map;
-  const glm::vec3 d = q - m.centre;
-  const float x = (glm::dot(d, m.right) / m.extent + 1.0f) * 0.5f * float(m.res) - 0.5f;
-  const float y = (1.0f - glm::dot(d, m.up) / m.extent) * 0.5f * float(m.res) - 0.5f;
-  if (!(x > -1.0f && y > -1.0f && x < float(m.res) && y < float(m.res))) return glm::vec3(0.0f);
-  const int x0 = int(std::floor(x)), y0 = int(std::floor(y));
-  const float fx = x - float(x0), fy = y - float(y0);
-  auto texel = [&](int i, int j) {
-    if (i < 0 || j < 0 || i >= m.res || j >= m.res) return glm::vec3(0.0f);
-    return s.floor_texels[std::size_t(j) * std::size_t(m.res) + std::size_t(i)];
-  };
-  return glm::mix(glm::mix(texel(x0, y0), texel(x0 + 1, y0), fx), glm::mix(texel(x0, y0 + 1), texel(x0 + 1, y0 + 1), fx), fy);
-}
-
-glm::vec3 sky(const glm::vec3& d) {
-  const float t = 0.5f * (d.y + 1.0f);
-  return glm::mix(glm::vec3(0.9f, 0.9f, 0.85f), glm::vec3(0.35f, 0.55f, 0.9f), t);
-}
-
-// Floor radiance: albedo / pi times (direct light, shadowed by the caster, plus the caustic).
-glm::vec3 shadeFloor(const ViewScene& s, const glm::vec3& q) {
-  const glm::vec3 up(0, 1, 0);
-  const int cx = int(std::floor(q.x / s.checker)), cz = int(std::floor(q.z / s.checker));
-  const glm::vec3 albedo = ((cx + cz) & 1) ? glm::vec3(0.75f) : glm::vec3(0.35f);
-  SurfaceHit hit;
-  float t_hit;
-  const bool shadowed = hitCaster(s, q + s.eps * s.light, s.light, hit, t_hit);
-  const float direct = shadowed ? 0.0f : std::max(0.0f, glm::dot(up, s.light));
-  // The light's path through the medium to q, taken straight towards the light (the view's
-  // approximation; the caustic layers themselves are not attenuated on the way to the floor).
-  const glm::vec3 light_path = transmittance(s, q, q + s.far * s.light);
-  return albedo / kPiF * (glm::vec3(direct) + floorMapValue(s, q)) * light_path * s.exposure + 0.08f * albedo;
-}
-
-glm::vec3 trace(const ViewScene& s, glm::vec3 o, glm::vec3 d, bool inside = false) {
-  glm::vec3 throughput(1.0f);
-  for (int bounce = 0; bounce < 12; ++bounce) {
-    // The caster is met in its object space (through hitCaster); the floor is tested in world space.
-    SurfaceHit hit;
-    float t_caster;
-    const bool hit_caster = hitCaster(s, o, d, hit, t_caster);
-    const float t_floor = d.y < 0.0f ? (s.floor_y - o.y) / d.y : INFINITY;
-    // Inside a closed caster the floor cannot be seen; an open one's interior (water) holds it.
-    if ((!inside || s.caster.openInterior()) && t_floor > 0.0f && t_floor < t_caster) {
-      const glm::vec3 q = o + t_floor * d;
-      return throughput * transmittance(s, o, q) * shadeFloor(s, q);
-    }
-    if (!hit_caster) return throughput * transmittance(s, o, o + s.far * d) * sky(d);
-    throughput *= transmittance(s, o, o + t_caster * d);
-    // Specular event: the most likely branch, with the other's weight kept (a preview, not physics).
-    const glm::vec3 d_obj = glm::normalize(glm::mat3(s.object_from_world) * d);
-    const glm::vec3 p_obj(s.object_from_world * glm::vec4(o + t_caster * d, 1.0f));
-    const glm::vec3 ng = hit.geometric_normal;
-    const bool entering = glm::dot(d_obj, ng) < 0.0f;
-    const glm::vec3 n = entering ? hit.shading_normal : -hit.shading_normal;
-    glm::vec3 next;
-    if (s.material.type == format::MaterialType::Metal) {
-      next = reflect(d_obj, n);
-      throughput *= s.material.reflectance;
-    } else {
-      if (inside) throughput *= glm::exp(-s.material.absorption * hit.t);
-      const float eta = entering ? 1.0f / s.material.ior.y : s.material.ior.y;
-      const float F = fresnelDielectric(-glm::dot(d_obj, n), eta);
-      glm::vec3 refracted;
-      if (F < 1.0f && refract(d_obj, n, eta, refracted)) {
-        // Add the reflected sky once, follow the refracted ray.
-        if (entering) return throughput * (F * sky(glm::normalize(glm::mat3(s.world_from_object) * reflect(d_obj, n))) +
-                                           (1.0f - F) * trace(s, glm::vec3(s.world_from_object * glm::vec4(p_obj - s.eps * ng, 1.0f)),
-                                                              glm::normalize(glm::mat3(s.world_from_object) * refracted), true));
-        next = refracted;
-        throughput *= 1.0f - F;
-        inside = false;
-      } else {
-        next = reflect(d_obj, n);
-      }
-      if (!entering && glm::dot(next, ng) < 0.0f) inside = true;
-    }
-    const glm::vec3 side = glm::dot(next, ng) > 0.0f ? ng : -ng;
-    o = glm::vec3(s.world_from_object * glm::vec4(p_obj + s.eps * side, 1.0f));
-    d = glm::normalize(glm::mat3(s.world_from_object) * next);
-  }
-  return throughput * sky(d);
-}
-
-// The distance along the world ray o + t d (d unit) to the first surface it meets: the caster or the floor.
-float firstSurface(const ViewScene& s, const glm::vec3& o, const glm::vec3& d) {
-  SurfaceHit hit;
-  float t_caster;
-  (void)hitCaster(s, o, d, hit, t_caster);
-  const float t_floor = d.y < 0.0f ? (s.floor_y - o.y) / d.y : INFINITY;
-  return std::min(t_caster, t_floor > 0.0f ? t_floor : INFINITY);
-}
 
 std::vector<ViewMethod> parseMethods(const std::string& text) {
   std::vector<ViewMethod> out;
@@ -268,8 +135,10 @@ Run addView(CLI::App& app) {
       lowest = g.free_form_desc.bounds_min.y - 1e-3f * r;  // a pool's floor: just under its box
     }
     if (!std::isnan(o->floor)) lowest = o->floor;
-    ViewScene s{caster, scene.caster.material, pose, glm::inverse(pose), light, lowest, 0.5f * r, 1e-4f * r, o->exposure, 1e3f * r,
-                has_medium ? &medium : nullptr, ReceiverPlane{}, {}};
+    ScenePreview s(caster);
+    s.world_from_object = pose, s.object_from_world = glm::inverse(pose);
+    s.light = light, s.floor_y = lowest, s.checker = 0.5f * r, s.exposure = o->exposure, s.far = 1e3f * r;
+    s.medium = has_medium ? &medium : nullptr;
 
     // 1. Where the caustic layers come from.
     ViewSources src(scene, caster, light);
@@ -307,7 +176,7 @@ Run addView(CLI::App& app) {
       depth.resize(std::size_t(width) * std::size_t(width));
       for (int j = 0; j < width; ++j)
         for (int i = 0; i < width; ++i)
-          depth[std::size_t(j) * std::size_t(width) + std::size_t(i)] = firstSurface(s, eye, camera.direction(float(i) + 0.5f, float(j) + 0.5f));
+          depth[std::size_t(j) * std::size_t(width) + std::size_t(i)] = s.firstSurface(eye, camera.direction(float(i) + 0.5f, float(j) + 0.5f));
     }
     const float tan_half = std::tan(glm::radians(fov) * 0.5f), aspect = float(width) / float(height);
 
@@ -343,7 +212,7 @@ Run addView(CLI::App& app) {
             for (int k = 0; k < 4; ++k) {  // 2 x 2 supersampling
               const float u = (2.0f * (float(i) + 0.25f + 0.5f * float(k & 1)) / float(width) - 1.0f) * tan_half * aspect;
               const float v = (1.0f - 2.0f * (float(j) + 0.25f + 0.5f * float(k >> 1)) / float(height)) * tan_half;
-              c += trace(s, eye, glm::normalize(camera.forward + u * camera.right + v * camera.up));
+              c += s.radiance(eye, glm::normalize(camera.forward + u * camera.right + v * camera.up));
             }
             c *= 0.25f;
             if (has_medium) c += s.exposure * L.inscatter[std::size_t(j) * std::size_t(width) + std::size_t(i)];
