@@ -1,6 +1,8 @@
 // A wavefront light sample: ray grids, derivatives, beam tree, payload (wavefront_sampler.h).
 #include "caustica/baker/wavefront_sampler.h"
 
+#include "caustica/ray_grid_walk.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -198,7 +200,6 @@ format::WaveSheetBytes encodeSheet(const RayGrid& g, const std::vector<WaveRayDe
   auto idx = [M](std::uint32_t i, std::uint32_t j) { return std::size_t(j) * M + i; };
   auto blockOf = [B](std::uint32_t i, std::uint32_t j) { return std::size_t(j / kEdge) * B + i / kEdge; };
   auto bitOf = [](std::uint32_t i, std::uint32_t j) { return (j % kEdge) * kEdge + i % kEdge; };
-  const std::uint32_t corner[2][3][2] = {{{0, 0}, {1, 0}, {1, 1}}, {{0, 0}, {1, 1}, {0, 1}}};
 
   // 1. Signatures, 1-based, in order of first use; past 65535 a sheet cannot index them (dropped).
   format::WaveSheetBytes out;
@@ -222,29 +223,25 @@ format::WaveSheetBytes encodeSheet(const RayGrid& g, const std::vector<WaveRayDe
     std::uint32_t i, j, sig;
   };
   std::vector<GhostKey> wanted;
-  for (std::uint32_t j = 0; j + 1 < M; ++j)
-    for (std::uint32_t i = 0; i + 1 < M; ++i)
-      for (const auto& tri : corner) {
-        std::uint32_t v[3][2], sig[3];
-        glm::vec3 T(0.0f);
-        for (int c = 0; c < 3; ++c) {
-          v[c][0] = i + tri[c][0], v[c][1] = j + tri[c][1];
-          sig[c] = ray_sig[idx(v[c][0], v[c][1])];
-          T += g.rays[idx(v[c][0], v[c][1])].transmittance / 3.0f;
-        }
-        const double flux = (T.x + T.y + T.z) / 3.0;
-        if (sig[0] != 0 && sig[0] == sig[1] && sig[0] == sig[2]) {
-          ++stats.beams;
-          stats.beam_flux += flux;
-          continue;
-        }
-        if (sig[0] != 0 && sig[1] != 0 && sig[2] != 0) stats.split_flux += flux;
-        for (int a = 0; a < 3; ++a) {
-          if (sig[a] == 0 || (a > 0 && sig[a] == sig[0]) || (a > 1 && sig[a] == sig[1])) continue;  // each path once
-          for (int c = 0; c < 3; ++c)
-            if (sig[c] != sig[a]) wanted.push_back({v[c][0], v[c][1], sig[a]});
-        }
-      }
+  forEachGridTriangle(0, M - 1, 0, M - 1, [&](const GridTriangle& tri) {
+    std::uint32_t sig[3];
+    glm::vec3 T(0.0f);
+    for (int c = 0; c < 3; ++c) {
+      sig[c] = ray_sig[idx(tri.i[c], tri.j[c])];
+      T += g.rays[idx(tri.i[c], tri.j[c])].transmittance / 3.0f;
+    }
+    const double flux = (T.x + T.y + T.z) / 3.0;
+    if (isBeam(sig[0], sig[1], sig[2])) {
+      ++stats.beams;
+      stats.beam_flux += flux;
+      return;
+    }
+    if (sig[0] != 0 && sig[1] != 0 && sig[2] != 0) stats.split_flux += flux;
+    forEachPathOnce(sig, [&](int a) {
+      for (int c = 0; c < 3; ++c)
+        if (sig[c] != sig[a]) wanted.push_back({tri.i[c], tri.j[c], sig[a]});
+    });
+  });
   std::sort(wanted.begin(), wanted.end(), [&](const GhostKey& a, const GhostKey& b) {
     const std::size_t ba = blockOf(a.i, a.j), bb = blockOf(b.i, b.j);
     if (ba != bb) return ba < bb;
@@ -335,41 +332,39 @@ format::WaveSheetBytes encodeSheet(const RayGrid& g, const std::vector<WaveRayDe
   // 4. Leaves: per block, per path, the rays and ghosts of the beams of its 4 x 4 cells (one ray
   //    wider than the block); the ghost beams' flux recovered.
   std::vector<std::map<std::uint32_t, std::vector<std::uint32_t>>> leaf_rays(std::size_t(B) * B);  // sig -> rays
-  for (std::uint32_t j = 0; j + 1 < M; ++j)
-    for (std::uint32_t i = 0; i + 1 < M; ++i)
-      for (const auto& tri : corner) {
-        std::size_t v[3];
-        std::uint32_t sig[3];
-        glm::vec3 T(0.0f);
-        for (int c = 0; c < 3; ++c) {
-          v[c] = idx(i + tri[c][0], j + tri[c][1]);
-          sig[c] = ray_sig[v[c]];
-          T += g.rays[v[c]].transmittance / 3.0f;
+  forEachGridTriangle(0, M - 1, 0, M - 1, [&](const GridTriangle& tri) {
+    std::size_t v[3];
+    std::uint32_t sig[3];
+    glm::vec3 T(0.0f);
+    for (int c = 0; c < 3; ++c) {
+      v[c] = idx(tri.i[c], tri.j[c]);
+      sig[c] = ray_sig[v[c]];
+      T += g.rays[v[c]].transmittance / 3.0f;
+    }
+    auto& paths = leaf_rays[std::size_t(tri.j[0] / kEdge) * B + tri.i[0] / kEdge];  // the cell's block
+    // A beam is its path's once; a split triangle's each path, with ghosts at the other vertices.
+    forEachPathOnce(sig, [&](int a) {
+      std::uint32_t members[3];
+      int real = 0;
+      bool whole = true;
+      for (int c = 0; c < 3 && whole; ++c) {
+        if (sig[c] == sig[a]) {
+          members[c] = std::uint32_t(v[c]), ++real;
+          continue;
         }
-        auto& paths = leaf_rays[std::size_t(j / kEdge) * B + i / kEdge];
-        for (int a = 0; a < 3; ++a) {
-          if (sig[a] == 0 || (a > 0 && sig[a] == sig[0]) || (a > 1 && sig[a] == sig[1])) continue;
-          std::uint32_t members[3];
-          int real = 0;
-          bool whole = true;
-          for (int c = 0; c < 3 && whole; ++c) {
-            if (sig[c] == sig[a]) {
-              members[c] = std::uint32_t(v[c]), ++real;
-              continue;
-            }
-            const auto it = ghost_at.find((std::uint64_t(v[c]) << 16) | sig[a]);
-            whole = it != ghost_at.end();
-            if (whole) members[c] = it->second;
-          }
-          if (!whole) {
-            stats.lost_flux += (T.x + T.y + T.z) / 3.0 * real / 3.0;
-            continue;
-          }
-          auto& list = paths[sig[a]];
-          list.insert(list.end(), members, members + 3);
-          if (real < 3) stats.ghost_flux += (T.x + T.y + T.z) / 3.0 * real / 3.0;
-        }
+        const auto it = ghost_at.find((std::uint64_t(v[c]) << 16) | sig[a]);
+        whole = it != ghost_at.end();
+        if (whole) members[c] = it->second;
       }
+      if (!whole) {
+        stats.lost_flux += (T.x + T.y + T.z) / 3.0 * real / 3.0;
+        return;
+      }
+      auto& list = paths[sig[a]];
+      list.insert(list.end(), members, members + 3);
+      if (real < 3) stats.ghost_flux += (T.x + T.y + T.z) / 3.0 * real / 3.0;
+    });
+  });
   for (auto& paths : leaf_rays)
     for (auto& [sig, list] : paths) {
       std::sort(list.begin(), list.end());

@@ -11,6 +11,7 @@ layout(std430, binding = 5) readonly buffer Intensity { vec4 intensity[]; };
 layout(std430, binding = 6) buffer Image { float image[]; };
 
 #include "flux_footprint.glsl"
+#include "caustica_ray_grid.inc"
 
 void main() {
   int m = P.grid.x;
@@ -21,10 +22,8 @@ void main() {
   if (id >= uint((m - 1) * (m - 1) * 2)) return;
   int cell = int(id) / 2, which = int(id) % 2;
   int i = cell % (m - 1), j = cell / (m - 1);
-  int c[3];
-  c[0] = j * m + i;
-  c[1] = which == 0 ? j * m + i + 1 : (j + 1) * m + i + 1;
-  c[2] = which == 0 ? (j + 1) * m + i + 1 : (j + 1) * m + i;
+  int c[3];  // the triangle's rays (caustica_ray_grid.inc)
+  for (uint k = 0u; k < 3u; ++k) c[k] = (j + int(cw_corner_dj(uint(which), k))) * m + i + int(cw_corner_di(uint(which), k));
   Ray ra = rays[c[0]], rb = rays[c[1]], rc = rays[c[2]];
   vec4 ha = hits[c[0]], hb = hits[c[1]], hc = hits[c[2]];
   uint sa = floatBitsToUint(ra.origin.w);
@@ -32,7 +31,7 @@ void main() {
   bool near_a = ha.w > 0.0 && ha.x > lo && ha.x < hi && ha.y > lo && ha.y < hi;
   bool near_b = hb.w > 0.0 && hb.x > lo && hb.x < hi && hb.y > lo && hb.y < hi;
   bool near_c = hc.w > 0.0 && hc.x > lo && hc.x < hi && hc.y > lo && hc.y < hi;
-  bool beam = sa != 0u && sa == floatBitsToUint(rb.origin.w) && sa == floatBitsToUint(rc.origin.w) && near_a && near_b && near_c;
+  bool beam = cw_is_beam(sa, floatBitsToUint(rb.origin.w), floatBitsToUint(rc.origin.w)) && near_a && near_b && near_c;
   float tri_flux = 0.5 * P.misc.x * P.misc.x;
   if (!beam) {
     if (ha.w > 0.0) addPixel(int(floor(ha.x)), int(floor(ha.y)), ra.T.xyz * (tri_flux / 3.0) / PIXEL_AREA);
@@ -61,8 +60,7 @@ void main() {
         for (int k = 0; k < 3; ++k) {
           vec2 a = q[(k + 1) % 3], b = q[(k + 2) % 3];
           float e = (b.x - a.x) * (cc.y - a.y) - (b.y - a.y) * (cc.x - a.x);
-          bool top_left = (b.y - a.y) > 0.0 || ((b.y - a.y) == 0.0 && (b.x - a.x) > 0.0);
-          inside = inside && (e > 0.0 || (e == 0.0 && top_left));
+          inside = inside && (e > 0.0 || (e == 0.0 && cw_owns_edge(a, b)));
           w[k] = e / area;
         }
         if (inside) addPixel(x, y, w[0] * iv[0] + w[1] * iv[1] + w[2] * iv[2]);

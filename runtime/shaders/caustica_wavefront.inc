@@ -10,6 +10,8 @@
 // Ray records are 16 or 32 bytes plus 14 of derivatives, so they are not word aligned: every
 // field is read through cw_u8 / cw_u16 / cw_u32 at a byte offset.
 
+#include "caustica_ray_grid.inc"
+
 CAUSTICA_CONST_UINT CW_NO_RAYS = 0xFFFFFFFFu;
 CAUSTICA_CONST_UINT CW_STACK = 64u;  // format::kWaveStackSize: the reader refuses trees that need more
 
@@ -163,8 +165,7 @@ bool cw_holds_origin(vec2 q0, vec2 q1, vec2 q2, out float area2) {
   for (uint e = 0u; e < 3u; ++e) {
     const vec2 a = q[(e + 1u) % 3u], b = q[(e + 2u) % 3u];
     const float f = (b.x - a.x) * (0.0 - a.y) - (b.y - a.y) * (0.0 - a.x);
-    const bool top_left = (b.y - a.y) > 0.0 || ((b.y - a.y) == 0.0 && (b.x - a.x) > 0.0);
-    inside = inside && (f > 0.0 || (f == 0.0 && top_left));
+    inside = inside && (f > 0.0 || (f == 0.0 && cw_owns_edge(a, b)));
   }
   return inside;
 }
@@ -265,15 +266,15 @@ vec3 cw_leaf_value(CwPayload w, CwSheet h, uint bx, uint by, uint only, CwReceiv
   for (uint dj = 0u; dj + 1u < nj; ++dj)
     for (uint di = 0u; di + 1u < ni; ++di)
       for (uint t = 0u; t < 2u; ++t) {
-        // (i,j)(i+1,j)(i+1,j+1) and (i,j)(i+1,j+1)(i,j+1), as evaluatePoint().
+        // The cell's triangles (caustica_ray_grid.inc).
         uint vi[3], vj[3];
-        vi[0] = di, vj[0] = dj;
-        vi[1] = di + 1u, vj[1] = t == 0u ? dj : dj + 1u;
-        vi[2] = t == 0u ? di + 1u : di, vj[2] = dj + 1u;
         CwPatchRay r[3];
-        for (uint c = 0u; c < 3u; ++c) r[c] = ray_at[vj[c] * 5u + vi[c]];
-        if (r[0].signature == r[1].signature && r[0].signature == r[2].signature) {
-          if (r[0].signature == 0u || (only != 0u && r[0].signature != only)) continue;
+        for (uint c = 0u; c < 3u; ++c) {
+          vi[c] = di + cw_corner_di(t, c), vj[c] = dj + cw_corner_dj(t, c);
+          r[c] = ray_at[vj[c] * 5u + vi[c]];
+        }
+        if (cw_is_beam(r[0].signature, r[1].signature, r[2].signature)) {
+          if (only != 0u && r[0].signature != only) continue;
           float area2;
           if (r[0].crosses && r[1].crosses && r[2].crosses && cw_holds_origin(r[0].q, r[1].q, r[2].q, area2))
             sum += tri_flux * (cw_transmittance(w, r[0].record) + cw_transmittance(w, r[1].record) + cw_transmittance(w, r[2].record)) /
@@ -283,7 +284,7 @@ vec3 cw_leaf_value(CwPayload w, CwSheet h, uint bx, uint by, uint only, CwReceiv
         // Each path among the triangle's rays once: its rays, and ghosts where a vertex is on another.
         for (uint aa = 0u; aa < 3u; ++aa) {
           const uint sig = r[aa].signature;
-          if (sig == 0u || (only != 0u && sig != only) || (aa > 0u && sig == r[0].signature) || (aa > 1u && sig == r[1].signature)) continue;
+          if (!cw_first_of_path(r[0].signature, r[1].signature, r[2].signature, aa) || (only != 0u && sig != only)) continue;
           CwPatchRay m[3];
           uint real = 0u;
           bool whole = true;

@@ -1,6 +1,8 @@
 // In-scattering of caustic beams along view rays (beam_inscatter.h states the method).
 #include "caustica/beam_inscatter.h"
 
+#include "caustica/ray_grid_walk.h"
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -255,29 +257,27 @@ std::size_t inscatterBeamsImage(const WaveBeam* beams, std::size_t count, const 
 void rayGridBeams(const RayGrid& grid, std::vector<WaveBeam>& out, glm::vec3* dropped, std::vector<LooseRay>* loose) {
   const float tri_flux = 0.5f * grid.spacing * grid.spacing;
   glm::vec3 lost(0.0f);
-  for (int j = 0; j + 1 < grid.m; ++j)
-    for (int i = 0; i + 1 < grid.m; ++i) {
-      const ExitRay* tri[2][3] = {{&grid.at(i, j), &grid.at(i + 1, j), &grid.at(i + 1, j + 1)},
-                                  {&grid.at(i, j), &grid.at(i + 1, j + 1), &grid.at(i, j + 1)}};
-      for (int t = 0; t < 2; ++t) {
-        const ExitRay* const* r = tri[t];
-        const glm::vec3 flux = tri_flux * (r[0]->transmittance + r[1]->transmittance + r[2]->transmittance) / 3.0f;
-        if (r[0]->signature == 0 || r[0]->signature != r[1]->signature || r[0]->signature != r[2]->signature) {
-          // Not one beam (its rays left on different paths, or one never left): counted, dropped.
-          if (r[0]->signature != 0 || r[1]->signature != 0 || r[2]->signature != 0) lost += flux;
-          if (loose != nullptr)
-            for (int k = 0; k < 3; ++k)
-              if (r[k]->signature != 0) loose->push_back(LooseRay{r[k]->origin, r[k]->direction, r[k]->transmittance * (tri_flux / 3.0f)});
-          continue;
-        }
-        WaveBeam b;
-        for (int k = 0; k < 3; ++k) b.x[k] = r[k]->origin, b.w[k] = r[k]->direction;
-        b.flux = flux;
-        b.grid[0] = float(i) + (t == 0 ? 2.0f / 3.0f : 1.0f / 3.0f);  // the triangle's centroid
-        b.grid[1] = float(j) + (t == 0 ? 1.0f / 3.0f : 2.0f / 3.0f);
-        out.push_back(b);
+  // The grid's triangles (ray_grid_walk.h): beams kept, the others' rays as loose photons.
+  if (grid.m >= 2)
+    forEachGridTriangle(0, std::uint32_t(grid.m - 1), 0, std::uint32_t(grid.m - 1), [&](const GridTriangle& g) {
+      const ExitRay* r[3];
+      for (int k = 0; k < 3; ++k) r[k] = &grid.at(int(g.i[k]), int(g.j[k]));
+      const glm::vec3 flux = tri_flux * (r[0]->transmittance + r[1]->transmittance + r[2]->transmittance) / 3.0f;
+      if (!isBeam(r[0]->signature, r[1]->signature, r[2]->signature)) {
+        // Not one beam (its rays left on different paths, or one never left): counted, dropped.
+        if (r[0]->signature != 0 || r[1]->signature != 0 || r[2]->signature != 0) lost += flux;
+        if (loose != nullptr)
+          for (int k = 0; k < 3; ++k)
+            if (r[k]->signature != 0) loose->push_back(LooseRay{r[k]->origin, r[k]->direction, r[k]->transmittance * (tri_flux / 3.0f)});
+        return;
       }
-    }
+      WaveBeam b;
+      for (int k = 0; k < 3; ++k) b.x[k] = r[k]->origin, b.w[k] = r[k]->direction;
+      b.flux = flux;
+      b.grid[0] = g.centroid[0];  // the triangle's centroid
+      b.grid[1] = g.centroid[1];
+      out.push_back(b);
+    });
   if (dropped != nullptr) *dropped = lost;
 }
 

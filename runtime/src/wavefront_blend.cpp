@@ -1,6 +1,8 @@
 // The per-ray blend of a frame's wavefront samples (wavefront_blend.h).
 #include "caustica/wavefront_blend.h"
 
+#include "caustica/ray_grid_walk.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -97,7 +99,6 @@ void blendWavefronts(const BlendSample* samples, int count, float spacing, float
     total += samples[k].weight;
   }
   const float tri_flux = 0.5f * spacing * spacing * scale * scale;
-  const std::uint32_t corner[2][3][2] = {{{0, 0}, {1, 0}, {1, 1}}, {{0, 0}, {1, 1}, {0, 1}}};
 
   std::vector<GridRay> grid[3], blended;
   std::vector<WaveBeam> own;
@@ -130,27 +131,22 @@ void blendWavefronts(const BlendSample* samples, int count, float spacing, float
         sum.signature = b.signature;
         blended[std::size_t(j) * M + i] = sum;
       }
-    // 3. The blended beams: base-grid triangles whose three rays agreed, on one path.
-    auto agreedTriangle = [&](std::uint32_t i, std::uint32_t j, int t, const GridRay* r[3]) {
-      for (int c = 0; c < 3; ++c) {
-        r[c] = &blended[std::size_t(j + corner[t][c][1]) * M + (i + corner[t][c][0])];
-        if (r[c]->signature == 0 || r[c]->signature != r[0]->signature) return false;
-      }
-      return true;
+    // 3. The blended beams: base-grid triangles whose three rays agreed, on one path (ray_grid_walk.h).
+    auto agreed = [&](const GridTriangle& g, const GridRay* r[3]) {
+      for (int c = 0; c < 3; ++c) r[c] = &blended[std::size_t(g.j[c]) * M + g.i[c]];
+      return isBeam(r[0]->signature, r[1]->signature, r[2]->signature);
     };
-    for (std::uint32_t j = 0; j + 1 < M; ++j)
-      for (std::uint32_t i = 0; i + 1 < M; ++i)
-        for (int t = 0; t < 2; ++t) {
-          const GridRay* r[3];
-          if (!agreedTriangle(i, j, t, r)) continue;
-          WaveBeam beam;
-          for (int c = 0; c < 3; ++c) beam.x[c] = r[c]->x, beam.w[c] = r[c]->w;
-          beam.flux = tri_flux * (r[0]->t + r[1]->t + r[2]->t) / 3.0f;
-          beam.grid[0] = float(i) + (t == 0 ? 2.0f / 3.0f : 1.0f / 3.0f);
-          beam.grid[1] = float(j) + (t == 0 ? 1.0f / 3.0f : 2.0f / 3.0f);
-          stats.blended_flux += double(beam.flux.x + beam.flux.y + beam.flux.z) / 3.0;
-          out.push_back(beam);
-        }
+    forEachGridTriangle(0, M - 1, 0, M - 1, [&](const GridTriangle& g) {
+      const GridRay* r[3];
+      if (!agreed(g, r)) return;
+      WaveBeam beam;
+      for (int c = 0; c < 3; ++c) beam.x[c] = r[c]->x, beam.w[c] = r[c]->w;
+      beam.flux = tri_flux * (r[0]->t + r[1]->t + r[2]->t) / 3.0f;
+      beam.grid[0] = g.centroid[0];
+      beam.grid[1] = g.centroid[1];
+      stats.blended_flux += double(beam.flux.x + beam.flux.y + beam.flux.z) / 3.0;
+      out.push_back(beam);
+    });
     // 4. Elsewhere each sample's own beams (ghost beams included), weighted: those whose
     //    triangle's centroid, carried to the base grid, falls in no blended triangle.
     for (int k : used) {
@@ -164,7 +160,7 @@ void blendWavefronts(const BlendSample* samples, int count, float spacing, float
         const float gx = std::floor(g.x), gy = std::floor(g.y);
         if (gx >= 0.0f && gy >= 0.0f && gx + 1.0f < float(M) && gy + 1.0f < float(M)) {
           const GridRay* r[3];
-          if (agreedTriangle(std::uint32_t(gx), std::uint32_t(gy), g.x - gx >= g.y - gy ? 0 : 1, r)) continue;
+          if (agreed(gridTriangle(std::uint32_t(gx), std::uint32_t(gy), g.x - gx >= g.y - gy ? 0 : 1), r)) continue;
         }
         poseWaveBeam(beam, s.world, s.offset, (s.weight / total) * scale * scale);
         stats.fallback_flux += double(beam.flux.x + beam.flux.y + beam.flux.z) / 3.0;

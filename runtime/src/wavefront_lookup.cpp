@@ -7,6 +7,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "caustica/ray_grid_walk.h"
 #include "caustica/wavefront_rays.h"
 #include "caustica/wavefront_splat.h"
 
@@ -70,45 +71,34 @@ void forEachLeafBeam(const format::WavefrontPayload& w, std::uint32_t sheet, std
         p.signature = format::waveRecordSignature(w.encoding, rec);
         if (only == 0 || p.signature == only) p.value = map(rec, rec);
       }
-  // Each cell's two triangles, (i,j)(i+1,j)(i+1,j+1) and (i,j)(i+1,j+1)(i,j+1), as evaluatePoint().
-  const std::uint32_t corner[2][3][2] = {{{0, 0}, {1, 0}, {1, 1}}, {{0, 0}, {1, 1}, {0, 1}}};
-  for (std::uint32_t dj = 0; dj + 1 < nj; ++dj)
-    for (std::uint32_t di = 0; di + 1 < ni; ++di)
-      for (int t = 0; t < 2; ++t) {
-        const auto& tri = corner[t];
-        const float gx = float(i0 + di) + (t == 0 ? 2.0f / 3.0f : 1.0f / 3.0f), gy = float(j0 + dj) + (t == 0 ? 1.0f / 3.0f : 2.0f / 3.0f);
-        const PatchRay<Mapped>* r[3];
-        std::uint32_t vi[3], vj[3];
-        for (int c = 0; c < 3; ++c) {
-          vi[c] = di + tri[c][0], vj[c] = dj + tri[c][1];
-          r[c] = &patch[vj[c]][vi[c]];
-        }
-        if (r[0]->signature == r[1]->signature && r[0]->signature == r[2]->signature) {
-          if (r[0]->signature != 0 && (only == 0 || r[0]->signature == only)) visit(r, 1.0f, gx, gy);
-          continue;
-        }
-        // Each path among the triangle's rays once; its rays, and ghosts where a vertex is on another.
-        for (int a = 0; a < 3; ++a) {
-          const std::uint32_t sig = r[a]->signature;
-          if (sig == 0 || (only != 0 && sig != only) || (a > 0 && sig == r[0]->signature) || (a > 1 && sig == r[1]->signature))
-            continue;
-          PatchRay<Mapped> ghost[3];
-          const PatchRay<Mapped>* member[3];
-          int real = 0;
-          bool whole = true;
-          for (int c = 0; c < 3 && whole; ++c) {
-            if (r[c]->signature == sig) {
-              member[c] = r[c], ++real;
-            } else if (const std::uint8_t* g = w.ghost(sheet, i0 + vi[c], j0 + vj[c], sig)) {
-              ghost[c].record = g, ghost[c].signature = sig, ghost[c].value = map(g, r[a]->record);
-              member[c] = &ghost[c];
-            } else {
-              whole = false;
-            }
-          }
-          if (whole) visit(member, float(real) / 3.0f, gx, gy);
+  // The patch's cells' triangles (ray_grid_walk.h): beams, and each path of a split one once.
+  forEachGridTriangle(i0, i0 + ni - 1, j0, j0 + nj - 1, [&](const GridTriangle& tri) {
+    const PatchRay<Mapped>* r[3];
+    std::uint32_t sig[3];
+    for (int c = 0; c < 3; ++c) r[c] = &patch[tri.j[c] - j0][tri.i[c] - i0], sig[c] = r[c]->signature;
+    if (isBeam(sig[0], sig[1], sig[2])) {
+      if (only == 0 || sig[0] == only) visit(r, 1.0f, tri.centroid[0], tri.centroid[1]);
+      return;
+    }
+    forEachPathOnce(sig, [&](int a) {
+      if (only != 0 && sig[a] != only) return;
+      // The path's rays, and its ghosts where a vertex is on another.
+      PatchRay<Mapped> ghost[3];
+      const PatchRay<Mapped>* member[3];
+      int real = 0;
+      for (int c = 0; c < 3; ++c) {
+        if (sig[c] == sig[a]) {
+          member[c] = r[c], ++real;
+        } else if (const std::uint8_t* g = w.ghost(sheet, tri.i[c], tri.j[c], sig[a])) {
+          ghost[c].record = g, ghost[c].signature = sig[a], ghost[c].value = map(g, r[a]->record);
+          member[c] = &ghost[c];
+        } else {
+          return;  // no ghost there: the path's share is lost
         }
       }
+      visit(member, float(real) / 3.0f, tri.centroid[0], tri.centroid[1]);
+    });
+  });
 }
 
 // The mean transmittance of three records.

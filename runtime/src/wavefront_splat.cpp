@@ -1,6 +1,8 @@
 // The characteristic-equation evaluation of a wavefront (wavefront_splat.h).
 #include "caustica/wavefront_splat.h"
 
+#include "caustica/ray_grid_walk.h"
+
 #include "caustica/coverage_accumulation.h"
 
 #include "caustica/wavefront_lookup.h"
@@ -123,8 +125,7 @@ bool footprintHoldsOrigin(const glm::vec2 q[3], float w[3], float& area2) noexce
     const glm::vec2& a = q[order[(e + 1) % 3]];
     const glm::vec2& b = q[order[(e + 2) % 3]];
     const float f = (b.x - a.x) * (0.0f - a.y) - (b.y - a.y) * (0.0f - a.x);
-    const bool top_left = (b.y - a.y) > 0.0f || ((b.y - a.y) == 0.0f && (b.x - a.x) > 0.0f);
-    inside = inside && (f > 0.0f || (f == 0.0f && top_left));
+    inside = inside && (f > 0.0f || (f == 0.0f && ownsEdge(a, b)));
     w[order[e]] = f / std::fabs(area2);
   }
   return inside;
@@ -313,10 +314,10 @@ void splatRows(const RayGrid& grid, const ReceiverPlane& plane, Splat splat, con
     const int x = int(std::floor(h.x)), y = int(std::floor(h.y));
     if (x >= 0 && y >= 0 && x < res && y < res) addToPixel(img, coverage, res, x, y, flux / pixel_area);
   };
-  for (int j = j_begin; j < j_end; ++j)
-    for (int i = 0; i + 1 < m; ++i) {
-      const std::size_t corner[2][3] = {{ray(i, j), ray(i + 1, j), ray(i + 1, j + 1)}, {ray(i, j), ray(i + 1, j + 1), ray(i, j + 1)}};
-      for (const auto& tri : corner) {
+  if (m < 2 || j_end <= j_begin) return;
+  // The grid's triangles (ray_grid_walk.h): beams splatted, the rest as photons.
+  forEachGridTriangle(0, std::uint32_t(m - 1), std::uint32_t(j_begin), std::uint32_t(j_end), [&](const GridTriangle& g) {
+        const std::size_t tri[3] = {ray(int(g.i[0]), int(g.j[0])), ray(int(g.i[1]), int(g.j[1])), ray(int(g.i[2]), int(g.j[2]))};
         const ExitRay *a = &grid.rays[tri[0]], *b = &grid.rays[tri[1]], *c = &grid.rays[tri[2]];
         const ReceiverHit *ha = &hits[tri[0]], *hb = &hits[tri[1]], *hc = &hits[tri[2]];
         // A beam: one signature, all three on the receiver's plane, and not grazing it so far
@@ -324,16 +325,15 @@ void splatRows(const RayGrid& grid, const ReceiverPlane& plane, Splat splat, con
         auto near = [&](const ReceiverHit* h) {
           return h->ok && h->x > -float(res) && h->x < 2.0f * float(res) && h->y > -float(res) && h->y < 2.0f * float(res);
         };
-        const bool beam = a->signature != 0 && a->signature == b->signature && a->signature == c->signature &&
-                          near(ha) && near(hb) && near(hc);
+        const bool beam = isBeam(a->signature, b->signature, c->signature) && near(ha) && near(hb) && near(hc);
         if (!beam) {
-          if (non_beams == NonBeams::Dropped) continue;
+          if (non_beams == NonBeams::Dropped) return;
           // Not one beam: each ray carries a third of the triangle's flux as a photon.
           const ExitRay* r[3] = {a, b, c};
           const ReceiverHit* h[3] = {ha, hb, hc};
           for (int k = 0; k < 3; ++k)
             if (h[k]->ok) photon(*h[k], r[k]->transmittance * (tri_flux / 3.0f));
-          continue;
+          return;
         }
         const glm::vec2 p[3] = {{ha->x, ha->y}, {hb->x, hb->y}, {hc->x, hc->y}};
         const float area2 = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[2].x - p[0].x) * (p[1].y - p[0].y);
@@ -344,7 +344,7 @@ void splatRows(const RayGrid& grid, const ReceiverPlane& plane, Splat splat, con
         if (splat == Splat::Flux) {
           splatBeamFlux(p, tri_flux * (a->transmittance + b->transmittance + c->transmittance) / 3.0f, plane, img, 0, 1 << 30, coverage);
         } else {
-          if (area2 == 0.0f) continue;
+          if (area2 == 0.0f) return;
           // Edge functions with a top-left rule: a pixel centre on an edge shared by two
           // triangles belongs to exactly one of them. Orient counter-clockwise first.
           glm::vec2 q[3] = {p[0], p[1], p[2]};
@@ -360,16 +360,14 @@ void splatRows(const RayGrid& grid, const ReceiverPlane& plane, Splat splat, con
                 const glm::vec2& e0 = q[(k + 1) % 3];
                 const glm::vec2& e1 = q[(k + 2) % 3];
                 const float e = (e1.x - e0.x) * (centre.y - e0.y) - (e1.y - e0.y) * (centre.x - e0.x);
-                const bool top_left = (e1.y - e0.y) > 0.0f || ((e1.y - e0.y) == 0.0f && (e1.x - e0.x) > 0.0f);
-                inside = inside && (e > 0.0f || (e == 0.0f && top_left));
+                inside = inside && (e > 0.0f || (e == 0.0f && ownsEdge(e0, e1)));
                 w[k] = e / area;
               }
               // Every layer of a fold adds.
               if (inside) pixel(x, y) += w[0] * iv[0] + w[1] * iv[1] + w[2] * iv[2];
             }
         }
-      }
-    }
+  });
 }
 
 glm::vec3 beamFluxDensity(const ExitRay& a, const ExitRay& b, const ExitRay& c, const glm::vec3& flux, const glm::vec3& p,
@@ -392,30 +390,26 @@ glm::vec3 evaluatePoint(const RayGrid& grid, const glm::vec3& p, const glm::vec3
   const int m = grid.m;
   const float tri_flux = 0.5f * grid.spacing * grid.spacing;
   glm::vec3 sum(0.0f);
-  for (int j = 0; j + 1 < m; ++j)
-    for (int i = 0; i + 1 < m; ++i) {
-      const int corner[2][3][2] = {{{0, 0}, {1, 0}, {1, 1}}, {{0, 0}, {1, 1}, {0, 1}}};
-      for (const auto& tri : corner) {
-        const ExitRay* r[3];
-        glm::vec2 q[3];
-        bool ok = true;
-        for (int c = 0; c < 3 && ok; ++c) {
-          r[c] = &grid.at(i + tri[c][0], j + tri[c][1]);
-          ok = r[c]->signature != 0 && r[c]->signature == grid.at(i, j).signature && at.crossing(r[c]->origin, r[c]->direction, q[c]);
-        }
-        if (!ok) continue;
-        float w[3], area2;
-        if (!footprintHoldsOrigin(q, w, area2)) continue;
-        if (splat == Splat::Flux) {
-          const glm::vec3 flux = tri_flux * (r[0]->transmittance + r[1]->transmittance + r[2]->transmittance) / 3.0f;
-          sum += flux / (0.5f * std::fabs(area2));
-        } else {
-          sum += w[0] * rayIntensity(grid, i + tri[0][0], j + tri[0][1], plane, epsilon) +
-                 w[1] * rayIntensity(grid, i + tri[1][0], j + tri[1][1], plane, epsilon) +
-                 w[2] * rayIntensity(grid, i + tri[2][0], j + tri[2][1], plane, epsilon);
-        }
-      }
+  if (m < 2) return sum;
+  // Every beam of the grid (ray_grid_walk.h) whose footprint on p's plane holds p.
+  forEachGridTriangle(0, std::uint32_t(m - 1), 0, std::uint32_t(m - 1), [&](const GridTriangle& g) {
+    const ExitRay* r[3];
+    for (int c = 0; c < 3; ++c) r[c] = &grid.at(int(g.i[c]), int(g.j[c]));
+    if (!isBeam(r[0]->signature, r[1]->signature, r[2]->signature)) return;
+    glm::vec2 q[3];
+    for (int c = 0; c < 3; ++c)
+      if (!at.crossing(r[c]->origin, r[c]->direction, q[c])) return;
+    float w[3], area2;
+    if (!footprintHoldsOrigin(q, w, area2)) return;
+    if (splat == Splat::Flux) {
+      const glm::vec3 flux = tri_flux * (r[0]->transmittance + r[1]->transmittance + r[2]->transmittance) / 3.0f;
+      sum += flux / (0.5f * std::fabs(area2));
+    } else {
+      sum += w[0] * rayIntensity(grid, int(g.i[0]), int(g.j[0]), plane, epsilon) +
+             w[1] * rayIntensity(grid, int(g.i[1]), int(g.j[1]), plane, epsilon) +
+             w[2] * rayIntensity(grid, int(g.i[2]), int(g.j[2]), plane, epsilon);
     }
+  });
   return sum;
 }
 
