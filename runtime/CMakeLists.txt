@@ -68,8 +68,25 @@ install(TARGETS ${installed_runtime} EXPORT caustica-targets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/ ${PROJECT_SOURCE_DIR}/formats/include/ ${CMAKE_CURRENT_BINARY_DIR}/include/
-  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+# The public headers only: the C and C++ APIs (caustica_runtime.h, caustica/runtime.h), what an
+# engine splats a wavefront frame's beams and integrates beams in a medium with
+# (wavefront_splat.h, beam_inscatter.h), and what those include. The rest (the writer, the
+# lookup's internals) stays in the tree; package_test.sh checks that nothing else is installed
+# and that each header compiles alone against the installed tree.
+set(CAUSTICA_PUBLIC_RUNTIME_HEADERS
+  caustica_runtime.h caustica/runtime.h caustica/wavefront_splat.h caustica/beam_inscatter.h
+  caustica/beam_footprint.h caustica/constants.h caustica/geodesic_sphere.h caustica/medium.h caustica/octahedral.h
+  caustica/pinhole_camera.h caustica/ray_grid.h caustica/receiver_plane.h caustica/wavefront_lookup.h caustica/wavefront_rays.h)
+set(CAUSTICA_PUBLIC_FORMAT_HEADERS
+  asset.h asset_reader.h brick_layout.h byte_io.h cell_encoding.h file_io.h wavefront_layout.h)
+foreach(h ${CAUSTICA_PUBLIC_RUNTIME_HEADERS})
+  get_filename_component(dir ${h} DIRECTORY)
+  install(FILES include/${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${dir})
+endforeach()
+foreach(h ${CAUSTICA_PUBLIC_FORMAT_HEADERS})
+  install(FILES ${PROJECT_SOURCE_DIR}/formats/include/caustica/format/${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/caustica/format)
+endforeach()
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/caustica/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/caustica)
 install(DIRECTORY shaders/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/caustica/shaders
   FILES_MATCHING PATTERN "*.glsl" PATTERN "*.hlsl" PATTERN "*.inc")
 set(config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/caustica)

@@ -7,6 +7,7 @@
 
 #include "caustica/baker/fixed_point.h"
 #include "caustica/baker/grid_walk.h"
+#include "caustica/baker/lattice_deposit.h"
 #include "caustica/baker/photon_path.h"
 #include "caustica/format/cell_encoding.h"
 #include "caustica/octahedral.h"
@@ -60,15 +61,11 @@ void GridDeposit::segment(const glm::vec3& origin, const glm::vec3& dir, float l
                           const SegmentMedium* medium) {
   const glm::vec3 w = weight * float(deposit_scale_);
   const float lum_w = (w.x + w.y + w.z) * (1.0f / 3.0f);
-  // The same six sums for g (track length times the cosine to n_c) and the fluence (track length).
+  // The same six sums (lattice_deposit.h) for g (track length times the cosine to n_c) and the
+  // fluence (track length).
   auto add = [&](std::int64_t* sums, float k, const glm::vec3& t = glm::vec3(1.0f)) {
-    sums[0] += toFixed(w.x * t.x * k);
-    sums[1] += toFixed(w.y * t.y * k);
-    sums[2] += toFixed(w.z * t.z * k);
-    const float lk = lum_w * (t.x + t.y + t.z) * (1.0f / 3.0f) * k;
-    sums[3] += toFixed(lk * dir.x);
-    sums[4] += toFixed(lk * dir.y);
-    sums[5] += toFixed(lk * dir.z);
+    const LatticeDeposit d = latticeDeposit(w, lum_w, k, t, dir);
+    for (int c = 0; c < 3; ++c) sums[c] += d.value[std::size_t(c)], sums[3 + c] += d.direction[std::size_t(c)];
   };
   walkGridSegment(lattice_, origin, dir, length, fluence_, [&](int x, int y, int z, float k, float len, float t) {
     std::int64_t* cell = &acc_[std::size_t(stride_) * slot(x, y, z)];

@@ -12,6 +12,7 @@
 
 #include "caustica/baker/error.h"
 #include "caustica/baker/fixed_point.h"
+#include "caustica/baker/lattice_deposit.h"
 #include "caustica/baker/photon_path.h"
 #include "caustica/constants.h"
 #include "caustica/format/brick_layout.h"
@@ -236,9 +237,9 @@ void VdbDeposit::segment(const glm::vec3& origin, const glm::vec3& dir, float le
   auto add = [&](openvdb::tree::ValueAccessor<SumTree>& value, openvdb::tree::ValueAccessor<SumTree>& direction,
                  const openvdb::Coord& c, float k, const glm::vec3& t) {
     const openvdb::Index i = SumLeaf::coordToOffset(c);
-    value.touchLeaf(c)->buffer().data()[i] += SumVec(toFixed(w.x * t.x * k), toFixed(w.y * t.y * k), toFixed(w.z * t.z * k));
-    const float lk = lum_w * (t.x + t.y + t.z) * (1.0f / 3.0f) * k;
-    direction.touchLeaf(c)->buffer().data()[i] += SumVec(toFixed(lk * dir.x), toFixed(lk * dir.y), toFixed(lk * dir.z));
+    const LatticeDeposit d = latticeDeposit(w, lum_w, k, t, dir);  // the grid's six sums
+    value.touchLeaf(c)->buffer().data()[i] += SumVec(d.value[0], d.value[1], d.value[2]);
+    direction.touchLeaf(c)->buffer().data()[i] += SumVec(d.direction[0], d.direction[1], d.direction[2]);
   };
   walkGridSegment(lattice_, origin, dir, length, cook_.fluence, [&](int x, int y, int z, float k, float len, float t) {
     const openvdb::Coord c(x, y, z);

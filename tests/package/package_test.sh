@@ -4,7 +4,8 @@
 # For the static and the shared library in turn:
 #  1. configure Caustica with every part but the runtime off, and check that nothing but GLM was
 #     looked for (no cache entry of another package: a runtime-only configure must not need them);
-#  2. build it and `cmake --install` it into a prefix of its own;
+#  2. build it and `cmake --install` it into a prefix of its own: the public headers alone, each of
+#     which compiles by itself against the installed tree;
 #  3. shared: the library's dynamic symbols are the C API's and nothing else;
 #  4. configure and build tests/package (a C and a C++ project) against the prefix with
 #     find_package(caustica 0.1), run each consumer on ASSET and require the very bytes that
@@ -42,6 +43,14 @@ for kind in static shared; do
   [ -z "$others" ] || fail "$kind: a runtime-only configure looked for more than GLM: $others"
   cmake --build "$b" -j 2 > "$work/$kind.build.log" || fail "$kind: build failed (log: $work/$kind.build.log)"
   cmake --install "$b" --prefix "$prefix" > /dev/null
+  # The public headers only (runtime/CMakeLists.txt), each complete alone against the installed tree.
+  for internal in caustica/format/asset_writer.h caustica/rotation.h caustica/ray_grid_walk.h caustica/wavefront_blend.h; do
+    [ ! -e "$prefix/include/$internal" ] || fail "$kind: the internal header $internal is installed"
+  done
+  for h in $(cd "$prefix/include" && find . -name '*.h' | sed 's|^\./||'); do
+    echo "#include \"$h\"" | c++ -std=c++17 -fsyntax-only -x c++ -I"$prefix/include" - 2> "$work/$kind.header.log" \
+      || { cat "$work/$kind.header.log" >&2; fail "$kind: the installed $h does not compile alone"; }
+  done
   lib=$(find "$prefix" -name "libcaustica_runtime.$([ $kind = shared ] && echo 'so' || echo 'a')" | head -1)
   [ -n "$lib" ] || fail "$kind: no library installed"
   if [ $kind = shared ]; then
