@@ -83,6 +83,32 @@ std::vector<std::uint8_t> writeSmallAsset(const std::string& path) {
   return readAll(path);
 }
 
+// A writer in memory (what an adaptive bake compares its candidates on) gives the very bytes the
+// file writer does, and leaves no file behind.
+TEST(AssetWriter, InMemoryGivesTheFilesBytes) {
+  const std::string path = testing::tempPath("in_memory.caustic");
+  const std::vector<std::uint8_t> file = writeSmallAsset(path);
+  std::remove(path.c_str());
+  const AssetHeader h = smallShellHeader();
+  AssetMetadata meta;
+  meta.header = h;
+  meta.lights = {{0, {0, 0, 1}}, {5, {1, 0, 0}}};
+  meta.shell_radii = {1.25f, 2.0f, 3.75f};
+  AssetWriter w;
+  ASSERT_TRUE(w.openInMemory(meta).ok());
+  const std::uint64_t n = cellsPerSample(h);
+  for (std::uint32_t s : {1u, 0u}) {
+    std::vector<Cell> cells(n);
+    for (std::uint64_t i = 0; i < n; ++i) cells[i] = Cell{{float(i), float(s), 0.5f}, {std::uint16_t(i), 7}};
+    ASSERT_TRUE(w.writeSample(s, cells.data(), n).ok());
+  }
+  ASSERT_TRUE(w.finish().ok());
+  const std::vector<std::uint8_t> memory = w.takeBytes();
+  EXPECT_EQ(memory, file);
+  EXPECT_EQ(w.bytesWritten(), file.size());
+  EXPECT_FALSE(w.writeSample(0, nullptr, 0).ok());  // finished: closed
+}
+
 TEST(AssetFormat, HeaderIs144Bytes) {
   std::vector<std::uint8_t> bytes;
   encodeHeader(smallShellHeader(), bytes);

@@ -147,20 +147,21 @@ BakeSummary Baker::bakeAdaptive(const std::string& path, BakeObserver* observer)
   for (std::uint64_t v = 0; v < format::geodesicVertexCount(1); ++v) sample[v] = true;
   const ImpliedHierarchy hierarchy(sphere, sample);
 
-  // The traced payloads live in a scratch asset of the round (all samples and candidates), which
-  // the runtime reads to compare blends; the next round's scratch copies them from it.
+  // The traced payloads live in a scratch asset of the round (all samples and candidates), built in
+  // memory and read by the runtime to compare blends; the next round's scratch copies them from it.
   std::unique_ptr<CausticAsset> scratch;
-  std::vector<std::int64_t> at(N, -1);  // vertex -> its sample index in `scratch`
-  const std::string scratch_path[2] = {path + ".adaptive-a", path + ".adaptive-b"};
-  int round = 0;
+  std::vector<std::uint8_t> scratch_bytes;  // what `scratch` borrows
+  std::vector<std::int64_t> at(N, -1);      // vertex -> its sample index in `scratch`
   const std::uint64_t grid = wavefront_ ? std::uint64_t(wave_.rays) * wave_.rays : photons_;
   std::vector<std::uint8_t> payload;
-  // Writes an asset of `vertices` (ascending) to `out`, tracing those not in the scratch asset.
-  auto writeAsset = [&](const std::vector<std::uint32_t>& vertices, const std::string& out) {
+  // Writes an asset of `vertices` (ascending) to `out` (empty: into memory, returned in `bytes`),
+  // tracing those not in the scratch asset.
+  auto writeAsset = [&](const std::vector<std::uint32_t>& vertices, const std::string& out, std::vector<std::uint8_t>* bytes) {
     std::vector<format::LightSample> lights;
     for (std::uint32_t v : vertices) lights.push_back(lights_[v]);
     format::AssetWriter writer;
-    if (format::Status s = writer.open(out, metadata(lights)); !s.ok()) throw Error(s.message, Error::Kind::Io);
+    if (format::Status s = out.empty() ? writer.openInMemory(metadata(lights)) : writer.open(out, metadata(lights)); !s.ok())
+      throw Error(s.message, Error::Kind::Io);
     for (std::uint32_t i = 0; i < vertices.size(); ++i) {
       const std::uint32_t v = vertices[i];
       format::Status s;
@@ -177,6 +178,7 @@ BakeSummary Baker::bakeAdaptive(const std::string& path, BakeObserver* observer)
       if (!s.ok()) throw Error(s.message, Error::Kind::Io);
     }
     if (format::Status s = writer.finish(); !s.ok()) throw Error(s.message, Error::Kind::Io);
+    if (bytes != nullptr) *bytes = writer.takeBytes();
     return writer.bytesWritten();
   };
   auto sampleVertices = [&](const std::vector<std::uint32_t>& extra) {
@@ -187,130 +189,122 @@ BakeSummary Baker::bakeAdaptive(const std::string& path, BakeObserver* observer)
     v.erase(std::unique(v.begin(), v.end()), v.end());
     return v;
   };
-  auto cleanup = [&] {
-    scratch.reset();
-    for (const std::string& p : scratch_path) std::remove(p.c_str());
-  };
-
-  try {
-    tbb::task_arena arena(threads_);
-    std::vector<double> error(N, -1.0);           // a tested midpoint's error (< 0: untested)
-    std::vector<std::vector<double>> level_errors(L + 1);
-    std::vector<std::uint32_t> tested;           // every midpoint traced so far, kept or not
-    for (;;) {
-      // 2. New candidates: the untested edge midpoints of the leaves (finer than L cannot split).
-      struct Candidate {
-        std::uint32_t m, a, b;  // the midpoint of edge (a, b)
-      };
-      std::vector<Candidate> candidates;
-      std::vector<FaceRef> leaves;
-      for (const FaceRef& f : hierarchy.leaves()) {
-        if (f.level >= L) continue;
-        leaves.push_back(f);
-        const Face& v = sphere.faces(f.level)[f.face];
-        const Face& m = sphere.midpoints(f.level, f.face);
-        for (std::uint32_t e = 0; e < 3; ++e)
-          if (!sample[m[e]] && error[m[e]] < 0.0) {
-            error[m[e]] = 0.0;  // listed once
-            candidates.push_back({m[e], v[e], v[(e + 1) % 3]});
-          }
-      }
-
-      // 3. Trace them into a new scratch asset, with every sample and midpoint so far.
-      if (!candidates.empty()) {
-        for (const Candidate& c : candidates) tested.push_back(c.m);
-        const std::vector<std::uint32_t> vertices = sampleVertices(tested);
-        const std::string& next = scratch_path[round++ % 2];
-        (void)writeAsset(vertices, next);
-        scratch = std::make_unique<CausticAsset>();
-        if (Status s = scratch->openFile(next); !s.ok()) throw Error("adaptive bake: " + s.message, Error::Kind::Io);
-        std::fill(at.begin(), at.end(), -1);
-        for (std::size_t i = 0; i < vertices.size(); ++i) at[vertices[i]] = std::int64_t(i);
-
-        // 4. Each midpoint's caustic against the blend of its edge's two samples there.
-        arena.execute([&] {
-          tbb::parallel_for(std::size_t(0), candidates.size(), [&](std::size_t i) {
-            const Candidate& c = candidates[i];
-            const auto& d = lights_[c.m].direction;
-            const glm::vec3 Lm(d[0], d[1], d[2]);
-            const std::uint32_t one = std::uint32_t(at[c.m]), two[2] = {std::uint32_t(at[c.a]), std::uint32_t(at[c.b])};
-            const float w1 = 1.0f, w2[2] = {0.5f, 0.5f};
-            const CausticFrame traced = scratch->prepareSamples(Lm, glm::mat4(1.0f), &one, &w1, 1);
-            const CausticFrame blend = scratch->prepareSamples(Lm, glm::mat4(1.0f), two, w2, 2);
-            error[c.m] = probeError(*scratch, traced, blend, Lm, O, r_b);
-          });
-        });
-        for (const Candidate& c : candidates) {
-          const std::uint32_t level = format::geodesicLevelOf(c.m);
-          ++st.tested[level], level_errors[level].push_back(error[c.m]);
+  tbb::task_arena arena(threads_);
+  std::vector<double> error(N, -1.0);           // a tested midpoint's error (< 0: untested)
+  std::vector<std::vector<double>> level_errors(L + 1);
+  std::vector<std::uint32_t> tested;           // every midpoint traced so far, kept or not
+  for (;;) {
+    // 2. New candidates: the untested edge midpoints of the leaves (finer than L cannot split).
+    struct Candidate {
+      std::uint32_t m, a, b;  // the midpoint of edge (a, b)
+    };
+    std::vector<Candidate> candidates;
+    std::vector<FaceRef> leaves;
+    for (const FaceRef& f : hierarchy.leaves()) {
+      if (f.level >= L) continue;
+      leaves.push_back(f);
+      const Face& v = sphere.faces(f.level)[f.face];
+      const Face& m = sphere.midpoints(f.level, f.face);
+      for (std::uint32_t e = 0; e < 3; ++e)
+        if (!sample[m[e]] && error[m[e]] < 0.0) {
+          error[m[e]] = 0.0;  // listed once
+          candidates.push_back({m[e], v[e], v[(e + 1) % 3]});
         }
-      }
-
-      // 5. The leaves whose worst midpoint is off by more than the tolerance: of the coarsest level
-      //    that has any, worst first while the budget lasts. Coarse to fine: spending the budget
-      //    at any level in the order of the probes' error (tried: the worst half a round) left
-      //    more level-2 faces and was worse on the bunny's floor, 38.0 % against 35.2 % mean rel.
-      //    L1 over 8 random lights at 625 and 603 samples (README "Wavefront light samples").
-      std::vector<std::pair<double, FaceRef>> wanted;
-      for (const FaceRef& f : leaves) {
-        double worst = 0.0;
-        for (std::uint32_t m : sphere.midpoints(f.level, f.face))
-          if (!sample[m]) worst = std::max(worst, error[m]);
-        if (worst > double(want.tolerance)) wanted.push_back({worst, f});
-      }
-      if (wanted.empty()) break;
-      std::uint32_t coarsest = L;
-      for (const auto& w : wanted) coarsest = std::min(coarsest, w.second.level);
-      wanted.erase(std::remove_if(wanted.begin(), wanted.end(), [&](const auto& w) { return w.second.level != coarsest; }),
-                   wanted.end());
-      std::stable_sort(wanted.begin(), wanted.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
-      double bytes = 0.0;
-      for (std::uint32_t v = 0; v < N; ++v)
-        if (sample[v] && at[v] >= 0) bytes += double(scratch->view().payloadSize(std::size_t(at[v])));
-      for (const auto& [worst, f] : wanted) {
-        double more = 0.0;
-        for (std::uint32_t m : sphere.midpoints(f.level, f.face))
-          if (!sample[m] && at[m] >= 0) more += double(scratch->view().payloadSize(std::size_t(at[m])));
-        if (want.budget_mb > 0.0 && bytes + more > want.budget_mb * 1e6) {
-          st.budget_reached = true;
-          break;
-        }
-        bytes += more;
-        for (std::uint32_t m : sphere.midpoints(f.level, f.face)) sample[m] = true;
-        ++st.split[f.level + 1];
-      }
-
-      // 6. Neighbours within one level: split every leaf with a finer vertex on an edge, until none.
-      //    (Balance may pass the budget by a few samples: continuity comes first.)
-      for (bool changed = true; changed;) {
-        changed = false;
-        for (const FaceRef& f : hierarchy.leaves())
-          if (hierarchy.unbalanced(f)) {
-            for (std::uint32_t m : sphere.midpoints(f.level, f.face)) sample[m] = true;
-            ++st.balance[f.level + 1];
-            changed = true;
-          }
-      }
-      // Past the budget, finer candidates would be traced only to be dropped.
-      if (st.budget_reached) break;
     }
-    for (std::uint32_t k = 0; k <= L; ++k)
-      if (!level_errors[k].empty()) {
-        std::vector<double>& e = level_errors[k];
-        std::nth_element(e.begin(), e.begin() + std::ptrdiff_t(e.size() / 2), e.end());
-        st.median_error[k] = e[e.size() / 2];
-      }
 
-    // 7. The asset: the samples kept (any that balance added last are traced now).
-    const std::vector<std::uint32_t> vertices = sampleVertices({});
-    for (std::uint32_t v : vertices) ++st.samples[format::geodesicLevelOf(v)];
-    summary.bytes = writeAsset(vertices, path);
-    summary.samples = std::uint32_t(vertices.size());
-  } catch (...) {
-    cleanup();
-    throw;
+    // 3. Trace them into a new scratch asset, with every sample and midpoint so far.
+    if (!candidates.empty()) {
+      for (const Candidate& c : candidates) tested.push_back(c.m);
+      const std::vector<std::uint32_t> vertices = sampleVertices(tested);
+      std::vector<std::uint8_t> next_bytes;
+      (void)writeAsset(vertices, std::string(), &next_bytes);  // copies the kept payloads from `scratch`
+      auto next = std::make_unique<CausticAsset>();
+      if (Status s = next->openBorrowed(next_bytes.data(), next_bytes.size()); !s.ok())
+        throw Error("adaptive bake: " + s.message, Error::Kind::Io);
+      scratch = std::move(next);
+      scratch_bytes.swap(next_bytes);  // the old bytes go once nothing borrows them
+      std::fill(at.begin(), at.end(), -1);
+      for (std::size_t i = 0; i < vertices.size(); ++i) at[vertices[i]] = std::int64_t(i);
+
+      // 4. Each midpoint's caustic against the blend of its edge's two samples there.
+      arena.execute([&] {
+        tbb::parallel_for(std::size_t(0), candidates.size(), [&](std::size_t i) {
+          const Candidate& c = candidates[i];
+          const auto& d = lights_[c.m].direction;
+          const glm::vec3 Lm(d[0], d[1], d[2]);
+          const std::uint32_t one = std::uint32_t(at[c.m]), two[2] = {std::uint32_t(at[c.a]), std::uint32_t(at[c.b])};
+          const float w1 = 1.0f, w2[2] = {0.5f, 0.5f};
+          const CausticFrame traced = scratch->prepareSamples(Lm, glm::mat4(1.0f), &one, &w1, 1);
+          const CausticFrame blend = scratch->prepareSamples(Lm, glm::mat4(1.0f), two, w2, 2);
+          error[c.m] = probeError(*scratch, traced, blend, Lm, O, r_b);
+        });
+      });
+      for (const Candidate& c : candidates) {
+        const std::uint32_t level = format::geodesicLevelOf(c.m);
+        ++st.tested[level], level_errors[level].push_back(error[c.m]);
+      }
+    }
+
+    // 5. The leaves whose worst midpoint is off by more than the tolerance: of the coarsest level
+    //    that has any, worst first while the budget lasts. Coarse to fine: spending the budget
+    //    at any level in the order of the probes' error (tried: the worst half a round) left
+    //    more level-2 faces and was worse on the bunny's floor, 38.0 % against 35.2 % mean rel.
+    //    L1 over 8 random lights at 625 and 603 samples (README "Wavefront light samples").
+    std::vector<std::pair<double, FaceRef>> wanted;
+    for (const FaceRef& f : leaves) {
+      double worst = 0.0;
+      for (std::uint32_t m : sphere.midpoints(f.level, f.face))
+        if (!sample[m]) worst = std::max(worst, error[m]);
+      if (worst > double(want.tolerance)) wanted.push_back({worst, f});
+    }
+    if (wanted.empty()) break;
+    std::uint32_t coarsest = L;
+    for (const auto& w : wanted) coarsest = std::min(coarsest, w.second.level);
+    wanted.erase(std::remove_if(wanted.begin(), wanted.end(), [&](const auto& w) { return w.second.level != coarsest; }),
+                 wanted.end());
+    std::stable_sort(wanted.begin(), wanted.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+    double bytes = 0.0;
+    for (std::uint32_t v = 0; v < N; ++v)
+      if (sample[v] && at[v] >= 0) bytes += double(scratch->view().payloadSize(std::size_t(at[v])));
+    for (const auto& [worst, f] : wanted) {
+      double more = 0.0;
+      for (std::uint32_t m : sphere.midpoints(f.level, f.face))
+        if (!sample[m] && at[m] >= 0) more += double(scratch->view().payloadSize(std::size_t(at[m])));
+      if (want.budget_mb > 0.0 && bytes + more > want.budget_mb * 1e6) {
+        st.budget_reached = true;
+        break;
+      }
+      bytes += more;
+      for (std::uint32_t m : sphere.midpoints(f.level, f.face)) sample[m] = true;
+      ++st.split[f.level + 1];
+    }
+
+    // 6. Neighbours within one level: split every leaf with a finer vertex on an edge, until none.
+    //    (Balance may pass the budget by a few samples: continuity comes first.)
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (const FaceRef& f : hierarchy.leaves())
+        if (hierarchy.unbalanced(f)) {
+          for (std::uint32_t m : sphere.midpoints(f.level, f.face)) sample[m] = true;
+          ++st.balance[f.level + 1];
+          changed = true;
+        }
+    }
+    // Past the budget, finer candidates would be traced only to be dropped.
+    if (st.budget_reached) break;
   }
-  cleanup();
+  for (std::uint32_t k = 0; k <= L; ++k)
+    if (!level_errors[k].empty()) {
+      std::vector<double>& e = level_errors[k];
+      std::nth_element(e.begin(), e.begin() + std::ptrdiff_t(e.size() / 2), e.end());
+      st.median_error[k] = e[e.size() / 2];
+    }
+
+  // 7. The asset: the samples kept (any that balance added last are traced now).
+  const std::vector<std::uint32_t> vertices = sampleVertices({});
+  for (std::uint32_t v : vertices) ++st.samples[format::geodesicLevelOf(v)];
+  summary.bytes = writeAsset(vertices, path, nullptr);
+  summary.samples = std::uint32_t(vertices.size());
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

@@ -21,6 +21,7 @@ Status ioError(const std::string& what) { return Status{ErrorCode::IoError, what
 AssetWriter::~AssetWriter() { abandon(); }
 
 void AssetWriter::abandon() {
+  in_memory_ = false;
   if (journal_ != nullptr) std::fclose(journal_), journal_ = nullptr;
   if (file_ != nullptr) {
     std::fclose(file_);
@@ -40,6 +41,7 @@ constexpr std::size_t kJournalPreambleBytes = 16;
 }  // namespace
 
 Status AssetWriter::journal(const TocEntry& e) {
+  if (in_memory_) return Status::success();  // nothing to resume
   std::vector<std::uint8_t> bytes;
   encodeTocEntry(e, bytes);
   if (std::fflush(file_) != 0 || std::fwrite(bytes.data(), 1, bytes.size(), journal_) != bytes.size() ||
@@ -49,6 +51,12 @@ Status AssetWriter::journal(const TocEntry& e) {
 }
 
 Status AssetWriter::writeRaw(const void* data, std::uint64_t size) {
+  if (in_memory_) {
+    const auto* b = static_cast<const std::uint8_t*>(data);
+    if (size > 0) memory_bytes_.insert(memory_bytes_.end(), b, b + size);
+    offset_ += size;
+    return Status::success();
+  }
   if (size > 0 && std::fwrite(data, 1, size, file_) != size)
     return ioError("cannot write '" + temp_path_ + "'");
   offset_ += size;
@@ -78,6 +86,12 @@ Status AssetWriter::open(const std::string& path, const AssetHeader& header, con
 }
 
 Status AssetWriter::open(const std::string& path, const AssetMetadata& meta, WriteMode mode) {
+  return begin(path, meta, mode, false);
+}
+
+Status AssetWriter::openInMemory(const AssetMetadata& meta) { return begin(std::string(), meta, WriteMode::Fresh, true); }
+
+Status AssetWriter::begin(const std::string& path, const AssetMetadata& meta, WriteMode mode, bool in_memory) {
   abandon();
   const AssetHeader& header = meta.header;
   if (header.channels != 0 && (header.channels != kChannelFluence || header.volume_type == VolumeType::Wavefront))
@@ -160,7 +174,17 @@ Status AssetWriter::open(const std::string& path, const AssetMetadata& meta, Wri
     section(kTagShard, bytes);
   }
 
-  // 2. Resume: continue a partial file of the same metadata, if there is one.
+  // 2. In memory: the prefix, and the payloads to come.
+  if (in_memory) {
+    in_memory_ = true;
+    memory_bytes_.clear();
+    offset_ = 0;
+    if (Status s = writeRaw(prefix.data(), prefix.size()); !s.ok()) return s;
+    toc_ = prefix_toc;
+    return Status::success();
+  }
+
+  // 3. Resume: continue a partial file of the same metadata, if there is one.
   if (mode == WriteMode::Resume) {
     std::FILE* probe = std::fopen(temp_path_.c_str(), "rb");
     if (probe != nullptr) {
@@ -169,7 +193,7 @@ Status AssetWriter::open(const std::string& path, const AssetMetadata& meta, Wri
     }
   }
 
-  // 3. Fresh.
+  // 4. Fresh.
   return startFresh(prefix, prefix_toc);
 }
 
@@ -265,7 +289,7 @@ Status AssetWriter::resumeFrom(const std::vector<std::uint8_t>& prefix, const st
 }
 
 Status AssetWriter::writeSample(std::uint32_t index, const Cell* cells, std::uint64_t count) {
-  if (file_ == nullptr) return Status{ErrorCode::InvalidArgument, "writer is not open"};
+  if (!isOpen()) return Status{ErrorCode::InvalidArgument, "writer is not open"};
   if (header_.volume_type == VolumeType::Sparse || header_.volume_type == VolumeType::Wavefront)
     return Status{ErrorCode::InvalidArgument, "sparse and wavefront payloads are written encoded (writeEncodedSample)"};
   if (index >= written_.size() || written_[index] || count != cells_per_sample_ * cellSets(header_))
@@ -282,7 +306,7 @@ Status AssetWriter::writeSample(std::uint32_t index, const Cell* cells, std::uin
 }
 
 Status AssetWriter::writeEncodedSample(std::uint32_t index, const std::uint8_t* bytes, std::uint64_t size) {
-  if (file_ == nullptr) return Status{ErrorCode::InvalidArgument, "writer is not open"};
+  if (!isOpen()) return Status{ErrorCode::InvalidArgument, "writer is not open"};
   if (index >= written_.size() || written_[index])
     return Status{ErrorCode::InvalidArgument, "bad payload index"};
   if (header_.volume_type == VolumeType::Sparse) {
@@ -312,7 +336,7 @@ Status AssetWriter::writeEncodedSample(std::uint32_t index, const std::uint8_t* 
 }
 
 Status AssetWriter::finish() {
-  if (file_ == nullptr) return Status{ErrorCode::InvalidArgument, "writer is not open"};
+  if (!isOpen()) return Status{ErrorCode::InvalidArgument, "writer is not open"};
   for (std::size_t i = 0; i < written_.size(); ++i)
     if (!written_[i]) return Status{ErrorCode::InvalidArgument, "payload " + std::to_string(i) + " was not written"};
   // Table of contents at the end, then the preamble that points to it.
@@ -322,6 +346,11 @@ Status AssetWriter::finish() {
   if (Status s = writeRaw(bytes.data(), bytes.size()); !s.ok()) return s;
   std::vector<std::uint8_t> preamble;
   encodePreamble(toc_offset, std::uint32_t(toc_.size()), crc32(bytes.data(), bytes.size()), preamble);
+  if (in_memory_) {
+    std::copy(preamble.begin(), preamble.end(), memory_bytes_.begin());
+    in_memory_ = false;
+    return Status::success();
+  }
   if (!seekTo(file_, 0) || std::fwrite(preamble.data(), 1, preamble.size(), file_) != preamble.size() ||
       std::fflush(file_) != 0)
     return ioError("cannot write '" + temp_path_ + "'");

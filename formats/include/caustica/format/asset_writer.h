@@ -42,6 +42,10 @@ class AssetWriter {
   ~AssetWriter();  // removes the temporary file unless finish() succeeded
 
   [[nodiscard]] Status open(const std::string& path, const AssetMetadata& metadata, WriteMode mode = WriteMode::Fresh);
+  // The same asset in memory (no file, no journal): finish() leaves its bytes for takeBytes(), which
+  // the runtime opens (CausticAsset::openMemory / openBorrowed). What an adaptive bake compares
+  // its candidates on.
+  [[nodiscard]] Status openInMemory(const AssetMetadata& metadata);
   [[nodiscard]] Status open(const std::string& path, const AssetHeader& header, const std::vector<LightSample>& lights,
                             const std::vector<float>& shell_radii, const LightDomain& domain = {},
                             const SymmetryAxis& axis = {}, WriteMode mode = WriteMode::Fresh);
@@ -58,6 +62,8 @@ class AssetWriter {
   [[nodiscard]] Status writeEncodedSample(std::uint32_t index, const std::uint8_t* bytes, std::uint64_t size);
   [[nodiscard]] Status finish();
   [[nodiscard]] std::uint64_t bytesWritten() const noexcept { return offset_; }
+  // An in-memory writer's finished asset (empty otherwise); the writer keeps none of it.
+  [[nodiscard]] std::vector<std::uint8_t> takeBytes() noexcept { return std::move(memory_bytes_); }
 
  private:
   Status writeSection(std::uint32_t tag, std::uint32_t index, const void* data, std::uint64_t size);
@@ -65,10 +71,14 @@ class AssetWriter {
   Status journal(const TocEntry& e);
   Status resumeFrom(const std::vector<std::uint8_t>& prefix, const std::vector<TocEntry>& prefix_toc);
   Status startFresh(const std::vector<std::uint8_t>& prefix, const std::vector<TocEntry>& prefix_toc);
+  Status begin(const std::string& path, const AssetMetadata& metadata, WriteMode mode, bool in_memory);
+  [[nodiscard]] bool isOpen() const noexcept { return file_ != nullptr || in_memory_; }
   void abandon();
 
   std::FILE* file_ = nullptr;
   std::FILE* journal_ = nullptr;
+  bool in_memory_ = false;                  // openInMemory(): sections go to memory_bytes_
+  std::vector<std::uint8_t> memory_bytes_;
   std::string path_, temp_path_, journal_path_;
   bool keep_partial_ = false;
   std::uint32_t resumed_ = 0;
