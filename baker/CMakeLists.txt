@@ -17,6 +17,11 @@ add_library(caustica_baker STATIC
   src/grid_deposit.cpp
   src/shell_deposit.cpp
   src/vdb_deposit.cpp
+  src/bake_plan.cpp
+  src/sample_baker.cpp
+  src/photon_sample_baker.cpp
+  src/wavefront_sample_baker.cpp
+  src/bake_benchmarks.cpp
   src/baker.cpp
   src/adaptive_lights.cpp
   src/receiver_reference.cpp

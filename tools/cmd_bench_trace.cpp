@@ -16,6 +16,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "caustica/baker/bake_benchmarks.h"
 #include "caustica/baker/baker.h"
 #include "caustica/baker/error.h"
 #include "commands.h"
@@ -75,19 +76,20 @@ Run addBenchTrace(CLI::App& app) {
     // 1. Record the rays the baker traces and the segments it deposits, once.
     std::vector<RayRecord> rays, segments;
     std::vector<float> lengths;
-    const PhotonStats recorded = baker.traceOnly(o->sample, o->photons, &rays, &segments, &lengths);
+    const PhotonStats recorded = traceOnly(baker.caster(), baker.plan(), o->sample, o->photons, &rays, &segments, &lengths);
 
     // 2. Each stage, timed on the same photons.
     std::uint64_t hits = 0;
     const double t_embree = medianSeconds(o->repeats, [&] { hits = baker.caster().scene().intersectRaw(rays, threads); });
-    const double t_trace = medianSeconds(o->repeats, [&] { (void)baker.traceOnly(o->sample, o->photons, nullptr, nullptr, nullptr); });
+    const double t_trace = medianSeconds(o->repeats, [&] { (void)traceOnly(baker.caster(), baker.plan(), o->sample, o->photons, nullptr, nullptr, nullptr); });
     std::vector<std::uint8_t> payload;
     const double t_bake = medianSeconds(o->repeats, [&] {
       BakeSummary summary;
       baker.bakeSamplePayload(o->sample, payload, summary);
     });
     std::uint64_t dep_updates = 0;
-    const double t_deposit = medianSeconds(o->repeats, [&] { dep_updates = baker.depositOnly(segments, lengths); });
+    SegmentDeposit deposit(baker.plan());
+    const double t_deposit = medianSeconds(o->repeats, [&] { dep_updates = deposit.run(segments, lengths); });
     const double mem_bw = memoryReadWriteBytesPerSecond(threads, o->repeats);
 
     const double n_rays = double(recorded.rays);

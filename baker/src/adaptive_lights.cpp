@@ -127,11 +127,11 @@ double probeError(const CausticAsset& asset, const CausticFrame& traced, const C
 
 BakeSummary Baker::bakeAdaptive(const std::string& path, BakeObserver* observer) {
   const auto start = std::chrono::steady_clock::now();
-  const std::uint32_t L = header_.geodesic_level;
+  const std::uint32_t L = plan_.header.geodesic_level;
   const GeodesicSphere sphere(L);
   const std::size_t N = sphere.vertices().size();
-  if (lights_.size() != N) throw Error("adaptive light samples need the whole sphere of samples");  // Baker guarantees it
-  const AdaptiveDesc& want = desc_.bake.adaptive;
+  if (plan_.lights.size() != N) throw Error("adaptive light samples need the whole sphere of samples");  // Baker guarantees it
+  const AdaptiveDesc& want = plan_.scene.bake.adaptive;
   const glm::vec3 O = frameCentre();
   const float r_b = frameRadius();
 
@@ -140,7 +140,7 @@ BakeSummary Baker::bakeAdaptive(const std::string& path, BakeObserver* observer)
   st.on = true;
   st.samples.assign(L + 1, 0), st.tested.assign(L + 1, 0), st.split.assign(L + 1, 0), st.balance.assign(L + 1, 0);
   st.median_error.assign(L + 1, 0.0);
-  summary.photons_per_sample = photons_;
+  summary.photons_per_sample = plan_.photons;
 
   // 1. Every vertex of level 1 is a sample.
   std::vector<bool> sample(N, false);
@@ -152,13 +152,13 @@ BakeSummary Baker::bakeAdaptive(const std::string& path, BakeObserver* observer)
   std::unique_ptr<CausticAsset> scratch;
   std::vector<std::uint8_t> scratch_bytes;  // what `scratch` borrows
   std::vector<std::int64_t> at(N, -1);      // vertex -> its sample index in `scratch`
-  const std::uint64_t grid = wavefront_ ? std::uint64_t(wave_.rays) * wave_.rays : photons_;
+  const std::uint64_t grid = samples_->workPerSample();
   std::vector<std::uint8_t> payload;
   // Writes an asset of `vertices` (ascending) to `out` (empty: into memory, returned in `bytes`),
   // tracing those not in the scratch asset.
   auto writeAsset = [&](const std::vector<std::uint32_t>& vertices, const std::string& out, std::vector<std::uint8_t>* bytes) {
     std::vector<format::LightSample> lights;
-    for (std::uint32_t v : vertices) lights.push_back(lights_[v]);
+    for (std::uint32_t v : vertices) lights.push_back(plan_.lights[v]);
     format::AssetWriter writer;
     if (format::Status s = out.empty() ? writer.openInMemory(metadata(lights)) : writer.open(out, metadata(lights)); !s.ok())
       throw Error(s.message, Error::Kind::Io);
@@ -189,7 +189,7 @@ BakeSummary Baker::bakeAdaptive(const std::string& path, BakeObserver* observer)
     v.erase(std::unique(v.begin(), v.end()), v.end());
     return v;
   };
-  tbb::task_arena arena(threads_);
+  tbb::task_arena arena(plan_.threads);
   std::vector<double> error(N, -1.0);           // a tested midpoint's error (< 0: untested)
   std::vector<std::vector<double>> level_errors(L + 1);
   std::vector<std::uint32_t> tested;           // every midpoint traced so far, kept or not
@@ -230,7 +230,7 @@ BakeSummary Baker::bakeAdaptive(const std::string& path, BakeObserver* observer)
       arena.execute([&] {
         tbb::parallel_for(std::size_t(0), candidates.size(), [&](std::size_t i) {
           const Candidate& c = candidates[i];
-          const auto& d = lights_[c.m].direction;
+          const auto& d = plan_.lights[c.m].direction;
           const glm::vec3 Lm(d[0], d[1], d[2]);
           const std::uint32_t one = std::uint32_t(at[c.m]), two[2] = {std::uint32_t(at[c.a]), std::uint32_t(at[c.b])};
           const float w1 = 1.0f, w2[2] = {0.5f, 0.5f};

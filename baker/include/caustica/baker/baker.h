@@ -10,8 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "caustica/baker/bake_plan.h"
 #include "caustica/baker/caster.h"
 #include "caustica/baker/observer.h"
+#include "caustica/baker/sample_baker.h"
 #include "caustica/baker/photon_path.h"
 #include "caustica/baker/pilot.h"
 #include "caustica/baker/light_path_medium.h"
@@ -23,14 +25,6 @@
 #include "caustica/format/asset_reader.h"
 
 namespace caustica {
-
-struct BakeOptions {
-  int threads = 0;                 // 0: all cores
-  std::uint64_t photons = 0;       // 0: the scene's count
-  bool roulette = true;            // Russian roulette on negligible throughput
-  bool keep_partial = false;       // an interrupted bake leaves <path>.partial and its journal,
-                                   // for bakeToFile(..., resume = true) to continue
-};
 
 // What the adaptive light sampling did (baker/src/adaptive_lights.cpp), per geodesic level.
 struct AdaptiveStats {
@@ -69,25 +63,29 @@ struct BakeSummary {
   std::uint64_t bytes = 0;
 };
 
+// A bake: the caster (one mesh import), its plan (bake_plan.h: symmetry, frame, light samples,
+// pilot, header, hash), the sample baker of its volume (sample_baker.h), and the writing of the
+// asset with --reuse, --resume and --shard.
 class Baker {
  public:
-  // Builds the caster (one mesh import), picks the light samples, runs the pilot pass when the
-  // volume's radius is "auto", and sets up the volume. Throws Error.
+  // Builds the caster, plans the bake (the pilot pass runs when the volume's radius is "auto") and
+  // sets up the sample baker. Throws Error.
   Baker(const SceneDesc& scene, const BakeOptions& options);
   ~Baker();
 
-  [[nodiscard]] const format::AssetHeader& header() const noexcept { return header_; }
-  [[nodiscard]] const std::vector<format::LightSample>& lights() const noexcept { return lights_; }
-  [[nodiscard]] const std::vector<float>& shellRadii() const noexcept { return radii_; }
-  [[nodiscard]] const format::SymmetryAxis& symmetryAxis() const noexcept { return axis_; }
+  [[nodiscard]] const BakePlan& plan() const noexcept { return plan_; }
+  [[nodiscard]] const format::AssetHeader& header() const noexcept { return plan_.header; }
+  [[nodiscard]] const std::vector<format::LightSample>& lights() const noexcept { return plan_.lights; }
+  [[nodiscard]] const std::vector<float>& shellRadii() const noexcept { return plan_.shell_radii; }
+  [[nodiscard]] const format::SymmetryAxis& symmetryAxis() const noexcept { return plan_.axis; }
   [[nodiscard]] const Caster& caster() const noexcept { return *caster_; }
-  [[nodiscard]] const PathSettings& pathSettings() const noexcept { return path_; }
-  [[nodiscard]] int threads() const noexcept { return threads_; }
+  [[nodiscard]] const PathSettings& pathSettings() const noexcept { return plan_.path; }
+  [[nodiscard]] int threads() const noexcept { return plan_.threads; }
   // The bake's frame: the caster's bounding sphere, centred on its symmetry centre when it has one.
-  [[nodiscard]] glm::vec3 frameCentre() const noexcept { return {header_.centre[0], header_.centre[1], header_.centre[2]}; }
-  [[nodiscard]] float frameRadius() const noexcept { return header_.bounding_radius; }
+  [[nodiscard]] glm::vec3 frameCentre() const noexcept { return plan_.centre(); }
+  [[nodiscard]] float frameRadius() const noexcept { return plan_.radius(); }
   // The pilot pass's findings when the radius was "auto" (null otherwise).
-  [[nodiscard]] const PilotResult* pilot() const noexcept { return radius_auto_ ? &pilot_ : nullptr; }
+  [[nodiscard]] const PilotResult* pilot() const noexcept { return plan_.radius_auto ? &plan_.pilot : nullptr; }
 
   // Bakes every light sample into an asset at `path` (written atomically). Throws Error on I/O
   // errors and when the observer cancels (Kind::Cancelled); no file is left under `path` then.
@@ -108,48 +106,18 @@ class Baker {
   // The same as float cells, for dense volumes (grid, shells); Error for a vdb or wavefront volume.
   void bakeSample(std::uint32_t index, std::vector<format::Cell>& cells, PhotonStats& stats, BakeObserver* observer = nullptr);
 
-  // Benchmark hooks: trace photons [0, count) of sample `index` with deposition off, optionally
-  // recording every ray queried, and deposit a list of recorded segments alone.
-  PhotonStats traceOnly(std::uint32_t index, std::uint64_t count, std::vector<RayRecord>* rays,
-                        std::vector<RayRecord>* deposit_segments, std::vector<float>* deposit_lengths);
-  std::uint64_t depositOnly(const std::vector<RayRecord>& segments, const std::vector<float>& lengths);
-
  private:
-  // Traces sample `index` into the total builder (the threads' builders merged).
-  void traceSample(std::uint32_t index, PhotonStats& stats, BakeObserver* observer);
-  // bakeToFile() for adaptive light samples (adaptive_lights.cpp): lights_ holds every vertex of
-  // the finest level, of which it bakes the subset that the refinement keeps.
+  // bakeToFile() for adaptive light samples (adaptive_lights.cpp): the plan's lights hold every
+  // vertex of the finest level, of which it bakes the subset that the refinement keeps.
   BakeSummary bakeAdaptive(const std::string& path, BakeObserver* observer);
-  [[nodiscard]] format::AssetMetadata metadata(const std::vector<format::LightSample>& lights) const;
+  [[nodiscard]] format::AssetMetadata metadata(const std::vector<format::LightSample>& lights) const {
+    return plan_.metadata(lights, *caster_);
+  }
 
-  SceneDesc desc_;
-  int threads_;
-  std::uint64_t photons_;
-  bool keep_partial_;
   std::unique_ptr<Caster> caster_;
-  PathSettings path_;
-  bool radius_auto_ = false;
-  PilotResult pilot_;
-  format::AssetHeader header_;
-  LightPathMedium light_medium_;  // the scene's medium, attenuating the fluence channel's light (off without one)
-  std::vector<format::LightSample> lights_;
-  std::vector<float> radii_;
-  format::SymmetryAxis axis_;
-  std::unique_ptr<VolumeBuilder> total_;  // photon volumes
-  bool wavefront_ = false;                 // a wavefront volume: no photons (wavefront_sampler.h)
-  bool adaptive_ = false;                  // adaptive light samples (AdaptiveDesc)
-  WavefrontSettings wave_;
-  std::vector<std::unique_ptr<VolumeBuilder>> locals_;  // one per worker slot (tbb::this_task_arena)
-  std::atomic<bool> cancelled_{false};
+  BakePlan plan_;
+  bool keep_partial_;
+  std::unique_ptr<SampleBaker> samples_;  // the volume's (sample_baker.h)
 };
-
-// FNV-1a 64 over everything that affects one light sample's payload, stored in the header for
-// incremental bakes (--reuse): the resolved header `resolved` as the asset stores it (the frame
-// O, r_b that the symmetry chose, the symmetry, material, volume, photons, seed, bounces, Fresnel,
-// channels; not its geodesic level, which moves no sample, nor its own hash field), the symmetry
-// axis, the shell radii, the caster's geometry, and what the header does not hold (roulette, the
-// vdb cook's prune and coarsen, the wavefront's derivatives, the medium of the fluence channel).
-[[nodiscard]] std::uint64_t sceneHash(const CasterGeometry& caster, const SceneDesc& scene, const format::AssetHeader& resolved,
-                                      const format::SymmetryAxis& axis, const std::vector<float>& shell_radii, float roulette);
 
 }  // namespace caustica
