@@ -98,7 +98,7 @@ Run addBenchLookup(CLI::App& app) {
     const format::AssetHeader& h = asset.view().header();
     const glm::vec3 O(h.centre[0], h.centre[1], h.centre[2]);
     const float R = h.volume_radius;
-    const bool wavefront = h.volume_type == format::VolumeType::Wavefront;
+    const bool wavefront = asset.hasBeams();
 
     // Random points inside the volume (cube for grids, ball for shells), random unit normals.
     std::mt19937 rng(1);

@@ -32,8 +32,7 @@ CausticAsset openAsset(const std::string& path) {
 int renderInscatter(const CausticAsset& asset, const ReceiverOptions& receiver, const LookupChoice& lookup,
                     const InscatterChoice& inscatter, const std::string& source) {
   receiver.requireOutput();
-  const format::AssetHeader& h = asset.view().header();
-  const bool beams = h.volume_type == format::VolumeType::Wavefront;
+  const bool beams = asset.hasBeams();
   if (!beams && !asset.view().hasFluence())
     throw Error("the asset has no fluence channel: bake it from a scene with a \"medium\" or with bake.volume.fluence true");
   const PinholeCamera camera = inscatter.pinhole(receiver.res);
@@ -58,7 +57,7 @@ int renderInscatter(const CausticAsset& asset, const ReceiverOptions& receiver, 
     BeamInscatterSettings s;
     s.integral = inscatter.beamIntegral();
     s.centre = frame.centre_world;
-    s.reach = h.volume_radius * frame.world_per_object;
+    s.reach = asset.view().header().volume_radius * frame.world_per_object;
     std::vector<BeamFootprint> footprints;
     beamFootprints(frame_beams.data(), frame_beams.size(), camera, s, footprints);
     tbb::parallel_for(tbb::blocked_range<int>(0, (camera.res + 3) / 4), [&](const tbb::blocked_range<int>& bands) {
@@ -184,7 +183,7 @@ Run addRender(CLI::App& app) {
     Image image;
     image.width = image.height = plane.res;
     image.pixels.resize(std::size_t(plane.res) * plane.res);
-    const bool exact = asset.view().header().volume_type == format::VolumeType::Wavefront && !o->points;
+    const bool exact = asset.hasBeams() && !o->points;
     if (!exact && o->lookup.wave_blend == "per-ray") throw Error("--wave-blend per-ray needs the exact means of a wavefront asset (no --point-lookups)");
     double fell_back = 0.0;
     if (exact) image.pixels = exactWavefrontMeans(asset, frame, plane, o->receiver.objectToWorld(), &fell_back);

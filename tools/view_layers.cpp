@@ -26,7 +26,7 @@ std::vector<glm::vec3> floorLayer(ViewMethod method, const ViewSources& src, con
   switch (method) {
     case ViewMethod::Baked: {
       const CausticAsset& asset = *src.asset;
-      if (asset.view().header().volume_type == format::VolumeType::Wavefront)
+      if (asset.hasBeams())
         return exactWavefrontMeans(asset, src.frame, floor, src.object_to_world);
       // A volume: the lookup at each texel centre, as an engine bakes its light map.
       std::vector<glm::vec3> texels(std::size_t(floor.res) * std::size_t(floor.res));
@@ -50,7 +50,7 @@ std::vector<glm::vec3> inscatterLayer(ViewMethod method, const ViewSources& src,
   switch (method) {
     case ViewMethod::Baked: {
       const CausticAsset& asset = *src.asset;
-      if (asset.view().header().volume_type == format::VolumeType::Wavefront) {
+      if (asset.hasBeams()) {
         // A wavefront asset: its frame's beams, as `render --inscatter` integrates them.
         std::vector<WaveBeam> beams;
         if (!asset.frameBlendedBeams(src.frame, beams)) throw Error("view: cannot build the frame's beams (out of memory?)");

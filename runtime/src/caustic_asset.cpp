@@ -312,6 +312,8 @@ glm::vec3 CausticAsset::lookup(const CausticFrame& frame, const glm::vec3& p, co
   return frame.falloff * impl_->volume->blend(frame, p, n);
 }
 
+bool CausticAsset::hasBeams() const noexcept { return impl_ && impl_->volume->hasBeams(); }
+
 bool CausticAsset::frameBeams(const CausticFrame& frame, int k, std::vector<WaveBeam>& out) const noexcept {
   if (!frame.valid || !impl_ || frame.asset != impl_->id || k < 0 || k >= frame.count) return false;
   try {

@@ -179,6 +179,11 @@ class CausticAsset {
   // Whether lookupBatch takes grid assets eight points at a time on this CPU (x86-64 with AVX2).
   [[nodiscard]] static bool lookupBatchIsSimd() noexcept;
 
+  // Whether the asset's light samples are beams (a wavefront asset) whose exact splat frameBeams()
+  // and frameBlendedBeams() give, and whose in-scattering beam_inscatter.h integrates; false for
+  // a volume of cells (and when nothing is open).
+  [[nodiscard]] bool hasBeams() const noexcept;
+
   // Wavefront assets: every beam of the frame's k-th sample (all sheets, ghost beams included) as
   // lookup() sees it, rays moved by its derivatives, rotated and posed, in world space, flux in
   // world units and times the sample's weight: splat them (splatBeamFlux, wavefront_splat.h) for

@@ -71,6 +71,8 @@ class SampleVolume {
   // Beyond this distance from O the volume holds nothing (object units).
   [[nodiscard]] virtual float reach() const noexcept = 0;
 
+  // Whether the samples are beams (CausticAsset::hasBeams).
+  [[nodiscard]] virtual bool hasBeams() const noexcept { return false; }
   // The beams of the frame's k-th sample, posed (CausticAsset::frameBeams), and of the whole frame
   // (frameBlendedBeams); false for a kind without beams. May throw std::bad_alloc.
   [[nodiscard]] virtual bool beams(const CausticFrame& frame, int k, std::vector<WaveBeam>& out) const {

@@ -24,6 +24,7 @@ class WavefrontVolume final : public BlendOfSamples<WavefrontVolume> {
         reach_(view.header().volume_radius) {}
 
   [[nodiscard]] bool followsTheLight() const noexcept override { return true; }
+  [[nodiscard]] bool hasBeams() const noexcept override { return true; }
 
   // The beams of sample s holding rel = p' - O in its frame, moved by `angle` when it has derivatives.
   [[nodiscard]] glm::vec3 value(std::uint32_t s, const glm::vec3& rel, const glm::vec3& n_s, const LookupOptions& o,
