@@ -270,6 +270,46 @@ int main(int argc, char** argv) {
   }
   caustica_asset_release(asset);
 
+  /* One descriptor for every source and verification: each gives the file's lookups to the bit. */
+  {
+    const float light_dir[3] = {0.3030f, 0.5051f, 0.8081f}, p[3] = {0.1f, -0.2f, -2.1f}, n[3] = {0.0f, 0.0f, 1.0f};
+    float want[3] = {0, 0, 0};
+    caustica_asset* ref = NULL;
+    caustica_frame f;
+    CHECK(caustica_asset_open_file(argv[1], &ref, message, sizeof message) == CAUSTICA_OK);
+    CHECK(caustica_prepare(ref, light_dir, identity, CAUSTICA_METHOD_ROTATED, CAUSTICA_NORMAL_DIRECTION, &f) == CAUSTICA_OK);
+    caustica_lookup(ref, &f, p, n, want);
+    caustica_asset_release(ref);
+    const caustica_source sources[3] = {CAUSTICA_SOURCE_FILE, CAUSTICA_SOURCE_MEMORY, CAUSTICA_SOURCE_BORROWED};
+    for (int k = 0; k < 3; ++k)
+      for (int v = 0; v < 2; ++v) {
+        caustica_open_desc d;
+        memset(&d, 0, sizeof d);
+        d.source = sources[k];
+        d.path = argv[1];
+        d.data = bytes;
+        d.size = size;
+        d.verify = v == 0 ? CAUSTICA_VERIFY_UP_FRONT : CAUSTICA_VERIFY_ON_FIRST_USE;
+        caustica_asset* a = NULL;
+        CHECK(caustica_asset_open(&d, &a, message, sizeof message) == CAUSTICA_OK);
+        float got[3] = {-1, -1, -1};
+        CHECK(caustica_prepare(a, light_dir, identity, CAUSTICA_METHOD_ROTATED, CAUSTICA_NORMAL_DIRECTION, &f) == CAUSTICA_OK);
+        caustica_lookup(a, &f, p, n, got);
+        CHECK(memcmp(got, want, sizeof got) == 0);
+        caustica_asset_release(a);
+      }
+    caustica_open_desc bad;
+    memset(&bad, 0, sizeof bad);
+    caustica_asset* none = (caustica_asset*)1;
+    CHECK(caustica_asset_open(NULL, &none, message, sizeof message) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+    bad.source = CAUSTICA_SOURCE_FILE; /* no path */
+    CHECK(caustica_asset_open(&bad, &none, message, sizeof message) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+    bad.source = (caustica_source)7;
+    CHECK(caustica_asset_open(&bad, &none, message, sizeof message) == CAUSTICA_ERROR_INVALID_ARGUMENT && none == NULL);
+    bad.source = CAUSTICA_SOURCE_MEMORY, bad.verify = (caustica_verify)9;
+    CHECK(caustica_asset_open(&bad, &none, message, sizeof message) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+  }
+
   /* Borrowed bytes (read in place) with each sample's checksum on first use: a flipped byte in the
    * middle of the file (inside a payload: they are most of it) lets the asset open, and the frames
    * that need that sample report the corruption; the others work. A flip into a field the reader

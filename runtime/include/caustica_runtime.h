@@ -1,4 +1,12 @@
-/* Caustica runtime, C99 interface (the same functions as caustica/runtime.h).
+/* Caustica runtime, C99 interface over caustica/runtime.h: opening assets (every source, each
+ * with its verification), directional, point and spot lights, lookups one by one and in
+ * batches, and the GPU lookup's data (frames, shell tables, grid textures, payload words).
+ *
+ * What it leaves out of the C++ API, which engines that need it call from C++: the fluence
+ * channel and the in-scattering march (CausticAsset::fluenceAt, inscatter, fluenceStep), a
+ * wavefront frame's beams (frameBeams, frameBlendedBeams, hasBeams) and their splat and
+ * in-scattering (wavefront_splat.h, beam_inscatter.h), prepareSamples (an engine's own choice
+ * of samples), sampleValue, and the asset's full metadata (view()).
  *
  * Handles are opaque; every function reports failure through its return value and never
  * aborts. Vectors are float[3]; matrices are float[16], column-major (OpenGL / GLM order).
@@ -163,6 +171,24 @@ CAUSTICA_API const char* caustica_version(void);
 CAUSTICA_API uint32_t caustica_version_number(void);
 CAUSTICA_API uint32_t caustica_format_version(void);
 
+/* Where an asset comes from, and when its payloads are verified: one descriptor for every source. */
+typedef enum caustica_source {
+  CAUSTICA_SOURCE_FILE = 0,     /* `path`, memory-mapped (read in where the OS cannot map it) */
+  CAUSTICA_SOURCE_MEMORY = 1,   /* `data`, `size`: copied */
+  CAUSTICA_SOURCE_BORROWED = 2  /* `data`, `size`, zero-copy: alive and unchanged until caustica_asset_release,
+                                   4-byte aligned (16 for float sparse payloads in place) */
+} caustica_source;
+typedef struct caustica_open_desc {
+  caustica_source source;
+  const char* path;
+  const void* data;
+  size_t size;
+  caustica_verify verify;
+} caustica_open_desc;
+/* Opens the asset `desc` names into *out (NULL on failure, with a one-line message). The
+ * functions below are this for one source each. */
+CAUSTICA_API caustica_status caustica_asset_open(const caustica_open_desc* desc, caustica_asset** out, char* message,
+                                                 size_t message_size);
 CAUSTICA_API caustica_status caustica_asset_open_file(const char* path, caustica_asset** out, char* message, size_t message_size);
 CAUSTICA_API caustica_status caustica_asset_open_file_verify(const char* path, caustica_verify verify, caustica_asset** out,
                                                 char* message, size_t message_size);

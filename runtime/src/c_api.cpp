@@ -94,6 +94,24 @@ caustica_status frameStatus(const caustica::CausticFrame& f) {
 
 extern "C" {
 
+caustica_status caustica_asset_open(const caustica_open_desc* desc, caustica_asset** out, char* message, size_t message_size) {
+  if (desc == nullptr) return toC({caustica::format::ErrorCode::InvalidArgument, "null open descriptor"}, message, message_size);
+  if (unsigned(desc->verify) > CAUSTICA_VERIFY_ON_FIRST_USE)
+    return toC({caustica::format::ErrorCode::InvalidArgument, "unknown verification mode"}, message, message_size);
+  const caustica::OpenOptions o = options(desc->verify);
+  switch (desc->source) {
+    case CAUSTICA_SOURCE_FILE:
+      if (desc->path == nullptr) return toC({caustica::format::ErrorCode::InvalidArgument, "null path"}, message, message_size);
+      return openWith(out, message, message_size, [&](caustica::CausticAsset& a) { return a.openFile(desc->path, o); });
+    case CAUSTICA_SOURCE_MEMORY:
+      return openWith(out, message, message_size, [&](caustica::CausticAsset& a) { return a.openMemory(desc->data, desc->size, o); });
+    case CAUSTICA_SOURCE_BORROWED:
+      return openWith(out, message, message_size, [&](caustica::CausticAsset& a) { return a.openBorrowed(desc->data, desc->size, o); });
+  }
+  if (out != nullptr) *out = nullptr;
+  return toC({caustica::format::ErrorCode::InvalidArgument, "unknown asset source"}, message, message_size);
+}
+
 caustica_status caustica_asset_open_file(const char* path, caustica_asset** out, char* message, size_t message_size) {
   if (path == nullptr) return toC({caustica::format::ErrorCode::InvalidArgument, "null path"}, message, message_size);
   return openWith(out, message, message_size, [&](caustica::CausticAsset& a) { return a.openFile(path); });
