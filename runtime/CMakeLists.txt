@@ -77,8 +77,7 @@ set(CAUSTICA_PUBLIC_RUNTIME_HEADERS
   caustica_runtime.h caustica/runtime.h caustica/wavefront_splat.h caustica/beam_inscatter.h
   caustica/beam_footprint.h caustica/constants.h caustica/geodesic_sphere.h caustica/medium.h caustica/octahedral.h
   caustica/pinhole_camera.h caustica/ray_grid.h caustica/receiver_plane.h caustica/wavefront_lookup.h caustica/wavefront_rays.h)
-set(CAUSTICA_PUBLIC_FORMAT_HEADERS
-  asset.h asset_reader.h brick_layout.h byte_io.h cell_encoding.h file_io.h wavefront_layout.h)
+set(CAUSTICA_PUBLIC_FORMAT_HEADERS asset.h byte_io.h cell_encoding.h wavefront_layout.h)
 foreach(h ${CAUSTICA_PUBLIC_RUNTIME_HEADERS})
   get_filename_component(dir ${h} DIRECTORY)
   install(FILES include/${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${dir})

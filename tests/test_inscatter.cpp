@@ -10,6 +10,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
+#include "caustica/internal/asset_view.h"
 #include "caustica/baker/ball_lens_inscatter.h"
 #include "caustica/baker/inscatter_reference.h"
 #include "caustica/beam_inscatter.h"
@@ -246,7 +247,7 @@ TEST(InscatterBaked, GridShellsAndVdbMatchTheClosedForm) {
   for (const Case& c : {Case{format::VolumeType::Grid, "grid", 0.055}, Case{format::VolumeType::Shells, "shells", 0.025},
                         Case{format::VolumeType::Sparse, "vdb", 0.045}}) {
     const CausticAsset asset = bakeFogAsset(c.type, std::string("fog_") + c.name + ".caustic");
-    ASSERT_TRUE(asset.view().hasFluence()) << c.name;
+    ASSERT_TRUE(assetView(asset).hasFluence()) << c.name;
     const CausticFrame frame = asset.prepare(kLight, glm::mat4(1.0f));
     ASSERT_TRUE(frame.valid);
     const std::vector<double> row = bakedRow(asset, frame, camera, iso);
@@ -271,7 +272,7 @@ TEST(InscatterBaked, TheBakesMediumAttenuatesTheLightExactly) {
   s.has_medium = true;
   s.medium = fog(0.05f, 0.3f);
   const CausticAsset asset = testing::bakeRuntimeAsset(s, "fog_murky.caustic");
-  EXPECT_FLOAT_EQ(asset.view().header().light_extinction[0], 0.35f);
+  EXPECT_FLOAT_EQ(asset.header().light_extinction[0], 0.35f);
   const PinholeCamera camera = sideCamera();
   const CausticFrame frame = asset.prepare(kLight, glm::mat4(1.0f));
   const std::vector<double> exact = closedFormRow(camera, s.medium);

@@ -14,6 +14,7 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "caustica/internal/asset_view.h"
 #include "caustica/constants.h"
 #include "caustica/format/cell_encoding.h"
 #include "caustica/octahedral.h"
@@ -60,7 +61,7 @@ glm::vec3 randomUnit(std::mt19937& rng) {
 // (indices clamped at the border, zero outside the lattice) times the receiver-normal factor of
 // docs/DESIGN.md "Conventions".
 glm::vec3 decodedGridValue(const CausticAsset& asset, std::uint32_t s, const glm::vec3& p, const glm::vec3& n, const LookupOptions& o) {
-  const format::AssetHeader& h = asset.view().header();
+  const format::AssetHeader& h = asset.header();
   const int res = int(h.grid_resolution);
   const glm::vec3 O(h.centre[0], h.centre[1], h.centre[2]);
   const double cell = 2.0 * h.volume_radius / res;
@@ -78,7 +79,7 @@ glm::vec3 decodedGridValue(const CausticAsset& asset, std::uint32_t s, const glm
       index += std::size_t(std::clamp(int(std::floor(v[a])) + bit, 0, res - 1)) * stride;
       stride *= std::size_t(res);
     }
-    const format::Cell c = format::decodeCell(h.encoding, asset.view().payloadBytes(s), index);
+    const format::Cell c = format::decodeCell(h.encoding, assetView(asset).payloadBytes(s), index);
     rgb += w * glm::dvec3(c.rgb[0], c.rgb[1], c.rgb[2]);
     dir += w * (c.rgb[0] + c.rgb[1] + c.rgb[2]) / 3.0 * glm::dvec3(decodeOctahedral(c.dir[0], c.dir[1]));
   }
@@ -99,17 +100,17 @@ TEST(Runtime, ExactAtSampleDirections) {
   // With L on a sample, every method returns that sample's own value (weight 1, no rotation),
   // against the payload decoded independently of the runtime (decodedGridValue).
   const CausticAsset& asset = cubeAsset();
-  ASSERT_EQ(asset.view().header().volume_type, format::VolumeType::Grid);
+  ASSERT_EQ(asset.header().volume_type, format::VolumeType::Grid);
   float kLargestCell = 0.0f;
-  for (std::uint32_t s = 0; s < asset.view().sampleCount(); ++s)
-    for (std::uint64_t i = 0; i < asset.view().cellsPerSample(); ++i)
-      for (float x : format::decodeCell(asset.view().header().encoding, asset.view().payloadBytes(s), i).rgb)
+  for (std::uint32_t s = 0; s < asset.sampleCount(); ++s)
+    for (std::uint64_t i = 0; i < assetView(asset).cellsPerSample(); ++i)
+      for (float x : format::decodeCell(asset.header().encoding, assetView(asset).payloadBytes(s), i).rgb)
         kLargestCell = std::max(kLargestCell, x);
   std::mt19937 rng(5);
   const auto points = randomPoints(rng, 300, 2.0f);
   int nonzero = 0;
-  for (std::uint32_t s = 0; s < asset.view().sampleCount(); s += 5) {
-    const auto& d = asset.view().lights()[s].direction;
+  for (std::uint32_t s = 0; s < asset.sampleCount(); s += 5) {
+    const auto& d = assetView(asset).lights()[s].direction;
     for (LookupMethod m : {LookupMethod::Nearest, LookupMethod::Blend, LookupMethod::Rotated})
       for (NormalMode mode : {NormalMode::Direction, NormalMode::Cosine}) {
         LookupOptions opt;
@@ -173,7 +174,7 @@ TEST(Runtime, PoseInvariance) {
 TEST(Runtime, OutsideTheVolumeIsZero) {
   const CausticAsset& asset = cubeAsset();
   const CausticFrame frame = asset.prepare(glm::vec3(0, 0, 1), glm::mat4(1.0f));
-  const float R = asset.view().header().volume_radius;
+  const float R = asset.header().volume_radius;
   for (const glm::vec3& p : {glm::vec3(1.01f * R, 0, 0), glm::vec3(0, -1.2f * R, 0), glm::vec3(0, 0, -5 * R)})
     EXPECT_EQ(asset.lookup(frame, p, glm::vec3(0, 0, 1)), glm::vec3(0.0f));
   EXPECT_EQ(asset.lookup(CausticFrame{}, glm::vec3(0), glm::vec3(0, 0, 1)), glm::vec3(0.0f));  // invalid frame
@@ -313,9 +314,9 @@ TEST(LightDomain, BakesOnlyWhatTheDomainNeedsAndClampsOutside) {
   const CausticAsset& a_full = cubeAsset();
   const CausticAsset a_hemi = bakeRuntimeAsset(hemi, "domain_hemi.caustic");
   const CausticAsset a_list = bakeRuntimeAsset(list, "domain_list.caustic");
-  EXPECT_EQ(a_full.view().sampleCount(), 42u);
-  EXPECT_LT(a_hemi.view().sampleCount(), 42u);
-  EXPECT_EQ(a_list.view().sampleCount(), 3u);  // the three vertices of the triangle holding it
+  EXPECT_EQ(a_full.sampleCount(), 42u);
+  EXPECT_LT(a_hemi.sampleCount(), 42u);
+  EXPECT_EQ(a_list.sampleCount(), 3u);  // the three vertices of the triangle holding it
   // Inside the domain the subset asset holds exactly the same samples (a sample's photons
   // depend only on its geodesic index), so lookups agree bit for bit.
   std::mt19937 rng(2);
@@ -370,7 +371,7 @@ OwnedBytes cubeBytes() {
 TEST(RuntimeSafety, NothingOpenIsHarmless) {
   const CausticAsset none;
   EXPECT_FALSE(none.isOpen());
-  EXPECT_EQ(none.view().sampleCount(), 0u);  // an empty view, not a null dereference
+  EXPECT_EQ(none.sampleCount(), 0u);  // an empty view, not a null dereference
   EXPECT_EQ(none.id(), 0u);
   const CausticFrame f = none.prepare(glm::vec3(0, 0, 1), glm::mat4(1.0f));
   EXPECT_FALSE(f.valid);
@@ -378,7 +379,7 @@ TEST(RuntimeSafety, NothingOpenIsHarmless) {
   EXPECT_FALSE(none.verifySample(0).ok());
   CausticAsset closed = bakeRuntimeAsset(cubeScene(), "runtime_closed.caustic");
   closed.close();
-  EXPECT_EQ(closed.view().sampleCount(), 0u);
+  EXPECT_EQ(closed.sampleCount(), 0u);
 }
 
 TEST(RuntimeSafety, AFrameWorksWithTheAssetThatPreparedItOnly) {
@@ -428,10 +429,10 @@ TEST(RuntimeSafety, BorrowedBytesAreReadInPlaceAndGiveTheSameLight) {
   ASSERT_TRUE(borrowed.openBorrowed(bytes.data(), bytes.size).ok());
   ASSERT_TRUE(copied.openMemory(bytes.data(), bytes.size).ok());
   // Zero copy: the payloads are the caller's bytes.
-  for (std::size_t s = 0; s < borrowed.view().sampleCount(); ++s) {
-    const std::uint8_t* p = borrowed.view().payloadBytes(s);
-    EXPECT_TRUE(p >= bytes.data() && p + borrowed.view().payloadSize(s) <= bytes.data() + bytes.size) << s;
-    EXPECT_FALSE(copied.view().payloadBytes(s) >= bytes.data() && copied.view().payloadBytes(s) < bytes.data() + bytes.size);
+  for (std::size_t s = 0; s < borrowed.sampleCount(); ++s) {
+    const std::uint8_t* p = assetView(borrowed).payloadBytes(s);
+    EXPECT_TRUE(p >= bytes.data() && p + assetView(borrowed).payloadSize(s) <= bytes.data() + bytes.size) << s;
+    EXPECT_FALSE(assetView(copied).payloadBytes(s) >= bytes.data() && assetView(copied).payloadBytes(s) < bytes.data() + bytes.size);
   }
   const glm::vec3 L = glm::normalize(glm::vec3(-0.4f, 0.3f, 0.8f));
   const CausticFrame fb = borrowed.prepare(L, glm::mat4(1.0f)), fc = copied.prepare(L, glm::mat4(1.0f));
@@ -448,9 +449,9 @@ TEST(RuntimeSafety, PayloadChecksumsUpFrontOrOnFirstUse) {
   ASSERT_TRUE(probe.openBorrowed(bytes.data(), bytes.size).ok());
   // Corrupt one byte in the middle of light sample k's payload.
   const std::uint32_t k = 5;
-  const std::size_t at = std::size_t(probe.view().payloadBytes(k) - bytes.data()) + probe.view().payloadSize(k) / 2;
-  const glm::vec3 Lk(probe.view().lights()[k].direction[0], probe.view().lights()[k].direction[1],
-                     probe.view().lights()[k].direction[2]);
+  const std::size_t at = std::size_t(assetView(probe).payloadBytes(k) - bytes.data()) + assetView(probe).payloadSize(k) / 2;
+  const glm::vec3 Lk(assetView(probe).lights()[k].direction[0], assetView(probe).lights()[k].direction[1],
+                     assetView(probe).lights()[k].direction[2]);
   probe.close();
   bytes.data()[at] ^= 0x40;
   // Up front (the default): the open fails and names the sample.

@@ -11,6 +11,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "caustica/internal/asset_view.h"
 #include "caustica/brick_volume.h"
 #include "caustica/format/asset_writer.h"
 #include "caustica/format/brick_layout.h"
@@ -161,14 +162,14 @@ TEST(SparseLayout, ReaderAndWriterRejectInconsistentPayloads) {
 // True when all eight cells of the dense grid's trilinear stencil at object point p (the same
 // lattice as the vdb volume's) hold at least the prune threshold, or are outside the cube.
 bool stencilUnpruned(const CausticAsset& dense, const glm::vec3& p) {
-  const format::AssetHeader& h = dense.view().header();
+  const format::AssetHeader& h = dense.header();
   const int n = int(h.grid_resolution);
   const float cell = 2.0f * h.volume_radius / float(n);
   const glm::vec3 v = (p - glm::vec3(h.centre[0], h.centre[1], h.centre[2]) + h.volume_radius) / cell - 0.5f;
   const glm::ivec3 f(glm::floor(v));
   for (int k = 0; k < 8; ++k) {
     const glm::ivec3 c = glm::clamp(f + glm::ivec3(k & 1, (k >> 1) & 1, (k >> 2) & 1), glm::ivec3(0), glm::ivec3(n - 1));
-    const format::Cell cc = dense.view().cell(0, (std::size_t(c.z) * std::size_t(n) + std::size_t(c.y)) * std::size_t(n) + std::size_t(c.x));
+    const format::Cell cc = assetView(dense).cell(0, (std::size_t(c.z) * std::size_t(n) + std::size_t(c.y)) * std::size_t(n) + std::size_t(c.x));
     const float lum = (cc.rgb[0] + cc.rgb[1] + cc.rgb[2]) / 3.0f;
     if (lum > 0.0f && lum < 1e-3f) return false;
   }
@@ -186,8 +187,8 @@ TEST(SparseBake, FinestLevelEqualsTheDenseGridOnTheSameLattice) {
   sparse.bake.photons = 200000;
   const CausticAsset a = bakeRuntimeAsset(dense, "sparse_dense.caustic");
   const CausticAsset b = bakeRuntimeAsset(sparse, "sparse_sparse.caustic");
-  ASSERT_EQ(b.view().header().grid_resolution, 64u);
-  ASSERT_FLOAT_EQ(b.view().header().volume_radius, 3.0f);
+  ASSERT_EQ(b.header().grid_resolution, 64u);
+  ASSERT_FLOAT_EQ(b.header().volume_radius, 3.0f);
   std::mt19937 rng(9);
   std::uniform_real_distribution<float> u(-3.0f, 3.0f);
   int lit = 0, exact = 0;
@@ -214,7 +215,7 @@ TEST(SparseBake, FinestLevelEqualsTheDenseGridOnTheSameLattice) {
   EXPECT_GT(lit, 1000);
   EXPECT_GT(exact, 10000);  // most points see no pruned corner: the relative bound did the work
   // Sparse: the transmitted light fills a cone behind the ball, less than half of the cube.
-  EXPECT_LT(b.view().payloadSize(0), a.view().payloadSize(0) / 2);
+  EXPECT_LT(assetView(b).payloadSize(0), assetView(a).payloadSize(0) / 2);
 }
 
 // The lookups on the receiver plane 2.5 behind the ball against the closed form.
@@ -232,7 +233,7 @@ TEST(SparseBake, MultiresolutionKeepsEnergyAndBoundsTheErrorItTrades) {
     s.bake.photons = 500000;
     const CausticAsset a = bakeRuntimeAsset(s, "sparse_multires.caustic");
     errors.push_back(againstBallLens(a));
-    bytes.push_back(a.view().payloadSize(0));
+    bytes.push_back(assetView(a).payloadSize(0));
     std::printf("vdb voxel 0.05 coarsen %.2f: %llu bytes, rel L1 %.4f, energy %.4f\n", coarsen,
                 (unsigned long long)bytes.back(), errors.back().rel_l1, errors.back().energy_ratio);
   }
@@ -274,7 +275,7 @@ TEST(SparseBake, RefinesTheFocusAndCoarsensTheRest) {
         l1 += std::fabs(v - exact), ref += exact, sum += v;
       }
     errors.push_back(PlaneError{l1 / ref, sum / ref, 0.0});
-    bytes.push_back(a.view().payloadSize(0));
+    bytes.push_back(assetView(a).payloadSize(0));
     std::printf("vdb voxel 0.0125, 4 levels, coarsen %.2f, plane 1.3: %llu bytes, rel L1 %.4f, energy %.4f\n", coarsen,
                 (unsigned long long)bytes.back(), errors.back().rel_l1, errors.back().energy_ratio);
   }
@@ -346,15 +347,15 @@ TEST(SparseGlsl, GpuLookupMatchesTheCpuSampler) {
     SceneDesc s = sparseSphereScene(0.08f, 0.05f, 3, e);
     s.bake.photons = 100000;
     const CausticAsset asset = bakeRuntimeAsset(s, "sparse_gpu.caustic");
-    const BrickPayload& b = asset.view().bricks(0);
+    const BrickPayload& b = assetView(asset).bricks(0);
     ASSERT_GT(b.brick_count, 0u);
     std::mt19937 rng(21);
-    const float n = float(asset.view().header().grid_resolution);
+    const float n = float(asset.header().grid_resolution);
     std::uniform_real_distribution<float> u(-1.0f, n);
     std::vector<glm::vec3> points(20000);
     for (auto& p : points) p = glm::vec3(u(rng), u(rng), u(rng));
     std::vector<glm::vec3> rgb, dir;
-    gpu.sampleBricks(asset.view(), 0, points, rgb, dir);
+    gpu.sampleBricks(assetView(asset), 0, points, rgb, dir);
     int lit = 0;
     for (std::size_t k = 0; k < points.size(); ++k) {
       const BrickValue want = sampleBricks(b, points[k]);

@@ -10,6 +10,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "caustica/internal/asset_view.h"
 #include "caustica/constants.h"
 #include "caustica/baker/receiver_reference.h"
 #include "caustica/baker/error.h"
@@ -76,8 +77,8 @@ TEST(Symmetry, SphereNeedsOneSampleAndIsExactEverywhere) {
   SceneDesc scene = sphereAssetScene(format::VolumeType::Grid);
   scene.bake.symmetry = "auto";
   const CausticAsset asset = bakeRuntimeAsset(scene, "sym_sphere.caustic");
-  ASSERT_EQ(asset.view().sampleCount(), 1u);
-  EXPECT_EQ(asset.view().header().symmetry, format::Symmetry::Sphere);
+  ASSERT_EQ(asset.sampleCount(), 1u);
+  EXPECT_EQ(asset.header().symmetry, format::Symmetry::Sphere);
   // Any light direction: the one sample rotated onto it, for every method (the closed form of
   // test_runtime's plane behind the ball).
   for (const glm::vec3& L : {glm::normalize(glm::vec3(0.3f, -0.7f, 0.2f)), glm::vec3(0, 0, -1)}) {
@@ -112,7 +113,7 @@ TEST(Symmetry, ForcedSphereSymmetryRotatesAboutTheMeshsCentre) {
   const CausticAsset detected = bakeRuntimeAsset(scene, "sym_ball_auto.caustic");
   const CausticAsset asserted = bakeRuntimeAsset(forced, "sym_ball_forced.caustic");
   std::remove(obj.c_str());
-  const format::AssetHeader &a = detected.view().header(), &b = asserted.view().header();
+  const format::AssetHeader &a = detected.header(), &b = asserted.header();
   ASSERT_EQ(a.symmetry, format::Symmetry::Sphere);
   ASSERT_EQ(b.symmetry, format::Symmetry::Sphere);
   EXPECT_NEAR(a.centre[0], 3.0f, 1e-3f);  // the ball's centre, not the origin
@@ -194,8 +195,8 @@ TEST(Symmetry, AxialCasterBakesPolarSamplesAndRotatesAboutTheAxis) {
   scene.bake.volume.resolution = 64;
   scene.bake.symmetry = "auto";
   const CausticAsset asset = bakeRuntimeAsset(scene, "sym_axial.caustic");
-  ASSERT_EQ(asset.view().header().symmetry, format::Symmetry::Axial);
-  ASSERT_EQ(asset.view().sampleCount(), axialSampleCount(2));
+  ASSERT_EQ(asset.header().symmetry, format::Symmetry::Axial);
+  ASSERT_EQ(asset.sampleCount(), axialSampleCount(2));
   Baker baker(scene, BakeOptions{0, 1});
   // A light at a sample's polar angle (k = 4: 36 degrees) but another azimuth: the lookup is
   // that sample rotated about the axis, exact by symmetry; a wrong rotation would mirror or
@@ -204,7 +205,7 @@ TEST(Symmetry, AxialCasterBakesPolarSamplesAndRotatesAboutTheAxis) {
   double errors[2];
   for (int which = 0; which < 2; ++which) {
     const double phi = which == 0 ? 0.0 : 1.1;  // azimuth 0 is the samples' own half-plane
-    const format::SymmetryAxis& ax = asset.view().symmetryAxis();
+    const format::SymmetryAxis& ax = assetView(asset).symmetryAxis();
     const glm::vec3 a(ax.axis[0], ax.axis[1], ax.axis[2]), e(ax.reference[0], ax.reference[1], ax.reference[2]);
     const glm::vec3 f = glm::cross(a, e);
     const glm::vec3 L = glm::normalize(float(std::cos(theta)) * a +
@@ -246,9 +247,9 @@ TEST(Symmetry, AxialAssetHonoursALightDomain) {
   upper.bake.domain.cos_angle = 0.0f;
   const CausticAsset full = bakeRuntimeAsset(scene, "axial_full.caustic");
   const CausticAsset part = bakeRuntimeAsset(upper, "axial_upper.caustic");
-  ASSERT_EQ(full.view().header().symmetry, format::Symmetry::Axial);
-  EXPECT_EQ(full.view().sampleCount(), 11u);
-  EXPECT_EQ(part.view().sampleCount(), 7u);  // theta = 0 ... 108 degrees
+  ASSERT_EQ(full.header().symmetry, format::Symmetry::Axial);
+  EXPECT_EQ(full.sampleCount(), 11u);
+  EXPECT_EQ(part.sampleCount(), 7u);  // theta = 0 ... 108 degrees
   const glm::vec3 L = glm::normalize(glm::vec3(0.6f, 0.3f, 0.5f));
   const CausticFrame ff = full.prepare(L, glm::mat4(1.0f)), fp = part.prepare(L, glm::mat4(1.0f));
   EXPECT_FALSE(fp.clamped);

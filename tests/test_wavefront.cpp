@@ -21,6 +21,7 @@
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
+#include "caustica/internal/asset_view.h"
 #include "caustica/receiver_plane.h"
 #include "caustica/runtime.h"
 #include "support/cli_fixture.h"
@@ -314,8 +315,8 @@ TEST_F(Wavefront, AdaptiveLightSamplesAreContinuousAcrossEveryEdge) {
       worst = std::max(worst, weightChange(f0, f1));
     }
     EXPECT_LT(worst, 0.01) << volume;
-    for (std::size_t s = 0; s < a.view().sampleCount(); s += 7) {
-      const auto& d = a.view().lights()[s].direction;
+    for (std::size_t s = 0; s < a.sampleCount(); s += 7) {
+      const auto& d = assetView(a).lights()[s].direction;
       const caustica::CausticFrame f = a.prepare(glm::vec3(d[0], d[1], d[2]), glm::mat4(1.0f));
       ASSERT_TRUE(f.valid);
       double own = 0.0;

@@ -61,12 +61,12 @@ TEST(WavefrontBake, LightDomainBakesOnlyWhatItNeeds) {
   hemi.bake.domain.cos_angle = 0.0f;  // the upper hemisphere
   const CausticAsset a_full = bakeRuntimeAsset(full, "wave_domain_full.caustic");
   const CausticAsset a_hemi = bakeRuntimeAsset(hemi, "wave_domain_hemi.caustic");
-  EXPECT_EQ(a_full.view().sampleCount(), 42u);
-  EXPECT_LT(a_hemi.view().sampleCount(), 42u);
+  EXPECT_EQ(a_full.sampleCount(), 42u);
+  EXPECT_LT(a_hemi.sampleCount(), 42u);
   std::mt19937 rng(4);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-  const float reach = a_full.view().header().volume_radius;
-  const glm::vec3 O(a_full.view().header().centre[0], a_full.view().header().centre[1], a_full.view().header().centre[2]);
+  const float reach = a_full.header().volume_radius;
+  const glm::vec3 O(a_full.header().centre[0], a_full.header().centre[1], a_full.header().centre[2]);
   int lit = 0;
   for (const glm::vec3& L : {glm::normalize(glm::vec3(0.3f, -0.2f, 0.9f)), glm::normalize(glm::vec3(0.9f, 0.1f, 0.05f))}) {
     const CausticFrame f_full = a_full.prepare(L, glm::mat4(1.0f)), f_hemi = a_hemi.prepare(L, glm::mat4(1.0f));

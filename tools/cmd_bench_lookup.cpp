@@ -29,6 +29,7 @@
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
+#include "caustica/internal/asset_view.h"
 #include "caustica/baker/error.h"
 #include "caustica/brick_volume.h"
 #include "caustica/live/vulkan_live.h"
@@ -95,7 +96,7 @@ Run addBenchLookup(CLI::App& app) {
   return [o]() {
     CausticAsset asset;
     if (Status s = asset.openFile(o->asset); !s.ok()) throw Error(s.message);
-    const format::AssetHeader& h = asset.view().header();
+    const format::AssetHeader& h = asset.header();
     const glm::vec3 O(h.centre[0], h.centre[1], h.centre[2]);
     const float R = h.volume_radius;
     const bool wavefront = asset.hasBeams();
@@ -118,7 +119,7 @@ Run addBenchLookup(CLI::App& app) {
     // Baseline grid: the asset's own payload 0 for grids; for shells a dense grid of as many cells;
     // for vdb volumes the dense grid of their finest voxels.
     int gn = int(h.grid_resolution);
-    if (h.volume_type == format::VolumeType::Shells) gn = std::max(2, int(std::cbrt(double(asset.view().cellsPerSample()))));
+    if (h.volume_type == format::VolumeType::Shells) gn = std::max(2, int(std::cbrt(double(assetView(asset).cellsPerSample()))));
     if (wavefront) gn = 128;
     std::vector<format::Cell> stand_in(std::size_t(gn) * gn * gn);  // payload 0 decoded to floats
     if (wavefront) {
@@ -128,12 +129,12 @@ Run addBenchLookup(CLI::App& app) {
       for (int z = 0; z < gn; ++z)
         for (int y = 0; y < gn; ++y)
           for (int x = 0; x < gn; ++x, ++i) {
-            const BrickValue b = sampleBricks(asset.view().bricks(0), glm::vec3(x, y, z));
+            const BrickValue b = sampleBricks(assetView(asset).bricks(0), glm::vec3(x, y, z));
             const glm::u16vec2 e = encodeOctahedral(b.dir);
             stand_in[i] = format::Cell{{b.rgb.x, b.rgb.y, b.rgb.z}, {e.x, e.y}};
           }
     } else {
-      for (std::size_t i = 0; i < stand_in.size(); ++i) stand_in[i] = asset.view().cell(0, i);
+      for (std::size_t i = 0; i < stand_in.size(); ++i) stand_in[i] = assetView(asset).cell(0, i);
     }
     const format::Cell* grid = stand_in.data();
     std::vector<glm::vec3> v(o->points);
@@ -289,7 +290,7 @@ Run addBenchLookup(CLI::App& app) {
       }
       j["gpu_device"] = device.deviceName();
     }
-    j["bytes_per_sample"] = asset.view().payloadSize(0);
+    j["bytes_per_sample"] = assetView(asset).payloadSize(0);
     j["guard"] = guard != 0.0f ? 1 : 0;
     std::printf("%s\n", j.dump().c_str());
     return 0;

@@ -12,6 +12,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "caustica/internal/asset_view.h"
 #include "caustica/baker/error.h"
 #include "caustica/brick_volume.h"
 #include "caustica/octahedral.h"
@@ -32,7 +33,7 @@ struct VoxelLayout {
 // The stored g and direction of sample s at voxel (i, j, k).
 void voxel(const CausticAsset& asset, const VoxelLayout& L, std::size_t s, int i, int j, int k, glm::vec3& rgb,
            glm::vec3& dir) {
-  const format::AssetView& v = asset.view();
+  const format::AssetView& v = assetView(asset);
   if (v.header().volume_type == format::VolumeType::Grid) {
     const format::Cell c = v.cell(s, (std::size_t(k) * L.n + j) * L.n + i);
     rgb = glm::vec3(c.rgb[0], c.rgb[1], c.rgb[2]);
@@ -73,7 +74,7 @@ Run addExport(CLI::App& app) {
   return [o]() {
     CausticAsset asset;
     if (Status s = asset.openFile(o->asset); !s.ok()) throw Error(s.message);
-    const format::AssetView& v = asset.view();
+    const format::AssetView& v = assetView(asset);
     const format::AssetHeader& h = v.header();
     // A wavefront holds rays, not a field: its value at a point depends on the receiver's normal,
     // and sampling it into voxels would be both slow and the blur the rays avoid.

@@ -8,6 +8,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "caustica/internal/asset_view.h"
 #include "caustica/baker/error.h"
 #include "caustica/beam_inscatter.h"
 #include "caustica/wavefront_splat.h"
@@ -33,7 +34,7 @@ int renderInscatter(const CausticAsset& asset, const ReceiverOptions& receiver, 
                     const InscatterChoice& inscatter, const std::string& source) {
   receiver.requireOutput();
   const bool beams = asset.hasBeams();
-  if (!beams && !asset.view().hasFluence())
+  if (!beams && !assetView(asset).hasFluence())
     throw Error("the asset has no fluence channel: bake it from a scene with a \"medium\" or with bake.volume.fluence true");
   const PinholeCamera camera = inscatter.pinhole(receiver.res);
   const Medium medium = inscatter.resolve(nullptr);
@@ -57,7 +58,7 @@ int renderInscatter(const CausticAsset& asset, const ReceiverOptions& receiver, 
     BeamInscatterSettings s;
     s.integral = inscatter.beamIntegral();
     s.centre = frame.centre_world;
-    s.reach = asset.view().header().volume_radius * frame.world_per_object;
+    s.reach = asset.header().volume_radius * frame.world_per_object;
     std::vector<BeamFootprint> footprints;
     beamFootprints(frame_beams.data(), frame_beams.size(), camera, s, footprints);
     tbb::parallel_for(tbb::blocked_range<int>(0, (camera.res + 3) / 4), [&](const tbb::blocked_range<int>& bands) {
@@ -139,7 +140,7 @@ std::vector<glm::vec3> exactWavefrontMeans(const CausticAsset& asset, const Caus
     for (std::size_t b = 0; b < beams.size(); ++b)
       if (footprints[b].ok) splatBeamFlux(footprints[b].p, beams[b].flux, plane, image.data(), r0, r1);
   });
-  const format::AssetHeader& h = asset.view().header();
+  const format::AssetHeader& h = asset.header();
   const glm::vec3 O = glm::vec3(object_to_world * glm::vec4(h.centre[0], h.centre[1], h.centre[2], 1.0f));
   const float reach = h.volume_radius * std::cbrt(std::fabs(glm::determinant(glm::mat3(object_to_world))));
   for (int j = 0; j < plane.res; ++j)

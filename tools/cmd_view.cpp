@@ -152,7 +152,7 @@ Run addView(CLI::App& app) {
     src.integral = o->inscatter.beamIntegral();
     src.photons = o->photons;
     src.seed = scene.bake.seed;
-    const float asset_reach = baked ? asset.view().header().volume_radius * pose_scale : 0.0f;
+    const float asset_reach = baked ? asset.header().volume_radius * pose_scale : 0.0f;
     src.reach = o->reach > 0.0f ? o->reach : baked ? asset_reach : 6.0f * r;
     if (o->inscatter.step > 0.0f) src.march.step = o->inscatter.step;
     // The floor's light map: the square of the reach about the point under O.

@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "caustica/internal/asset_view.h"
 #include "caustica/baker/error.h"
 #include "caustica/baker/inscatter_reference.h"
 #include "caustica/baker/receiver_reference.h"
@@ -57,7 +58,7 @@ std::vector<glm::vec3> inscatterLayer(ViewMethod method, const ViewSources& src,
         BeamInscatterSettings s;
         s.integral = src.integral;
         s.centre = src.frame.centre_world;
-        s.reach = asset.view().header().volume_radius * src.frame.world_per_object;
+        s.reach = asset.header().volume_radius * src.frame.world_per_object;
         std::vector<BeamFootprint> footprints;
         beamFootprints(beams.data(), beams.size(), camera, s, footprints);
         std::vector<glm::vec3> image(n, glm::vec3(0.0f));
@@ -68,7 +69,7 @@ std::vector<glm::vec3> inscatterLayer(ViewMethod method, const ViewSources& src,
         });
         return image;
       }
-      if (!asset.view().hasFluence())
+      if (!assetView(asset).hasFluence())
         throw Error("view: the asset has no fluence channel (bake it from a scene with a \"medium\", or bake.volume.fluence)");
       std::vector<glm::vec3> image(n);
       tbb::parallel_for(tbb::blocked_range<int>(0, camera.res), [&](const tbb::blocked_range<int>& rows) {

@@ -20,6 +20,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "caustica/internal/asset_view.h"
 #include "caustica/baker/baker.h"
 #include "caustica/baker/error.h"
 #include "caustica/geodesic_sphere.h"
@@ -99,7 +100,7 @@ std::vector<ReceiverPlane> probesFor(const glm::vec3& L, const glm::vec3& O, flo
 std::vector<glm::vec3> probeImage(const CausticAsset& asset, const CausticFrame& frame, const ReceiverPlane& plane) {
   std::vector<glm::vec3> image(std::size_t(plane.res) * std::size_t(plane.res), glm::vec3(0.0f));
   if (!frame.valid) return image;
-  if (asset.view().header().volume_type == format::VolumeType::Wavefront) {
+  if (asset.header().volume_type == format::VolumeType::Wavefront) {
     std::vector<WaveBeam> beams;
     for (int k = 0; k < frame.count; ++k)
       if (!asset.frameBeams(frame, k, beams)) throw Error("out of memory decoding a wavefront sample");
@@ -167,7 +168,7 @@ BakeSummary Baker::bakeAdaptive(const std::string& path, BakeObserver* observer)
       format::Status s;
       if (scratch && at[v] >= 0) {
         const std::size_t k = std::size_t(at[v]);
-        s = writer.writeEncodedSample(i, scratch->view().payloadBytes(k), scratch->view().payloadSize(k));
+        s = writer.writeEncodedSample(i, assetView(*scratch).payloadBytes(k), assetView(*scratch).payloadSize(k));
       } else {
         bakeSamplePayload(v, payload, summary, nullptr);
         ++st.traced;
@@ -265,11 +266,11 @@ BakeSummary Baker::bakeAdaptive(const std::string& path, BakeObserver* observer)
     std::stable_sort(wanted.begin(), wanted.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
     double bytes = 0.0;
     for (std::uint32_t v = 0; v < N; ++v)
-      if (sample[v] && at[v] >= 0) bytes += double(scratch->view().payloadSize(std::size_t(at[v])));
+      if (sample[v] && at[v] >= 0) bytes += double(assetView(*scratch).payloadSize(std::size_t(at[v])));
     for (const auto& [worst, f] : wanted) {
       double more = 0.0;
       for (std::uint32_t m : sphere.midpoints(f.level, f.face))
-        if (!sample[m] && at[m] >= 0) more += double(scratch->view().payloadSize(std::size_t(at[m])));
+        if (!sample[m] && at[m] >= 0) more += double(assetView(*scratch).payloadSize(std::size_t(at[m])));
       if (want.budget_mb > 0.0 && bytes + more > want.budget_mb * 1e6) {
         st.budget_reached = true;
         break;

@@ -6,7 +6,7 @@
  * channel and the in-scattering march (CausticAsset::fluenceAt, inscatter, fluenceStep), a
  * wavefront frame's beams (frameBeams, frameBlendedBeams, hasBeams) and their splat and
  * in-scattering (wavefront_splat.h, beam_inscatter.h), prepareSamples (an engine's own choice
- * of samples), sampleValue, and the asset's full metadata (view()).
+ * of samples) and sampleValue; caustica_asset_info gives the header's fields.
  *
  * Handles are opaque; every function reports failure through its return value and never
  * aborts. Vectors are float[3]; matrices are float[16], column-major (OpenGL / GLM order).

@@ -6,6 +6,7 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include "caustica/internal/asset_view.h"
 #include "caustica/format/cell_encoding.h"
 #include "caustica/octahedral.h"
 #include "caustica/runtime.h"
@@ -140,7 +141,7 @@ caustica_status caustica_asset_open_borrowed(const void* data, size_t size, caus
 void caustica_asset_release(caustica_asset* asset) { delete asset; }
 
 uint32_t caustica_asset_light_samples(const caustica_asset* asset) {
-  return asset != nullptr ? uint32_t(asset->asset.view().sampleCount()) : 0u;
+  return asset != nullptr ? uint32_t(asset->asset.sampleCount()) : 0u;
 }
 
 const char* caustica_version(void) { return CAUSTICA_VERSION_STRING; }
@@ -151,7 +152,7 @@ uint32_t caustica_format_version(void) { return caustica::format::kFormatVersion
 
 caustica_status caustica_asset_get_info(const caustica_asset* asset, caustica_asset_info* info, size_t info_size) {
   if (asset == nullptr || info == nullptr || info_size == 0) return CAUSTICA_ERROR_INVALID_ARGUMENT;
-  const caustica::format::AssetView& v = asset->asset.view();
+  const caustica::format::AssetView& v = assetView(asset->asset);
   const caustica::format::AssetHeader& h = v.header();
   caustica_asset_info c;
   std::memset(&c, 0, sizeof c);
@@ -184,42 +185,42 @@ caustica_status caustica_asset_get_info(const caustica_asset* asset, caustica_as
 
 caustica_status caustica_asset_light_sample(const caustica_asset* asset, uint32_t index, float direction[3],
                                             uint32_t* geodesic_index) {
-  if (asset == nullptr || direction == nullptr || index >= asset->asset.view().sampleCount()) return CAUSTICA_ERROR_INVALID_ARGUMENT;
-  const caustica::format::LightSample& l = asset->asset.view().lights()[index];
+  if (asset == nullptr || direction == nullptr || index >= asset->asset.sampleCount()) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  const caustica::format::LightSample& l = assetView(asset->asset).lights()[index];
   copy3(l.direction, direction);
   if (geodesic_index != nullptr) *geodesic_index = l.geodesic_index;
   return CAUSTICA_OK;
 }
 
 caustica_status caustica_asset_domain_direction(const caustica_asset* asset, uint32_t index, float direction[3]) {
-  if (asset == nullptr || direction == nullptr || index >= asset->asset.view().domain().directions.size())
+  if (asset == nullptr || direction == nullptr || index >= assetView(asset->asset).domain().directions.size())
     return CAUSTICA_ERROR_INVALID_ARGUMENT;
-  copy3(asset->asset.view().domain().directions[index], direction);
+  copy3(assetView(asset->asset).domain().directions[index], direction);
   return CAUSTICA_OK;
 }
 
 caustica_status caustica_asset_shell_radius(const caustica_asset* asset, uint32_t index, float* radius) {
-  if (asset == nullptr || radius == nullptr || index >= asset->asset.view().shellRadii().size()) return CAUSTICA_ERROR_INVALID_ARGUMENT;
-  *radius = asset->asset.view().shellRadii()[index];
+  if (asset == nullptr || radius == nullptr || index >= assetView(asset->asset).shellRadii().size()) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  *radius = assetView(asset->asset).shellRadii()[index];
   return CAUSTICA_OK;
 }
 
 caustica_status caustica_asset_payload(const caustica_asset* asset, uint32_t index, const void** data, uint64_t* size) {
   if (data != nullptr) *data = nullptr;
   if (size != nullptr) *size = 0;
-  if (asset == nullptr || data == nullptr || size == nullptr || index >= asset->asset.view().sampleCount())
+  if (asset == nullptr || data == nullptr || size == nullptr || index >= asset->asset.sampleCount())
     return CAUSTICA_ERROR_INVALID_ARGUMENT;
   // The bytes leave the runtime's checks here: a deferred checksum is taken now.
   const caustica::Status s = asset->asset.verifySample(index);
   if (!s.ok()) return toC(s, nullptr, 0);
-  *data = asset->asset.view().payloadBytes(index);
-  *size = asset->asset.view().payloadSize(index);
+  *data = assetView(asset->asset).payloadBytes(index);
+  *size = assetView(asset->asset).payloadSize(index);
   return CAUSTICA_OK;
 }
 
 caustica_status caustica_asset_pack_payloads(const caustica_asset* asset, uint32_t* out, uint64_t* words, uint32_t* base_words) {
   if (asset == nullptr || words == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
-  const caustica::format::AssetView& v = asset->asset.view();
+  const caustica::format::AssetView& v = assetView(asset->asset);
   // 1. Where each sample goes (and its checksum, before its bytes leave the runtime).
   uint64_t need = 0;
   for (uint32_t s = 0; s < v.sampleCount(); ++s) {
@@ -328,7 +329,7 @@ caustica_status caustica_frame_gpu(const caustica_asset* asset, const caustica_f
                                    caustica_gpu_frame* out) {
   if (asset == nullptr || frame == nullptr || out == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
   std::memset(out, 0, sizeof *out);
-  const caustica::format::AssetHeader& h = asset->asset.view().header();
+  const caustica::format::AssetHeader& h = asset->asset.header();
   const caustica::SampleVolume* volume = caustica::CausticAssetAccess::volume(asset->asset);
   if (volume == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
   const caustica::GpuLattice lattice = volume->gpuLattice();
@@ -378,10 +379,10 @@ caustica_status caustica_shell_tables(const caustica_asset* asset, void* out, ui
 
 caustica_status caustica_grid_texture_layout(const caustica_asset* asset, caustica_grid_textures* out) {
   if (asset == nullptr || out == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
-  const caustica::format::AssetHeader& h = asset->asset.view().header();
+  const caustica::format::AssetHeader& h = asset->asset.header();
   const caustica::SampleVolume* volume = caustica::CausticAssetAccess::volume(asset->asset);
   if (volume == nullptr || !volume->denseTextures()) return CAUSTICA_ERROR_INVALID_ARGUMENT;  // not a dense grid
-  const uint64_t texels = asset->asset.view().cellsPerSample();
+  const uint64_t texels = assetView(asset->asset).cellsPerSample();
   out->resolution = h.grid_resolution;
   switch (h.encoding) {
     case caustica::format::Encoding::HalfRgbOct16: out->rgb_format = CAUSTICA_TEXEL_RGBA16F, out->rgb_bytes = 8 * texels; break;
@@ -395,12 +396,12 @@ caustica_status caustica_grid_texture_layout(const caustica_asset* asset, causti
 
 caustica_status caustica_grid_texture_fill(const caustica_asset* asset, uint32_t index, void* rgb, void* dir) {
   caustica_grid_textures layout;
-  if (caustica_grid_texture_layout(asset, &layout) != CAUSTICA_OK || index >= asset->asset.view().sampleCount())
+  if (caustica_grid_texture_layout(asset, &layout) != CAUSTICA_OK || index >= asset->asset.sampleCount())
     return CAUSTICA_ERROR_INVALID_ARGUMENT;
   const caustica::Status s = asset->asset.verifySample(index);
   if (!s.ok()) return toC(s, nullptr, 0);
   namespace format = caustica::format;
-  const format::AssetView& v = asset->asset.view();
+  const format::AssetView& v = assetView(asset->asset);
   const format::Encoding e = v.header().encoding;
   const std::uint8_t* cells = v.payloadBytes(index);
   auto* rgb_out = static_cast<std::uint8_t*>(rgb);

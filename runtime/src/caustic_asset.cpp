@@ -15,6 +15,7 @@
 
 #include "caustica/light_domain.h"
 #include "caustica/rotation.h"
+#include "caustica/internal/asset_view.h"
 #include "caustica/runtime.h"
 #include "caustica/wavefront_rays.h"
 #include "grid_lookup_simd.h"
@@ -72,6 +73,11 @@ struct CausticAsset::Impl {
 const SampleVolume* CausticAssetAccess::volume(const CausticAsset& asset) noexcept {
   return asset.impl_ ? asset.impl_->volume.get() : nullptr;
 }
+
+const format::AssetView& assetView(const CausticAsset& asset) noexcept { return CausticAssetAccess::view(asset); }
+
+const format::AssetHeader& CausticAsset::header() const noexcept { return view().header(); }
+std::size_t CausticAsset::sampleCount() const noexcept { return view().sampleCount(); }
 
 CausticAsset::CausticAsset() = default;
 CausticAsset::~CausticAsset() = default;

@@ -9,6 +9,7 @@ namespace caustica {
 struct CausticAssetAccess {
   // The open asset's volume; null when nothing is open.
   [[nodiscard]] static const SampleVolume* volume(const CausticAsset& asset) noexcept;
+  [[nodiscard]] static const format::AssetView& view(const CausticAsset& asset) noexcept { return asset.view(); }
 };
 
 }  // namespace caustica

@@ -7,6 +7,7 @@
 
 #include "caustica/medium.h"
 #include "caustica/ray_sphere.h"
+#include "caustica/internal/asset_view.h"
 #include "caustica/runtime.h"
 
 namespace caustica {

@@ -71,7 +71,7 @@ bool sameBits(const glm::vec3& a, const glm::vec3& b) { return std::memcmp(&a, &
 bool expectedOf(const std::string& path, Expected& e, bool& wavefront) {
   CausticAsset a;
   if (!a.openFile(path).ok()) return false;
-  wavefront = a.view().header().volume_type == caustica::format::VolumeType::Wavefront;
+  wavefront = a.header().volume_type == caustica::format::VolumeType::Wavefront;
   std::vector<glm::vec3> p, n;
   for (int k = 0; k < kLights; ++k) {
     receivers(k, p, n);

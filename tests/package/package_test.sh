@@ -44,7 +44,8 @@ for kind in static shared; do
   cmake --build "$b" -j 2 > "$work/$kind.build.log" || fail "$kind: build failed (log: $work/$kind.build.log)"
   cmake --install "$b" --prefix "$prefix" > /dev/null
   # The public headers only (runtime/CMakeLists.txt), each complete alone against the installed tree.
-  for internal in caustica/format/asset_writer.h caustica/rotation.h caustica/ray_grid_walk.h caustica/wavefront_blend.h; do
+  for internal in caustica/format/asset_writer.h caustica/format/asset_reader.h caustica/internal/asset_view.h caustica/rotation.h \
+                  caustica/ray_grid_walk.h caustica/wavefront_blend.h; do
     [ ! -e "$prefix/include/$internal" ] || fail "$kind: the internal header $internal is installed"
   done
   for h in $(cd "$prefix/include" && find . -name '*.h' | sed 's|^\./||'); do

@@ -30,12 +30,16 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
-#include "caustica/format/asset_reader.h"
+#include "caustica/format/asset.h"
 #include "caustica/geodesic_sphere.h"
 #include "caustica/medium.h"
 #include "caustica/wavefront_lookup.h"
 
 namespace caustica {
+
+namespace format {
+class AssetView;  // caustica/internal/asset_view.h: the tools' view of the whole asset
+}  // namespace format
 
 using format::Status;
 
@@ -139,8 +143,11 @@ class CausticAsset {
   [[nodiscard]] Status openBorrowed(const void* data, std::size_t size, const OpenOptions& options = {}) noexcept;
   void close() noexcept;
   [[nodiscard]] bool isOpen() const noexcept;
-  // The validated metadata and payloads; an empty view (no samples) when nothing is open.
-  [[nodiscard]] const format::AssetView& view() const noexcept;
+  // The asset's header (its caster's frame, material, volume) and its number of light samples;
+  // a default header and 0 when nothing is open. The whole validated asset (light samples,
+  // payloads, radii, mesh report) is the tools' business: caustica/internal/asset_view.h.
+  [[nodiscard]] const format::AssetHeader& header() const noexcept;
+  [[nodiscard]] std::size_t sampleCount() const noexcept;
   // A process-unique id of the open asset (0 when none): what frames are bound to.
   [[nodiscard]] std::uint64_t id() const noexcept;
   // Light sample s's checksum (computed now unless already known).
@@ -161,7 +168,7 @@ class CausticAsset {
   // An invalid frame when S is inside the bounding sphere (no direction is right there).
   [[nodiscard]] CausticFrame preparePoint(const glm::vec3& light_position_world, const glm::mat4& object_to_world,
                                           const LookupOptions& options = {}, const SpotCone* spot = nullptr) const noexcept;
-  // The same with the samples given: the blend of samples[0..count) (indices into view().lights(),
+  // The same with the samples given: the blend of samples[0..count) (indices into the asset's light samples,
   // count <= 3) with the given weights (normalised here), each rotated onto the light as
   // options.method says. What prepare() does once it has picked; for measuring a blend (the
   // adaptive bake's test of an edge midpoint) or an engine's own choice of samples. An invalid
@@ -226,6 +233,7 @@ class CausticAsset {
 
  private:
   friend struct CausticAssetAccess;  // the runtime's own internals (runtime/src/caustic_asset_access.h)
+  [[nodiscard]] const format::AssetView& view() const noexcept;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
