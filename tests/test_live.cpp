@@ -1,6 +1,8 @@
 // The live mode against truth: the closed-form ball lens, the brute-force reference, the bake,
 // energy conservation of the flux splat, and CPU against Vulkan on the same frame.
 #include <gtest/gtest.h>
+#include <sstream>
+#include <regex>
 
 #include <cmath>
 #include <cstdio>
@@ -547,4 +549,31 @@ TEST(Optics, GlslSurfaceEventMatchesTheCpu) {
 }
 
 }  // namespace
+// The beam records the host writes are the shaders' `struct Beam`s: each shader's struct, all
+// vec4 members (std430: 16 bytes each, arrays too), sums to the size the host structs are
+// static_asserted against (live/include/caustica/live/vulkan_live.h).
+TEST(Live, GpuRecordsMatchTheShaders) {
+  auto beamBytes = [](const std::string& shader) -> long {
+    std::ifstream f(std::string(CAUSTICA_SOURCE_DIR) + "/live/shaders/" + shader);
+    std::stringstream text;
+    text << f.rdbuf();
+    const std::string src = text.str();
+    const std::size_t a = src.find("struct Beam {"), b = src.find("};", a);
+    if (a == std::string::npos || b == std::string::npos) return -1;
+    std::stringstream body(src.substr(a + 13, b - a - 13));
+    long bytes = 0;
+    for (std::string line; std::getline(body, line);) {
+      line = line.substr(0, line.find("//"));
+      std::smatch m;
+      if (std::regex_search(line, m, std::regex(R"(^\s*vec4\s+\w+(\[(\d+)\])?\s*;)")))
+        bytes += 16 * (m[2].matched ? std::stol(m[2].str()) : 1);
+      else if (line.find_first_not_of(" \t") != std::string::npos)
+        return -2;  // a member that is no vec4: its std430 size is not 16 x count
+    }
+    return bytes;
+  };
+  EXPECT_EQ(beamBytes("beam_splat.comp"), long(live::kGpuSplatBeamBytes));
+  EXPECT_EQ(beamBytes("inscatter_beams.comp"), long(live::kGpuInscatterBeamBytes));
+}
+
 }  // namespace caustica::testing

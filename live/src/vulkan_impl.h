@@ -56,6 +56,26 @@ struct GpuRay {
 };
 static_assert(sizeof(GpuParams) == 14 * 16, "GpuParams must match common.glsl");
 static_assert(sizeof(GpuRay) == 48, "GpuRay must match common.glsl");
+static_assert(sizeof(GpuCamera) == 4 * 16, "GpuCamera must match curvature.comp");
+
+// std430 mirror of `Beam` in live/shaders/beam_splat.comp: a wavefront beam to splat.
+struct GpuSplatBeam {
+  glm::vec4 x[3];  // exit points (w 1)
+  glm::vec4 w[3];  // unit directions
+  glm::vec4 flux;  // Phi (world units)
+};
+static_assert(sizeof(GpuSplatBeam) == kGpuSplatBeamBytes, "GpuSplatBeam must match beam_splat.comp");
+
+// std430 mirror of `Beam` in live/shaders/inscatter_beams.comp: a beam in a medium and where on
+// the screen it can be.
+struct GpuInscatterBeam {
+  glm::vec4 x[3];     // exit points (w 1)
+  glm::vec4 w[3];     // unit directions
+  glm::vec4 flux;     // xyz Phi / E0, w the footprint's corner count (0: its box alone)
+  glm::vec4 rect;     // pixel columns x..y, rows z..w it can reach (inclusive)
+  glm::vec4 hull[3];  // the footprint's corners (xy, zw), counter-clockwise, in pixel coordinates
+};
+static_assert(sizeof(GpuInscatterBeam) == kGpuInscatterBeamBytes, "GpuInscatterBeam must match inscatter_beams.comp");
 
 inline const char* resultName(VkResult r) {
   switch (r) {
@@ -450,15 +470,15 @@ void readImage(std::size_t px, std::vector<glm::vec3>& out) const {
 std::string splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane, std::vector<glm::vec3>& out) {
   const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
   const std::size_t n = beams.size(), px = std::size_t(plane.res) * std::size_t(plane.res);
-  for (auto [buf, size] : {std::pair{&rays, std::max<std::size_t>(n, 1) * 112}, std::pair{&image, px * 12}, std::pair{&nodes, std::size_t(16)},
+  for (auto [buf, size] : {std::pair{&rays, std::max<std::size_t>(n, 1) * sizeof(GpuSplatBeam)}, std::pair{&image, px * 12}, std::pair{&nodes, std::size_t(16)},
                            std::pair{&tris, std::size_t(16)}, std::pair{&hits, std::size_t(16)}, std::pair{&intensity_buf, std::size_t(16)}})
     if (std::string e = ensure(*buf, size, storage); !e.empty()) return e;
   if (std::string e = ensure(params, sizeof(GpuParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT); !e.empty()) return e;
   bindAll();
-  auto* b = static_cast<glm::vec4*>(rays.mapped);
+  auto* b = static_cast<GpuSplatBeam*>(rays.mapped);  // the ray buffer holds the beams in this pass
   for (std::size_t k = 0; k < n; ++k) {
-    for (int c = 0; c < 3; ++c) b[7 * k + std::size_t(c)] = glm::vec4(beams[k].x[c], 1.0f), b[7 * k + 3 + std::size_t(c)] = glm::vec4(beams[k].w[c], 0.0f);
-    b[7 * k + 6] = glm::vec4(beams[k].flux, 0.0f);
+    for (int c = 0; c < 3; ++c) b[k].x[c] = glm::vec4(beams[k].x[c], 1.0f), b[k].w[c] = glm::vec4(beams[k].w[c], 0.0f);
+    b[k].flux = glm::vec4(beams[k].flux, 0.0f);
   }
   GpuParams p{};
   p.grid = glm::ivec4(int(n), 0, 0, 0);
@@ -485,25 +505,25 @@ std::string inscatterBeams(const std::vector<WaveBeam>& beams, const PinholeCame
   const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
   const std::size_t n = beams.size(), px = std::size_t(camera.res) * std::size_t(camera.res);
   if (n >= (1u << 24)) return "more than 2^24 beams";
-  for (auto [buf, size] : {std::pair{&rays, std::max<std::size_t>(n, 1) * 176}, std::pair{&image, px * 12}, std::pair{&nodes, std::size_t(16)},
+  for (auto [buf, size] : {std::pair{&rays, std::max<std::size_t>(n, 1) * sizeof(GpuInscatterBeam)}, std::pair{&image, px * 12}, std::pair{&nodes, std::size_t(16)},
                            std::pair{&tris, std::size_t(16)}, std::pair{&hits, std::size_t(16)}, std::pair{&intensity_buf, std::size_t(16)}})
     if (std::string e = ensure(*buf, size, storage); !e.empty()) return e;
   if (std::string e = ensure(params, std::max<std::size_t>(sizeof(GpuParams), 10 * 16), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT); !e.empty())
     return e;
   bindAll();
-  auto* b = static_cast<glm::vec4*>(rays.mapped);
+  auto* b = static_cast<GpuInscatterBeam*>(rays.mapped);  // the ray buffer holds the beams in this pass
   for (std::size_t k = 0; k < n; ++k) {
-    glm::vec4* beam = b + 11 * k;  // inscatter_beams.comp's Beam
-    for (int c = 0; c < 3; ++c) beam[c] = glm::vec4(beams[k].x[c], 1.0f), beam[3 + c] = glm::vec4(beams[k].w[c], 0.0f);
+    GpuInscatterBeam& beam = b[k];
+    for (int c = 0; c < 3; ++c) beam.x[c] = glm::vec4(beams[k].x[c], 1.0f), beam.w[c] = glm::vec4(beams[k].w[c], 0.0f);
     int rect[4];
     beamScreenRect(beams[k], camera, s, rect);
-    beam[7] = glm::vec4(float(rect[0]), float(rect[1]), float(rect[2]), float(rect[3]));
+    beam.rect = glm::vec4(float(rect[0]), float(rect[1]), float(rect[2]), float(rect[3]));
     // The footprint's polygon (an empty or everywhere one: the box alone decides).
     const BeamFootprint f = beamFootprint(beams[k], camera, s.centre, s.reach);
     const int corners = f.everywhere ? 0 : f.count;
-    beam[6] = glm::vec4(beams[k].flux, float(corners));
+    beam.flux = glm::vec4(beams[k].flux, float(corners));
     for (int c = 0; c < 3; ++c)
-      beam[8 + c] = glm::vec4(f.corner[2 * c].x, f.corner[2 * c].y, f.corner[2 * c + 1].x, f.corner[2 * c + 1].y);
+      beam.hull[c] = glm::vec4(f.corner[2 * c].x, f.corner[2 * c].y, f.corner[2 * c + 1].x, f.corner[2 * c + 1].y);
   }
   // Beams in chunks of 1024, one submission each, adding into the image: lavapipe ends an
   // invocation's loop early past some 3000 heavy iterations (the pixels then came out low).

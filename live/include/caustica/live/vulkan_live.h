@@ -3,6 +3,7 @@
 // machines without a GPU, NVIDIA's driver where there is one. The GPU traverses a BVH built on
 // the CPU (no ray-tracing extensions needed) and runs the same surface event and characteristic-
 // equation splat as the CPU path (live/shaders/*.comp). Vulkan headers stay in src/ (vulkan_impl.h).
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
@@ -27,6 +28,12 @@ struct SurfaceEventCase {
   float offset = 1e-5f;
   float u = 0.5f;  // FresnelMode::Sample's uniform number
 };
+
+// The std430 records the beam passes hand the shaders, in bytes: live/src/vulkan_impl.h
+// static_asserts its host structs against these, and Live.GpuRecordsMatchTheShaders parses the
+// shaders' `struct Beam` against them, so neither side can drift alone.
+inline constexpr std::size_t kGpuSplatBeamBytes = 7 * 16;       // beam_splat.comp
+inline constexpr std::size_t kGpuInscatterBeamBytes = 11 * 16;  // inscatter_beams.comp
 
 // Every method throws Error: Kind::Device when Vulkan is missing or the device fails (the
 // message says why), Kind::Input when called before the matching init.
