@@ -128,6 +128,6 @@ if(CAUSTICA_BUILD_TESTS)
   add_subdirectory(tests)
   add_subdirectory(fuzz)
 endif()
-if(CAUSTICA_TSAN)
-  add_subdirectory(tests/concurrency)
+if(CAUSTICA_TSAN OR (CAUSTICA_SANITIZE AND NOT CAUSTICA_BUILD_TESTS))
+  add_subdirectory(tests/concurrency)  # the runtime alone under a sanitizer: its stress test
 endif()

@@ -95,12 +95,12 @@ std::vector<ReceiverPlane> probesFor(const glm::vec3& L, const glm::vec3& O, flo
   return planes;
 }
 
-// The frame's caustic on a probe: the exact pixel means for wavefront assets, lookups at the pixel
+// The frame's caustic on a probe: the exact pixel means of an asset of beams (wavefronts), lookups at the pixel
 // centres for volumes.
 std::vector<glm::vec3> probeImage(const CausticAsset& asset, const CausticFrame& frame, const ReceiverPlane& plane) {
   std::vector<glm::vec3> image(std::size_t(plane.res) * std::size_t(plane.res), glm::vec3(0.0f));
   if (!frame.valid) return image;
-  if (asset.header().volume_type == format::VolumeType::Wavefront) {
+  if (asset.hasBeams()) {
     std::vector<WaveBeam> beams;
     for (int k = 0; k < frame.count; ++k)
       if (!asset.frameBeams(frame, k, beams)) throw Error("out of memory decoding a wavefront sample");
