@@ -136,11 +136,12 @@ bool decodeRawMesh(const std::string& bytes, RawMesh& out) {
   out.normals.resize(counts[1]);
   out.triangles.resize(counts[2]);
   out.dropped_faces = counts[3];
-  std::memcpy(out.positions.data(), p, counts[0] * sizeof(glm::vec3));
+  // (An empty array's data() may be null, which memcpy must not get even for no bytes.)
+  if (counts[0] > 0) std::memcpy(out.positions.data(), p, counts[0] * sizeof(glm::vec3));
   p += counts[0] * sizeof(glm::vec3);
-  std::memcpy(out.normals.data(), p, counts[1] * sizeof(glm::vec3));
+  if (counts[1] > 0) std::memcpy(out.normals.data(), p, counts[1] * sizeof(glm::vec3));
   p += counts[1] * sizeof(glm::vec3);
-  std::memcpy(out.triangles.data(), p, counts[2] * sizeof(glm::uvec3));
+  if (counts[2] > 0) std::memcpy(out.triangles.data(), p, counts[2] * sizeof(glm::uvec3));
   p += counts[2] * sizeof(glm::uvec3);
   const char* end = bytes.data() + bytes.size();
   out.warnings.clear();
