@@ -93,6 +93,10 @@ case "$cmd" in
         *) echo "usage: ./run.sh test [--sanitize | --tsan]" >&2; exit 2 ;;
       esac
     done
+    if [ $tsan = 1 ] && [ "${SANITIZE:-0}" = 1 ]; then
+      echo "./run.sh test: --tsan and --sanitize are two builds (ThreadSanitizer cannot run beside AddressSanitizer); give one" >&2
+      exit 2
+    fi
     setup
     if [ $tsan = 1 ]; then
       # The runtime and its stress test under ThreadSanitizer (CMakeLists.txt CAUSTICA_TSAN), on

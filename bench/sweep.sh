@@ -41,8 +41,13 @@ cd "$(dirname "$0")/.."
 ROOT=$(pwd)
 B=${CAUSTICA_BUILD_DIR:-$ROOT/build}/bin/caustica
 QUICK=0 SMOKE=0
-[ "${1:-}" = --quick ] && QUICK=1
-[ "${1:-}" = --smoke ] && QUICK=1 SMOKE=1
+case "${1:-}" in
+  "") ;;
+  --quick) QUICK=1 ;;
+  --smoke) QUICK=1 SMOKE=1 ;;
+  *) echo "usage: bench/sweep.sh [--quick | --smoke] (got '$1')" >&2; exit 2 ;;
+esac
+[ $# -le 1 ] || { echo "usage: bench/sweep.sh [--quick | --smoke]: one option at most" >&2; exit 2; }
 OUT=$ROOT/out/bench
 [ $SMOKE = 1 ] && OUT=$ROOT/out/bench-smoke
 # The meshes' scenes (bunny, ring) and the pool, whose truths take minutes: not in a smoke run.

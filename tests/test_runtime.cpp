@@ -101,11 +101,11 @@ TEST(Runtime, ExactAtSampleDirections) {
   // against the payload decoded independently of the runtime (decodedGridValue).
   const CausticAsset& asset = cubeAsset();
   ASSERT_EQ(asset.header().volume_type, format::VolumeType::Grid);
-  float kLargestCell = 0.0f;
+  float largest_cell = 0.0f;
   for (std::uint32_t s = 0; s < asset.sampleCount(); ++s)
     for (std::uint64_t i = 0; i < assetView(asset).cellsPerSample(); ++i)
       for (float x : format::decodeCell(asset.header().encoding, assetView(asset).payloadBytes(s), i).rgb)
-        kLargestCell = std::max(kLargestCell, x);
+        largest_cell = std::max(largest_cell, x);
   std::mt19937 rng(5);
   const auto points = randomPoints(rng, 300, 2.0f);
   int nonzero = 0;
@@ -131,7 +131,7 @@ TEST(Runtime, ExactAtSampleDirections) {
           // cells, and the runtime sums in float where this sums in double: 1e-4 relative; the
           // neighbours' weights add at most `others` times the largest value (the normal factor
           // is at most 1 / delta = 20 times a cell's).
-          const float spill = others * 20.0f * kLargestCell;
+          const float spill = others * 20.0f * largest_cell;
           for (int c = 0; c < 3; ++c)
             EXPECT_NEAR(got[c], want[c], 1e-4f * (1.0f + std::fabs(want[c])) + spill) << p.x << " " << p.y << " " << p.z;
           nonzero += want.x > 0.0f;

@@ -63,6 +63,7 @@ TEST(ScenePreview, MetalBallReflectsTheSkyAboveIt) {
   const ScenePreview p = previewOf(caster);
   const glm::vec3 got = p.radiance(glm::vec3(0.0f, 5.0f, 0.0f), glm::vec3(0.0f, -1.0f, 0.0f));
   const glm::vec3 want = metal.reflectance * ScenePreview::sky(glm::vec3(0.0f, 1.0f, 0.0f));
+  // (One reflection of a sky value below 1: float rounding of the normal, 1e-5 absolute.)
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], want[c], 1e-5f) << c;
   // A ray that misses everything sees the sky; one that meets the floor beside the ball, the
   // lit floor (direct light plus the ambient part).

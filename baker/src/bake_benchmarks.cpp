@@ -45,9 +45,10 @@ PhotonStats traceOnly(const Caster& caster, const BakePlan& plan, std::uint32_t 
 
 SegmentDeposit::SegmentDeposit(const BakePlan& plan) : plan_(plan) {
   if (plan.header.volume_type == format::VolumeType::Wavefront) throw Error("a wavefront volume has no deposits");
-  BakePlan fresh = plan;  // (makeVolumeBuilder writes the volume's header fields: the plan has them)
-  total_ = makeVolumeBuilder(fresh.scene.bake.volume, VolumeFrame{plan.centre(), plan.radius(), plan.photons}, fresh.header,
-                             fresh.shell_radii);
+  // (makeVolumeBuilder writes the volume's header fields and radii, which the plan has already.)
+  format::AssetHeader header = plan.header;
+  std::vector<float> radii;
+  total_ = makeVolumeBuilder(plan.scene.bake.volume, VolumeFrame{plan.centre(), plan.radius(), plan.photons}, header, radii);
 }
 
 SegmentDeposit::~SegmentDeposit() = default;

@@ -50,18 +50,14 @@ std::uint64_t sceneHash(const CasterGeometry& caster, const SceneDesc& scene, co
     h.bytes(caster.mesh.normals.data(), caster.mesh.normals.size() * sizeof(glm::vec3));
     h.bytes(caster.mesh.triangles.data(), caster.mesh.triangles.size() * sizeof(glm::uvec3));
   }
-  const MaterialDesc& m = scene.caster.material;
-  h.value(m.type), h.value(m.ior), h.value(m.absorption), h.value(m.reflectance);
-  // Every volume parameter (those of other types keep their defaults, so this is per type).
+  // The material, the volume's type, radius, resolution, shells, encoding and levels, the photons,
+  // seed, bounces and Fresnel are the header's (above); what shapes a payload and is not there:
   const VolumeDesc& v = scene.bake.volume;
-  h.value(v.type), h.value(v.radius), h.value(v.encoding), h.value(v.resolution), h.value(v.shells), h.value(v.level);
-  h.value(v.voxel), h.value(v.prune), h.value(v.coarsen), h.value(v.levels);
-  if (v.type == format::VolumeType::Wavefront)  // (hashed for wavefronts only: volume hashes stay as they were)
-    h.value(v.rays), h.value(v.sheets), h.value(v.derivatives), h.value(v.derivative_step_deg);
-  h.value(resolved.photons_per_sample), h.value(scene.bake.seed), h.value(scene.bake.max_bounces), h.value(scene.bake.fresnel);
+  h.value(v.voxel), h.value(v.prune), h.value(v.coarsen);  // the vdb cook
+  h.value(v.derivatives), h.value(v.derivative_step_deg);   // the wavefront's derivative moves
   h.value(roulette);
-  if (v.fluence) {  // (hashed only when on: assets without it keep their hashes)
-    h.value(v.fluence), h.value(scene.has_medium);
+  if (v.fluence) {  // (the channel itself is the header's `channels`; the medium that attenuates it)
+    h.value(scene.has_medium);
     if (scene.has_medium) {
       const Medium& m = scene.medium;
       h.value(m.scattering), h.value(m.absorption), h.value(m.region.type), h.value(m.region.min), h.value(m.region.max);

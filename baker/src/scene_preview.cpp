@@ -65,7 +65,7 @@ glm::vec3 ScenePreview::floorRadiance(const glm::vec3& q) const {
   SurfaceHit hit;
   glm::vec3 oo, dd;
   float t_hit;
-  const float lift = caster.rayOffset() * std::fabs(glm::length(glm::vec3(world_from_object[0])));
+  const float lift = caster.rayOffset() * glm::length(glm::vec3(world_from_object[0]));  // in world units
   const bool shadowed = hitCaster(q + lift * light, light, hit, oo, dd, t_hit);
   const float direct = shadowed ? 0.0f : std::max(0.0f, glm::dot(up, light));
   // The light's path through the medium to q, taken straight towards the light (the view's
