@@ -441,5 +441,74 @@ TEST_F(GpuLookup, WavefrontLightMapMatchesTheCpuSplat) {
   EXPECT_NEAR(sum_gpu / sum_cpu, 1.0, 1e-5);
 }
 
+// The GPU's flux footprint (flux_footprint.glsl through beam_splat.comp) is the CPU's algorithm:
+// each pixel's share is the exact overlap of the footprint with it, as
+// FluxSplat.SharesAreTheExactOverlaps checks on the CPU, against Sutherland-Hodgman in double.
+// Each beam's rays fall straight onto a receiver whose pixels are 1 unit, at integer-and-binary
+// offsets, so both sides see the same float corners. 600 random triangles of 0.1 to 200 px^2 (a
+// third within 3 x 3 pixels, a third larger, a third reaching out of the 16 x 16 image): the
+// same bounds as the CPU's (2e-5 of the flux a pixel, 1e-5 in all for those inside); the GPU may
+// contract to fused multiply-adds, which moves areas by ~1e-7 px^2 at these sizes.
+TEST_F(GpuLookup, FluxSplatSharesAreTheExactOverlaps) {
+  ReceiverPlane plane;
+  ASSERT_TRUE(ReceiverPlane::make(glm::vec3(0.0f), glm::vec3(0, 0, 1), glm::vec3(0, 1, 0), 8.0f, 16, plane));
+  auto overlap = [](const glm::dvec2 tri[3], double x0, double y0) {
+    std::vector<glm::dvec2> poly(tri, tri + 3);
+    for (int side = 0; side < 4; ++side) {
+      const int axis = side / 2;
+      const double b = side % 2 == 0 ? (axis == 0 ? x0 : y0) : (axis == 0 ? x0 + 1 : y0 + 1);
+      std::vector<glm::dvec2> next;
+      for (std::size_t k = 0; k < poly.size(); ++k) {
+        const glm::dvec2 p = poly[k], q = poly[(k + 1) % poly.size()];
+        const bool pin = side % 2 == 0 ? p[axis] >= b : p[axis] <= b, qin = side % 2 == 0 ? q[axis] >= b : q[axis] <= b;
+        if (pin) next.push_back(p);
+        if (pin != qin) next.push_back(p + (b - p[axis]) / (q[axis] - p[axis]) * (q - p));
+      }
+      poly = next;
+    }
+    double a = 0.0;
+    for (std::size_t k = 0; k < poly.size(); ++k) a += poly[k].x * poly[(k + 1) % poly.size()].y - poly[(k + 1) % poly.size()].x * poly[k].y;
+    return 0.5 * std::fabs(a);
+  };
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  double worst = 0.0, worst_energy = 0.0;
+  int tested = 0, first_path = 0;
+  for (int t = 0; t < 600; ++t) {
+    const float size = t % 3 == 0 ? 0.5f + 2.0f * u(rng) : t % 3 == 1 ? 2.0f + 8.0f * u(rng) : 4.0f + 16.0f * u(rng);
+    const glm::vec2 base = t % 3 == 2 ? glm::vec2(-6.0f + 14.0f * u(rng), -6.0f + 14.0f * u(rng)) : glm::vec2(2.0f + 3.0f * u(rng), 2.0f + 3.0f * u(rng));
+    WaveBeam beam;
+    glm::dvec2 tri[3];
+    for (int c = 0; c < 3; ++c) {
+      // Corners on a 1/1024 pixel lattice: exact in float on both sides.
+      const glm::vec2 q = glm::round((base + size * glm::vec2(u(rng), u(rng))) * 1024.0f) / 1024.0f;
+      tri[c] = glm::dvec2(q);
+      beam.x[c] = glm::vec3(q.x - 8.0f, 8.0f - q.y, 1.0f);  // pixel (x, y) from the top-left corner
+      beam.w[c] = glm::vec3(0.0f, 0.0f, -1.0f);
+    }
+    beam.flux = glm::vec3(1.0f);
+    const double area = 0.5 * std::fabs((tri[1].x - tri[0].x) * (tri[2].y - tri[0].y) - (tri[2].x - tri[0].x) * (tri[1].y - tri[0].y));
+    if (area < 0.1) continue;
+    glm::vec2 p[3];
+    ASSERT_TRUE(waveBeamFootprint(beam, plane, p));
+    for (int c = 0; c < 3; ++c) ASSERT_EQ(glm::dvec2(p[c]), tri[c]) << "the CPU footprint's corner " << c;  // the lattice survives
+    const std::vector<glm::vec3> img = gpu.splatBeams({beam}, plane);
+    ASSERT_EQ(img.size(), 256u);
+    double landed = 0.0;
+    for (int y = 0; y < 16; ++y)
+      for (int x = 0; x < 16; ++x) {
+        const double got = double(img[std::size_t(y) * 16 + std::size_t(x)].x) * plane.pixelArea();
+        landed += got;
+        worst = std::max(worst, std::fabs(got - overlap(tri, x, y) / area));
+      }
+    if (t % 3 != 2) worst_energy = std::max(worst_energy, std::fabs(landed - 1.0));
+    ++tested, first_path += t % 3 == 0;
+  }
+  std::printf("GPU flux splat (%d triangles): worst pixel share off by %.2e, worst total by %.2e\n", tested, worst, worst_energy);
+  EXPECT_GT(first_path, 60);  // the 3 x 3 column-cut path is exercised, not only the row spans
+  EXPECT_LT(worst, 2e-5);
+  EXPECT_LT(worst_energy, 1e-5);
+}
+
 }  // namespace
 }  // namespace caustica::testing
