@@ -6,7 +6,13 @@ set(CAUSTICA_FORMATS_SOURCES
   src/asset_writer.cpp
   src/brick_layout.cpp
   src/file_io.cpp
-  src/wavefront_layout.cpp)
+  src/wavefront_layout.cpp
+  src/payloads/payload_registry.cpp
+  src/payloads/dense_payload.cpp
+  src/payloads/grid_payload.cpp
+  src/payloads/shell_payload.cpp
+  src/payloads/sparse_payload.cpp
+  src/payloads/wavefront_payload.cpp)
 list(TRANSFORM CAUSTICA_FORMATS_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 set(CAUSTICA_FORMATS_SOURCES ${CAUSTICA_FORMATS_SOURCES} PARENT_SCOPE)  # the shared runtime compiles them too
 

@@ -9,6 +9,7 @@
 #include "caustica/constants.h"
 #include "caustica/format/asset_reader.h"
 #include "caustica/format/cell_encoding.h"
+#include "caustica/format/volume_kind.h"
 #include "commands.h"
 #include "scene_options.h"
 
@@ -45,43 +46,19 @@ Run addInfo(CLI::App& app) {
       j["reflectance"] = h.reflectance;
     }
     j["volume_radius"] = h.volume_radius;
-    if (h.volume_type == format::VolumeType::Grid) {
-      j["grid_resolution"] = h.grid_resolution;
-    } else if (h.volume_type == format::VolumeType::Sparse) {
-      // Bricks by level over all samples, and the finest voxel.
-      j["grid_resolution"] = h.grid_resolution;
-      j["voxel"] = 2.0f * h.volume_radius / float(h.grid_resolution);
-      j["lod_levels"] = h.lod_levels;
-      std::uint64_t bricks[format::kMaxLodLevels] = {};
-      for (std::size_t i = 0; i < v.sampleCount(); ++i) {
-        const format::BrickPayload& b = v.bricks(i);
-        const std::uint64_t slots = std::uint64_t(b.slots_per_axis) * b.slots_per_axis * b.slots_per_axis;
-        for (std::uint64_t k = 0; k < slots; ++k) {
-          const std::uint32_t e = b.slot(std::uint32_t(k % b.slots_per_axis), std::uint32_t(k / b.slots_per_axis % b.slots_per_axis),
-                                         std::uint32_t(k / b.slots_per_axis / b.slots_per_axis));
-          if (e != format::kEmptySlot) ++bricks[e >> format::kSlotBrickBits];  // slots; a level-l brick has 8^l
-        }
+    // The kind's own fields and what its payloads hold (format/volume_kind.h).
+    for (const format::PayloadFact& f : format::describePayloads(v)) {
+      auto value = [&](double x) -> nlohmann::json {
+        if (f.type == format::PayloadFact::Type::Boolean) return x != 0.0;
+        if (f.type == format::PayloadFact::Type::Integer) return std::uint64_t(x);
+        return f.type == format::PayloadFact::Type::Float ? nlohmann::json(float(x)) : nlohmann::json(x);
+      };
+      if (!f.list) {
+        j[f.key] = value(f.values[0]);
+      } else {
+        j[f.key] = nlohmann::json::array();
+        for (double x : f.values) j[f.key].emplace_back(value(x));
       }
-      j["bricks_by_level"] = nlohmann::json::array();
-      for (std::uint32_t l = 0; l < h.lod_levels; ++l) j["bricks_by_level"].push_back(bricks[l] >> (3 * l));
-    } else if (h.volume_type == format::VolumeType::Wavefront) {
-      // Rays, sheets, derivatives, and what the samples hold.
-      j["rays"] = h.grid_resolution;
-      j["sheets"] = h.shell_count;
-      j["derivatives"] = v.sampleCount() > 0 && v.wavefront(0).derivatives;
-      std::uint64_t rays = 0, ghosts = 0, nodes = 0;
-      for (std::size_t i = 0; i < v.sampleCount(); ++i)
-        for (std::uint32_t s = 0; s < v.wavefront(i).sheets; ++s)
-          rays += v.wavefront(i).sheet[s].ray_count, ghosts += v.wavefront(i).sheet[s].ghost_count,
-              nodes += v.wavefront(i).sheet[s].node_count;
-      const double n = double(std::max<std::size_t>(1, v.sampleCount()));
-      j["rays_per_sample"] = double(rays) / n;
-      j["ghosts_per_sample"] = double(ghosts) / n;
-      j["tree_nodes_per_sample"] = double(nodes) / n;
-    } else {
-      j["shells"] = h.shell_count;
-      j["shell_level"] = h.shell_level;
-      j["shell_radii"] = v.shellRadii();
     }
     if (v.hierarchy().adaptive) {
       // Adaptive light samples: how many first appear at each level.
@@ -89,7 +66,7 @@ Run addInfo(CLI::App& app) {
       for (const format::LightSample& l : v.lights()) ++per_level[format::geodesicLevelOf(l.geodesic_index)];
       j["adaptive"] = {{"base_level", v.hierarchy().base_level}, {"samples_per_level", per_level}};
     }
-    if (h.volume_type != format::VolumeType::Wavefront) j["photons_per_sample"] = h.photons_per_sample;  // a wavefront traces rays
+    if (!format::volumeHoldsBeams(h.volume_type)) j["photons_per_sample"] = h.photons_per_sample;  // beams are traced as rays
     j["seed"] = h.seed;
     j["max_bounces"] = h.max_bounces;
     j["fresnel"] = h.fresnel != 0;

@@ -72,16 +72,6 @@ void warnAboutMesh(const std::string& mesh_path, const MeshReport& r, format::Ma
                                          : "");
 }
 
-const char* volumeTypeName(format::VolumeType type) {
-  switch (type) {
-    case format::VolumeType::Grid: return "grid";
-    case format::VolumeType::Shells: return "shells";
-    case format::VolumeType::Sparse: return "vdb";
-    case format::VolumeType::Wavefront: return "wavefront";
-  }
-  return "unknown";
-}
-
 void addTimeOption(CLI::App& app, double& time) {
   app.add_option("--time", time, "seconds: the instant of a free_form caster's moving perturbations (default: the scene's)");
 }

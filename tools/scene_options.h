@@ -9,6 +9,7 @@
 
 #include "caustica/baker/mesh_topology.h"
 #include "caustica/baker/scene.h"
+#include "caustica/format/volume_kind.h"  // volumeTypeName
 
 namespace caustica::cli {
 
@@ -39,7 +40,5 @@ void addTimeOption(CLI::App& app, double& time);
 void applyTime(SceneDesc& scene, double time);
 
 [[nodiscard]] const char* normalsName(NormalsMode mode);
-// The scene's name of a volume type: grid, shells, vdb, wavefront.
-[[nodiscard]] const char* volumeTypeName(format::VolumeType type);
 
 }  // namespace caustica::cli

@@ -12,6 +12,7 @@
 #include "caustica/baker/error.h"
 #include "caustica/format/wavefront_layout.h"
 #include "caustica/baker/scene.h"
+#include "caustica/format/volume_kind.h"
 #include "caustica/constants.h"
 #include "caustica/format/brick_layout.h"
 
@@ -510,10 +511,10 @@ SceneDesc parseScene(const std::string& json_text, const std::string& base_dir) 
     scene.medium = parseMediumNode(root.at("medium"));
     // A scene with a medium bakes the fluence it scatters, unless its volume says otherwise.
     const json* volume = j.contains("bake") && j["bake"].contains("volume") ? &j["bake"]["volume"] : nullptr;
-    if (scene.bake.volume.type != format::VolumeType::Wavefront && (volume == nullptr || !volume->contains("fluence")))
+    if (format::volumeCarriesFluence(scene.bake.volume.type) && (volume == nullptr || !volume->contains("fluence")))
       scene.bake.volume.fluence = true;
   }
-  if (scene.bake.volume.fluence && scene.bake.volume.type == format::VolumeType::Wavefront)
+  if (scene.bake.volume.fluence && !format::volumeCarriesFluence(scene.bake.volume.type))
     throw Error("bake.volume.fluence is for grid, shells and vdb volumes (a wavefront's beams are the light)");
   return scene;
 }

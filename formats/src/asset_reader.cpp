@@ -10,22 +10,13 @@
 #include "caustica/format/cell_encoding.h"
 #include "caustica/format/crc32.h"
 #include "caustica/format/wavefront_layout.h"
+#include "payloads/payload_codec.h"
 
 namespace caustica::format {
 
 std::uint64_t cellsPerSample(const AssetHeader& h) noexcept {
-  switch (h.volume_type) {
-    case VolumeType::Grid: {
-      const std::uint64_t n = h.grid_resolution;
-      return n * n * n;
-    }
-    case VolumeType::Shells:
-      return std::uint64_t(h.shell_count) * geodesicVertexCount(h.shell_level);
-    case VolumeType::Sparse:
-    case VolumeType::Wavefront:
-      return 0;
-  }
-  return 0;
+  const detail::PayloadCodec* codec = detail::payloadCodec(h.volume_type);
+  return codec != nullptr ? codec->cellsPerSample(h) : 0;
 }
 
 namespace {
@@ -53,33 +44,14 @@ Status checkHeader(const AssetHeader& h) {
     if (!(std::isfinite(k) && k >= 0.0f)) return fail(ErrorCode::Corrupted, "header light extinction is negative or not finite");
   if (h.channels == 0 && (h.light_extinction[0] != 0.0f || h.light_extinction[1] != 0.0f || h.light_extinction[2] != 0.0f))
     return fail(ErrorCode::Corrupted, "header light extinction without a fluence channel");
-  if (h.channels != 0 && h.volume_type == VolumeType::Wavefront)
-    return fail(ErrorCode::Corrupted, "a wavefront asset has no fluence channel (its beams are the light)");
-  if ((h.volume_type == VolumeType::Sparse) != (h.lod_levels != 0))
+  // The kind's own fields (payloads/): its codec.
+  const detail::PayloadCodec* codec = detail::payloadCodec(h.volume_type);
+  if (codec == nullptr) return fail(ErrorCode::Corrupted, "unknown volume type " + std::to_string(unsigned(h.volume_type)));
+  if (h.channels != 0 && !codec->carriesFluence())
+    return fail(ErrorCode::Corrupted, std::string("a ") + codec->name() + " asset has no fluence channel (its beams are the light)");
+  if (codec->hasLevelsOfDetail() != (h.lod_levels != 0))
     return fail(ErrorCode::Corrupted, "levels of detail given for a dense volume or missing for a sparse one");
-  switch (h.volume_type) {
-    case VolumeType::Grid:
-      if (h.grid_resolution < 1 || h.grid_resolution > kMaxGridResolution)
-        return fail(ErrorCode::Corrupted, "grid resolution out of range [1, " + std::to_string(kMaxGridResolution) + "]");
-      break;
-    case VolumeType::Sparse:
-      if (h.lod_levels > kMaxLodLevels || h.grid_resolution < kBrickEdge || h.grid_resolution > kMaxSparseResolution ||
-          h.grid_resolution % brickAlignment(h.lod_levels) != 0)
-        return fail(ErrorCode::Corrupted, "sparse resolution or levels of detail out of range");
-      break;
-    case VolumeType::Shells:
-      if (h.shell_count < 1 || h.shell_count > kMaxShells || h.shell_level > kMaxShellLevel)
-        return fail(ErrorCode::Corrupted, "shell count or level out of range");
-      break;
-    case VolumeType::Wavefront:
-      if (h.grid_resolution < 2 || h.grid_resolution > kMaxWavefrontRays || h.shell_count < 1 || h.shell_count > kMaxSheets ||
-          h.shell_level != 0)
-        return fail(ErrorCode::Corrupted, "wavefront rays or sheets out of range");
-      if (h.encoding == Encoding::Rgb9e5Oct16) return fail(ErrorCode::Corrupted, "wavefront samples are float or half");
-      break;
-    default:
-      return fail(ErrorCode::Corrupted, "unknown volume type " + std::to_string(unsigned(h.volume_type)));
-  }
+  if (Status s = codec->checkHeader(h); !s.ok()) return s;
   return Status::success();
 }
 
@@ -154,6 +126,7 @@ Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out, Pa
   out.header_ = decodeHeader(data + head->offset, version >= 5);
   if (Status s = checkHeader(out.header_); !s.ok()) return s;
   const AssetHeader& h = out.header_;
+  const detail::PayloadCodec& codec = *detail::payloadCodec(h.volume_type);  // checkHeader() knew it
   if (ldir->size == 0 || ldir->size % kLightSampleBytes != 0)
     return fail(ErrorCode::Corrupted, "corrupted: light table size");
   const std::size_t n_lights = ldir->size / kLightSampleBytes;
@@ -169,7 +142,7 @@ Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out, Pa
   }
 
   // 4. Shell radii: positive and strictly increasing, the last equal to volume_radius.
-  if (h.volume_type == VolumeType::Shells) {
+  if (codec.storesShellRadii()) {
     if (radi == nullptr || radi->size != std::uint64_t(h.shell_count) * 4)
       return fail(ErrorCode::Corrupted, "corrupted: shell radii missing or of the wrong size");
     out.radii_.resize(h.shell_count);
@@ -268,36 +241,17 @@ Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out, Pa
   out.payloads_.assign(n_lights, nullptr);
   out.payload_sizes_.assign(n_lights, 0);
   out.payload_crcs_.assign(n_lights, 0);
-  if (h.volume_type == VolumeType::Sparse) out.bricks_.assign(n_lights, BrickPayload{});
-  if (h.volume_type == VolumeType::Wavefront) {
-    if (version < 3) return fail(ErrorCode::Corrupted, "corrupted: a wavefront asset of format version " + std::to_string(version));
-    out.waves_.assign(n_lights, WavefrontPayload{});
-  }
+  if (version < codec.oldestVersion())
+    return fail(ErrorCode::Corrupted, std::string("corrupted: a ") + codec.name() + " asset of format version " + std::to_string(version));
+  codec.prepareView(out, n_lights);
   for (const TocEntry& e : toc) {
     if (e.tag != kTagSample) continue;
     if (e.index >= n_lights || out.payloads_[e.index] != nullptr)
       return fail(ErrorCode::Corrupted, "corrupted: payload index");
     out.payload_sizes_[e.index] = e.size;
     out.payload_crcs_[e.index] = e.crc;
-    if (h.volume_type == VolumeType::Sparse) {
-      if (e.offset % 16 != 0) return fail(ErrorCode::Corrupted, "corrupted: sparse payload alignment");
-      if (Status s = parseBrickPayload(data + e.offset, e.size, h, out.bricks_[e.index]); !s.ok()) return s;
-      out.payloads_[e.index] = data + e.offset;
-      continue;
-    }
-    if (h.volume_type == VolumeType::Wavefront) {
-      WavefrontPayload& w = out.waves_[e.index];
-      if (e.offset % 16 != 0) return fail(ErrorCode::Corrupted, "corrupted: wavefront payload alignment");
-      if (Status s = parseWavefrontPayload(data + e.offset, e.size, h, w, version, check == PayloadCheck::UpFront); !s.ok()) return s;
-      if (w.rays != h.grid_resolution || w.sheets != h.shell_count)
-        return fail(ErrorCode::Corrupted, "corrupted: wavefront payload " + std::to_string(e.index) + " disagrees with the header");
-      out.payloads_[e.index] = data + e.offset;
-      continue;
-    }
-    const std::uint64_t cell_bytes = cellBytes(h.encoding) * cellSets(h);
-    if (out.cells_per_sample_ > std::numeric_limits<std::uint64_t>::max() / cell_bytes ||
-        e.size != out.cells_per_sample_ * cell_bytes || e.offset % alignof(Cell) != 0)
-      return fail(ErrorCode::Corrupted, "corrupted: payload " + std::to_string(e.index) + " size");
+    if (Status s = codec.readPayload(data + e.offset, e.size, e.offset, e.index, version, check == PayloadCheck::UpFront, out); !s.ok())
+      return s;
     out.payloads_[e.index] = data + e.offset;
   }
   for (std::size_t i = 0; i < n_lights; ++i)
@@ -315,12 +269,9 @@ Status AssetView::verifySample(std::size_t i) const {
   if (i >= payloads_.size()) return Status{ErrorCode::InvalidArgument, "no light sample " + std::to_string(i)};
   if (crc32(payloads_[i], std::size_t(payload_sizes_[i])) != payload_crcs_[i])
     return Status{ErrorCode::Corrupted, "corrupted: checksum mismatch in the payload of light sample " + std::to_string(i)};
-  if (header_.volume_type == VolumeType::Wavefront) {
-    WavefrontPayload deep;
-    if (Status s = parseWavefrontPayload(payloads_[i], payload_sizes_[i], header_, deep, version_); !s.ok()) {
-      s.message = "light sample " + std::to_string(i) + ": " + s.message;
-      return s;
-    }
+  if (Status s = detail::payloadCodec(header_.volume_type)->verifyPayload(*this, i); !s.ok()) {
+    s.message = "light sample " + std::to_string(i) + ": " + s.message;
+    return s;
   }
   return Status::success();
 }

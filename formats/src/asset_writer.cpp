@@ -12,6 +12,7 @@
 #include "caustica/format/crc32.h"
 #include "caustica/format/file_io.h"
 #include "caustica/format/wavefront_layout.h"
+#include "payloads/payload_codec.h"
 
 namespace caustica::format {
 namespace {
@@ -94,11 +95,12 @@ Status AssetWriter::openInMemory(const AssetMetadata& meta) { return begin(std::
 Status AssetWriter::begin(const std::string& path, const AssetMetadata& meta, WriteMode mode, bool in_memory) {
   abandon();
   const AssetHeader& header = meta.header;
-  if (header.channels != 0 && (header.channels != kChannelFluence || header.volume_type == VolumeType::Wavefront))
+  const detail::PayloadCodec* codec = detail::payloadCodec(header.volume_type);
+  if (codec == nullptr) return Status{ErrorCode::InvalidArgument, "unknown volume type " + std::to_string(unsigned(header.volume_type))};
+  if (header.channels != 0 && (header.channels != kChannelFluence || !codec->carriesFluence()))
     return Status{ErrorCode::InvalidArgument, "channels: only the fluence channel, and not for wavefront assets"};
   if (meta.lights.empty()) return Status{ErrorCode::InvalidArgument, "an asset needs at least one light sample"};
-  if ((header.volume_type == VolumeType::Shells) != !meta.shell_radii.empty() ||
-      (header.volume_type == VolumeType::Shells && meta.shell_radii.size() != header.shell_count))
+  if (codec->storesShellRadii() != !meta.shell_radii.empty() || (codec->storesShellRadii() && meta.shell_radii.size() != header.shell_count))
     return Status{ErrorCode::InvalidArgument, "shell radii do not match the header"};
   path_ = path;
   temp_path_ = path + ".partial";
@@ -290,7 +292,7 @@ Status AssetWriter::resumeFrom(const std::vector<std::uint8_t>& prefix, const st
 
 Status AssetWriter::writeSample(std::uint32_t index, const Cell* cells, std::uint64_t count) {
   if (!isOpen()) return Status{ErrorCode::InvalidArgument, "writer is not open"};
-  if (header_.volume_type == VolumeType::Sparse || header_.volume_type == VolumeType::Wavefront)
+  if (!detail::payloadCodec(header_.volume_type)->writesCells())
     return Status{ErrorCode::InvalidArgument, "sparse and wavefront payloads are written encoded (writeEncodedSample)"};
   if (index >= written_.size() || written_[index] || count != cells_per_sample_ * cellSets(header_))
     return Status{ErrorCode::InvalidArgument, "bad payload index or size"};
@@ -309,28 +311,8 @@ Status AssetWriter::writeEncodedSample(std::uint32_t index, const std::uint8_t* 
   if (!isOpen()) return Status{ErrorCode::InvalidArgument, "writer is not open"};
   if (index >= written_.size() || written_[index])
     return Status{ErrorCode::InvalidArgument, "bad payload index"};
-  if (header_.volume_type == VolumeType::Sparse) {
-    BrickPayload bricks;
-    if (Status s = parseBrickPayload(bytes, size, header_, bricks); !s.ok())
-      return Status{ErrorCode::InvalidArgument, "payload " + std::to_string(index) + ": " + s.message};
-    for (std::uint64_t i = 0; i < std::uint64_t(bricks.brick_count) * kBrickCells * cellSets(header_); ++i)
-      for (float v : decodeCell(encoding_, bricks.bricks, i).rgb)
-        if (!std::isfinite(v))
-          return Status{ErrorCode::InvalidArgument, "payload " + std::to_string(index) + " holds a non-finite value"};
-  } else if (header_.volume_type == VolumeType::Wavefront) {
-    WavefrontPayload wave;  // validates every index, link and float field
-    if (Status s = parseWavefrontPayload(bytes, size, header_, wave); !s.ok())
-      return Status{ErrorCode::InvalidArgument, "payload " + std::to_string(index) + ": " + s.message};
-    if (wave.rays != header_.grid_resolution || wave.sheets != header_.shell_count)
-      return Status{ErrorCode::InvalidArgument, "payload " + std::to_string(index) + ": rays or sheets differ from the header"};
-  } else {
-    if (size != cells_per_sample_ * cellBytes(encoding_) * cellSets(header_))
-      return Status{ErrorCode::InvalidArgument, "bad payload size"};
-    for (std::uint64_t i = 0; i < cells_per_sample_ * cellSets(header_); ++i)
-      for (float v : decodeCell(encoding_, bytes, i).rgb)
-        if (!std::isfinite(v))
-          return Status{ErrorCode::InvalidArgument, "payload " + std::to_string(index) + " holds a non-finite value"};
-  }
+  if (Status s = detail::payloadCodec(header_.volume_type)->checkEncoded(bytes, size, header_); !s.ok())
+    return Status{ErrorCode::InvalidArgument, "payload " + std::to_string(index) + ": " + s.message};
   written_[index] = true;
   return writeSection(kTagSample, index, bytes, size);
 }

@@ -22,6 +22,10 @@
 
 namespace caustica::format {
 
+namespace detail {
+class PayloadCodec;  // formats/src/payloads: each volume kind's payload rules
+}
+
 enum class PayloadCheck { UpFront, Deferred };
 
 // A validated view over an asset held in memory by someone else.
@@ -70,6 +74,7 @@ class AssetView {
 
  private:
   friend Status parseAsset(const std::uint8_t*, std::size_t, AssetView&, PayloadCheck);
+  friend class detail::PayloadCodec;  // fills bricks_ and waves_
   AssetHeader header_;
   std::vector<LightSample> lights_;
   std::vector<float> radii_;
