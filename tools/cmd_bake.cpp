@@ -7,6 +7,7 @@
 #include "caustica/baker/baker.h"
 #include "caustica/baker/error.h"
 #include "caustica/format/asset_reader.h"
+#include "caustica/format/volume_kind.h"
 #include "commands.h"
 #include "progress_bar.h"
 #include "scene_options.h"
@@ -90,7 +91,8 @@ Run addBake(CLI::App& app) {
                   pilot->beams);
     std::signal(SIGINT, onInterrupt);
     std::signal(SIGTERM, onInterrupt);
-    InterruptibleProgress progress(o->quiet, scene.bake.volume.type == format::VolumeType::Wavefront ? "rays" : "photons");
+    const bool beams = format::volumeHoldsBeams(scene.bake.volume.type);  // traced as a grid of rays, not photons
+    InterruptibleProgress progress(o->quiet, beams ? "rays" : "photons");
     format::AssetFile old;
     if (!o->reuse.empty()) {
       if (format::Status st = format::AssetFile::open(o->reuse, old, format::PayloadCheck::Deferred); !st.ok()) throw Error("--reuse: " + st.message);
@@ -109,7 +111,7 @@ Run addBake(CLI::App& app) {
     const double photons = double(s.stats.photons);
     if (o->resume) std::printf("resumed: %u of %u light samples were already finished in %s.partial\n", s.resumed, s.samples, o->output.c_str());
     if (s.reused > 0) std::printf("reused %u of %u light samples from %s\n", s.reused, s.samples, o->reuse.c_str());
-    if (s.wave.rays_traced > 0 || scene.bake.volume.type == format::VolumeType::Wavefront) {
+    if (s.wave.rays_traced > 0 || beams) {
       std::printf("baked %u light samples x %u^2 rays in %.2f s, %.2f M rays/s\n", s.adaptive.on ? s.adaptive.traced : s.samples,
                   scene.bake.volume.rays, s.seconds, double(s.wave.rays_traced) / s.seconds * 1e-6);
     } else {
@@ -124,7 +126,7 @@ Run addBake(CLI::App& app) {
     if (baker.header().symmetry != format::Symmetry::None)
       std::printf("symmetry: %s, so %u light samples stand for every direction\n",
                   baker.header().symmetry == format::Symmetry::Sphere ? "sphere" : "axial", s.samples);
-    if (baker.header().volume_type == format::VolumeType::Sparse) {
+    if (baker.header().lod_levels > 0) {  // a sparse volume's bricks
       const format::AssetHeader& h = baker.header();
       std::printf("vdb: %u^3 voxels of %.4g; over all samples %llu voxels above the prune threshold, bricks of 8^3 by voxel "
                   "size x1 / x2 / x4 / x8: %llu / %llu / %llu / %llu\n",

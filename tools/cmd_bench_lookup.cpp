@@ -101,14 +101,16 @@ Run addBenchLookup(CLI::App& app) {
     const float R = h.volume_radius;
     const bool wavefront = asset.hasBeams();
 
-    // Random points inside the volume (cube for grids, ball for shells), random unit normals.
+    // Random points inside the volume (its cube where it has a cube lattice, else its ball),
+    // random unit normals.
+    const bool cube = fieldResolution(asset) > 0;
     std::mt19937 rng(1);
     std::uniform_real_distribution<float> u(-1.0f, 1.0f);
     std::vector<glm::vec3> p(o->points), n(o->points), out(o->points);
     for (std::size_t i = 0; i < o->points; ++i) {
       glm::vec3 q;
       do q = glm::vec3(u(rng), u(rng), u(rng));
-      while ((h.volume_type == format::VolumeType::Shells || wavefront) && glm::dot(q, q) > 1.0f);
+      while (!cube && glm::dot(q, q) > 1.0f);
       p[i] = O + 0.999f * R * q;
       glm::vec3 d;
       do d = glm::vec3(u(rng), u(rng), u(rng));
@@ -116,25 +118,24 @@ Run addBenchLookup(CLI::App& app) {
       n[i] = glm::normalize(d);
     }
 
-    // Baseline grid: the asset's own payload 0 for grids; for shells a dense grid of as many cells;
-    // for vdb volumes the dense grid of their finest voxels.
-    int gn = int(h.grid_resolution);
-    if (h.volume_type == format::VolumeType::Shells) gn = std::max(2, int(std::cbrt(double(assetView(asset).cellsPerSample()))));
-    if (wavefront) gn = 128;
-    std::vector<format::Cell> stand_in(std::size_t(gn) * gn * gn);  // payload 0 decoded to floats
-    if (wavefront) {
+    // Baseline grid: the stored field of sample 0 (fieldVoxel) on the asset's own lattice (a grid's
+    // cells, a vdb's finest voxels), or on a dense grid of as many cells (shells); for beams, which
+    // store no field, a 128^3 grid of made-up values (the fetch costs the same).
+    const std::uint64_t cells = assetView(asset).cellsPerSample();
+    const int gn = cube ? fieldResolution(asset) : cells > 0 ? std::max(2, int(std::cbrt(double(cells)))) : 128;
+    std::vector<format::Cell> stand_in(std::size_t(gn) * gn * gn);  // decoded to floats
+    if (!storesField(asset)) {
       for (std::size_t i = 0; i < stand_in.size(); ++i) stand_in[i] = format::Cell{{float(i % 7), 0.5f, 0.25f}, {32768, 32768}};
-    } else if (h.volume_type == format::VolumeType::Sparse) {
+    } else {
       std::size_t i = 0;
       for (int z = 0; z < gn; ++z)
         for (int y = 0; y < gn; ++y)
           for (int x = 0; x < gn; ++x, ++i) {
-            const BrickValue b = sampleBricks(assetView(asset).bricks(0), glm::vec3(x, y, z));
-            const glm::u16vec2 e = encodeOctahedral(b.dir);
-            stand_in[i] = format::Cell{{b.rgb.x, b.rgb.y, b.rgb.z}, {e.x, e.y}};
+            glm::vec3 rgb, dir;
+            fieldVoxel(asset, 0, gn, x, y, z, rgb, dir);
+            const glm::u16vec2 e = encodeOctahedral(dir);
+            stand_in[i] = format::Cell{{rgb.x, rgb.y, rgb.z}, {e.x, e.y}};
           }
-    } else {
-      for (std::size_t i = 0; i < stand_in.size(); ++i) stand_in[i] = assetView(asset).cell(0, i);
     }
     const format::Cell* grid = stand_in.data();
     std::vector<glm::vec3> v(o->points);
@@ -215,7 +216,7 @@ Run addBenchLookup(CLI::App& app) {
     j["rotated_scalar_per_s"] = rotated_scalar;
     j["rotated_scalar_vs_dense"] = rotated_scalar / dense;
     j["batch_vs_scalar"] = rotated / rotated_scalar;
-    j["batch_simd"] = !wavefront && h.volume_type == format::VolumeType::Grid && CausticAsset::lookupBatchIsSimd();
+    j["batch_simd"] = hasBatchPath(asset) && CausticAsset::lookupBatchIsSimd();
     if (!lit_p.empty()) j["lit_points"] = lit_p.size(), j["lit_rotated_per_s"] = median(rates[4]);
     j["prepare_us"] = median(prepare_s) * 1e6;
     if (wavefront) {

@@ -30,33 +30,6 @@ struct VoxelLayout {
   glm::vec3 lo;
 };
 
-// The stored g and direction of sample s at voxel (i, j, k).
-void voxel(const CausticAsset& asset, const VoxelLayout& L, std::size_t s, int i, int j, int k, glm::vec3& rgb,
-           glm::vec3& dir) {
-  const format::AssetView& v = assetView(asset);
-  if (v.header().volume_type == format::VolumeType::Grid) {
-    const format::Cell c = v.cell(s, (std::size_t(k) * L.n + j) * L.n + i);
-    rgb = glm::vec3(c.rgb[0], c.rgb[1], c.rgb[2]);
-    dir = glm::normalize(decodeOctahedral(c.dir[0], c.dir[1]));
-    return;
-  }
-  if (v.header().volume_type == format::VolumeType::Sparse) {
-    // The finest voxels: a cell's own value, or the trilinear value of a coarser brick there.
-    const BrickValue b = sampleBricks(v.bricks(s), glm::vec3(i, j, k));
-    rgb = b.rgb;
-    dir = glm::length(b.dir) > 0.0f ? glm::normalize(b.dir) : glm::vec3(0, 0, 1);
-    return;
-  }
-  // Shells: the value on a surface facing O is the stored quantity itself (cosine factor 1).
-  const glm::vec3 O(v.header().centre[0], v.header().centre[1], v.header().centre[2]);
-  const glm::vec3 p = L.lo + (glm::vec3(i, j, k) + 0.5f) * L.h;
-  const float r = glm::length(p - O);
-  LookupOptions opt;
-  opt.normal = NormalMode::Cosine;
-  rgb = r > 0 ? asset.sampleValue(std::uint32_t(s), p, (O - p) / r, opt) : glm::vec3(0.0f);
-  dir = r > 0 ? (p - O) / r : glm::vec3(0, 0, 1);
-}
-
 }  // namespace
 
 Run addExport(CLI::App& app) {
@@ -78,16 +51,15 @@ Run addExport(CLI::App& app) {
     const format::AssetHeader& h = v.header();
     // A wavefront holds rays, not a field: its value at a point depends on the receiver's normal,
     // and sampling it into voxels would be both slow and the blur the rays avoid.
-    if (h.volume_type == format::VolumeType::Wavefront)
+    if (!storesField(asset))
       throw Error("'" + o->asset + "' is a wavefront asset (rays, not voxels) and has no OpenVDB form; render it with "
                   "'caustica render', or bake a grid or vdb volume to export");
     const glm::vec3 O(h.centre[0], h.centre[1], h.centre[2]);
     VoxelLayout L;
-    L.n = h.volume_type != format::VolumeType::Shells ? int(h.grid_resolution) : (o->res ? o->res : int(2 * h.shell_count));
+    L.n = fieldResolution(asset) > 0 ? fieldResolution(asset) : (o->res ? o->res : int(2 * h.shell_count));
     L.h = 2.0f * h.volume_radius / float(L.n);
     L.lo = O - glm::vec3(h.volume_radius);
 
-    const bool sparse = h.volume_type == format::VolumeType::Sparse;
     openvdb::initialize();
     // Index (i, j, k) -> world lo + (i + 1/2) h: voxel centres on the cell centres.
     openvdb::math::Transform::Ptr xform = openvdb::math::Transform::createLinearTransform(L.h);
@@ -101,11 +73,8 @@ Run addExport(CLI::App& app) {
       for (int k = 0; k < L.n; ++k)
         for (int j = 0; j < L.n; ++j)
           for (int i = 0; i < L.n; ++i) {
-            if (sparse && v.bricks(s).slot(std::uint32_t(i) / format::kBrickEdge, std::uint32_t(j) / format::kBrickEdge,
-                                           std::uint32_t(k) / format::kBrickEdge) == format::kEmptySlot)
-              continue;  // an empty slot: no light
             glm::vec3 rgb, dir;
-            voxel(asset, L, s, i, j, k, rgb, dir);
+            fieldVoxel(asset, std::uint32_t(s), L.n, i, j, k, rgb, dir);
             if (!(std::max({rgb.x, rgb.y, rgb.z}) > o->tolerance)) continue;
             ga.setValue(openvdb::Coord(i, j, k), openvdb::Vec3s(rgb.x, rgb.y, rgb.z));
             da.setValue(openvdb::Coord(i, j, k), openvdb::Vec3s(dir.x, dir.y, dir.z));
@@ -140,9 +109,9 @@ Run addExport(CLI::App& app) {
             for (int c = 0; c < L.n; ++c) {
               const int row = L.n - 1 - r;  // image rows from the top: the second axis decreasing
               glm::vec3 rgb, dir;
-              if (plane == 0) voxel(asset, L, s, c, r, mid, rgb, dir);
-              if (plane == 1) voxel(asset, L, s, c, mid, r, rgb, dir);
-              if (plane == 2) voxel(asset, L, s, mid, c, r, rgb, dir);
+              if (plane == 0) fieldVoxel(asset, std::uint32_t(s), L.n, c, r, mid, rgb, dir);
+              if (plane == 1) fieldVoxel(asset, std::uint32_t(s), L.n, c, mid, r, rgb, dir);
+              if (plane == 2) fieldVoxel(asset, std::uint32_t(s), L.n, mid, c, r, rgb, dir);
               img.pixels[std::size_t(row) * L.n + c] = rgb;
             }
           writeImage((std::filesystem::path(o->slices) / ("sample_" + std::to_string(s) + "_" + names[plane] + ".exr")).string(),

@@ -7,6 +7,7 @@
 #include <tbb/task_arena.h>
 
 #include "caustica/baker/error.h"
+#include "caustica/format/volume_kind.h"
 #include "photon_tracing.h"
 
 namespace caustica {
@@ -44,7 +45,7 @@ PhotonStats traceOnly(const Caster& caster, const BakePlan& plan, std::uint32_t 
 }
 
 SegmentDeposit::SegmentDeposit(const BakePlan& plan) : plan_(plan) {
-  if (plan.header.volume_type == format::VolumeType::Wavefront) throw Error("a wavefront volume has no deposits");
+  if (format::volumeHoldsBeams(plan.header.volume_type)) throw Error("a wavefront volume has no deposits (its samples are beams)");
   // (makeVolumeBuilder writes the volume's header fields and radii, which the plan has already.)
   format::AssetHeader header = plan.header;
   std::vector<float> radii;

@@ -249,17 +249,29 @@ std::string lookupOnDevice(VulkanLive::Impl& I, const caustica_asset* asset, con
   caustica_asset_info info;
   if (caustica_asset_get_info(asset, &info, sizeof info) != CAUSTICA_OK) return "no asset";
   const bool hlsl = language == VulkanLive::ShaderLanguage::Hlsl;
-  const bool grid = info.volume_type == CAUSTICA_VOLUME_GRID, shells = info.volume_type == CAUSTICA_VOLUME_SHELLS;
-  const bool wavefront = info.volume_type == CAUSTICA_VOLUME_WAVEFRONT;
+  // The lookup shader compiled once per volume type (CAUSTICA_VOLUME_*) and language, as an
+  // engine builds its shader variants; what it binds is what the runtime offers the asset.
+  struct Variant {
+    const std::uint32_t* glsl;
+    std::size_t glsl_bytes;
+    const std::uint32_t* hlsl_code;
+    std::size_t hlsl_bytes;
+  };
+  const Variant variants[] = {{nullptr, 0, nullptr, 0},
+                              {kLookupGridSpv, sizeof kLookupGridSpv, kLookupGridHlslSpv, sizeof kLookupGridHlslSpv},
+                              {kLookupShellsSpv, sizeof kLookupShellsSpv, kLookupShellsHlslSpv, sizeof kLookupShellsHlslSpv},
+                              {kLookupSparseSpv, sizeof kLookupSparseSpv, kLookupSparseHlslSpv, sizeof kLookupSparseHlslSpv},
+                              {kLookupWavefrontSpv, sizeof kLookupWavefrontSpv, kLookupWavefrontHlslSpv, sizeof kLookupWavefrontHlslSpv}};
+  if (std::size_t(info.volume_type) >= std::size(variants) || variants[info.volume_type].glsl == nullptr)
+    return "no lookup shader for volume type " + std::to_string(int(info.volume_type));
+  const Variant& variant = variants[info.volume_type];
+  const std::uint32_t* code = hlsl ? variant.hlsl_code : variant.glsl;
+  const std::size_t bytes = hlsl ? variant.hlsl_bytes : variant.glsl_bytes;
+  caustica_grid_textures layout;
+  const bool grid = caustica_grid_texture_layout(asset, &layout) == CAUSTICA_OK;  // 3D textures where it has them
+  std::uint64_t table_bytes = 16;
+  const bool shells = caustica_shell_tables(asset, nullptr, &table_bytes) == CAUSTICA_OK;  // and shell tables
   LookupPass pass(I);
-  const std::uint32_t* code = grid        ? (hlsl ? kLookupGridHlslSpv : kLookupGridSpv)
-                              : shells    ? (hlsl ? kLookupShellsHlslSpv : kLookupShellsSpv)
-                              : wavefront ? (hlsl ? kLookupWavefrontHlslSpv : kLookupWavefrontSpv)
-                                          : (hlsl ? kLookupSparseHlslSpv : kLookupSparseSpv);
-  const std::size_t bytes = grid        ? (hlsl ? sizeof kLookupGridHlslSpv : sizeof kLookupGridSpv)
-                            : shells    ? (hlsl ? sizeof kLookupShellsHlslSpv : sizeof kLookupShellsSpv)
-                            : wavefront ? (hlsl ? sizeof kLookupWavefrontHlslSpv : sizeof kLookupWavefrontSpv)
-                                        : (hlsl ? sizeof kLookupSparseHlslSpv : sizeof kLookupSparseSpv);
   if (std::string e = pass.create(code, bytes); !e.empty()) return e;
   const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
   const std::size_t count = p.size();
@@ -271,8 +283,6 @@ std::string lookupOnDevice(VulkanLive::Impl& I, const caustica_asset* asset, con
   for (std::size_t k = 0; k < count; ++k) pn[2 * k] = glm::vec4(p[k], 1.0f), pn[2 * k + 1] = glm::vec4(n[k], 0.0f);
   if (grid) {
     // The frame's slots' light samples as textures, slot k in texture k of each array.
-    caustica_grid_textures layout;
-    if (caustica_grid_texture_layout(asset, &layout) != CAUSTICA_OK) return "no grid textures";
     std::vector<std::uint8_t> rgb(layout.rgb_bytes), dir(layout.dir_bytes);
     const std::uint32_t used = std::max(gpu.info[0], 1u);
     for (int which = 0; which < 2; ++which)  // images: the slots' rgb textures, then their dir textures
@@ -289,8 +299,6 @@ std::string lookupOnDevice(VulkanLive::Impl& I, const caustica_asset* asset, con
     pass.bind(used);
   } else {
     // Shells: the geodesic tables of caustica_shell_tables.
-    std::uint64_t table_bytes = 16;
-    if (shells && caustica_shell_tables(asset, nullptr, &table_bytes) != CAUSTICA_OK) return "no shell tables";
     if (std::string e = I.ensure(pass.tables, table_bytes, storage); !e.empty()) return e;
     if (shells && caustica_shell_tables(asset, pass.tables.mapped, &table_bytes) != CAUSTICA_OK) return "no shell tables";
     // Every light sample's payload in one buffer, each at a word offset the frame names.

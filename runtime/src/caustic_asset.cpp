@@ -74,7 +74,38 @@ const SampleVolume* CausticAssetAccess::volume(const CausticAsset& asset) noexce
   return asset.impl_ ? asset.impl_->volume.get() : nullptr;
 }
 
+bool CausticAssetAccess::sampleGood(const CausticAsset& asset, std::uint32_t s) noexcept {
+  return asset.impl_ && s < asset.view().sampleCount() && asset.impl_->sampleGood(s);
+}
+
 const format::AssetView& assetView(const CausticAsset& asset) noexcept { return CausticAssetAccess::view(asset); }
+
+bool storesField(const CausticAsset& asset) noexcept {
+  const SampleVolume* v = CausticAssetAccess::volume(asset);
+  return v != nullptr && v->storesField();
+}
+
+bool hasBatchPath(const CausticAsset& asset) noexcept {
+  const SampleVolume* v = CausticAssetAccess::volume(asset);
+  return v != nullptr && v->hasBatchPath();
+}
+
+int fieldResolution(const CausticAsset& asset) noexcept {
+  const SampleVolume* v = CausticAssetAccess::volume(asset);
+  return v != nullptr ? v->fieldResolution() : 0;
+}
+
+void fieldVoxel(const CausticAsset& asset, std::uint32_t s, int n, int i, int j, int k, glm::vec3& rgb, glm::vec3& dir) noexcept {
+  rgb = glm::vec3(0.0f), dir = glm::vec3(0.0f, 0.0f, 1.0f);
+  const SampleVolume* v = CausticAssetAccess::volume(asset);
+  if (v == nullptr || n < 1 || !CausticAssetAccess::sampleGood(asset, s)) return;
+  // Voxel centres over the volume's cube [O - R, O + R]^3.
+  const format::AssetHeader& h = asset.header();
+  const glm::vec3 O(h.centre[0], h.centre[1], h.centre[2]);
+  const float step = 2.0f * h.volume_radius / float(n);
+  const glm::vec3 p = O - glm::vec3(h.volume_radius) + (glm::vec3(float(i), float(j), float(k)) + 0.5f) * step;
+  v->fieldVoxel(s, i, j, k, p, rgb, dir);
+}
 
 const format::AssetHeader& CausticAsset::header() const noexcept { return view().header(); }
 std::size_t CausticAsset::sampleCount() const noexcept { return view().sampleCount(); }

@@ -10,6 +10,8 @@ struct CausticAssetAccess {
   // The open asset's volume; null when nothing is open.
   [[nodiscard]] static const SampleVolume* volume(const CausticAsset& asset) noexcept;
   [[nodiscard]] static const format::AssetView& view(const CausticAsset& asset) noexcept { return asset.view(); }
+  // Whether light sample s passes its checks (verified on first use, as every lookup does).
+  [[nodiscard]] static bool sampleGood(const CausticAsset& asset, std::uint32_t s) noexcept;
 };
 
 }  // namespace caustica

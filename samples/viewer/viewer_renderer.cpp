@@ -411,13 +411,14 @@ struct ViewerRenderer::Impl {
     }
   }
 
-  // 3. The asset on the device: grids as 3D textures of every light sample, the other kinds'
-  // payloads back to back in one buffer (base[s]: where sample s starts, in words).
+  // 3. The asset on the device, as the runtime offers it: 3D textures of every light sample where
+  // it has them (grids), else the payloads back to back in one buffer (base[s]: where sample s
+  // starts, in words) and, where it has them, the shell tables.
   void uploadAsset(const caustica_asset* asset, const caustica_asset_info& info) {
     const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
-    if (info.volume_type == CAUSTICA_VOLUME_GRID) {
-      caustica_grid_textures layout;
-      if (caustica_grid_texture_layout(asset, &layout) != CAUSTICA_OK) throw std::runtime_error("no grid textures");
+    caustica_grid_textures layout;
+    if (caustica_grid_texture_layout(asset, &layout) == CAUSTICA_OK) {
+      grid = true;
       std::vector<std::uint8_t> rgb(layout.rgb_bytes), dir(layout.dir_bytes);
       const auto vk = [](caustica_texel_format f) {
         return f == CAUSTICA_TEXEL_RGB9E5 ? VK_FORMAT_E5B9G9R9_UFLOAT_PACK32
@@ -442,8 +443,7 @@ struct ViewerRenderer::Impl {
     if (caustica_asset_pack_payloads(asset, static_cast<std::uint32_t*>(payloads.mapped), &words, nullptr) != CAUSTICA_OK)
       throw std::runtime_error("cannot pack the payloads");
     std::uint64_t table_bytes = 16;
-    const bool shells = info.volume_type == CAUSTICA_VOLUME_SHELLS;
-    if (shells && caustica_shell_tables(asset, nullptr, &table_bytes) != CAUSTICA_OK) throw std::runtime_error("no shell tables");
+    const bool shells = caustica_shell_tables(asset, nullptr, &table_bytes) == CAUSTICA_OK;
     tables = buffer(table_bytes, storage);
     if (shells && caustica_shell_tables(asset, tables.mapped, &table_bytes) != CAUSTICA_OK) throw std::runtime_error("no shell tables");
   }
@@ -567,7 +567,6 @@ struct ViewerRenderer::Impl {
                                                {5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
                                                {6, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
                                                {7, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
-    grid = info.volume_type == CAUSTICA_VOLUME_GRID;
     VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     li.bindingCount = 8;
     li.pBindings = b;
@@ -617,15 +616,14 @@ struct ViewerRenderer::Impl {
     w[2].pImageInfo = &tex[0], w[3].pImageInfo = &tex[samples], w[4].pImageInfo = &sampler_info, w[7].pImageInfo = &shadow_info;
     vkUpdateDescriptorSets(device, 8, w, 0, nullptr);
 
-    const caustica_volume_type kind = info.volume_type;
-    const std::uint32_t* receiver = grid                                 ? kReceiverGrid
-                                    : kind == CAUSTICA_VOLUME_SHELLS    ? kReceiverShells
-                                    : kind == CAUSTICA_VOLUME_WAVEFRONT ? kReceiverWavefront
-                                                                        : kReceiverSparse;
-    const std::size_t receiver_bytes = grid                                 ? sizeof kReceiverGrid
-                                       : kind == CAUSTICA_VOLUME_SHELLS    ? sizeof kReceiverShells
-                                       : kind == CAUSTICA_VOLUME_WAVEFRONT ? sizeof kReceiverWavefront
-                                                                           : sizeof kReceiverSparse;
+    // The receiver's fragment shader: the runtime's lookup include compiled once per volume type
+    // (CAUSTICA_VOLUME_*), as an engine builds its shader variants.
+    const std::pair<const std::uint32_t*, std::size_t> receivers[] = {
+        {nullptr, 0}, {kReceiverGrid, sizeof kReceiverGrid}, {kReceiverShells, sizeof kReceiverShells},
+        {kReceiverSparse, sizeof kReceiverSparse}, {kReceiverWavefront, sizeof kReceiverWavefront}};
+    if (std::size_t(info.volume_type) >= std::size(receivers) || receivers[info.volume_type].first == nullptr)
+      throw std::runtime_error("a volume type this viewer has no shader for");
+    const auto [receiver, receiver_bytes] = receivers[info.volume_type];
     VkShaderModule vert = module(kSceneVert, sizeof kSceneVert), rfrag = module(receiver, receiver_bytes),
                    cfrag = module(kCasterFrag, sizeof kCasterFrag);
     receiver_pipeline = graphicsPipeline(vert, rfrag, render_pass, extent, Blend::Opaque);

@@ -37,6 +37,7 @@ class GridVolume final : public BlendOfSamples<GridVolume> {
       if (frame.weight[k] > 0.0f) prefetchSample(frame.sample[k], v[k]);
   }
 
+  [[nodiscard]] bool hasBatchPath() const noexcept override { return true; }
   [[nodiscard]] std::size_t blendBatch(const CausticFrame& frame, const glm::vec3* p, const glm::vec3* n, glm::vec3* rgb,
                                        std::size_t count) const noexcept override {
     GridBatch g;
@@ -65,6 +66,14 @@ class GridVolume final : public BlendOfSamples<GridVolume> {
   [[nodiscard]] float reach() const noexcept override { return Lattice::reach(view_.header()); }
   [[nodiscard]] GpuLattice gpuLattice() const noexcept override { return Lattice::gpu(view_.header()); }
   [[nodiscard]] bool denseTextures() const noexcept override { return true; }
+  // Its voxels are its cells.
+  [[nodiscard]] int fieldResolution() const noexcept override { return lattice_.n; }
+  void fieldVoxel(std::uint32_t s, int i, int j, int k, const glm::vec3&, glm::vec3& rgb, glm::vec3& dir) const noexcept override {
+    const std::size_t n = std::size_t(lattice_.n);
+    const format::Cell c = view_.cell(s, (std::size_t(k) * n + std::size_t(j)) * n + std::size_t(i));
+    rgb = glm::vec3(c.rgb[0], c.rgb[1], c.rgb[2]);
+    dir = glm::normalize(decodeOctahedral(c.dir[0], c.dir[1]));
+  }
 
  private:
   // The trilinear value and luminance-weighted direction of a lattice of cells at v (inside).

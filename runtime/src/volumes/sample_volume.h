@@ -44,6 +44,8 @@ class SampleVolume {
   // The weighted sum of the frame's samples at world point p with world normal n ([003] steps
   // E-G), before the frame's falloff.
   [[nodiscard]] virtual glm::vec3 blend(const CausticFrame& frame, const glm::vec3& p, const glm::vec3& n) const noexcept = 0;
+  // Whether blendBatch() has a path of its own (the grid's, eight points at a time).
+  [[nodiscard]] virtual bool hasBatchPath() const noexcept { return false; }
   // lookupBatch's fast path: does the first points it can, returns how many (the caller looks up
   // the rest one by one), results equal to blend() times the falloff to the bit. None by default.
   [[nodiscard]] virtual std::size_t blendBatch(const CausticFrame& frame, const glm::vec3* p, const glm::vec3* n, glm::vec3* rgb,
@@ -94,6 +96,18 @@ class SampleVolume {
   }
   // Whether the volume is a dense grid a GPU samples as 3D textures (caustica_grid_texture_*).
   [[nodiscard]] virtual bool denseTextures() const noexcept { return false; }
+
+  // The stored field as voxels (caustica export, the lookup benchmark's dense baseline): whether
+  // the kind stores a field at all (beams do not: their value depends on the receiver), the voxels
+  // per axis of its cube (0: it has no cube lattice; the caller chooses), and sample s's value and
+  // luminance-weighted direction (unit, or +z where there is none) at voxel (i, j, k) of that
+  // many per axis over the volume's cube, whose centre is p_object.
+  [[nodiscard]] virtual bool storesField() const noexcept { return true; }
+  [[nodiscard]] virtual int fieldResolution() const noexcept { return 0; }
+  virtual void fieldVoxel(std::uint32_t s, int i, int j, int k, const glm::vec3& p_object, glm::vec3& rgb, glm::vec3& dir) const noexcept {
+    (void)s, (void)i, (void)j, (void)k, (void)p_object;
+    rgb = glm::vec3(0.0f), dir = glm::vec3(0.0f, 0.0f, 1.0f);
+  }
 };
 
 // The volume of an open asset's type; null for a type this runtime cannot look up.

@@ -55,6 +55,17 @@ class ShellVolume final : public BlendOfSamples<ShellVolume> {
     return radii.size() > 1 ? radii[i] - radii[i - 1] : radii[0];
   }
   [[nodiscard]] float reach() const noexcept override { return view_.header().volume_radius; }
+  // Any voxel lattice the caller chooses: the value on a surface facing O is the stored quantity
+  // itself (cosine factor 1), its direction radial.
+  void fieldVoxel(std::uint32_t s, int i, int j, int k, const glm::vec3& p, glm::vec3& rgb, glm::vec3& dir) const noexcept override {
+    (void)i, (void)j, (void)k;
+    const glm::vec3 O(view_.header().centre[0], view_.header().centre[1], view_.header().centre[2]);
+    const float r = glm::length(p - O);
+    LookupOptions cosine;
+    cosine.normal = NormalMode::Cosine;
+    rgb = r > 0.0f ? sampleValue(s, p, (O - p) / r, cosine) : glm::vec3(0.0f);
+    dir = r > 0.0f ? (p - O) / r : glm::vec3(0.0f, 0.0f, 1.0f);
+  }
   [[nodiscard]] GpuLattice gpuLattice() const noexcept override {
     return GpuLattice{float(view_.header().shell_count), 0.0f, view_.shellRadii().back()};
   }

@@ -40,6 +40,13 @@ class SparseVolume final : public BlendOfSamples<SparseVolume> {
   }
   [[nodiscard]] float reach() const noexcept override { return Lattice::reach(view_.header()); }
   [[nodiscard]] GpuLattice gpuLattice() const noexcept override { return Lattice::gpu(view_.header()); }
+  // The finest voxels: a cell's own value, or the trilinear value of a coarser brick there.
+  [[nodiscard]] int fieldResolution() const noexcept override { return lattice_.n; }
+  void fieldVoxel(std::uint32_t s, int i, int j, int k, const glm::vec3&, glm::vec3& rgb, glm::vec3& dir) const noexcept override {
+    const BrickValue b = sampleBricks(view_.bricks(s), glm::vec3(float(i), float(j), float(k)));
+    rgb = b.rgb;
+    dir = glm::length(b.dir) > 0.0f ? glm::normalize(b.dir) : glm::vec3(0.0f, 0.0f, 1.0f);
+  }
 
  private:
   const format::AssetView& view_;

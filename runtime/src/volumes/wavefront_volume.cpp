@@ -46,6 +46,8 @@ class WavefrontVolume final : public BlendOfSamples<WavefrontVolume> {
   }
 
   [[nodiscard]] float reach() const noexcept override { return reach_; }
+  // Rays, not a field: its value at a point depends on the receiver's normal.
+  [[nodiscard]] bool storesField() const noexcept override { return false; }
   [[nodiscard]] GpuLattice gpuLattice() const noexcept override {
     return GpuLattice{float(view_.header().grid_resolution), ray_spacing_, reach_};
   }
