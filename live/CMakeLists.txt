@@ -2,14 +2,17 @@
 find_package(Vulkan REQUIRED)
 find_program(GLSLC glslc REQUIRED)
 
-# GLSL compute shaders -> SPIR-V words (glslc -mfmt=num), included by src/vulkan_live.cpp and src/vulkan_lookup.cpp.
-set(CAUSTICA_SHADERS trace intensity splat curvature bricks events beam_splat inscatter_beams lookup_grid frame_layout)
-set(CAUSTICA_HLSL_SHADERS lookup_grid frame_layout)  # the runtime's HLSL include, tested
+# GLSL compute shaders -> SPIR-V words (glslc -mfmt=num), included by src/vulkan_live.cpp and src/vulkan_lookup.cpp
+# (the tests' own shaders: tests/gpu/, compiled there with the same flags).
+set(CAUSTICA_SHADERS trace intensity splat curvature beam_splat inscatter_beams lookup_grid)
+set(CAUSTICA_HLSL_SHADERS lookup_grid)  # the runtime's HLSL include, tested
 file(GLOB shader_includes ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.glsl ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.hlsl
      ${PROJECT_SOURCE_DIR}/runtime/shaders/*.glsl ${PROJECT_SOURCE_DIR}/runtime/shaders/*.hlsl
      ${PROJECT_SOURCE_DIR}/runtime/shaders/*.inc)
 set(spirv_includes)
 set(glslc_flags -O -mfmt=num -I ${CMAKE_CURRENT_SOURCE_DIR}/shaders -I ${PROJECT_SOURCE_DIR}/runtime/shaders)
+set(CAUSTICA_GLSLC_FLAGS ${glslc_flags} PARENT_SCOPE)
+set(CAUSTICA_SHADER_INCLUDES ${shader_includes} PARENT_SCOPE)
 foreach(shader ${CAUSTICA_SHADERS})
   set(out ${CMAKE_CURRENT_BINARY_DIR}/shaders/${shader}.spv.inc)
   add_custom_command(OUTPUT ${out}

@@ -15,6 +15,35 @@ function(caustica_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
 endfunction()
 
+# The GPU checks' harness (tests/gpu/): shaders that run one piece of a GPU path on given inputs,
+# compiled by glslc with the live shaders' flags, on live/src's device and buffer passes.
+find_package(Vulkan REQUIRED)
+set(harness_spirv)
+foreach(shader bricks events frame_layout)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/gpu/${shader}.spv.inc)
+  add_custom_command(OUTPUT ${out}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/gpu
+    COMMAND ${GLSLC} --target-env=vulkan1.2 ${CAUSTICA_GLSLC_FLAGS} ${CMAKE_CURRENT_SOURCE_DIR}/gpu/${shader}.comp -o ${out}
+    DEPENDS gpu/${shader}.comp ${CAUSTICA_SHADER_INCLUDES}
+    COMMENT "glslc tests/gpu/${shader}.comp")
+  list(APPEND harness_spirv ${out})
+endforeach()
+set(out ${CMAKE_CURRENT_BINARY_DIR}/gpu/frame_layout_hlsl.spv.inc)
+add_custom_command(OUTPUT ${out}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/gpu
+  COMMAND ${GLSLC} -x hlsl -fshader-stage=compute --target-env=vulkan1.0 ${CAUSTICA_GLSLC_FLAGS}
+          ${CMAKE_CURRENT_SOURCE_DIR}/gpu/frame_layout.hlsl -o ${out}
+  DEPENDS gpu/frame_layout.hlsl ${CAUSTICA_SHADER_INCLUDES}
+  COMMENT "glslc -x hlsl tests/gpu/frame_layout.hlsl")
+list(APPEND harness_spirv ${out})
+add_custom_target(caustica_harness_shaders DEPENDS ${harness_spirv})
+add_library(caustica_gpu_harness STATIC gpu/gpu_harness.cpp)
+add_dependencies(caustica_gpu_harness caustica_harness_shaders)
+target_include_directories(caustica_gpu_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gpu
+  PRIVATE ${PROJECT_SOURCE_DIR}/live/src ${CMAKE_CURRENT_BINARY_DIR}/gpu)
+set_source_files_properties(gpu/gpu_harness.cpp PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)
+target_link_libraries(caustica_gpu_harness PUBLIC caustica_baker caustica_runtime glm::glm PRIVATE Vulkan::Vulkan)
+
 caustica_test(test_geodesic test_geodesic.cpp)
 caustica_test(test_optics test_optics.cpp)
 caustica_test(test_scene_preview test_scene_preview.cpp)
@@ -72,8 +101,8 @@ caustica_test(test_sparse test_sparse.cpp)
 caustica_test(test_stability test_stability.cpp)
 unset(CAUSTICA_TEST_ENV)
 target_link_libraries(test_stability PRIVATE caustica_live)
-target_link_libraries(test_sparse PRIVATE caustica_live)
-target_link_libraries(test_live PRIVATE caustica_live)
+target_link_libraries(test_sparse PRIVATE caustica_live caustica_gpu_harness)
+target_link_libraries(test_live PRIVATE caustica_live caustica_gpu_harness)
 caustica_test(test_curvature test_curvature.cpp)
 caustica_test(test_wavefront_tree test_wavefront_tree.cpp)
 caustica_test(test_wavefront_bake test_wavefront_bake.cpp)
@@ -92,7 +121,7 @@ add_dependencies(test_inscatter caustica)
 caustica_test(test_point_light test_point_light.cpp)
 add_dependencies(test_point_light caustica)
 caustica_test(test_gpu_lookup test_gpu_lookup.cpp)
-target_link_libraries(test_gpu_lookup PRIVATE caustica_live)
+target_link_libraries(test_gpu_lookup PRIVATE caustica_live caustica_gpu_harness)
 unset(CAUSTICA_TEST_ENV)
 caustica_test(test_wavefront test_wavefront.cpp)
 add_dependencies(test_wavefront caustica)

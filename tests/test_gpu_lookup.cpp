@@ -30,6 +30,7 @@
 #include "caustica/wavefront_splat.h"
 #include "caustica_runtime.h"
 #include "support/bake_fixture.h"
+#include "gpu_harness.h"
 #include "support/vulkan.h"
 
 namespace caustica::testing {
@@ -112,10 +113,11 @@ glm::vec3 slotNormal(const caustica_gpu_frame& g, int k, const glm::vec3& n) {
 class GpuLookup : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (const std::string why = vulkanUnavailable([&] { gpu.initCompute(); }); !why.empty())
+    if (const std::string why = vulkanUnavailable([&] { gpu.initCompute(), harness.init(); }); !why.empty())
       GTEST_SKIP() << "NO VULKAN DEVICE, GPU lookups NOT TESTED: " << why;
   }
-  live::VulkanLive gpu;
+  live::VulkanLive gpu;  // the runtime's lookups and beam passes
+  GpuHarness harness;    // the shader checks (tests/gpu/)
 };
 
 // The frame as both shader languages read it from a uniform buffer: each member's words, in
@@ -139,7 +141,7 @@ TEST_F(GpuLookup, FrameLayoutMatchesTheCStructFieldByField) {
                             {"normal_from_world", offsetof(caustica_gpu_frame, normal_from_world), 36},
                             {"base", offsetof(caustica_gpu_frame, base), 4}};
   for (Language language : {Language::Glsl, Language::Hlsl}) {
-    const std::vector<std::uint32_t> read = gpu.frameLayout(g, language);
+    const std::vector<std::uint32_t> read = harness.frameLayout(g, language == Language::Hlsl);
     std::size_t at = 0;
     for (const Member& m : members) {
       for (std::size_t w = 0; w < m.words; ++w)
@@ -164,7 +166,7 @@ TEST_F(GpuLookup, FrameLayoutMatchesTheCStructFieldByField) {
 // direction is shorter than 4 times its own bound (the factor is unbounded there). Where a slot's
 // eight texels are dark both sides must give exactly zero.
 TEST_F(GpuLookup, GridMatchesTheCpuLookupWithinTheHardwareFilterBound) {
-  const std::uint32_t bits = gpu.subTexelPrecisionBits();
+  const std::uint32_t bits = harness.subTexelPrecisionBits();
   ASSERT_GE(bits, 4u);  // the Vulkan minimum
   const float step = std::ldexp(1.0f, -int(bits)) + 1e-5f;
   for (format::Encoding e : {format::Encoding::HalfRgbOct16, format::Encoding::Float32RgbOct16, format::Encoding::Rgb9e5Oct16}) {

@@ -18,6 +18,7 @@
 #include "caustica/wavefront_splat.h"
 #include "caustica/baker/sampling.h"
 #include "caustica/live/vulkan_live.h"
+#include "gpu_harness.h"
 #include "support/vulkan.h"
 #include "support/ball_lens.h"
 #include "support/sphere_assets.h"
@@ -492,16 +493,16 @@ namespace {
 // metals; every Fresnel mode (Off, Sample, Transmit, Reflect); shading normals tilted up to 0.6 rad off the geometric normal, so
 // that the wrong-side fallback (step 4) runs too.
 TEST(Optics, GlslSurfaceEventMatchesTheCpu) {
-  live::VulkanLive gpu;
-  if (const std::string why = vulkanUnavailable([&] { gpu.initCompute(); }); !why.empty())
+  GpuHarness gpu;
+  if (const std::string why = vulkanUnavailable([&] { gpu.init(); }); !why.empty())
     GTEST_SKIP() << "NO VULKAN DEVICE, GLSL surface event NOT CHECKED: " << why;
   std::mt19937 rng(21);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   std::normal_distribution<float> g;
   auto unit = [&] { return glm::normalize(glm::vec3(g(rng), g(rng), g(rng))); };
-  std::vector<live::SurfaceEventCase> cases(20000);
+  std::vector<SurfaceEventCase> cases(20000);
   int fallbacks = 0, tir = 0, metals = 0;
-  for (live::SurfaceEventCase& c : cases) {
+  for (SurfaceEventCase& c : cases) {
     c.hit.geometric_normal = unit();
     glm::vec3 ns = glm::normalize(c.hit.geometric_normal + 0.6f * u(rng) * unit());
     if (glm::dot(ns, c.hit.geometric_normal) < 0.0f) ns = -ns;  // on the geometric side, as hits give it
@@ -522,7 +523,7 @@ TEST(Optics, GlslSurfaceEventMatchesTheCpu) {
   int decisions_differ = 0;
   double worst = 0.0;
   for (std::size_t k = 0; k < cases.size(); ++k) {
-    const live::SurfaceEventCase& c = cases[k];
+    const SurfaceEventCase& c = cases[k];
     const SurfaceEvent cpu = scatterAtSurface(c.origin, c.dir, c.hit, c.material, c.ior, c.mode, c.offset, [&] { return c.u; });
     const SurfaceEvent& gpu_e = on_gpu[k];
     fallbacks += cpu.geometric;

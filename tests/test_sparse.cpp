@@ -17,6 +17,7 @@
 #include "caustica/format/brick_layout.h"
 #include "caustica/live/vulkan_live.h"
 #include "caustica/receiver_plane.h"
+#include "gpu_harness.h"
 #include "support/vulkan.h"
 #include "support/ball_lens.h"
 #include "support/sphere_assets.h"
@@ -341,8 +342,8 @@ TEST(SparseGlsl, ConstantsMatchTheCppLayout) {
 // The GPU reads the same bytes to the same values as the CPU, for each encoding, on a baked
 // multiresolution asset and on the hand-built one.
 TEST(SparseGlsl, GpuLookupMatchesTheCpuSampler) {
-  live::VulkanLive gpu;
-  if (const std::string why = vulkanUnavailable([&] { gpu.initCompute(); }); !why.empty()) GTEST_SKIP() << "NO VULKAN DEVICE, GLSL layout check NOT RUN: " << why;
+  GpuHarness gpu;
+  if (const std::string why = vulkanUnavailable([&] { gpu.init(); }); !why.empty()) GTEST_SKIP() << "NO VULKAN DEVICE, GLSL layout check NOT RUN: " << why;
   for (Encoding e : {Encoding::Float32RgbOct16, Encoding::HalfRgbOct16, Encoding::Rgb9e5Oct16}) {
     SceneDesc s = sparseSphereScene(0.08f, 0.05f, 3, e);
     s.bake.photons = 100000;

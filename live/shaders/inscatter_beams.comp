@@ -17,14 +17,14 @@ layout(std430, binding = 6) buffer Image { float image[]; };
 layout(std140, binding = 3) uniform Inscatter {
   vec4 eye;         // w: tan(fov / 2)
   vec4 forward;     // w: res
-  vec4 right;       // w: beam count (exact as a float below 2^24) (exact as a float below 2^24)
+  vec4 right;       // w: the end of this chunk of beams (exact as a float below 2^24)
   vec4 up;          // w: 1 integrated (eq. 4), 0 one sample (eq. 5)
   vec4 scattering;  // w: g
   vec4 absorption;  // w: region type (0 everywhere, 1 box, 2 below)
   vec4 region_a;    // box min, or the surface's point
   vec4 region_b;    // box max, or its unit normal (up)
   vec4 reach;       // xyz: centre, w: radius
-  vec4 misc;        // x: pieces
+  vec4 misc;        // x: pieces, y: the first beam of this chunk
 } U;
 
 const float kPi = 3.14159265358979;

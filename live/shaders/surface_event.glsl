@@ -2,7 +2,7 @@
 // specular surface event (Beer-Lambert over the segment inside, metal reflection, Snell
 // refraction with total internal reflection, Fresnel by mode, the geometric-normal fix-up, the
 // next ray's offset). Keep the two equal line for line: Optics.GlslSurfaceEventMatchesTheCpu
-// runs both on the same hits (events.comp).
+// runs both on the same hits (tests/gpu/events.comp).
 const uint FRESNEL_OFF = 0u, FRESNEL_SAMPLE = 1u, FRESNEL_TRANSMIT = 2u, FRESNEL_REFLECT = 3u;
 const uint EVENT_ENTER = 0u, EVENT_EXIT = 1u, EVENT_REFLECT = 2u, EVENT_METAL = 3u;
 

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -20,6 +21,7 @@
 #include "caustica/live/gpu_bvh.h"
 #include "caustica/live/vulkan_live.h"
 #include "caustica/wavefront_lookup.h"
+#include "buffer_pass.h"
 #include "vulkan_device.h"
 
 namespace caustica::live {
@@ -33,10 +35,6 @@ extern const std::uint32_t kSplatSpv[];
 extern const std::size_t kSplatSpvBytes;
 extern const std::uint32_t kCurvatureSpv[];
 extern const std::size_t kCurvatureSpvBytes;
-extern const std::uint32_t kBricksSpv[];
-extern const std::size_t kBricksSpvBytes;
-extern const std::uint32_t kEventsSpv[];
-extern const std::size_t kEventsSpvBytes;
 extern const std::uint32_t kBeamSplatSpv[];
 extern const std::size_t kBeamSplatSpvBytes;
 extern const std::uint32_t kInscatterBeamsSpv[];
@@ -80,26 +78,37 @@ struct GpuInscatterBeam {
 };
 static_assert(sizeof(GpuInscatterBeam) == kGpuInscatterBeamBytes, "GpuInscatterBeam must match inscatter_beams.comp");
 
+// std140 mirror of `Inscatter` in live/shaders/inscatter_beams.comp: the camera, medium and chunk.
+struct GpuInscatterParams {
+  glm::vec4 eye_tan, forward_res, right_end, up_integral, scattering_g, absorption_region, region_a, region_b, centre_reach,
+      pieces_first;
+};
+static_assert(sizeof(GpuInscatterParams) == 10 * 16, "GpuInscatterParams must match inscatter_beams.comp");
+
+// The bindings of the beam passes (beam_splat.comp, inscatter_beams.comp).
+enum BeamBinding : std::uint32_t { kBeamsBinding = 2, kBeamParamsBinding = 3, kBeamImageBinding = 6 };
+
 // The live passes on a device: their descriptor layout (the bindings of common.glsl), pipelines
 // and buffers, and the caster's BVH.
 struct VulkanLive::Impl : VulkanDevice {
   VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
   VkPipelineLayout layout = VK_NULL_HANDLE;
-  VkPipeline trace = VK_NULL_HANDLE, intensity = VK_NULL_HANDLE, splat = VK_NULL_HANDLE, curvature = VK_NULL_HANDLE,
-             bricks = VK_NULL_HANDLE, events = VK_NULL_HANDLE, beam_splat = VK_NULL_HANDLE, inscatter_beams = VK_NULL_HANDLE;
+  VkPipeline trace = VK_NULL_HANDLE, intensity = VK_NULL_HANDLE, splat = VK_NULL_HANDLE, curvature = VK_NULL_HANDLE;
   VkDescriptorPool pool = VK_NULL_HANDLE;
   VkDescriptorSet set = VK_NULL_HANDLE;
   Buffer nodes, tris, rays, params, hits, intensity_buf, image;
   const CasterGeometry* caster = nullptr;
   const Caster* live_caster = nullptr;  // null when only curvature images or lookups are made
   CasterGeometry no_caster;             // initCompute(): an empty analytic caster, no BVH
+  // The beam passes, each over buffers of its own (made on first use; before the device goes).
+  std::unique_ptr<BufferPass> beam_splat_pass, inscatter_pass;
 
   ~Impl() {  // the passes' objects; the device goes after them (~VulkanDevice)
     if (device) {
       vkDeviceWaitIdle(device);
       for (Buffer* b : {&nodes, &tris, &rays, &params, &hits, &intensity_buf, &image}) release(*b);
       vkDestroyDescriptorPool(device, pool, nullptr);
-      for (VkPipeline p : {trace, intensity, splat, curvature, bricks, events, beam_splat, inscatter_beams})
+      for (VkPipeline p : {trace, intensity, splat, curvature})
         vkDestroyPipeline(device, p, nullptr);
       vkDestroyPipelineLayout(device, layout, nullptr);
       vkDestroyDescriptorSetLayout(device, set_layout, nullptr);
@@ -149,11 +158,7 @@ struct VulkanLive::Impl : VulkanDevice {
     for (auto [code, bytes, out] : {std::tuple{&kTraceSpv[0], kTraceSpvBytes, &trace},
                                     std::tuple{&kIntensitySpv[0], kIntensitySpvBytes, &intensity},
                                     std::tuple{&kSplatSpv[0], kSplatSpvBytes, &splat},
-                                    std::tuple{&kCurvatureSpv[0], kCurvatureSpvBytes, &curvature},
-                                    std::tuple{&kBricksSpv[0], kBricksSpvBytes, &bricks},
-                                    std::tuple{&kEventsSpv[0], kEventsSpvBytes, &events},
-                                    std::tuple{&kBeamSplatSpv[0], kBeamSplatSpvBytes, &beam_splat},
-                                    std::tuple{&kInscatterBeamsSpv[0], kInscatterBeamsSpvBytes, &inscatter_beams}})
+                                    std::tuple{&kCurvatureSpv[0], kCurvatureSpvBytes, &curvature}})
       if (std::string e = pipeline(code, bytes, *out); !e.empty()) return "cannot create a pipeline: " + e;
     const VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 6}, {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}};
     VkDescriptorPoolCreateInfo dpi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
@@ -266,51 +271,24 @@ std::string curvatureImage(const glm::vec3& eye, const glm::vec3& target, float 
   return {};
 }
 
-// The cooked sparse payload at fine-cell points: (rgb, dir) pairs, as sampleBricks() gives.
-std::string sampleBricks(const std::uint8_t* payload, std::uint64_t bytes, std::uint32_t slots, std::uint32_t encoding,
-                         const std::vector<glm::vec3>& points, std::vector<glm::vec3>& rgb, std::vector<glm::vec3>& dir) {
-  const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
-  const std::size_t n = points.size();
-  for (auto [buf, size] : {std::pair{&nodes, std::size_t((bytes + 3) / 4 * 4)}, std::pair{&rays, n * 16},
-                           std::pair{&image, n * 32}, std::pair{&tris, std::size_t(16)}, std::pair{&hits, std::size_t(16)},
-                           std::pair{&intensity_buf, std::size_t(16)}})
-    if (std::string e = ensure(*buf, size, storage); !e.empty()) return e;
-  if (std::string e = ensure(params, sizeof(GpuParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT); !e.empty()) return e;
-  bindAll();
-  std::memset(nodes.mapped, 0, nodes.size);
-  std::memcpy(nodes.mapped, payload, bytes);
-  auto* p = static_cast<glm::vec4*>(rays.mapped);
-  for (std::size_t k = 0; k < n; ++k) p[k] = glm::vec4(points[k], 0.0f);
-  const std::uint32_t info[4] = {slots, encoding, std::uint32_t(n), 0};
-  std::memcpy(params.mapped, info, sizeof info);
-  beginCommands();
-  vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, bricks);
-  vkCmdDispatch(commands, std::uint32_t((n + 63) / 64), 1, 1);
-  barrier();
-  if (std::string e = submitAndWait(); !e.empty()) return e;
-  const auto* v = static_cast<const glm::vec4*>(image.mapped);
-  rgb.resize(n), dir.resize(n);
-  for (std::size_t k = 0; k < n; ++k) rgb[k] = glm::vec3(v[2 * k]), dir[k] = glm::vec3(v[2 * k + 1]);
-  return {};
-}
-
-// The image buffer's first px RGB float triplets.
-void readImage(std::size_t px, std::vector<glm::vec3>& out) const {
-  const auto* v = static_cast<const float*>(image.mapped);
-  out.resize(px);
-  for (std::size_t k = 0; k < px; ++k) out[k] = glm::vec3(v[3 * k], v[3 * k + 1], v[3 * k + 2]);
+// A beam pass (made on first use): the shader over its beams, parameters and image.
+std::string beamPass(std::unique_ptr<BufferPass>& pass, const std::uint32_t* code, std::size_t bytes) {
+  if (pass) return {};
+  pass = std::make_unique<BufferPass>(*this);
+  std::string e = pass->create(code, bytes, {{kBeamsBinding, false}, {kBeamParamsBinding, true}, {kBeamImageBinding, false}});
+  if (!e.empty()) pass.reset();
+  return e;
 }
 
 // A wavefront frame's beams splatted exactly onto the receiver (beam_splat.comp).
 std::string splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane, std::vector<glm::vec3>& out) {
-  const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
   const std::size_t n = beams.size(), px = std::size_t(plane.res) * std::size_t(plane.res);
-  for (auto [buf, size] : {std::pair{&rays, std::max<std::size_t>(n, 1) * sizeof(GpuSplatBeam)}, std::pair{&image, px * 12}, std::pair{&nodes, std::size_t(16)},
-                           std::pair{&tris, std::size_t(16)}, std::pair{&hits, std::size_t(16)}, std::pair{&intensity_buf, std::size_t(16)}})
-    if (std::string e = ensure(*buf, size, storage); !e.empty()) return e;
-  if (std::string e = ensure(params, sizeof(GpuParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT); !e.empty()) return e;
-  bindAll();
-  auto* b = static_cast<GpuSplatBeam*>(rays.mapped);  // the ray buffer holds the beams in this pass
+  if (std::string e = beamPass(beam_splat_pass, kBeamSplatSpv, kBeamSplatSpvBytes); !e.empty()) return e;
+  BufferPass& pass = *beam_splat_pass;
+  for (auto [binding, size] : {std::pair{kBeamsBinding, std::max<std::size_t>(n, 1) * sizeof(GpuSplatBeam)},
+                               std::pair{kBeamParamsBinding, sizeof(GpuParams)}, std::pair{kBeamImageBinding, px * 12}})
+    if (std::string e = pass.reserve(binding, size); !e.empty()) return e;
+  auto* b = pass.mapped<GpuSplatBeam>(kBeamsBinding);
   for (std::size_t k = 0; k < n; ++k) {
     for (int c = 0; c < 3; ++c) b[k].x[c] = glm::vec4(beams[k].x[c], 1.0f), b[k].w[c] = glm::vec4(beams[k].w[c], 0.0f);
     b[k].flux = glm::vec4(beams[k].flux, 0.0f);
@@ -321,15 +299,12 @@ std::string splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& 
   p.plane_normal = glm::vec4(plane.normal, float(plane.res));
   p.plane_right = glm::vec4(plane.right, 0);
   p.plane_up = glm::vec4(plane.up, 0);
-  std::memcpy(params.mapped, &p, sizeof p);
-  beginCommands();
-  vkCmdFillBuffer(commands, image.buffer, 0, VK_WHOLE_SIZE, 0);
-  barrier();
-  vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, beam_splat);
-  vkCmdDispatch(commands, std::uint32_t((n + 63) / 64), 1, 1);
-  barrier();
-  if (std::string e = submitAndWait(); !e.empty()) return e;
-  readImage(px, out);
+  *pass.mapped<GpuParams>(kBeamParamsBinding) = p;
+  float* image_words = pass.mapped<float>(kBeamImageBinding);
+  std::memset(image_words, 0, px * 12);
+  if (std::string e = pass.dispatch(std::uint32_t((n + 63) / 64)); !e.empty()) return e;
+  out.resize(px);
+  for (std::size_t k = 0; k < px; ++k) out[k] = glm::vec3(image_words[3 * k], image_words[3 * k + 1], image_words[3 * k + 2]);
   return {};
 }
 
@@ -337,16 +312,14 @@ std::string splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& 
 // inscatterBeamsImage()): each beam with its screen box and footprint, one invocation per pixel.
 std::string inscatterBeams(const std::vector<WaveBeam>& beams, const PinholeCamera& camera, const Medium& medium,
                            const BeamInscatterSettings& s, std::vector<glm::vec3>& out) {
-  const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
   const std::size_t n = beams.size(), px = std::size_t(camera.res) * std::size_t(camera.res);
   if (n >= (1u << 24)) return "more than 2^24 beams";
-  for (auto [buf, size] : {std::pair{&rays, std::max<std::size_t>(n, 1) * sizeof(GpuInscatterBeam)}, std::pair{&image, px * 12}, std::pair{&nodes, std::size_t(16)},
-                           std::pair{&tris, std::size_t(16)}, std::pair{&hits, std::size_t(16)}, std::pair{&intensity_buf, std::size_t(16)}})
-    if (std::string e = ensure(*buf, size, storage); !e.empty()) return e;
-  if (std::string e = ensure(params, std::max<std::size_t>(sizeof(GpuParams), 10 * 16), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT); !e.empty())
-    return e;
-  bindAll();
-  auto* b = static_cast<GpuInscatterBeam*>(rays.mapped);  // the ray buffer holds the beams in this pass
+  if (std::string e = beamPass(inscatter_pass, kInscatterBeamsSpv, kInscatterBeamsSpvBytes); !e.empty()) return e;
+  BufferPass& pass = *inscatter_pass;
+  for (auto [binding, size] : {std::pair{kBeamsBinding, std::max<std::size_t>(n, 1) * sizeof(GpuInscatterBeam)},
+                               std::pair{kBeamParamsBinding, sizeof(GpuInscatterParams)}, std::pair{kBeamImageBinding, px * 12}})
+    if (std::string e = pass.reserve(binding, size); !e.empty()) return e;
+  auto* b = pass.mapped<GpuInscatterBeam>(kBeamsBinding);
   for (std::size_t k = 0; k < n; ++k) {
     GpuInscatterBeam& beam = b[k];
     for (int c = 0; c < 3; ++c) beam.x[c] = glm::vec4(beams[k].x[c], 1.0f), beam.w[c] = glm::vec4(beams[k].w[c], 0.0f);
@@ -362,76 +335,31 @@ std::string inscatterBeams(const std::vector<WaveBeam>& beams, const PinholeCame
   }
   // Beams in chunks of 1024, one submission each, adding into the image: lavapipe ends an
   // invocation's loop early past some 3000 heavy iterations (the pixels then came out low).
-  std::memset(image.mapped, 0, px * 12);
+  float* image_words = pass.mapped<float>(kBeamImageBinding);
+  std::memset(image_words, 0, px * 12);
   constexpr std::size_t kChunk = 1024;
   for (std::size_t first = 0; first < std::max<std::size_t>(n, 1); first += kChunk) {
     const std::size_t end = std::min(n, first + kChunk);
-    const glm::vec4 u[10] = {glm::vec4(camera.eye, camera.tan_half),
-                             glm::vec4(camera.forward, float(camera.res)),
-                             glm::vec4(camera.right, float(end)),  // (exact below 2^24)
-                             glm::vec4(camera.up, s.integral == BeamIntegral::Integrated ? 1.0f : 0.0f),
-                             glm::vec4(medium.scattering, medium.g),
-                             glm::vec4(medium.absorption, float(unsigned(medium.region.type))),
-                             glm::vec4(medium.region.type == MediumRegion::Type::Box ? medium.region.min : medium.region.point, 0.0f),
-                             glm::vec4(medium.region.type == MediumRegion::Type::Box ? medium.region.max : medium.region.normal, 0.0f),
-                             glm::vec4(s.centre, s.reach),
-                             glm::vec4(float(s.pieces), float(first), 0.0f, 0.0f)};
-    std::memcpy(params.mapped, u, sizeof u);
-    beginCommands();
-    vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, inscatter_beams);
+    GpuInscatterParams u;
+    u.eye_tan = glm::vec4(camera.eye, camera.tan_half);
+    u.forward_res = glm::vec4(camera.forward, float(camera.res));
+    u.right_end = glm::vec4(camera.right, float(end));  // (exact below 2^24)
+    u.up_integral = glm::vec4(camera.up, s.integral == BeamIntegral::Integrated ? 1.0f : 0.0f);
+    u.scattering_g = glm::vec4(medium.scattering, medium.g);
+    u.absorption_region = glm::vec4(medium.absorption, float(unsigned(medium.region.type)));
+    u.region_a = glm::vec4(medium.region.type == MediumRegion::Type::Box ? medium.region.min : medium.region.point, 0.0f);
+    u.region_b = glm::vec4(medium.region.type == MediumRegion::Type::Box ? medium.region.max : medium.region.normal, 0.0f);
+    u.centre_reach = glm::vec4(s.centre, s.reach);
+    u.pieces_first = glm::vec4(float(s.pieces), float(first), 0.0f, 0.0f);
+    *pass.mapped<GpuInscatterParams>(kBeamParamsBinding) = u;
     const std::uint32_t groups = std::uint32_t((camera.res + 7) / 8);
-    vkCmdDispatch(commands, groups, groups, 1);
-    barrier();
-    if (std::string e = submitAndWait(); !e.empty()) return e;
+    if (std::string e = pass.dispatch(groups, groups); !e.empty()) return e;
   }
-  readImage(px, out);
+  out.resize(px);
+  for (std::size_t k = 0; k < px; ++k) out[k] = glm::vec3(image_words[3 * k], image_words[3 * k + 1], image_words[3 * k + 2]);
   return {};
 }
 
-// The GLSL surface event on a list of hits (events.comp).
-std::string surfaceEvents(const std::vector<SurfaceEventCase>& cases, std::vector<SurfaceEvent>& out) {
-  const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
-  const std::size_t n = cases.size();
-  for (auto [buf, size] : {std::pair{&nodes, n * 96}, std::pair{&rays, n * 48}, std::pair{&image, std::size_t(16)},
-                           std::pair{&tris, std::size_t(16)}, std::pair{&hits, std::size_t(16)},
-                           std::pair{&intensity_buf, std::size_t(16)}})
-    if (std::string e = ensure(*buf, size, storage); !e.empty()) return e;
-  if (std::string e = ensure(params, sizeof(GpuParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT); !e.empty()) return e;
-  bindAll();
-  auto* c = static_cast<glm::vec4*>(nodes.mapped);
-  for (std::size_t k = 0; k < n; ++k) {
-    const SurfaceEventCase& e = cases[k];
-    float mode_bits;
-    const std::uint32_t mode = std::uint32_t(e.mode);
-    std::memcpy(&mode_bits, &mode, 4);
-    c[6 * k] = glm::vec4(e.origin, e.hit.t);
-    c[6 * k + 1] = glm::vec4(e.dir, e.u);
-    c[6 * k + 2] = glm::vec4(e.hit.geometric_normal, e.ior);
-    c[6 * k + 3] = glm::vec4(e.hit.shading_normal, mode_bits);
-    c[6 * k + 4] = glm::vec4(e.material.absorption, e.material.type == format::MaterialType::Metal ? 1.0f : 0.0f);
-    c[6 * k + 5] = glm::vec4(e.material.reflectance, e.offset);
-  }
-  const std::uint32_t info[4] = {std::uint32_t(n), 0, 0, 0};
-  std::memcpy(params.mapped, info, sizeof info);
-  beginCommands();
-  vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, events);
-  vkCmdDispatch(commands, std::uint32_t((n + 63) / 64), 1, 1);
-  barrier();
-  if (std::string e = submitAndWait(); !e.empty()) return e;
-  const auto* v = static_cast<const glm::vec4*>(rays.mapped);
-  out.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    std::uint32_t kind;
-    std::memcpy(&kind, &v[3 * k].w, 4);
-    out[k].origin = glm::vec3(v[3 * k]);
-    out[k].kind = SurfaceEventKind(kind);
-    out[k].direction = glm::vec3(v[3 * k + 1]);
-    out[k].inside = v[3 * k + 1].w > 0.5f;
-    out[k].weight = glm::vec3(v[3 * k + 2]);
-    out[k].geometric = v[3 * k + 2].w > 0.5f;
-  }
-  return {};
-}
 };
 
 }  // namespace caustica::live

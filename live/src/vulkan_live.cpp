@@ -22,14 +22,6 @@ const std::uint32_t kCurvatureSpv[] = {
 #include "curvature.spv.inc"
 };
 const std::size_t kCurvatureSpvBytes = sizeof kCurvatureSpv;
-const std::uint32_t kBricksSpv[] = {
-#include "bricks.spv.inc"
-};
-const std::size_t kBricksSpvBytes = sizeof kBricksSpv;
-const std::uint32_t kEventsSpv[] = {
-#include "events.spv.inc"
-};
-const std::size_t kEventsSpvBytes = sizeof kEventsSpv;
 const std::uint32_t kBeamSplatSpv[] = {
 #include "beam_splat.spv.inc"
 };
@@ -87,15 +79,6 @@ std::vector<glm::vec3> VulkanLive::curvatureImage(const glm::vec3& eye, const gl
   return out;
 }
 
-void VulkanLive::sampleBricks(const format::AssetView& asset, std::size_t sample, const std::vector<glm::vec3>& points,
-                              std::vector<glm::vec3>& rgb, std::vector<glm::vec3>& dir) {
-  requireInit(impl_.get());
-  if (asset.header().volume_type != format::VolumeType::Sparse || sample >= asset.sampleCount())
-    throw Error("vulkan: not a sample of a vdb asset");
-  check(impl_->sampleBricks(asset.payloadBytes(sample), asset.payloadSize(sample), asset.bricks(sample).slots_per_axis,
-                            std::uint32_t(asset.header().encoding), points, rgb, dir));
-}
-
 std::vector<glm::vec3> VulkanLive::inscatterBeams(const std::vector<WaveBeam>& beams, const PinholeCamera& camera,
                                                   const Medium& medium, const BeamInscatterSettings& settings) {
   requireInit(impl_.get());
@@ -108,13 +91,6 @@ std::vector<glm::vec3> VulkanLive::splatBeams(const std::vector<WaveBeam>& beams
   requireInit(impl_.get());
   std::vector<glm::vec3> out;
   check(impl_->splatBeams(beams, plane, out));
-  return out;
-}
-
-std::vector<SurfaceEvent> VulkanLive::surfaceEvents(const std::vector<SurfaceEventCase>& cases) {
-  requireInit(impl_.get());
-  std::vector<SurfaceEvent> out;
-  if (!cases.empty()) check(impl_->surfaceEvents(cases, out));
   return out;
 }
 

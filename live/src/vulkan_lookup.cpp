@@ -26,17 +26,11 @@ const std::uint32_t kLookupWavefrontSpv[] = {
 const std::uint32_t kLookupWavefrontHlslSpv[] = {
 #include "lookup_wavefront_hlsl.spv.inc"
 };
-const std::uint32_t kFrameLayoutSpv[] = {
-#include "frame_layout.spv.inc"
-};
 const std::uint32_t kLookupGridHlslSpv[] = {
 #include "lookup_grid_hlsl.spv.inc"
 };
 const std::uint32_t kLookupSparseHlslSpv[] = {
 #include "lookup_sparse_hlsl.spv.inc"
-};
-const std::uint32_t kFrameLayoutHlslSpv[] = {
-#include "frame_layout_hlsl.spv.inc"
 };
 
 // The bindings of live/shaders/lookup_common.glsl (and .hlsl).
@@ -333,37 +327,6 @@ std::vector<glm::vec3> VulkanLive::lookupAsset(const caustica_asset* asset, cons
   if (std::string e = lookupOnDevice(*impl_, asset, gpu, points, normals, language, out, dispatch_ms); !e.empty())
     throw Error("vulkan: " + e, Error::Kind::Device);
   return out;
-}
-
-std::vector<std::uint32_t> VulkanLive::frameLayout(const caustica_gpu_frame& gpu, ShaderLanguage language) {
-  if (!impl_) throw Error("vulkan: not initialised");
-  LookupPass pass(*impl_);
-  const bool hlsl = language == ShaderLanguage::Hlsl;
-  std::string e = hlsl ? pass.create(kFrameLayoutHlslSpv, sizeof kFrameLayoutHlslSpv) : pass.create(kFrameLayoutSpv, sizeof kFrameLayoutSpv);
-  const std::size_t words = sizeof gpu / 4;
-  const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
-  if (e.empty()) e = impl_->ensure(pass.frame, sizeof gpu, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
-  for (Buffer* b : {&pass.points, &pass.payloads, &pass.tables})
-    if (e.empty()) e = impl_->ensure(*b, 16, storage);
-  if (e.empty()) e = impl_->ensure(pass.values, 4 * words, storage);
-  const std::uint16_t zero[4] = {0, 0, 0, 0};
-  if (e.empty()) e = pass.texture(VK_FORMAT_R16G16B16A16_SFLOAT, 1, zero, sizeof zero);
-  if (e.empty()) {
-    std::memcpy(pass.frame.mapped, &gpu, sizeof gpu);
-    std::memset(pass.values.mapped, 0xFF, 4 * words);
-    pass.bind(1);
-    e = pass.dispatch(1, 1, nullptr);
-  }
-  if (!e.empty()) throw Error("vulkan: " + e, Error::Kind::Device);
-  const auto* w = static_cast<const std::uint32_t*>(pass.values.mapped);
-  return std::vector<std::uint32_t>(w, w + words);
-}
-
-std::uint32_t VulkanLive::subTexelPrecisionBits() const {
-  if (!impl_) return 0;
-  VkPhysicalDeviceProperties props;
-  vkGetPhysicalDeviceProperties(impl_->physical, &props);
-  return props.limits.subTexelPrecisionBits;
 }
 
 }  // namespace caustica::live

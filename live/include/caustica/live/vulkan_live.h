@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "caustica/baker/caster.h"
-#include "caustica/baker/surface_event.h"
 #include "caustica/format/asset_reader.h"
 #include "caustica/beam_inscatter.h"
 #include "caustica/live/live_frame.h"
@@ -17,17 +16,6 @@
 #include "caustica_runtime.h"
 
 namespace caustica::live {
-
-// One hit for surfaceEvents(): the inputs of scatterAtSurface() (surface_event.h).
-struct SurfaceEventCase {
-  glm::vec3 origin{0.0f}, dir{0.0f, 0.0f, -1.0f};
-  SurfaceHit hit;
-  MaterialDesc material;
-  float ior = 1.5f;
-  FresnelMode mode = FresnelMode::Off;
-  float offset = 1e-5f;
-  float u = 0.5f;  // FresnelMode::Sample's uniform number
-};
 
 // The std430 records the beam passes hand the shaders, in bytes: live/src/vulkan_impl.h
 // static_asserts its host structs against these, and Live.GpuRecordsMatchTheShaders parses the
@@ -49,14 +37,9 @@ class VulkanLive {
   void init(const Caster& caster);
   // For image-space curvature only: uploads a triangle mesh (which must outlive this object).
   void initMesh(const CasterGeometry& mesh);
-  // For asset lookups and surface events alone: the device, no caster.
+  // For asset lookups and beam passes alone: the device, no caster.
   void initCompute();
   [[nodiscard]] std::string deviceName() const;
-
-  // The runtime's sparse (vdb) lookup on the GPU (runtime/shaders/caustica_bricks.glsl): g and
-  // the luminance-weighted direction sum at points in fine-cell units, as sampleBricks() gives.
-  void sampleBricks(const format::AssetView& asset, std::size_t sample, const std::vector<glm::vec3>& points,
-                    std::vector<glm::vec3>& rgb, std::vector<glm::vec3>& dir);
 
   // The runtime's GPU lookup, runtime/shaders/caustica_lookup.glsl or .hlsl (compiled by glslc
   // -x hlsl), of any asset at world points with unit world normals, for the frame `gpu`
@@ -68,12 +51,6 @@ class VulkanLive {
   [[nodiscard]] std::vector<glm::vec3> lookupAsset(const caustica_asset* asset, const caustica_gpu_frame& gpu,
                                                    const std::vector<glm::vec3>& points, const std::vector<glm::vec3>& normals,
                                                    ShaderLanguage language, double* dispatch_ms = nullptr);
-  // Every member of CausticaFrame as the shader reads it from a uniform buffer holding `gpu`, in
-  // declaration order, as raw 32-bit words (live/shaders/frame_layout.comp, .hlsl).
-  [[nodiscard]] std::vector<std::uint32_t> frameLayout(const caustica_gpu_frame& gpu, ShaderLanguage language);
-  // The device's subTexelPrecisionBits: the precision of its hardware filter's weights.
-  [[nodiscard]] std::uint32_t subTexelPrecisionBits() const;
-
   // A wavefront frame's beams (CausticAsset::frameBlendedBeams, world space) splatted exactly onto
   // the receiver (live/shaders/beam_splat.comp): E/E0 per pixel, row by row from the top, as
   // splatWaveBeams() gives on the CPU. The GPU light map of a wavefront asset.
@@ -84,9 +61,6 @@ class VulkanLive {
   // by row from the top, as inscatterBeamsImage() gives on the CPU (in float here).
   [[nodiscard]] std::vector<glm::vec3> inscatterBeams(const std::vector<WaveBeam>& beams, const PinholeCamera& camera,
                                                       const Medium& medium, const BeamInscatterSettings& settings);
-
-  // The GLSL surface event (live/shaders/surface_event.glsl) on each case.
-  [[nodiscard]] std::vector<SurfaceEvent> surfaceEvents(const std::vector<SurfaceEventCase>& cases);
 
   // Image-space mean and Gaussian curvature ([000] §6): per pixel (H, K, 1) from the normal
   // rays of the pixel and its right and lower neighbours, (0, 0, 0) off the mesh or at a patch
