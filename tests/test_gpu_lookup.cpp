@@ -31,6 +31,7 @@
 #include "caustica_runtime.h"
 #include "support/bake_fixture.h"
 #include "gpu_harness.h"
+#include "support/pixel_overlap.h"
 #include "support/vulkan.h"
 
 namespace caustica::testing {
@@ -454,24 +455,6 @@ TEST_F(GpuLookup, WavefrontLightMapMatchesTheCpuSplat) {
 TEST_F(GpuLookup, FluxSplatSharesAreTheExactOverlaps) {
   ReceiverPlane plane;
   ASSERT_TRUE(ReceiverPlane::make(glm::vec3(0.0f), glm::vec3(0, 0, 1), glm::vec3(0, 1, 0), 8.0f, 16, plane));
-  auto overlap = [](const glm::dvec2 tri[3], double x0, double y0) {
-    std::vector<glm::dvec2> poly(tri, tri + 3);
-    for (int side = 0; side < 4; ++side) {
-      const int axis = side / 2;
-      const double b = side % 2 == 0 ? (axis == 0 ? x0 : y0) : (axis == 0 ? x0 + 1 : y0 + 1);
-      std::vector<glm::dvec2> next;
-      for (std::size_t k = 0; k < poly.size(); ++k) {
-        const glm::dvec2 p = poly[k], q = poly[(k + 1) % poly.size()];
-        const bool pin = side % 2 == 0 ? p[axis] >= b : p[axis] <= b, qin = side % 2 == 0 ? q[axis] >= b : q[axis] <= b;
-        if (pin) next.push_back(p);
-        if (pin != qin) next.push_back(p + (b - p[axis]) / (q[axis] - p[axis]) * (q - p));
-      }
-      poly = next;
-    }
-    double a = 0.0;
-    for (std::size_t k = 0; k < poly.size(); ++k) a += poly[k].x * poly[(k + 1) % poly.size()].y - poly[(k + 1) % poly.size()].x * poly[k].y;
-    return 0.5 * std::fabs(a);
-  };
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   double worst = 0.0, worst_energy = 0.0;
@@ -501,7 +484,7 @@ TEST_F(GpuLookup, FluxSplatSharesAreTheExactOverlaps) {
       for (int x = 0; x < 16; ++x) {
         const double got = double(img[std::size_t(y) * 16 + std::size_t(x)].x) * plane.pixelArea();
         landed += got;
-        worst = std::max(worst, std::fabs(got - overlap(tri, x, y) / area));
+        worst = std::max(worst, std::fabs(got - pixelOverlap(tri, x, y) / area));
       }
     if (t % 3 != 2) worst_energy = std::max(worst_energy, std::fabs(landed - 1.0));
     ++tested, first_path += t % 3 == 0;

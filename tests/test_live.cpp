@@ -19,6 +19,7 @@
 #include "caustica/baker/sampling.h"
 #include "caustica/live/vulkan_live.h"
 #include "gpu_harness.h"
+#include "support/pixel_overlap.h"
 #include "support/vulkan.h"
 #include "support/ball_lens.h"
 #include "support/sphere_assets.h"
@@ -121,24 +122,6 @@ TEST(LiveSphere, FluxSplatConservesEnergy) {
 TEST(FluxSplat, SharesAreTheExactOverlaps) {
   ReceiverPlane plane;
   ASSERT_TRUE(ReceiverPlane::make(glm::vec3(0.0f), glm::vec3(0, 0, 1), glm::vec3(0, 1, 0), 8.0f, 16, plane));  // 1 px = 1 unit
-  auto overlap = [](const glm::dvec2 tri[3], double x0, double y0) {
-    std::vector<glm::dvec2> poly(tri, tri + 3);
-    for (int side = 0; side < 4; ++side) {
-      const int axis = side / 2;
-      const double b = side % 2 == 0 ? (axis == 0 ? x0 : y0) : (axis == 0 ? x0 + 1 : y0 + 1);
-      std::vector<glm::dvec2> next;
-      for (std::size_t k = 0; k < poly.size(); ++k) {
-        const glm::dvec2 p = poly[k], q = poly[(k + 1) % poly.size()];
-        const bool pin = side % 2 == 0 ? p[axis] >= b : p[axis] <= b, qin = side % 2 == 0 ? q[axis] >= b : q[axis] <= b;
-        if (pin) next.push_back(p);
-        if (pin != qin) next.push_back(p + (b - p[axis]) / (q[axis] - p[axis]) * (q - p));
-      }
-      poly = next;
-    }
-    double a = 0.0;
-    for (std::size_t k = 0; k < poly.size(); ++k) a += poly[k].x * poly[(k + 1) % poly.size()].y - poly[(k + 1) % poly.size()].x * poly[k].y;
-    return 0.5 * std::fabs(a);
-  };
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   double worst = 0.0, worst_energy = 0.0;
@@ -161,7 +144,7 @@ TEST(FluxSplat, SharesAreTheExactOverlaps) {
       for (int x = 0; x < 16; ++x) {
         const double got = double(img[std::size_t(y) * 16 + std::size_t(x)].x) * plane.pixelArea();
         landed += got;
-        worst = std::max(worst, std::fabs(got - overlap(tri, x, y) / area));
+        worst = std::max(worst, std::fabs(got - pixelOverlap(tri, x, y) / area));
       }
     if (t % 3 != 2) worst_energy = std::max(worst_energy, std::fabs(landed - 1.0));
   }

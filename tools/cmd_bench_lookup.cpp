@@ -14,6 +14,9 @@
 // wavefront asset the points are random points of the volume's ball, and again points where the
 // rotated lookup is lit (lit_rotated_per_s: a receiver inside the caustic, the costly case), and
 // the baseline fetches a 128^3 grid of float cells.
+// With --live SCENE (wavefront assets; the scene the asset was baked from): the live frame of that
+// scene (CPU, flux splat, the asset's M, bounces and Fresnel) on the light map's receiver and light,
+// timed in the same run (live_frame_ms), and light_map_vs_live, the light map's cost in live frames.
 // With --gpu (grid, shells and vdb assets): the same points through the runtime's GPU lookup on
 // the Vulkan device, GLSL and HLSL (caustica_lookup.glsl / .hlsl; VulkanLive::lookupAsset):
 // gpu_glsl_per_s and gpu_hlsl_per_s time the dispatch alone (the upload excluded), and
@@ -32,6 +35,8 @@
 #include "caustica/internal/asset_view.h"
 #include "caustica/baker/error.h"
 #include "caustica/brick_volume.h"
+#include "caustica/baker/caster.h"
+#include "caustica/live/cpu_tracer.h"
 #include "caustica/live/vulkan_live.h"
 #include "caustica_runtime.h"
 #include "caustica/format/cell_encoding.h"
@@ -85,6 +90,7 @@ Run addBenchLookup(CLI::App& app) {
     std::string light = "0.3,0.5,0.8";
     std::string normal = "direction";
     bool gpu = false;
+    std::string live_scene;
   };
   auto o = std::make_shared<Options>();
   app.add_option("asset", o->asset, "asset file (.caustic)")->required();
@@ -93,6 +99,7 @@ Run addBenchLookup(CLI::App& app) {
   app.add_option("--light", o->light, "light direction for the runtime methods");
   app.add_option("--normal", o->normal, "receiver normals: direction or cosine")->check(CLI::IsMember({"direction", "cosine"}));
   app.add_flag("--gpu", o->gpu, "also the GPU lookup (Vulkan: GLSL and HLSL) on the same points");
+  app.add_option("--live", o->live_scene, "wavefront assets: the asset's scene (JSON), to time its live frame on the light map's receiver");
   return [o]() {
     CausticAsset asset;
     if (Status s = asset.openFile(o->asset); !s.ok()) throw Error(s.message);
@@ -232,6 +239,25 @@ Run addBenchLookup(CLI::App& app) {
           guard += img[img.size() / 2].x;
         }
       if (!map_s.empty()) j["light_map_ms"] = median(map_s) * 1e3;
+      if (!o->live_scene.empty() && !map_s.empty()) {
+        // The live frame of the asset's scene: the same receiver, light, M, bounces and Fresnel.
+        const SceneDesc scene = loadScene(o->live_scene);
+        const Caster caster(scene.caster);
+        live::LiveSettings s;
+        s.rays = int(h.grid_resolution);
+        s.max_bounces = h.max_bounces;
+        s.fresnel = h.fresnel != 0;
+        s.splat = live::Splat::Flux;
+        std::vector<double> live_s;
+        for (int r = 0; r < std::max(3, o->repeats); ++r) {
+          const auto a = std::chrono::steady_clock::now();
+          const std::vector<glm::vec3> img = live::renderLiveCpu(caster, L, plane, s);
+          live_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+          guard += img[img.size() / 2].x;
+        }
+        j["live_frame_ms"] = median(live_s) * 1e3;
+        j["light_map_vs_live"] = median(map_s) / median(live_s);
+      }
       if (o->gpu && !map_s.empty()) {
         // The same light map on the GPU: the frame's beams on the CPU (decode, move, pose), then
         // their exact splat on the device (beam_splat.comp); both halves timed.
