@@ -17,6 +17,7 @@
 #include <iterator>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
@@ -24,6 +25,7 @@
 #include "caustica/internal/asset_view.h"
 #include "caustica/receiver_plane.h"
 #include "caustica/runtime.h"
+#include "caustica/wavefront_light_map.h"
 #include "support/cli_fixture.h"
 
 namespace {
@@ -161,6 +163,74 @@ TEST_F(Wavefront, PointLookupsAverageToTheExactPixelMeans) {
   ASSERT_GT(lit, 40);  // the caustic covers the plane's middle
   EXPECT_LE(outliers, std::max(1, lit / 100)) << lit << " lit pixels";
   EXPECT_LT(std::fabs(z_sum / lit), 4.0 / std::sqrt(double(lit)));
+}
+
+// The runtime's light map (WavefrontLightMap) is what `render` writes (the tool runs its steps on
+// TBB's threads): here its steps run in reverse order and from std::threads, and give the file's
+// values to the bit; a second frame on the same map (another light: other beams) equals a fresh
+// map's, and a third frame of the first light equals the first (its buffers reused, not grown).
+TEST_F(Wavefront, LightMapStepsGiveTheSameBitsInAnyOrder) {
+  const std::string asset = path("map.caustic");
+  bake(R"({"caster": {"shape": {"type": "sphere", "radius": 1}, "material": {"type": "dielectric", "ior": 1.5}},
+           "bake": {"lights": {"level": 1}, "fresnel": false, "symmetry": "none", "volume": {"type": "wavefront", "rays": 64}}})",
+       asset);
+  const float d = 1.6f, extent = 0.6f;
+  const int res = 24;
+  // The light and plane printed to 9 digits, so that the tool reads back the same floats.
+  const glm::vec3 L = kBetween, c = -d * kBetween;
+  char receiver[320];
+  std::snprintf(receiver, sizeof receiver, "--light %.9g,%.9g,%.9g --plane %.9g,%.9g,%.9g,%.9g,%.9g,%.9g --up 0,0,1 --extent %g --res %d",
+                double(L.x), double(L.y), double(L.z), double(c.x), double(c.y), double(c.z), double(L.x), double(L.y), double(L.z),
+                double(extent), res);
+  ASSERT_EQ(run("render " + asset + " " + receiver + " -o " + path("map.csv")).code, 0);
+  std::ifstream csv(path("map.csv"));
+  std::vector<float> rendered;
+  for (std::string line; std::getline(csv, line);) {
+    std::stringstream ss(line);
+    for (std::string v; std::getline(ss, v, ',');) rendered.push_back(std::stof(v));
+  }
+  ASSERT_EQ(rendered.size(), std::size_t(3 * res * res));
+
+  caustica::CausticAsset a;
+  ASSERT_TRUE(a.openFile(asset).ok());
+  caustica::ReceiverPlane plane;
+  ASSERT_TRUE(caustica::ReceiverPlane::make(c, L, glm::vec3(0, 0, 1), extent, res, plane));
+  auto make = [&](caustica::WavefrontLightMap& map, const glm::vec3& light, bool threads) {
+    const caustica::CausticFrame frame = a.prepare(light, glm::mat4(1.0f));
+    std::vector<glm::vec3> image(std::size_t(res) * res, glm::vec3(-1.0f));  // every pixel must be written
+    EXPECT_TRUE(map.begin(a, frame, plane));  // the bands `render` uses (the partition is part of the bits)
+    EXPECT_EQ(map.sampleSteps(), 3);
+    std::vector<std::thread> pool;
+    for (int k = map.sampleSteps() - 1; k >= 0; --k) {
+      if (threads) pool.emplace_back([&map, k] { EXPECT_TRUE(map.addSample(k)); });
+      else EXPECT_TRUE(map.addSample(k));
+    }
+    for (std::thread& t : pool) t.join();
+    pool.clear();
+    EXPECT_TRUE(map.bin());
+    for (int b = map.bands() - 1; b >= 0; --b) {
+      if (threads) pool.emplace_back([&map, &image, b] { map.splatBand(b, image.data()); });
+      else map.splatBand(b, image.data());
+    }
+    for (std::thread& t : pool) t.join();
+    return image;
+  };
+  caustica::WavefrontLightMap map;
+  const std::vector<glm::vec3> first = make(map, kBetween, true);
+  ASSERT_FALSE(::testing::Test::HasFailure());
+  int lit = 0;
+  for (std::size_t i = 0; i < first.size(); ++i) {
+    // The CSV prints floats with 9 significant digits: they read back to the same float.
+    for (int c = 0; c < 3; ++c) ASSERT_EQ(first[i][c], rendered[3 * i + std::size_t(c)]) << "pixel " << i;
+    lit += first[i].x > 0.0f;
+  }
+  EXPECT_GT(lit, 50);
+  const glm::vec3 other = glm::normalize(glm::vec3(0.5f, 0.3f, 0.81f));
+  caustica::WavefrontLightMap fresh;
+  EXPECT_EQ(make(map, other, false), make(fresh, other, true));
+  const std::size_t bytes = map.bytes();  // room for both frames' beams now
+  EXPECT_EQ(make(map, kBetween, false), first);
+  EXPECT_EQ(map.bytes(), bytes);
 }
 
 // Fresnel on: the branches that carry energy are sheets (sheet 0 transmits at every partial event,

@@ -13,7 +13,7 @@
 #include "caustica/internal/asset_view.h"
 #include "caustica/baker/error.h"
 #include "caustica/beam_inscatter.h"
-#include "caustica/coverage_accumulation.h"
+#include "caustica/wavefront_light_map.h"
 #include "caustica/wavefront_splat.h"
 #include "caustica/runtime.h"
 #include "commands.h"
@@ -124,78 +124,20 @@ Run addQuery(CLI::App& app) {
 
 std::vector<glm::vec3> exactWavefrontMeans(const CausticAsset& asset, const CausticFrame& frame, const ReceiverPlane& plane,
                                            const glm::mat4& object_to_world, double* fell_back) {
-  const std::size_t pixels = std::size_t(plane.res) * std::size_t(plane.res);
-  // The frame's beams: cross-faded, each sample's own on a thread of its own (then in sample
-  // order, as frameBlendedBeams() gives them); blended per ray, all at once.
-  std::vector<WaveBeam> beams;
-  if (frame.options.wave_blend == WaveBlend::CrossFade && frame.count > 1) {
-    std::vector<WaveBeam> own[CausticFrame::kMaxSamples];
-    bool ok[CausticFrame::kMaxSamples] = {};
-    tbb::parallel_for(0, frame.count, [&](int k) { ok[k] = asset.frameBeams(frame, k, own[k]); });
-    std::size_t total = 0;
-    for (int k = 0; k < frame.count; ++k) {
-      if (!ok[k]) throw Error("out of memory decoding a wavefront sample");
-      total += own[k].size();
-    }
-    beams.reserve(total);
-    for (int k = 0; k < frame.count; ++k) beams.insert(beams.end(), own[k].begin(), own[k].end());
-    if (fell_back != nullptr) *fell_back = 0.0;
-  } else if (!asset.frameBlendedBeams(frame, beams, fell_back)) {
-    throw Error("out of memory decoding a wavefront sample");
-  }
-  // Each beam's footprint once; then each beam listed in the bands of pixel rows it reaches
-  // (a counting sort, beam order kept), and each band splats its own list into its own rows: the
-  // same bits as every band walking every beam, for any thread count, at the cost of the beams a
-  // band holds.
-  struct Footprint {
-    glm::vec2 p[3];
-    bool ok = false;
-  };
-  std::vector<Footprint> footprints(beams.size());
-  tbb::parallel_for(std::size_t(0), beams.size(),
-                    [&](std::size_t b) { footprints[b].ok = waveBeamFootprint(beams[b], plane, footprints[b].p); });
-  const int res = plane.res, bands = std::min(res, 64);
-  // Band b holds rows [res b / bands, res (b + 1) / bands) (as splatBeamFlux's row limits choose
-  // its path, the partition is part of the result's bits); row r is in band ((r + 1) bands - 1) / res.
-  auto bandOf = [&](float y) { return std::clamp(((int(std::floor(y)) + 1) * bands - 1) / res, 0, bands - 1); };
-  auto bandRange = [&](const Footprint& f, int& b0, int& b1) {
-    const float y0 = std::min({f.p[0].y, f.p[1].y, f.p[2].y}), y1 = std::max({f.p[0].y, f.p[1].y, f.p[2].y});
-    if (!(y1 >= 0.0f && y0 < float(res))) return false;  // no row of the image
-    b0 = bandOf(std::max(y0, 0.0f)), b1 = bandOf(std::min(y1, float(res) - 0.5f));
-    return true;
-  };
-  std::vector<std::uint32_t> start(std::size_t(bands) + 1, 0);
-  for (const Footprint& f : footprints) {
-    int b0, b1;
-    if (f.ok && bandRange(f, b0, b1))
-      for (int b = b0; b <= b1; ++b) ++start[std::size_t(b) + 1];
-  }
-  for (int b = 0; b < bands; ++b) start[std::size_t(b) + 1] += start[std::size_t(b)];
-  std::vector<std::uint32_t> listed(start[std::size_t(bands)]), fill(start.begin(), start.end() - 1);
-  for (std::size_t k = 0; k < footprints.size(); ++k) {
-    int b0, b1;
-    if (footprints[k].ok && bandRange(footprints[k], b0, b1))
-      for (int b = b0; b <= b1; ++b) listed[fill[std::size_t(b)]++] = std::uint32_t(k);
-  }
-  // Into one coverage buffer (coverage_accumulation.h; each band its own rows): a large
-  // footprint costs its perimeter, not its area.
-  std::vector<glm::vec3> image(pixels, glm::vec3(0.0f));
-  std::vector<glm::dvec3> coverage(coverageBufferSize(res), glm::dvec3(0.0));
-  tbb::parallel_for(0, bands, [&](int band) {
-    const int r0 = res * band / bands, r1 = res * (band + 1) / bands;
-    for (std::uint32_t i = start[std::size_t(band)]; i < start[std::size_t(band) + 1]; ++i)
-      splatBeamFlux(footprints[listed[i]].p, beams[listed[i]].flux, plane, image.data(), r0, r1, coverage.data());
-    resolveCoverage(coverage.data(), res, r0, r1, image.data());
-  });
-  const format::AssetHeader& h = asset.header();
-  const glm::vec3 O = glm::vec3(object_to_world * glm::vec4(h.centre[0], h.centre[1], h.centre[2], 1.0f));
-  const float reach = h.volume_radius * std::cbrt(std::fabs(glm::determinant(glm::mat3(object_to_world))));
-  for (int j = 0; j < plane.res; ++j)
-    for (int i = 0; i < plane.res; ++i)
-      if (glm::length(plane.pixelCentre(i, j) - O) > reach) image[std::size_t(j) * std::size_t(plane.res) + std::size_t(i)] = glm::vec3(0.0f);
+  (void)object_to_world;  // the frame holds its pose (centre_world, world_per_object)
+  // The runtime's light map (wavefront_light_map.h), its steps on TBB's threads.
+  WavefrontLightMap map;
+  if (!map.begin(asset, frame, plane)) throw Error("not a wavefront frame of this asset");
+  bool ok[CausticFrame::kMaxSamples] = {};
+  tbb::parallel_for(0, map.sampleSteps(), [&](int k) { ok[k] = map.addSample(k); });
+  for (int k = 0; k < map.sampleSteps(); ++k)
+    if (!ok[k]) throw Error("out of memory decoding a wavefront sample");
+  if (!map.bin()) throw Error("out of memory binning a wavefront frame's beams");
+  std::vector<glm::vec3> image(std::size_t(plane.res) * std::size_t(plane.res));
+  tbb::parallel_for(0, map.bands(), [&](int b) { map.splatBand(b, image.data()); });
+  if (fell_back != nullptr) *fell_back = map.crossFaded();
   return image;
 }
-
 
 Run addRender(CLI::App& app) {
   struct Options {
