@@ -20,6 +20,7 @@ set(CAUSTICA_RUNTIME_SOURCES
   src/wavefront_lookup.cpp
   src/wavefront_blend.cpp
   src/wavefront_light_map.cpp
+  src/wavefront_point_index.cpp
   src/c_api.cpp)
 
 # caustica/version.h: the package version (project() in the top CMakeLists.txt, the one source).
@@ -78,7 +79,7 @@ set(CAUSTICA_PUBLIC_RUNTIME_HEADERS
   caustica_runtime.h caustica/runtime.h caustica/wavefront_splat.h caustica/beam_inscatter.h
   caustica/beam_footprint.h caustica/constants.h caustica/geodesic_sphere.h caustica/medium.h caustica/octahedral.h
   caustica/pinhole_camera.h caustica/ray_grid.h caustica/receiver_plane.h caustica/wavefront_lookup.h caustica/wavefront_rays.h
-  caustica/wavefront_light_map.h)
+  caustica/wavefront_light_map.h caustica/wavefront_point_index.h)
 set(CAUSTICA_PUBLIC_FORMAT_HEADERS asset.h byte_io.h cell_encoding.h wavefront_layout.h)
 foreach(h ${CAUSTICA_PUBLIC_RUNTIME_HEADERS})
   get_filename_component(dir ${h} DIRECTORY)

@@ -14,9 +14,14 @@
 
 #include <glm/geometric.hpp>
 
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "caustica/runtime.h"
 #include "caustica/wavefront_lookup.h"
+#include "caustica/wavefront_point_index.h"
 #include "caustica/wavefront_splat.h"
 #include "support/bake_fixture.h"
+#include "support/sphere_assets.h"
 
 namespace caustica {
 namespace {
@@ -112,6 +117,71 @@ TEST_P(WavefrontTree, CullsNoBeam) {
   if (std::string(c.name) == "bunny") {
     EXPECT_GT(cones, 0) << "the bunny should need cone nodes too";
   }
+}
+
+// The frame's point index (WavefrontPointIndex: the samples' beams moved once, under bounds fitted
+// to the moved rays) gives CausticAsset::lookup's values on both casters, at lights between
+// level-1 samples (three samples blended, each moved by its derivatives), at random points and at
+// points on the frame's beams, with the same tolerance as above (the same terms in another order).
+// A second prepare() of the same frame, or of the same light under another pose, rebuilds nothing.
+TEST_P(WavefrontTree, PointIndexEqualsTheAssetsLookup) {
+  const TreeCase& c = GetParam();
+  const SceneDesc s = testing::wavefrontMeshScene(c.mesh, 1, c.rays);
+  const CausticAsset asset = testing::bakeRuntimeAsset(s, std::string("index_") + c.name + ".caustic");
+  const format::AssetHeader& h = asset.header();
+  const glm::vec3 O(h.centre[0], h.centre[1], h.centre[2]);
+  const float r_b = h.bounding_radius;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  auto unit = [&] {
+    glm::vec3 d;
+    do d = glm::vec3(u(rng), u(rng), u(rng));
+    while (glm::dot(d, d) > 1.0f || glm::dot(d, d) < 1e-4f);
+    return glm::normalize(d);
+  };
+  WavefrontPointIndex index;
+  int lit = 0, points = 0;
+  for (int light = 0; light < 4; ++light) {
+    const glm::vec3 L = unit();
+    const CausticFrame frame = asset.prepare(L, glm::mat4(1.0f));
+    ASSERT_TRUE(frame.valid);
+    ASSERT_EQ(frame.count, 3);
+    ASSERT_TRUE(index.prepare(asset, frame));
+    EXPECT_GE(index.rebuilt(), 1);
+    std::vector<WaveBeam> beams;
+    ASSERT_TRUE(asset.frameBlendedBeams(frame, beams));
+    for (int i = 0; i < 400; ++i) {
+      glm::vec3 p, n;
+      if (i % 2 == 0) {
+        glm::vec3 v;
+        do v = glm::vec3(u(rng), u(rng), u(rng));
+        while (glm::dot(v, v) > 1.0f);
+        p = O + 3.0f * r_b * v, n = unit();
+      } else {
+        const WaveBeam& b = beams[std::size_t(rng()) % beams.size()];
+        const glm::vec3 w_mean = glm::normalize(b.w[0] + b.w[1] + b.w[2]);
+        p = (b.x[0] + b.x[1] + b.x[2]) / 3.0f + (0.2f * r_b + 1.2f * r_b * (0.5f + 0.5f * u(rng))) * w_mean;
+        n = glm::normalize(-w_mean + 0.3f * unit());
+      }
+      const glm::vec3 fast = index.lookup(p, n), slow = asset.lookup(frame, p, n);
+      const float scale = std::max({slow.x, slow.y, slow.z});
+      ++points, lit += scale > 0.0f;
+      for (int ch = 0; ch < 3; ++ch)
+        ASSERT_NEAR(fast[ch], slow[ch], 1e-4f * slow[ch] + 1e-6f * scale + 1e-12f) << c.name << " light " << light << " point " << i;
+    }
+    // The same frame again, then the same light under another pose: nothing rebuilt, the pose's lookups.
+    ASSERT_TRUE(index.prepare(asset, frame));
+    EXPECT_EQ(index.rebuilt(), 0);
+    const glm::mat4 pose = glm::translate(glm::mat4(1.0f), glm::vec3(0.5f, -1.0f, 2.0f));
+    const CausticFrame moved = asset.prepare(L, pose);
+    ASSERT_TRUE(index.prepare(asset, moved));
+    EXPECT_EQ(index.rebuilt(), 0);
+    const glm::vec3 p = glm::vec3(pose * glm::vec4(O - 1.5f * r_b * L, 1.0f));
+    const glm::vec3 fast = index.lookup(p, L), slow = asset.lookup(moved, p, L);
+    for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(fast[ch], slow[ch], 1e-4f * slow[ch] + 1e-9f);
+  }
+  std::printf("%s: %d of %d points lit, %zu beams in the index (%.1f MB)\n", c.name, lit, points, index.beamCount(), index.bytes() / 1e6);
+  EXPECT_GT(lit, points / 4);
 }
 
 INSTANTIATE_TEST_SUITE_P(Casters, WavefrontTree,

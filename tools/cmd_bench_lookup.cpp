@@ -43,6 +43,7 @@
 #include "caustica/octahedral.h"
 #include "caustica/receiver_plane.h"
 #include "caustica/runtime.h"
+#include "caustica/wavefront_point_index.h"
 #include "commands.h"
 #include "lookup_options.h"
 #include "receiver_options.h"
@@ -207,6 +208,53 @@ Run addBenchLookup(CLI::App& app) {
       std::sort(x.begin(), x.end());
       return x[x.size() / 2];
     };
+    // Wavefront assets: the frame's point index (wavefront_point_index.h), built when the light
+    // changes (random lights: each rebuilds its three samples), kept when it does not.
+    nlohmann::ordered_json index_json;
+    if (wavefront) {
+      WavefrontPointIndex index;
+      std::vector<double> build_s, same_s;
+      for (int k = 0; k < 5; ++k) {
+        const glm::vec3 L = glm::normalize(glm::vec3(u(lrng), u(lrng), u(lrng)) + glm::vec3(1e-3f));
+        const CausticFrame f = asset.prepare(L, glm::mat4(1.0f));
+        const auto a = std::chrono::steady_clock::now();
+        if (!index.prepare(asset, f)) throw Error("cannot index a wavefront frame (out of memory?)");
+        build_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+      }
+      if (!index.prepare(asset, frames[0])) throw Error("cannot index a wavefront frame (out of memory?)");
+      for (int k = 0; k < 101; ++k) {
+        const auto a = std::chrono::steady_clock::now();
+        const bool same = index.prepare(asset, frames[0]);
+        same_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+        guard += same ? 1.0f : 0.0f;
+      }
+      std::vector<glm::vec3> fast(o->points);
+      const double random_rate = medianRate(o->repeats, o->points, [&] {
+        for (std::size_t i = 0; i < o->points; ++i) fast[i] = index.lookup(p[i], n[i]);
+        guard += fast[o->points / 2].x;
+      });
+      double lit_rate = 0.0;
+      if (!lit_p.empty())
+        lit_rate = medianRate(o->repeats, lit_p.size(), [&] {
+          for (std::size_t i = 0; i < lit_p.size(); ++i) lit_out[i] = index.lookup(lit_p[i], lit_n[i]);
+          guard += lit_out[lit_p.size() / 2].x;
+        });
+      // Against the asset's own lookups at the same points (`out`: the last scalar round's).
+      double worst = 0.0;
+      for (std::size_t i = 0; i < o->points; ++i) {
+        const glm::vec3 slow = asset.lookup(frames[0], p[i], n[i]);
+        const float scale = std::max({slow.x, slow.y, slow.z});
+        for (int c = 0; c < 3; ++c)
+          if (scale > 0.0f) worst = std::max(worst, double(std::fabs(fast[i][c] - slow[c]) / scale));
+      }
+      index_json["index_prepare_ms"] = median(build_s) * 1e3;
+      index_json["index_prepare_unchanged_us"] = median(same_s) * 1e6;
+      index_json["index_rotated_per_s"] = random_rate;
+      if (!lit_p.empty()) index_json["index_lit_per_s"] = lit_rate;
+      index_json["index_beams"] = index.beamCount();
+      index_json["index_bytes"] = index.bytes();
+      index_json["index_max_rel_diff"] = worst;
+    }
     const double dense = median(rates[0]), rotated = median(rates[1]), blend = median(rates[2]), nearest = median(rates[3]);
     const double rotated_scalar = median(rates[5]);
 
@@ -226,6 +274,7 @@ Run addBenchLookup(CLI::App& app) {
     j["batch_simd"] = hasBatchPath(asset) && CausticAsset::lookupBatchIsSimd();
     if (!lit_p.empty()) j["lit_points"] = lit_p.size(), j["lit_rotated_per_s"] = median(rates[4]);
     j["prepare_us"] = median(prepare_s) * 1e6;
+    for (const auto& [key, value] : index_json.items()) j[key] = value;
     if (wavefront) {
       std::vector<double> map_s;
       const glm::vec3 L = glm::normalize(glm::vec3(l[0], l[1], l[2]));

@@ -244,10 +244,9 @@ glm::vec3 wavefrontValue(const format::WavefrontPayload& w, const WavefrontQuery
   return sum;
 }
 
-void wavefrontBeams(const format::WavefrontPayload& w, std::uint32_t sheet, float spacing, const glm::vec2& a,
-                    std::vector<WaveBeam>& out) {
+void wavefrontBlockBeams(const format::WavefrontPayload& w, std::uint32_t sheet, std::uint32_t bx, std::uint32_t by, float spacing,
+                         const glm::vec2& a, std::vector<WaveBeam>& out) {
   const bool predict = w.derivatives && (a.x != 0.0f || a.y != 0.0f);
-  const std::uint32_t B = format::waveBlocksPerSide(w.rays);
   const float tri_flux = 0.5f * spacing * spacing;
   // Each record decoded once a patch: its moved ray and its transmittance (a ray is a vertex of up
   // to six beams).
@@ -258,18 +257,23 @@ void wavefrontBeams(const format::WavefrontPayload& w, std::uint32_t sheet, floa
   auto moved = [&](const std::uint8_t* rec, const std::uint8_t* moves_with) {
     return Moved{moveWaveRay(w, rec, moves_with, a, predict), decodeWaveTransmittance(w, rec)};
   };
+  forEachLeafBeam<Moved>(w, sheet, bx, by, 0, moved, [&](const PatchRay<Moved>* const m[3], float share, float gx, float gy) {
+    WaveBeam b;
+    b.grid[0] = gx, b.grid[1] = gy;
+    for (int c = 0; c < 3; ++c) b.x[c] = m[c]->value.r.x, b.w[c] = m[c]->value.r.w;
+    // The mean transmittance of the three, summed in the order meanTransmittance() sums them.
+    b.flux = (share * tri_flux) * ((m[0]->value.t + m[1]->value.t + m[2]->value.t) / 3.0f);
+    out.push_back(b);
+  });
+}
+
+void wavefrontBeams(const format::WavefrontPayload& w, std::uint32_t sheet, float spacing, const glm::vec2& a,
+                    std::vector<WaveBeam>& out) {
+  const std::uint32_t B = format::waveBlocksPerSide(w.rays);
   // About two beams a stored ray, and the ghosts' (format/wavefront_layout.h).
   out.reserve(out.size() + 2 * std::size_t(w.sheet[sheet].ray_count + w.sheet[sheet].ghost_count));
   for (std::uint32_t by = 0; by < B; ++by)
-    for (std::uint32_t bx = 0; bx < B; ++bx)
-      forEachLeafBeam<Moved>(w, sheet, bx, by, 0, moved, [&](const PatchRay<Moved>* const m[3], float share, float gx, float gy) {
-        WaveBeam b;
-        b.grid[0] = gx, b.grid[1] = gy;
-        for (int c = 0; c < 3; ++c) b.x[c] = m[c]->value.r.x, b.w[c] = m[c]->value.r.w;
-        // The mean transmittance of the three, summed in the order meanTransmittance() sums them.
-        b.flux = (share * tri_flux) * ((m[0]->value.t + m[1]->value.t + m[2]->value.t) / 3.0f);
-        out.push_back(b);
-      });
+    for (std::uint32_t bx = 0; bx < B; ++bx) wavefrontBlockBeams(w, sheet, bx, by, spacing, a, out);
 }
 
 }  // namespace caustica

@@ -64,5 +64,9 @@ inline void poseWaveBeam(WaveBeam& beam, const glm::mat3& world, const glm::vec3
 // what wavefrontValue() evaluates, for splatting (CausticAsset::frameBeams). May throw bad_alloc.
 void wavefrontBeams(const format::WavefrontPayload& w, std::uint32_t sheet, float spacing, const glm::vec2& a,
                     std::vector<WaveBeam>& out);
+// The same for the cells of block (bx, by) alone (format::kWavefrontBlockEdge^2 cells, a leaf of
+// the sample's tree), in the order wavefrontBeams() gives them.
+void wavefrontBlockBeams(const format::WavefrontPayload& w, std::uint32_t sheet, std::uint32_t bx, std::uint32_t by, float spacing,
+                         const glm::vec2& a, std::vector<WaveBeam>& out);
 
 }  // namespace caustica

@@ -1,0 +1,69 @@
+#pragma once
+// Point lookups of a wavefront frame at a game's rate: the frame's samples' beams decoded and moved
+// by their derivatives once, when the light changes, under a tree whose bounds are fitted to the
+// moved rays (the asset's own tree must grow its bounds for any move a lookup might make, and on a
+// caster like the bunny then culls nothing). lookup(p, n) is CausticAsset::lookup(frame, p, n):
+// the same beams and the same flux, summed in another order (equal to ~1e-6 relative).
+//
+// prepare() every frame is cheap when nothing changed: a sample whose light angle is the same keeps
+// its tree (a new pose alone rebuilds nothing). lookup() is const and may run on any number of
+// threads at once; prepare() must not run beside them.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "caustica/runtime.h"
+#include "caustica/wavefront_lookup.h"
+
+namespace caustica {
+
+class WavefrontPointIndex {
+ public:
+  // The index of `frame` (of `asset`, which must outlive the lookups). False when the asset holds
+  // no beams, the frame is not valid for it, a sample fails its checksum, or memory runs out
+  // (then lookup() returns zero).
+  [[nodiscard]] bool prepare(const CausticAsset& asset, const CausticFrame& frame) noexcept;
+  // E/E0 at world point p on a receiver with world normal n: CausticAsset::lookup(frame, p, n).
+  [[nodiscard]] glm::vec3 lookup(const glm::vec3& p, const glm::vec3& n) const noexcept;
+  // The samples rebuilt by the last prepare() (0 when nothing changed), the beams held and the bytes.
+  [[nodiscard]] int rebuilt() const noexcept { return rebuilt_; }
+  [[nodiscard]] std::size_t beamCount() const noexcept;
+  [[nodiscard]] std::size_t bytes() const noexcept;
+
+  // A bound of half-lines x + t w (t >= 0): within `radius` of the cone at `apex` around `axis`
+  // of half-angle theta (cos_theta <= 0: it bounds nothing).
+  // And a box holding the lines' part within the reach (lo > hi on an axis: nothing there).
+  struct Bound {
+    glm::vec3 apex{0.0f}, axis{0.0f, 0.0f, 1.0f};
+    float radius = 0.0f, cos_theta = 0.0f, sin_theta = 1.0f;
+    glm::vec3 lo{0.0f}, hi{0.0f};
+  };
+  struct Node {
+    Bound bound;
+    std::uint32_t first = 0, count = 0;  // a leaf's beams, or an inner node's children (in `children`)
+    bool leaf = false;
+  };
+
+ private:
+  struct Tree {
+    std::uint32_t sample = 0;
+    float angle[2] = {0.0f, 0.0f};
+    bool built = false;
+    std::vector<WaveBeam> beams;         // in the sample's frame, moved: what wavefrontValue() tests
+    std::vector<Node> nodes;
+    std::vector<std::uint32_t> children, roots;  // roots: one a sheet
+  };
+  [[nodiscard]] bool build(Tree& tree, const format::WavefrontPayload& w, float spacing, float reach) noexcept;
+  [[nodiscard]] glm::vec3 treeValue(const Tree& tree, const glm::vec3& rel, const glm::vec3& n) const noexcept;
+
+  Tree trees_[CausticFrame::kMaxSamples];
+  int tree_of_[CausticFrame::kMaxSamples] = {0, 1, 2};  // frame slot k -> its tree
+  CausticFrame frame_;
+  const CausticAsset* asset_ = nullptr;
+  float reach_ = 0.0f;
+  int rebuilt_ = 0;
+};
+
+}  // namespace caustica
