@@ -10,6 +10,7 @@
 #include <ostream>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -169,6 +170,17 @@ TEST_P(WavefrontTree, PointIndexEqualsTheAssetsLookup) {
       for (int ch = 0; ch < 3; ++ch)
         ASSERT_NEAR(fast[ch], slow[ch], 1e-4f * slow[ch] + 1e-6f * scale + 1e-12f) << c.name << " light " << light << " point " << i;
     }
+    // lookup() is const: four threads at once give the one thread's values.
+    std::vector<glm::vec3> pts(256), serial(256);
+    for (std::size_t i = 0; i < pts.size(); ++i) pts[i] = O + 2.0f * r_b * glm::vec3(u(rng), u(rng), u(rng)), serial[i] = index.lookup(pts[i], L);
+    std::vector<std::vector<glm::vec3>> par(4, std::vector<glm::vec3>(pts.size()));
+    std::vector<std::thread> pool;
+    for (int t = 0; t < 4; ++t)
+      pool.emplace_back([&, t] {
+        for (std::size_t i = 0; i < pts.size(); ++i) par[std::size_t(t)][i] = index.lookup(pts[i], L);
+      });
+    for (std::thread& th : pool) th.join();
+    for (int t = 0; t < 4; ++t) EXPECT_EQ(par[std::size_t(t)], serial);
     // The same frame again, then the same light under another pose: nothing rebuilt, the pose's lookups.
     ASSERT_TRUE(index.prepare(asset, frame));
     EXPECT_EQ(index.rebuilt(), 0);

@@ -109,6 +109,18 @@ bool WavefrontPointIndex::build(Tree& t, const format::WavefrontPayload& w, floa
     const std::uint32_t B = format::waveBlocksPerSide(w.rays);
     const glm::vec2 a(t.angle[0], t.angle[1]);
     std::vector<int> level, next;  // the node of each cell of a level of the quadtree, -1 for none
+    // The node over nodes kids[0..n) (n >= 1; a lone child stands for its parent).
+    auto parentOf = [&](const int* kids, int n) {
+      if (n == 1) return kids[0];
+      const Node* c[4];
+      for (int k = 0; k < n; ++k) c[k] = &t.nodes[std::size_t(kids[k])];
+      Node inner;
+      inner.bound = merge(c, std::size_t(n));
+      inner.first = std::uint32_t(t.children.size()), inner.count = std::uint32_t(n);
+      for (int k = 0; k < n; ++k) t.children.push_back(std::uint32_t(kids[k]));
+      t.nodes.push_back(inner);
+      return int(t.nodes.size() - 1);
+    };
     for (std::uint32_t s = 0; s < std::min(w.sheets, format::kMaxSheets); ++s) {
       // 1. Leaves: each block's beams, split by the quadrant of the block their triangle lies in
       //    (2 x 2 cells, up to 8 beams and their ghosts), each bounded by its own moved rays;
@@ -142,18 +154,7 @@ bool WavefrontPointIndex::build(Tree& t, const format::WavefrontPayload& w, floa
             kids[n++] = int(t.nodes.size());
             t.nodes.push_back(leaf);
           }
-          if (n == 1) {
-            level[std::size_t(by) * B + bx] = kids[0];
-            continue;
-          }
-          const Node* c[4];
-          for (int k = 0; k < n; ++k) c[k] = &t.nodes[std::size_t(kids[k])];
-          Node inner;
-          inner.bound = merge(c, std::size_t(n));
-          inner.first = std::uint32_t(t.children.size()), inner.count = std::uint32_t(n);
-          for (int k = 0; k < n; ++k) t.children.push_back(std::uint32_t(kids[k]));
-          level[std::size_t(by) * B + bx] = int(t.nodes.size());
-          t.nodes.push_back(inner);
+          level[std::size_t(by) * B + bx] = parentOf(kids, n);
         }
       // 2. Up the quadtree, 2 x 2 cells a parent (a lone child stands for its parent).
       for (std::uint32_t side = B; side > 1;) {
@@ -166,19 +167,7 @@ bool WavefrontPointIndex::build(Tree& t, const format::WavefrontPayload& w, floa
               const std::uint32_t cx = 2 * x + (d & 1), cy = 2 * y + (d >> 1);
               if (cx < side && cy < side && level[std::size_t(cy) * side + cx] >= 0) kids[n++] = level[std::size_t(cy) * side + cx];
             }
-            if (n == 0) continue;
-            if (n == 1) {
-              next[std::size_t(y) * half + x] = kids[0];
-              continue;
-            }
-            const Node* c[4];
-            for (int k = 0; k < n; ++k) c[k] = &t.nodes[std::size_t(kids[k])];
-            Node inner;
-            inner.bound = merge(c, std::size_t(n));
-            inner.first = std::uint32_t(t.children.size()), inner.count = std::uint32_t(n);
-            for (int k = 0; k < n; ++k) t.children.push_back(std::uint32_t(kids[k]));
-            next[std::size_t(y) * half + x] = int(t.nodes.size());
-            t.nodes.push_back(inner);
+            if (n > 0) next[std::size_t(y) * half + x] = parentOf(kids, n);
           }
         level.swap(next);
         side = half;
