@@ -147,7 +147,19 @@ TEST_P(WavefrontTree, PointIndexEqualsTheAssetsLookup) {
     const CausticFrame frame = asset.prepare(L, glm::mat4(1.0f));
     ASSERT_TRUE(frame.valid);
     ASSERT_EQ(frame.count, 3);
-    ASSERT_TRUE(index.prepare(asset, frame));
+    if (light % 2 == 0) {
+      ASSERT_TRUE(index.prepare(asset, frame));
+    } else {  // its steps from threads of their own, as an engine's job system runs them
+      const int steps = index.begin(asset, frame);
+      ASSERT_GE(steps, 1);
+      EXPECT_EQ(index.lookup(O, L), glm::vec3(0.0f));  // not live before finish()
+      std::vector<std::thread> builders;
+      bool built[CausticFrame::kMaxSamples] = {};
+      for (int i = 0; i < steps; ++i) builders.emplace_back([&, i] { built[i] = index.buildStep(i); });
+      for (std::thread& th : builders) th.join();
+      for (int i = 0; i < steps; ++i) EXPECT_TRUE(built[i]);
+      ASSERT_TRUE(index.finish());
+    }
     EXPECT_GE(index.rebuilt(), 1);
     std::vector<WaveBeam> beams;
     ASSERT_TRUE(asset.frameBlendedBeams(frame, beams));

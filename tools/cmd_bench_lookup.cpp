@@ -14,6 +14,10 @@
 // wavefront asset the points are random points of the volume's ball, and again points where the
 // rotated lookup is lit (lit_rotated_per_s: a receiver inside the caustic, the costly case), and
 // the baseline fetches a 128^3 grid of float cells.
+//   index_*                wavefront assets: the frame's point index (wavefront_point_index.h):
+//                          prepare when the light changed (all threads, and one), when nothing
+//                          did, lookups at the random and the lit points, beams, bytes, and its
+//                          largest difference from the asset's lookup relative to the value
 // With --live SCENE (wavefront assets; the scene the asset was baked from): the live frame of that
 // scene (CPU, flux splat, the asset's M, bounces and Fresnel) on the light map's receiver and light,
 // timed in the same run (live_frame_ms), and light_map_vs_live, the light map's cost in live frames.
@@ -30,6 +34,7 @@
 #include <random>
 
 #include <glm/geometric.hpp>
+#include <tbb/parallel_for.h>
 #include <nlohmann/json.hpp>
 
 #include "caustica/internal/asset_view.h"
@@ -213,13 +218,20 @@ Run addBenchLookup(CLI::App& app) {
     nlohmann::ordered_json index_json;
     if (wavefront) {
       WavefrontPointIndex index;
-      std::vector<double> build_s, same_s;
-      for (int k = 0; k < 5; ++k) {
+      std::vector<double> build_s, build_one_s, same_s;
+      for (int k = 0; k < 10; ++k) {
         const glm::vec3 L = glm::normalize(glm::vec3(u(lrng), u(lrng), u(lrng)) + glm::vec3(1e-3f));
         const CausticFrame f = asset.prepare(L, glm::mat4(1.0f));
         const auto a = std::chrono::steady_clock::now();
-        if (!index.prepare(asset, f)) throw Error("cannot index a wavefront frame (out of memory?)");
-        build_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+        if (k % 2 == 0) {  // its steps on every thread (TBB), as an engine's job system would
+          const int steps = index.begin(asset, f);
+          bool ok[CausticFrame::kMaxSamples] = {true, true, true};
+          tbb::parallel_for(0, std::max(steps, 0), [&](int i) { ok[i] = index.buildStep(i); });
+          if (steps < 0 || !ok[0] || !ok[1] || !ok[2] || !index.finish()) throw Error("cannot index a wavefront frame (out of memory?)");
+        } else if (!index.prepare(asset, f)) {  // one thread
+          throw Error("cannot index a wavefront frame (out of memory?)");
+        }
+        (k % 2 == 0 ? build_s : build_one_s).push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
       }
       if (!index.prepare(asset, frames[0])) throw Error("cannot index a wavefront frame (out of memory?)");
       for (int k = 0; k < 101; ++k) {
@@ -248,6 +260,7 @@ Run addBenchLookup(CLI::App& app) {
           if (scale > 0.0f) worst = std::max(worst, double(std::fabs(fast[i][c] - slow[c]) / scale));
       }
       index_json["index_prepare_ms"] = median(build_s) * 1e3;
+      index_json["index_prepare_one_thread_ms"] = median(build_one_s) * 1e3;
       index_json["index_prepare_unchanged_us"] = median(same_s) * 1e6;
       index_json["index_rotated_per_s"] = random_rate;
       if (!lit_p.empty()) index_json["index_lit_per_s"] = lit_rate;

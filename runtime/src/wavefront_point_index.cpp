@@ -182,16 +182,13 @@ bool WavefrontPointIndex::build(Tree& t, const format::WavefrontPayload& w, floa
   }
 }
 
-bool WavefrontPointIndex::prepare(const CausticAsset& asset, const CausticFrame& frame) noexcept {
-  const CausticAsset* before = asset_;
-  asset_ = nullptr, rebuilt_ = 0;
-  if (!asset.hasBeams() || !frame.valid || frame.asset != asset.id()) return false;
+int WavefrontPointIndex::begin(const CausticAsset& asset, const CausticFrame& frame) noexcept {
+  const CausticAsset* before = asset_ != nullptr ? asset_ : pending_asset_;
+  asset_ = nullptr, pending_asset_ = nullptr, rebuilt_ = 0, steps_ = 0;
+  if (!asset.hasBeams() || !frame.valid || frame.asset != asset.id()) return -1;
   if (before != &asset || frame_.asset != frame.asset)
     for (Tree& t : trees_) t.built = false;  // another asset: nothing to keep
-  const format::AssetView& view = CausticAssetAccess::view(asset);
-  const format::AssetHeader& h = view.header();
-  const float spacing = 2.0f * h.bounding_radius / float(h.grid_resolution);  // the volume's delta = 2 r_b / M
-  // 1. Each slot's sample at its angle: a tree already built for it, else one rebuilt.
+  // Each slot's sample at its angle: a tree already built for it, else one to build.
   bool taken[CausticFrame::kMaxSamples] = {};
   bool found[CausticFrame::kMaxSamples] = {};
   for (int k = 0; k < frame.count; ++k)
@@ -206,16 +203,41 @@ bool WavefrontPointIndex::prepare(const CausticAsset& asset, const CausticFrame&
     while (taken[j]) ++j;
     Tree& t = trees_[j];
     taken[j] = true, tree_of_[k] = j;
-    if (!CausticAssetAccess::sampleGood(asset, frame.sample[k])) return false;
+    t.built = false;
     t.sample = frame.sample[k], t.angle[0] = frame.angle[k][0], t.angle[1] = frame.angle[k][1];
-    if (!build(t, view.wavefront(frame.sample[k]), spacing, h.volume_radius)) return false;
-    ++rebuilt_;
+    step_tree_[steps_++] = j;
   }
-  // 2. The frame itself (its pose, weights, falloff): what lookup() transforms with.
   frame_ = frame;
-  reach_ = h.volume_radius;
-  asset_ = &asset;
+  pending_asset_ = &asset;
+  return steps_;
+}
+
+bool WavefrontPointIndex::buildStep(int i) noexcept {
+  if (pending_asset_ == nullptr || i < 0 || i >= steps_) return false;
+  Tree& t = trees_[step_tree_[i]];
+  if (!CausticAssetAccess::sampleGood(*pending_asset_, t.sample)) return false;
+  const format::AssetView& view = CausticAssetAccess::view(*pending_asset_);
+  const format::AssetHeader& h = view.header();
+  const float spacing = 2.0f * h.bounding_radius / float(h.grid_resolution);  // the volume's delta = 2 r_b / M
+  return build(t, view.wavefront(t.sample), spacing, h.volume_radius);
+}
+
+bool WavefrontPointIndex::finish() noexcept {
+  if (pending_asset_ == nullptr) return false;
+  for (int i = 0; i < steps_; ++i)
+    if (!trees_[step_tree_[i]].built) return false;
+  rebuilt_ = steps_;
+  reach_ = pending_asset_->header().volume_radius;
+  asset_ = pending_asset_;
   return true;
+}
+
+bool WavefrontPointIndex::prepare(const CausticAsset& asset, const CausticFrame& frame) noexcept {
+  const int steps = begin(asset, frame);
+  if (steps < 0) return false;
+  for (int i = 0; i < steps; ++i)
+    if (!buildStep(i)) return false;
+  return finish();
 }
 
 glm::vec3 WavefrontPointIndex::treeValue(const Tree& t, const glm::vec3& rel, const glm::vec3& n) const noexcept {

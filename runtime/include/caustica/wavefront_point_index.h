@@ -25,6 +25,12 @@ class WavefrontPointIndex {
   // no beams, the frame is not valid for it, a sample fails its checksum, or memory runs out
   // (then lookup() returns zero).
   [[nodiscard]] bool prepare(const CausticAsset& asset, const CausticFrame& frame) noexcept;
+  // prepare() in steps for the engine's job system: begin() says how many samples need a tree
+  // (-1: the frame cannot be indexed), buildStep(i) builds one (i < that; any thread, each once),
+  // finish() makes the index live (false when a step failed or was not run).
+  [[nodiscard]] int begin(const CausticAsset& asset, const CausticFrame& frame) noexcept;
+  [[nodiscard]] bool buildStep(int i) noexcept;
+  [[nodiscard]] bool finish() noexcept;
   // E/E0 at world point p on a receiver with world normal n: CausticAsset::lookup(frame, p, n).
   [[nodiscard]] glm::vec3 lookup(const glm::vec3& p, const glm::vec3& n) const noexcept;
   // The samples rebuilt by the last prepare() (0 when nothing changed), the beams held and the bytes.
@@ -61,7 +67,10 @@ class WavefrontPointIndex {
   Tree trees_[CausticFrame::kMaxSamples];
   int tree_of_[CausticFrame::kMaxSamples] = {0, 1, 2};  // frame slot k -> its tree
   CausticFrame frame_;
-  const CausticAsset* asset_ = nullptr;
+  const CausticAsset* asset_ = nullptr;          // live: lookups read it
+  const CausticAsset* pending_asset_ = nullptr;  // between begin() and finish()
+  int step_tree_[CausticFrame::kMaxSamples] = {0, 1, 2};  // buildStep(i)'s tree
+  int steps_ = 0;
   float reach_ = 0.0f;
   int rebuilt_ = 0;
 };
