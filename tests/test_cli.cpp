@@ -218,6 +218,28 @@ TEST_F(Cli, NonFiniteImagesAreRefused) {
 // the old fixed 600-pixel picture, where OpenImageIO's text rendering aborted: bench/sweep.sh's
 // wavefront rows), points a log axis cannot show (0, negative, inf, text) skipped, and a CSV
 // with nothing to draw or without the column refused with exit 2 and no picture.
+// `bench lookup --live SCENE` times a wavefront asset's light map against the scene's live frame
+// in the same run (both keys and their ratio present and positive); on another kind, which has no
+// light map of beams, it is refused with one line and exit 2 instead of being ignored.
+TEST_F(Cli, BenchLookupLiveIsForWavefrontAssets) {
+  const std::string scene = write("ball.json", sphereWith(R"({"lights": {"level": 0}, "fresnel": false, "symmetry": "none",
+      "volume": {"type": "wavefront", "rays": 32}})"));
+  const std::string grid_scene = write("grid.json", sphereWith(R"({"lights": {"level": 0}, "photons": 20000, "volume": {"type": "grid", "resolution": 16}})"));
+  const std::string wave = (dir_ / "w.caustic").string(), grid = (dir_ / "g.caustic").string();
+  ASSERT_EQ(run("bake " + scene + " -o " + wave + " --quiet").code, 0);
+  ASSERT_EQ(run("bake " + grid_scene + " -o " + grid + " --quiet").code, 0);
+  const Result r = run("bench lookup " + wave + " --points 1000 --repeats 1 --live " + scene);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* key : {"light_map_ms", "live_frame_ms", "light_map_vs_live", "index_rotated_per_s"})
+    EXPECT_GT(j.value(key, 0.0), 0.0) << key << " in " << r.out;
+  const Result refused = run("bench lookup " + grid + " --points 1000 --repeats 1 --live " + grid_scene);
+  EXPECT_EQ(refused.code, 2) << refused.err;
+  EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+  EXPECT_NE(refused.err.find("--live times a wavefront asset's light map"), std::string::npos) << refused.err;
+  EXPECT_TRUE(refused.out.empty()) << refused.out;
+}
+
 TEST_F(Cli, PlotDrawsAnyCsvOrSaysWhyNot) {
   std::string csv = "scene,variant,bytes,rel_l1\n";
   for (int s = 0; s < 40; ++s)

@@ -479,18 +479,17 @@ TEST_F(GpuLookup, FluxSplatSharesAreTheExactOverlaps) {
     for (int c = 0; c < 3; ++c) ASSERT_EQ(glm::dvec2(p[c]), tri[c]) << "the CPU footprint's corner " << c;  // the lattice survives
     const std::vector<glm::vec3> img = gpu.splatBeams({beam}, plane);
     ASSERT_EQ(img.size(), 256u);
-    double landed = 0.0;
-    for (int y = 0; y < 16; ++y)
-      for (int x = 0; x < 16; ++x) {
-        const double got = double(img[std::size_t(y) * 16 + std::size_t(x)].x) * plane.pixelArea();
-        landed += got;
-        worst = std::max(worst, std::fabs(got - pixelOverlap(tri, x, y) / area));
-      }
-    if (t % 3 != 2) worst_energy = std::max(worst_energy, std::fabs(landed - 1.0));
-    ++tested, first_path += t % 3 == 0;
+    const SplatShares shares = splatShares(img, 16, plane.pixelArea(), tri, area);
+    worst = std::max(worst, shares.worst);
+    if (t % 3 != 2) worst_energy = std::max(worst_energy, std::fabs(shares.landed - 1.0));
+    // Step 2 of flux_footprint.glsl: a pixel box of at most 3 x 3, more than one pixel, in the image.
+    const double bx0 = std::floor(std::min({tri[0].x, tri[1].x, tri[2].x})), bx1 = std::floor(std::max({tri[0].x, tri[1].x, tri[2].x}));
+    const double by0 = std::floor(std::min({tri[0].y, tri[1].y, tri[2].y})), by1 = std::floor(std::max({tri[0].y, tri[1].y, tri[2].y}));
+    ++tested;
+    first_path += bx1 - bx0 <= 2 && by1 - by0 <= 2 && (bx1 > bx0 || by1 > by0) && bx0 >= 0 && by0 >= 0 && bx1 < 16 && by1 < 16;
   }
   std::printf("GPU flux splat (%d triangles): worst pixel share off by %.2e, worst total by %.2e\n", tested, worst, worst_energy);
-  EXPECT_GT(first_path, 60);  // the 3 x 3 column-cut path is exercised, not only the row spans
+  EXPECT_GT(first_path, 60);  // the column-cut path (step 2) is exercised, not only the row spans
   EXPECT_LT(worst, 2e-5);
   EXPECT_LT(worst_energy, 1e-5);
 }

@@ -139,14 +139,9 @@ TEST(FluxSplat, SharesAreTheExactOverlaps) {
     splatBeamFlux(p, glm::vec3(1.0f), plane, img.data(), 0, 1 << 30, t % 2 == 0 ? coverage.data() : nullptr);
     resolveCoverage(coverage.data(), 16, 0, 16, img.data());
     const glm::dvec2 tri[3] = {glm::dvec2(p[0]), glm::dvec2(p[1]), glm::dvec2(p[2])};
-    double landed = 0.0;
-    for (int y = 0; y < 16; ++y)
-      for (int x = 0; x < 16; ++x) {
-        const double got = double(img[std::size_t(y) * 16 + std::size_t(x)].x) * plane.pixelArea();
-        landed += got;
-        worst = std::max(worst, std::fabs(got - pixelOverlap(tri, x, y) / area));
-      }
-    if (t % 3 != 2) worst_energy = std::max(worst_energy, std::fabs(landed - 1.0));
+    const SplatShares shares = splatShares(img, 16, plane.pixelArea(), tri, area);
+    worst = std::max(worst, shares.worst);
+    if (t % 3 != 2) worst_energy = std::max(worst_energy, std::fabs(shares.landed - 1.0));
   }
   std::printf("flux splat: worst pixel share off by %.2e, worst total by %.2e\n", worst, worst_energy);
   EXPECT_LT(worst, 2e-5);

@@ -43,6 +43,37 @@ glm::vec3 everyBeam(const std::vector<WaveBeam>& beams, const glm::vec3& p, cons
   return sum;
 }
 
+// The bound tests' query points: even i a random point of the ball of radius 3 r_b around
+// `centre` with a random normal (most unlit: the culling); odd i a point near a random beam's
+// axis, `t0` to `t0 + dt` along its mean direction, the normal against it (lit: the bounds at
+// their tightest).
+struct QueryPoints {
+  std::mt19937 rng;
+  std::uniform_real_distribution<float> u{-1.0f, 1.0f};
+  explicit QueryPoints(unsigned seed) : rng(seed) {}
+  glm::vec3 unit() {
+    glm::vec3 d;
+    do d = glm::vec3(u(rng), u(rng), u(rng));
+    while (glm::dot(d, d) > 1.0f || glm::dot(d, d) < 1e-4f);
+    return glm::normalize(d);
+  }
+  void make(int i, const std::vector<WaveBeam>& beams, const glm::vec3& centre, float r_b, float t0, float dt, glm::vec3& p,
+            glm::vec3& n) {
+    if (i % 2 == 0) {
+      glm::vec3 v;
+      do v = glm::vec3(u(rng), u(rng), u(rng));
+      while (glm::dot(v, v) > 1.0f);
+      p = centre + 3.0f * r_b * v, n = unit();
+      return;
+    }
+    const WaveBeam& b = beams[std::size_t(rng()) % beams.size()];
+    const float t = t0 * r_b + dt * r_b * (0.5f + 0.5f * u(rng));
+    const glm::vec3 w_mean = glm::normalize(b.w[0] + b.w[1] + b.w[2]);
+    p = (b.x[0] + b.x[1] + b.x[2]) / 3.0f + t * w_mean;
+    n = glm::normalize(-w_mean + 0.3f * unit());
+  }
+};
+
 struct TreeCase {
   const char* name;
   std::string mesh;
@@ -66,14 +97,7 @@ TEST_P(WavefrontTree, CullsNoBeam) {
   const format::AssetFile f = testing::bakeToAsset(s, BakeOptions{2, 0}, std::string("tree_") + c.name + ".caustic");
   const format::AssetHeader& h = f.view().header();
   const float r_b = h.bounding_radius, spacing = 2.0f * r_b / float(h.grid_resolution);
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-  auto unit = [&] {
-    glm::vec3 d;
-    do d = glm::vec3(u(rng), u(rng), u(rng));
-    while (glm::dot(d, d) > 1.0f || glm::dot(d, d) < 1e-4f);
-    return glm::normalize(d);
-  };
+  QueryPoints points_at(7);
   int frusta = 0, cones = 0, lit = 0, points = 0;
   for (std::size_t sample = 0; sample < f.view().sampleCount(); sample += 4) {
     const format::WavefrontPayload& w = f.view().wavefront(sample);
@@ -89,19 +113,7 @@ TEST_P(WavefrontTree, CullsNoBeam) {
         q.a = a;
         q.spacing = spacing;
         q.max_sheets = 1;
-        if (i % 2 == 0) {
-          glm::vec3 v;
-          do v = glm::vec3(u(rng), u(rng), u(rng));
-          while (glm::dot(v, v) > 1.0f);
-          q.p = 3.0f * r_b * v;
-          q.n = unit();
-        } else {
-          const WaveBeam& b = beams[std::size_t(rng()) % beams.size()];
-          const float t = 0.2f * r_b + 2.5f * r_b * (0.5f + 0.5f * u(rng));
-          const glm::vec3 w_mean = glm::normalize(b.w[0] + b.w[1] + b.w[2]);
-          q.p = (b.x[0] + b.x[1] + b.x[2]) / 3.0f + t * w_mean;
-          q.n = glm::normalize(-w_mean + 0.3f * unit());
-        }
+        points_at.make(i, beams, glm::vec3(0.0f), r_b, 0.2f, 2.5f, q.p, q.n);  // relative to O
         const glm::vec3 tree = wavefrontValue(w, q), brute = everyBeam(beams, q.p, q.n);
         const float scale = std::max({brute.x, brute.y, brute.z});
         ++points;
@@ -132,18 +144,13 @@ TEST_P(WavefrontTree, PointIndexEqualsTheAssetsLookup) {
   const format::AssetHeader& h = asset.header();
   const glm::vec3 O(h.centre[0], h.centre[1], h.centre[2]);
   const float r_b = h.bounding_radius;
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-  auto unit = [&] {
-    glm::vec3 d;
-    do d = glm::vec3(u(rng), u(rng), u(rng));
-    while (glm::dot(d, d) > 1.0f || glm::dot(d, d) < 1e-4f);
-    return glm::normalize(d);
-  };
+  QueryPoints points_at(11);
+  auto& u = points_at.u;
+  auto& rng = points_at.rng;
   WavefrontPointIndex index;
   int lit = 0, points = 0;
   for (int light = 0; light < 4; ++light) {
-    const glm::vec3 L = unit();
+    const glm::vec3 L = points_at.unit();
     const CausticFrame frame = asset.prepare(L, glm::mat4(1.0f));
     ASSERT_TRUE(frame.valid);
     ASSERT_EQ(frame.count, 3);
@@ -165,17 +172,7 @@ TEST_P(WavefrontTree, PointIndexEqualsTheAssetsLookup) {
     ASSERT_TRUE(asset.frameBlendedBeams(frame, beams));
     for (int i = 0; i < 400; ++i) {
       glm::vec3 p, n;
-      if (i % 2 == 0) {
-        glm::vec3 v;
-        do v = glm::vec3(u(rng), u(rng), u(rng));
-        while (glm::dot(v, v) > 1.0f);
-        p = O + 3.0f * r_b * v, n = unit();
-      } else {
-        const WaveBeam& b = beams[std::size_t(rng()) % beams.size()];
-        const glm::vec3 w_mean = glm::normalize(b.w[0] + b.w[1] + b.w[2]);
-        p = (b.x[0] + b.x[1] + b.x[2]) / 3.0f + (0.2f * r_b + 1.2f * r_b * (0.5f + 0.5f * u(rng))) * w_mean;
-        n = glm::normalize(-w_mean + 0.3f * unit());
-      }
+      points_at.make(i, beams, O, r_b, 0.2f, 1.2f, p, n);
       const glm::vec3 fast = index.lookup(p, n), slow = asset.lookup(frame, p, n);
       const float scale = std::max({slow.x, slow.y, slow.z});
       ++points, lit += scale > 0.0f;

@@ -113,6 +113,9 @@ Run addBenchLookup(CLI::App& app) {
     const glm::vec3 O(h.centre[0], h.centre[1], h.centre[2]);
     const float R = h.volume_radius;
     const bool wavefront = asset.hasBeams();
+    if (!o->live_scene.empty() && !wavefront)
+      throw Error("--live times a wavefront asset's light map against its scene's live frame; '" + o->asset + "' is a " +
+                  volumeTypeName(h.volume_type) + " asset");
 
     // Random points inside the volume (its cube where it has a cube lattice, else its ball),
     // random unit normals.
@@ -296,7 +299,7 @@ Run addBenchLookup(CLI::App& app) {
       if (ReceiverPlane::make(O - 2.0f * h.bounding_radius * L, L, up_hint, 2.0f * h.bounding_radius, 256, plane))
         for (int r = 0; r < std::max(3, o->repeats); ++r) {
           const auto a = std::chrono::steady_clock::now();
-          const std::vector<glm::vec3> img = exactWavefrontMeans(asset, frames[0], plane, glm::mat4(1.0f));
+          const std::vector<glm::vec3> img = exactWavefrontMeans(asset, frames[0], plane);
           map_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
           guard += img[img.size() / 2].x;
         }
@@ -327,7 +330,7 @@ Run addBenchLookup(CLI::App& app) {
         device.initCompute();
         std::vector<double> beams_s, splat_s;
         double worst = 0.0;
-        const std::vector<glm::vec3> cpu_map = exactWavefrontMeans(asset, frames[0], plane, glm::mat4(1.0f));
+        const std::vector<glm::vec3> cpu_map = exactWavefrontMeans(asset, frames[0], plane);
         for (int r = 0; r < std::max(3, o->repeats); ++r) {
           const auto a = std::chrono::steady_clock::now();
           std::vector<WaveBeam> beams;

@@ -1,8 +1,6 @@
 // caustica query ASSET --light X,Y,Z [--method M] [--normal N] [--pose ...] < points
 // caustica render ASSET --light ... --plane ... --up ... --extent E --res N -o OUT [...]
 // caustica render ASSET --light ... --inscatter --camera EX,EY,EZ,TX,TY,TZ,FOV --res N --medium JSON -o OUT
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -123,8 +121,7 @@ Run addQuery(CLI::App& app) {
 }
 
 std::vector<glm::vec3> exactWavefrontMeans(const CausticAsset& asset, const CausticFrame& frame, const ReceiverPlane& plane,
-                                           const glm::mat4& object_to_world, double* fell_back) {
-  (void)object_to_world;  // the frame holds its pose (centre_world, world_per_object)
+                                           double* fell_back) {
   // The runtime's light map (wavefront_light_map.h), its steps on TBB's threads.
   WavefrontLightMap map;
   if (!map.begin(asset, frame, plane)) throw Error("not a wavefront frame of this asset");
@@ -176,7 +173,7 @@ Run addRender(CLI::App& app) {
     const bool exact = asset.hasBeams() && !o->points;
     if (!exact && o->lookup.wave_blend == "per-ray") throw Error("--wave-blend per-ray needs the exact means of a wavefront asset (no --point-lookups)");
     double fell_back = 0.0;
-    if (exact) image.pixels = exactWavefrontMeans(asset, frame, plane, o->receiver.objectToWorld(), &fell_back);
+    if (exact) image.pixels = exactWavefrontMeans(asset, frame, plane, &fell_back);
     if (exact && o->lookup.wave_blend == "per-ray")
       std::fprintf(stderr, "per-ray blend: %.1f %% of the flux cross-faded (the samples disagree on the path there)\n", 100.0 * fell_back);
     if (!exact) tbb::parallel_for(tbb::blocked_range<int>(0, plane.res), [&](const tbb::blocked_range<int>& rows) {

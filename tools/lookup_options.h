@@ -39,15 +39,14 @@ struct LookupChoice {
 // direction); a warning on stderr when its light direction was clamped to the light domain.
 void checkFrame(const CausticFrame& frame);
 
-// A wavefront asset's exact mean of lookup() over every pixel of `plane` (world space): each
-// sample's beams as the lookup moves them (CausticAsset::frameBeams), their flux clipped to the
-// pixels (splatBeamFlux), in bands of rows over threads (the same bits for any thread count);
-// pixels whose centre lies beyond the asset's reach are zero, as lookups there are.
+// A wavefront asset's exact mean of lookup() over every pixel of `plane` (world space; the frame
+// holds the pose): the runtime's light map (wavefront_light_map.h), its steps on TBB's threads
+// (the same bits for any thread count); pixels whose centre lies beyond the asset's reach are
+// zero, as lookups there are.
 // With frame.options.wave_blend PerRay the samples are blended per ray (frameBlendedBeams);
 // `fell_back` (may be null) gets the share of the flux that was cross-faded.
 [[nodiscard]] std::vector<glm::vec3> exactWavefrontMeans(const CausticAsset& asset, const CausticFrame& frame,
-                                                         const ReceiverPlane& plane, const glm::mat4& object_to_world,
-                                                         double* fell_back = nullptr);
+                                                         const ReceiverPlane& plane, double* fell_back = nullptr);
 
 // How the tools open assets: memory-mapped, each light sample's checksum verified on its first
 // use, so that rendering one light direction of a large asset reads only the samples it blends.

@@ -28,7 +28,7 @@ std::vector<glm::vec3> floorLayer(ViewMethod method, const ViewSources& src, con
     case ViewMethod::Baked: {
       const CausticAsset& asset = *src.asset;
       if (asset.hasBeams())
-        return exactWavefrontMeans(asset, src.frame, floor, src.object_to_world);
+        return exactWavefrontMeans(asset, src.frame, floor);
       // A volume: the lookup at each texel centre, as an engine bakes its light map.
       std::vector<glm::vec3> texels(std::size_t(floor.res) * std::size_t(floor.res));
       tbb::parallel_for(tbb::blocked_range<int>(0, floor.res), [&](const tbb::blocked_range<int>& rows) {

@@ -77,10 +77,8 @@ class BufferPass {
     Slot* s = slot(index);
     if (s == nullptr) return "no binding " + std::to_string(index) + " in this pass";
     const VkBuffer before = s->buffer.buffer;
-    if (std::string e = dev_.ensure(s->buffer, std::max<std::size_t>(bytes, 16), s->binding.uniform ? VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT
-                                                                                                    : VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-        !e.empty())
-      return e;
+    const VkBufferUsageFlags usage = s->binding.uniform ? VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT : VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    if (std::string e = dev_.ensure(s->buffer, bytes, usage); !e.empty()) return e;  // (at least 16 bytes)
     if (s->buffer.buffer != before) stale_ = true;
     return {};
   }

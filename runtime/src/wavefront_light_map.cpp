@@ -81,13 +81,13 @@ bool WavefrontLightMap::bin() noexcept {
     }
     for (int b = 0; b < bands_; ++b) start_[std::size_t(b) + 1] += start_[std::size_t(b)];
     listed_.resize(start_[std::size_t(bands_)]);
-    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+    fill_.assign(start_.begin(), start_.end() - 1);
     for (std::size_t i = 0; i < footprints_.size(); ++i) {
       int b0, b1;
       if (bandRange(footprints_[i].p, res, bands_, b0, b1))
-        for (int b = b0; b <= b1; ++b) listed_[fill[std::size_t(b)]++] = std::uint32_t(i);
+        for (int b = b0; b <= b1; ++b) listed_[fill_[std::size_t(b)]++] = std::uint32_t(i);
     }
-    coverage_.assign(coverageBufferSize(res), glm::dvec3(0.0));
+    coverage_.resize(coverageBufferSize(res));  // each band zeroes its own rows before it splats
   } catch (const std::bad_alloc&) {
     return false;
   }
@@ -108,13 +108,13 @@ void WavefrontLightMap::splatBand(int b, glm::vec3* image) noexcept {
   // 1. Every beam of the band into its rows, in order: small footprints into the buffer's pixel
   //    steps, large ones by their edges (coverage_accumulation.h).
   glm::dvec3* coverage = coverage_.data();
+  std::fill(coverage + std::size_t(r0) * std::size_t(res + 2), coverage + std::size_t(r1) * std::size_t(res + 2), glm::dvec3(0.0));
   for (std::uint32_t i = start_[std::size_t(b)]; i < start_[std::size_t(b) + 1]; ++i) {
     const Footprint& f = footprints_[listed_[i]];
     splatBeamFlux(f.p, f.flux, plane_, image, r0, r1, coverage);
   }
-  // 2. The rows' prefix sums, and the buffer's rows zeroed again for the next frame.
+  // 2. The rows' prefix sums.
   resolveCoverage(coverage, res, r0, r1, image);
-  std::fill(coverage + std::size_t(r0) * std::size_t(res + 2), coverage + std::size_t(r1) * std::size_t(res + 2), glm::dvec3(0.0));
   // 3. Beyond the asset's reach lookups are zero, and so are the pixels there.
   const float reach = asset_->header().volume_radius * frame_.world_per_object;
   for (int y = r0; y < r1; ++y)
@@ -123,7 +123,7 @@ void WavefrontLightMap::splatBand(int b, glm::vec3* image) noexcept {
 }
 
 std::size_t WavefrontLightMap::bytes() const noexcept {
-  std::size_t n = footprints_.capacity() * sizeof(Footprint) + (start_.capacity() + listed_.capacity()) * 4 +
+  std::size_t n = footprints_.capacity() * sizeof(Footprint) + (start_.capacity() + listed_.capacity() + fill_.capacity()) * 4 +
                   coverage_.capacity() * sizeof(glm::dvec3);
   for (int k = 0; k < CausticFrame::kMaxSamples; ++k) n += beams_[k].capacity() * sizeof(WaveBeam) + own_[k].capacity() * sizeof(Footprint);
   return n;

@@ -62,7 +62,7 @@ class WavefrontLightMap {
   std::vector<WaveBeam> beams_[CausticFrame::kMaxSamples];  // per sample step, reused
   std::vector<Footprint> own_[CausticFrame::kMaxSamples];   // their footprints on the plane
   std::vector<Footprint> footprints_;                       // all of them, in sample order
-  std::vector<std::uint32_t> start_, listed_;               // band b's beams: listed_[start_[b] .. start_[b + 1])
+  std::vector<std::uint32_t> start_, listed_, fill_;        // band b's beams: listed_[start_[b] .. start_[b + 1]); fill_ the sort's cursor
   std::vector<glm::dvec3> coverage_;                        // coverageBufferSize(res)
 };
 
