@@ -253,6 +253,69 @@ int main(int argc, char** argv) {
   uint64_t table_bytes = 0;
   CHECK(caustica_shell_tables(asset, NULL, &table_bytes) == CAUSTICA_ERROR_INVALID_ARGUMENT); /* not shells */
   CHECK(caustica_frame_gpu(NULL, &frame, NULL, &gpu) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+
+  /* Light maps (wavefront assets only): a 32^2 square of half-width 1 at z = -1.5 behind the ball
+   * (the lens's paraxial focus), lit along -z. */
+  {
+    caustica_light_map* map = NULL;
+    CHECK(caustica_light_map_create(NULL) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+    CHECK(caustica_light_map_create(&map) == CAUSTICA_OK && map != NULL);
+    caustica_plane_desc plane = {{0.0f, 0.0f, -1.5f}, {0.0f, 0.0f, 1.0f}, {0.0f, 1.0f, 0.0f}, 1.0f, 32};
+    float right[3], up[3];
+    CHECK(caustica_plane_axes(&plane, right, up) == CAUSTICA_OK);
+    CHECK(right[0] == 1.0f && right[1] == 0.0f && up[1] == 1.0f && up[0] == 0.0f); /* up_hint x normal, normal x right */
+    const float between[3] = {0.05f, 0.1f, 0.9937f}; /* inside a face of the level-0 sphere: three samples */
+    CHECK(caustica_prepare(asset, between, identity, CAUSTICA_METHOD_ROTATED, CAUSTICA_NORMAL_DIRECTION, &frame) == CAUSTICA_OK);
+    float* image = (float*)malloc(sizeof(float) * 3 * 32 * 32);
+    float* stepped = (float*)malloc(sizeof(float) * 3 * 32 * 32);
+    const caustica_status made = caustica_light_map_render(map, asset, &frame, &plane, image);
+    if (wavefront) {
+      CHECK(made == CAUSTICA_OK);
+      /* Energy: the ball (no Fresnel, no absorption) passes the flux of its cross-section, pi E0,
+       * and the square catches at most that (1e-4: the float sums of ~10^4 beams). */
+      double total = 0.0, peak = 0.0;
+      int finite = 1;
+      for (int i = 0; i < 3 * 32 * 32; i += 3) {
+        finite = finite && isfinite(image[i]) && image[i] >= 0.0f;
+        total += image[i] * (2.0 / 32) * (2.0 / 32);
+        if (image[i] > peak) peak = image[i];
+      }
+      CHECK(finite);
+      CHECK(total <= 3.14159265 * (1.0 + 1e-4) && total > 0.5);
+      CHECK(peak > 1.0); /* near the focus the light is concentrated */
+      /* The steps, in any order, give the same bits (bands 0: render's 64). */
+      uint32_t steps = 0, bands = 0;
+      CHECK(caustica_light_map_begin(map, asset, &frame, &plane, 0, &steps, &bands) == CAUSTICA_OK);
+      CHECK(steps == 3 && bands == 32); /* the frame's samples; 64 bands, at most one a row */
+      for (uint32_t k = steps; k-- > 0;) CHECK(caustica_light_map_add_sample(map, k) == CAUSTICA_OK);
+      CHECK(caustica_light_map_add_sample(map, steps) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+      CHECK(caustica_light_map_bin(map) == CAUSTICA_OK);
+      for (uint32_t b = bands; b-- > 0;) caustica_light_map_splat_band(map, b, stepped);
+      caustica_light_map_splat_band(map, bands, stepped); /* out of range: ignored */
+      CHECK(memcmp(image, stepped, sizeof(float) * 3 * 32 * 32) == 0);
+    } else {
+      CHECK(made == CAUSTICA_ERROR_INVALID_ARGUMENT); /* no beams in a grid */
+    }
+    /* Bad arguments: each refused. */
+    CHECK(caustica_light_map_render(NULL, asset, &frame, &plane, image) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+    CHECK(caustica_light_map_render(map, NULL, &frame, &plane, image) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+    CHECK(caustica_light_map_render(map, asset, &frame, &plane, NULL) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+    caustica_plane_desc bad = plane;
+    bad.up_hint[1] = 0.0f, bad.up_hint[2] = 1.0f; /* parallel to the normal */
+    CHECK(caustica_light_map_render(map, asset, &frame, &bad, image) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+    bad = plane, bad.extent = 0.0f;
+    CHECK(caustica_plane_axes(&bad, right, up) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+    bad = plane, bad.resolution = 0;
+    CHECK(caustica_light_map_render(map, asset, &frame, &bad, image) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+    bad = plane, bad.centre[0] = NAN;
+    CHECK(caustica_light_map_render(map, asset, &frame, &bad, image) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+    CHECK(caustica_light_map_bin(NULL) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+    caustica_light_map_splat_band(NULL, 0, image);
+    free(image);
+    free(stepped);
+    caustica_light_map_release(map);
+    caustica_light_map_release(NULL);
+  }
   caustica_asset_release(asset);
 
   size_t size = 0;

@@ -57,6 +57,45 @@ class Viewer : public caustica::testing::CliFixture {
   }
 };
 
+// The viewer against `caustica view` of the same frame over the caustic region of the unit ball
+// lit from L (the floor in the ball's shadow that the ball does not hide): rel. L1 of the linear
+// pixels, the pixels compared and both peaks.
+struct RegionDiff {
+  double rel = 0.0, peak_gpu = 0.0, peak_cpu = 0.0;
+  int pixels = 0;
+};
+RegionDiff causticRegionDiff(const std::vector<float>& gpu, const std::vector<float>& cpu, int w, int h, const glm::vec3& light) {
+  // `caustica view`'s camera and floor for this caster (tools/cmd_view.cpp): O = 0, r = 1.
+  const glm::vec3 eye(2.6f, 2.0f, 3.4f), target(0.0f, -0.35f, 0.0f), L = glm::normalize(light);
+  const float floor_y = -1.0f;
+  auto hitsBall = [](const glm::vec3& o, const glm::vec3& d) {  // unit sphere at the origin, t > 0
+    const float b = glm::dot(o, d), c = glm::dot(o, o) - 1.0f;
+    return b * b - c > 0.0f && -b + std::sqrt(b * b - c) > 0.0f;
+  };
+  RegionDiff r;
+  double diff = 0.0, sum = 0.0;
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const glm::vec3 d = viewRay(eye, target, i, j, w, h);
+      if (d.y >= 0.0f || hitsBall(eye, d)) continue;  // sky, or the ball in front of the floor
+      const glm::vec3 q = eye + ((floor_y - eye.y) / d.y) * d;
+      if (!hitsBall(q, L)) continue;  // lit directly: not the caustic region
+      // Away from the shadow's rim by a pixel or so (the CPU supersamples it, the GPU does not).
+      const glm::vec3 side = 0.02f * glm::normalize(glm::cross(L, glm::vec3(0, 1, 0)));
+      if (!hitsBall(q + side, L) || !hitsBall(q - side, L)) continue;
+      ++r.pixels;
+      for (int c = 0; c < 3; ++c) {
+        const std::size_t k = 3 * (std::size_t(j) * std::size_t(w) + std::size_t(i)) + std::size_t(c);
+        diff += std::fabs(double(gpu[k]) - double(cpu[k]));
+        sum += double(cpu[k]);
+        r.peak_gpu = std::max(r.peak_gpu, double(gpu[k]));
+        r.peak_cpu = std::max(r.peak_cpu, double(cpu[k]));
+      }
+    }
+  r.rel = diff / sum;
+  return r;
+}
+
 // The unit glass ball lit from behind-left, so that its caustic falls on the floor in front of it,
 // in view (grid 48^3, 42 samples, between samples: the rotated blend of three).
 TEST_F(Viewer, HeadlessFrameMatchesTheCpuViewInTheCausticRegion) {
@@ -83,45 +122,56 @@ TEST_F(Viewer, HeadlessFrameMatchesTheCpuViewInTheCausticRegion) {
   ASSERT_EQ(h, 480);
   ASSERT_EQ(w2, w);
   ASSERT_EQ(h2, h);
-  // `caustica view`'s camera and floor for this caster (tools/cmd_view.cpp): O = 0, r = 1.
-  const glm::vec3 eye(2.6f, 2.0f, 3.4f), target(0.0f, -0.35f, 0.0f), L = glm::normalize(glm::vec3(-0.5f, 0.55f, -0.7f));
-  const float floor_y = -1.0f;
-  auto hitsBall = [](const glm::vec3& o, const glm::vec3& d) {  // unit sphere at the origin, t > 0
-    const float b = glm::dot(o, d), c = glm::dot(o, o) - 1.0f;
-    return b * b - c > 0.0f && -b + std::sqrt(b * b - c) > 0.0f;
-  };
-  double diff = 0.0, sum = 0.0, peak_gpu = 0.0, peak_cpu = 0.0;
-  int pixels = 0;
-  for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i) {
-      const glm::vec3 d = viewRay(eye, target, i, j, w, h);
-      if (d.y >= 0.0f || hitsBall(eye, d)) continue;  // sky, or the ball in front of the floor
-      const glm::vec3 q = eye + ((floor_y - eye.y) / d.y) * d;
-      if (!hitsBall(q, L)) continue;  // lit directly: not the caustic region
-      // Away from the shadow's rim by a pixel or so (the CPU supersamples it, the GPU does not).
-      const glm::vec3 side = 0.02f * glm::normalize(glm::cross(L, glm::vec3(0, 1, 0)));
-      if (!hitsBall(q + side, L) || !hitsBall(q - side, L)) continue;
-      ++pixels;
-      for (int c = 0; c < 3; ++c) {
-        const std::size_t k = 3 * (std::size_t(j) * std::size_t(w) + std::size_t(i)) + std::size_t(c);
-        diff += std::fabs(double(gpu[k]) - double(cpu[k]));
-        sum += double(cpu[k]);
-        peak_gpu = std::max(peak_gpu, double(gpu[k]));
-        peak_cpu = std::max(peak_cpu, double(cpu[k]));
-      }
-    }
-  const double rel = diff / sum;
-  std::printf("caustic region: %d pixels, rel. L1 %.4f, peak GPU %.3f CPU %.3f (linear)\n", pixels, rel, peak_gpu, peak_cpu);
-  EXPECT_GT(pixels, 5000);
+  const RegionDiff r = causticRegionDiff(gpu, cpu, w, h, glm::vec3(-0.5f, 0.55f, -0.7f));
+  std::printf("caustic region: %d pixels, rel. L1 %.4f, peak GPU %.3f CPU %.3f (linear)\n", r.pixels, r.rel, r.peak_gpu, r.peak_cpu);
+  EXPECT_GT(r.pixels, 5000);
   // Tolerance: the same lookup data and shading formula; what differs is the CPU's 2 x 2
   // supersampling of the checker's edges against one GPU sample per pixel, the hardware filter's
   // rounding and 8-bit sRGB quantisation (~0.4 % a pixel): measured 0.49 %, held to 2 %. A wrong
   // frame map, a mirrored light or a missing normal rule is off by tens of per cent.
-  EXPECT_LT(rel, 0.02);
+  EXPECT_LT(r.rel, 0.02);
   // The region holds the caustic (the ambient floor alone is below 0.1), on both sides; its
   // peak saturates the 8-bit picture, so it is not compared.
-  EXPECT_GT(peak_cpu, 0.5);
-  EXPECT_GT(peak_gpu, 0.5);
+  EXPECT_GT(r.peak_cpu, 0.5);
+  EXPECT_GT(r.peak_gpu, 0.5);
+}
+
+// A wavefront asset of the same ball: the viewer draws it through the frame's light map of the
+// floor (caustica_light_map_*, 512^2 texel means, filtered bilinearly), `caustica view` through
+// its own per-pixel means; the same region compared.
+TEST_F(Viewer, WavefrontLightMapFrameMatchesTheCpuView) {
+  if (shell("command -v xvfb-run").code != 0) GTEST_SKIP() << "NO xvfb-run (Debian: xvfb, xauth): the viewer test NOT RUN";
+  const std::string scene = write("ball_wf.json", R"({"caster": {"shape": {"type": "sphere", "radius": 1},
+    "material": {"type": "dielectric", "ior": 1.5}},
+    "bake": {"lights": {"level": 1}, "fresnel": false, "symmetry": "none",
+             "volume": {"type": "wavefront", "rays": 128, "radius": 3.0, "derivatives": true}}})");
+  const std::string asset = path("ball_wf.caustic"), light = "-0.5,0.55,-0.7";
+  ASSERT_EQ(run("bake " + scene + " -o " + asset + " --quiet").code, 0);
+  ASSERT_EQ(run("view " + scene + " " + asset + " --light " + light + " -o " + path("cpu_wf.png")).code, 0);
+  const CliResult v = shell("xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(CAUSTICA_VIEWER) + " " + scene + " " + asset +
+                            " --light " + light + " --frames 4 --screenshot " + path("gpu_wf.png"));
+  ASSERT_EQ(v.code, 0) << v.err;
+  const nlohmann::json times = nlohmann::json::parse(v.out);
+  EXPECT_EQ(times.value("light_maps", 0), 1);  // the floor: the walls lie beyond the reach (3 r_b)
+  EXPECT_EQ(times.value("light_map_res", 0), 512);
+  EXPECT_GT(times.value("median_light_map_ms", 0.0), 0.0);
+  std::printf("viewer (wavefront, light maps) on %s: %.1f ms a frame on the device, light map %.1f ms on the CPU (median of 4)\n",
+              times.value("device", "").c_str(), times.value("median_frame_ms", 0.0), times.value("median_light_map_ms", 0.0));
+  int w = 0, h = 0, w2 = 0, h2 = 0;
+  const std::vector<float> gpu = readLinear(path("gpu_wf.png"), w, h), cpu = readLinear(path("cpu_wf.png"), w2, h2);
+  ASSERT_EQ(w, 640);
+  ASSERT_EQ(w2, w);
+  ASSERT_EQ(h2, h);
+  const RegionDiff r = causticRegionDiff(gpu, cpu, w, h, glm::vec3(-0.5f, 0.55f, -0.7f));
+  std::printf("caustic region: %d pixels, rel. L1 %.4f, peak GPU %.3f CPU %.3f (linear)\n", r.pixels, r.rel, r.peak_gpu, r.peak_cpu);
+  EXPECT_GT(r.pixels, 5000);
+  // Tolerance: the same beams; the viewer filters 512^2 texel means bilinearly where the CPU takes
+  // each pixel's own mean (texels ~0.011 r_b against pixels of 0.01-0.02 r_b here), plus the checker
+  // edges and 8-bit quantisation as above: measured 0.68 %, held to 2 %. The light map's square
+  // mirrored (its rows read bottom-up) is 84 % off.
+  EXPECT_LT(r.rel, 0.02);
+  EXPECT_GT(r.peak_cpu, 0.5);
+  EXPECT_GT(r.peak_gpu, 0.5);
 }
 
 // A mesh caster (the prism, grid volume): its shadow comes from the viewer's shadow map, not the

@@ -5,7 +5,8 @@
  * What it leaves out of the C++ API, which engines that need it call from C++: the fluence
  * channel and the in-scattering march (CausticAsset::fluenceAt, inscatter, fluenceStep), a
  * wavefront frame's beams (frameBeams, frameBlendedBeams, hasBeams) and their splat and
- * in-scattering (wavefront_splat.h, beam_inscatter.h), prepareSamples (an engine's own choice
+ * in-scattering (wavefront_splat.h, beam_inscatter.h; the light map of a plane is here:
+ * caustica_light_map_*), its point index (wavefront_point_index.h), prepareSamples (an engine's own choice
  * of samples) and sampleValue; caustica_asset_info gives the header's fields.
  *
  * Handles are opaque; every function reports failure through its return value and never
@@ -323,6 +324,46 @@ CAUSTICA_API caustica_status caustica_grid_texture_layout(const caustica_asset* 
 /* Writes light sample `index`'s two textures (rgb_bytes and dir_bytes; either may be NULL). The
  * sample's checksum is taken first, as for caustica_asset_payload. */
 CAUSTICA_API caustica_status caustica_grid_texture_fill(const caustica_asset* asset, uint32_t index, void* rgb, void* dir);
+
+/* ---- Light maps of wavefront assets (caustica/wavefront_light_map.h): the exact mean of
+ * caustica_lookup over every texel of a square on a receiver plane, from the frame's beams; what
+ * an engine makes for its floors and walls when the light or the pose changes, instead of a
+ * lookup per pixel. A map object keeps its buffers from one frame to the next. One map serves one
+ * frame at a time; distinct maps may run on distinct threads at once. */
+typedef struct caustica_light_map caustica_light_map;
+
+typedef struct caustica_plane_desc {
+  float centre[3];      /* the square's centre, world space */
+  float normal[3];      /* its lit side (need not be unit) */
+  float up_hint[3];     /* not parallel to the normal: up = normal x right, right = up_hint x normal (normalised) */
+  float extent;         /* half the square's side, world units (> 0) */
+  uint32_t resolution;  /* texels a side (1 .. 8192) */
+} caustica_plane_desc;
+
+/* *out a new map (CAUSTICA_ERROR_INVALID_ARGUMENT for NULL; CAUSTICA_ERROR_IO when out of memory). */
+CAUSTICA_API caustica_status caustica_light_map_create(caustica_light_map** out);
+CAUSTICA_API void caustica_light_map_release(caustica_light_map* map);
+/* The plane's texel axes as the map lays them out: texel (i, j) (j rows from the top) is centred at
+ * centre + extent ((2 i + 1) / res - 1) right + extent (1 - (2 j + 1) / res) up. */
+CAUSTICA_API caustica_status caustica_plane_axes(const caustica_plane_desc* plane, float right[3], float up[3]);
+/* The whole map on the calling thread: rgb (resolution^2 x 3 floats, row by row from the top) gets
+ * E/E0 per texel, zero beyond the asset's reach. CAUSTICA_ERROR_INVALID_ARGUMENT for NULL, a
+ * degenerate plane, an asset without beams (every kind but wavefronts) or a frame not of this
+ * asset; CAUSTICA_ERROR_CORRUPTED when a sample of the frame fails its checksum (the map is then
+ * zero); CAUSTICA_ERROR_IO when out of memory. */
+CAUSTICA_API caustica_status caustica_light_map_render(caustica_light_map* map, const caustica_asset* asset,
+                                                       const caustica_frame* frame, const caustica_plane_desc* plane, float* rgb);
+/* The same in steps for the engine's job system (with bands 0, the default 64 that render uses,
+ * the same bits; the partition into bands is part of the bits, the threads and order are not):
+ * begin (one thread) gives the sample steps and the bands; add_sample(k) for k < sample_steps,
+ * from any threads at once; bin (one thread); splat_band(b) for b < bands, from any threads at
+ * once, each writing its own rows of rgb. */
+CAUSTICA_API caustica_status caustica_light_map_begin(caustica_light_map* map, const caustica_asset* asset, const caustica_frame* frame,
+                                                      const caustica_plane_desc* plane, uint32_t bands, uint32_t* sample_steps,
+                                                      uint32_t* bands_out);
+CAUSTICA_API caustica_status caustica_light_map_add_sample(caustica_light_map* map, uint32_t k);
+CAUSTICA_API caustica_status caustica_light_map_bin(caustica_light_map* map);
+CAUSTICA_API void caustica_light_map_splat_band(caustica_light_map* map, uint32_t band, float* rgb);
 
 #ifdef __cplusplus
 }

@@ -1,5 +1,6 @@
 // The C99 interface over CausticAsset: no exception crosses it.
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <vector>
 #include <new>
@@ -9,7 +10,9 @@
 #include "caustica/internal/asset_view.h"
 #include "caustica/format/cell_encoding.h"
 #include "caustica/octahedral.h"
+#include "caustica/receiver_plane.h"
 #include "caustica/runtime.h"
+#include "caustica/wavefront_light_map.h"
 #include "caustica_runtime.h"
 #include "caustic_asset_access.h"
 
@@ -432,3 +435,90 @@ caustica_status caustica_grid_texture_fill(const caustica_asset* asset, uint32_t
 }
 
 }  // extern "C"
+
+// ---- Light maps (wavefront_light_map.h).
+
+struct caustica_light_map {
+  caustica::WavefrontLightMap map;
+  int res = 0;
+  const caustica::CausticAsset* asset = nullptr;
+  caustica::CausticFrame frame;
+};
+
+namespace {
+
+bool planeOf(const caustica_plane_desc* d, caustica::ReceiverPlane& out) {
+  if (d == nullptr || d->resolution < 1 || d->resolution > 8192) return false;
+  const glm::vec3 c = glm::make_vec3(d->centre), n = glm::make_vec3(d->normal), up = glm::make_vec3(d->up_hint);
+  for (int k = 0; k < 3; ++k)
+    if (!std::isfinite(c[k]) || !std::isfinite(n[k]) || !std::isfinite(up[k])) return false;
+  return caustica::ReceiverPlane::make(c, n, up, d->extent, int(d->resolution), out);
+}
+
+// Why a step failed: a sample of the frame that fails its checksum, else memory.
+caustica_status stepFailure(const caustica_light_map& m) {
+  for (int k = 0; k < m.frame.count; ++k)
+    if (!caustica::CausticAssetAccess::sampleGood(*m.asset, m.frame.sample[k])) return CAUSTICA_ERROR_CORRUPTED;
+  return CAUSTICA_ERROR_IO;
+}
+
+}  // namespace
+
+caustica_status caustica_light_map_create(caustica_light_map** out) {
+  if (out == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  *out = new (std::nothrow) caustica_light_map();
+  return *out != nullptr ? CAUSTICA_OK : CAUSTICA_ERROR_IO;
+}
+
+void caustica_light_map_release(caustica_light_map* map) { delete map; }
+
+caustica_status caustica_plane_axes(const caustica_plane_desc* plane, float right[3], float up[3]) {
+  caustica::ReceiverPlane p;
+  if (right == nullptr || up == nullptr || !planeOf(plane, p)) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  for (int k = 0; k < 3; ++k) right[k] = p.right[k], up[k] = p.up[k];
+  return CAUSTICA_OK;
+}
+
+caustica_status caustica_light_map_begin(caustica_light_map* map, const caustica_asset* asset, const caustica_frame* frame,
+                                         const caustica_plane_desc* plane, uint32_t bands, uint32_t* sample_steps, uint32_t* bands_out) {
+  caustica::ReceiverPlane p;
+  if (map == nullptr || asset == nullptr || frame == nullptr || !planeOf(plane, p)) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  map->asset = nullptr;
+  const int band_count = bands == 0 ? 64 : int(std::min<uint32_t>(bands, 8192u));  // 0: WavefrontLightMap's default
+  if (!map->map.begin(asset->asset, *frameOf(frame), p, band_count)) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  map->asset = &asset->asset, map->frame = *frameOf(frame), map->res = p.res;
+  if (sample_steps != nullptr) *sample_steps = uint32_t(map->map.sampleSteps());
+  if (bands_out != nullptr) *bands_out = uint32_t(map->map.bands());
+  return CAUSTICA_OK;
+}
+
+caustica_status caustica_light_map_add_sample(caustica_light_map* map, uint32_t k) {
+  if (map == nullptr || map->asset == nullptr || k >= uint32_t(map->map.sampleSteps())) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  return map->map.addSample(int(k)) ? CAUSTICA_OK : stepFailure(*map);
+}
+
+caustica_status caustica_light_map_bin(caustica_light_map* map) {
+  if (map == nullptr || map->asset == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  return map->map.bin() ? CAUSTICA_OK : CAUSTICA_ERROR_IO;
+}
+
+void caustica_light_map_splat_band(caustica_light_map* map, uint32_t band, float* rgb) {
+  if (map == nullptr || map->asset == nullptr || rgb == nullptr || band >= uint32_t(map->map.bands())) return;
+  map->map.splatBand(int(band), reinterpret_cast<glm::vec3*>(rgb));
+}
+
+caustica_status caustica_light_map_render(caustica_light_map* map, const caustica_asset* asset, const caustica_frame* frame,
+                                          const caustica_plane_desc* plane, float* rgb) {
+  if (rgb == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  uint32_t steps = 0, bands = 0;
+  if (caustica_status s = caustica_light_map_begin(map, asset, frame, plane, 0, &steps, &bands); s != CAUSTICA_OK) return s;
+  caustica_status s = CAUSTICA_OK;
+  for (uint32_t k = 0; k < steps && s == CAUSTICA_OK; ++k) s = caustica_light_map_add_sample(map, k);
+  if (s == CAUSTICA_OK) s = caustica_light_map_bin(map);
+  if (s != CAUSTICA_OK) {
+    std::fill(rgb, rgb + 3 * std::size_t(map->res) * std::size_t(map->res), 0.0f);
+    return s;
+  }
+  for (uint32_t b = 0; b < bands; ++b) caustica_light_map_splat_band(map, b, rgb);
+  return CAUSTICA_OK;
+}

@@ -20,6 +20,7 @@ viewer_shader(receiver.frag receiver_grid.frag -DCAUSTICA_GRID)
 viewer_shader(receiver.frag receiver_sparse.frag -DCAUSTICA_SPARSE)
 viewer_shader(receiver.frag receiver_shells.frag -DCAUSTICA_SHELLS)
 viewer_shader(receiver.frag receiver_wavefront.frag -DCAUSTICA_WAVEFRONT)
+viewer_shader(receiver.frag receiver_light_maps.frag -DCAUSTICA_LIGHT_MAPS)
 add_custom_target(caustica_viewer_shaders DEPENDS ${viewer_spirv})
 
 add_executable(caustica-viewer main.cpp viewer_renderer.cpp)

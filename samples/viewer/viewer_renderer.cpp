@@ -40,6 +40,9 @@ const std::uint32_t kReceiverShells[] = {
 const std::uint32_t kReceiverWavefront[] = {
 #include "receiver_wavefront.frag.spv.inc"
 };
+const std::uint32_t kReceiverLightMaps[] = {
+#include "receiver_light_maps.frag.spv.inc"
+};
 
 // std140 mirror of `Scene` in shaders/scene.glsl.
 struct SceneUniforms {
@@ -105,6 +108,7 @@ struct ViewerRenderer::Impl {
   std::uint32_t light_samples = 0;
   bool grid = false;
   std::vector<std::uint32_t> base;
+  std::size_t light_map_texels = 0;  // light maps: where the texels start in `payloads`, in floats
   ViewerScene scene;
 
   ~Impl() {
@@ -416,6 +420,24 @@ struct ViewerRenderer::Impl {
   // starts, in words) and, where it has them, the shell tables.
   void uploadAsset(const caustica_asset* asset, const caustica_asset_info& info) {
     const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    if (scene.light_map_res > 0) {
+      // Light maps: a header (res, planes), each plane's square, then the texels, in one buffer
+      // the receivers' shader reads (receiver.frag, CAUSTICA_LIGHT_MAPS).
+      const std::size_t planes = scene.light_maps.size(), res = std::size_t(scene.light_map_res);
+      light_map_texels = 4 + 12 * planes;
+      payloads = buffer(4 * (light_map_texels + 3 * res * res * planes), storage);
+      float* head = static_cast<float*>(payloads.mapped);
+      std::memset(head, 0, 4 * (light_map_texels + 3 * res * res * planes));
+      head[0] = float(res), head[1] = float(planes);
+      for (std::size_t k = 0; k < planes; ++k) {
+        const LightMapPlane& m = scene.light_maps[k];
+        float* h = head + 4 + 12 * k;
+        for (int c = 0; c < 3; ++c) h[c] = m.centre[c], h[4 + c] = m.right[c], h[8 + c] = m.up[c];
+        h[3] = m.extent;
+      }
+      tables = buffer(16, storage);
+      return;
+    }
     caustica_grid_textures layout;
     if (caustica_grid_texture_layout(asset, &layout) == CAUSTICA_OK) {
       grid = true;
@@ -623,7 +645,8 @@ struct ViewerRenderer::Impl {
         {kReceiverSparse, sizeof kReceiverSparse}, {kReceiverWavefront, sizeof kReceiverWavefront}};
     if (std::size_t(info.volume_type) >= std::size(receivers) || receivers[info.volume_type].first == nullptr)
       throw std::runtime_error("a volume type this viewer has no shader for");
-    const auto [receiver, receiver_bytes] = receivers[info.volume_type];
+    auto [receiver, receiver_bytes] = receivers[info.volume_type];
+    if (scene.light_map_res > 0) receiver = kReceiverLightMaps, receiver_bytes = sizeof kReceiverLightMaps;
     VkShaderModule vert = module(kSceneVert, sizeof kSceneVert), rfrag = module(receiver, receiver_bytes),
                    cfrag = module(kCasterFrag, sizeof kCasterFrag);
     receiver_pipeline = graphicsPipeline(vert, rfrag, render_pass, extent, Blend::Opaque);
@@ -786,6 +809,11 @@ ViewerRenderer::~ViewerRenderer() = default;
 GLFWwindow* ViewerRenderer::window() const noexcept { return impl_->window; }
 std::string ViewerRenderer::deviceName() const { return impl_->name; }
 const std::vector<std::uint32_t>& ViewerRenderer::payloadBase() const noexcept { return impl_->base; }
+float* ViewerRenderer::lightMapTexels(std::size_t k) noexcept {
+  const std::size_t res = std::size_t(impl_->scene.light_map_res);
+  if (res == 0 || k >= impl_->scene.light_maps.size()) return nullptr;
+  return static_cast<float*>(impl_->payloads.mapped) + impl_->light_map_texels + 3 * res * res * k;
+}
 FrameTimes ViewerRenderer::draw(const ViewerFrame& frame, const std::string& screenshot) { return impl_->draw(frame, screenshot); }
 
 }  // namespace caustica::viewer

@@ -4,6 +4,9 @@
 // simple glass. What an engine integration looks like: the asset's GPU data is uploaded once
 // (grid: two 3D textures per light sample; the other kinds: every payload in one buffer), and
 // each frame only caustica_prepare + caustica_frame_gpu and a uniform buffer change.
+// Wavefront assets are drawn through light maps instead (ViewerScene::light_map_res > 0): the
+// exact texel means of each receiver plane within the asset's reach (caustica_light_map_render),
+// which the caller writes each frame into a host-visible buffer the receivers' shader filters.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -22,6 +25,13 @@ struct Vertex {
   glm::vec3 position, normal;
 };
 
+// A receiver plane's light map square: texel (i, j) (rows from the top) centred at
+// centre + extent ((2 i + 1) / res - 1) right + extent (1 - (2 j + 1) / res) up (caustica_plane_axes).
+struct LightMapPlane {
+  glm::vec3 centre{0.0f}, right{1.0f, 0.0f, 0.0f}, up{0.0f, 1.0f, 0.0f};
+  float extent = 1.0f;
+};
+
 // What the renderer draws, in world space (y up).
 struct ViewerScene {
   std::vector<Vertex> receivers;  // triangles: the floor and the walls
@@ -31,6 +41,9 @@ struct ViewerScene {
   glm::vec3 bound_centre{0.0f};   // the caster's bounding sphere: what the shadow map covers
   float bound_radius = 1.0f;
   float checker = 0.5f, floor_y = 0.0f;
+  // Light maps (wavefront assets): their planes and texels a side; 0: per-pixel lookups.
+  std::vector<LightMapPlane> light_maps;
+  int light_map_res = 0;
 };
 
 // One frame's camera and light.
@@ -60,6 +73,10 @@ class ViewerRenderer {
   // Per light sample, where its payload lies in the payload buffer (32-bit words), for
   // caustica_frame_gpu (sparse and shells; empty for grids).
   [[nodiscard]] const std::vector<std::uint32_t>& payloadBase() const noexcept;
+
+  // Light maps: plane k's texels (light_map_res^2 x 3 floats, rows from the top), to write
+  // between draws (draw() returns with the device idle).
+  [[nodiscard]] float* lightMapTexels(std::size_t k) noexcept;
 
   // Draws and presents one frame; with `screenshot`, also writes the picture (PNG) it presented.
   FrameTimes draw(const ViewerFrame& frame, const std::string& screenshot = {});
