@@ -2,8 +2,10 @@
 # Builds Caustica and runs the GPU benchmarks on a machine with an NVIDIA GPU, in one go:
 #   bench/gpu.sh [SCENE.json ...]
 # Prints one JSON line per device and ray count (bench live), then the runtime's GPU lookups
-# against the CPU's for a grid and a wavefront asset of the glass ball (bench lookup --gpu), then
-# the viewer's frame and lookup-pass times (headless under Xvfb where there is no display). The Vulkan path needs the Vulkan
+# against the CPU's for a grid and a wavefront asset of the glass ball (bench lookup --gpu: for the
+# wavefront asset the light map by the exact compute splat and rasterised, gpu_raster_vs_splat and
+# gpu_light_map_raster_rel_l1), then the viewer's frame and lookup-pass times (the wavefront ball
+# through its light maps) (headless under Xvfb where there is no display). The Vulkan path needs the Vulkan
 # loader (libvulkan1) and NVIDIA's ICD; where the machine lacks the loader, unpack Debian's
 # libvulkan1 .deb first (see the device notes) and, if no driver is found, point
 # VK_DRIVER_FILES at nvidia_icd.json.
@@ -40,5 +42,7 @@ run_viewer=("$BUILD/bin/caustica-viewer")
 [ -n "${DISPLAY:-}" ] || run_viewer=(xvfb-run -a -s "-screen 0 1600x1200x24" "$BUILD/bin/caustica-viewer")
 for width in 640 1280; do
   "${run_viewer[@]}" samples/glass_sphere_viewer.json "$out/ball_grid.caustic" --light -0.5,0.55,-0.7 --frames 60 \
+    --width "$width" 2>/dev/null
+  "${run_viewer[@]}" "$out/ball_wavefront.json" "$out/ball_wavefront.caustic" --light -0.5,0.55,-0.7 --frames 60 --orbit 0.5 \
     --width "$width" 2>/dev/null
 done

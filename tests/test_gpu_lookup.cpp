@@ -444,6 +444,55 @@ TEST_F(GpuLookup, WavefrontLightMapMatchesTheCpuSplat) {
   EXPECT_NEAR(sum_gpu / sum_cpu, 1.0, 1e-5);
 }
 
+// The rasterised light map (beam_raster.vert/.frag: caustic mapping, 4x multisampled) against the
+// exact one, on the ball's frame as above: each sample takes the density of the footprints over
+// it, so edge pixels get their share in quarters, and footprints under a quarter pixel (one
+// sample's area) go as points whose 1-pixel square covers one sample of each kind: the flux kept
+// whole, shared in quarters. Measured on lavapipe: rel. L1 0.31 % near the focus and 0.14 % past
+// it at 256^2, held to 2 % (the bound for this path); 2.25 % at 32^2, where most
+// footprints are points, held to 4 %; the totals within 3e-4, held to 1e-3 (the sampled areas are
+// unbiased). Without the points the 32^2 map keeps 2 % of the flux.
+TEST_F(GpuLookup, RasterLightMapMatchesTheExactMap) {
+  SceneDesc s = glassSphereScene();
+  s.bake.light_level = 1;
+  s.bake.volume.type = format::VolumeType::Wavefront;
+  s.bake.volume.rays = 128;
+  caustica::CausticAsset asset;
+  const std::string path = tempPath("gpu_wavefront_raster.caustic");
+  {
+    Baker baker(s, BakeOptions{0, 0});
+    (void)baker.bakeToFile(path, nullptr);
+  }
+  ASSERT_TRUE(asset.openFile(path).ok());
+  std::remove(path.c_str());
+  const glm::mat4 m = pose();
+  const caustica::CausticFrame frame = asset.prepare(kLight, m);
+  ASSERT_TRUE(frame.valid);
+  std::vector<WaveBeam> beams;
+  ASSERT_TRUE(asset.frameBlendedBeams(frame, beams));
+  const glm::vec3 O(m * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+  // Near the focus and past it at 256^2 (footprints of a pixel and more), and near the focus at
+  // 32^2, where most footprints are under a quarter pixel and drawn as points.
+  const std::pair<float, int> cases[3] = {{2.0f, 256}, {4.0f, 256}, {2.0f, 32}};
+  for (const auto& [behind, res] : cases) {
+    ReceiverPlane plane;
+    ASSERT_TRUE(ReceiverPlane::make(O - behind * 1.3f * kLight, kLight, glm::vec3(0, 0, 1), 1.2f * behind / 2.0f, res, plane));
+    std::vector<glm::vec3> exact(std::size_t(plane.res) * std::size_t(plane.res), glm::vec3(0.0f));
+    splatWaveBeams(beams.data(), beams.size(), plane, exact.data());
+    double device_ms = 0.0;
+    const std::vector<glm::vec3> raster = gpu.rasterBeams(beams, plane, &device_ms);
+    ASSERT_EQ(raster.size(), exact.size());
+    double diff = 0.0, sum = 0.0, sum_raster = 0.0;
+    for (std::size_t i = 0; i < exact.size(); ++i)
+      for (int c = 0; c < 3; ++c) diff += std::fabs(double(raster[i][c]) - double(exact[i][c])), sum += exact[i][c], sum_raster += raster[i][c];
+    std::printf("raster light map, %g r behind, %d^2: rel. L1 %.4f, total %.5f of the exact, %.2f ms on the device\n", double(behind),
+                res, diff / sum, sum_raster / sum, device_ms);
+    ASSERT_GT(sum, 10.0);
+    EXPECT_LT(diff / sum, res >= 256 ? 0.02 : 0.04);
+    EXPECT_NEAR(sum_raster / sum, 1.0, 1e-3);
+  }
+}
+
 // The GPU's flux footprint (flux_footprint.glsl through beam_splat.comp) is the CPU's algorithm:
 // each pixel's share is the exact overlap of the footprint with it, as
 // FluxSplat.SharesAreTheExactOverlaps checks on the CPU, against Sutherland-Hodgman in double.

@@ -26,7 +26,10 @@
 // gpu_glsl_per_s and gpu_hlsl_per_s time the dispatch alone (the upload excluded), and
 // gpu_max_abs_diff is their largest difference from the CPU's rotated lookup. For wavefront assets
 // it makes the light map on the GPU instead (gpu_light_map_beams_ms: the frame's beams on the
-// CPU; gpu_light_map_splat_ms: their exact splat on the device).
+// CPU; gpu_light_map_splat_ms: their exact splat on the device, compute; gpu_light_map_raster_ms:
+// the same beams rasterised, graphics pipeline, its draws alone gpu_light_map_raster_device_ms,
+// gpu_raster_vs_splat the ratio and gpu_light_map_raster_rel_l1 its error against the exact CPU
+// map; upload and readback in both wall times).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -328,8 +331,8 @@ Run addBenchLookup(CLI::App& app) {
         // their exact splat on the device (beam_splat.comp); both halves timed.
         live::VulkanLive device;
         device.initCompute();
-        std::vector<double> beams_s, splat_s;
-        double worst = 0.0;
+        std::vector<double> beams_s, splat_s, raster_s, raster_device_ms;
+        double worst = 0.0, raster_l1 = 0.0, exact_sum = 0.0;
         const std::vector<glm::vec3> cpu_map = exactWavefrontMeans(asset, frames[0], plane);
         for (int r = 0; r < std::max(3, o->repeats); ++r) {
           const auto a = std::chrono::steady_clock::now();
@@ -341,10 +344,23 @@ Run addBenchLookup(CLI::App& app) {
           beams_s.push_back(std::chrono::duration<double>(b - a).count());
           splat_s.push_back(std::chrono::duration<double>(c - b).count());
           for (std::size_t i = 0; i < img.size(); ++i) worst = std::max(worst, double(glm::length(img[i] - cpu_map[i])));
+          // The rasterised map of the same beams (caustic mapping: beam_raster.vert/.frag).
+          double device_ms = 0.0;
+          const auto d = std::chrono::steady_clock::now();
+          const std::vector<glm::vec3> raster = device.rasterBeams(beams, plane, &device_ms);
+          raster_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - d).count());
+          raster_device_ms.push_back(device_ms);
+          raster_l1 = 0.0, exact_sum = 0.0;
+          for (std::size_t i = 0; i < raster.size(); ++i)
+            for (int ch = 0; ch < 3; ++ch) raster_l1 += std::fabs(double(raster[i][ch]) - double(cpu_map[i][ch])), exact_sum += cpu_map[i][ch];
         }
         j["gpu_light_map_beams_ms"] = median(beams_s) * 1e3;
         j["gpu_light_map_splat_ms"] = median(splat_s) * 1e3;
         j["gpu_light_map_max_abs_diff"] = worst;
+        j["gpu_light_map_raster_ms"] = median(raster_s) * 1e3;
+        j["gpu_light_map_raster_device_ms"] = median(raster_device_ms);
+        j["gpu_raster_vs_splat"] = median(raster_s) / median(splat_s);
+        j["gpu_light_map_raster_rel_l1"] = exact_sum > 0.0 ? raster_l1 / exact_sum : 0.0;
         j["gpu_device"] = device.deviceName();
       }
     }

@@ -22,6 +22,7 @@
 #include "caustica/live/vulkan_live.h"
 #include "caustica/wavefront_lookup.h"
 #include "buffer_pass.h"
+#include "raster_light_map.h"
 #include "vulkan_device.h"
 
 namespace caustica::live {
@@ -102,6 +103,7 @@ struct VulkanLive::Impl : VulkanDevice {
   CasterGeometry no_caster;             // initCompute(): an empty analytic caster, no BVH
   // The beam passes, each over buffers of its own (made on first use; before the device goes).
   std::unique_ptr<BufferPass> beam_splat_pass, inscatter_pass;
+  std::unique_ptr<RasterLightMap> raster_pass;  // the graphics pipeline of the rasterised light map
 
   ~Impl() {  // the passes' objects; the device goes after them (~VulkanDevice)
     if (device) {
@@ -305,6 +307,26 @@ std::string splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& 
   if (std::string e = pass.dispatch(std::uint32_t((n + 63) / 64)); !e.empty()) return e;
   out.resize(px);
   for (std::size_t k = 0; k < px; ++k) out[k] = glm::vec3(image_words[3 * k], image_words[3 * k + 1], image_words[3 * k + 2]);
+  return {};
+}
+
+// A wavefront frame's beams rasterised onto the receiver (raster_light_map.h).
+std::string rasterBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane, std::vector<glm::vec3>& out, double* device_ms) {
+  static_assert(sizeof(RasterLightMap::Beam) == kGpuSplatBeamBytes, "beam_raster.vert reads beam_splat.comp's record");
+  if (!raster_pass) raster_pass = std::make_unique<RasterLightMap>(*this);
+  RasterLightMap::Beam* b = nullptr;
+  if (std::string e = raster_pass->beams(beams.size(), b); !e.empty()) return e;
+  for (std::size_t k = 0; k < beams.size(); ++k) {
+    for (int c = 0; c < 3; ++c) b[k].x[c] = glm::vec4(beams[k].x[c], 1.0f), b[k].w[c] = glm::vec4(beams[k].w[c], 0.0f);
+    b[k].flux = glm::vec4(beams[k].flux, 0.0f);
+  }
+  const RasterLightMap::Plane p{glm::vec4(plane.centre, plane.extent), glm::vec4(plane.normal, float(plane.res)), glm::vec4(plane.right, 0.0f),
+                                glm::vec4(plane.up, 0.0f)};
+  std::vector<float> rgba;
+  if (std::string e = raster_pass->draw(beams.size(), p, rgba, device_ms); !e.empty()) return e;
+  const std::size_t px = std::size_t(plane.res) * std::size_t(plane.res);
+  out.resize(px);
+  for (std::size_t k = 0; k < px; ++k) out[k] = glm::vec3(rgba[4 * k], rgba[4 * k + 1], rgba[4 * k + 2]);
   return {};
 }
 

@@ -94,6 +94,13 @@ std::vector<glm::vec3> VulkanLive::splatBeams(const std::vector<WaveBeam>& beams
   return out;
 }
 
+std::vector<glm::vec3> VulkanLive::rasterBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane, double* device_ms) {
+  requireInit(impl_.get());
+  std::vector<glm::vec3> out;
+  check(impl_->rasterBeams(beams, plane, out, device_ms));
+  return out;
+}
+
 std::string VulkanLive::deviceName() const { return impl_ ? impl_->name : std::string(); }
 
 std::vector<glm::vec3> VulkanLive::render(const glm::vec3& light, const ReceiverPlane& plane, const LiveSettings& s) {

@@ -55,6 +55,13 @@ class VulkanLive {
   // the receiver (live/shaders/beam_splat.comp): E/E0 per pixel, row by row from the top, as
   // splatWaveBeams() gives on the CPU. The GPU light map of a wavefront asset.
   [[nodiscard]] std::vector<glm::vec3> splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane);
+  // The same beams rasterised (live/shaders/beam_raster.vert, .frag; caustic mapping): each
+  // footprint a triangle carrying its flux density, summed by additive blending into a 4x
+  // multisampled RGBA32F target, those under a quarter pixel a point carrying their flux. Edge
+  // pixels get their share in quarters (the error against splatBeams:
+  // GpuLookup.RasterLightMapMatchesTheExactMap). `device_ms`: the draws on the device.
+  [[nodiscard]] std::vector<glm::vec3> rasterBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane,
+                                                   double* device_ms = nullptr);
 
   // Beams (a ray grid's, rayGridBeams(), or a wavefront frame's) integrated along the camera's
   // pixel-centre rays through the medium (live/shaders/inscatter_beams.comp): L/E0 per pixel, row

@@ -1,0 +1,218 @@
+#pragma once
+// The rasterised light map of a wavefront frame (private to live/src): a graphics pipeline that
+// draws each beam's footprint on the receiver into a 4x multisampled float colour attachment with
+// additive blending, resolved to the map; footprints under a quarter pixel as points carrying
+// their flux (beam_raster.vert, .frag): caustic mapping as engines do it, against the exact
+// compute splat (beam_splat.comp). Each sample takes the density of the footprints over it, so a
+// footprint's edge pixels get their share in quarters where the exact splat gives it exactly:
+// the map's error, measured in tests/test_gpu_lookup.cpp (GpuLookup.RasterLightMapMatchesTheExactMap).
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <glm/vec4.hpp>
+
+#include "vulkan_device.h"
+
+namespace caustica::live {
+
+class RasterLightMap {
+ public:
+  // The beam record beam_raster.vert reads (as beam_splat.comp's).
+  struct Beam {
+    glm::vec4 x[3], w[3], flux;
+  };
+  struct Plane {
+    glm::vec4 centre, normal, right, up;  // centre.w: extent, normal.w: res
+  };
+
+  explicit RasterLightMap(VulkanDevice& device) : dev_(device) {}
+  RasterLightMap(const RasterLightMap&) = delete;
+  RasterLightMap& operator=(const RasterLightMap&) = delete;
+  ~RasterLightMap() {
+    VkDevice d = dev_.device;
+    if (d == VK_NULL_HANDLE) return;
+    vkDeviceWaitIdle(d);
+    releaseTarget();
+    vkDestroyQueryPool(d, queries_, nullptr);
+    dev_.release(beams_), dev_.release(plane_), dev_.release(readback_);
+    for (VkPipeline& p : pipelines_) vkDestroyPipeline(d, p, nullptr);
+    vkDestroyPipelineLayout(d, layout_, nullptr);
+    vkDestroyDescriptorPool(d, pool_, nullptr);
+    vkDestroyDescriptorSetLayout(d, set_layout_, nullptr);
+    vkDestroyRenderPass(d, pass_, nullptr);
+  }
+
+  // Room for `count` beams in the host-visible buffer the vertex stage reads; *out points at it.
+  [[nodiscard]] std::string beams(std::size_t count, Beam*& out) {
+    if (std::string e = dev_.ensure(beams_, std::max<std::size_t>(count, 1) * sizeof(Beam), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT); !e.empty()) return e;
+    out = static_cast<Beam*>(beams_.mapped);
+    return {};
+  }
+  // The map of the first `count` beams written through beams() on `plane` (res x res), E/E0 as 4
+  // floats a pixel (rgb and 0), rows from the top: an empty string, or why not. `device_ms`: the
+  // two draws on the device.
+  [[nodiscard]] std::string draw(std::size_t count, const Plane& plane, std::vector<float>& rgba, double* device_ms) {
+    const std::uint32_t res = std::uint32_t(plane.normal.w);
+    if (count * sizeof(Beam) > beams_.size || beams_.buffer == VK_NULL_HANDLE) return "draw() before beams()";
+    if (std::string e = create(); !e.empty()) return e;
+    if (std::string e = target(res); !e.empty()) return e;
+    if (std::string e = dev_.ensure(plane_, sizeof(Plane), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT); !e.empty()) return e;
+    if (std::string e = dev_.ensure(readback_, std::size_t(res) * res * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT); !e.empty()) return e;
+    std::memcpy(plane_.mapped, &plane, sizeof plane);
+    writeSet();
+    // 1. The two draws into the cleared attachment: triangles (3 vertices a beam), then points.
+    dev_.beginCommandsUnbound();
+    vkCmdResetQueryPool(dev_.commands, queries_, 0, 2);
+    vkCmdWriteTimestamp(dev_.commands, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries_, 0);
+    VkClearValue clear{};
+    VkRenderPassBeginInfo rb{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+    rb.renderPass = pass_, rb.framebuffer = framebuffer_;
+    rb.renderArea = {{0, 0}, {res, res}};
+    rb.clearValueCount = 1, rb.pClearValues = &clear;
+    vkCmdBeginRenderPass(dev_.commands, &rb, VK_SUBPASS_CONTENTS_INLINE);
+    const VkViewport viewport{0.0f, 0.0f, float(res), float(res), 0.0f, 1.0f};
+    const VkRect2D scissor{{0, 0}, {res, res}};
+    vkCmdSetViewport(dev_.commands, 0, 1, &viewport);
+    vkCmdSetScissor(dev_.commands, 0, 1, &scissor);
+    vkCmdBindDescriptorSets(dev_.commands, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, 1, &set_, 0, nullptr);
+    for (std::uint32_t mode = 0; mode < 2; ++mode) {
+      vkCmdBindPipeline(dev_.commands, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_[mode]);
+      vkCmdPushConstants(dev_.commands, layout_, VK_SHADER_STAGE_VERTEX_BIT, 0, 4, &mode);
+      vkCmdDraw(dev_.commands, std::uint32_t(count) * (mode == 0 ? 3u : 1u), 1, 0, 0);
+    }
+    vkCmdEndRenderPass(dev_.commands);
+    vkCmdWriteTimestamp(dev_.commands, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries_, 1);
+    // 2. The resolved attachment (left in TRANSFER_SRC by the pass) copied to the host.
+    VkBufferImageCopy copy{};
+    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    copy.imageExtent = {res, res, 1};
+    vkCmdCopyImageToBuffer(dev_.commands, images_[1], VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback_.buffer, 1, &copy);
+    dev_.barrier();
+    if (std::string e = dev_.submitAndWait(); !e.empty()) return e;
+    std::uint64_t t[2] = {0, 0};
+    vkGetQueryPoolResults(dev_.device, queries_, 0, 2, sizeof t, t, 8, VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT);
+    if (device_ms != nullptr) *device_ms = double(t[1] - t[0]) * timestamp_ns_ * 1e-6;
+    rgba.resize(std::size_t(res) * res * 4);
+    std::memcpy(rgba.data(), readback_.mapped, rgba.size() * 4);
+    return {};
+  }
+
+ private:
+  static constexpr VkFormat kFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
+  static constexpr VkSampleCountFlagBits kSamples = VK_SAMPLE_COUNT_4_BIT;
+
+  // The render pass, set layout and the two pipelines (made once).
+  std::string create() {
+    if (pipelines_[0] != VK_NULL_HANDLE) return {};
+    VkFormatProperties fp;
+    vkGetPhysicalDeviceFormatProperties(dev_.physical, kFormat, &fp);
+    if (!(fp.optimalTilingFeatures & VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BLEND_BIT))
+      return "the device cannot blend into RGBA32F attachments";
+    VkPhysicalDeviceProperties props;
+    vkGetPhysicalDeviceProperties(dev_.physical, &props);
+    timestamp_ns_ = props.limits.timestampPeriod;
+    if (!(props.limits.framebufferColorSampleCounts & kSamples)) return "the device has no 4x multisampled colour targets";
+    // The multisampled target (kSamples coverage samples a pixel) and its resolve, the mean of
+    // the samples: an edge pixel gets a quarter, a half or three quarters of a footprint's density.
+    VkAttachmentDescription att[2]{};
+    for (VkAttachmentDescription& a : att) {
+      a.format = kFormat;
+      a.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE, a.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+      a.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    }
+    att[0].samples = kSamples, att[0].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR, att[0].storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    att[0].finalLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    att[1].samples = VK_SAMPLE_COUNT_1_BIT, att[1].loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE, att[1].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    att[1].finalLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    const VkAttachmentReference ref{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL}, resolve{1, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+    VkSubpassDescription sub{};
+    sub.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+    sub.colorAttachmentCount = 1, sub.pColorAttachments = &ref, sub.pResolveAttachments = &resolve;
+    VkSubpassDependency dep{};
+    dep.srcSubpass = 0, dep.dstSubpass = VK_SUBPASS_EXTERNAL;
+    dep.srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, dep.dstStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT;
+    dep.srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, dep.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+    VkRenderPassCreateInfo rpi{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
+    rpi.attachmentCount = 2, rpi.pAttachments = att;
+    rpi.subpassCount = 1, rpi.pSubpasses = &sub;
+    rpi.dependencyCount = 1, rpi.pDependencies = &dep;
+    if (VkResult r = vkCreateRenderPass(dev_.device, &rpi, nullptr, &pass_); r != VK_SUCCESS) return resultName(r);
+    const VkDescriptorSetLayoutBinding b[2] = {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr},
+                                               {1, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr}};
+    VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    li.bindingCount = 2, li.pBindings = b;
+    if (VkResult r = vkCreateDescriptorSetLayout(dev_.device, &li, nullptr, &set_layout_); r != VK_SUCCESS) return resultName(r);
+    const VkPushConstantRange push{VK_SHADER_STAGE_VERTEX_BIT, 0, 4};
+    VkPipelineLayoutCreateInfo pli{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    pli.setLayoutCount = 1, pli.pSetLayouts = &set_layout_;
+    pli.pushConstantRangeCount = 1, pli.pPushConstantRanges = &push;
+    if (VkResult r = vkCreatePipelineLayout(dev_.device, &pli, nullptr, &layout_); r != VK_SUCCESS) return resultName(r);
+    const VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1}};
+    VkDescriptorPoolCreateInfo dpi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    dpi.maxSets = 1, dpi.poolSizeCount = 2, dpi.pPoolSizes = sizes;
+    if (VkResult r = vkCreateDescriptorPool(dev_.device, &dpi, nullptr, &pool_); r != VK_SUCCESS) return resultName(r);
+    VkDescriptorSetAllocateInfo dai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    dai.descriptorPool = pool_, dai.descriptorSetCount = 1, dai.pSetLayouts = &set_layout_;
+    if (VkResult r = vkAllocateDescriptorSets(dev_.device, &dai, &set_); r != VK_SUCCESS) return resultName(r);
+    VkQueryPoolCreateInfo qpi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    qpi.queryType = VK_QUERY_TYPE_TIMESTAMP, qpi.queryCount = 2;
+    if (VkResult r = vkCreateQueryPool(dev_.device, &qpi, nullptr, &queries_); r != VK_SUCCESS) return resultName(r);
+    for (std::uint32_t mode = 0; mode < 2; ++mode)
+      if (std::string e = pipeline(mode == 0 ? VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST : VK_PRIMITIVE_TOPOLOGY_POINT_LIST, pipelines_[mode]);
+          !e.empty())
+        return e;
+    return {};
+  }
+
+  // One pipeline: no vertex input (the shader pulls the beams), no culling (footprints of either
+  // winding), additive blending of the colour, dynamic viewport and scissor.
+  std::string pipeline(VkPrimitiveTopology topology, VkPipeline& out);
+
+  // The colour attachment and framebuffer at `res` (remade when it changes).
+  std::string target(std::uint32_t res);
+  void releaseTarget() {
+    VkDevice d = dev_.device;
+    vkDestroyFramebuffer(d, framebuffer_, nullptr);
+    for (int k = 0; k < 2; ++k) {
+      vkDestroyImageView(d, views_[k], nullptr);
+      vkDestroyImage(d, images_[k], nullptr);
+      vkFreeMemory(d, memories_[k], nullptr);
+      views_[k] = VK_NULL_HANDLE, images_[k] = VK_NULL_HANDLE, memories_[k] = VK_NULL_HANDLE;
+    }
+    framebuffer_ = VK_NULL_HANDLE, res_ = 0;
+  }
+
+  void writeSet() {
+    const VkDescriptorBufferInfo info[2] = {{beams_.buffer, 0, VK_WHOLE_SIZE}, {plane_.buffer, 0, VK_WHOLE_SIZE}};
+    VkWriteDescriptorSet w[2];
+    for (std::uint32_t k = 0; k < 2; ++k) {
+      w[k] = VkWriteDescriptorSet{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+      w[k].dstSet = set_, w[k].dstBinding = k, w[k].descriptorCount = 1;
+      w[k].descriptorType = k == 0 ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER : VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+      w[k].pBufferInfo = &info[k];
+    }
+    vkUpdateDescriptorSets(dev_.device, 2, w, 0, nullptr);
+  }
+
+  VulkanDevice& dev_;
+  VkRenderPass pass_ = VK_NULL_HANDLE;
+  VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;
+  VkPipelineLayout layout_ = VK_NULL_HANDLE;
+  VkDescriptorPool pool_ = VK_NULL_HANDLE;
+  VkDescriptorSet set_ = VK_NULL_HANDLE;
+  VkPipeline pipelines_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};  // triangles, points
+  VkQueryPool queries_ = VK_NULL_HANDLE;
+  float timestamp_ns_ = 1.0f;
+  std::uint32_t res_ = 0;
+  VkImage images_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};  // the multisampled target, its resolve
+  VkDeviceMemory memories_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
+  VkImageView views_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
+  VkFramebuffer framebuffer_ = VK_NULL_HANDLE;
+  Buffer beams_, plane_, readback_;
+};
+
+}  // namespace caustica::live
