@@ -552,6 +552,7 @@ TEST(Live, GpuRecordsMatchTheShaders) {
     return bytes;
   };
   EXPECT_EQ(beamBytes("beam_splat.comp"), long(live::kGpuSplatBeamBytes));
+  EXPECT_EQ(beamBytes("beam_raster.vert"), long(live::kGpuSplatBeamBytes));  // the rasterised light map reads the same record
   EXPECT_EQ(beamBytes("inscatter_beams.comp"), long(live::kGpuInscatterBeamBytes));
 }
 

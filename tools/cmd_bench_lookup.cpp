@@ -29,7 +29,7 @@
 // CPU; gpu_light_map_splat_ms: their exact splat on the device, compute; gpu_light_map_raster_ms:
 // the same beams rasterised, graphics pipeline, its draws alone gpu_light_map_raster_device_ms,
 // gpu_raster_vs_splat the ratio and gpu_light_map_raster_rel_l1 its error against the exact CPU
-// map; upload and readback in both wall times).
+// map, the same with _raster4 for 4 x 4 supersampling; upload and readback in the wall times).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -331,8 +331,8 @@ Run addBenchLookup(CLI::App& app) {
         // their exact splat on the device (beam_splat.comp); both halves timed.
         live::VulkanLive device;
         device.initCompute();
-        std::vector<double> beams_s, splat_s, raster_s, raster_device_ms;
-        double worst = 0.0, raster_l1 = 0.0, exact_sum = 0.0;
+        std::vector<double> beams_s, splat_s, raster_s, raster_device_ms, raster4_s;
+        double worst = 0.0, raster_l1 = 0.0, exact_sum = 0.0, raster4_l1 = 0.0;
         const std::vector<glm::vec3> cpu_map = exactWavefrontMeans(asset, frames[0], plane);
         for (int r = 0; r < std::max(3, o->repeats); ++r) {
           const auto a = std::chrono::steady_clock::now();
@@ -353,6 +353,13 @@ Run addBenchLookup(CLI::App& app) {
           raster_l1 = 0.0, exact_sum = 0.0;
           for (std::size_t i = 0; i < raster.size(); ++i)
             for (int ch = 0; ch < 3; ++ch) raster_l1 += std::fabs(double(raster[i][ch]) - double(cpu_map[i][ch])), exact_sum += cpu_map[i][ch];
+          // And 4 x 4 supersampled (each texel the mean of 16 pixels: a quarter of the edge error).
+          const auto e = std::chrono::steady_clock::now();
+          const std::vector<glm::vec3> fine = device.rasterBeams(beams, plane, nullptr, 4);
+          raster4_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - e).count());
+          raster4_l1 = 0.0;
+          for (std::size_t i = 0; i < fine.size(); ++i)
+            for (int ch = 0; ch < 3; ++ch) raster4_l1 += std::fabs(double(fine[i][ch]) - double(cpu_map[i][ch]));
         }
         j["gpu_light_map_beams_ms"] = median(beams_s) * 1e3;
         j["gpu_light_map_splat_ms"] = median(splat_s) * 1e3;
@@ -361,6 +368,9 @@ Run addBenchLookup(CLI::App& app) {
         j["gpu_light_map_raster_device_ms"] = median(raster_device_ms);
         j["gpu_raster_vs_splat"] = median(raster_s) / median(splat_s);
         j["gpu_light_map_raster_rel_l1"] = exact_sum > 0.0 ? raster_l1 / exact_sum : 0.0;
+        j["gpu_light_map_raster4_ms"] = median(raster4_s) * 1e3;
+        j["gpu_raster4_vs_splat"] = median(raster4_s) / median(splat_s);
+        j["gpu_light_map_raster4_rel_l1"] = exact_sum > 0.0 ? raster4_l1 / exact_sum : 0.0;
         j["gpu_device"] = device.deviceName();
       }
     }

@@ -310,9 +310,12 @@ std::string splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& 
   return {};
 }
 
-// A wavefront frame's beams rasterised onto the receiver (raster_light_map.h).
-std::string rasterBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane, std::vector<glm::vec3>& out, double* device_ms) {
+// A wavefront frame's beams rasterised onto the receiver (raster_light_map.h), at `supersample`
+// times its resolution a side, each texel the mean of its supersample^2 pixels.
+std::string rasterBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane, int supersample, std::vector<glm::vec3>& out,
+                        double* device_ms) {
   static_assert(sizeof(RasterLightMap::Beam) == kGpuSplatBeamBytes, "beam_raster.vert reads beam_splat.comp's record");
+  if (supersample < 1 || plane.res * supersample > 16384) return "supersampling of 1 to 16384 / res";
   if (!raster_pass) raster_pass = std::make_unique<RasterLightMap>(*this);
   RasterLightMap::Beam* b = nullptr;
   if (std::string e = raster_pass->beams(beams.size(), b); !e.empty()) return e;
@@ -320,13 +323,18 @@ std::string rasterBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane&
     for (int c = 0; c < 3; ++c) b[k].x[c] = glm::vec4(beams[k].x[c], 1.0f), b[k].w[c] = glm::vec4(beams[k].w[c], 0.0f);
     b[k].flux = glm::vec4(beams[k].flux, 0.0f);
   }
-  const RasterLightMap::Plane p{glm::vec4(plane.centre, plane.extent), glm::vec4(plane.normal, float(plane.res)), glm::vec4(plane.right, 0.0f),
+  const int fine = plane.res * supersample;
+  const RasterLightMap::Plane p{glm::vec4(plane.centre, plane.extent), glm::vec4(plane.normal, float(fine)), glm::vec4(plane.right, 0.0f),
                                 glm::vec4(plane.up, 0.0f)};
   std::vector<float> rgba;
   if (std::string e = raster_pass->draw(beams.size(), p, rgba, device_ms); !e.empty()) return e;
-  const std::size_t px = std::size_t(plane.res) * std::size_t(plane.res);
-  out.resize(px);
-  for (std::size_t k = 0; k < px; ++k) out[k] = glm::vec3(rgba[4 * k], rgba[4 * k + 1], rgba[4 * k + 2]);
+  const std::size_t res = std::size_t(plane.res), s = std::size_t(supersample);
+  out.assign(res * res, glm::vec3(0.0f));
+  for (std::size_t y = 0; y < res * s; ++y)
+    for (std::size_t x = 0; x < res * s; ++x) {
+      const float* t = &rgba[4 * (y * res * s + x)];
+      out[(y / s) * res + x / s] += glm::vec3(t[0], t[1], t[2]) / float(s * s);
+    }
   return {};
 }
 

@@ -94,10 +94,11 @@ std::vector<glm::vec3> VulkanLive::splatBeams(const std::vector<WaveBeam>& beams
   return out;
 }
 
-std::vector<glm::vec3> VulkanLive::rasterBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane, double* device_ms) {
+std::vector<glm::vec3> VulkanLive::rasterBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane, double* device_ms,
+                                               int supersample) {
   requireInit(impl_.get());
   std::vector<glm::vec3> out;
-  check(impl_->rasterBeams(beams, plane, out, device_ms));
+  check(impl_->rasterBeams(beams, plane, supersample, out, device_ms));
   return out;
 }
 

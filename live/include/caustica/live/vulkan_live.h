@@ -59,9 +59,11 @@ class VulkanLive {
   // footprint a triangle carrying its flux density, summed by additive blending into a 4x
   // multisampled RGBA32F target, those under a quarter pixel a point carrying their flux. Edge
   // pixels get their share in quarters (the error against splatBeams:
-  // GpuLookup.RasterLightMapMatchesTheExactMap). `device_ms`: the draws on the device.
+  // GpuLookup.RasterLightMapMatchesTheExactMap). `device_ms`: the draws on the device. With
+  // `supersample` s > 1 the target is s times finer a side and each texel the mean of its s^2
+  // pixels (the edge error falls as 1/s: on the demo's bunny 10.8 % at 1, 3.7 % at 4).
   [[nodiscard]] std::vector<glm::vec3> rasterBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane,
-                                                   double* device_ms = nullptr);
+                                                   double* device_ms = nullptr, int supersample = 1);
 
   // Beams (a ray grid's, rayGridBeams(), or a wavefront frame's) integrated along the camera's
   // pixel-centre rays through the medium (live/shaders/inscatter_beams.comp): L/E0 per pixel, row
