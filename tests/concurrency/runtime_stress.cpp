@@ -2,7 +2,9 @@
 // first use), held under contention: for each asset given (one of every kind: grid, vdb, shells,
 // wavefront), opened with PayloadVerification::OnFirstUse and shared by every thread,
 //   - three threads each prepare their own frames for a set of lights, in an order of their own,
-//     and look up points one by one and in batches (and, for a wavefront, take the frame's beams);
+//     and look up points one by one and in batches (and, for a wavefront, take the frame's beams
+//     and make the frame's light map of a square behind the caster, each its own map object:
+//     wavefront_light_map.h's "one map serves one frame at a time", many maps at once);
 //   - a fourth prepares frames for a light that moves on every call and looks up one point each;
 // so that the first use of every light sample, and its checksum, races between threads. Every
 // result must equal, to the bit, what one thread gets from the same asset opened alone with every
@@ -21,7 +23,9 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "caustica/receiver_plane.h"
 #include "caustica/runtime.h"
+#include "caustica/wavefront_light_map.h"
 
 namespace {
 
@@ -63,7 +67,23 @@ void receivers(int k, std::vector<glm::vec3>& p, std::vector<glm::vec3>& n) {
 struct Expected {
   std::vector<std::vector<glm::vec3>> single, batch;  // per light, per point
   std::vector<std::size_t> beams;                     // wavefront: frameBeams' count per light
+  std::vector<std::vector<glm::vec3>> maps;           // wavefront: the light map per light
 };
+
+// Light k's map (32^2) of a square 2.5 units behind the posed caster, facing the light; its
+// steps on the calling thread. Empty when a step fails.
+std::vector<glm::vec3> lightMap(caustica::WavefrontLightMap& map, const CausticAsset& a, const CausticFrame& f, int k) {
+  const glm::vec3 L = lightDirection(k), centre(pose() * glm::vec4(0, 0, 0, 1));
+  caustica::ReceiverPlane plane;
+  const glm::vec3 up = std::fabs(L.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+  if (!caustica::ReceiverPlane::make(centre - 2.5f * L, L, up, 1.5f, 32, plane) || !map.begin(a, f, plane)) return {};
+  for (int s = 0; s < map.sampleSteps(); ++s)
+    if (!map.addSample(s)) return {};
+  if (!map.bin()) return {};
+  std::vector<glm::vec3> image(32 * 32);
+  for (int b = 0; b < map.bands(); ++b) map.splatBand(b, image.data());
+  return image;
+}
 
 bool sameBits(const glm::vec3& a, const glm::vec3& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
@@ -83,6 +103,9 @@ bool expectedOf(const std::string& path, Expected& e, bool& wavefront) {
     std::vector<caustica::WaveBeam> beams;
     if (wavefront && !a.frameBlendedBeams(f, beams)) return false;
     e.beams.push_back(beams.size());
+    caustica::WavefrontLightMap map;
+    e.maps.push_back(wavefront ? lightMap(map, a, f, k) : std::vector<glm::vec3>());
+    if (wavefront && e.maps.back().empty()) return false;
   }
   return true;
 }
@@ -104,9 +127,11 @@ int main(int argc, char** argv) {
       ++failed;
       continue;
     }
-    std::size_t lit = 0;
+    std::size_t lit = 0, lit_texels = 0;
     for (const auto& light : e.single)
       for (const glm::vec3& v : light) lit += v.x > 0.0f;
+    for (const auto& map : e.maps)
+      for (const glm::vec3& v : map) lit_texels += v.x > 0.0f;
     CausticAsset shared;
     caustica::OpenOptions lazy;
     lazy.verify = caustica::PayloadVerification::OnFirstUse;
@@ -122,6 +147,7 @@ int main(int argc, char** argv) {
       threads.emplace_back([&, t] {
         std::vector<glm::vec3> p, n, out(kPoints);
         std::vector<caustica::WaveBeam> beams;
+        caustica::WavefrontLightMap map;  // this thread's, reused from light to light
         for (int round = 0; round < kRounds; ++round)
           for (int j = 0; j < kLights; ++j) {
             const int k = (j * (2 * t + 1) + t + round) % kLights;  // each thread its own order
@@ -139,6 +165,11 @@ int main(int argc, char** argv) {
             if (wavefront) {
               beams.clear();
               if (!shared.frameBlendedBeams(f, beams) || beams.size() != e.beams[std::size_t(k)]) ++mismatches;
+              const std::vector<glm::vec3> image = lightMap(map, shared, f, k);
+              const std::vector<glm::vec3>& want = e.maps[std::size_t(k)];
+              if (image.size() != want.size()) ++mismatches;
+              for (std::size_t i = 0; i < image.size() && i < want.size(); ++i)
+                if (!sameBits(image[i], want[i])) ++mismatches;
             }
           }
       });
@@ -157,9 +188,9 @@ int main(int argc, char** argv) {
     for (int t = 0; t < kWorkers; ++t) threads[std::size_t(t)].join();
     stop = true;
     threads.back().join();
-    const bool ok = mismatches == 0 && invalid == 0 && lit > 0;
-    std::printf("%s %s: %d threads x %d lights x %d points (%zu lit), %d mismatches, %d invalid frames\n", ok ? "ok" : "FAIL",
-                path.c_str(), kWorkers + 1, kLights, kPoints, lit, mismatches.load(), invalid.load());
+    const bool ok = mismatches == 0 && invalid == 0 && lit > 0 && (!wavefront || lit_texels > 0);
+    std::printf("%s %s: %d threads x %d lights x %d points (%zu lit; %zu lit light-map texels), %d mismatches, %d invalid frames\n",
+                ok ? "ok" : "FAIL", path.c_str(), kWorkers + 1, kLights, kPoints, lit, lit_texels, mismatches.load(), invalid.load());
     ok ? ++passed : ++failed;
   }
   std::printf("%d passed, %d failed\n", passed, failed);
