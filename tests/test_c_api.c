@@ -272,7 +272,9 @@ int main(int argc, char** argv) {
     if (wavefront) {
       CHECK(made == CAUSTICA_OK);
       /* Energy: the ball (no Fresnel, no absorption) passes the flux of its cross-section, pi E0,
-       * and the square catches at most that (1e-4: the float sums of ~10^4 beams). */
+       * and the square catches at most that (1e-4: the float sums of ~10^4 beams); measured 0.905 pi
+       * (the rest: light on triangles split between paths that no beam holds, and what falls beside
+       * the square), held to 0.85 pi: a lost sample or a wrong texel area is far below. */
       double total = 0.0, peak = 0.0;
       int finite = 1;
       for (int i = 0; i < 3 * 32 * 32; i += 3) {
@@ -281,7 +283,7 @@ int main(int argc, char** argv) {
         if (image[i] > peak) peak = image[i];
       }
       CHECK(finite);
-      CHECK(total <= 3.14159265 * (1.0 + 1e-4) && total > 0.5);
+      CHECK(total <= 3.14159265 * (1.0 + 1e-4) && total > 0.85 * 3.14159265);
       CHECK(peak > 1.0); /* near the focus the light is concentrated */
       /* The steps, in any order, give the same bits (bands 0: render's 64). */
       uint32_t steps = 0, bands = 0;

@@ -403,29 +403,36 @@ TEST_F(GpuLookup, WavefrontMatchesTheCpuLookup) {
   }
 }
 
-// Wavefront assets on the GPU as an engine takes them per frame: the frame's beams (decoded,
-// moved by their derivatives, posed) splatted exactly onto a receiver square, the light map
-// (beam_splat.comp against splatWaveBeams). The same footprints and clipped areas in float; the
-// GPU adds beams in another order (atomics) and contracts to fused multiply-adds: each pixel within
-// 1e-4 of the image's mean plus 1e-4 of its own value, and the totals within 1e-5.
-TEST_F(GpuLookup, WavefrontLightMapMatchesTheCpuSplat) {
+// The posed glass ball's wavefront asset (level 1, M = 128) and its frame's beams at kLight under
+// pose(): the light maps' tests' case.
+void wavefrontBallBeams(const char* file, caustica::CausticAsset& asset, std::vector<WaveBeam>& beams) {
   SceneDesc s = glassSphereScene();
   s.bake.light_level = 1;
   s.bake.volume.type = format::VolumeType::Wavefront;
   s.bake.volume.rays = 128;
-  caustica::CausticAsset asset;  // the C++ API: frameBlendedBeams is the engine's per-frame call
-  const std::string path = tempPath("gpu_wavefront_cpp.caustic");
+  const std::string path = tempPath(file);
   {
     Baker baker(s, BakeOptions{0, 0});
     (void)baker.bakeToFile(path, nullptr);
   }
   ASSERT_TRUE(asset.openFile(path).ok());
   std::remove(path.c_str());
-  const glm::mat4 m = pose();
-  const caustica::CausticFrame frame = asset.prepare(kLight, m);
+  const caustica::CausticFrame frame = asset.prepare(kLight, pose());
   ASSERT_TRUE(frame.valid);
-  std::vector<WaveBeam> beams;
   ASSERT_TRUE(asset.frameBlendedBeams(frame, beams));
+}
+
+// Wavefront assets on the GPU as an engine takes them per frame: the frame's beams (decoded,
+// moved by their derivatives, posed) splatted exactly onto a receiver square, the light map
+// (beam_splat.comp against splatWaveBeams). The same footprints and clipped areas in float; the
+// GPU adds beams in another order (atomics) and contracts to fused multiply-adds: each pixel within
+// 1e-4 of the image's mean plus 1e-4 of its own value, and the totals within 1e-5.
+TEST_F(GpuLookup, WavefrontLightMapMatchesTheCpuSplat) {
+  caustica::CausticAsset asset;  // the C++ API: frameBlendedBeams is the engine's per-frame call
+  std::vector<WaveBeam> beams;
+  wavefrontBallBeams("gpu_wavefront_cpp.caustic", asset, beams);
+  if (HasFatalFailure()) return;
+  const glm::mat4 m = pose();
   ASSERT_GT(beams.size(), 10000u);
   // The receiver 2 bounding radii behind the posed centre, facing the light.
   const glm::vec3 O(m * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
@@ -453,23 +460,11 @@ TEST_F(GpuLookup, WavefrontLightMapMatchesTheCpuSplat) {
 // footprints are points, held to 4 %; the totals within 3e-4, held to 1e-3 (the sampled areas are
 // unbiased). Without the points the 32^2 map keeps 2 % of the flux.
 TEST_F(GpuLookup, RasterLightMapMatchesTheExactMap) {
-  SceneDesc s = glassSphereScene();
-  s.bake.light_level = 1;
-  s.bake.volume.type = format::VolumeType::Wavefront;
-  s.bake.volume.rays = 128;
-  caustica::CausticAsset asset;
-  const std::string path = tempPath("gpu_wavefront_raster.caustic");
-  {
-    Baker baker(s, BakeOptions{0, 0});
-    (void)baker.bakeToFile(path, nullptr);
-  }
-  ASSERT_TRUE(asset.openFile(path).ok());
-  std::remove(path.c_str());
-  const glm::mat4 m = pose();
-  const caustica::CausticFrame frame = asset.prepare(kLight, m);
-  ASSERT_TRUE(frame.valid);
+  caustica::CausticAsset asset;  // the C++ API: frameBlendedBeams is the engine's per-frame call
   std::vector<WaveBeam> beams;
-  ASSERT_TRUE(asset.frameBlendedBeams(frame, beams));
+  wavefrontBallBeams("gpu_wavefront_raster.caustic", asset, beams);
+  if (HasFatalFailure()) return;
+  const glm::mat4 m = pose();
   const glm::vec3 O(m * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
   // Near the focus and past it at 256^2 (footprints of a pixel and more), and near the focus at
   // 32^2, where most footprints are under a quarter pixel and drawn as points.

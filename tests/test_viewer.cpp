@@ -41,6 +41,30 @@ class Viewer : public caustica::testing::CliFixture {
     const int status = std::system((cmd + " >" + out + " 2>" + err).c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(out), slurp(err)};
   }
+  // The scene `json` (file `name`.json) baked, then the same frame at `light` from `caustica view`
+  // and from the viewer (4 frames under Xvfb): the viewer's JSON line and both pictures, linear,
+  // 640 x 480 each.
+  struct Frames {
+    nlohmann::json times;
+    std::vector<float> gpu, cpu;
+    int w = 0, h = 0;
+  };
+  void viewBoth(const std::string& name, const std::string& json, const std::string& light, Frames& f) {
+    const std::string scene = write(name + ".json", json), asset = path(name + ".caustic");
+    ASSERT_EQ(run("bake " + scene + " -o " + asset + " --quiet").code, 0);
+    ASSERT_EQ(run("view " + scene + " " + asset + " --light " + light + " -o " + path(name + "_cpu.png")).code, 0);
+    const CliResult v = shell("xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(CAUSTICA_VIEWER) + " " + scene + " " + asset +
+                              " --light " + light + " --frames 4 --screenshot " + path(name + "_gpu.png"));
+    ASSERT_EQ(v.code, 0) << v.err;
+    f.times = nlohmann::json::parse(v.out);
+    EXPECT_EQ(f.times.value("frames", 0), 4);
+    int w2 = 0, h2 = 0;
+    f.gpu = readLinear(path(name + "_gpu.png"), f.w, f.h), f.cpu = readLinear(path(name + "_cpu.png"), w2, h2);
+    ASSERT_EQ(f.w, 640);
+    ASSERT_EQ(f.h, 480);
+    ASSERT_EQ(w2, f.w);
+    ASSERT_EQ(h2, f.h);
+  }
   // A PNG as linear floats (sRGB decoded), row by row, RGB.
   static std::vector<float> readLinear(const std::string& file, int& w, int& h) {
     auto in = OIIO::ImageInput::open(file);
@@ -100,29 +124,17 @@ RegionDiff causticRegionDiff(const std::vector<float>& gpu, const std::vector<fl
 // in view (grid 48^3, 42 samples, between samples: the rotated blend of three).
 TEST_F(Viewer, HeadlessFrameMatchesTheCpuViewInTheCausticRegion) {
   if (shell("command -v xvfb-run").code != 0) GTEST_SKIP() << "NO xvfb-run (Debian: xvfb, xauth): the viewer test NOT RUN";
-  const std::string scene = write("ball.json", R"({"caster": {"shape": {"type": "sphere", "radius": 1},
+  Frames f;
+  viewBoth("ball", R"({"caster": {"shape": {"type": "sphere", "radius": 1},
     "material": {"type": "dielectric", "ior": 1.5}},
     "bake": {"lights": {"level": 1}, "fresnel": false, "symmetry": "none", "photons": 200000,
-             "volume": {"type": "grid", "resolution": 48, "radius": 3.0}}})");
-  const std::string asset = path("ball.caustic"), light = "-0.5,0.55,-0.7";
-  ASSERT_EQ(run("bake " + scene + " -o " + asset + " --quiet").code, 0);
-  ASSERT_EQ(run("view " + scene + " " + asset + " --light " + light + " -o " + path("cpu.png")).code, 0);
-  const CliResult v = shell("xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(CAUSTICA_VIEWER) + " " + scene + " " + asset +
-                            " --light " + light + " --frames 4 --screenshot " + path("gpu.png"));
-  ASSERT_EQ(v.code, 0) << v.err;
-  const nlohmann::json times = nlohmann::json::parse(v.out);
-  EXPECT_EQ(times.value("frames", 0), 4);
-  EXPECT_GT(times.value("median_lookup_ms", 0.0), 0.0);
+             "volume": {"type": "grid", "resolution": 48, "radius": 3.0}}})",
+           "-0.5,0.55,-0.7", f);
+  if (HasFatalFailure()) return;
+  EXPECT_GT(f.times.value("median_lookup_ms", 0.0), 0.0);
   std::printf("viewer on %s: %.1f ms a frame, %.1f ms of it the receivers' lookups (median of 4, 640 x 480)\n",
-              times.value("device", "").c_str(), times.value("median_frame_ms", 0.0), times.value("median_lookup_ms", 0.0));
-
-  int w = 0, h = 0, w2 = 0, h2 = 0;
-  const std::vector<float> gpu = readLinear(path("gpu.png"), w, h), cpu = readLinear(path("cpu.png"), w2, h2);
-  ASSERT_EQ(w, 640);
-  ASSERT_EQ(h, 480);
-  ASSERT_EQ(w2, w);
-  ASSERT_EQ(h2, h);
-  const RegionDiff r = causticRegionDiff(gpu, cpu, w, h, glm::vec3(-0.5f, 0.55f, -0.7f));
+              f.times.value("device", "").c_str(), f.times.value("median_frame_ms", 0.0), f.times.value("median_lookup_ms", 0.0));
+  const RegionDiff r = causticRegionDiff(f.gpu, f.cpu, f.w, f.h, glm::vec3(-0.5f, 0.55f, -0.7f));
   std::printf("caustic region: %d pixels, rel. L1 %.4f, peak GPU %.3f CPU %.3f (linear)\n", r.pixels, r.rel, r.peak_gpu, r.peak_cpu);
   EXPECT_GT(r.pixels, 5000);
   // Tolerance: the same lookup data and shading formula; what differs is the CPU's 2 x 2
@@ -141,28 +153,19 @@ TEST_F(Viewer, HeadlessFrameMatchesTheCpuViewInTheCausticRegion) {
 // its own per-pixel means; the same region compared.
 TEST_F(Viewer, WavefrontLightMapFrameMatchesTheCpuView) {
   if (shell("command -v xvfb-run").code != 0) GTEST_SKIP() << "NO xvfb-run (Debian: xvfb, xauth): the viewer test NOT RUN";
-  const std::string scene = write("ball_wf.json", R"({"caster": {"shape": {"type": "sphere", "radius": 1},
+  Frames f;
+  viewBoth("ball_wf", R"({"caster": {"shape": {"type": "sphere", "radius": 1},
     "material": {"type": "dielectric", "ior": 1.5}},
     "bake": {"lights": {"level": 1}, "fresnel": false, "symmetry": "none",
-             "volume": {"type": "wavefront", "rays": 128, "radius": 3.0, "derivatives": true}}})");
-  const std::string asset = path("ball_wf.caustic"), light = "-0.5,0.55,-0.7";
-  ASSERT_EQ(run("bake " + scene + " -o " + asset + " --quiet").code, 0);
-  ASSERT_EQ(run("view " + scene + " " + asset + " --light " + light + " -o " + path("cpu_wf.png")).code, 0);
-  const CliResult v = shell("xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(CAUSTICA_VIEWER) + " " + scene + " " + asset +
-                            " --light " + light + " --frames 4 --screenshot " + path("gpu_wf.png"));
-  ASSERT_EQ(v.code, 0) << v.err;
-  const nlohmann::json times = nlohmann::json::parse(v.out);
-  EXPECT_EQ(times.value("light_maps", 0), 1);  // the floor: the walls lie beyond the reach (3 r_b)
-  EXPECT_EQ(times.value("light_map_res", 0), 512);
-  EXPECT_GT(times.value("median_light_map_ms", 0.0), 0.0);
+             "volume": {"type": "wavefront", "rays": 128, "radius": 3.0, "derivatives": true}}})",
+           "-0.5,0.55,-0.7", f);
+  if (HasFatalFailure()) return;
+  EXPECT_EQ(f.times.value("light_maps", 0), 1);  // the floor: the walls lie beyond the reach (3 r_b)
+  EXPECT_EQ(f.times.value("light_map_res", 0), 512);
+  EXPECT_GT(f.times.value("median_light_map_ms", 0.0), 0.0);
   std::printf("viewer (wavefront, light maps) on %s: %.1f ms a frame on the device, light map %.1f ms on the CPU (median of 4)\n",
-              times.value("device", "").c_str(), times.value("median_frame_ms", 0.0), times.value("median_light_map_ms", 0.0));
-  int w = 0, h = 0, w2 = 0, h2 = 0;
-  const std::vector<float> gpu = readLinear(path("gpu_wf.png"), w, h), cpu = readLinear(path("cpu_wf.png"), w2, h2);
-  ASSERT_EQ(w, 640);
-  ASSERT_EQ(w2, w);
-  ASSERT_EQ(h2, h);
-  const RegionDiff r = causticRegionDiff(gpu, cpu, w, h, glm::vec3(-0.5f, 0.55f, -0.7f));
+              f.times.value("device", "").c_str(), f.times.value("median_frame_ms", 0.0), f.times.value("median_light_map_ms", 0.0));
+  const RegionDiff r = causticRegionDiff(f.gpu, f.cpu, f.w, f.h, glm::vec3(-0.5f, 0.55f, -0.7f));
   std::printf("caustic region: %d pixels, rel. L1 %.4f, peak GPU %.3f CPU %.3f (linear)\n", r.pixels, r.rel, r.peak_gpu, r.peak_cpu);
   EXPECT_GT(r.pixels, 5000);
   // Tolerance: the same beams; the viewer filters 512^2 texel means bilinearly where the CPU takes
@@ -233,6 +236,18 @@ TEST_F(Viewer, RefusesBadInput) {
   EXPECT_NE(missing.err.find("error"), std::string::npos);
   const CliResult shot = shell(std::string(CAUSTICA_VIEWER) + " a.json b.caustic --screenshot x.png");
   EXPECT_EQ(shot.code, 2) << shot.err;
+  // The light-map options are for wavefront assets: refused for a grid one (before any window),
+  // and --lookups with --light-map-res refused as a contradiction.
+  const std::string scene = write("tiny.json", R"({"caster": {"shape": {"type": "sphere", "radius": 1}, "material": {"type": "dielectric", "ior": 1.5}},
+    "bake": {"lights": {"level": 0}, "fresnel": false, "symmetry": "none", "photons": 20000, "volume": {"type": "grid", "resolution": 8}}})");
+  ASSERT_EQ(run("bake " + scene + " -o " + path("tiny.caustic") + " --quiet").code, 0);
+  for (const char* option : {" --light-map-res 256", " --lookups"}) {
+    const CliResult grid = shell(std::string(CAUSTICA_VIEWER) + " " + scene + " " + path("tiny.caustic") + option);
+    EXPECT_EQ(grid.code, 2) << grid.err;
+    EXPECT_NE(grid.err.find("is for wavefront assets"), std::string::npos) << grid.err;
+  }
+  const CliResult both = shell(std::string(CAUSTICA_VIEWER) + " " + scene + " " + path("tiny.caustic") + " --lookups --light-map-res 256");
+  EXPECT_EQ(both.code, 2) << both.err;
 }
 
 }  // namespace

@@ -34,6 +34,23 @@ namespace fs = std::filesystem;
 
 using Result = caustica::testing::CliResult;
 
+// Every value of a CSV file `render` wrote, row by row (each parsed straight to T, as strtof or
+// strtod round it).
+template <class T>
+std::vector<T> csvValues(const std::string& file) {
+  std::ifstream csv(file);
+  std::vector<T> out;
+  for (std::string line; std::getline(csv, line);) {
+    std::stringstream ss(line);
+    for (std::string v; std::getline(ss, v, ',');) {
+      T x{};
+      std::istringstream(v) >> x;
+      out.push_back(x);
+    }
+  }
+  return out;
+}
+
 class Wavefront : public caustica::testing::CliFixture {
  protected:
   nlohmann::json runJson(const std::string& args) {
@@ -122,12 +139,7 @@ TEST_F(Wavefront, PointLookupsAverageToTheExactPixelMeans) {
   const float d = 1.6f, extent = 0.5f;
   const int res = 16;
   ASSERT_EQ(run("render " + asset + " " + planeBehind(kBetween, d, extent, res) + " -o " + path("exact.csv")).code, 0);
-  std::ifstream csv(path("exact.csv"));
-  std::vector<double> exact;
-  for (std::string line; std::getline(csv, line);) {
-    std::stringstream ss(line);
-    for (std::string v; std::getline(ss, v, ',');) exact.push_back(std::stod(v));
-  }
+  const std::vector<double> exact = csvValues<double>(path("exact.csv"));
   ASSERT_EQ(exact.size(), std::size_t(3 * res * res));
 
   caustica::CausticAsset a;
@@ -183,12 +195,7 @@ TEST_F(Wavefront, LightMapStepsGiveTheSameBitsInAnyOrder) {
                 double(L.x), double(L.y), double(L.z), double(c.x), double(c.y), double(c.z), double(L.x), double(L.y), double(L.z),
                 double(extent), res);
   ASSERT_EQ(run("render " + asset + " " + receiver + " -o " + path("map.csv")).code, 0);
-  std::ifstream csv(path("map.csv"));
-  std::vector<float> rendered;
-  for (std::string line; std::getline(csv, line);) {
-    std::stringstream ss(line);
-    for (std::string v; std::getline(ss, v, ',');) rendered.push_back(std::stof(v));
-  }
+  const std::vector<float> rendered = csvValues<float>(path("map.csv"));
   ASSERT_EQ(rendered.size(), std::size_t(3 * res * res));
 
   caustica::CausticAsset a;

@@ -2,48 +2,37 @@
 // The rasterised light map of a wavefront frame (caustic mapping, as engines draw it): each beam's
 // footprint on the receiver drawn as a triangle carrying its flux density into a 4x multisampled
 // target, summed by additive blending; footprints under a quarter pixel (one sample's area, which
-// may hold no sample) drawn as one point carrying their flux, so that none is lost between samples. Vertices are pulled from the beams (no vertex buffer):
-// triangles, 3 a beam (mode 0), or points, 1 a beam (mode 1). The exact splat is beam_splat.comp;
-// live/src/raster_light_map.h draws this one.
+// may hold no sample) drawn as one point carrying their flux, so that none is lost between
+// samples. Vertices are pulled from beam_splat.comp's records (no vertex buffer): triangles, 3 a
+// beam (mode 0), or points, 1 a beam (mode 1); the receiver is the live parameters' (common.glsl,
+// hitReceiver() of receiver.glsl). The exact splat is beam_splat.comp; raster_light_map.h draws this.
+#include "common.glsl"
 struct Beam {
   vec4 x[3];  // exit points (w unused)
   vec4 w[3];  // unit directions
   vec4 flux;  // xyz: Phi (world units)
 };
-layout(std430, binding = 0) readonly buffer Beams { Beam beams[]; };
-layout(std140, binding = 1) uniform Plane {
-  vec4 centre;  // w: extent
-  vec4 normal;  // w: res
-  vec4 right;
-  vec4 up;
-} plane;
+layout(std430, binding = 2) readonly buffer Beams { Beam beams[]; };
 layout(push_constant) uniform Mode { uint points; } mode;
 layout(location = 0) flat out vec3 density;
-
-// hitReceiver() (live/shaders/receiver.glsl) for this plane: continuous pixel coordinates (x right,
-// y down), w = 1 when the ray reaches the plane's front.
-vec4 hit(vec3 origin, vec3 dir) {
-  const float denom = dot(dir, plane.normal.xyz);
-  if (!(denom < 0.0)) return vec4(0.0);
-  const float lambda = dot(plane.centre.xyz - origin, plane.normal.xyz) / denom;
-  if (!(lambda > 0.0)) return vec4(0.0);
-  const vec3 q = origin + lambda * dir - plane.centre.xyz;
-  const float res = plane.normal.w, extent = plane.centre.w;
-  return vec4((dot(q, plane.right.xyz) / extent + 1.0) * 0.5 * res, (1.0 - dot(q, plane.up.xyz) / extent) * 0.5 * res, 0.0, 1.0);
-}
+#include "receiver.glsl"
 
 void main() {
   const uint beam = mode.points != 0u ? uint(gl_VertexIndex) : uint(gl_VertexIndex) / 3u;
   const uint corner = uint(gl_VertexIndex) % 3u;
   const Beam b = beams[beam];
-  const float res = plane.normal.w, pixel = 2.0 * plane.centre.w / res;
+  const float res = P.plane_normal.w, pixel = 2.0 * P.plane_centre.w / res;
   gl_PointSize = 1.0;
   gl_Position = vec4(-4.0, -4.0, 0.0, 1.0);  // outside the clip volume: nothing drawn
   density = vec3(0.0);
   // waveBeamFootprint(): all three rays on the plane's front, none grazing it far outside.
   vec2 p[3];
   for (int c = 0; c < 3; ++c) {
-    const vec4 h = hit(b.x[c].xyz, b.w[c].xyz);
+    Ray r;
+    r.origin = vec4(b.x[c].xyz, uintBitsToFloat(1u));
+    r.dir = b.w[c];
+    r.T = vec4(1.0);
+    const vec4 h = hitReceiver(r);
     if (!(h.w > 0.0 && h.x > -res && h.x < 2.0 * res && h.y > -res && h.y < 2.0 * res)) return;
     p[c] = h.xy;
   }

@@ -13,22 +13,12 @@
 #include <string>
 #include <vector>
 
-#include <glm/vec4.hpp>
-
 #include "vulkan_device.h"
 
 namespace caustica::live {
 
 class RasterLightMap {
  public:
-  // The beam record beam_raster.vert reads (as beam_splat.comp's).
-  struct Beam {
-    glm::vec4 x[3], w[3], flux;
-  };
-  struct Plane {
-    glm::vec4 centre, normal, right, up;  // centre.w: extent, normal.w: res
-  };
-
   explicit RasterLightMap(VulkanDevice& device) : dev_(device) {}
   RasterLightMap(const RasterLightMap&) = delete;
   RasterLightMap& operator=(const RasterLightMap&) = delete;
@@ -38,7 +28,7 @@ class RasterLightMap {
     vkDeviceWaitIdle(d);
     releaseTarget();
     vkDestroyQueryPool(d, queries_, nullptr);
-    dev_.release(beams_), dev_.release(plane_), dev_.release(readback_);
+    dev_.release(beams_), dev_.release(params_), dev_.release(readback_);
     for (VkPipeline& p : pipelines_) vkDestroyPipeline(d, p, nullptr);
     vkDestroyPipelineLayout(d, layout_, nullptr);
     vkDestroyDescriptorPool(d, pool_, nullptr);
@@ -46,24 +36,26 @@ class RasterLightMap {
     vkDestroyRenderPass(d, pass_, nullptr);
   }
 
-  // Room for `count` beams in the host-visible buffer the vertex stage reads; *out points at it.
-  [[nodiscard]] std::string beams(std::size_t count, Beam*& out) {
-    if (std::string e = dev_.ensure(beams_, std::max<std::size_t>(count, 1) * sizeof(Beam), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT); !e.empty()) return e;
-    out = static_cast<Beam*>(beams_.mapped);
+  // Room for `bytes` of beam records (beam_splat.comp's `Beam`) in the host-visible buffer the
+  // vertex stage reads; *out points at it.
+  [[nodiscard]] std::string beams(std::size_t bytes, void*& out) {
+    if (std::string e = dev_.ensure(beams_, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT); !e.empty()) return e;
+    out = beams_.mapped;
     return {};
   }
-  // The map of the first `count` beams written through beams() on `plane` (res x res), E/E0 as 4
-  // floats a pixel (rgb and 0), rows from the top: an empty string, or why not. `device_ms`: the
-  // two draws on the device.
-  [[nodiscard]] std::string draw(std::size_t count, const Plane& plane, std::vector<float>& rgba, double* device_ms) {
-    const std::uint32_t res = std::uint32_t(plane.normal.w);
-    if (count * sizeof(Beam) > beams_.size || beams_.buffer == VK_NULL_HANDLE) return "draw() before beams()";
+  // The map of the first `count` beams written through beams() on the receiver of the live
+  // parameters `params` (common.glsl's Params, `params_bytes` long: plane_centre.w its extent,
+  // plane_normal.w its resolution `res`), E/E0 as 4 floats a pixel (rgb and 0), rows from the
+  // top: an empty string, or why not. `device_ms`: the two draws on the device.
+  [[nodiscard]] std::string draw(std::size_t count, std::uint32_t res, const void* params, std::size_t params_bytes,
+                                 std::vector<float>& rgba, double* device_ms) {
+    if (beams_.buffer == VK_NULL_HANDLE) return "draw() before beams()";
     if (std::string e = create(); !e.empty()) return e;
     if (std::string e = target(res); !e.empty()) return e;
-    if (std::string e = dev_.ensure(plane_, sizeof(Plane), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT); !e.empty()) return e;
+    if (std::string e = dev_.ensure(params_, params_bytes, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT); !e.empty()) return e;
     if (std::string e = dev_.ensure(readback_, std::size_t(res) * res * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT); !e.empty()) return e;
-    std::memcpy(plane_.mapped, &plane, sizeof plane);
-    writeSet();
+    std::memcpy(params_.mapped, params, params_bytes);
+    if (set_beams_ != beams_.buffer || set_params_ != params_.buffer) writeSet();  // a buffer was made or grown
     // 1. The two draws into the cleared attachment: triangles (3 vertices a beam), then points.
     dev_.beginCommandsUnbound();
     vkCmdResetQueryPool(dev_.commands, queries_, 0, 2);
@@ -104,6 +96,7 @@ class RasterLightMap {
  private:
   static constexpr VkFormat kFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
   static constexpr VkSampleCountFlagBits kSamples = VK_SAMPLE_COUNT_4_BIT;
+  static constexpr std::uint32_t kBeams = 2, kParams = 3;  // beam_raster.vert's bindings (beam_splat.comp's)
 
   // The render pass, set layout and the two pipelines (made once).
   std::string create() {
@@ -141,8 +134,8 @@ class RasterLightMap {
     rpi.subpassCount = 1, rpi.pSubpasses = &sub;
     rpi.dependencyCount = 1, rpi.pDependencies = &dep;
     if (VkResult r = vkCreateRenderPass(dev_.device, &rpi, nullptr, &pass_); r != VK_SUCCESS) return resultName(r);
-    const VkDescriptorSetLayoutBinding b[2] = {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr},
-                                               {1, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr}};
+    const VkDescriptorSetLayoutBinding b[2] = {{kBeams, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr},
+                                               {kParams, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr}};
     VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     li.bindingCount = 2, li.pBindings = b;
     if (VkResult r = vkCreateDescriptorSetLayout(dev_.device, &li, nullptr, &set_layout_); r != VK_SUCCESS) return resultName(r);
@@ -187,15 +180,16 @@ class RasterLightMap {
   }
 
   void writeSet() {
-    const VkDescriptorBufferInfo info[2] = {{beams_.buffer, 0, VK_WHOLE_SIZE}, {plane_.buffer, 0, VK_WHOLE_SIZE}};
+    const VkDescriptorBufferInfo info[2] = {{beams_.buffer, 0, VK_WHOLE_SIZE}, {params_.buffer, 0, VK_WHOLE_SIZE}};
     VkWriteDescriptorSet w[2];
     for (std::uint32_t k = 0; k < 2; ++k) {
       w[k] = VkWriteDescriptorSet{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-      w[k].dstSet = set_, w[k].dstBinding = k, w[k].descriptorCount = 1;
+      w[k].dstSet = set_, w[k].dstBinding = k == 0 ? kBeams : kParams, w[k].descriptorCount = 1;
       w[k].descriptorType = k == 0 ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER : VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
       w[k].pBufferInfo = &info[k];
     }
     vkUpdateDescriptorSets(dev_.device, 2, w, 0, nullptr);
+    set_beams_ = beams_.buffer, set_params_ = params_.buffer;
   }
 
   VulkanDevice& dev_;
@@ -212,7 +206,8 @@ class RasterLightMap {
   VkDeviceMemory memories_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
   VkImageView views_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
   VkFramebuffer framebuffer_ = VK_NULL_HANDLE;
-  Buffer beams_, plane_, readback_;
+  Buffer beams_, params_, readback_;
+  VkBuffer set_beams_ = VK_NULL_HANDLE, set_params_ = VK_NULL_HANDLE;  // what the set points at
 };
 
 }  // namespace caustica::live

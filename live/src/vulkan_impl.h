@@ -67,6 +67,23 @@ struct GpuSplatBeam {
   glm::vec4 flux;  // Phi (world units)
 };
 static_assert(sizeof(GpuSplatBeam) == kGpuSplatBeamBytes, "GpuSplatBeam must match beam_splat.comp");
+// The records of `beams` (beam_splat.comp and beam_raster.vert read them).
+inline void writeSplatBeams(const std::vector<WaveBeam>& beams, GpuSplatBeam* out) {
+  for (std::size_t k = 0; k < beams.size(); ++k) {
+    for (int c = 0; c < 3; ++c) out[k].x[c] = glm::vec4(beams[k].x[c], 1.0f), out[k].w[c] = glm::vec4(beams[k].w[c], 0.0f);
+    out[k].flux = glm::vec4(beams[k].flux, 0.0f);
+  }
+}
+// The live parameters of a beam pass: the receiver plane (plane_normal.w its resolution `res`).
+inline GpuParams beamPassParams(const ReceiverPlane& plane, int res, std::size_t beam_count) {
+  GpuParams p{};
+  p.grid = glm::ivec4(int(beam_count), 0, 0, 0);
+  p.plane_centre = glm::vec4(plane.centre, plane.extent);
+  p.plane_normal = glm::vec4(plane.normal, float(res));
+  p.plane_right = glm::vec4(plane.right, 0);
+  p.plane_up = glm::vec4(plane.up, 0);
+  return p;
+}
 
 // std430 mirror of `Beam` in live/shaders/inscatter_beams.comp: a beam in a medium and where on
 // the screen it can be.
@@ -290,18 +307,8 @@ std::string splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& 
   for (auto [binding, size] : {std::pair{kBeamsBinding, std::max<std::size_t>(n, 1) * sizeof(GpuSplatBeam)},
                                std::pair{kBeamParamsBinding, sizeof(GpuParams)}, std::pair{kBeamImageBinding, px * 12}})
     if (std::string e = pass.reserve(binding, size); !e.empty()) return e;
-  auto* b = pass.mapped<GpuSplatBeam>(kBeamsBinding);
-  for (std::size_t k = 0; k < n; ++k) {
-    for (int c = 0; c < 3; ++c) b[k].x[c] = glm::vec4(beams[k].x[c], 1.0f), b[k].w[c] = glm::vec4(beams[k].w[c], 0.0f);
-    b[k].flux = glm::vec4(beams[k].flux, 0.0f);
-  }
-  GpuParams p{};
-  p.grid = glm::ivec4(int(n), 0, 0, 0);
-  p.plane_centre = glm::vec4(plane.centre, plane.extent);
-  p.plane_normal = glm::vec4(plane.normal, float(plane.res));
-  p.plane_right = glm::vec4(plane.right, 0);
-  p.plane_up = glm::vec4(plane.up, 0);
-  *pass.mapped<GpuParams>(kBeamParamsBinding) = p;
+  writeSplatBeams(beams, pass.mapped<GpuSplatBeam>(kBeamsBinding));
+  *pass.mapped<GpuParams>(kBeamParamsBinding) = beamPassParams(plane, plane.res, n);
   float* image_words = pass.mapped<float>(kBeamImageBinding);
   std::memset(image_words, 0, px * 12);
   if (std::string e = pass.dispatch(std::uint32_t((n + 63) / 64)); !e.empty()) return e;
@@ -314,20 +321,15 @@ std::string splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& 
 // times its resolution a side, each texel the mean of its supersample^2 pixels.
 std::string rasterBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane, int supersample, std::vector<glm::vec3>& out,
                         double* device_ms) {
-  static_assert(sizeof(RasterLightMap::Beam) == kGpuSplatBeamBytes, "beam_raster.vert reads beam_splat.comp's record");
   if (supersample < 1 || plane.res * supersample > 16384) return "supersampling of 1 to 16384 / res";
   if (!raster_pass) raster_pass = std::make_unique<RasterLightMap>(*this);
-  RasterLightMap::Beam* b = nullptr;
-  if (std::string e = raster_pass->beams(beams.size(), b); !e.empty()) return e;
-  for (std::size_t k = 0; k < beams.size(); ++k) {
-    for (int c = 0; c < 3; ++c) b[k].x[c] = glm::vec4(beams[k].x[c], 1.0f), b[k].w[c] = glm::vec4(beams[k].w[c], 0.0f);
-    b[k].flux = glm::vec4(beams[k].flux, 0.0f);
-  }
+  void* records = nullptr;
+  if (std::string e = raster_pass->beams(std::max<std::size_t>(beams.size(), 1) * sizeof(GpuSplatBeam), records); !e.empty()) return e;
+  writeSplatBeams(beams, static_cast<GpuSplatBeam*>(records));
   const int fine = plane.res * supersample;
-  const RasterLightMap::Plane p{glm::vec4(plane.centre, plane.extent), glm::vec4(plane.normal, float(fine)), glm::vec4(plane.right, 0.0f),
-                                glm::vec4(plane.up, 0.0f)};
+  const GpuParams p = beamPassParams(plane, fine, beams.size());
   std::vector<float> rgba;
-  if (std::string e = raster_pass->draw(beams.size(), p, rgba, device_ms); !e.empty()) return e;
+  if (std::string e = raster_pass->draw(beams.size(), std::uint32_t(fine), &p, sizeof p, rgba, device_ms); !e.empty()) return e;
   const std::size_t res = std::size_t(plane.res), s = std::size_t(supersample);
   out.assign(res * res, glm::vec3(0.0f));
   for (std::size_t y = 0; y < res * s; ++y)

@@ -76,8 +76,9 @@ caustica::viewer::ViewerScene buildScene(const caustica::Caster& caster) {
 
 // The light map squares of the receivers (floor, walls) that the asset's reach (a ball of radius
 // `reach` about O) crosses: each the square about O's foot on the plane holding the ball's disc there,
-// no larger than the receiver's quad (half-width `half`).
-void addLightMapPlanes(caustica::viewer::ViewerScene& s, const glm::vec3& O, float reach, float half, int res) {
+// no larger than the receiver's quad (half-width `half`); and each as caustica_light_map takes it.
+std::vector<caustica_plane_desc> addLightMapPlanes(caustica::viewer::ViewerScene& s, const glm::vec3& O, float reach, float half, int res) {
+  std::vector<caustica_plane_desc> descs;
   const glm::vec3 floor_centre(O.x, s.floor_y, O.z);
   const struct {
     glm::vec3 point, normal, up;
@@ -98,7 +99,9 @@ void addLightMapPlanes(caustica::viewer::ViewerScene& s, const glm::vec3& O, flo
     if (caustica_plane_axes(&desc, right, up) != CAUSTICA_OK) throw std::runtime_error("a receiver plane the light map refuses");
     m.right = glm::vec3(right[0], right[1], right[2]), m.up = glm::vec3(up[0], up[1], up[2]);
     s.light_maps.push_back(m);
+    descs.push_back(desc);
   }
+  return descs;
 }
 
 // One plane's light map of the frame, its steps on `threads` threads (caustica_light_map_begin ..
@@ -142,8 +145,10 @@ int run(int argc, char** argv) {
   app.add_option("--frames", frames, "render this many frames, then exit (0: until the window closes)")->check(CLI::NonNegativeNumber);
   app.add_option("--screenshot", screenshot, "with --frames: write the last frame here (PNG)");
   app.add_option("--width", width, "window width (height is 3/4 of it)")->check(CLI::Range(64, 4096));
-  app.add_option("--light-map-res", light_map_res, "wavefront assets: light map texels a side")->check(CLI::Range(16, 4096));
-  app.add_flag("--lookups", lookups, "wavefront assets: per-pixel lookups on the GPU instead of light maps");
+  CLI::Option* res_option =
+      app.add_option("--light-map-res", light_map_res, "wavefront assets: light map texels a side")->check(CLI::Range(16, 4096));
+  CLI::Option* lookups_option = app.add_flag("--lookups", lookups, "wavefront assets: per-pixel lookups on the GPU instead of light maps");
+  lookups_option->excludes(res_option);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -166,11 +171,16 @@ int run(int argc, char** argv) {
   caustica::viewer::ViewerScene world = buildScene(caster);
   caustica_asset_info info;
   if (caustica_asset_get_info(asset, &info, sizeof info) != CAUSTICA_OK) throw std::runtime_error("no asset info");
-  const bool light_maps = info.volume_type == CAUSTICA_VOLUME_WAVEFRONT && !lookups;
-  if (light_maps)
-    addLightMapPlanes(world, glm::vec3(info.centre[0], info.centre[1], info.centre[2]), info.volume_radius, 6.0f * world.bound_radius,
-                      light_map_res);
-  std::vector<caustica_light_map*> maps(world.light_maps.size(), nullptr);
+  const bool wavefront = info.volume_type == CAUSTICA_VOLUME_WAVEFRONT;
+  if (!wavefront && (res_option->count() > 0 || lookups_option->count() > 0))
+    throw std::invalid_argument(std::string(res_option->count() > 0 ? "--light-map-res" : "--lookups") +
+                                " is for wavefront assets; " + asset_path + " is lit by per-pixel lookups");
+  const bool light_maps = wavefront && !lookups;
+  const std::vector<caustica_plane_desc> planes =
+      light_maps ? addLightMapPlanes(world, glm::vec3(info.centre[0], info.centre[1], info.centre[2]), info.volume_radius,
+                                     6.0f * world.bound_radius, light_map_res)
+                 : std::vector<caustica_plane_desc>();
+  std::vector<caustica_light_map*> maps(planes.size(), nullptr);
   struct ReleaseMaps {
     std::vector<caustica_light_map*>& m;
     ~ReleaseMaps() {
@@ -226,14 +236,7 @@ int run(int argc, char** argv) {
     const bool remap = frame == 0 || light != mapped_light;
     mapped_light = light;
     const auto map_start = std::chrono::steady_clock::now();
-    for (std::size_t k = 0; k < maps.size() && remap; ++k) {
-      const caustica::viewer::LightMapPlane& m = world.light_maps[k];
-      caustica_plane_desc desc{};
-      const glm::vec3 normal = glm::cross(m.right, m.up);
-      for (int c = 0; c < 3; ++c) desc.centre[c] = m.centre[c], desc.normal[c] = normal[c], desc.up_hint[c] = m.up[c];
-      desc.extent = m.extent, desc.resolution = std::uint32_t(world.light_map_res);
-      renderLightMap(maps[k], asset, &cf, desc, threads, renderer.lightMapTexels(k));
-    }
+    for (std::size_t k = 0; k < maps.size() && remap; ++k) renderLightMap(maps[k], asset, &cf, planes[k], threads, renderer.lightMapTexels(k));
     const double map_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - map_start).count() * 1e3;
     const bool last = frames > 0 && frame == frames - 1;
     const caustica::viewer::FrameTimes t = renderer.draw(f, last ? screenshot : std::string());
