@@ -81,6 +81,7 @@ endif()
 
 # --- Dependencies (Debian 12 packages) -------------------------------------------------
 find_package(glm REQUIRED)
+find_package(zstd CONFIG REQUIRED)  # compact wavefront payloads (libzstd-dev); the runtime links it
 if(CAUSTICA_BUILD_BAKER AND NOT CAUSTICA_FUZZ)
   find_package(TBB CONFIG REQUIRED)
   find_package(embree 3 REQUIRED)

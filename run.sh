@@ -23,7 +23,7 @@ JOBS=${CAUSTICA_JOBS:-2}
 
 DEBIAN_PACKAGES=(
   cmake ninja-build ccache g++ clang pkg-config
-  libembree-dev libtbb-dev libglm-dev
+  libembree-dev libtbb-dev libglm-dev libzstd-dev
   libopenvdb-dev libboost-iostreams-dev
   libopenimageio-dev openimageio-tools libopencv-core-dev libopenexr-dev libimath-dev
   libcli11-dev nlohmann-json3-dev libspdlog-dev libassimp-dev
@@ -109,7 +109,7 @@ case "$cmd" in
       fi
       cmake --build "$tsan_dir" -j "$JOBS" --target runtime_stress >/dev/null
       assets=()
-      for kind in sphere vdb shells wavefront; do
+      for kind in sphere vdb shells wavefront compact; do
         "$BUILD_DIR/bin/caustica" bake "$ROOT/tests/data/tiny_$kind.json" -o "$tsan_dir/tiny_$kind.caustic" --quiet >/dev/null
         assets+=("$tsan_dir/tiny_$kind.caustic")
       done

@@ -1,4 +1,4 @@
-# runtime: what a game links. Standard library, GLM and formats only.
+# runtime: what a game links. Standard library, GLM, formats and (through formats) zstd only.
 set(CAUSTICA_RUNTIME_SOURCES
   src/geodesic_sphere.cpp
   src/caustic_asset.cpp
@@ -21,6 +21,8 @@ set(CAUSTICA_RUNTIME_SOURCES
   src/wavefront_blend.cpp
   src/wavefront_light_map.cpp
   src/wavefront_point_index.cpp
+  src/wavefront_sheet_build.cpp
+  src/wavefront_compact.cpp
   src/c_api.cpp)
 
 # caustica/version.h: the package version (project() in the top CMakeLists.txt, the one source).
@@ -50,7 +52,7 @@ if(BUILD_SHARED_LIBS)
   target_compile_definitions(caustica_runtime_shared PRIVATE CAUSTICA_BUILDING_SHARED PUBLIC CAUSTICA_SHARED)
   target_include_directories(caustica_runtime_shared PUBLIC ${runtime_includes}
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/formats/include> PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_link_libraries(caustica_runtime_shared PUBLIC glm::glm)
+  target_link_libraries(caustica_runtime_shared PUBLIC glm::glm PRIVATE zstd::libzstd_shared)
   target_compile_features(caustica_runtime_shared PUBLIC cxx_std_17)
   if(NOT MSVC AND NOT APPLE)
     target_link_options(caustica_runtime_shared PRIVATE

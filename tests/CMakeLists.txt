@@ -75,6 +75,12 @@ add_test(NAME c_api.bake_wavefront_fixture
 set_tests_properties(c_api.bake_wavefront_fixture PROPERTIES FIXTURES_SETUP tiny_wavefront)
 add_test(NAME c_api.runtime_wavefront COMMAND test_c_api ${CMAKE_CURRENT_BINARY_DIR}/tiny_wavefront.caustic)
 set_tests_properties(c_api.runtime_wavefront PROPERTIES FIXTURES_REQUIRED tiny_wavefront)
+# ... and on a compact one (encoding 4: decoded on first use; its payloads handed out decoded).
+add_test(NAME c_api.bake_compact_fixture
+  COMMAND caustica bake ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_compact.json -o ${CMAKE_CURRENT_BINARY_DIR}/tiny_compact.caustic --quiet)
+set_tests_properties(c_api.bake_compact_fixture PROPERTIES FIXTURES_SETUP tiny_compact)
+add_test(NAME c_api.runtime_compact COMMAND test_c_api ${CMAKE_CURRENT_BINARY_DIR}/tiny_compact.caustic)
+set_tests_properties(c_api.runtime_compact PROPERTIES FIXTURES_REQUIRED tiny_compact)
 # The runtime's thread-safety under contention, on an asset of every kind (concurrency/): the grid
 # and wavefront assets above, and a shells and a vdb one. `./run.sh test --tsan` runs the same
 # program under ThreadSanitizer.
@@ -86,8 +92,9 @@ foreach(kind shells vdb)
 endforeach()
 add_test(NAME Concurrency.RuntimeStress
   COMMAND runtime_stress ${CMAKE_CURRENT_BINARY_DIR}/tiny_sphere.caustic ${CMAKE_CURRENT_BINARY_DIR}/tiny_vdb.caustic
-          ${CMAKE_CURRENT_BINARY_DIR}/tiny_shells.caustic ${CMAKE_CURRENT_BINARY_DIR}/tiny_wavefront.caustic)
-set_tests_properties(Concurrency.RuntimeStress PROPERTIES FIXTURES_REQUIRED "tiny_asset;tiny_wavefront;tiny_shells;tiny_vdb")
+          ${CMAKE_CURRENT_BINARY_DIR}/tiny_shells.caustic ${CMAKE_CURRENT_BINARY_DIR}/tiny_wavefront.caustic
+          ${CMAKE_CURRENT_BINARY_DIR}/tiny_compact.caustic)
+set_tests_properties(Concurrency.RuntimeStress PROPERTIES FIXTURES_REQUIRED "tiny_asset;tiny_wavefront;tiny_shells;tiny_vdb;tiny_compact")
 caustica_test(test_characteristic test_characteristic.cpp)
 target_link_libraries(test_characteristic PRIVATE caustica_live)
 if(CAUSTICA_SANITIZE)
@@ -106,6 +113,8 @@ target_link_libraries(test_live PRIVATE caustica_live caustica_gpu_harness)
 caustica_test(test_curvature test_curvature.cpp)
 caustica_test(test_wavefront_tree test_wavefront_tree.cpp)
 caustica_test(test_wavefront_bake test_wavefront_bake.cpp)
+caustica_test(test_wavefront_compact test_wavefront_compact.cpp)
+add_dependencies(test_wavefront_compact caustica)
 target_link_libraries(test_curvature PRIVATE caustica_live)
 caustica_test(test_symmetry test_symmetry.cpp)
 # These run lavapipe (in process, or in the tools they start): under the sanitizers without the

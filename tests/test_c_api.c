@@ -96,6 +96,8 @@ int main(int argc, char** argv) {
   memset(&info, 0xAB, sizeof info);
   CHECK(caustica_asset_get_info(asset, &info, sizeof info) == CAUSTICA_OK);
   const int wavefront = info.volume_type == CAUSTICA_VOLUME_WAVEFRONT;
+  /* tiny_compact.json: a wavefront asset in the compact encoding (decoded on first use). */
+  const int compact = info.encoding == CAUSTICA_ENCODING_COMPACT;
   CHECK(info.volume_type == CAUSTICA_VOLUME_GRID || wavefront);
   CHECK(info.format_version == caustica_format_version());
   CHECK(info.light_samples == 12 && info.geodesic_level == 0 && info.adaptive == 0 && info.base_level == 0);
@@ -104,7 +106,8 @@ int main(int argc, char** argv) {
   CHECK(fabsf(info.bounding_radius - 1.0f) < 1e-5f && info.volume_radius == 3.0f);
   CHECK(info.resolution == (wavefront ? 64u : 16u));
   CHECK(info.wavefront_derivatives == (wavefront ? 1u : 0u));
-  CHECK(info.encoding == CAUSTICA_ENCODING_HALF); /* the default of both */
+  CHECK(info.encoding == (compact ? CAUSTICA_ENCODING_COMPACT : CAUSTICA_ENCODING_HALF)); /* the default of both, or asked for */
+  CHECK(!compact || wavefront);
   CHECK(info.file_bytes > 0 && info.metres_per_unit > 0.0f);
   /* A caller compiled against a smaller struct gets only what it holds. */
   unsigned char head[12];
@@ -331,7 +334,12 @@ int main(int argc, char** argv) {
     const void* in_place = NULL;
     uint64_t n_bytes = 0;
     CHECK(caustica_asset_payload(asset, 11, &in_place, &n_bytes) == CAUSTICA_OK);
-    CHECK((const unsigned char*)in_place > bytes && (const unsigned char*)in_place + n_bytes <= bytes + size);
+    if (!compact) {
+      CHECK((const unsigned char*)in_place > bytes && (const unsigned char*)in_place + n_bytes <= bytes + size);
+    } else { /* the decoded half form, the runtime's own copy, larger than the whole file's share */
+      CHECK(in_place != NULL && ((const unsigned char*)in_place < bytes || (const unsigned char*)in_place >= bytes + size));
+      CHECK(n_bytes > size / 12);
+    }
   }
   caustica_asset_release(asset);
 

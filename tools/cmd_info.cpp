@@ -34,6 +34,7 @@ Run addInfo(CLI::App& app) {
     j["bytes_per_sample"] = payload_bytes / std::max<std::size_t>(1, v.sampleCount());
     j["encoding"] = h.encoding == format::Encoding::HalfRgbOct16   ? "half_rgb_oct16"
                     : h.encoding == format::Encoding::Rgb9e5Oct16 ? "rgb9e5_oct16"
+                    : h.encoding == format::Encoding::CompactWave ? "compact_wavefront"
                                                                    : "float32_rgb_oct16";
     j["centre"] = h.centre;
     j["bounding_radius"] = h.bounding_radius;

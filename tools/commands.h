@@ -27,5 +27,6 @@ Run addPlot(CLI::App& app);
 Run addBenchLive(CLI::App& bench);
 Run addBenchTrace(CLI::App& bench);
 Run addBenchLookup(CLI::App& bench);
+Run addBenchDecode(CLI::App& bench);
 
 }  // namespace caustica::cli

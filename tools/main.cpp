@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   bench->require_subcommand(1);
   add(bench, "trace", "tracing and deposition throughput against Embree's raw rays/s", caustica::cli::addBenchTrace);
   add(bench, "lookup", "runtime lookups per second against a plain trilinear fetch", caustica::cli::addBenchLookup);
+  add(bench, "decode", "a wavefront sample's first use: the compact decode against a half sample's checks", caustica::cli::addBenchDecode);
   add(bench, "live", "live-mode frames per second per device and ray count", caustica::cli::addBenchLive);
 
   try {

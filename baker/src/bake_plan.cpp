@@ -55,6 +55,10 @@ std::uint64_t sceneHash(const CasterGeometry& caster, const SceneDesc& scene, co
   const VolumeDesc& v = scene.bake.volume;
   h.value(v.voxel), h.value(v.prune), h.value(v.coarsen);  // the vdb cook
   h.value(v.derivatives), h.value(v.derivative_step_deg);   // the wavefront's derivative moves
+  if (v.encoding == format::Encoding::CompactWave)          // and a compact payload's precision
+    h.value(v.compact.position_shift), h.value(v.compact.direction_shift), h.value(v.compact.transmittance_step),
+        h.value(v.compact.dx_step), h.value(v.compact.dw_step), h.value(v.compact.ghost_position_shift),
+        h.value(v.compact.ghost_direction_shift), h.value(v.compact.derivative_relative_step);
   h.value(roulette);
   if (v.fluence) {  // (the channel itself is the header's `channels`; the medium that attenuates it)
     h.value(scene.has_medium);

@@ -316,7 +316,7 @@ VolumeDesc parseVolume(const Node& n) {
     if (n.has("levels")) v.levels = std::uint32_t(n.at("levels").count(1, format::kMaxLodLevels));
     if (n.has("prune")) v.prune = float(n.at("prune").positive());
   } else if (type == "wavefront") {
-    n.onlyKeys({"type", "rays", "radius", "encoding", "auto_tolerance", "sheets", "derivatives", "derivative_step_deg"});
+    n.onlyKeys({"type", "rays", "radius", "encoding", "auto_tolerance", "sheets", "derivatives", "derivative_step_deg", "compact_precision"});
     v.type = format::VolumeType::Wavefront;
     if (n.has("rays")) v.rays = std::uint32_t(n.at("rays").count(8, format::kMaxWavefrontRays));
     if (n.has("sheets")) v.sheets = std::uint32_t(n.at("sheets").count(1, format::kMaxSheets));
@@ -326,7 +326,32 @@ VolumeDesc parseVolume(const Node& n) {
       if (v.derivative_step_deg > 20.0f) n.at("derivative_step_deg").error("must be in (0, 20]");
     }
     if (n.has("encoding") && n.at("encoding").string() == "rgb9e5")
-      n.at("encoding").error("must be 'float' or 'half' for a wavefront (rays need more than shared exponents)");
+      n.at("encoding").error("must be 'float', 'half' or 'compact' for a wavefront (rays need more than shared exponents)");
+    if (n.has("compact_precision")) {
+      if (!n.has("encoding") || n.at("encoding").string() != "compact") n.at("compact_precision").error("needs \"encoding\": \"compact\"");
+      const Node& q = n.at("compact_precision");
+      // A preset ("exact", the default; "coarse"), or the steps themselves (format/wavefront_compact.h).
+      if (q.j.is_string()) {
+        const std::string preset = q.string();
+        if (preset == "exact") v.compact = format::kDefaultCompactPrecision;
+        else if (preset == "coarse") v.compact = format::kCoarseCompactPrecision;
+        else q.error("must be 'exact', 'coarse' or an object of steps, not '" + preset + "'");
+      } else {
+        q.onlyKeys({"position_shift", "direction_shift", "ghost_position_shift", "ghost_direction_shift", "transmittance_step", "dx_step",
+                    "dw_step", "derivative_relative_step"});
+        format::CompactPrecision& c = v.compact;
+        auto shift = [&](const char* key, std::uint8_t& out) {
+          if (q.has(key)) out = std::uint8_t(q.at(key).count(0, 15));
+        };
+        auto step = [&](const char* key, float& out) {
+          if (q.has(key)) out = float(q.at(key).positive());
+        };
+        shift("position_shift", c.position_shift), shift("direction_shift", c.direction_shift);
+        shift("ghost_position_shift", c.ghost_position_shift), shift("ghost_direction_shift", c.ghost_direction_shift);
+        step("transmittance_step", c.transmittance_step), step("dx_step", c.dx_step), step("dw_step", c.dw_step);
+        step("derivative_relative_step", c.derivative_relative_step);
+      }
+    }
   } else {
     n.at("type").error("must be 'grid', 'shells', 'vdb' or 'wavefront', not '" + type + "'");
   }
@@ -335,7 +360,9 @@ VolumeDesc parseVolume(const Node& n) {
     if (e == "float") v.encoding = format::Encoding::Float32RgbOct16;
     else if (e == "half") v.encoding = format::Encoding::HalfRgbOct16;
     else if (e == "rgb9e5") v.encoding = format::Encoding::Rgb9e5Oct16;
-    else n.at("encoding").error("must be 'float', 'half' or 'rgb9e5', not '" + e + "'");
+    else if (e == "compact" && v.type == format::VolumeType::Wavefront) v.encoding = format::Encoding::CompactWave;
+    else if (e == "compact") n.at("encoding").error("'compact' is for wavefront volumes; a grid, shells or vdb takes 'float', 'half' or 'rgb9e5'");
+    else n.at("encoding").error("must be 'float', 'half', 'rgb9e5' or (wavefront) 'compact', not '" + e + "'");
   }
   if (n.has("auto_tolerance")) v.auto_tolerance = float(n.at("auto_tolerance").positive());
   if (n.has("radius")) {

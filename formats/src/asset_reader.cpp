@@ -29,9 +29,11 @@ Status checkHeader(const AssetHeader& h) {
   if (h.material != MaterialType::Dielectric && h.material != MaterialType::Metal)
     return fail(ErrorCode::Corrupted, "unknown material type " + std::to_string(unsigned(h.material)));
   if (h.encoding != Encoding::Float32RgbOct16 && h.encoding != Encoding::HalfRgbOct16 &&
-      h.encoding != Encoding::Rgb9e5Oct16)
+      h.encoding != Encoding::Rgb9e5Oct16 && h.encoding != Encoding::CompactWave)
     return fail(ErrorCode::UnsupportedVersion,
                 "unknown payload encoding " + std::to_string(unsigned(h.encoding)));
+  if (h.encoding == Encoding::CompactWave && h.volume_type != VolumeType::Wavefront)
+    return fail(ErrorCode::Corrupted, "the compact encoding is for wavefront payloads only");
   if (!finitePositive(h.bounding_radius) || !finitePositive(h.volume_radius) ||
       !finitePositive(h.metres_per_unit))
     return fail(ErrorCode::Corrupted, "header has a non-positive or non-finite radius or unit");
@@ -265,10 +267,15 @@ Cell AssetView::cell(std::size_t i, std::size_t index) const noexcept {
   return decodeCell(header_.encoding, payloads_[i], index);
 }
 
-Status AssetView::verifySample(std::size_t i) const {
+Status AssetView::verifyChecksum(std::size_t i) const {
   if (i >= payloads_.size()) return Status{ErrorCode::InvalidArgument, "no light sample " + std::to_string(i)};
   if (crc32(payloads_[i], std::size_t(payload_sizes_[i])) != payload_crcs_[i])
     return Status{ErrorCode::Corrupted, "corrupted: checksum mismatch in the payload of light sample " + std::to_string(i)};
+  return Status::success();
+}
+
+Status AssetView::verifySample(std::size_t i) const {
+  if (Status s = verifyChecksum(i); !s.ok()) return s;
   if (Status s = detail::payloadCodec(header_.volume_type)->verifyPayload(*this, i); !s.ok()) {
     s.message = "light sample " + std::to_string(i) + ": " + s.message;
     return s;

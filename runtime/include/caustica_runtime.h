@@ -82,7 +82,9 @@ typedef enum caustica_volume_type {
 typedef enum caustica_encoding {
   CAUSTICA_ENCODING_FLOAT32 = 1, /* float RGB, octahedral u16 direction (16 bytes a cell) */
   CAUSTICA_ENCODING_HALF = 2,    /* half RGB, octahedral u16 direction (10 bytes) */
-  CAUSTICA_ENCODING_RGB9E5 = 3   /* shared-exponent RGB, octahedral u16 direction (8 bytes) */
+  CAUSTICA_ENCODING_RGB9E5 = 3,  /* shared-exponent RGB, octahedral u16 direction (8 bytes) */
+  CAUSTICA_ENCODING_COMPACT = 4  /* wavefront only: zstd streams, decoded on first use into the half
+                                    form (caustica_asset_payload hands out that decoded form) */
 } caustica_encoding;
 
 typedef enum caustica_domain_type {

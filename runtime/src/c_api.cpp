@@ -26,6 +26,7 @@ static_assert(CAUSTICA_FORMAT_VERSION == caustica::format::kFormatVersion, "vers
 // The C enums carry the format's and the runtime's values unchanged.
 static_assert(int(CAUSTICA_VOLUME_WAVEFRONT) == int(caustica::format::VolumeType::Wavefront), "volume types");
 static_assert(int(CAUSTICA_ENCODING_RGB9E5) == int(caustica::format::Encoding::Rgb9e5Oct16), "encodings");
+static_assert(int(CAUSTICA_ENCODING_COMPACT) == int(caustica::format::Encoding::CompactWave), "encodings");
 static_assert(int(CAUSTICA_DOMAIN_LIST) == int(caustica::format::DomainType::List), "domain types");
 static_assert(int(CAUSTICA_SYMMETRY_AXIAL) == int(caustica::format::Symmetry::Axial), "symmetries");
 static_assert(int(CAUSTICA_WAVE_BLEND_PER_RAY) == int(caustica::WaveBlend::PerRay), "wave blends");
@@ -213,25 +214,31 @@ caustica_status caustica_asset_payload(const caustica_asset* asset, uint32_t ind
   if (size != nullptr) *size = 0;
   if (asset == nullptr || data == nullptr || size == nullptr || index >= asset->asset.sampleCount())
     return CAUSTICA_ERROR_INVALID_ARGUMENT;
-  // The bytes leave the runtime's checks here: a deferred checksum is taken now.
+  // The bytes leave the runtime's checks here: a deferred checksum is taken now (a compact
+  // sample's decoded form is what leaves).
   const caustica::Status s = asset->asset.verifySample(index);
   if (!s.ok()) return toC(s, nullptr, 0);
-  *data = assetView(asset->asset).payloadBytes(index);
-  *size = assetView(asset->asset).payloadSize(index);
+  const std::uint8_t* bytes = nullptr;
+  if (!caustica::CausticAssetAccess::payload(asset->asset, index, bytes, *size)) return CAUSTICA_ERROR_CORRUPTED;
+  *data = bytes;
   return CAUSTICA_OK;
 }
 
 caustica_status caustica_asset_pack_payloads(const caustica_asset* asset, uint32_t* out, uint64_t* words, uint32_t* base_words) {
   if (asset == nullptr || words == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
   const caustica::format::AssetView& v = assetView(asset->asset);
-  // 1. Where each sample goes (and its checksum, before its bytes leave the runtime).
+  // 1. Where each sample goes (and its checksum, before its bytes leave the runtime; a compact
+  //    sample is decoded, and its decoded form is what goes).
   uint64_t need = 0;
+  const std::uint8_t* bytes = nullptr;
+  uint64_t size = 0;
   for (uint32_t s = 0; s < v.sampleCount(); ++s) {
     const caustica::Status st = asset->asset.verifySample(s);
     if (!st.ok()) return toC(st, nullptr, 0);
+    if (!caustica::CausticAssetAccess::payload(asset->asset, s, bytes, size)) return CAUSTICA_ERROR_CORRUPTED;
     if (need > UINT32_MAX) return CAUSTICA_ERROR_INVALID_ARGUMENT;  // word offsets are 32-bit on the GPU
     if (base_words != nullptr) base_words[s] = uint32_t(need);
-    need += (v.payloadSize(s) + 3) / 4;
+    need += (size + 3) / 4;
   }
   if (out == nullptr) {
     *words = need;
@@ -241,9 +248,10 @@ caustica_status caustica_asset_pack_payloads(const caustica_asset* asset, uint32
   // 2. The bytes, each sample's last word zero-padded.
   uint64_t at = 0;
   for (uint32_t s = 0; s < v.sampleCount(); ++s) {
-    const uint64_t bytes = v.payloadSize(s), padded = (bytes + 3) / 4;
+    if (!caustica::CausticAssetAccess::payload(asset->asset, s, bytes, size)) return CAUSTICA_ERROR_CORRUPTED;
+    const uint64_t padded = (size + 3) / 4;
     if (padded > 0) out[at + padded - 1] = 0;
-    std::memcpy(out + at, v.payloadBytes(s), bytes);
+    std::memcpy(out + at, bytes, size);
     at += padded;
   }
   *words = need;
@@ -341,7 +349,7 @@ caustica_status caustica_frame_gpu(const caustica_asset* asset, const caustica_f
   out->info[0] = usable ? uint32_t(std::clamp(f.count, 0, caustica::CausticFrame::kMaxSamples)) : 0u;
   out->info[1] = uint32_t(h.volume_type);
   out->info[2] = uint32_t(f.options.normal);
-  out->info[3] = uint32_t(h.encoding);
+  out->info[3] = uint32_t(caustica::format::recordEncoding(h.encoding));  // a compact payload's decoded form
   out->lattice[0] = f.options.delta;
   out->lattice[1] = lattice.resolution;
   out->lattice[2] = lattice.spacing;

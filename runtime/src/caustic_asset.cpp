@@ -41,12 +41,15 @@ struct CausticAsset::Impl {
   std::unique_ptr<LightSampleChoice> choice;  // which samples a light blends
   std::unique_ptr<SampleVolume> volume;       // the representation (volumes/sample_volume.h)
 
-  // Lock-free once per sample: two threads may both compute a checksum; both store the same.
+  // Lock-free once per sample: two threads may both compute a checksum; both store the same. A
+  // volume that prepares its samples (a compact wavefront decodes) does so here, after the
+  // checksum: its decode checks the rest of the payload.
   bool sampleGood(std::uint32_t s) const {
     std::uint8_t state = checked[s].load(std::memory_order_acquire);
     if (state == kUnchecked) {
       try {
-        state = asset->verifySample(s).ok() ? kGood : kBad;
+        const bool good = volume->preparesSamples() ? asset->verifyChecksum(s).ok() && volume->prepareSample(s) : asset->verifySample(s).ok();
+        state = good ? kGood : kBad;
       } catch (...) {  // out of memory for the message: undecided, try again next time
         return false;
       }
@@ -59,13 +62,14 @@ struct CausticAsset::Impl {
     asset = &view;
     id = g_next_asset_id.fetch_add(1);
     checked = std::make_unique<std::atomic<std::uint8_t>[]>(view.sampleCount());
-    const std::uint8_t initial = options.verify == PayloadVerification::UpFront ? kGood : kUnchecked;
-    for (std::size_t i = 0; i < view.sampleCount(); ++i) checked[i].store(initial);
     const format::AssetHeader& h = view.header();
     centre = glm::vec3(h.centre[0], h.centre[1], h.centre[2]);
     choice = std::make_unique<LightSampleChoice>(view);
     volume = makeSampleVolume(view);
     if (!volume) return Status{format::ErrorCode::UnsupportedVersion, "a volume type this runtime cannot look up"};
+    // Samples a volume prepares wait for their first use however they were verified.
+    const std::uint8_t initial = options.verify == PayloadVerification::UpFront && !volume->preparesSamples() ? kGood : kUnchecked;
+    for (std::size_t i = 0; i < view.sampleCount(); ++i) checked[i].store(initial);
     return Status::success();
   }
 };
@@ -76,6 +80,17 @@ const SampleVolume* CausticAssetAccess::volume(const CausticAsset& asset) noexce
 
 bool CausticAssetAccess::sampleGood(const CausticAsset& asset, std::uint32_t s) noexcept {
   return asset.impl_ && s < asset.view().sampleCount() && asset.impl_->sampleGood(s);
+}
+
+const format::WavefrontPayload* CausticAssetAccess::wavefront(const CausticAsset& asset, std::uint32_t s) noexcept {
+  if (!sampleGood(asset, s)) return nullptr;
+  return asset.impl_->volume->wavefront(s);
+}
+
+bool CausticAssetAccess::payload(const CausticAsset& asset, std::uint32_t s, const std::uint8_t*& data, std::uint64_t& size) noexcept {
+  if (!sampleGood(asset, s)) return false;
+  if (!asset.impl_->volume->decodedPayload(s, data, size)) data = asset.view().payloadBytes(s), size = asset.view().payloadSize(s);
+  return true;
 }
 
 const format::AssetView& assetView(const CausticAsset& asset) noexcept { return CausticAssetAccess::view(asset); }
@@ -195,7 +210,11 @@ Status CausticAsset::verifySample(std::uint32_t s) const noexcept {
   try {
     if (!impl_ || s >= view().sampleCount()) return Status{format::ErrorCode::InvalidArgument, "no such light sample"};
     if (impl_->sampleGood(s)) return Status::success();
-    return view().verifySample(s);
+    Status st = view().verifySample(s);
+    // A sample the volume could not prepare (a compact one whose rebuild fails) though the format
+    // checks pass.
+    if (st.ok()) st = Status{format::ErrorCode::Corrupted, "corrupted: light sample " + std::to_string(s) + " does not decode"};
+    return st;
   } catch (...) {
     return Status{format::ErrorCode::IoError, "out of memory"};
   }

@@ -215,11 +215,11 @@ int WavefrontPointIndex::begin(const CausticAsset& asset, const CausticFrame& fr
 bool WavefrontPointIndex::buildStep(int i) noexcept {
   if (pending_asset_ == nullptr || i < 0 || i >= steps_) return false;
   Tree& t = trees_[step_tree_[i]];
-  if (!CausticAssetAccess::sampleGood(*pending_asset_, t.sample)) return false;
-  const format::AssetView& view = CausticAssetAccess::view(*pending_asset_);
-  const format::AssetHeader& h = view.header();
+  const format::WavefrontPayload* w = CausticAssetAccess::wavefront(*pending_asset_, t.sample);
+  if (w == nullptr) return false;
+  const format::AssetHeader& h = CausticAssetAccess::view(*pending_asset_).header();
   const float spacing = 2.0f * h.bounding_radius / float(h.grid_resolution);  // the volume's delta = 2 r_b / M
-  return build(t, view.wavefront(t.sample), spacing, h.volume_radius);
+  return build(t, *w, spacing, h.volume_radius);
 }
 
 bool WavefrontPointIndex::finish() noexcept {

@@ -8,11 +8,6 @@
 namespace caustica {
 namespace {
 
-std::uint16_t toFixed(float v, float scale) {
-  const float q = std::round((v / scale + 1.0f) * 32767.5f);
-  return std::uint16_t(std::clamp(q, 0.0f, 65535.0f));
-}
-
 void storeHalf3(std::uint8_t* p, const glm::vec3& v) {
   for (int k = 0; k < 3; ++k) wave_detail::store16(p + 2 * k, format::floatToHalf(v[k]));
 }
@@ -34,7 +29,7 @@ void packWaveRay(format::Encoding encoding, float position_scale, const glm::vec
     storeHalf3(out + 24, transmittance);
     wave_detail::store16(out + 30, sig);
   } else {
-    for (int k = 0; k < 3; ++k) wave_detail::store16(out + 2 * k, toFixed(x[k], position_scale));
+    for (int k = 0; k < 3; ++k) wave_detail::store16(out + 2 * k, wave_detail::floatToFixed(x[k], position_scale));
     const glm::u16vec2 e = encodeOctahedral(w);
     wave_detail::store16(out + 6, e.x);
     wave_detail::store16(out + 8, e.y);

@@ -2,7 +2,7 @@
 # ctest package.install: the runtime as an engine team takes it (issue 12 "Package").
 #   package_test.sh SOURCE_DIR WORK_DIR ASSET CAUSTICA_CLI
 # For the static and the shared library in turn:
-#  1. configure Caustica with every part but the runtime off, and check that nothing but GLM was
+#  1. configure Caustica with every part but the runtime off, and check that nothing but GLM and zstd was
 #     looked for (no cache entry of another package: a runtime-only configure must not need them);
 #  2. build it and `cmake --install` it into a prefix of its own: the public headers alone, each of
 #     which compiles by itself against the installed tree;
@@ -39,8 +39,8 @@ for kind in static shared; do
   cmake -S "$src" -B "$b" -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=$shared -DCAUSTICA_BUILD_BAKER=OFF \
     -DCAUSTICA_BUILD_LIVE=OFF -DCAUSTICA_BUILD_TOOLS=OFF -DCAUSTICA_BUILD_TESTS=OFF > "$work/$kind.configure.log" \
     || fail "$kind: runtime-only configure failed (log: $work/$kind.configure.log)"
-  others=$(grep -E '^[A-Za-z0-9_]+:(PATH|FILEPATH)=' "$b/CMakeCache.txt" | grep -vE '^(CMAKE_|glm_DIR|CCACHE_PROGRAM)' || true)
-  [ -z "$others" ] || fail "$kind: a runtime-only configure looked for more than GLM: $others"
+  others=$(grep -E '^[A-Za-z0-9_]+:(PATH|FILEPATH)=' "$b/CMakeCache.txt" | grep -vE '^(CMAKE_|glm_DIR|zstd_DIR|CCACHE_PROGRAM)' || true)
+  [ -z "$others" ] || fail "$kind: a runtime-only configure looked for more than GLM and zstd: $others"
   cmake --build "$b" -j 2 > "$work/$kind.build.log" || fail "$kind: build failed (log: $work/$kind.build.log)"
   cmake --install "$b" --prefix "$prefix" > /dev/null
   # The public headers only (runtime/CMakeLists.txt), each complete alone against the installed tree.

@@ -51,6 +51,11 @@ inline void store16(std::uint8_t* p, std::uint16_t v) noexcept {
 [[nodiscard]] inline float fixedToFloat(std::uint16_t q, float scale) noexcept {
   return scale * (float(q) * (1.0f / 32767.5f) - 1.0f);
 }
+// The half record's u16 code of a position coordinate v within [-scale, scale] (clamped).
+[[nodiscard]] inline std::uint16_t floatToFixed(float v, float scale) noexcept {
+  const float q = std::round((v / scale + 1.0f) * 32767.5f);
+  return std::uint16_t(q > 0.0f ? (q < 65535.0f ? q : 65535.0f) : 0.0f);
+}
 }  // namespace wave_detail
 
 [[nodiscard]] inline WaveRay decodeWaveRay(const format::WavefrontPayload& p, const std::uint8_t* rec) noexcept {

@@ -86,6 +86,25 @@ class SampleVolume {
     return false;
   }
 
+  // Whether a sample needs more than its checks on first use (a compact wavefront: its decode),
+  // and that step for sample s once its checksum has passed: false leaves the sample unusable.
+  // Thread-safe and lock-free; after it returned true, the sample's data stay until the volume goes.
+  [[nodiscard]] virtual bool preparesSamples() const noexcept { return false; }
+  [[nodiscard]] virtual bool prepareSample(std::uint32_t s) const noexcept {
+    (void)s;
+    return true;
+  }
+  // Wavefront kinds: sample s's payload as the lookups read it (decoded for a compact asset), and
+  // its bytes as a shader reads them; null / false for other kinds, and before prepareSample(s).
+  [[nodiscard]] virtual const format::WavefrontPayload* wavefront(std::uint32_t s) const noexcept {
+    (void)s;
+    return nullptr;
+  }
+  [[nodiscard]] virtual bool decodedPayload(std::uint32_t s, const std::uint8_t*& data, std::uint64_t& size) const noexcept {
+    (void)s, (void)data, (void)size;
+    return false;
+  }
+
   // The GPU lookup's view of the volume (caustica_frame_gpu).
   [[nodiscard]] virtual GpuLattice gpuLattice() const noexcept = 0;
   // The tables a shader walks to find a direction's shell cells (caustica_shell_tables: u32

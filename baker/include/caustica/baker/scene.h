@@ -9,6 +9,7 @@
 
 #include "caustica/baker/free_form.h"
 #include "caustica/format/asset.h"
+#include "caustica/format/wavefront_compact.h"
 #include "caustica/medium.h"
 
 namespace caustica {
@@ -77,7 +78,8 @@ struct VolumeDesc {
   bool derivatives = true;        // wavefront: store first-order light-direction derivatives (they win at
                                   //   every level measured: README "Wavefront light samples")
   float derivative_step_deg = 2.0f;  // wavefront: the finite-difference step of the derivatives
-  format::Encoding encoding = format::Encoding::HalfRgbOct16;  // "half" (default), "float", "rgb9e5"
+  format::Encoding encoding = format::Encoding::HalfRgbOct16;  // "half" (default), "float", "rgb9e5", "compact" (wavefront)
+  format::CompactPrecision compact = format::kDefaultCompactPrecision;  // "compact_precision" (wavefront, compact)
   // Grid, shells, vdb: also store the fluence channel (format/asset.h kChannelFluence), what a
   // medium scatters. Default: on when the scene has a medium, else off (it doubles the payload).
   bool fluence = false;

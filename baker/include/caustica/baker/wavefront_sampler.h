@@ -13,6 +13,7 @@
 #include "caustica/baker/caster.h"
 #include "caustica/baker/scene.h"
 #include "caustica/format/asset.h"
+#include "caustica/format/wavefront_compact.h"
 
 namespace caustica {
 
@@ -21,7 +22,8 @@ struct WavefrontSettings {
   std::uint32_t sheets = 1;
   bool derivatives = false;
   float derivative_step = 0.035f;  // radians
-  format::Encoding encoding = format::Encoding::HalfRgbOct16;
+  format::Encoding encoding = format::Encoding::HalfRgbOct16;  // or CompactWave
+  format::CompactPrecision compact_precision = format::kDefaultCompactPrecision;
   std::uint32_t max_bounces = 8;
   bool fresnel = true;
 };

@@ -29,7 +29,11 @@ enum class MaterialType : std::uint32_t { Dielectric = 1, Metal = 2 };
 enum class VolumeType : std::uint32_t { Grid = 1, Shells = 2, Sparse = 3, Wavefront = 4 };
 // Payload encodings (cell_encoding.h): RGB as float32, half or shared-exponent, then an
 // octahedral direction.
-enum class Encoding : std::uint32_t { Float32RgbOct16 = 1, HalfRgbOct16 = 2, Rgb9e5Oct16 = 3 };
+// CompactWave: wavefront payloads only, predicted integers in zstd streams (wavefront_compact.h),
+// decoded by the runtime into the HalfRgbOct16 form before any lookup reads a record.
+enum class Encoding : std::uint32_t { Float32RgbOct16 = 1, HalfRgbOct16 = 2, Rgb9e5Oct16 = 3, CompactWave = 4 };
+// The encoding of the records a lookup reads: a compact payload's decoded form is half.
+[[nodiscard]] constexpr Encoding recordEncoding(Encoding e) noexcept { return e == Encoding::CompactWave ? Encoding::HalfRgbOct16 : e; }
 // Caster symmetry (scene key bake.symmetry). Sphere: one light sample serves every direction.
 // Axial: samples at polar angles theta_k = pi k / (K - 1) in the half-plane spanned by the axis
 // and a reference direction (section AXIS); the lookup rotates about the axis exactly.

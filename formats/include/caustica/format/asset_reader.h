@@ -71,6 +71,8 @@ class AssetView {
   // call again: it recomputes). With PayloadCheck::Deferred a wavefront payload must pass it
   // before wavefront(i) is followed past its section pointers.
   [[nodiscard]] Status verifySample(std::size_t i) const;
+  // Payload i's checksum alone (the runtime then decodes a compact payload, which checks the rest).
+  [[nodiscard]] Status verifyChecksum(std::size_t i) const;
 
  private:
   friend Status parseAsset(const std::uint8_t*, std::size_t, AssetView&, PayloadCheck);
