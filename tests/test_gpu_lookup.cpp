@@ -373,20 +373,23 @@ TEST_F(GpuLookup, ShellsMatchTheCpuLookup) {
 // rounding of a footprint's edge may fall in the neighbouring beam on one side only (the
 // top-left rule decides on values the GPU rounds differently, fused multiply-adds): those few
 // points differ by a beam's value; the rest agree to 1e-3 of the value (crossings of rays a few
-// radii long, then a footprint area). At most 0.5 % of the lit points may disagree.
+// radii long, then a footprint area). At most 0.5 % of the lit points may disagree. A compact
+// asset (encoding 4) the shaders read decoded: caustica_asset_pack_payloads hands out the half
+// form and the frame's info[3] says so.
 TEST_F(GpuLookup, WavefrontMatchesTheCpuLookup) {
   SceneDesc s = glassSphereScene();
   s.bake.light_level = 1;
   s.bake.volume.type = format::VolumeType::Wavefront;
   s.bake.volume.rays = 128;
   s.bake.volume.derivatives = true;
-  for (format::Encoding e : {format::Encoding::HalfRgbOct16, format::Encoding::Float32RgbOct16}) {
+  for (format::Encoding e : {format::Encoding::HalfRgbOct16, format::Encoding::Float32RgbOct16, format::Encoding::CompactWave}) {
     s.bake.volume.encoding = e;
     const CAsset a(s, "gpu_wavefront_points.caustic");
     const caustica_frame frame = prepareFrame(a.asset, CAUSTICA_NORMAL_DIRECTION);
     caustica_gpu_frame g;
     ASSERT_EQ(caustica_frame_gpu(a.asset, &frame, nullptr, &g), CAUSTICA_OK);
     ASSERT_EQ(g.info[0], 3u);
+    EXPECT_EQ(g.info[3], std::uint32_t(format::recordEncoding(e)));
     const Points pts = randomPoints(4000, 13);
     const std::vector<glm::vec3> want = cpuLookups(a.asset, frame, pts);
     for (Language language : {Language::Glsl, Language::Hlsl}) {
