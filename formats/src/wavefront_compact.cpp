@@ -6,6 +6,7 @@
 #include <climits>
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <new>
 #include <string>
 
@@ -189,7 +190,10 @@ void encodeCompactWavefront(const CompactWavefront& w, int level, std::vector<st
   storeF32(&out[28], w.precision.dw_step);
   storeF32(&out[32], w.precision.derivative_relative_step);
   const std::uint32_t M = w.rays, F = w.fieldsPerRay();
-  ZSTD_CCtx* cctx = ZSTD_createCCtx();
+  // One compression context for every stream, freed however this returns.
+  const std::unique_ptr<ZSTD_CCtx, std::size_t (*)(ZSTD_CCtx*)> context(ZSTD_createCCtx(), ZSTD_freeCCtx);
+  if (!context) throw std::bad_alloc();
+  ZSTD_CCtx* cctx = context.get();
   std::vector<std::uint8_t> stream[kCompactStreams], packed;
   for (std::size_t s = 0; s < w.sheets.size(); ++s) {
     const CompactWaveSheet& sh = w.sheets[s];
@@ -238,7 +242,6 @@ void encodeCompactWavefront(const CompactWavefront& w, int level, std::vector<st
       out.insert(out.end(), packed.begin(), packed.begin() + std::ptrdiff_t(packed_size));
     }
   }
-  ZSTD_freeCCtx(cctx);
 }
 
 namespace {

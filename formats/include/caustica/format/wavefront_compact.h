@@ -140,7 +140,8 @@ class CompactGhostReader {
   bool ok_ = true;
 };
 
-// The payload of `w` (zstd at `level`, 1..22); deterministic.
+// The payload of `w` (zstd at `level`, 1..22); deterministic. Throws std::bad_alloc only, as the
+// other encoders.
 void encodeCompactWavefront(const CompactWavefront& w, int level, std::vector<std::uint8_t>& out);
 
 // Checks a compact payload against the header and, with `out` non-null, decodes every stream
