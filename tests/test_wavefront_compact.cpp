@@ -144,7 +144,9 @@ TEST(CompactFormat, RefusesTruncationAndCorruption) {
     CompactWavefront out;
     refused += !caustica::format::parseCompactWavefront(bad.data(), bad.size(), h, &out).ok();
   }
-  // Only the zero padding a zstd frame header may carry, and a few header bits, escape.
+  // A flip escapes only where it changes no checked value: a zstd frame header's unused bits, the
+  // low bits of a float step the header stores. Measured 99.8 % refused; held to 97 %.
+  std::printf("%d of %d flips refused\n", refused, flips);
   EXPECT_GE(refused, flips * 97 / 100) << refused << " of " << flips;
   caustica::format::AssetHeader other = h;
   other.grid_resolution = 17;
@@ -319,6 +321,28 @@ std::uint8_t* payloadEntry(std::vector<std::uint8_t>& f, std::uint32_t s) {
     if (caustica::format::loadU32(e) == caustica::format::fourcc("SMPL") && caustica::format::loadU32(e + 4) == s) return e;
   }
   return nullptr;
+}
+
+// The scene keys this encoding adds are refused, with a message and exit code 2, where they do
+// not apply.
+TEST_F(Compact, SceneRefusesWhatDoesNotApply) {
+  const std::string grid = R"({"caster": {"shape": {"type": "sphere", "radius": 1}, "material": {"type": "dielectric", "ior": 1.5}},
+      "bake": {"lights": {"level": 0}, "volume": {"type": "grid", "resolution": 8, "encoding": "compact"}}})";
+  std::string no_encoding = prismScene(), bad_preset = prismScene(), bad_shift = prismScene();
+  no_encoding.replace(no_encoding.find("\"encoding\": \"compact\""), 21, "\"compact_precision\": \"coarse\"");
+  bad_preset.replace(bad_preset.find("\"rays\""), 6, "\"compact_precision\": \"fine\", \"rays\"");
+  bad_shift.replace(bad_shift.find("\"rays\""), 6, "\"compact_precision\": {\"position_shift\": 16}, \"rays\"");
+  const std::pair<std::string, const char*> cases[4] = {{grid, "'compact' is for wavefront volumes"},
+                                                        {no_encoding, "needs \"encoding\": \"compact\""},
+                                                        {bad_preset, "must be 'exact', 'coarse' or an object"},
+                                                        {bad_shift, "must be in [0, 15]"}};
+  for (const auto& [scene, message] : cases) {
+    const caustica::testing::CliResult r = run("bake " + write("bad.json", scene) + " -o " + path("bad.caustic"));
+    EXPECT_EQ(r.code, 2) << scene;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_FALSE(std::ifstream(path("bad.caustic")).good()) << "no file for a refused scene";
+  }
+  EXPECT_NE(run("bench decode " + path("none.caustic")).code, 0);
 }
 
 // The CRC-32 of that entry recomputed (and the table's), so that a corruption passes the

@@ -1,12 +1,8 @@
 // A wavefront light sample: ray grids, derivatives, beam tree, payload (wavefront_sampler.h).
 #include "caustica/baker/wavefront_sampler.h"
 
-#include "caustica/ray_grid_walk.h"
-
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <tuple>
 #include <unordered_map>
 
 #include <glm/geometric.hpp>
@@ -14,12 +10,10 @@
 #include "caustica/baker/error.h"
 #include "caustica/baker/exit_rays.h"
 #include "caustica/baker/light_plane.h"
-#include "caustica/format/cell_encoding.h"
 #include "caustica/format/wavefront_layout.h"
 #include "caustica/rotation.h"
-#include "caustica/wavefront_lookup.h"
-#include "caustica/wavefront_rays.h"
 #include "caustica/wavefront_compact.h"
+#include "caustica/wavefront_rays.h"
 #include "caustica/wavefront_sheet_build.h"
 
 namespace caustica {
