@@ -22,6 +22,7 @@ set(CAUSTICA_RUNTIME_SOURCES
   src/wavefront_light_map.cpp
   src/wavefront_point_index.cpp
   src/wavefront_sheet_build.cpp
+  src/wavefront_tree_bounds.cpp
   src/wavefront_compact.cpp
   src/c_api.cpp)
 

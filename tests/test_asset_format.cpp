@@ -10,6 +10,7 @@
 #include <new>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <random>
 
 #include "caustica/format/asset_reader.h"
@@ -373,6 +374,41 @@ TEST(CellEncoding, HalfAndSharedExponentRoundTrip) {
       EXPECT_NEAR(out[1], g, 0.5f * step + 1e-7f);
       EXPECT_NEAR(out[2], 0.5f, 0.5f * step + 1e-7f);
     }
+}
+
+// packRgb9e5 takes its exponent from the float's bits and divides by multiplying with the exact
+// reciprocal (the sheet builder packs every ray's transmittance on a compact sample's first use);
+// the codes must be those of the logarithm formula the format was written with (SPEC.md), which
+// differ from the bits only just under a power of two, where the mantissa check raises both alike.
+TEST(CellEncoding, SharedExponentCodesEqualTheLogarithmFormula) {
+  auto reference = [](float r, float g, float b) {
+    constexpr int kN = 9, kB = 15;
+    constexpr float kMax = float((1 << kN) - 1) / float(1 << kN) * 65536.0f;
+    auto clampc = [](float v) { return v > 0.0f ? (v < kMax ? v : kMax) : 0.0f; };
+    r = clampc(r), g = clampc(g), b = clampc(b);
+    const float m = std::fmax(r, std::fmax(g, b));
+    int e = std::max(-kB - 1, int(std::floor(std::log2(std::fmax(m, 1e-30f))))) + 1 + kB;
+    float denom = std::ldexp(1.0f, e - kB - kN);
+    if (int(std::floor(m / denom + 0.5f)) == (1 << kN)) denom *= 2.0f, ++e;
+    const auto q = [&](float v) { return std::uint32_t(std::floor(v / denom + 0.5f)); };
+    return q(r) | (q(g) << 9) | (q(b) << 18) | (std::uint32_t(e) << 27);
+  };
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  int checked = 0;
+  for (int k = -40; k <= 17; ++k)
+    for (int ulps = -300; ulps <= 300; ++ulps) {
+      // Around 2^k, a few ulps and then ever wider, and random other channels below it.
+      const float p = std::ldexp(1.0f, k);
+      const float m = ulps == 0 ? p : std::nextafter(p, ulps < 0 ? 0.0f : 1e30f) * (1.0f + float(ulps) * float(std::abs(ulps)) * 1e-9f);
+      const float g = m * u(rng), b = m * u(rng) * u(rng);
+      ASSERT_EQ(packRgb9e5(m, g, b), reference(m, g, b)) << m;
+      ASSERT_EQ(packRgb9e5(g, b, m), reference(g, b, m)) << m;
+      ++checked;
+    }
+  for (float v : {0.0f, -1.0f, 1e-38f, 1e-30f, 65408.0f, 1e9f, std::numeric_limits<float>::infinity()})
+    EXPECT_EQ(packRgb9e5(v, 0.5f * v, 0.0f), reference(v, 0.5f * v, 0.0f)) << v;
+  EXPECT_GT(checked, 30000);
 }
 
 TEST(CellEncoding, EveryEncodingRoundTripsThroughTheAsset) {

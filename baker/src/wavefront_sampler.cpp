@@ -213,7 +213,7 @@ void bakeWavefrontSample(const Caster& caster, const glm::vec3& O, float r_b, co
                                       [&](std::uint32_t i, std::uint32_t j, std::uint32_t sig, WaveGridRay& ghost) {
                                         return tracer.trace(i, j, sig, ghost);
                                       },
-                                      st));
+                                      &st));
       addSheetStats(st, stats);
     }
     format::encodeWavefrontPayload(s.rays, s.derivatives, position_scale, sheets, format::waveRayBytes(s.encoding, s.derivatives),
@@ -247,7 +247,7 @@ void bakeWavefrontSample(const Caster& caster, const glm::vec3& O, float r_b, co
                              kept.push_back(g);
                              return g.present;
                            },
-                           st);
+                           &st);
       addSheetStats(st, stats);
     }
     format::encodeCompactWavefront(compact, kCompactZstdLevel, payload);

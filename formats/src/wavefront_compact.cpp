@@ -36,6 +36,7 @@ struct VarintReader {
   const std::uint8_t* end;
   bool ok = true;
   std::uint64_t next() {
+    if (p != end && *p < 0x80u) return *p++;  // the most: one byte
     std::uint64_t v = 0;
     for (int shift = 0; shift < 70; shift += 7) {
       if (p == end) break;
@@ -51,6 +52,46 @@ struct VarintReader {
     return std::int64_t(z >> 1) ^ -std::int64_t(z & 1u);
   }
 };
+
+// Reads `rays` x `per_ray` signed varints that fill [p, end) exactly into fields[r stride + first
+// + k] (a stream's residuals, laid out as the rays' fields): -1 where the stream holds more or
+// fewer or a varint is longer than ten bytes, 1 where a residual does not fit a Field (int32:
+// only for derivatives that use their whole 32-bit range; read them as int64 then), else 0.
+template <class Field>
+int readResiduals(const std::uint8_t* p, const std::uint8_t* end, Field* fields, std::size_t rays, std::uint32_t stride,
+                  std::uint32_t first, std::uint32_t per_ray) {
+  bool fits = true;
+  auto store = [&fits](std::uint64_t z, Field& out) {
+    const std::int64_t v = std::int64_t(z >> 1) ^ -std::int64_t(z & 1u);
+    out = Field(v);
+    fits &= v == out;
+  };
+  for (std::size_t r = 0; r < rays; ++r) {
+    Field* f = fields + r * stride + first;
+    if (end - p >= 10 * std::ptrdiff_t(per_ray)) {
+      // No varint of this ray can run past the end: no check a byte.
+      for (std::uint32_t k = 0; k < per_ray; ++k) {
+        std::uint64_t v = *p++;
+        if (v >= 0x80u) {
+          v &= 0x7Fu;
+          for (int shift = 7;; shift += 7) {
+            const std::uint8_t b = *p++;
+            v |= std::uint64_t(b & 0x7Fu) << shift;
+            if (!(b & 0x80u)) break;
+            if (shift == 63) return -1;  // longer than ten bytes
+          }
+        }
+        store(v, f[k]);
+      }
+    } else {
+      VarintReader in{p, end};
+      for (std::uint32_t k = 0; k < per_ray; ++k) store(in.next(), f[k]);
+      if (!in.ok) return -1;
+      p = in.p;
+    }
+  }
+  return p != end ? -1 : fits ? 0 : 1;
+}
 
 // --- Prediction: each stored ray from decoded neighbours on its own path ------------------------
 
@@ -70,8 +111,10 @@ class RayPredictor {
 
   // The prediction of the ray at grid index n (which holds a stored ray), then records it as ray
   // `stored` (its fields are about to be known).
-  Prediction next(std::uint32_t n, std::int32_t stored) {
-    const std::int64_t i = n % M_, j = n / M_;
+  Prediction next(std::uint32_t n, std::int32_t stored) { return next(n % M_, n / M_, stored); }
+  // The same at ray (i, j) = (n % M, n / M), for callers that walk the grid.
+  Prediction next(std::int64_t i, std::int64_t j, std::int32_t stored) {
+    const std::size_t n = std::size_t(j) * M_ + std::size_t(i);
     const std::uint32_t s = sig_[n];
     auto on = [&](std::int64_t a, std::int64_t b) -> std::int32_t {
       if (a < 0 || b < 0 || a >= std::int64_t(M_) || b >= std::int64_t(M_)) return -1;
@@ -101,42 +144,35 @@ class RayPredictor {
   std::vector<std::int32_t> last_;   // signature index -> its last stored ray
 };
 
-[[nodiscard]] std::int64_t predict(const Prediction& p, const std::int32_t* fields, std::uint32_t stride, std::uint32_t f) {
-  auto v = [&](std::int32_t r) { return std::int64_t(fields[std::size_t(r) * stride + f]); };
+// The predictions of every field of a ray. Positions and directions: the plane through the three
+// (or the line, the copy); transmittances and derivatives, which jump at folds: the median edge
+// detector of LOCO-I (Weinberger et al. 2000), which takes the neighbour across an edge rather
+// than extrapolating over it (measured: 5 % fewer bytes).
+inline void predictAll(const Prediction& p, const std::int32_t* fields, std::uint32_t stride, std::int64_t* out) {
+  const std::int32_t* a = p.a >= 0 ? fields + std::size_t(p.a) * stride : nullptr;
+  const std::int32_t* b = p.b >= 0 ? fields + std::size_t(p.b) * stride : nullptr;
+  const std::int32_t* c = p.c >= 0 ? fields + std::size_t(p.c) * stride : nullptr;
   switch (p.kind) {
-    case Prediction::Parallelogram: {
-      // Positions and directions: the plane through the three; transmittances and derivatives,
-      // which jump at folds: the median edge detector of LOCO-I (Weinberger et al. 2000), which
-      // takes the neighbour across an edge rather than extrapolating over it (measured: 5 % fewer bytes).
-      const std::int64_t a = v(p.a), b = v(p.b), c = v(p.c);
-      if (f < 5) return a + b - c;
-      return c >= std::max(a, b) ? std::min(a, b) : c <= std::min(a, b) ? std::max(a, b) : a + b - c;
-    }
-    case Prediction::Line: return 2 * v(p.a) - v(p.b);
-    case Prediction::Copy: return v(p.a);
+    case Prediction::Parallelogram:
+      for (std::uint32_t f = 0; f < 5; ++f) out[f] = std::int64_t(a[f]) + b[f] - c[f];
+      for (std::uint32_t f = 5; f < stride; ++f) {
+        // MED is the median of a, b and a + b - c: the plane clamped between the two (branchless,
+        // the three cases are as likely as the fields are noisy).
+        const std::int64_t x = a[f], y = b[f], plane = x + y - c[f];
+        const std::int64_t lo = x < y ? x : y, hi = x < y ? y : x;
+        out[f] = plane < lo ? lo : plane > hi ? hi : plane;
+      }
+      return;
+    case Prediction::Line:
+      for (std::uint32_t f = 0; f < stride; ++f) out[f] = 2 * std::int64_t(a[f]) - b[f];
+      return;
+    case Prediction::Copy:
+      for (std::uint32_t f = 0; f < stride; ++f) out[f] = a[f];
+      return;
     case Prediction::Zero: break;
   }
-  return 0;
+  for (std::uint32_t f = 0; f < stride; ++f) out[f] = 0;
 }
-
-// The range of each field (SPEC.md): x and e in [0, (65535 >> shift) + 1], t in
-// [-ceil(200 / t), floor(16 / t)] or exactly kCompactZeroLog, derivatives any 32-bit value.
-class FieldRanges {
- public:
-  explicit FieldRanges(const CompactPrecision& q) {
-    for (std::uint32_t f = 0; f < kCompactRayFields + kCompactDerivFields; ++f) {
-      lo_[f] = f < 5 ? 0 : f < 8 ? -std::int64_t(std::ceil(200.0 / double(q.transmittance_step))) : INT32_MIN;
-      hi_[f] = f < 3 ? (65535 >> q.position_shift) + 1 : f < 5 ? (65535 >> q.direction_shift) + 1
-             : f < 8 ? std::int64_t(std::floor(16.0 / double(q.transmittance_step))) : INT32_MAX;
-    }
-  }
-  [[nodiscard]] bool holds(std::int64_t v, std::uint32_t f) const noexcept {
-    return (v >= lo_[f] && v <= hi_[f]) || (f >= 5 && f < 8 && v == kCompactZeroLog);
-  }
-
- private:
-  std::int64_t lo_[kCompactRayFields + kCompactDerivFields], hi_[kCompactRayFields + kCompactDerivFields];
-};
 
 // The stream a field's residual goes to.
 std::uint32_t streamOf(std::uint32_t f) {
@@ -205,11 +241,12 @@ void encodeCompactWavefront(const CompactWavefront& w, int level, std::vector<st
     RayPredictor predictor(M, sh.ray_signature, sh.signatures.size());
     std::vector<std::int32_t> index(std::size_t(M) * M, -1);
     std::int32_t stored = 0;
+    std::int64_t predicted[kCompactRayFields + kCompactDerivFields];
     for (std::uint32_t n = 0; n < M * M; ++n) {
       if (sh.ray_signature[n] == 0) continue;
       const Prediction p = predictor.next(n, stored);
-      for (std::uint32_t f = 0; f < F; ++f)
-        putSigned(stream[streamOf(f)], std::int64_t(sh.fields[std::size_t(stored) * F + f]) - predict(p, sh.fields.data(), F, f));
+      predictAll(p, sh.fields.data(), F, predicted);
+      for (std::uint32_t f = 0; f < F; ++f) putSigned(stream[streamOf(f)], std::int64_t(sh.fields[std::size_t(stored) * F + f]) - predicted[f]);
       index[n] = stored++;
     }
     // 3. Ghosts, in the builder's order: whether one was traced, then its fields against a stored
@@ -357,23 +394,44 @@ Status parseCompact(const std::uint8_t* data, std::uint64_t size, const AssetHea
     if (!sym.ok || sym.p != sym.end || count != ray_count) return corrupted("ray signatures");
     // 6. Fields: each residual added to its prediction, in range.
     sh.fields.assign(std::size_t(ray_count) * F, 0);
-    VarintReader in[kCompactStreams];
-    for (std::uint32_t k = 0; k < kCompactStreams; ++k) in[k] = VarintReader{raw[k].data(), raw[k].data() + raw[k].size()};
+    // (Each stream's residuals decoded whole into the rays' fields first, one tight loop a
+    // stream; then each ray's prediction added, in grid order.)
+    std::vector<std::int64_t> wide;  // where a residual needs 64 bits: all of them, exactly
+    for (int pass = 0; pass < 2; ++pass) {
+      bool needs_wide = false;
+      for (std::uint32_t k = kStreamPositions; k <= kStreamDirectionDerivs; ++k) {
+        if (k >= kStreamPositionDerivs && !w.derivatives) continue;
+        const std::uint32_t first = k == kStreamPositions ? 0 : k == kStreamDirections ? 3 : k == kStreamTransmittances ? 5 : k == kStreamPositionDerivs ? 8 : 14;
+        const std::uint32_t per_ray = k == kStreamPositions || k == kStreamTransmittances ? 3u : k == kStreamDirections ? 2u : 6u;
+        const std::uint8_t *from = raw[k].data(), *to = from + raw[k].size();
+        const int got = pass == 0 ? readResiduals(from, to, sh.fields.data(), ray_count, std::uint32_t(F), first, per_ray)
+                                  : readResiduals(from, to, wide.data(), ray_count, std::uint32_t(F), first, per_ray);
+        if (got < 0) return corrupted("ray fields");
+        needs_wide |= got > 0;
+      }
+      if (!needs_wide) break;
+      wide.assign(std::size_t(ray_count) * F, 0);
+    }
     RayPredictor predictor(w.rays, sh.ray_signature, signature_count);
-    const FieldRanges ranges(q);
+    const CompactFieldRanges ranges(q);
     std::int32_t stored = 0;
+    std::int64_t predicted[kCompactRayFields + kCompactDerivFields];
+    bool in_range = true;
     for (std::uint32_t n = 0; n < N; ++n) {
       if (sh.ray_signature[n] == 0) continue;
-      const Prediction p = predictor.next(n, stored);
+      const std::uint32_t i = n % w.rays, j = n / w.rays;  // (the rays only: most of the grid is empty)
+      const Prediction p = predictor.next(i, j, stored);
+      predictAll(p, sh.fields.data(), std::uint32_t(F), predicted);
+      std::int32_t* out_fields = &sh.fields[std::size_t(stored) * F];
+      const std::int64_t* wide_residual = wide.empty() ? nullptr : &wide[std::size_t(stored) * F];
       for (std::uint32_t f = 0; f < F; ++f) {
-        const std::int64_t v = predict(p, sh.fields.data(), std::uint32_t(F), f) + in[streamOf(f)].nextSigned();
-        if (!ranges.holds(v, f)) return corrupted("ray field out of range");
-        sh.fields[std::size_t(stored) * F + f] = std::int32_t(v);
+        const std::int64_t v = predicted[f] + (wide_residual != nullptr ? wide_residual[f] : std::int64_t(out_fields[f]));
+        in_range &= ranges.holds(v, f);
+        out_fields[f] = std::int32_t(v);
       }
       ++stored;
     }
-    for (std::uint32_t k = kStreamPositions; k <= kStreamDirectionDerivs; ++k)
-      if (!in[k].ok || in[k].p != in[k].end) return corrupted("ray fields");
+    if (!in_range) return corrupted("ray field out of range");
     // 7. Ghosts: read as the builder asks for them (CompactGhostReader).
     sh.ghost_count = ghost_count;
     sh.ghost_stream = std::move(raw[kStreamGhosts]);
@@ -383,8 +441,16 @@ Status parseCompact(const std::uint8_t* data, std::uint64_t size, const AssetHea
 }
 }  // namespace
 
+CompactFieldRanges::CompactFieldRanges(const CompactPrecision& q) noexcept {
+  for (std::uint32_t f = 0; f < kCompactRayFields + kCompactDerivFields; ++f) {
+    lo_[f] = f < 5 ? 0 : f < 8 ? -std::int64_t(std::ceil(200.0 / double(q.transmittance_step))) : INT32_MIN;
+    hi_[f] = f < 3 ? (65535 >> q.position_shift) + 1 : f < 5 ? (65535 >> q.direction_shift) + 1
+           : f < 8 ? std::int64_t(std::floor(16.0 / double(q.transmittance_step))) : INT32_MAX;
+  }
+}
+
 CompactGhostReader::CompactGhostReader(const CompactWavefront& w, std::size_t sheet)
-    : w_(w), sheet_(w.sheets[sheet]), index_(sheet_.ray_signature.size(), -1),
+    : w_(w), sheet_(w.sheets[sheet]), ranges_(w.precision.forGhosts()), index_(sheet_.ray_signature.size(), -1),
       p_(sheet_.ghost_stream.data()), end_(sheet_.ghost_stream.data() + sheet_.ghost_stream.size()) {
   std::int32_t stored = 0;
   for (std::size_t n = 0; n < index_.size(); ++n)
@@ -400,12 +466,11 @@ bool CompactGhostReader::next(std::uint32_t ray, std::uint32_t signature, Compac
   if (!in.ok || present > 1) return ok_ = false;
   out.present = present == 1;
   if (out.present) {
-    const FieldRanges ranges(w_.precision.forGhosts());
     const std::uint32_t F = w_.fieldsPerRay();
     const std::int32_t near = ghostNeighbour(sheet_.ray_signature, index_, w_.rays, ray, signature);
     for (std::uint32_t f = 0; f < kCompactRayFields; ++f) {
       const std::int64_t v = (near >= 0 ? ghostPrediction(sheet_.fields[std::size_t(near) * F + f], f, w_.precision) : 0) + in.nextSigned();
-      if (!in.ok || !ranges.holds(v, f)) return ok_ = false;
+      if (!in.ok || !ranges_.holds(v, f)) return ok_ = false;
       out.field[f] = std::int32_t(v);
     }
   }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include <glm/geometric.hpp>
 
@@ -53,24 +54,79 @@ void quantizeCompactRay(const WaveGridRay& r, const WaveRayDerivatives* d, float
     }
 }
 
-void dequantizeCompactRay(const std::int32_t* fields, float s, const format::CompactPrecision& q, WaveGridRay& r,
-                          WaveRayDerivatives* d) noexcept {
+namespace {
+
+// The exit point and direction a ray's fields stand for.
+void dequantizeGeometry(const std::int32_t* fields, float s, const format::CompactPrecision& q, WaveGridRay& r) noexcept {
   for (int k = 0; k < 3; ++k) r.x[k] = wave_detail::fixedToFloat(restoreBits(fields[k], q.position_shift), s);
   r.w = glm::normalize(decodeOctahedral(restoreBits(fields[3], q.direction_shift), restoreBits(fields[4], q.direction_shift)));
-  for (int c = 0; c < 3; ++c)
-    r.T[c] = fields[5 + c] == format::kCompactZeroLog ? 0.0f : float(std::exp2(double(fields[5 + c]) * double(q.transmittance_step)));
+}
+
+// The values a field stands for: T = 2^(k t), and a derivative c sinh(q r) (odd: computed at |q|).
+[[nodiscard]] float transmittanceOf(std::int32_t k, const format::CompactPrecision& q) noexcept {
+  return k == format::kCompactZeroLog ? 0.0f : float(std::exp2(double(k) * double(q.transmittance_step)));
+}
+[[nodiscard]] double sinhOfStep(std::int32_t k, double rel) noexcept {
+  const double s = std::sinh(std::fabs(double(k)) * rel);
+  return k < 0 ? -s : s;
+}
+
+// dequantizeCompactRay over a whole sheet: the same values, the exp2 and sinh of the fields most
+// rays hold read from tables (a sample's first use computes 15 of them a ray otherwise).
+class Dequantizer {
+ public:
+  Dequantizer(float s, const format::CompactPrecision& q) : s_(s), q_(q) {
+    rel_ = double(q.derivative_relative_step);
+    cx_ = double(s) * double(q.dx_step) / rel_, cw_ = double(q.dw_step) / rel_;
+    for (std::int32_t k = -kLogBelow; k <= kLogAbove; ++k) log_table_[std::size_t(k + kLogBelow)] = transmittanceOf(k, q);
+    for (std::int32_t k = 0; k <= kSinhTable; ++k) sinh_table_[std::size_t(k)] = sinhOfStep(k, rel_);
+  }
+  void ray(const std::int32_t* fields, WaveGridRay& r, WaveRayDerivatives* d) const noexcept {
+    dequantizeGeometry(fields, s_, q_, r);
+    for (int c = 0; c < 3; ++c) {
+      const std::int32_t k = fields[5 + c];
+      r.T[c] = k >= -kLogBelow && k <= kLogAbove ? log_table_[std::size_t(k + kLogBelow)] : transmittanceOf(k, q_);
+    }
+    if (d == nullptr) return;
+    auto sinhOf = [&](std::int32_t k) {
+      if (k >= -kSinhTable && k <= kSinhTable) return k < 0 ? -sinh_table_[std::size_t(-k)] : sinh_table_[std::size_t(k)];
+      return sinhOfStep(k, rel_);
+    };
+    for (int a = 0; a < 2; ++a)
+      for (int c = 0; c < 3; ++c) {
+        d->dx[a][c] = float(cx_ * sinhOf(fields[8 + 3 * a + c]));
+        d->dw[a][c] = float(cw_ * sinhOf(fields[14 + 3 * a + c]));
+      }
+  }
+
+ private:
+  static constexpr std::int32_t kLogBelow = 2048, kLogAbove = 256, kSinhTable = 1024;
+  float s_;
+  format::CompactPrecision q_;
+  double rel_, cx_, cw_;
+  float log_table_[kLogBelow + kLogAbove + 1];
+  double sinh_table_[kSinhTable + 1];
+};
+
+}  // namespace
+
+void dequantizeCompactRay(const std::int32_t* fields, float s, const format::CompactPrecision& q, WaveGridRay& r,
+                          WaveRayDerivatives* d) noexcept {
+  dequantizeGeometry(fields, s, q, r);
+  for (int c = 0; c < 3; ++c) r.T[c] = transmittanceOf(fields[5 + c], q);
   if (d == nullptr) return;
   const double rel = double(q.derivative_relative_step), cx = double(s) * double(q.dx_step) / rel, cw = double(q.dw_step) / rel;
   for (int a = 0; a < 2; ++a)
     for (int c = 0; c < 3; ++c) {
-      d->dx[a][c] = float(cx * std::sinh(double(fields[8 + 3 * a + c]) * rel));
-      d->dw[a][c] = float(cw * std::sinh(double(fields[14 + 3 * a + c]) * rel));
+      d->dx[a][c] = float(cx * sinhOfStep(fields[8 + 3 * a + c], rel));
+      d->dw[a][c] = float(cw * sinhOfStep(fields[14 + 3 * a + c], rel));
     }
 }
 
 WaveGrid compactSheetGrid(const format::CompactWavefront& w, std::size_t sheet) {
   const format::CompactWaveSheet& sh = w.sheets[sheet];
   const std::uint32_t F = w.fieldsPerRay();
+  const auto dequantize = std::make_unique<Dequantizer>(w.position_scale, w.precision);
   WaveGrid g;
   g.m = w.rays;
   g.signatures = sh.signatures;
@@ -79,7 +135,7 @@ WaveGrid compactSheetGrid(const format::CompactWavefront& w, std::size_t sheet) 
   std::size_t stored = 0;
   for (std::size_t n = 0; n < g.rays.size(); ++n) {
     if (sh.ray_signature[n] == 0) continue;
-    dequantizeCompactRay(&sh.fields[stored * F], w.position_scale, w.precision, g.rays[n], w.derivatives ? &g.derivatives[n] : nullptr);
+    dequantize->ray(&sh.fields[stored * F], g.rays[n], w.derivatives ? &g.derivatives[n] : nullptr);
     g.rays[n].signature = sh.ray_signature[n];
     ++stored;
   }
@@ -88,19 +144,19 @@ WaveGrid compactSheetGrid(const format::CompactWavefront& w, std::size_t sheet) 
 
 bool buildDecodedWavefront(const format::CompactWavefront& w, float r_b, std::vector<std::uint8_t>& out, WaveSheetStats* stats) {
   std::vector<format::WaveSheetBytes> sheets;
-  WaveSheetStats local;
   for (std::size_t s = 0; s < w.sheets.size(); ++s) {
     const WaveGrid g = compactSheetGrid(w, s);
     // The ghosts the baker traced, in the order the builder asks for them.
     format::CompactGhostReader reader(w, s);
+    const auto dequantize = std::make_unique<Dequantizer>(w.position_scale, w.precision.forGhosts());
     const GhostFallback fallback = [&](std::uint32_t i, std::uint32_t j, std::uint32_t sig, WaveGridRay& ghost) {
       format::CompactGhost gh;
       if (!reader.next(j * w.rays + i, sig, gh) || !gh.present) return false;
-      dequantizeCompactRay(gh.field, w.position_scale, w.precision.forGhosts(), ghost, nullptr);
+      dequantize->ray(gh.field, ghost, nullptr);
       ghost.signature = sig;
       return true;
     };
-    sheets.push_back(buildWaveSheet(g, format::Encoding::HalfRgbOct16, w.position_scale, r_b, fallback, stats != nullptr ? *stats : local));
+    sheets.push_back(buildWaveSheet(g, format::Encoding::HalfRgbOct16, w.position_scale, r_b, fallback, stats));
     if (!reader.finished()) return false;
   }
   format::encodeWavefrontPayload(w.rays, w.derivatives, w.position_scale, sheets,

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 namespace caustica {
 namespace {
@@ -48,12 +49,20 @@ void packWaveRay(format::Encoding encoding, float position_scale, const glm::vec
       float big = 0.0f;
       for (float c : v) big = std::isfinite(c) ? std::max(big, std::fabs(c)) : big;
       int e = 0;
-      if (big > 0.0f) (void)std::frexp(big, &e);  // big = f 2^e, f in [0.5, 1): big <= 2^e
+      if (big >= std::numeric_limits<float>::min()) {  // big = f 2^e, f in [0.5, 1): big <= 2^e, from its bits
+        std::uint32_t bits;
+        std::memcpy(&bits, &big, 4);
+        e = int((bits >> 23) & 0xFFu) - 126;
+      } else if (big > 0.0f) {
+        (void)std::frexp(big, &e);
+      }
       e = std::clamp(e, -127, 127);
       d[group] = std::uint8_t(e + 128);
-      const float scale = std::ldexp(1.0f, e);
+      // v / 2^e * 127 as one product where 127 / 2^e is a normal float (the same rounding: the
+      // division by a power of two is exact, or underflows far below a mantissa step).
+      const float per_step = e >= -120 ? std::ldexp(127.0f, -e) : 0.0f;
       for (int k = 0; k < 6; ++k) {
-        const float m = std::isfinite(v[k]) ? std::round(v[k] / scale * 127.0f) : 0.0f;
+        const float m = !std::isfinite(v[k]) ? 0.0f : e >= -120 ? std::round(v[k] * per_step) : std::round(v[k] / std::ldexp(1.0f, e) * 127.0f);
         d[2 + 6 * group + k] = std::uint8_t(std::int8_t(std::clamp(m, -127.0f, 127.0f)));
       }
     }

@@ -49,8 +49,10 @@ struct WaveSheetStats {
 [[nodiscard]] bool extrapolateGhost(const WaveGrid& g, std::uint32_t i, std::uint32_t j, std::uint32_t signature, WaveGridRay& out);
 
 // The sheet's records (in `encoding`, half or float, at `position_scale`), ghosts (extrapolated,
-// else from `fallback`), blocks and tree; r_b the bounding radius (the bounds' rounding margin).
+// else from `fallback`, asked for in block, vertex bit, signature order), blocks and tree; r_b the
+// bounding radius (the bounds' rounding margin). `stats` (may be null: not measured) adds what the
+// sheet holds.
 [[nodiscard]] format::WaveSheetBytes buildWaveSheet(const WaveGrid& g, format::Encoding encoding, float position_scale, float r_b,
-                                                    const GhostFallback& fallback, WaveSheetStats& stats);
+                                                    const GhostFallback& fallback, WaveSheetStats* stats);
 
 }  // namespace caustica

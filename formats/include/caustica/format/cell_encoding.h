@@ -69,10 +69,20 @@ namespace caustica::format {
   auto clampc = [](float v) { return v > 0.0f ? (v < kMax ? v : kMax) : 0.0f; };
   r = clampc(r), g = clampc(g), b = clampc(b);
   const float m = std::fmax(r, std::fmax(g, b));
-  int e = std::max(-kB - 1, int(std::floor(std::log2(std::fmax(m, 1e-30f))))) + 1 + kB;
-  float denom = std::ldexp(1.0f, e - kB - kN);
+  // floor(log2 m) from the exponent bits (m is 0 or a normal float here; below 2^-16 the clamp
+  // decides). Where it is one below floor(log2) of a rounded logarithm, m lies just under a power
+  // of two and the check below raises it, so the code is the same.
+  std::uint32_t bits;
+  std::memcpy(&bits, &m, 4);
+  const int floor_log2 = m >= 1e-30f ? int((bits >> 23) & 0xFFu) - 127 : -100;
+  int e = std::max(-kB - 1, floor_log2) + 1 + kB;
+  // Powers of two in [2^-24, 2^8]: dividing by one is multiplying by its (exact) reciprocal.
+  const std::uint32_t denom_bits = std::uint32_t(e - kB - kN + 127) << 23;
+  float denom;
+  std::memcpy(&denom, &denom_bits, 4);
   if (int(std::floor(m / denom + 0.5f)) == (1 << kN)) denom *= 2.0f, ++e;
-  const auto q = [&](float v) { return std::uint32_t(std::floor(v / denom + 0.5f)); };
+  const float inv = 1.0f / denom;
+  const auto q = [&](float v) { return std::uint32_t(std::floor(v * inv + 0.5f)); };
   return q(r) | (q(g) << 9) | (q(b) << 18) | (std::uint32_t(e) << 27);
 }
 

@@ -119,6 +119,19 @@ struct CompactSummary {
   std::uint64_t rays = 0, ghost_traces = 0;  // stored rays; ghosts the builder asks the stream for
 };
 
+// The range of each field (SPEC.md): x and e in [0, (65535 >> shift) + 1], t in
+// [-ceil(200 / t), floor(16 / t)] or exactly kCompactZeroLog, derivatives any 32-bit value.
+class CompactFieldRanges {
+ public:
+  explicit CompactFieldRanges(const CompactPrecision& q) noexcept;
+  [[nodiscard]] bool holds(std::int64_t v, std::uint32_t f) const noexcept {
+    return ((v >= lo_[f]) & (v <= hi_[f])) | ((f - 5u < 3u) & (v == kCompactZeroLog));
+  }
+
+ private:
+  std::int64_t lo_[kCompactRayFields + kCompactDerivFields], hi_[kCompactRayFields + kCompactDerivFields];
+};
+
 // Reads a decoded sheet's ghosts one by one, in the order the sheet builder asks for them; each
 // is predicted from the sheet's rays, so the reader needs to be told where it stands.
 class CompactGhostReader {
@@ -133,6 +146,7 @@ class CompactGhostReader {
  private:
   const CompactWavefront& w_;
   const CompactWaveSheet& sheet_;
+  CompactFieldRanges ranges_;        // of a ghost's fields
   std::vector<std::int32_t> index_;  // grid index -> stored ray, -1 none
   const std::uint8_t* p_;
   const std::uint8_t* end_;
