@@ -75,6 +75,13 @@ endif()
 if(CAUSTICA_BUILD_TOOLS AND NOT (CAUSTICA_BUILD_BAKER AND CAUSTICA_BUILD_LIVE))
   message(FATAL_ERROR "CAUSTICA_BUILD_TOOLS needs CAUSTICA_BUILD_BAKER and CAUSTICA_BUILD_LIVE")
 endif()
+# The Python module (python/: pybind11-dev, Debian's python3 and numpy): with the tools, whose
+# command line its tests compare it with; never in the runtime-alone configure, nor under a
+# sanitizer (an instrumented extension needs an instrumented interpreter: the module's C++ is
+# the runtime's and the baker's, which the sanitized tests cover).
+include(CMakeDependentOption)
+cmake_dependent_option(CAUSTICA_BUILD_PYTHON "The Python module, import caustica (pybind11)" ON
+                       "CAUSTICA_BUILD_TOOLS;NOT CAUSTICA_FUZZ;NOT CAUSTICA_SANITIZE;NOT CAUSTICA_TSAN" OFF)
 if(CAUSTICA_BUILD_TESTS AND NOT CAUSTICA_BUILD_TOOLS)
   message(FATAL_ERROR "CAUSTICA_BUILD_TESTS needs CAUSTICA_BUILD_TOOLS (the tests run the command line)")
 endif()
@@ -127,6 +134,9 @@ if(CAUSTICA_BUILD_TOOLS)
   else()
     message(WARNING "GLFW 3.3 not found (Debian: libglfw3-dev): caustica-viewer and its tests are not built")
   endif()
+endif()
+if(CAUSTICA_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(CAUSTICA_BUILD_TESTS)
   add_subdirectory(tests)

@@ -28,6 +28,7 @@ DEBIAN_PACKAGES=(
   libopenimageio-dev openimageio-tools libopencv-core-dev libopenexr-dev libimath-dev
   libcli11-dev nlohmann-json3-dev libspdlog-dev libassimp-dev
   libgtest-dev libbenchmark-dev
+  python3-dev pybind11-dev python3-numpy python3-pytest
   mesa-vulkan-drivers libvulkan-dev glslc libglfw3-dev xvfb xauth
   fonts-dejavu-core bc time
   assimp-testmodels

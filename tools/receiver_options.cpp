@@ -139,19 +139,4 @@ void ReceiverOptions::addSpp(CLI::App& app) {
       ->check(CLI::Range(1, 4096));
 }
 
-std::vector<glm::vec2> subPixelOffsets(int spp) {
-  std::vector<glm::vec2> out;
-  const int k = int(std::lround(std::sqrt(double(spp))));
-  if (k * k == spp) {
-    for (int b = 0; b < spp; ++b) out.emplace_back((float(b % k) + 0.5f) / float(k) - 0.5f, (float(b / k) + 0.5f) / float(k) - 0.5f);
-    return out;
-  }
-  for (int b = 0; b < spp; ++b) {
-    std::uint32_t bits = std::uint32_t(b), rev = 0;  // radical inverse in base 2
-    for (int i = 0; i < 32; ++i) rev = (rev << 1) | (bits & 1u), bits >>= 1;
-    out.emplace_back((float(b) + 0.5f) / float(spp) - 0.5f, float(double(rev) / 4294967296.0) - 0.5f);
-  }
-  return out;
-}
-
 }  // namespace caustica::cli

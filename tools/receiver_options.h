@@ -39,10 +39,7 @@ struct ReceiverOptions {
   void addSpp(CLI::App& app);
 };
 
-// Where a pixel's `spp` sub-samples lie, in pixel units from its centre (each in [-1/2, 1/2)^2):
-// a square number gives the k x k grid of cell centres (the closed form's `reference
-// --closed-form` averages 4 x 4 the same way), any other the Hammersley set of that many.
-[[nodiscard]] std::vector<glm::vec2> subPixelOffsets(int spp);
+// subPixelOffsets(spp): caustica/receiver_plane.h (the Python module's light maps take it too).
 
 // One number filling the whole of `text` (surrounding white space allowed; "nan" and "inf" parse,
 // the caller decides about them). False for anything else, such as "1.5x".

@@ -5,11 +5,14 @@
 //   C + ((2i + 1)/res - 1) E right + (1 - (2j + 1)/res) E up.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/matrix.hpp>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 namespace caustica {
@@ -70,5 +73,23 @@ struct ReceiverPlane {
     return p;
   }
 };
+
+// Where a pixel's `spp` sub-samples lie, in pixel units from its centre (each in [-1/2, 1/2)^2):
+// a square number gives the k x k grid of cell centres (the closed form's `reference
+// --closed-form` averages 4 x 4 the same way), any other the Hammersley set of that many.
+[[nodiscard]] inline std::vector<glm::vec2> subPixelOffsets(int spp) {
+  std::vector<glm::vec2> out;
+  const int k = int(std::lround(std::sqrt(double(spp))));
+  if (k * k == spp) {
+    for (int b = 0; b < spp; ++b) out.emplace_back((float(b % k) + 0.5f) / float(k) - 0.5f, (float(b / k) + 0.5f) / float(k) - 0.5f);
+    return out;
+  }
+  for (int b = 0; b < spp; ++b) {
+    std::uint32_t bits = std::uint32_t(b), rev = 0;  // radical inverse in base 2
+    for (int i = 0; i < 32; ++i) rev = (rev << 1) | (bits & 1u), bits >>= 1;
+    out.emplace_back((float(b) + 0.5f) / float(spp) - 0.5f, float(double(rev) / 4294967296.0) - 0.5f);
+  }
+  return out;
+}
 
 }  // namespace caustica
