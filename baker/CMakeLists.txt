@@ -2,6 +2,7 @@
 # src/caster_scene.cpp alone, OpenVDB by src/vdb_deposit.cpp alone, assimp by src/mesh_import.cpp.
 add_library(caustica_baker STATIC
   src/scene_parser.cpp
+  src/gltf_scene.cpp
   src/mesh_import.cpp
   src/isolated_import.cpp
   src/mesh_topology.cpp

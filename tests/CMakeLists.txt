@@ -57,6 +57,7 @@ add_dependencies(test_cli caustica)
 caustica_test(test_shards test_shards.cpp)
 add_dependencies(test_shards caustica)
 caustica_test(test_mesh_loader test_mesh_loader.cpp)
+caustica_test(test_gltf_scene test_gltf_scene.cpp)
 caustica_test(test_runtime test_runtime.cpp)
 caustica_test(test_lookup_batch test_lookup_batch.cpp)
 

@@ -1,0 +1,283 @@
+// A glTF file's nodes and materials from its JSON (gltf_scene.h).
+#include "caustica/baker/gltf_scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <set>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <nlohmann/json.hpp>
+
+#include "caustica/baker/error.h"
+
+namespace caustica {
+namespace {
+
+using Json = nlohmann::json;
+
+constexpr std::uint64_t kMaxJsonBytes = 256ull << 20;  // a scene description, not geometry
+constexpr float kSmooth = 0.05f;  // the roughest surface taken as specular (glTF's default roughness is 1)
+
+[[noreturn]] void refuse(const std::string& path, const std::string& what) { throw Error("'" + path + "': " + what, Error::Kind::Input); }
+
+// The JSON text: the whole file, or a .glb's first chunk (which the format requires to be JSON).
+std::string jsonText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) refuse(path, "cannot open the file");
+  in.seekg(0, std::ios::end);
+  const std::uint64_t size = std::uint64_t(in.tellg());
+  in.seekg(0);
+  unsigned char head[20] = {};
+  in.read(reinterpret_cast<char*>(head), std::min<std::uint64_t>(size, 20));
+  auto u32 = [&](int at) { return std::uint32_t(head[at]) | std::uint32_t(head[at + 1]) << 8 | std::uint32_t(head[at + 2]) << 16 | std::uint32_t(head[at + 3]) << 24; };
+  std::uint64_t from = 0, length = size;
+  if (size >= 4 && u32(0) == 0x46546C67u) {  // "glTF": binary
+    if (size < 20 || u32(4) != 2) refuse(path, "a .glb that is not glTF 2 (header)");
+    if (u32(16) != 0x4E4F534Au) refuse(path, "a .glb whose first chunk is not JSON");
+    from = 20, length = u32(12);
+    if (length > size - 20) refuse(path, "a .glb whose JSON chunk runs past the file");
+  }
+  if (length > kMaxJsonBytes) refuse(path, "a glTF JSON of more than 256 MB");
+  std::string text(length, '\0');
+  in.seekg(std::streamoff(from));
+  in.read(text.data(), std::streamsize(length));
+  if (!in) refuse(path, "cannot read the file");
+  return text;
+}
+
+// Typed reads with the glTF default where a key is absent; a present key of the wrong type or a
+// non-finite number is an error naming it.
+struct Reader {
+  const std::string& path;
+  float number(const Json& o, const char* key, float fallback, const std::string& where) const {
+    if (!o.is_object() || !o.contains(key)) return fallback;
+    const Json& v = o[key];
+    if (!v.is_number() || !std::isfinite(v.get<double>())) refuse(path, where + ": '" + key + "' is not a finite number");
+    return float(v.get<double>());
+  }
+  template <int N>
+  void numbers(const Json& o, const char* key, float* out, const std::string& where) const {
+    if (!o.is_object() || !o.contains(key)) return;
+    const Json& v = o[key];
+    if (!v.is_array() || v.size() != N) refuse(path, where + ": '" + key + "' is not " + std::to_string(N) + " numbers");
+    for (int k = 0; k < N; ++k) {
+      if (!v[std::size_t(k)].is_number() || !std::isfinite(v[std::size_t(k)].get<double>()))
+        refuse(path, where + ": '" + key + "' holds a value that is not a finite number");
+      out[k] = float(v[std::size_t(k)].get<double>());
+    }
+  }
+  int index(const Json& o, const char* key, std::size_t count, const std::string& where) const {
+    if (!o.is_object() || !o.contains(key)) return -1;
+    const Json& v = o[key];
+    if (!v.is_number_integer() || v.get<std::int64_t>() < 0 || std::uint64_t(v.get<std::int64_t>()) >= count)
+      refuse(path, where + ": '" + key + "' is not an index below " + std::to_string(count));
+    return int(v.get<std::int64_t>());
+  }
+  const Json& array(const Json& o, const char* key) const {
+    static const Json empty = Json::array();
+    if (!o.contains(key)) return empty;
+    if (!o[key].is_array()) refuse(path, std::string("'") + key + "' is not an array");
+    return o[key];
+  }
+};
+
+GltfMaterial readMaterial(const Reader& r, const Json& m, int index) {
+  GltfMaterial g;
+  g.index = index;
+  const std::string where = "material " + std::to_string(index);
+  if (!m.is_object()) refuse(r.path, where + " is not an object");
+  if (m.contains("name") && m["name"].is_string()) g.name = m["name"].get<std::string>();
+  const Json none = Json::object();
+  const Json& pbr = m.contains("pbrMetallicRoughness") ? m["pbrMetallicRoughness"] : none;
+  r.numbers<4>(pbr, "baseColorFactor", &g.base_colour.x, where);
+  g.metallic = r.number(pbr, "metallicFactor", 1.0f, where);
+  g.roughness = r.number(pbr, "roughnessFactor", 1.0f, where);
+  g.textured = pbr.is_object() && pbr.contains("baseColorTexture");
+  const Json& ext = m.contains("extensions") && m["extensions"].is_object() ? m["extensions"] : none;
+  auto extension = [&](const char* name) -> const Json& { return ext.contains(name) ? ext[name] : none; };
+  const Json& transmission = extension("KHR_materials_transmission");
+  g.transmission = r.number(transmission, "transmissionFactor", 0.0f, where);
+  g.ior = r.number(extension("KHR_materials_ior"), "ior", 1.5f, where);
+  const Json& volume = extension("KHR_materials_volume");
+  g.thickness = r.number(volume, "thicknessFactor", 0.0f, where);
+  g.attenuation_distance = volume.is_object() && volume.contains("attenuationDistance")
+                               ? r.number(volume, "attenuationDistance", 0.0f, where)
+                               : std::numeric_limits<float>::infinity();
+  r.numbers<3>(volume, "attenuationColor", &g.attenuation_colour.x, where);
+  g.dispersion = r.number(extension("KHR_materials_dispersion"), "dispersion", 0.0f, where);
+  g.textured |= (transmission.is_object() && transmission.contains("transmissionTexture")) ||
+                (volume.is_object() && volume.contains("thicknessTexture"));
+  return g;
+}
+
+glm::mat4 localTransform(const Reader& r, const Json& n, const std::string& where) {
+  if (n.contains("matrix")) {
+    float m[16];
+    r.numbers<16>(n, "matrix", m, where);
+    return glm::make_mat4(m);  // column-major, as glTF stores it
+  }
+  float t[3] = {0, 0, 0}, q[4] = {0, 0, 0, 1}, s[3] = {1, 1, 1};
+  r.numbers<3>(n, "translation", t, where);
+  r.numbers<4>(n, "rotation", q, where);
+  r.numbers<3>(n, "scale", s, where);
+  const glm::quat rotation(q[3], q[0], q[1], q[2]);  // glTF: x, y, z, w
+  const float ql = glm::length(glm::vec4(q[0], q[1], q[2], q[3]));
+  if (!(std::fabs(ql - 1.0f) < 1e-3f)) refuse(r.path, where + ": 'rotation' is not a unit quaternion");
+  glm::mat4 m = glm::mat4_cast(glm::normalize(rotation));
+  for (int k = 0; k < 3; ++k) m[k] *= s[k];
+  m[3] = glm::vec4(t[0], t[1], t[2], 1.0f);
+  return m;
+}
+
+}  // namespace
+
+float dispersedIor(float n_d, float dispersion, float nm) noexcept {
+  if (!(dispersion > 0.0f)) return n_d;
+  const float abbe = 20.0f / dispersion;
+  return std::max(1.0f, n_d + (n_d - 1.0f) / abbe * (523655.0f / (nm * nm) - 1.5168f));
+}
+
+GltfScene readGltfScene(const std::string& path) {
+  Json doc;
+  try {
+    doc = Json::parse(jsonText(path));
+  } catch (const Json::exception& e) {
+    refuse(path, std::string("not glTF JSON (") + e.what() + ")");
+  }
+  if (!doc.is_object()) refuse(path, "not a glTF object");
+  const Reader r{path};
+  const Json& asset = doc.contains("asset") ? doc["asset"] : Json();
+  if (!asset.is_object() || !asset.contains("version") || !asset["version"].is_string() ||
+      asset["version"].get<std::string>().rfind("2", 0) != 0)
+    refuse(path, "not glTF 2 (asset.version)");
+  const Json &nodes = r.array(doc, "nodes"), &meshes = r.array(doc, "meshes"), &materials = r.array(doc, "materials");
+  const Json &scenes = r.array(doc, "scenes"), &animations = r.array(doc, "animations");
+  GltfScene out;
+  out.path = path;
+  // The scene shown: the file's, else the first; without scenes every node no other lists.
+  std::vector<int> roots;
+  out.scene = doc.contains("scene") ? r.index(doc, "scene", scenes.size(), "the file") : scenes.empty() ? -1 : 0;
+  std::vector<int> parent(nodes.size(), -1);
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    if (!nodes[k].is_object()) refuse(path, "node " + std::to_string(k) + " is not an object");
+    for (const Json& c : r.array(nodes[k], "children")) {
+      const int child = r.index(Json{{"c", c}}, "c", nodes.size(), "node " + std::to_string(k) + " children");
+      if (parent[std::size_t(child)] >= 0 || child == int(k)) refuse(path, "node " + std::to_string(child) + " has two parents or is its own");
+      parent[std::size_t(child)] = int(k);
+    }
+  }
+  if (out.scene >= 0) {
+    for (const Json& n : r.array(scenes[std::size_t(out.scene)], "nodes"))
+      roots.push_back(r.index(Json{{"n", n}}, "n", nodes.size(), "scene " + std::to_string(out.scene)));
+  } else {
+    for (std::size_t k = 0; k < nodes.size(); ++k)
+      if (parent[k] < 0) roots.push_back(int(k));
+  }
+  std::set<int> targeted;
+  for (const Json& a : animations)
+    for (const Json& c : r.array(a, "channels"))
+      if (c.is_object() && c.contains("target")) {
+        const int n = r.index(c["target"], "node", nodes.size(), "an animation channel");
+        if (n >= 0) targeted.insert(n);
+      }
+  // Depth first; a node met again is a cycle (a node is its own ancestor) or listed twice.
+  std::vector<char> seen(nodes.size(), 0);
+  struct Visit {
+    int node;
+    glm::mat4 parent;
+    bool animated;
+  };
+  std::vector<Visit> stack;
+  for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({*it, glm::mat4(1.0f), false});
+  while (!stack.empty()) {
+    const Visit v = stack.back();
+    stack.pop_back();
+    if (seen[std::size_t(v.node)]) refuse(path, "node " + std::to_string(v.node) + " is reached twice (a node its own ancestor?)");
+    seen[std::size_t(v.node)] = 1;
+    const Json& n = nodes[std::size_t(v.node)];
+    const std::string where = "node " + std::to_string(v.node);
+    GltfNode g;
+    g.index = v.node;
+    if (n.contains("name") && n["name"].is_string()) g.name = n["name"].get<std::string>();
+    g.world = v.parent * localTransform(r, n, where);
+    for (int k = 0; k < 3; ++k) g.scale[k] = glm::length(glm::vec3(g.world[k]));
+    g.animated = v.animated || targeted.count(v.node) != 0;
+    g.skinned = n.contains("skin");
+    g.mesh = r.index(n, "mesh", meshes.size(), where);
+    if (g.mesh >= 0) {
+      const Json& mesh = meshes[std::size_t(g.mesh)];
+      for (const Json& p : r.array(mesh, "primitives")) {
+        const int m = r.index(p, "material", materials.size(), "mesh " + std::to_string(g.mesh) + " primitive");
+        g.materials.push_back(m >= 0 ? readMaterial(r, materials[std::size_t(m)], m) : GltfMaterial{});
+      }
+    }
+    const Json& children = r.array(n, "children");
+    for (auto c = children.rbegin(); c != children.rend(); ++c) stack.push_back({int(c->get<std::int64_t>()), g.world, g.animated});
+    out.nodes.push_back(std::move(g));
+  }
+  return out;
+}
+
+GltfCasterChoice gltfCasterOf(const GltfNode& node) {
+  GltfCasterChoice c;
+  auto decide = [&](GltfCasterChoice::Kind kind, const std::string& why) {
+    c.kind = kind, c.why = why;
+    return c;
+  };
+  char buf[256];
+  if (node.mesh < 0) return decide(GltfCasterChoice::Kind::NotACaster, "no mesh");
+  if (node.materials.empty()) return decide(GltfCasterChoice::Kind::NotACaster, "a mesh without primitives");
+  if (node.skinned) return decide(GltfCasterChoice::Kind::Refused, "a skinned mesh: its shape follows a skeleton's pose; bake a posed copy");
+  for (const GltfMaterial& m : node.materials)
+    if (m.index != node.materials[0].index)
+      return decide(GltfCasterChoice::Kind::Refused, "primitives of different materials: a caster has one; split the mesh by material");
+  const GltfMaterial& m = node.materials[0];
+  const std::string moving = node.animated ? "; animated: baked at its rest transform (the engine poses the asset)" : "";
+  if (m.transmission > 0.0f) {
+    if (m.roughness > kSmooth) {
+      std::snprintf(buf, sizeof buf, "rough transmission (roughness %g > %g; glTF's default is 1, glass sets roughnessFactor 0): "
+                                     "the baker traces specular paths only", double(m.roughness), double(kSmooth));
+      return decide(GltfCasterChoice::Kind::Refused, buf);
+    }
+    if (!(m.thickness > 0.0f))
+      return decide(GltfCasterChoice::Kind::Refused, "thin-walled transmission (no KHR_materials_volume thickness): a sheet bends "
+                                                     "no light into a caustic; give it a thickness to bake it as solid glass");
+    if (!(m.ior >= 1.0f)) return decide(GltfCasterChoice::Kind::Refused, "an IOR below 1");
+    for (int k = 0; k < 3; ++k)
+      if (!(m.attenuation_colour[k] > 0.0f) && std::isfinite(m.attenuation_distance))
+        return decide(GltfCasterChoice::Kind::Refused, "an attenuation colour of 0 in a channel absorbs all of it at any depth");
+    if (std::isfinite(m.attenuation_distance) && !(m.attenuation_distance > 0.0f))
+      return decide(GltfCasterChoice::Kind::Refused, "an attenuation distance that is not > 0");
+    c.material.type = format::MaterialType::Dielectric;
+    for (int k = 0; k < 3; ++k) {
+      c.material.ior[k] = dispersedIor(m.ior, m.dispersion, kGltfChannelNm[k]);
+      // Beer-Lambert: sigma = -ln(colour) / distance (colour above 1 would add light: clamped).
+      c.material.absorption[k] =
+          std::isfinite(m.attenuation_distance) ? -std::log(std::min(1.0f, m.attenuation_colour[k])) / m.attenuation_distance : 0.0f;
+    }
+    std::snprintf(buf, sizeof buf, "solid glass: transmission %g%s, IOR %g%s, thickness %g", double(m.transmission),
+                  m.transmission < 1.0f ? " (baked as 1: the rest is the surface's diffuse light)" : "", double(m.ior),
+                  m.dispersion > 0.0f ? " dispersed per channel" : "", double(m.thickness));
+    return decide(GltfCasterChoice::Kind::Dielectric, buf + moving + (m.textured ? "; textures ignored (their factors used)" : ""));
+  }
+  if (m.metallic >= 0.999f) {
+    if (m.roughness > kSmooth) {
+      // (glTF's default material is one: metallic 1, roughness 1)
+      std::snprintf(buf, sizeof buf, "a rough metal (roughness %g > %g) scatters light, it focuses none%s", double(m.roughness),
+                    double(kSmooth), m.index < 0 ? " (glTF's default material)" : "");
+      return decide(GltfCasterChoice::Kind::NotACaster, buf);
+    }
+    c.material.type = format::MaterialType::Metal;
+    c.material.reflectance = glm::vec3(m.base_colour);  // a metal's F0 is its base colour
+    return decide(GltfCasterChoice::Kind::Metal, "a smooth metal: reflectance its base colour" + moving +
+                                                     (m.textured ? "; textures ignored (their factors used)" : ""));
+  }
+  std::snprintf(buf, sizeof buf, "opaque (transmission 0, metallic %g)", double(m.metallic));
+  return decide(GltfCasterChoice::Kind::NotACaster, buf);
+}
+
+}  // namespace caustica
