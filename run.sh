@@ -198,11 +198,11 @@ case "$cmd" in
       log "configuring $fuzz_dir (clang, -fsanitize=fuzzer,address,undefined)"
       CC=clang CXX=clang++ cmake -S "$ROOT" -B "$fuzz_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCAUSTICA_FUZZ=ON >/dev/null
     fi
-    cmake --build "$fuzz_dir" -j "$JOBS" --target fuzz_asset_reader fuzz_scene_parser >/dev/null
+    cmake --build "$fuzz_dir" -j "$JOBS" --target fuzz_asset_reader fuzz_scene_parser fuzz_gltf_scene >/dev/null
     # CAUSTICA_FUZZ_SMOKE=1 (ctest run_sh.fuzz_smoke): everything under out/fuzz-smoke, the corpus
     # and tests/regression left as they are.
     smoke=${CAUSTICA_FUZZ_SMOKE:-0}
-    for t in asset_reader scene_parser; do
+    for t in asset_reader scene_parser gltf_scene; do
       work=$ROOT/out/fuzz/$t seeds=$ROOT/tests/fuzz_corpus/$t crashes=$ROOT/tests/regression/$t
       [ "$smoke" = 1 ] && work=$ROOT/out/fuzz-smoke/$t crashes=$ROOT/out/fuzz-smoke/crashes/$t && rm -rf "$work" "$crashes"
       mkdir -p "$work" "$crashes"

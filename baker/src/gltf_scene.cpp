@@ -24,29 +24,45 @@ constexpr float kSmooth = 0.05f;  // the roughest surface taken as specular (glT
 
 [[noreturn]] void refuse(const std::string& path, const std::string& what) { throw Error("'" + path + "': " + what, Error::Kind::Input); }
 
-// The JSON text: the whole file, or a .glb's first chunk (which the format requires to be JSON).
-std::string jsonText(const std::string& path) {
+constexpr std::uint32_t kGlbMagic = 0x46546C67u, kJsonChunk = 0x4E4F534Au;  // "glTF", "JSON"
+
+std::uint32_t u32At(const std::string& bytes, std::size_t at) {
+  auto b = [&](std::size_t k) { return std::uint32_t(static_cast<unsigned char>(bytes[at + k])); };
+  return b(0) | b(1) << 8 | b(2) << 16 | b(3) << 24;
+}
+
+// The JSON text of a file's bytes: all of them, or a .glb's first chunk (which the format
+// requires to be JSON; the bytes may end after it).
+std::string jsonOf(const std::string& bytes, const std::string& path) {
+  if (bytes.size() < 4 || u32At(bytes, 0) != kGlbMagic) {
+    if (bytes.size() > kMaxJsonBytes) refuse(path, "a glTF JSON of more than 256 MB");
+    return bytes;
+  }
+  if (bytes.size() < 20 || u32At(bytes, 4) != 2) refuse(path, "a .glb that is not glTF 2 (header)");
+  if (u32At(bytes, 16) != kJsonChunk) refuse(path, "a .glb whose first chunk is not JSON");
+  const std::uint64_t length = u32At(bytes, 12);
+  if (length > kMaxJsonBytes) refuse(path, "a glTF JSON of more than 256 MB");
+  if (length > bytes.size() - 20) refuse(path, "a .glb whose JSON chunk runs past the file");
+  return bytes.substr(20, std::size_t(length));
+}
+
+// A file's bytes up to the end of its JSON: a .glb's header and JSON chunk (not its geometry).
+std::string jsonBytesOfFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) refuse(path, "cannot open the file");
   in.seekg(0, std::ios::end);
   const std::uint64_t size = std::uint64_t(in.tellg());
   in.seekg(0);
-  unsigned char head[20] = {};
-  in.read(reinterpret_cast<char*>(head), std::min<std::uint64_t>(size, 20));
-  auto u32 = [&](int at) { return std::uint32_t(head[at]) | std::uint32_t(head[at + 1]) << 8 | std::uint32_t(head[at + 2]) << 16 | std::uint32_t(head[at + 3]) << 24; };
-  std::uint64_t from = 0, length = size;
-  if (size >= 4 && u32(0) == 0x46546C67u) {  // "glTF": binary
-    if (size < 20 || u32(4) != 2) refuse(path, "a .glb that is not glTF 2 (header)");
-    if (u32(16) != 0x4E4F534Au) refuse(path, "a .glb whose first chunk is not JSON");
-    from = 20, length = u32(12);
-    if (length > size - 20) refuse(path, "a .glb whose JSON chunk runs past the file");
-  }
-  if (length > kMaxJsonBytes) refuse(path, "a glTF JSON of more than 256 MB");
-  std::string text(length, '\0');
-  in.seekg(std::streamoff(from));
-  in.read(text.data(), std::streamsize(length));
+  std::string head(std::size_t(std::min<std::uint64_t>(size, 20)), '\0');
+  in.read(head.data(), std::streamsize(head.size()));
+  std::uint64_t wanted = size;
+  if (head.size() == 20 && u32At(head, 0) == kGlbMagic) wanted = std::min<std::uint64_t>(size, 20 + std::uint64_t(u32At(head, 12)));
+  if (wanted > kMaxJsonBytes + 20) refuse(path, "a glTF JSON of more than 256 MB");
+  std::string bytes(std::size_t(wanted), '\0');
+  in.seekg(0);
+  in.read(bytes.data(), std::streamsize(wanted));
   if (!in) refuse(path, "cannot read the file");
-  return text;
+  return bytes;
 }
 
 // Typed reads with the glTF default where a key is absent; a present key of the wrong type or a
@@ -141,10 +157,12 @@ float dispersedIor(float n_d, float dispersion, float nm) noexcept {
   return std::max(1.0f, n_d + (n_d - 1.0f) / abbe * (523655.0f / (nm * nm) - 1.5168f));
 }
 
-GltfScene readGltfScene(const std::string& path) {
+GltfScene readGltfScene(const std::string& path) { return parseGltfScene(jsonBytesOfFile(path), path); }
+
+GltfScene parseGltfScene(const std::string& bytes, const std::string& path) {
   Json doc;
   try {
-    doc = Json::parse(jsonText(path));
+    doc = Json::parse(jsonOf(bytes, path));
   } catch (const Json::exception& e) {
     refuse(path, std::string("not glTF JSON (") + e.what() + ")");
   }

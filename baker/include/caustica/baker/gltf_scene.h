@@ -54,6 +54,8 @@ struct GltfScene {
 // Reads the file's JSON (a .glb's JSON chunk). Throws Error (Kind::Input), one line naming the
 // file: not JSON, not glTF 2, an index out of range, a node its own ancestor.
 [[nodiscard]] GltfScene readGltfScene(const std::string& path);
+// The same from a file's bytes (a .glb's may end after its JSON chunk); `path` names it in errors.
+[[nodiscard]] GltfScene parseGltfScene(const std::string& bytes, const std::string& path);
 
 // What a node becomes, and why.
 struct GltfCasterChoice {
