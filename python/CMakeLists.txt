@@ -17,7 +17,9 @@ pybind11_add_module(caustica_python MODULE NO_EXTRAS caustica_module.cpp ${PROJE
 target_include_directories(caustica_python PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 set_target_properties(caustica_python PROPERTIES OUTPUT_NAME caustica LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_link_libraries(caustica_python PRIVATE caustica_baker caustica_runtime nlohmann_json::nlohmann_json)
-install(TARGETS caustica_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
+# Where Debian's python3 looks (not ${CMAKE_INSTALL_LIBDIR}: with the prefix /usr that is the
+# multiarch lib/x86_64-linux-gnu, which no interpreter searches).
+install(TARGETS caustica_python LIBRARY DESTINATION lib/python3/dist-packages)
 
 if(CAUSTICA_BUILD_TESTS)
   add_test(NAME python.module COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
