@@ -45,12 +45,6 @@ PyObject* error_type = nullptr;
   throw py::error_already_set();
 }
 
-const char* encodingName(caustica::format::Encoding e) {
-  using caustica::format::Encoding;
-  return e == Encoding::HalfRgbOct16 ? "half_rgb_oct16" : e == Encoding::Rgb9e5Oct16 ? "rgb9e5_oct16"
-       : e == Encoding::CompactWave ? "compact_wavefront" : "float32_rgb_oct16";
-}
-
 // The header as `caustica info` names it (its fields that the header holds).
 py::dict infoOf(const caustica::CausticAsset& a) {
   const caustica::format::AssetHeader& h = a.header();
@@ -58,7 +52,7 @@ py::dict infoOf(const caustica::CausticAsset& a) {
   d["light_samples"] = a.sampleCount();
   d["geodesic_level"] = h.geodesic_level;
   d["volume_type"] = caustica::format::volumeTypeName(h.volume_type);
-  d["encoding"] = encodingName(h.encoding);
+  d["encoding"] = caustica::format::encodingName(h.encoding);
   d["centre"] = py::make_tuple(h.centre[0], h.centre[1], h.centre[2]);
   d["bounding_radius"] = h.bounding_radius;
   d["metres_per_unit"] = h.metres_per_unit;
@@ -87,10 +81,11 @@ caustica::LookupOptions lookupOptions(const std::string& method, const std::stri
   return o;
 }
 
-// An (N, 3) array as float32 (a copy where it is not already one, C-contiguous).
-using Float3s = py::array_t<float, py::array::c_style | py::array::forcecast>;
-Float3s rows3(const py::handle& in, const char* what) {
-  Float3s a = Float3s::ensure(in);
+// An array as float32 (a copy where it is not already one, C-contiguous); null where it is none.
+using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
+// An (N, 3) one.
+FloatArray rows3(const py::handle& in, const char* what) {
+  FloatArray a = FloatArray::ensure(in);
   if (!a || a.ndim() != 2 || a.shape(1) != 3) fail(std::string(what) + " must be an (N, 3) array of numbers");
   return a;
 }
@@ -102,7 +97,7 @@ py::array_t<float> imageArray(const std::vector<glm::vec3>& pixels, int res) {
   return out;
 }
 caustica::cli::Image imageOf(const py::handle& in, const char* what) {
-  const py::array_t<float, py::array::c_style | py::array::forcecast> a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(in);
+  const FloatArray a = FloatArray::ensure(in);
   if (!a || a.ndim() != 3 || a.shape(2) != 3) fail(std::string(what) + " must be an (H, W, 3) array of numbers");
   caustica::cli::Image im;
   im.height = int(a.shape(0)), im.width = int(a.shape(1));
@@ -177,7 +172,7 @@ PYBIND11_MODULE(caustica, m) {
              const std::string& normal) {
             glm::mat4 object_to_world(1.0f);
             if (!pose.is_none()) {
-              const py::array_t<float, py::array::c_style | py::array::forcecast> p = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(pose);
+              const FloatArray p = FloatArray::ensure(pose);
               if (!p || p.ndim() != 2 || p.shape(0) != 4 || p.shape(1) != 4) fail("pose must be a 4 x 4 object-to-world matrix");
               for (int r = 0; r < 4; ++r)
                 for (int c = 0; c < 4; ++c) object_to_world[c][r] = p.at(r, c);  // numpy rows, glm columns
@@ -194,7 +189,7 @@ PYBIND11_MODULE(caustica, m) {
       .def(
           "lookup",
           [](const caustica::CausticAsset& a, const caustica::CausticFrame& frame, const py::handle& points_in, const py::handle& normals_in) {
-            const Float3s points = rows3(points_in, "points"), normals = rows3(normals_in, "normals");
+            const FloatArray points = rows3(points_in, "points"), normals = rows3(normals_in, "normals");
             if (points.shape(0) != normals.shape(0)) fail("points and normals must have as many rows");
             const std::size_t n = std::size_t(points.shape(0));
             const glm::vec3* p = reinterpret_cast<const glm::vec3*>(points.data());
@@ -221,6 +216,8 @@ PYBIND11_MODULE(caustica, m) {
             caustica::ReceiverPlane plane;
             if (res < 1 || res > 16384) fail("res must be 1 to 16384 pixels");
             if (spp < 1 || spp > 4096) fail("spp must be 1 to 4096");
+            if (spp > 1 && a.hasBeams() && !point_lookups)
+              fail("spp takes point lookups (point_lookups=True): a wavefront asset's map is already the exact mean over each pixel");
             if (!caustica::ReceiverPlane::make(glm::vec3(centre[0], centre[1], centre[2]), glm::vec3(normal[0], normal[1], normal[2]),
                                                glm::vec3(up[0], up[1], up[2]), extent, res, plane))
               fail("the plane's normal must be non-zero, up not parallel to it, extent > 0");
@@ -245,6 +242,7 @@ PYBIND11_MODULE(caustica, m) {
         caustica::ReceiverPlane plane;
         if (res < 1 || res > 16384) fail("res must be 1 to 16384 pixels");
         if (photons < 1) fail("photons must be at least 1");
+        if (threads < 0) fail("threads must be >= 0 (0: all cores)");
         if (!caustica::ReceiverPlane::make(glm::vec3(centre[0], centre[1], centre[2]), glm::vec3(normal[0], normal[1], normal[2]),
                                            glm::vec3(up[0], up[1], up[2]), extent, res, plane))
           fail("the plane's normal must be non-zero, up not parallel to it, extent > 0");

@@ -32,10 +32,7 @@ Run addInfo(CLI::App& app) {
     std::uint64_t payload_bytes = 0;
     for (std::size_t i = 0; i < v.sampleCount(); ++i) payload_bytes += v.payloadSize(i);
     j["bytes_per_sample"] = payload_bytes / std::max<std::size_t>(1, v.sampleCount());
-    j["encoding"] = h.encoding == format::Encoding::HalfRgbOct16   ? "half_rgb_oct16"
-                    : h.encoding == format::Encoding::Rgb9e5Oct16 ? "rgb9e5_oct16"
-                    : h.encoding == format::Encoding::CompactWave ? "compact_wavefront"
-                                                                   : "float32_rgb_oct16";
+    j["encoding"] = format::encodingName(h.encoding);
     j["centre"] = h.centre;
     j["bounding_radius"] = h.bounding_radius;
     j["metres_per_unit"] = h.metres_per_unit;

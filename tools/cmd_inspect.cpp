@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <filesystem>
 
 #include "caustica/baker/caster_geometry.h"
 #include "caustica/baker/error.h"
@@ -84,7 +85,7 @@ nlohmann::ordered_json gltfListing(const GltfScene& scene) {
 }
 
 bool isGltf(const std::string& path) {
-  std::string ext = path.size() >= 5 ? path.substr(path.find_last_of('.') == std::string::npos ? path.size() : path.find_last_of('.')) : "";
+  std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
   return ext == ".gltf" || ext == ".glb";
 }

@@ -172,6 +172,8 @@ Run addRender(CLI::App& app) {
     image.pixels.resize(std::size_t(plane.res) * plane.res);
     const bool exact = asset.hasBeams() && !o->points;
     if (!exact && o->lookup.wave_blend == "per-ray") throw Error("--wave-blend per-ray needs the exact means of a wavefront asset (no --point-lookups)");
+    if (exact && o->receiver.spp > 1)
+      throw Error("--spp takes point lookups (--point-lookups): a wavefront asset's map is already the exact mean over each pixel");
     double fell_back = 0.0;
     if (exact) image.pixels = exactWavefrontMeans(asset, frame, plane, &fell_back);
     if (exact && o->lookup.wave_blend == "per-ray")

@@ -88,9 +88,12 @@ struct Reader {
   }
   int index(const Json& o, const char* key, std::size_t count, const std::string& where) const {
     if (!o.is_object() || !o.contains(key)) return -1;
-    const Json& v = o[key];
+    return indexValue(o[key], count, where + ": '" + key + "'");
+  }
+  // An array element that must be an index below `count`.
+  int indexValue(const Json& v, std::size_t count, const std::string& what) const {
     if (!v.is_number_integer() || v.get<std::int64_t>() < 0 || std::uint64_t(v.get<std::int64_t>()) >= count)
-      refuse(path, where + ": '" + key + "' is not an index below " + std::to_string(count));
+      refuse(path, what + " is not an index below " + std::to_string(count));
     return int(v.get<std::int64_t>());
   }
   const Json& array(const Json& o, const char* key) const {
@@ -183,14 +186,14 @@ GltfScene parseGltfScene(const std::string& bytes, const std::string& path) {
   for (std::size_t k = 0; k < nodes.size(); ++k) {
     if (!nodes[k].is_object()) refuse(path, "node " + std::to_string(k) + " is not an object");
     for (const Json& c : r.array(nodes[k], "children")) {
-      const int child = r.index(Json{{"c", c}}, "c", nodes.size(), "node " + std::to_string(k) + " children");
+      const int child = r.indexValue(c, nodes.size(), "node " + std::to_string(k) + ": a child");
       if (parent[std::size_t(child)] >= 0 || child == int(k)) refuse(path, "node " + std::to_string(child) + " has two parents or is its own");
       parent[std::size_t(child)] = int(k);
     }
   }
   if (out.scene >= 0) {
     for (const Json& n : r.array(scenes[std::size_t(out.scene)], "nodes"))
-      roots.push_back(r.index(Json{{"n", n}}, "n", nodes.size(), "scene " + std::to_string(out.scene)));
+      roots.push_back(r.indexValue(n, nodes.size(), "scene " + std::to_string(out.scene) + ": a node"));
   } else {
     for (std::size_t k = 0; k < nodes.size(); ++k)
       if (parent[k] < 0) roots.push_back(int(k));

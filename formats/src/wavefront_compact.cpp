@@ -47,6 +47,17 @@ struct VarintReader {
     ok = false;
     return 0;
   }
+  // next() where at least ten bytes remain: no check of the end a byte.
+  std::uint64_t nextUnchecked() {
+    std::uint64_t v = 0;
+    for (int shift = 0; shift < 70; shift += 7) {
+      const std::uint8_t b = *p++;
+      v |= std::uint64_t(b & 0x7Fu) << shift;
+      if (!(b & 0x80u)) return v;
+    }
+    ok = false;
+    return 0;
+  }
   std::int64_t nextSigned() {
     const std::uint64_t z = next();
     return std::int64_t(z >> 1) ^ -std::int64_t(z & 1u);
@@ -66,31 +77,14 @@ int readResiduals(const std::uint8_t* p, const std::uint8_t* end, Field* fields,
     out = Field(v);
     fits &= v == out;
   };
+  VarintReader in{p, end};
   for (std::size_t r = 0; r < rays; ++r) {
     Field* f = fields + r * stride + first;
-    if (end - p >= 10 * std::ptrdiff_t(per_ray)) {
-      // No varint of this ray can run past the end: no check a byte.
-      for (std::uint32_t k = 0; k < per_ray; ++k) {
-        std::uint64_t v = *p++;
-        if (v >= 0x80u) {
-          v &= 0x7Fu;
-          for (int shift = 7;; shift += 7) {
-            const std::uint8_t b = *p++;
-            v |= std::uint64_t(b & 0x7Fu) << shift;
-            if (!(b & 0x80u)) break;
-            if (shift == 63) return -1;  // longer than ten bytes
-          }
-        }
-        store(v, f[k]);
-      }
-    } else {
-      VarintReader in{p, end};
-      for (std::uint32_t k = 0; k < per_ray; ++k) store(in.next(), f[k]);
-      if (!in.ok) return -1;
-      p = in.p;
-    }
+    const bool unchecked = in.end - in.p >= 10 * std::ptrdiff_t(per_ray);  // (no varint of this ray can run past the end)
+    for (std::uint32_t k = 0; k < per_ray; ++k) store(unchecked ? in.nextUnchecked() : in.next(), f[k]);
+    if (!in.ok) return -1;
   }
-  return p != end ? -1 : fits ? 0 : 1;
+  return in.p != end ? -1 : fits ? 0 : 1;
 }
 
 // --- Prediction: each stored ray from decoded neighbours on its own path ------------------------
@@ -111,10 +105,8 @@ class RayPredictor {
 
   // The prediction of the ray at grid index n (which holds a stored ray), then records it as ray
   // `stored` (its fields are about to be known).
-  Prediction next(std::uint32_t n, std::int32_t stored) { return next(n % M_, n / M_, stored); }
-  // The same at ray (i, j) = (n % M, n / M), for callers that walk the grid.
-  Prediction next(std::int64_t i, std::int64_t j, std::int32_t stored) {
-    const std::size_t n = std::size_t(j) * M_ + std::size_t(i);
+  Prediction next(std::uint32_t n, std::int32_t stored) {
+    const std::int64_t i = n % M_, j = n / M_;
     const std::uint32_t s = sig_[n];
     auto on = [&](std::int64_t a, std::int64_t b) -> std::int32_t {
       if (a < 0 || b < 0 || a >= std::int64_t(M_) || b >= std::int64_t(M_)) return -1;
@@ -419,8 +411,7 @@ Status parseCompact(const std::uint8_t* data, std::uint64_t size, const AssetHea
     bool in_range = true;
     for (std::uint32_t n = 0; n < N; ++n) {
       if (sh.ray_signature[n] == 0) continue;
-      const std::uint32_t i = n % w.rays, j = n / w.rays;  // (the rays only: most of the grid is empty)
-      const Prediction p = predictor.next(i, j, stored);
+      const Prediction p = predictor.next(n, stored);
       predictAll(p, sh.fields.data(), std::uint32_t(F), predicted);
       std::int32_t* out_fields = &sh.fields[std::size_t(stored) * F];
       const std::int64_t* wide_residual = wide.empty() ? nullptr : &wide[std::size_t(stored) * F];

@@ -220,3 +220,20 @@ def test_reference_equals_caustica_reference_to_the_bit(tmp_path):
     assert np.count_nonzero(ours.max(axis=2)) > p["res"]
     with pytest.raises(caustica.Error, match="nope.json"):
         caustica.reference(str(tmp_path / "nope.json"), LIGHT, **p, photons=10)
+
+
+def test_spp_on_an_exact_wavefront_map_is_refused(asset_path, tmp_path):
+    """A wavefront map is the exact mean over each pixel: sub-samples only with point lookups, in
+    the module and in `caustica render` alike (never silently ignored)."""
+    asset = caustica.Asset(asset_path)
+    frame = asset.prepare(LIGHT)
+    if not asset.info["beams"]:
+        assert asset.light_map(frame, **PLANE, spp=4).shape == (PLANE["res"], PLANE["res"], 3)
+        return
+    with pytest.raises(caustica.Error, match="point_lookups"):
+        asset.light_map(frame, **PLANE, spp=4)
+    p = PLANE
+    r = run("render", asset_path, "--light", ",".join(map(str, LIGHT)), "--plane", ",".join(map(str, (*p["centre"], *p["normal"]))),
+            "--up", "0,0,1", "--extent", "1", "--res", "8", "--spp", "4", "-o", str(tmp_path / "x.csv"))
+    assert r.returncode == 2 and "--point-lookups" in r.stderr and r.stderr.count("\n") == 1
+    assert not (tmp_path / "x.csv").exists()

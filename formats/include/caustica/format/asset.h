@@ -32,6 +32,11 @@ enum class VolumeType : std::uint32_t { Grid = 1, Shells = 2, Sparse = 3, Wavefr
 // CompactWave: wavefront payloads only, predicted integers in zstd streams (wavefront_compact.h),
 // decoded by the runtime into the HalfRgbOct16 form before any lookup reads a record.
 enum class Encoding : std::uint32_t { Float32RgbOct16 = 1, HalfRgbOct16 = 2, Rgb9e5Oct16 = 3, CompactWave = 4 };
+// The encoding's name as `caustica info` (and the Python module's info) print it.
+[[nodiscard]] constexpr const char* encodingName(Encoding e) noexcept {
+  return e == Encoding::HalfRgbOct16 ? "half_rgb_oct16" : e == Encoding::Rgb9e5Oct16 ? "rgb9e5_oct16"
+       : e == Encoding::CompactWave ? "compact_wavefront" : "float32_rgb_oct16";
+}
 // The encoding of the records a lookup reads: a compact payload's decoded form is half.
 [[nodiscard]] constexpr Encoding recordEncoding(Encoding e) noexcept { return e == Encoding::CompactWave ? Encoding::HalfRgbOct16 : e; }
 // Caster symmetry (scene key bake.symmetry). Sphere: one light sample serves every direction.
