@@ -58,6 +58,8 @@ caustica_test(test_shards test_shards.cpp)
 add_dependencies(test_shards caustica)
 caustica_test(test_mesh_loader test_mesh_loader.cpp)
 caustica_test(test_gltf_scene test_gltf_scene.cpp)
+caustica_test(test_gltf_bake test_gltf_bake.cpp)
+add_dependencies(test_gltf_bake caustica)
 caustica_test(test_runtime test_runtime.cpp)
 caustica_test(test_lookup_batch test_lookup_batch.cpp)
 

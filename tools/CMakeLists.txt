@@ -10,6 +10,7 @@ add_executable(caustica
   image_io.cpp
   image_metrics.cpp
   view_layers.cpp
+  bake_settings.cpp
   cmd_bake.cpp
   cmd_merge.cpp
   cmd_bake_all.cpp

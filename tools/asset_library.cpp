@@ -1,6 +1,7 @@
 #include "asset_library.h"
 
 #include <algorithm>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 
@@ -8,9 +9,11 @@
 
 #include "caustica/baker/error.h"
 #include "caustica/baker/fnv1a.h"
+#include "caustica/baker/gltf_scene.h"
 #include "caustica/baker/scene.h"
 #include "caustica/format/asset.h"
 #include "caustica/format/asset_reader.h"
+#include "bake_settings.h"
 #include "text_file.h"
 
 namespace caustica::cli {
@@ -47,17 +50,29 @@ std::vector<LibraryEntry> loadLibrary(const std::string& path, const std::string
     for (const fs::path& f : files) {
       const nlohmann::json j = parseJson(f.string());
       if (!j.is_object() || !j.contains("caster")) continue;  // not a scene
-      out.push_back(LibraryEntry{fs::absolute(f).string(), fs::absolute(dest / (f.stem().string() + ".caustic")).string(), 0});
+      out.push_back(LibraryEntry{fs::absolute(f).string(), fs::absolute(dest / (f.stem().string() + ".caustic")).string(), 0, {}});
     }
     if (out.empty()) throw Error("'" + path + "' holds no scene (*.json with a \"caster\")");
     return out;
   }
   if (!fs::exists(path, ec)) throw Error("no library '" + path + "'");
-  const nlohmann::json j = parseJson(path);
   const fs::path base = fs::absolute(path).parent_path();
+  if (isGltfPath(path)) {  // a glTF file: its casters
+    const GltfScene file = readGltfScene(path);
+    std::vector<const GltfNode*> casters;
+    for (const GltfNode& n : file.nodes)
+      if (const GltfCasterChoice c = gltfCasterOf(n); c.kind == GltfCasterChoice::Kind::Dielectric || c.kind == GltfCasterChoice::Kind::Metal)
+        casters.push_back(&n);
+    if (casters.empty()) throw Error("'" + path + "' has no caster (caustica inspect lists what each node is)");
+    const std::vector<std::string> outputs = gltfAssetPaths(path, casters, (out_dir.empty() ? base : fs::path(out_dir)).string() + "/");
+    for (std::size_t k = 0; k < casters.size(); ++k)
+      out.push_back(LibraryEntry{fs::absolute(path).string(), fs::absolute(outputs[k]).lexically_normal().string(), 0, gltfNodeLabel(*casters[k])});
+    return out;
+  }
+  const nlohmann::json j = parseJson(path);
   if (j.is_object() && j.contains("caster")) {  // one scene
     const fs::path dest = out_dir.empty() ? base : fs::path(out_dir);
-    out.push_back(LibraryEntry{fs::absolute(path).string(), fs::absolute(dest / (fs::path(path).stem().string() + ".caustic")).string(), 0});
+    out.push_back(LibraryEntry{fs::absolute(path).string(), fs::absolute(dest / (fs::path(path).stem().string() + ".caustic")).string(), 0, {}});
     return out;
   }
   if (!j.is_object() || !j.contains("assets") || !j["assets"].is_array() || j["assets"].empty())
@@ -68,9 +83,16 @@ std::vector<LibraryEntry> loadLibrary(const std::string& path, const std::string
     if (!a.is_object() || !a.contains("scene") || !a["scene"].is_string() || !a.contains("output") || !a["output"].is_string())
       throw Error(where + " needs \"scene\" and \"output\" (paths)");
     for (const auto& item : a.items())
-      if (item.key() != "scene" && item.key() != "output" && item.key() != "shards") throw Error(where + ": unknown key '" + item.key() + "'");
+      if (item.key() != "scene" && item.key() != "output" && item.key() != "shards" && item.key() != "node")
+        throw Error(where + ": unknown key '" + item.key() + "'");
     LibraryEntry e{(base / a["scene"].get<std::string>()).lexically_normal().string(),
-                   (base / a["output"].get<std::string>()).lexically_normal().string(), 0};
+                   (base / a["output"].get<std::string>()).lexically_normal().string(), 0, {}};
+    if (isGltfPath(e.scene) != a.contains("node"))
+      throw Error(where + (a.contains("node") ? ": \"node\" names a node of a glTF scene (.gltf, .glb)" : ": a glTF scene needs the \"node\" to bake"));
+    if (a.contains("node")) {
+      if (!a["node"].is_string() || a["node"].get<std::string>().empty()) throw Error(where + ".node must be a node's name (or \"#N\")");
+      e.node = a["node"].get<std::string>();
+    }
     if (a.contains("shards")) {
       if (!a["shards"].is_number_unsigned() || a["shards"].get<std::uint64_t>() < 1 || a["shards"].get<std::uint64_t>() > 100000)
         throw Error(where + ".shards must be a whole number from 1");
@@ -85,14 +107,29 @@ std::vector<LibraryEntry> loadLibrary(const std::string& path, const std::string
 
 std::string toolVersion() { return std::string("caustica ") + CAUSTICA_VERSION + " format " + std::to_string(format::kFormatVersion); }
 
-std::string inputsHash(const std::string& scene_path) {
+std::string inputsHash(const LibraryEntry& entry) {
   Fnv1a h;
-  const std::string canonical = parseJson(scene_path).dump();
-  h.bytes(canonical.data(), canonical.size());
-  const SceneDesc scene = loadScene(scene_path);  // Error for a bad scene: named before any bake starts
-  if (!scene.caster.mesh_path.empty()) {
-    const std::string mesh = readTextFile(scene.caster.mesh_path);
-    h.bytes(mesh.data(), mesh.size());
+  auto file = [&](const std::string& path) {
+    const std::string bytes = readTextFile(path);
+    h.bytes(bytes.data(), bytes.size());
+  };
+  // A glTF file's geometry is in its buffers, which may be files beside it.
+  auto gltf = [&](const std::string& path) {
+    file(path);
+    for (const std::string& b : readGltfScene(path).buffer_files) file(b);
+  };
+  if (!entry.node.empty()) {
+    const GltfScene model = readGltfScene(entry.scene);
+    (void)gltfCaster(model, findGltfNode(model, entry.node));  // Error for a node that is no caster, before any bake starts
+    gltf(entry.scene);
+    h.bytes(entry.node.data(), entry.node.size());
+    h.bytes(kGltfBakeDefaults, std::strlen(kGltfBakeDefaults));
+  } else {
+    const std::string canonical = parseJson(entry.scene).dump();
+    h.bytes(canonical.data(), canonical.size());
+    const SceneDesc scene = loadScene(entry.scene);  // Error for a bad scene: named before any bake starts
+    if (!scene.caster.gltf_node.empty()) gltf(scene.caster.mesh_path);
+    else if (!scene.caster.mesh_path.empty()) file(scene.caster.mesh_path);
   }
   const std::string tool = toolVersion();
   h.bytes(tool.data(), tool.size());

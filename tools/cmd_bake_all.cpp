@@ -42,6 +42,7 @@ AssetPlan plan(const LibraryEntry& e, std::uint32_t shards, int threads, const s
   // --resume: a bake killed or requeued (a farm's preemption) continues its partial file.
   std::vector<std::string> common{"--quiet", "--resume"};
   if (threads > 0) common.insert(common.end(), {"--threads", std::to_string(threads)});
+  if (!e.node.empty()) common.insert(common.end(), {"--node", e.node});
   if (shards <= 1) {
     p.bakes.push_back({"bake", e.scene, "-o", e.output});
   } else {
@@ -78,7 +79,8 @@ Run addBakeAll(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   app.add_option("library", o->library,
-                 "LIBRARY.json ({\"assets\": [{\"scene\", \"output\", \"shards\"}]}), a folder of scenes, or one scene")
+                 "LIBRARY.json ({\"assets\": [{\"scene\", \"output\", \"shards\", \"node\"}]}), a folder of scenes, one scene, "
+                 "or a glTF file (each caster)")
       ->required();
   app.add_option("--out", o->out_dir, "a folder or scene: where the assets go (default: beside the scenes)");
   app.add_option("-j,--jobs", o->jobs, "bakes at once (default: one per 2 cores, at least 1)")->check(CLI::Range(1, 4096));
@@ -97,7 +99,7 @@ Run addBakeAll(CLI::App& app) {
     // 1. What is out of date.
     std::vector<AssetPlan> plans;
     for (const LibraryEntry& e : library) {
-      const std::string inputs = inputsHash(e.scene);
+      const std::string inputs = inputsHash(e);
       std::string why;
       if (!o->force && upToDate(e.output, inputs, &why)) {
         std::printf("up to date: %s\n", e.output.c_str());
@@ -120,6 +122,7 @@ Run addBakeAll(CLI::App& app) {
       for (const AssetPlan& p : plans) {
         nlohmann::ordered_json a;
         a["scene"] = p.entry.scene;
+        if (!p.entry.node.empty()) a["node"] = p.entry.node;
         a["output"] = p.entry.output;
         a["inputs"] = p.inputs;
         a["bake"] = nlohmann::ordered_json::array();

@@ -11,8 +11,6 @@
 #include <cstdio>
 
 #include <algorithm>
-#include <cctype>
-#include <filesystem>
 
 #include "caustica/baker/caster_geometry.h"
 #include "caustica/baker/error.h"
@@ -84,11 +82,6 @@ nlohmann::ordered_json gltfListing(const GltfScene& scene) {
   return j;
 }
 
-bool isGltf(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
-  return ext == ".gltf" || ext == ".glb";
-}
 
 }  // namespace
 
@@ -110,7 +103,7 @@ Run addInspect(CLI::App& app) {
   app.add_flag("--mesh-report", o->mesh_report, "glTF files: the mesh report of their merged triangles instead of their nodes");
   o->scene_options.add(app);
   return [o]() {
-    if (isGltf(o->mesh) && !o->mesh_report) {
+    if (isGltfPath(o->mesh) && !o->mesh_report) {
       std::printf("%s\n", gltfListing(readGltfScene(o->mesh)).dump().c_str());
       return 0;
     }

@@ -1,4 +1,4 @@
-// caustica-import [--memory-limit BYTES] -- MESH
+// caustica-import [--memory-limit BYTES] [--part FIRST,COUNT,FILE_MESHES[,VERTICES...]] -- MESH
 // The mesh importer process (baker/include/caustica/baker/mesh_import.h): limits its own address
 // space, imports MESH with assimp and writes it to standard output in the wire format of
 // encodeRawMesh(). Exit 0 with the mesh; kImportExitInput with a one-line reason on standard
@@ -41,16 +41,19 @@ bool outOfMemory(const char* what) {
 int main(int argc, char** argv) {
   unsigned long long limit = 0;
   const char* path = nullptr;
+  caustica::MeshPart part;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--memory-limit") == 0 && i + 1 < argc) {
       char* end = nullptr;
       limit = std::strtoull(argv[++i], &end, 10);
       if (end == argv[i] || *end != '\0') return std::fprintf(stderr, "caustica-import: bad --memory-limit\n"), caustica::kImportExitInput;
+    } else if (std::strcmp(argv[i], "--part") == 0 && i + 1 < argc) {
+      if (!caustica::decodeMeshPart(argv[++i], part)) return std::fprintf(stderr, "caustica-import: bad --part\n"), caustica::kImportExitInput;
     } else if (std::strcmp(argv[i], "--") == 0 && i + 1 < argc) {
       path = argv[++i];
     }
   }
-  if (path == nullptr) return std::fprintf(stderr, "usage: caustica-import [--memory-limit BYTES] -- MESH\n"), caustica::kImportExitInput;
+  if (path == nullptr) return std::fprintf(stderr, "usage: caustica-import [--memory-limit BYTES] [--part FIRST,COUNT,FILE_MESHES[,VERTICES...]] -- MESH\n"), caustica::kImportExitInput;
   // The address-space limit: a runaway allocation fails here (std::bad_alloc) instead of eating
   // the machine. (This executable is never built with AddressSanitizer: baker/CMakeLists.txt.)
   if (limit > 0) {
@@ -60,7 +63,7 @@ int main(int argc, char** argv) {
   const rlimit no_core{0, 0};
   (void)::setrlimit(RLIMIT_CORE, &no_core);  // a crash on a malformed file leaves no core file
   try {
-    const caustica::RawMesh mesh = caustica::importMeshInProcess(path);
+    const caustica::RawMesh mesh = caustica::importMeshInProcess(path, part);
     std::string bytes;
     caustica::encodeRawMesh(mesh, bytes);
     return writeAll(bytes) ? 0 : caustica::kImportExitInput;

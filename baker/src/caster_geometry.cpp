@@ -6,6 +6,7 @@
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
 
 #include "caustica/baker/error.h"
 #include "caustica/baker/mesh_import.h"
@@ -23,21 +24,27 @@ double signedVolume(const TriangleMesh& mesh) {
 }
 
 CasterGeometry buildMeshCaster(const std::string& path, const TransformDesc& transform, NormalsMode normals,
-                               float crease_deg, const ImportLimits& limits) {
-  // 1. The file as it is, then welded, checked and oriented (in its own coordinates: the weld
-  //    tolerance is relative to its size, which the uniform scale keeps).
-  const RawMesh raw = importMesh(path, limits);
+                               float crease_deg, const ImportLimits& limits, const MeshPart& part) {
+  // 1. The file (or its part) as it is, then welded, checked and oriented (in its own
+  //    coordinates: the weld tolerance is relative to its size).
+  const RawMesh raw = importMesh(path, limits, part);
   WeldedMesh welded = weldAndCheck(raw);
   if (welded.triangles.empty())
     throw Error("mesh '" + path + "' has only degenerate triangles (" + std::to_string(welded.report.degenerate_triangles) + ")");
   welded.report.file_normals = classifyFileNormals(raw, welded);
 
-  // 2. Placed by the transform: points by the whole map, normals by its rotation (uniform scale).
+  // 2. Placed by the transform: points by the whole map, normals by its rotation (uniform scale)
+  //    or, for a general map, by its inverse transpose (shading_normals.h normalises them). A
+  //    mirror turns the outward orientation inside out: the triangles are turned back.
   const glm::mat4 world_from_mesh = transform.matrix();
-  const glm::mat3 rotation = glm::mat3(world_from_mesh) / transform.scale;
+  const glm::mat3 normal_map =
+      transform.has_matrix ? glm::inverse(glm::transpose(glm::mat3(world_from_mesh))) : glm::mat3(world_from_mesh) / transform.scale;
   for (glm::vec3& p : welded.positions) p = glm::vec3(world_from_mesh * glm::vec4(p, 1.0f));
   std::vector<glm::vec3> file_normals = raw.normals;
-  for (glm::vec3& n : file_normals) n = rotation * n;
+  for (glm::vec3& n : file_normals) n = normal_map * n;
+  if (transform.has_matrix && glm::determinant(glm::mat3(world_from_mesh)) < 0.0f)
+    for (std::size_t t = 0; t < welded.triangles.size(); ++t)
+      std::swap(welded.triangles[t].y, welded.triangles[t].z), std::swap(welded.file_corners[t].y, welded.file_corners[t].z);
 
   // 3. Shading normals and smooth patches.
   CasterGeometry g;
@@ -77,7 +84,7 @@ CasterGeometry buildCaster(const CasterDesc& desc) {
       g.bound_centre = desc.free_form.bound_centre, g.bound_radius = desc.free_form.bound_radius;
     return g;
   }
-  CasterGeometry g = buildMeshCaster(desc.mesh_path, desc.transform, desc.normals, desc.crease_deg, desc.import);
+  CasterGeometry g = buildMeshCaster(desc.mesh_path, desc.transform, desc.normals, desc.crease_deg, desc.import, desc.mesh_part);
   if (desc.strict_mesh) {
     const std::vector<std::string> problems = meshProblems(g.report, desc.material.type);
     if (!problems.empty())

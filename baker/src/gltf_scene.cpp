@@ -2,8 +2,10 @@
 #include "caustica/baker/gltf_scene.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <set>
 
@@ -152,12 +154,68 @@ glm::mat4 localTransform(const Reader& r, const Json& n, const std::string& wher
   return m;
 }
 
+// Where assimp 5.2's glTF 2 reader puts each mesh's primitives in its list of meshes. It loads
+// objects lazily, in the order they are first referenced: the shown scene's nodes in order, each
+// node's children (recursively) before its own mesh; then the skins' joints and the animations'
+// target nodes. Meshes never reached are not loaded (kNotLoaded). `total`: the primitives loaded.
+// (mesh_import.cpp checks the vertex counts of the part it imports, should another assimp differ.)
+constexpr std::uint32_t kNotLoaded = UINT32_MAX;
+
+std::vector<std::uint32_t> assimpMeshOrder(const Reader& r, const Json& doc, int scene, std::uint32_t& total) {
+  const Json &nodes = r.array(doc, "nodes"), &meshes = r.array(doc, "meshes");
+  std::vector<std::uint32_t> first(meshes.size(), kNotLoaded);
+  std::vector<char> seen(nodes.size(), 0);
+  total = 0;
+  // Node::Read: children first, then the mesh (an explicit stack: a deep hierarchy must not
+  // exhaust ours). Each entry is a node and whether its children were pushed.
+  auto reach = [&](int root) {
+    std::vector<std::pair<int, bool>> stack{{root, false}};
+    while (!stack.empty()) {
+      auto [node, expanded] = stack.back();
+      stack.pop_back();
+      if (!expanded) {
+        if (seen[std::size_t(node)]) continue;
+        seen[std::size_t(node)] = 1;
+        stack.push_back({node, true});
+        const Json& children = r.array(nodes[std::size_t(node)], "children");
+        for (auto c = children.rbegin(); c != children.rend(); ++c)
+          if (c->is_number_unsigned() && c->get<std::uint64_t>() < nodes.size()) stack.push_back({int(c->get<std::uint64_t>()), false});
+        continue;
+      }
+      const Json& n = nodes[std::size_t(node)];
+      if (!n.contains("mesh") || !n["mesh"].is_number_unsigned() || n["mesh"].get<std::uint64_t>() >= meshes.size()) continue;
+      const std::size_t m = std::size_t(n["mesh"].get<std::uint64_t>());
+      if (first[m] != kNotLoaded) continue;
+      first[m] = total;
+      total += std::uint32_t(r.array(meshes[m], "primitives").size());
+    }
+  };
+  auto reachAll = [&](const Json& list) {
+    for (const Json& v : list)
+      if (v.is_number_unsigned() && v.get<std::uint64_t>() < nodes.size()) reach(int(v.get<std::uint64_t>()));
+  };
+  const Json& scenes = r.array(doc, "scenes");
+  if (scene >= 0 && std::size_t(scene) < scenes.size()) reachAll(r.array(scenes[std::size_t(scene)], "nodes"));
+  for (const Json& skin : r.array(doc, "skins")) reachAll(r.array(skin, "joints"));
+  for (const Json& a : r.array(doc, "animations"))
+    for (const Json& c : r.array(a, "channels"))
+      if (c.is_object() && c.contains("target") && c["target"].is_object() && c["target"].contains("node"))
+        reachAll(Json::array({c["target"]["node"]}));
+  return first;
+}
+
 }  // namespace
 
 float dispersedIor(float n_d, float dispersion, float nm) noexcept {
   if (!(dispersion > 0.0f)) return n_d;
   const float abbe = 20.0f / dispersion;
   return std::max(1.0f, n_d + (n_d - 1.0f) / abbe * (523655.0f / (nm * nm) - 1.5168f));
+}
+
+bool isGltfPath(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+  return ext == ".gltf" || ext == ".glb";
 }
 
 GltfScene readGltfScene(const std::string& path) { return parseGltfScene(jsonBytesOfFile(path), path); }
@@ -198,6 +256,13 @@ GltfScene parseGltfScene(const std::string& bytes, const std::string& path) {
     for (std::size_t k = 0; k < nodes.size(); ++k)
       if (parent[k] < 0) roots.push_back(int(k));
   }
+  // Each mesh's first primitive in assimp's list of meshes (it makes one of each primitive).
+  std::vector<std::uint32_t> first_primitive = assimpMeshOrder(r, doc, out.scene, out.primitives);
+  const Json& accessors = r.array(doc, "accessors");
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  for (const Json& b : r.array(doc, "buffers"))
+    if (b.is_object() && b.contains("uri") && b["uri"].is_string() && b["uri"].get<std::string>().rfind("data:", 0) != 0)
+      out.buffer_files.push_back((folder / b["uri"].get<std::string>()).lexically_normal().string());
   std::set<int> targeted;
   for (const Json& a : animations)
     for (const Json& c : r.array(a, "channels"))
@@ -231,9 +296,18 @@ GltfScene parseGltfScene(const std::string& bytes, const std::string& path) {
     g.mesh = r.index(n, "mesh", meshes.size(), where);
     if (g.mesh >= 0) {
       const Json& mesh = meshes[std::size_t(g.mesh)];
+      g.first_primitive = first_primitive[std::size_t(g.mesh)];
       for (const Json& p : r.array(mesh, "primitives")) {
-        const int m = r.index(p, "material", materials.size(), "mesh " + std::to_string(g.mesh) + " primitive");
+        const std::string prim = "mesh " + std::to_string(g.mesh) + " primitive";
+        const int m = r.index(p, "material", materials.size(), prim);
         g.materials.push_back(m >= 0 ? readMaterial(r, materials[std::size_t(m)], m) : GltfMaterial{});
+        const Json& attributes = p.is_object() && p.contains("attributes") ? p["attributes"] : Json::object();
+        const int position = r.index(attributes, "POSITION", accessors.size(), prim);
+        const Json* count = position >= 0 && accessors[std::size_t(position)].is_object() &&
+                                    accessors[std::size_t(position)].contains("count")
+                                ? &accessors[std::size_t(position)]["count"]
+                                : nullptr;
+        g.primitive_vertices.push_back(count != nullptr && count->is_number_unsigned() ? count->get<std::uint64_t>() : 0);
       }
     }
     const Json& children = r.array(n, "children");
@@ -299,6 +373,58 @@ GltfCasterChoice gltfCasterOf(const GltfNode& node) {
   }
   std::snprintf(buf, sizeof buf, "opaque (transmission 0, metallic %g)", double(m.metallic));
   return decide(GltfCasterChoice::Kind::NotACaster, buf);
+}
+
+std::string gltfNodeLabel(const GltfNode& node) { return node.name.empty() ? "#" + std::to_string(node.index) : node.name; }
+
+const GltfNode& findGltfNode(const GltfScene& scene, const std::string& label) {
+  // A node's name first (a node may be named "#2"); then "#N", node N.
+  const GltfNode* found = nullptr;
+  for (const GltfNode& n : scene.nodes) {
+    if (n.name != label) continue;
+    if (found != nullptr)
+      refuse(scene.path, "two nodes are named '" + label + "' (nodes " + std::to_string(found->index) + " and " +
+                             std::to_string(n.index) + "): name one by its index, \"#" + std::to_string(n.index) + "\"");
+    found = &n;
+  }
+  if (found == nullptr && label.size() > 1 && label[0] == '#')
+    for (const GltfNode& n : scene.nodes)
+      if (label == "#" + std::to_string(n.index)) found = &n;
+  if (found != nullptr) return *found;
+  std::string casters;
+  for (const GltfNode& n : scene.nodes) {
+    const GltfCasterChoice c = gltfCasterOf(n);
+    if (c.kind == GltfCasterChoice::Kind::Dielectric || c.kind == GltfCasterChoice::Kind::Metal)
+      casters += (casters.empty() ? "" : ", ") + ("'" + gltfNodeLabel(n) + "'");
+  }
+  refuse(scene.path, "no node '" + label + "' in the scene shown (its casters: " + (casters.empty() ? "none" : casters) + ")");
+}
+
+CasterDesc gltfCaster(const GltfScene& scene, const GltfNode& node, bool material_given) {
+  const GltfCasterChoice choice = gltfCasterOf(node);
+  const std::string label = "node '" + gltfNodeLabel(node) + "'";
+  const bool caster = choice.kind == GltfCasterChoice::Kind::Dielectric || choice.kind == GltfCasterChoice::Kind::Metal;
+  // A material stated by the scene makes a caster of a node refused for its material alone; a
+  // node without triangles of one shape (no mesh, a skin, mixed materials) is never one.
+  const bool geometry_refused = node.mesh < 0 || node.materials.empty() || node.skinned;
+  if (!caster && (geometry_refused || !material_given))
+    refuse(scene.path, label + " is no caster: " + choice.why +
+                           (geometry_refused ? "" : " (a scene file's caster.material with a 'type' bakes it anyway)"));
+  if (node.first_primitive == kNotLoaded)
+    refuse(scene.path, label + ": the mesh importer (assimp) loads only the nodes of the file's \"scene\" (or scene 0), and "
+                                   "this file has none; add a scene listing the node");
+  CasterDesc c;
+  c.shape = CasterDesc::Shape::Mesh;
+  c.mesh_path = scene.path;
+  c.gltf_node = gltfNodeLabel(node);
+  c.mesh_part.first = node.first_primitive;
+  c.mesh_part.count = std::uint32_t(node.materials.size());
+  c.mesh_part.file_meshes = scene.primitives;
+  c.mesh_part.vertices = node.primitive_vertices;
+  c.transform.has_matrix = true;
+  c.transform.world_from_mesh = node.world;
+  if (caster) c.material = choice.material;
+  return c;
 }
 
 }  // namespace caustica

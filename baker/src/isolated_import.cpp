@@ -70,7 +70,7 @@ std::string gib(std::uint64_t bytes) {
   return s;
 }
 
-RawMesh importIsolated(const std::string& path, const ImportLimits& limits, const std::string& importer) {
+RawMesh importIsolated(const std::string& path, const ImportLimits& limits, const MeshPart& part, const std::string& importer) {
   // 1. Pipes for the mesh (stdout) and the importer's messages (stderr), close-on-exec here;
   //    the child gets them as its descriptors 1 and 2.
   int out_pipe[2], err_pipe[2];
@@ -93,7 +93,8 @@ RawMesh importIsolated(const std::string& path, const ImportLimits& limits, cons
   posix_spawnattr_setsigdefault(&attr, &all);
   posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
   const std::string memory = std::to_string(limits.memory_bytes);
-  const char* argv[] = {importer.c_str(), "--memory-limit", memory.c_str(), "--", path.c_str(), nullptr};
+  const std::string part_arg = encodeMeshPart(part);
+  const char* argv[] = {importer.c_str(), "--memory-limit", memory.c_str(), "--part", part_arg.c_str(), "--", path.c_str(), nullptr};
   pid_t pid = -1;
   const int spawned = ::posix_spawn(&pid, importer.c_str(), &actions, &attr, const_cast<char* const*>(argv), environ);
   posix_spawn_file_actions_destroy(&actions);
@@ -161,7 +162,7 @@ RawMesh importIsolated(const std::string& path, const ImportLimits& limits, cons
 }  // namespace
 #endif
 
-RawMesh importMesh(const std::string& path, const ImportLimits& limits) {
+RawMesh importMesh(const std::string& path, const ImportLimits& limits, const MeshPart& part) {
   if (!std::filesystem::is_regular_file(path)) throw Error("mesh file '" + path + "' not found");
 #ifdef CAUSTICA_SPAWN_IMPORT
   if (!limits.in_process) {
@@ -169,10 +170,10 @@ RawMesh importMesh(const std::string& path, const ImportLimits& limits) {
     if (importer.empty())
       throw Error("mesh '" + path + "': the importer executable 'caustica-import' was not found (set CAUSTICA_IMPORTER, "
                   "ship it beside this program, or set caster.import.isolation to \"in_process\")", Error::Kind::Io);
-    return importIsolated(path, limits, importer);
+    return importIsolated(path, limits, part, importer);
   }
 #endif
-  return importMeshInProcess(path);
+  return importMeshInProcess(path, part);
 }
 
 }  // namespace caustica

@@ -7,7 +7,11 @@
 #include <assimp/LogStream.hpp>
 
 #include <algorithm>
+#include <cerrno>
+#include <climits>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <mutex>
@@ -48,21 +52,41 @@ struct LoggerScope {
 
 }  // namespace
 
-RawMesh importMeshInProcess(const std::string& path) {
+RawMesh importMeshInProcess(const std::string& path, const MeshPart& part) {
   if (!std::filesystem::is_regular_file(path)) throw Error("mesh file '" + path + "' not found");
   RawMesh mesh;
   std::lock_guard<std::mutex> lock(g_logger);
   const LoggerScope logger(mesh.warnings);
   Assimp::Importer importer;
-  // Triangulate polygons and bake node transforms into the vertices. No normals are generated
-  // and nothing is welded here: the file's own normals decide the default shading mode, and
-  // mesh_topology.h welds by position with a stated tolerance.
-  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_PreTransformVertices);
+  // Triangulate polygons and, for the whole file, bake node transforms into the vertices (a
+  // part stays in its own coordinates). No normals are generated and nothing is welded here: the
+  // file's own normals decide the default shading mode, and mesh_topology.h welds by position
+  // with a stated tolerance.
+  const unsigned flags = aiProcess_Triangulate | (part.whole() ? aiProcess_PreTransformVertices : 0u);
+  const aiScene* scene = importer.ReadFile(path, flags);
   if (scene == nullptr) throw Error("cannot read mesh '" + path + "': " + importer.GetErrorString());
 
+  // The part: the meshes asked for, checked against what the caller read from the file.
+  unsigned first = 0, end = scene->mNumMeshes;
+  if (!part.whole()) {
+    auto mismatch = [&](const std::string& what) {
+      throw Error("mesh '" + path + "': assimp's meshes do not match the file's primitives (" + what + ")");
+    };
+    if (part.file_meshes != 0 && scene->mNumMeshes != part.file_meshes)
+      mismatch(std::to_string(scene->mNumMeshes) + " meshes, the file lists " + std::to_string(part.file_meshes) + " primitives");
+    if (std::uint64_t(part.first) + part.count > scene->mNumMeshes)
+      mismatch("primitives " + std::to_string(part.first) + " to " + std::to_string(part.first + part.count - 1) + " asked of " +
+               std::to_string(scene->mNumMeshes));
+    for (unsigned k = 0; k < part.vertices.size() && k < part.count; ++k)
+      if (part.vertices[k] != 0 && scene->mMeshes[part.first + k]->mNumVertices != part.vertices[k])
+        mismatch("primitive " + std::to_string(part.first + k) + " has " + std::to_string(scene->mMeshes[part.first + k]->mNumVertices) +
+                 " vertices, the file's accessor " + std::to_string(part.vertices[k]));
+    first = part.first, end = part.first + part.count;
+  }
+
   bool any_normals = false;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) any_normals = any_normals || scene->mMeshes[m]->mNormals != nullptr;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+  for (unsigned m = first; m < end; ++m) any_normals = any_normals || scene->mMeshes[m]->mNormals != nullptr;
+  for (unsigned m = first; m < end; ++m) {
     const aiMesh* am = scene->mMeshes[m];
     const auto base = std::uint32_t(mesh.positions.size());
     for (unsigned v = 0; v < am->mNumVertices; ++v) {
@@ -99,6 +123,29 @@ RawMesh importMeshInProcess(const std::string& path) {
                                               " faces dropped as broken: indices past the vertices, points or lines)"
                                         : std::string()));
   return mesh;
+}
+
+std::string encodeMeshPart(const MeshPart& part) {
+  std::string s = std::to_string(part.first) + "," + std::to_string(part.count) + "," + std::to_string(part.file_meshes);
+  for (std::uint64_t v : part.vertices) s += "," + std::to_string(v);
+  return s;
+}
+
+bool decodeMeshPart(const std::string& text, MeshPart& out) {
+  std::vector<std::uint64_t> values;
+  const char* p = text.c_str();
+  while (*p != '\0') {
+    char* end = nullptr;
+    errno = 0;
+    const unsigned long long v = std::strtoull(p, &end, 10);
+    if (end == p || errno != 0 || (*end != ',' && *end != '\0')) return false;
+    values.push_back(v);
+    p = *end == ',' ? end + 1 : end;
+  }
+  if (values.size() < 3 || values[0] > UINT32_MAX || values[1] > UINT32_MAX || values[2] > UINT32_MAX) return false;
+  out.first = std::uint32_t(values[0]), out.count = std::uint32_t(values[1]), out.file_meshes = std::uint32_t(values[2]);
+  out.vertices.assign(values.begin() + 3, values.end());
+  return out.vertices.empty() || out.vertices.size() == out.count;
 }
 
 namespace {

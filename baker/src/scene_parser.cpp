@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "caustica/baker/error.h"
+#include "caustica/baker/gltf_scene.h"
 #include "caustica/format/wavefront_layout.h"
 #include "caustica/baker/scene.h"
 #include "caustica/format/volume_kind.h"
@@ -84,10 +85,14 @@ struct Node {
   }
 };
 
-MaterialDesc parseMaterial(const Node& n) {
+// A material; `base` (a glTF node's material) supplies what the scene does not state, and the
+// type when it states none.
+MaterialDesc parseMaterial(const Node& n, const MaterialDesc* base = nullptr) {
   MaterialDesc m;
-  if (!n.has("type")) n.error("needs a 'type' (dielectric or metal)");
-  const std::string type = n.at("type").string();
+  if (!n.has("type") && base == nullptr) n.error("needs a 'type' (dielectric or metal)");
+  const std::string type = n.has("type") ? n.at("type").string() : base->type == format::MaterialType::Metal ? "metal" : "dielectric";
+  // The node's own values stay where the type does.
+  if (base != nullptr && (type == "metal") == (base->type == format::MaterialType::Metal)) m = *base;
   if (type == "dielectric") {
     n.onlyKeys({"type", "ior", "absorption"});
     m.type = format::MaterialType::Dielectric;
@@ -231,11 +236,30 @@ FreeFormDesc parseFreeForm(const Node& s) {
   return f;
 }
 
+std::string resolvePath(const Node& n, const std::string& base_dir) {
+  const std::string file = n.string();
+  if (file.empty()) n.error("is empty");
+  const std::filesystem::path p(file);
+  return p.is_absolute() ? file : (std::filesystem::path(base_dir) / p).lexically_normal().string();
+}
+
 CasterDesc parseCaster(const Node& n, const std::string& base_dir) {
-  n.onlyKeys({"shape", "mesh", "transform", "material", "normals", "crease_deg", "mesh_check", "import"});
+  n.onlyKeys({"shape", "mesh", "gltf", "node", "transform", "material", "normals", "crease_deg", "mesh_check", "import"});
   CasterDesc c;
-  if (n.has("shape") == n.has("mesh")) n.error("needs exactly one of 'shape' and 'mesh'");
-  if (n.has("shape")) {
+  if (int(n.has("shape")) + int(n.has("mesh")) + int(n.has("gltf")) != 1) n.error("needs exactly one of 'shape', 'mesh' and 'gltf'");
+  if (n.has("node") && !n.has("gltf")) n.at("node").error("names a node of a 'gltf' file");
+  if (n.has("gltf")) {
+    // A glTF node (gltf_scene.h): its primitives, world transform and material, which
+    // caster.material may override field by field.
+    if (!n.has("node")) n.error("needs the 'node' of the glTF file to bake (its name, or \"#N\" for node N)");
+    if (n.has("transform")) n.at("transform").error("does not apply to a glTF node (its world transform in the file places it)");
+    const GltfScene file = readGltfScene(resolvePath(n.at("gltf"), base_dir));
+    const GltfNode& node = findGltfNode(file, n.at("node").string());
+    const bool typed = n.has("material") && n.at("material").has("type");
+    CasterDesc g = gltfCaster(file, node, typed);
+    c.shape = g.shape, c.mesh_path = g.mesh_path, c.mesh_part = g.mesh_part, c.gltf_node = g.gltf_node, c.transform = g.transform;
+    c.material = n.has("material") ? parseMaterial(n.at("material"), &g.material) : g.material;
+  } else if (n.has("shape")) {
     const Node s = n.at("shape");
     if (!s.j.is_object() || !s.has("type")) s.error("needs a 'type' (sphere or free_form)");
     const std::string type = s.at("type").string();
@@ -254,10 +278,7 @@ CasterDesc parseCaster(const Node& n, const std::string& base_dir) {
       if (n.has(key)) n.at(key).error("applies to a mesh caster only");
   } else {
     c.shape = CasterDesc::Shape::Mesh;
-    const std::string mesh = n.at("mesh").string();
-    if (mesh.empty()) n.at("mesh").error("is empty");
-    const std::filesystem::path p(mesh);
-    c.mesh_path = p.is_absolute() ? mesh : (std::filesystem::path(base_dir) / p).lexically_normal().string();
+    c.mesh_path = resolvePath(n.at("mesh"), base_dir);
   }
   if (n.has("normals")) {
     const std::string mode = n.at("normals").string();
@@ -279,7 +300,7 @@ CasterDesc parseCaster(const Node& n, const std::string& base_dir) {
   }
   if (n.has("import")) c.import = parseImport(n.at("import"));
   if (n.has("transform")) c.transform = parseTransform(n.at("transform"));
-  if (n.has("material")) c.material = parseMaterial(n.at("material"));
+  if (n.has("material") && !n.has("gltf")) c.material = parseMaterial(n.at("material"));
   return c;
 }
 
@@ -457,6 +478,7 @@ BakeDesc parseBake(const Node& n) {
 }  // namespace
 
 glm::mat4 TransformDesc::matrix() const {
+  if (has_matrix) return world_from_mesh;
   glm::mat4 m = glm::translate(glm::mat4(1.0f), translate);
   m = glm::rotate(m, glm::radians(rotate_deg.z), glm::vec3(0, 0, 1));
   m = glm::rotate(m, glm::radians(rotate_deg.y), glm::vec3(0, 1, 0));
@@ -523,6 +545,11 @@ json parseJson(const std::string& json_text) {
 Medium parseMedium(const std::string& json_text) {
   const json j = parseJson(json_text);
   return parseMediumNode(Node{j, "medium"});
+}
+
+BakeDesc parseBakeSettings(const std::string& json_text) {
+  const json j = parseJson(json_text);
+  return parseBake(Node{j, "bake"});
 }
 
 SceneDesc parseScene(const std::string& json_text, const std::string& base_dir) {

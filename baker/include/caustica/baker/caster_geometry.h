@@ -41,9 +41,9 @@ struct CasterGeometry {
 // mesh problem of the material when desc.strict_mesh is set.
 [[nodiscard]] CasterGeometry buildCaster(const CasterDesc& desc);
 
-// The same steps on a mesh file alone, placed by `transform` (`caustica inspect`, tests).
+// The same steps on a mesh file (or its part) alone, placed by `transform` (`caustica inspect`, tests).
 [[nodiscard]] CasterGeometry buildMeshCaster(const std::string& path, const TransformDesc& transform, NormalsMode normals,
-                                             float crease_deg, const ImportLimits& limits = {});
+                                             float crease_deg, const ImportLimits& limits = {}, const MeshPart& part = {});
 
 // Signed volume of a closed mesh (positive when its triangles wind counter-clockwise outside).
 [[nodiscard]] double signedVolume(const TriangleMesh& mesh);

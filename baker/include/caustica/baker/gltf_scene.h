@@ -43,13 +43,20 @@ struct GltfNode {
   bool skinned = false;          // a skin: its shape follows a pose
   bool animated = false;         // an animation channel targets it or an ancestor
   std::vector<GltfMaterial> materials;  // of its mesh's primitives, in order (one each)
+  std::uint32_t first_primitive = 0;    // its mesh's first primitive in assimp's list of meshes (gltf_scene.cpp)
+  std::vector<std::uint64_t> primitive_vertices;  // per primitive: its POSITION accessor's count (0: none)
 };
 
 struct GltfScene {
   std::string path;
   int scene = -1;  // the scene shown (the file's "scene", else 0, else -1: every root node)
   std::vector<GltfNode> nodes;  // those of that scene, depth first
+  std::uint32_t primitives = 0;  // of the meshes assimp loads (those the scene, skins and animations reach)
+  std::vector<std::string> buffer_files;  // the buffers' external files (not data: URIs), resolved
 };
+
+// Whether a path names a glTF file (.gltf or .glb, any case).
+[[nodiscard]] bool isGltfPath(const std::string& path);
 
 // Reads the file's JSON (a .glb's JSON chunk). Throws Error (Kind::Input), one line naming the
 // file: not JSON, not glTF 2, an index out of range, a node its own ancestor.
@@ -64,6 +71,19 @@ struct GltfCasterChoice {
   MaterialDesc material;  // Dielectric, Metal: the caster's material
 };
 [[nodiscard]] GltfCasterChoice gltfCasterOf(const GltfNode& node);
+
+// A node's label: its name, or "#N" (node N) when it has none.
+[[nodiscard]] std::string gltfNodeLabel(const GltfNode& node);
+
+// The node a label names in the shown scene: its name, or "#N" for node N. Throws Error (one
+// line, listing the file's casters) when no node is so named or two are.
+[[nodiscard]] const GltfNode& findGltfNode(const GltfScene& scene, const std::string& label);
+
+// The caster a node makes: its mesh's primitives in the file (a MeshPart), placed by the node's
+// world transform, with the material gltfCasterOf gives. `material_given`: the scene file states
+// the material (its type), so a node refused for its material alone (thin-walled, rough,
+// opaque) is baked as stated. Throws Error (one line: the node and why) when it makes none.
+[[nodiscard]] CasterDesc gltfCaster(const GltfScene& scene, const GltfNode& node, bool material_given = false);
 
 // KHR_materials_dispersion: the IOR at wavelength `nm` of a glass with IOR n_d (at 587.6 nm) and
 // dispersion D = 20 / V: n(l) = max(1, n_d + (n_d - 1) / V (523655 / l^2 - 1.5168)), the

@@ -35,12 +35,17 @@ struct RawMesh {
                                      // faces it dropped itself, such as glTF indices out of range
 };
 
-// Imports `path` as ImportLimits says (isolated by default). Throws Error (Kind::Input for a file
-// that is missing, unreadable or has no triangles; Kind::Limit for the memory or time limit).
-[[nodiscard]] RawMesh importMesh(const std::string& path, const ImportLimits& limits = {});
+// Imports `path` (or its `part`) as ImportLimits says (isolated by default). Throws Error
+// (Kind::Input for a file that is missing, unreadable or has no triangles, or a part that does not
+// match; Kind::Limit for the memory or time limit).
+[[nodiscard]] RawMesh importMesh(const std::string& path, const ImportLimits& limits = {}, const MeshPart& part = {});
 
 // The import itself, in this process (what the importer executable runs). Throws Error.
-[[nodiscard]] RawMesh importMeshInProcess(const std::string& path);
+[[nodiscard]] RawMesh importMeshInProcess(const std::string& path, const MeshPart& part = {});
+
+// A part as the importer's command-line argument ("FIRST,COUNT,FILE_MESHES[,V0,V1,...]") and back.
+[[nodiscard]] std::string encodeMeshPart(const MeshPart& part);
+[[nodiscard]] bool decodeMeshPart(const std::string& text, MeshPart& out);
 
 // The importer's message on its standard output: "CAUSMSH1", u64 positions, normals, triangles,
 // dropped faces, warnings, then the arrays (little-endian floats and u32 indices, the host's

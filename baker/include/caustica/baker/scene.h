@@ -8,6 +8,7 @@
 #include <glm/vec3.hpp>
 
 #include "caustica/baker/free_form.h"
+#include "caustica/baker/mesh_part.h"
 #include "caustica/format/asset.h"
 #include "caustica/format/wavefront_compact.h"
 #include "caustica/medium.h"
@@ -26,7 +27,11 @@ struct TransformDesc {
   glm::vec3 translate{0.0f};
   glm::vec3 rotate_deg{0.0f};  // applied X, then Y, then Z
   float scale = 1.0f;
-  // worldFromMesh: scale, then rotate, then translate.
+  // Or any affine map instead (a glTF node's world transform: non-uniform scale, shear or a
+  // mirror); the fields above are then unused.
+  bool has_matrix = false;
+  glm::mat4 world_from_mesh{1.0f};
+  // worldFromMesh: scale, then rotate, then translate (or the matrix given).
   [[nodiscard]] glm::mat4 matrix() const;
 };
 
@@ -52,6 +57,8 @@ struct CasterDesc {
   float sphere_radius = 1.0f;
   FreeFormDesc free_form;  // Shape::FreeForm (free_form.h), in scene coordinates
   std::string mesh_path;  // resolved against the scene file's folder
+  MeshPart mesh_part;     // the whole file, or a glTF node's primitives (mesh_import.h)
+  std::string gltf_node;  // a glTF node's caster: the node's name (or "#N"), for messages
   NormalsMode normals = NormalsMode::Auto;
   float crease_deg = 30.0f;
   bool strict_mesh = false;  // caster.mesh_check "strict": any mesh problem is an error
@@ -118,6 +125,18 @@ struct SceneDesc {
 // [r, g, b], per metre, >= 0), g in (-1, 1), region {"type": "everywhere" | "box" (min, max) |
 // "below" (point, normal)}. Throws Error naming the key.
 [[nodiscard]] Medium parseMedium(const std::string& json_text);
+
+// What `caustica bake MODEL.glb` bakes a glTF file's casters with when no scene file is given: the
+// scene key "bake" as JSON (printed by the command, so that a scene file can start from it). The
+// sharp asset at a bounded size: wavefront beams (M = 256, derivatives) in the compact encoding at
+// its "coarse" steps (the bunny's error between samples as "exact", in 43 % of the bytes: README
+// "Compact wavefront samples"), 162 light samples (level 2) laid out uniformly, so that shards
+// and bake-all split the bake (an adaptive bake cannot be sharded).
+inline constexpr const char* kGltfBakeDefaults =
+    R"({"lights": {"level": 2}, "volume": {"type": "wavefront", "rays": 256, "encoding": "compact", "compact_precision": "coarse"}})";
+
+// The scene key "bake" as a JSON text. Throws Error naming the key.
+[[nodiscard]] BakeDesc parseBakeSettings(const std::string& json_text);
 
 // Parse a scene file; throws Error with a one-line message naming the problem.
 [[nodiscard]] SceneDesc loadScene(const std::string& path);
