@@ -24,6 +24,8 @@ add_library(caustica_baker STATIC
   src/wavefront_sample_baker.cpp
   src/bake_benchmarks.cpp
   src/baker.cpp
+  src/harmonic_fit.cpp
+  src/harmonic_bake.cpp
   src/adaptive_lights.cpp
   src/receiver_reference.cpp
   src/inscatter_reference.cpp

@@ -53,6 +53,7 @@ py::dict infoOf(const caustica::CausticAsset& a) {
   d["geodesic_level"] = h.geodesic_level;
   d["volume_type"] = caustica::format::volumeTypeName(h.volume_type);
   d["encoding"] = caustica::format::encodingName(h.encoding);
+  if (const std::uint32_t order = caustica::format::harmonicOrder(h); order > 0) d["sh_order"] = order;
   d["centre"] = py::make_tuple(h.centre[0], h.centre[1], h.centre[2]);
   d["bounding_radius"] = h.bounding_radius;
   d["metres_per_unit"] = h.metres_per_unit;

@@ -1,6 +1,7 @@
 # runtime: what a game links. Standard library, GLM, formats and (through formats) zstd only.
 set(CAUSTICA_RUNTIME_SOURCES
   src/geodesic_sphere.cpp
+  src/spherical_harmonics.cpp
   src/caustic_asset.cpp
   src/light_sample_choice.cpp
   src/volumes/volume_registry.cpp
@@ -8,6 +9,7 @@ set(CAUSTICA_RUNTIME_SOURCES
   src/volumes/sparse_volume.cpp
   src/volumes/shell_volume.cpp
   src/volumes/wavefront_volume.cpp
+  src/volumes/harmonic_volume.cpp
   src/grid_lookup_simd.cpp
   src/inscatter.cpp
   src/beam_footprint.cpp

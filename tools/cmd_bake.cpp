@@ -112,7 +112,7 @@ void bakeOne(const SceneDesc& scene, const std::string& output, const BakeComman
   if (baker.header().symmetry != format::Symmetry::None)
     std::printf("symmetry: %s, so %u light samples stand for every direction\n",
                 baker.header().symmetry == format::Symmetry::Sphere ? "sphere" : "axial", s.samples);
-  if (baker.header().lod_levels > 0) {  // a sparse volume's bricks
+  if (baker.header().volume_type == format::VolumeType::Sparse) {  // a sparse volume's bricks
     const format::AssetHeader& h = baker.header();
     std::printf("vdb: %u^3 voxels of %.4g; over all samples %llu voxels above the prune threshold, bricks of 8^3 by voxel "
                 "size x1 / x2 / x4 / x8: %llu / %llu / %llu / %llu\n",
@@ -150,8 +150,11 @@ void bakeOne(const SceneDesc& scene, const std::string& output, const BakeComman
   }
   if (!c.shard.empty())
     std::printf("shard %s: %u of the bake's %zu light samples\n", c.shard.c_str(), s.samples, baker.lights().size());
-  std::printf("wrote %s: %.2f MB, %.1f KB per light sample\n", output.c_str(), double(s.bytes) * 1e-6,
-              double(s.bytes) / s.samples * 1e-3);
+  if (const std::uint32_t order = format::harmonicOrder(baker.header()); order > 0)
+    std::printf("wrote %s: %.2f MB, spherical harmonics of order %u (%u coefficients a cell) fitted to the %u light samples\n",
+                output.c_str(), double(s.bytes) * 1e-6, order, order * order, s.samples);
+  else
+    std::printf("wrote %s: %.2f MB, %.1f KB per light sample\n", output.c_str(), double(s.bytes) * 1e-6, double(s.bytes) / s.samples * 1e-3);
 }
 
 }  // namespace

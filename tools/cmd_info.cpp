@@ -33,6 +33,7 @@ Run addInfo(CLI::App& app) {
     for (std::size_t i = 0; i < v.sampleCount(); ++i) payload_bytes += v.payloadSize(i);
     j["bytes_per_sample"] = payload_bytes / std::max<std::size_t>(1, v.sampleCount());
     j["encoding"] = format::encodingName(h.encoding);
+    if (const std::uint32_t order = format::harmonicOrder(h); order > 0) j["sh_order"] = order;
     j["centre"] = h.centre;
     j["bounding_radius"] = h.bounding_radius;
     j["metres_per_unit"] = h.metres_per_unit;

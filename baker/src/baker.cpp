@@ -23,6 +23,7 @@ Baker::Baker(const SceneDesc& scene, const BakeOptions& options)
       keep_partial_(options.keep_partial),
       samples_(makeSampleBaker(plan_, *caster_)) {
   if (!samples_) throw Error("bake.volume: a volume type this baker cannot bake");
+  checkHarmonicPlan(plan_);
   sealPlan(plan_, *caster_);
 }
 
@@ -48,6 +49,12 @@ BakeSummary Baker::bakeToFile(const std::string& path, BakeObserver* observer, c
                               bool resume, const ShardSpec* shard) {
   if (plan_.adaptive && shard != nullptr)
     throw Error("--shard does not work with adaptive light samples (which samples a bake keeps depends on all of them)");
+  if (format::harmonicOrder(plan_.header) > 0) {
+    if (reuse != nullptr || resume || shard != nullptr)
+      throw Error("--reuse, --resume and --shard do not work with \"encoding\": \"sh\" (its one payload is fitted from every "
+                  "light sample); bake from scratch");
+    return bakeHarmonics(path, observer);
+  }
   if (plan_.adaptive) {
     if (reuse != nullptr || resume)
       throw Error("--reuse and --resume do not work with adaptive light samples yet (which samples an adaptive bake keeps "

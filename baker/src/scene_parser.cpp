@@ -313,11 +313,11 @@ VolumeDesc parseVolume(const Node& n) {
                             "default 0.1) or, for vdb volumes, 'prune' (E/E0 below which voxels are dropped, default 1e-3)");
   const std::string type = n.at("type").string();
   if (type == "grid") {
-    n.onlyKeys({"type", "resolution", "radius", "encoding", "auto_tolerance", "fluence"});
+    n.onlyKeys({"type", "resolution", "radius", "encoding", "sh_order", "auto_tolerance", "fluence"});
     v.type = format::VolumeType::Grid;
     if (n.has("resolution")) v.resolution = std::uint32_t(n.at("resolution").count(1, format::kMaxGridResolution));
   } else if (type == "shells") {
-    n.onlyKeys({"type", "shells", "level", "radius", "encoding", "auto_tolerance", "fluence"});
+    n.onlyKeys({"type", "shells", "level", "radius", "encoding", "sh_order", "auto_tolerance", "fluence"});
     v.type = format::VolumeType::Shells;
     if (n.has("shells")) v.shells = std::uint32_t(n.at("shells").count(1, format::kMaxShells));
     if (n.has("level")) v.level = std::uint32_t(n.at("level").count(0, format::kMaxShellLevel));
@@ -383,7 +383,14 @@ VolumeDesc parseVolume(const Node& n) {
     else if (e == "rgb9e5") v.encoding = format::Encoding::Rgb9e5Oct16;
     else if (e == "compact" && v.type == format::VolumeType::Wavefront) v.encoding = format::Encoding::CompactWave;
     else if (e == "compact") n.at("encoding").error("'compact' is for wavefront volumes; a grid, shells or vdb takes 'float', 'half' or 'rgb9e5'");
-    else n.at("encoding").error("must be 'float', 'half', 'rgb9e5' or (wavefront) 'compact', not '" + e + "'");
+    else if (e == "sh" && (v.type == format::VolumeType::Grid || v.type == format::VolumeType::Shells))
+      v.encoding = format::Encoding::HarmonicHalf, v.harmonic_order = 4;
+    else if (e == "sh") n.at("encoding").error("'sh' (spherical harmonics over light directions) is for grid and shells volumes");
+    else n.at("encoding").error("must be 'float', 'half', 'rgb9e5', (grid, shells) 'sh' or (wavefront) 'compact', not '" + e + "'");
+  }
+  if (n.has("sh_order")) {
+    if (v.encoding != format::Encoding::HarmonicHalf) n.at("sh_order").error("needs \"encoding\": \"sh\"");
+    v.harmonic_order = std::uint32_t(n.at("sh_order").count(1, format::kMaxHarmonicOrder));
   }
   if (n.has("auto_tolerance")) v.auto_tolerance = float(n.at("auto_tolerance").positive());
   if (n.has("radius")) {
@@ -397,6 +404,8 @@ VolumeDesc parseVolume(const Node& n) {
   }
   if (n.has("auto_tolerance") && !v.radius_auto) n.at("auto_tolerance").error("needs \"radius\": \"auto\"");
   if (n.has("fluence")) v.fluence = n.at("fluence").boolean();
+  if (v.fluence && v.encoding == format::Encoding::HarmonicHalf)
+    n.at("fluence").error("is not stored by the 'sh' encoding (its fit is of the irradiance only)");
   return v;
 }
 
@@ -565,7 +574,8 @@ SceneDesc parseScene(const std::string& json_text, const std::string& base_dir) 
     scene.medium = parseMediumNode(root.at("medium"));
     // A scene with a medium bakes the fluence it scatters, unless its volume says otherwise.
     const json* volume = j.contains("bake") && j["bake"].contains("volume") ? &j["bake"]["volume"] : nullptr;
-    if (format::volumeCarriesFluence(scene.bake.volume.type) && (volume == nullptr || !volume->contains("fluence")))
+    if (format::volumeCarriesFluence(scene.bake.volume.type) && (volume == nullptr || !volume->contains("fluence")) &&
+        scene.bake.volume.encoding != format::Encoding::HarmonicHalf)
       scene.bake.volume.fluence = true;
   }
   if (scene.bake.volume.fluence && !format::volumeCarriesFluence(scene.bake.volume.type))

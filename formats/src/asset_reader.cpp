@@ -29,7 +29,7 @@ Status checkHeader(const AssetHeader& h) {
   if (h.material != MaterialType::Dielectric && h.material != MaterialType::Metal)
     return fail(ErrorCode::Corrupted, "unknown material type " + std::to_string(unsigned(h.material)));
   if (h.encoding != Encoding::Float32RgbOct16 && h.encoding != Encoding::HalfRgbOct16 &&
-      h.encoding != Encoding::Rgb9e5Oct16 && h.encoding != Encoding::CompactWave)
+      h.encoding != Encoding::Rgb9e5Oct16 && h.encoding != Encoding::CompactWave && h.encoding != Encoding::HarmonicHalf)
     return fail(ErrorCode::UnsupportedVersion,
                 "unknown payload encoding " + std::to_string(unsigned(h.encoding)));
   if (h.encoding == Encoding::CompactWave && h.volume_type != VolumeType::Wavefront)
@@ -51,8 +51,17 @@ Status checkHeader(const AssetHeader& h) {
   if (codec == nullptr) return fail(ErrorCode::Corrupted, "unknown volume type " + std::to_string(unsigned(h.volume_type)));
   if (h.channels != 0 && !codec->carriesFluence())
     return fail(ErrorCode::Corrupted, std::string("a ") + codec->name() + " asset has no fluence channel (its beams are the light)");
-  if (codec->hasLevelsOfDetail() != (h.lod_levels != 0))
+  if (h.encoding == Encoding::HarmonicHalf) {
+    // One payload for all light directions: a dense volume of a caster without symmetry.
+    if (h.volume_type != VolumeType::Grid && h.volume_type != VolumeType::Shells)
+      return fail(ErrorCode::Corrupted, "the spherical-harmonic encoding is for grid and shell volumes only");
+    if (h.lod_levels < 1 || h.lod_levels > kMaxHarmonicOrder)
+      return fail(ErrorCode::Corrupted, "spherical-harmonic order out of range [1, " + std::to_string(kMaxHarmonicOrder) + "]");
+    if (h.symmetry != Symmetry::None || h.channels != 0)
+      return fail(ErrorCode::Corrupted, "a spherical-harmonic asset has no symmetry and no fluence channel");
+  } else if (codec->hasLevelsOfDetail() != (h.lod_levels != 0)) {
     return fail(ErrorCode::Corrupted, "levels of detail given for a dense volume or missing for a sparse one");
+  }
   if (Status s = codec->checkHeader(h); !s.ok()) return s;
   return Status::success();
 }
@@ -132,6 +141,8 @@ Status parseAsset(const std::uint8_t* data, std::size_t size, AssetView& out, Pa
   if (ldir->size == 0 || ldir->size % kLightSampleBytes != 0)
     return fail(ErrorCode::Corrupted, "corrupted: light table size");
   const std::size_t n_lights = ldir->size / kLightSampleBytes;
+  if (h.encoding == Encoding::HarmonicHalf && n_lights != 1)
+    return fail(ErrorCode::Corrupted, "corrupted: a spherical-harmonic asset holds one payload (one light table entry)");
   const std::uint64_t geodesic_vertices = geodesicVertexCount(h.geodesic_level);
   out.lights_.resize(n_lights);
   for (std::size_t i = 0; i < n_lights; ++i) {

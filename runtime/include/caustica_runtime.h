@@ -83,8 +83,11 @@ typedef enum caustica_encoding {
   CAUSTICA_ENCODING_FLOAT32 = 1, /* float RGB, octahedral u16 direction (16 bytes a cell) */
   CAUSTICA_ENCODING_HALF = 2,    /* half RGB, octahedral u16 direction (10 bytes) */
   CAUSTICA_ENCODING_RGB9E5 = 3,  /* shared-exponent RGB, octahedral u16 direction (8 bytes) */
-  CAUSTICA_ENCODING_COMPACT = 4  /* wavefront only: zstd streams, decoded on first use into the half
+  CAUSTICA_ENCODING_COMPACT = 4, /* wavefront only: zstd streams, decoded on first use into the half
                                     form (caustica_asset_payload hands out that decoded form) */
+  CAUSTICA_ENCODING_SH = 5       /* grid, shells: one payload of spherical-harmonic coefficients over light
+                                    directions, evaluated at the frame's light (CPU lookups only: no
+                                    caustica_frame_gpu, no grid textures) */
 } caustica_encoding;
 
 typedef enum caustica_domain_type {
@@ -289,7 +292,8 @@ typedef struct caustica_gpu_frame {
  * payload, in 32-bit words, in the buffer the shader reads through cb_word (all kinds but grids).
  * For shells, lattice is (delta, shell count, 0, outermost radius) and the maps give p' - O; for
  * wavefronts (delta, rays per side M, ray spacing 2 r_b / M, reach) and the maps give p' - O.
- * CAUSTICA_ERROR_INVALID_ARGUMENT for NULL asset, frame or out. */
+ * CAUSTICA_ERROR_INVALID_ARGUMENT for NULL asset, frame or out, and for a spherical-harmonic asset
+ * (CAUSTICA_ENCODING_SH: no shader evaluates its fit yet). */
 CAUSTICA_API caustica_status caustica_frame_gpu(const caustica_asset* asset, const caustica_frame* frame,
                                                 const uint32_t* sample_base_words, caustica_gpu_frame* out);
 

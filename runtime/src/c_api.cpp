@@ -27,6 +27,7 @@ static_assert(CAUSTICA_FORMAT_VERSION == caustica::format::kFormatVersion, "vers
 static_assert(int(CAUSTICA_VOLUME_WAVEFRONT) == int(caustica::format::VolumeType::Wavefront), "volume types");
 static_assert(int(CAUSTICA_ENCODING_RGB9E5) == int(caustica::format::Encoding::Rgb9e5Oct16), "encodings");
 static_assert(int(CAUSTICA_ENCODING_COMPACT) == int(caustica::format::Encoding::CompactWave), "encodings");
+static_assert(int(CAUSTICA_ENCODING_SH) == int(caustica::format::Encoding::HarmonicHalf), "encodings");
 static_assert(int(CAUSTICA_DOMAIN_LIST) == int(caustica::format::DomainType::List), "domain types");
 static_assert(int(CAUSTICA_SYMMETRY_AXIAL) == int(caustica::format::Symmetry::Axial), "symmetries");
 static_assert(int(CAUSTICA_WAVE_BLEND_PER_RAY) == int(caustica::WaveBlend::PerRay), "wave blends");
@@ -343,6 +344,7 @@ caustica_status caustica_frame_gpu(const caustica_asset* asset, const caustica_f
   const caustica::format::AssetHeader& h = asset->asset.header();
   const caustica::SampleVolume* volume = caustica::CausticAssetAccess::volume(asset->asset);
   if (volume == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  if (caustica::format::harmonicOrder(h) > 0) return CAUSTICA_ERROR_INVALID_ARGUMENT;  // no shader evaluates the fit yet
   const caustica::GpuLattice lattice = volume->gpuLattice();
   const caustica::CausticFrame& f = *frameOf(frame);
   const bool usable = f.valid && f.asset == asset->asset.id();

@@ -293,8 +293,10 @@ CausticFrame CausticAsset::prepareSamples(const glm::vec3& light_dir_world, cons
   Pick picks[3];
   int count = 0;
   if (samples != nullptr) {
-    // Given samples: geodesic assets only (a symmetric sample also needs its symmetry rotation).
-    if (given < 1 || given > 3 || view().header().symmetry != format::Symmetry::None) return frame;
+    // Given samples: geodesic assets only (a symmetric sample also needs its symmetry rotation;
+    // a spherical-harmonic asset has no samples to choose).
+    if (given < 1 || given > 3 || view().header().symmetry != format::Symmetry::None || format::harmonicOrder(view().header()) > 0)
+      return frame;
     float total = 0.0f;
     for (int k = 0; k < given; ++k) {
       if (samples[k] >= view().sampleCount() || !(weights[k] >= 0.0f)) return frame;
@@ -352,6 +354,7 @@ CausticFrame CausticAsset::prepareSamples(const glm::vec3& light_dir_world, cons
   }
   frame.centre_world = scale * (R * I.centre) + t;
   frame.world_per_object = scale;
+  frame.light_object = L;
   frame.count = count;
   frame.valid = true;
   return frame;

@@ -18,6 +18,12 @@ LightSampleChoice::LightSampleChoice(const format::AssetView& view)
 }
 
 int LightSampleChoice::pick(const glm::vec3& L, LookupMethod method, Pick* picks) const {
+  // A spherical-harmonic asset's one payload serves every light, unrotated: its fit is evaluated
+  // at the frame's light (volumes/harmonic_volume.cpp).
+  if (format::harmonicOrder(view_.header()) > 0) {
+    picks[0] = Pick{0, 1.0f, glm::mat3(1.0f), L};
+    return 1;
+  }
   switch (view_.header().symmetry) {
     case format::Symmetry::Sphere: return pickSphere(L, picks);
     case format::Symmetry::Axial: return pickAxial(L, method, picks);

@@ -103,6 +103,8 @@ struct CausticFrame {
                              //   1 for a directional light. Every lookup is multiplied by it.
   glm::vec3 centre_world{0.0f};  // O, the caster's bounding centre, in world space
   float world_per_object = 1.0f; // the pose's uniform scale
+  glm::vec3 light_object{0.0f};  // the light direction in object space (unit; after any clamp to the
+                                 //   domain): where a spherical-harmonic asset evaluates its fit
 };
 
 // One light sample's share of the fluence channel at a point (CausticAsset::fluenceAt): F/E0

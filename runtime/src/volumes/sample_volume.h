@@ -137,6 +137,7 @@ class SampleVolume {
 [[nodiscard]] std::unique_ptr<SampleVolume> makeSparseVolume(const format::AssetView& view);
 [[nodiscard]] std::unique_ptr<SampleVolume> makeShellVolume(const format::AssetView& view);
 [[nodiscard]] std::unique_ptr<SampleVolume> makeWavefrontVolume(const format::AssetView& view);
+[[nodiscard]] std::unique_ptr<SampleVolume> makeHarmonicVolume(const format::AssetView& view);  // grid or shells, encoding sh_half
 
 // The blend loop shared by the cell volumes: Kind::value(s, v, n_s, options, angle) reads one
 // sample at its volume coordinates v with the normal n_s in its frame; Kind::prefetch(frame, v)

@@ -5,6 +5,7 @@
 namespace caustica {
 
 std::unique_ptr<SampleVolume> makeSampleVolume(const format::AssetView& view) {
+  if (format::harmonicOrder(view.header()) > 0) return makeHarmonicVolume(view);  // a fit over light directions
   switch (view.header().volume_type) {
     case format::VolumeType::Grid: return makeGridVolume(view);
     case format::VolumeType::Sparse: return makeSparseVolume(view);

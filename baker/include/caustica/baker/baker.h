@@ -63,6 +63,10 @@ struct BakeSummary {
   std::uint64_t bytes = 0;
 };
 
+// Error unless a spherical-harmonic bake (encoding sh_half) can fit the plan's light samples: no
+// symmetry, uniform samples of the whole sphere (harmonic_bake.cpp). Nothing for other encodings.
+void checkHarmonicPlan(const BakePlan& plan);
+
 // A bake: the caster (one mesh import), its plan (bake_plan.h: symmetry, frame, light samples,
 // pilot, header, hash), the sample baker of its volume (sample_baker.h), and the writing of the
 // asset with --reuse, --resume and --shard.
@@ -110,6 +114,9 @@ class Baker {
   // bakeToFile() for adaptive light samples (adaptive_lights.cpp): the plan's lights hold every
   // vertex of the finest level, of which it bakes the subset that the refinement keeps.
   BakeSummary bakeAdaptive(const std::string& path, BakeObserver* observer);
+  // bakeToFile() for the spherical-harmonic encoding (harmonic_bake.cpp): every sample into one
+  // fitted payload.
+  BakeSummary bakeHarmonics(const std::string& path, BakeObserver* observer);
   [[nodiscard]] format::AssetMetadata metadata(const std::vector<format::LightSample>& lights) const {
     return plan_.metadata(lights, *caster_);
   }

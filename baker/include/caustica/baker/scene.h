@@ -87,6 +87,8 @@ struct VolumeDesc {
   float derivative_step_deg = 2.0f;  // wavefront: the finite-difference step of the derivatives
   format::Encoding encoding = format::Encoding::HalfRgbOct16;  // "half" (default), "float", "rgb9e5", "compact" (wavefront)
   format::CompactPrecision compact = format::kDefaultCompactPrecision;  // "compact_precision" (wavefront, compact)
+  std::uint32_t harmonic_order = 0;  // "sh_order" (grid, shells with "encoding": "sh"; default 4): bands fitted over
+                                     //   light directions (harmonic_fit.h)
   // Grid, shells, vdb: also store the fluence channel (format/asset.h kChannelFluence), what a
   // medium scatters. Default: on when the scene has a medium, else off (it doubles the payload).
   bool fluence = false;

@@ -31,11 +31,14 @@ enum class VolumeType : std::uint32_t { Grid = 1, Shells = 2, Sparse = 3, Wavefr
 // octahedral direction.
 // CompactWave: wavefront payloads only, predicted integers in zstd streams (wavefront_compact.h),
 // decoded by the runtime into the HalfRgbOct16 form before any lookup reads a record.
-enum class Encoding : std::uint32_t { Float32RgbOct16 = 1, HalfRgbOct16 = 2, Rgb9e5Oct16 = 3, CompactWave = 4 };
+// HarmonicHalf: grid and shell volumes fitted over light directions with spherical harmonics
+// ([003] §4): one payload for every light direction, per cell the order^2 coefficients of RGB
+// and of the luminance-weighted direction (harmonicOrder below; SPEC.md "Spherical-harmonic payload").
+enum class Encoding : std::uint32_t { Float32RgbOct16 = 1, HalfRgbOct16 = 2, Rgb9e5Oct16 = 3, CompactWave = 4, HarmonicHalf = 5 };
 // The encoding's name as `caustica info` (and the Python module's info) print it.
 [[nodiscard]] constexpr const char* encodingName(Encoding e) noexcept {
   return e == Encoding::HalfRgbOct16 ? "half_rgb_oct16" : e == Encoding::Rgb9e5Oct16 ? "rgb9e5_oct16"
-       : e == Encoding::CompactWave ? "compact_wavefront" : "float32_rgb_oct16";
+       : e == Encoding::CompactWave ? "compact_wavefront" : e == Encoding::HarmonicHalf ? "sh_half" : "float32_rgb_oct16";
 }
 // The encoding of the records a lookup reads: a compact payload's decoded form is half.
 [[nodiscard]] constexpr Encoding recordEncoding(Encoding e) noexcept { return e == Encoding::CompactWave ? Encoding::HalfRgbOct16 : e; }
@@ -142,6 +145,16 @@ struct AssetHeader {
   // estimates that path itself).
   std::array<float, 3> light_extinction{0, 0, 0};
 };
+
+// A spherical-harmonic asset's order L (bands 0..L-1, L^2 coefficients a cell and channel), held
+// in the header's lod_levels (which dense volumes otherwise leave 0); 0 for any other encoding.
+inline constexpr std::uint32_t kMaxHarmonicOrder = 8;
+[[nodiscard]] constexpr std::uint32_t harmonicOrder(const AssetHeader& h) noexcept {
+  return h.encoding == Encoding::HarmonicHalf ? h.lod_levels : 0u;
+}
+// Bytes of one harmonic cell: L^2 coefficients x (r, g, b, and the luminance-weighted direction
+// x, y, z) as IEEE binary16.
+[[nodiscard]] constexpr std::uint64_t harmonicCellBytes(std::uint32_t order) noexcept { return std::uint64_t(order) * order * 6 * 2; }
 
 // Channels beyond the irradiance g (header field `channels`, v5). With kChannelFluence a volume's
 // payload (grid, shells, sparse) holds a second set of cells after the first, in the same order

@@ -19,6 +19,10 @@ namespace caustica::format {
 [[nodiscard]] constexpr std::size_t cellBytes(Encoding e) noexcept {
   return e == Encoding::HalfRgbOct16 ? 10 : e == Encoding::Rgb9e5Oct16 ? 8 : 16;
 }
+// The bytes of one cell of an asset's dense payload: its encoding's, or a harmonic cell's.
+[[nodiscard]] constexpr std::uint64_t payloadCellBytes(const AssetHeader& h) noexcept {
+  return h.encoding == Encoding::HarmonicHalf ? harmonicCellBytes(h.lod_levels) : cellBytes(h.encoding);
+}
 
 // IEEE 754 binary16, round to nearest even; overflow to the largest finite value (payloads are
 // finite and non-negative).
