@@ -10,7 +10,7 @@ if(CAUSTICA_FUZZ)
   endforeach()
   target_link_libraries(fuzz_asset_reader PRIVATE caustica_runtime)
   # The parser alone, without the baker's Embree and OpenVDB.
-  target_sources(fuzz_scene_parser PRIVATE ${PROJECT_SOURCE_DIR}/baker/src/scene_parser.cpp)
+  target_sources(fuzz_scene_parser PRIVATE ${PROJECT_SOURCE_DIR}/baker/src/scene_parser.cpp ${PROJECT_SOURCE_DIR}/baker/src/gltf_scene.cpp)
   target_include_directories(fuzz_scene_parser PRIVATE ${PROJECT_SOURCE_DIR}/baker/include ${PROJECT_SOURCE_DIR}/runtime/include)
   target_link_libraries(fuzz_scene_parser PRIVATE caustica_formats glm::glm nlohmann_json::nlohmann_json)
   target_sources(fuzz_gltf_scene PRIVATE ${PROJECT_SOURCE_DIR}/baker/src/gltf_scene.cpp)

@@ -143,7 +143,7 @@ TEST_F(Shards, AKilledShardResumes) {
     const testing::CliResult r = run("bake " + file + " --shard 1/2 -o " + part + " --quiet --resume");
     ASSERT_EQ(r.code, 0) << r.err;
     ASSERT_EQ(slurp(clean), slurp(part));
-    (void)std::sscanf(r.out.c_str(), "resumed: %d", &resumed);
+    if (const std::size_t at = r.out.find("resumed: "); at != std::string::npos) (void)std::sscanf(r.out.c_str() + at, "resumed: %d", &resumed);
   }
   std::printf("shard resume: %d of its 6 samples kept from the killed run (try %d)\n", resumed, tries);
   EXPECT_GT(resumed, 0) << "no kill left a partial shard with finished samples";

@@ -53,12 +53,17 @@ int main(int argc, char** argv) {
     for (auto& [sub, run] : commands)
       if (sub->parsed()) return run();
   } catch (const caustica::Error& e) {
+    // What the command printed first, then the error: the error stays the last line of a log
+    // that holds both (bake-all reports a failed task by its last line).
+    std::fflush(stdout);
     std::fprintf(stderr, "caustica: error: %s\n", e.what());
     return 2;
   } catch (const std::bad_alloc&) {
+    std::fflush(stdout);
     std::fprintf(stderr, "caustica: error: out of memory\n");
     return 2;
   } catch (const std::exception& e) {
+    std::fflush(stdout);
     std::fprintf(stderr, "caustica: error: %s\n", e.what());
     return 2;
   }

@@ -301,13 +301,16 @@ GltfScene parseGltfScene(const std::string& bytes, const std::string& path) {
         const std::string prim = "mesh " + std::to_string(g.mesh) + " primitive";
         const int m = r.index(p, "material", materials.size(), prim);
         g.materials.push_back(m >= 0 ? readMaterial(r, materials[std::size_t(m)], m) : GltfMaterial{});
-        const Json& attributes = p.is_object() && p.contains("attributes") ? p["attributes"] : Json::object();
-        const int position = r.index(attributes, "POSITION", accessors.size(), prim);
-        const Json* count = position >= 0 && accessors[std::size_t(position)].is_object() &&
-                                    accessors[std::size_t(position)].contains("count")
-                                ? &accessors[std::size_t(position)]["count"]
-                                : nullptr;
-        g.primitive_vertices.push_back(count != nullptr && count->is_number_unsigned() ? count->get<std::uint64_t>() : 0);
+        // Its POSITION accessor's count, 0 where the file does not say (the import then finds
+        // whatever assimp does: the listing needs no geometry).
+        const Json& attributes = p.is_object() && p.contains("attributes") && p["attributes"].is_object() ? p["attributes"] : Json::object();
+        const Json* position = attributes.contains("POSITION") && attributes["POSITION"].is_number_unsigned() &&
+                                       attributes["POSITION"].get<std::uint64_t>() < accessors.size()
+                                   ? &accessors[std::size_t(attributes["POSITION"].get<std::uint64_t>())]
+                                   : nullptr;
+        const bool counted = position != nullptr && position->is_object() && position->contains("count") &&
+                             (*position)["count"].is_number_unsigned();
+        g.primitive_vertices.push_back(counted ? (*position)["count"].get<std::uint64_t>() : 0);
       }
     }
     const Json& children = r.array(n, "children");
