@@ -110,7 +110,7 @@ case "$cmd" in
       fi
       cmake --build "$tsan_dir" -j "$JOBS" --target runtime_stress >/dev/null
       assets=()
-      for kind in sphere vdb shells wavefront compact; do
+      for kind in sphere vdb shells wavefront compact sh; do
         "$BUILD_DIR/bin/caustica" bake "$ROOT/tests/data/tiny_$kind.json" -o "$tsan_dir/tiny_$kind.caustic" --quiet >/dev/null
         assets+=("$tsan_dir/tiny_$kind.caustic")
       done

@@ -86,10 +86,10 @@ set_tests_properties(c_api.bake_compact_fixture PROPERTIES FIXTURES_SETUP tiny_c
 add_test(NAME c_api.runtime_compact COMMAND test_c_api ${CMAKE_CURRENT_BINARY_DIR}/tiny_compact.caustic)
 set_tests_properties(c_api.runtime_compact PROPERTIES FIXTURES_REQUIRED tiny_compact)
 # The runtime's thread-safety under contention, on an asset of every kind (concurrency/): the grid
-# and wavefront assets above, and a shells and a vdb one. `./run.sh test --tsan` runs the same
+# and wavefront assets above, and a shells, a vdb and a spherical-harmonic one. `./run.sh test --tsan` runs the same
 # program under ThreadSanitizer.
 add_subdirectory(concurrency)
-foreach(kind shells vdb)
+foreach(kind shells vdb sh)
   add_test(NAME concurrency.bake_${kind}_fixture
     COMMAND caustica bake ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_${kind}.json -o ${CMAKE_CURRENT_BINARY_DIR}/tiny_${kind}.caustic --quiet)
   set_tests_properties(concurrency.bake_${kind}_fixture PROPERTIES FIXTURES_SETUP tiny_${kind})
@@ -97,8 +97,8 @@ endforeach()
 add_test(NAME Concurrency.RuntimeStress
   COMMAND runtime_stress ${CMAKE_CURRENT_BINARY_DIR}/tiny_sphere.caustic ${CMAKE_CURRENT_BINARY_DIR}/tiny_vdb.caustic
           ${CMAKE_CURRENT_BINARY_DIR}/tiny_shells.caustic ${CMAKE_CURRENT_BINARY_DIR}/tiny_wavefront.caustic
-          ${CMAKE_CURRENT_BINARY_DIR}/tiny_compact.caustic)
-set_tests_properties(Concurrency.RuntimeStress PROPERTIES FIXTURES_REQUIRED "tiny_asset;tiny_wavefront;tiny_shells;tiny_vdb;tiny_compact")
+          ${CMAKE_CURRENT_BINARY_DIR}/tiny_compact.caustic ${CMAKE_CURRENT_BINARY_DIR}/tiny_sh.caustic)
+set_tests_properties(Concurrency.RuntimeStress PROPERTIES FIXTURES_REQUIRED "tiny_asset;tiny_wavefront;tiny_shells;tiny_vdb;tiny_compact;tiny_sh")
 caustica_test(test_characteristic test_characteristic.cpp)
 target_link_libraries(test_characteristic PRIVATE caustica_live)
 if(CAUSTICA_SANITIZE)
