@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -633,6 +635,47 @@ TEST_F(InscatterCli, ViewLayersAreLiveAndReferenceAndTheFloorHidesAlike) {
   std::printf("view: the floor leaves %.4f of the beams' in-scattering, %.4f of the reference's\n", beams, reference);
   EXPECT_LT(beams, 0.9);
   EXPECT_NEAR(beams / reference, 1.0, 0.01);
+}
+
+// `live --inscatter --spp k^2` is the mean of a k x k grid of view rays in each pixel: the image
+// at k times the resolution averaged in k x k blocks (to 1e-6 relative: the CSV's 9 digits and
+// the order of a four-term float sum), not the one centre ray (which differs), and a count that
+// is no square is refused rather than ignored.
+TEST_F(InscatterCli, LiveSppAveragesAGridOfViewRaysInEachPixel) {
+  const std::string common = std::string(CAUSTICA_SAMPLES) + "/glass_ball_fog.json --light 0,0,1 --camera 4,1.2,-2.75,0,-0.1,-2.75,30 --rays 48 --inscatter";
+  ASSERT_EQ(run("live " + common + " --res 9 --spp 4 -o " + path("spp4.csv")).code, 0);
+  ASSERT_EQ(run("live " + common + " --res 18 -o " + path("fine.csv")).code, 0);
+  ASSERT_EQ(run("live " + common + " --res 9 -o " + path("spp1.csv")).code, 0);
+  auto read = [&](const std::string& name) {
+    std::vector<std::vector<double>> rows;
+    std::ifstream in(path(name));
+    for (std::string line; std::getline(in, line);) {
+      std::vector<double> row;
+      std::stringstream ss(line);
+      for (std::string cell; std::getline(ss, cell, ',');) row.push_back(std::stod(cell));
+      rows.push_back(row);
+    }
+    return rows;
+  };
+  const auto spp4 = read("spp4.csv"), fine = read("fine.csv"), spp1 = read("spp1.csv");
+  ASSERT_EQ(spp4.size(), 9u);
+  ASSERT_EQ(fine.size(), 18u);
+  double differs = 0.0, total = 0.0;
+  for (int y = 0; y < 9; ++y)
+    for (int x = 0; x < 9 * 3; ++x) {
+      const int c = x % 3, px = x / 3;
+      double mean = 0.0;
+      for (int dy = 0; dy < 2; ++dy)
+        for (int dx = 0; dx < 2; ++dx) mean += fine[std::size_t(2 * y + dy)][std::size_t(3 * (2 * px + dx) + c)] / 4.0;
+      ASSERT_NEAR(spp4[std::size_t(y)][std::size_t(x)], mean, 1e-6 * std::fabs(mean) + 1e-12) << "pixel " << px << ", " << y;
+      differs += std::fabs(spp4[std::size_t(y)][std::size_t(x)] - spp1[std::size_t(y)][std::size_t(x)]);
+      total += std::fabs(mean);
+    }
+  EXPECT_GT(total, 0.0);
+  EXPECT_GT(differs, 1e-3 * total) << "the sub-pixel rays change the image";
+  const testing::CliResult r = run("live " + common + " --res 9 --spp 3 -o " + path("bad.csv"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("square number"), std::string::npos) << r.err;
 }
 
 TEST_F(InscatterCli, ViewRefusesWhatItCannotShow) {

@@ -1,6 +1,6 @@
 // caustica live SCENE.json --light ... --plane ... --up ... --extent ... --res N --rays M
 //               [--device cpu|vulkan] [--splat vertex|flux] [--epsilon E] -o OUT
-// caustica live SCENE.json --light ... --inscatter --camera ... --res N --rays M [--beam-integral B] -o OUT
+// caustica live SCENE.json --light ... --inscatter --camera ... --res N --rays M [--beam-integral B] [--spp K^2] -o OUT
 // caustica bench live SCENE.json --rays M [--device cpu|vulkan]
 #include <algorithm>
 #include <chrono>
@@ -68,24 +68,34 @@ Run addLive(CLI::App& app) {
       o->receiver.requireOutput();
       if (!o->receiver.pose.empty() || o->receiver.pointLight())
         throw Error("live --inscatter takes the scene as it is: a directional --light, no --pose");
-      const PinholeCamera camera = o->inscatter.pinhole(o->receiver.res);
+      // --spp k^2: the view rays of a k x k grid in each pixel (the camera at k times the
+      // resolution), each k x k block averaged, as `render --inscatter --spp` averages its rays.
+      const int k = int(std::lround(std::sqrt(double(o->receiver.spp))));
+      if (k * k != o->receiver.spp) throw Error("live --inscatter --spp takes a square number (a k x k grid of view rays in each pixel)");
+      const int res = o->receiver.res;
+      const PinholeCamera camera = o->inscatter.pinhole(res * k);
       const Medium medium = o->inscatter.resolve(&scene);
       live::BeamPassStats stats;
       const float reach = o->reach > 0.0f ? o->reach : 6.0f * g.bound_radius;
-      Image image;
-      image.width = image.height = camera.res;
+      std::vector<glm::vec3> fine;
       if (o->live.device == "cpu") {
-        image.pixels = live::renderBeamsCpu(caster, light, camera, medium, o->live.settings(scene), o->inscatter.beamIntegral(), reach, &stats);
+        fine = live::renderBeamsCpu(caster, light, camera, medium, o->live.settings(scene), o->inscatter.beamIntegral(), reach, &stats);
       } else {
         live::VulkanLive gpu;
         if (g.free_form) gpu.initCompute();  // the patch traced by Embree, its beams integrated on the GPU
         else gpu.init(caster);
-        image.pixels = live::renderBeamsVulkan(gpu, caster, light, camera, medium, o->live.settings(scene), o->inscatter.beamIntegral(),
-                                               reach, &stats);
+        fine = live::renderBeamsVulkan(gpu, caster, light, camera, medium, o->live.settings(scene), o->inscatter.beamIntegral(), reach, &stats);
       }
+      Image image;
+      image.width = image.height = res;
+      image.pixels.assign(std::size_t(res) * std::size_t(res), glm::vec3(0.0f));
+      for (int y = 0; y < res * k; ++y)
+        for (int x = 0; x < res * k; ++x)
+          image.pixels[std::size_t(y / k) * std::size_t(res) + std::size_t(x / k)] += fine[std::size_t(y) * std::size_t(res * k) + std::size_t(x)] / float(k * k);
       writeImage(o->receiver.output, image,
                  {{"source", o->scene}, {"command", "live --inscatter"}, {"device", o->live.device}, {"rays", std::to_string(o->live.rays)},
-                  {"beam_integral", o->inscatter.integral}, {"light", o->receiver.light}, {"inscatter", o->inscatter.describe()}});
+                  {"beam_integral", o->inscatter.integral}, {"light", o->receiver.light}, {"inscatter", o->inscatter.describe()},
+                  {"spp", std::to_string(o->receiver.spp)}});
       const double all = double(stats.beam_flux.x + stats.dropped_flux.x);
       std::fprintf(stderr,
                    "live --inscatter: %zu beams, %zu beam-pixel integrals, %.2f %% of the flux in triangles that are no beam "

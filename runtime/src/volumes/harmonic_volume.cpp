@@ -12,6 +12,7 @@
 #include "caustica/spherical_harmonics.h"
 #include "volumes/lattice.h"
 #include "volumes/sample_volume.h"
+#include "volumes/shell_radii.h"
 
 namespace caustica {
 namespace {
@@ -139,12 +140,7 @@ class HarmonicShellVolume final : public HarmonicVolume {
   explicit HarmonicShellVolume(const format::AssetView& view)
       : HarmonicVolume(view), sphere_(view.header().shell_level), vertices_(sphere_.vertices().size()),
         centre_(view.header().centre[0], view.header().centre[1], view.header().centre[2]) {}
-  [[nodiscard]] float cellLength(float r) const noexcept override {
-    const std::vector<float>& radii = view_.shellRadii();
-    std::size_t i = std::size_t(std::upper_bound(radii.begin(), radii.end(), r) - radii.begin());
-    i = std::min(std::max<std::size_t>(i, 1), radii.size() - 1);
-    return radii.size() > 1 ? radii[i] - radii[i - 1] : radii[0];
-  }
+  [[nodiscard]] float cellLength(float r) const noexcept override { return shellSpacing(view_.shellRadii(), r); }
   [[nodiscard]] float reach() const noexcept override { return view_.header().volume_radius; }
   [[nodiscard]] GpuLattice gpuLattice() const noexcept override {
     return GpuLattice{float(view_.header().shell_count), 0.0f, view_.shellRadii().back()};
@@ -159,14 +155,11 @@ class HarmonicShellVolume final : public HarmonicVolume {
     const float r = glm::length(v);
     if (!(r >= radii.front() && r <= radii.back())) return false;
     rel = v;
-    std::size_t i = std::size_t(std::upper_bound(radii.begin(), radii.end(), r) - radii.begin());
-    i = std::min(std::max<std::size_t>(i, 1), radii.size() - 1) - 1;
-    const std::size_t i1 = std::min(i + 1, radii.size() - 1);
-    const float t = i1 > i ? (r - radii[i]) / (radii[i1] - radii[i]) : 0.0f;
+    const ShellBracket b = bracketShells(radii, r);
     const GeodesicSphere::Location loc = sphere_.locate(v);
     for (int k = 0; k < 3; ++k)
       for (int side = 0; side < 2; ++side)
-        cells_.add((side ? i1 : i) * vertices_ + loc.vertex[std::size_t(k)], loc.weight[k] * (side ? t : 1.0f - t), acc);
+        cells_.add((side ? b.outer : b.inner) * vertices_ + loc.vertex[std::size_t(k)], loc.weight[k] * (side ? b.t : 1.0f - b.t), acc);
     return true;
   }
 

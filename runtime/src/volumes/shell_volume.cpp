@@ -8,6 +8,7 @@
 #include "caustica/geodesic_sphere.h"
 #include "caustica/octahedral.h"
 #include "volumes/sample_volume.h"
+#include "volumes/shell_radii.h"
 
 namespace caustica {
 namespace {
@@ -46,14 +47,7 @@ class ShellVolume final : public BlendOfSamples<ShellVolume> {
     if (!(r >= radii.front() && r <= radii.back())) return glm::vec3(0.0f);
     return cells(view_.fluenceBytes(s), rel, r, dir);
   }
-  // The radial spacing of the two shells around r (geometric spacing: r (q - 1)), or the
-  // innermost one's radius inside it.
-  [[nodiscard]] float cellLength(float r) const noexcept override {
-    const std::vector<float>& radii = view_.shellRadii();
-    std::size_t i = std::size_t(std::upper_bound(radii.begin(), radii.end(), r) - radii.begin());
-    i = std::min(std::max<std::size_t>(i, 1), radii.size() - 1);
-    return radii.size() > 1 ? radii[i] - radii[i - 1] : radii[0];
-  }
+  [[nodiscard]] float cellLength(float r) const noexcept override { return shellSpacing(view_.shellRadii(), r); }
   [[nodiscard]] float reach() const noexcept override { return view_.header().volume_radius; }
   // Any voxel lattice the caller chooses: the value on a surface facing O is the stored quantity
   // itself (cosine factor 1), its direction radial.
@@ -94,11 +88,9 @@ class ShellVolume final : public BlendOfSamples<ShellVolume> {
   // The interpolated value and luminance-weighted direction of a set of shell cells at rel (|rel|
   // = r between the innermost and outermost shells).
   [[nodiscard]] glm::vec3 cells(const std::uint8_t* data, const glm::vec3& rel, float r, glm::vec3& dir) const noexcept {
-    const std::vector<float>& radii = view_.shellRadii();
-    std::size_t i = std::size_t(std::upper_bound(radii.begin(), radii.end(), r) - radii.begin());
-    i = std::min(std::max<std::size_t>(i, 1), radii.size() - 1) - 1;  // radii[i] <= r <= radii[i+1]
-    const std::size_t i1 = std::min(i + 1, radii.size() - 1);
-    const float t = i1 > i ? (r - radii[i]) / (radii[i1] - radii[i]) : 0.0f;
+    const ShellBracket b = bracketShells(view_.shellRadii(), r);
+    const std::size_t i = b.inner, i1 = b.outer;
+    const float t = b.t;
     const GeodesicSphere::Location loc = sphere_.locate(rel);
     glm::vec3 rgb(0.0f);
     dir = glm::vec3(0.0f);
