@@ -65,8 +65,13 @@ std::vector<LibraryEntry> loadLibrary(const std::string& path, const std::string
         casters.push_back(&n);
     if (casters.empty()) throw Error("'" + path + "' has no caster (caustica inspect lists what each node is)");
     const std::vector<std::string> outputs = gltfAssetPaths(path, casters, (out_dir.empty() ? base : fs::path(out_dir)).string() + "/");
+    // Each bake names its node: by name where that is unique in the file, else by index.
+    auto label = [&](const GltfNode& n) {
+      const auto same = std::count_if(file.nodes.begin(), file.nodes.end(), [&](const GltfNode& m) { return m.name == n.name; });
+      return n.name.empty() || same > 1 ? "#" + std::to_string(n.index) : n.name;
+    };
     for (std::size_t k = 0; k < casters.size(); ++k)
-      out.push_back(LibraryEntry{fs::absolute(path).string(), fs::absolute(outputs[k]).lexically_normal().string(), 0, gltfNodeLabel(*casters[k])});
+      out.push_back(LibraryEntry{fs::absolute(path).string(), fs::absolute(outputs[k]).lexically_normal().string(), 0, label(*casters[k])});
     return out;
   }
   const nlohmann::json j = parseJson(path);
