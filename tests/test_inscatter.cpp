@@ -678,6 +678,28 @@ TEST_F(InscatterCli, LiveSppAveragesAGridOfViewRaysInEachPixel) {
   EXPECT_NE(r.err.find("square number"), std::string::npos) << r.err;
 }
 
+// `bench inscatter` prints one JSON line per device, M and resolution, with the frame time and the
+// coverage that explains it; a scene without a medium is refused.
+TEST_F(InscatterCli, BenchInscatterPrintsOneLinePerFigure) {
+  const std::string fog = std::string(CAUSTICA_SAMPLES) + "/glass_ball_fog.json";
+  const testing::CliResult r = run("bench inscatter " + fog + " --device cpu --rays 16 24 --res 12 --repeats 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::stringstream lines(r.out);
+  int count = 0;
+  for (std::string line; std::getline(lines, line); ++count) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    EXPECT_EQ(j["device"], "cpu");
+    EXPECT_EQ(j["res"], 12);
+    EXPECT_GT(j["frames_per_s"].get<double>(), 0.0);
+    EXPECT_GT(j["beams"].get<int>(), 0);
+    EXPECT_GT(j["beam_pixel_integrals"].get<int>(), 0);
+  }
+  EXPECT_EQ(count, 2);
+  const testing::CliResult none = run("bench inscatter " + std::string(CAUSTICA_SAMPLES) + "/glass_sphere.json --device cpu --rays 16 --res 8");
+  EXPECT_EQ(none.code, 2);
+  EXPECT_NE(none.err.find("medium"), std::string::npos) << none.err;
+}
+
 TEST_F(InscatterCli, ViewRefusesWhatItCannotShow) {
   const std::string fog = std::string(CAUSTICA_SAMPLES) + "/glass_ball_fog.json";
   testing::CliResult r = run("view " + fog + " --method baked -o " + path("a.png"));

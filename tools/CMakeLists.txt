@@ -28,7 +28,8 @@ add_executable(caustica
   cmd_plot.cpp
   cmd_bench_trace.cpp
   cmd_bench_lookup.cpp
-  cmd_bench_decode.cpp)
+  cmd_bench_decode.cpp
+  cmd_bench_inscatter.cpp)
 target_compile_definitions(caustica PRIVATE CAUSTICA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(caustica PRIVATE caustica_live caustica_baker caustica_runtime caustica_formats
   CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json TBB::tbb OpenImageIO::OpenImageIO OpenVDB::openvdb)

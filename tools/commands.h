@@ -28,5 +28,6 @@ Run addBenchLive(CLI::App& bench);
 Run addBenchTrace(CLI::App& bench);
 Run addBenchLookup(CLI::App& bench);
 Run addBenchDecode(CLI::App& bench);
+Run addBenchInscatter(CLI::App& bench);
 
 }  // namespace caustica::cli

@@ -40,6 +40,8 @@ int main(int argc, char** argv) {
   add(bench, "lookup", "runtime lookups per second against a plain trilinear fetch", caustica::cli::addBenchLookup);
   add(bench, "decode", "a wavefront sample's first use: the compact decode against a half sample's checks", caustica::cli::addBenchDecode);
   add(bench, "live", "live-mode frames per second per device and ray count", caustica::cli::addBenchLive);
+  add(bench, "inscatter", "live volume-caustic frames (beams in a medium) per second per device, M and resolution",
+      caustica::cli::addBenchInscatter);
 
   try {
     app.parse(argc, argv);
