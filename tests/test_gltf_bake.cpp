@@ -22,6 +22,7 @@
 #include "caustica/baker/scene.h"
 #include "caustica/format/asset_reader.h"
 #include "support/cli_fixture.h"
+#include "support/assimp_models.h"
 #include "support/gltf_writer.h"
 
 namespace fs = std::filesystem;
@@ -240,7 +241,9 @@ TEST_F(GltfBake, EveryOddMaterialAndTransformBakesOrIsRefusedInOneLine) {
   EXPECT_LT(n.x, n.y);
   EXPECT_LT(n.y, n.z);
   EXPECT_FLOAT_EQ(n.y, caustica::dispersedIor(1.5f, 0.5f, 549.0f));
-  EXPECT_TRUE(caster("stretched").transform.has_matrix);
+  const glm::mat4 stretched = caster("stretched").transform.matrix();  // the node's scale (1, 3, 0.5), exactly
+  EXPECT_EQ(glm::vec3(glm::length(glm::vec3(stretched[0])), glm::length(glm::vec3(stretched[1])), glm::length(glm::vec3(stretched[2]))),
+            glm::vec3(1.0f, 3.0f, 0.5f));
 }
 
 // A scene file names a glTF node and overrides its material field by field; a type given bakes
@@ -310,8 +313,12 @@ TEST_F(GltfBake, OneCommandBakesEachCasterOrSaysWhyNot) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::exists(path("lib/Ring.caustic")));
   EXPECT_NE(r.out.find("a smooth metal"), std::string::npos) << r.out;
-  r = run("bake " + path("nothing.json") + " --node Ring -o " + path("x.caustic"));
+  r = run("bake " + scene("plain.json", {{"mesh", "model.gltf"}}, kGridBake) + " --node Ring -o " + path("x.caustic"));
   EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--node names a node of a glTF file"), std::string::npos) << r.err;
+  r = run("bake " + model + " -o " + path("lib") + " --reuse " + path("lib/Ring.caustic"));  // one old asset, two casters
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--reuse applies to one asset"), std::string::npos) << r.err;
   // bake-all on the file: one asset per caster, named by its node.
   r = run("bake-all " + model + " --out " + path("lib") + " --dry-run");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -329,16 +336,14 @@ TEST_F(GltfBake, OneCommandBakesEachCasterOrSaysWhyNot) {
 // reads imports as its own primitives, assimp's list of meshes matching the file's order as
 // gltf_scene.cpp predicts it (mesh_import.cpp checks each part's vertex counts).
 TEST_F(GltfBake, EveryAssimpTestModelNodeImportsItsOwnPrimitives) {
-  const fs::path models = "/usr/share/assimp/models/glTF2";
-  if (!fs::is_directory(models)) GTEST_SKIP() << "assimp-testmodels NOT INSTALLED (./run.sh installs it)";
+  const std::vector<std::string> models = caustica::testing::assimpGltf2Models();
+  if (models.empty()) GTEST_SKIP() << "assimp-testmodels NOT INSTALLED (./run.sh installs it)";
   int files = 0, parts = 0;
-  for (const auto& e : fs::recursive_directory_iterator(models)) {
-    const std::string ext = e.path().extension().string();
-    if (ext != ".gltf" && ext != ".glb") continue;
+  for (const std::string& model : models) {
     caustica::GltfScene file;
     try {
-      file = caustica::readGltfScene(e.path().string());
-      (void)caustica::importMesh(e.path().string());  // the whole file: assimp reads it at all
+      file = caustica::readGltfScene(model);
+      (void)caustica::importMesh(model);  // the whole file: assimp reads it at all
     } catch (const caustica::Error&) {
       continue;  // broken files are the inspect and bake tests' concern
     }
@@ -350,11 +355,11 @@ TEST_F(GltfBake, EveryAssimpTestModelNodeImportsItsOwnPrimitives) {
         const caustica::RawMesh m = caustica::importMesh(c.mesh_path, {}, c.mesh_part);
         std::uint64_t vertices = 0;
         for (std::uint64_t v : n.primitive_vertices) vertices += v;
-        EXPECT_EQ(m.positions.size(), vertices) << e.path() << " node " << n.index;
+        EXPECT_EQ(m.positions.size(), vertices) << model << " node " << n.index;
         ++parts;
       } catch (const caustica::Error& error) {
         // A part may have no triangles (points, lines); it must never be another mesh.
-        EXPECT_EQ(std::string(error.what()).find("do not match"), std::string::npos) << e.path() << ": " << error.what();
+        EXPECT_EQ(std::string(error.what()).find("do not match"), std::string::npos) << model << ": " << error.what();
       }
     }
   }

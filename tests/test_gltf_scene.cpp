@@ -15,6 +15,7 @@
 
 #include "caustica/baker/error.h"
 #include "caustica/baker/gltf_scene.h"
+#include "support/assimp_models.h"
 #include "support/cli_fixture.h"
 
 namespace fs = std::filesystem;
@@ -215,22 +216,20 @@ TEST_F(GltfScene, BrokenFilesAreOneLineErrors) {
 
 // Every glTF 2 file of Debian's assimp-testmodels, broken ones included: inspected or refused in one line.
 TEST_F(GltfScene, EveryAssimpGltf2ModelIsInspectedWithoutACrash) {
-  const fs::path models = "/usr/share/assimp/models/glTF2";
-  if (!fs::is_directory(models)) GTEST_SKIP() << "assimp-testmodels NOT INSTALLED (./run.sh installs it)";
+  const std::vector<std::string> models = caustica::testing::assimpGltf2Models();
+  if (models.empty()) GTEST_SKIP() << "assimp-testmodels NOT INSTALLED (./run.sh installs it)";
   int files = 0, listed = 0;
-  for (const auto& e : fs::recursive_directory_iterator(models)) {
-    const std::string ext = e.path().extension().string();
-    if (ext != ".gltf" && ext != ".glb") continue;
+  for (const std::string& model : models) {
     ++files;
-    const caustica::testing::CliResult r = run("inspect '" + e.path().string() + "'");
-    ASSERT_TRUE(r.code == 0 || r.code == 2) << e.path() << " exit " << r.code;
+    const caustica::testing::CliResult r = run("inspect '" + model + "'");
+    ASSERT_TRUE(r.code == 0 || r.code == 2) << model << " exit " << r.code;
     if (r.code == 2) {
       EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
       continue;
     }
     ++listed;
     const nlohmann::json j = nlohmann::json::parse(r.out);
-    EXPECT_TRUE(j["nodes"].is_array()) << e.path();
+    EXPECT_TRUE(j["nodes"].is_array()) << model;
   }
   EXPECT_GE(files, 40);
   EXPECT_GE(listed, files - 8) << "most of the test models are valid glTF";

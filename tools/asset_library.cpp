@@ -119,21 +119,21 @@ std::string inputsHash(const LibraryEntry& entry) {
     h.bytes(bytes.data(), bytes.size());
   };
   // A glTF file's geometry is in its buffers, which may be files beside it.
-  auto gltf = [&](const std::string& path) {
-    file(path);
-    for (const std::string& b : readGltfScene(path).buffer_files) file(b);
+  auto gltf = [&](const GltfScene& model) {
+    file(model.path);
+    for (const std::string& b : model.buffer_files) file(b);
   };
   if (!entry.node.empty()) {
     const GltfScene model = readGltfScene(entry.scene);
     (void)gltfCaster(model, findGltfNode(model, entry.node));  // Error for a node that is no caster, before any bake starts
-    gltf(entry.scene);
+    gltf(model);
     h.bytes(entry.node.data(), entry.node.size());
     h.bytes(kGltfBakeDefaults, std::strlen(kGltfBakeDefaults));
   } else {
     const std::string canonical = parseJson(entry.scene).dump();
     h.bytes(canonical.data(), canonical.size());
     const SceneDesc scene = loadScene(entry.scene);  // Error for a bad scene: named before any bake starts
-    if (!scene.caster.gltf_node.empty()) gltf(scene.caster.mesh_path);
+    if (!scene.caster.gltf_node.empty()) gltf(readGltfScene(scene.caster.mesh_path));
     else if (!scene.caster.mesh_path.empty()) file(scene.caster.mesh_path);
   }
   const std::string tool = toolVersion();

@@ -25,6 +25,7 @@ std::string bakeSettingsLine(const SceneDesc& scene, std::size_t light_samples, 
   }
   s += buf;
   s += std::string(", ") + format::encodingName(v.encoding);
+  if (v.encoding == format::Encoding::HarmonicHalf) std::snprintf(buf, sizeof buf, " order %u", v.harmonic_order), s += buf;
   if (v.radius_auto) s += ", radius auto";
   else std::snprintf(buf, sizeof buf, ", radius %g r_b", double(v.radius)), s += buf;
   if (b.adaptive.on) {

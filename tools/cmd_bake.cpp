@@ -202,7 +202,8 @@ Run addBake(CLI::App& app) {
     }
     if (casters.empty()) throw Error("'" + o->scene + "' has no caster: no node is solid glass or a smooth metal (caustica inspect lists what each is)");
     const std::vector<std::string> outputs = gltfAssetPaths(o->scene, casters, o->output);
-    if (casters.size() > 1 && shard_arg != nullptr) throw Error("--shard bakes one asset: give --node");
+    if (casters.size() > 1 && (shard_arg != nullptr || !o->reuse.empty()))
+      throw Error(std::string(shard_arg != nullptr ? "--shard" : "--reuse") + " applies to one asset: give --node");
     for (const std::string& out : outputs) {
       const std::filesystem::path folder = std::filesystem::path(out).parent_path();
       std::error_code ec;

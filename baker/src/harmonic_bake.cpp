@@ -48,6 +48,8 @@ BakeSummary Baker::bakeHarmonics(const std::string& path, BakeObserver* observer
   for (std::size_t s = 0; s < plan_.lights.size(); ++s) {
     bakeSample(std::uint32_t(s), sample, summary.stats, observer);
     if (sample.size() != cells) throw Error("a light sample of the wrong size");
+    std::vector<float> weights(K);  // P[k][s], the sample's share of each coefficient
+    for (std::size_t k = 0; k < K; ++k) weights[k] = float(fit.weight(int(k), s));
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
         for (std::size_t c = range.begin(); c != range.end(); ++c) {
@@ -57,10 +59,8 @@ BakeSummary Baker::bakeHarmonics(const std::string& path, BakeObserver* observer
           const glm::vec3 w = decodeOctahedral(cell.dir[0], cell.dir[1]) * lum;
           const float f[6] = {cell.rgb[0], cell.rgb[1], cell.rgb[2], w.x, w.y, w.z};
           float* a = &coefficients[c * K * 6];
-          for (std::size_t k = 0; k < K; ++k) {
-            const float p = float(fit.weight(int(k), s));
-            for (int ch = 0; ch < 6; ++ch) a[k * 6 + ch] += p * f[ch];
-          }
+          for (std::size_t k = 0; k < K; ++k)
+            for (int ch = 0; ch < 6; ++ch) a[k * 6 + ch] += weights[k] * f[ch];
         }
       });
     });

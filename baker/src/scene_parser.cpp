@@ -256,9 +256,8 @@ CasterDesc parseCaster(const Node& n, const std::string& base_dir) {
     const GltfScene file = readGltfScene(resolvePath(n.at("gltf"), base_dir));
     const GltfNode& node = findGltfNode(file, n.at("node").string());
     const bool typed = n.has("material") && n.at("material").has("type");
-    CasterDesc g = gltfCaster(file, node, typed);
-    c.shape = g.shape, c.mesh_path = g.mesh_path, c.mesh_part = g.mesh_part, c.gltf_node = g.gltf_node, c.transform = g.transform;
-    c.material = n.has("material") ? parseMaterial(n.at("material"), &g.material) : g.material;
+    c = gltfCaster(file, node, typed);
+    if (n.has("material")) c.material = parseMaterial(n.at("material"), &c.material);
   } else if (n.has("shape")) {
     const Node s = n.at("shape");
     if (!s.j.is_object() || !s.has("type")) s.error("needs a 'type' (sphere or free_form)");

@@ -11,8 +11,9 @@
 
 namespace caustica {
 
-LightSampleChoice::LightSampleChoice(const format::AssetView& view)
-    : view_(view), lights_(std::make_unique<GeodesicSphere>(view.header().geodesic_level)), adaptive_(view.hierarchy().adaptive) {
+LightSampleChoice::LightSampleChoice(const format::AssetView& view) : view_(view), adaptive_(view.hierarchy().adaptive) {
+  if (format::harmonicOrder(view.header()) > 0) return;  // one payload for every light: no sphere of samples to search
+  lights_ = std::make_unique<GeodesicSphere>(view.header().geodesic_level);
   sample_of_vertex_.assign(lights_->vertices().size(), -1);
   for (std::size_t i = 0; i < view.sampleCount(); ++i) sample_of_vertex_[view.lights()[i].geodesic_index] = std::int32_t(i);
 }
