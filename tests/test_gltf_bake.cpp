@@ -316,6 +316,9 @@ TEST_F(GltfBake, OneCommandBakesEachCasterOrSaysWhyNot) {
   r = run("bake " + scene("plain.json", {{"mesh", "model.gltf"}}, kGridBake) + " --node Ring -o " + path("x.caustic"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--node names a node of a glTF file"), std::string::npos) << r.err;
+  r = run("bake " + model + " --node Ring -o " + path("p.caustic") + " --photons 1000");  // the defaults trace rays
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--photons applies to photon volumes"), std::string::npos) << r.err;
   r = run("bake " + model + " -o " + path("lib") + " --reuse " + path("lib/Ring.caustic"));  // one old asset, two casters
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--reuse applies to one asset"), std::string::npos) << r.err;

@@ -50,6 +50,8 @@ struct BakeCommand {
 
 // One asset: the bake of `scene` into `output`, with what it did printed.
 void bakeOne(const SceneDesc& scene, const std::string& output, const BakeCommand& c, const ShardSpec* shard) {
+  if (c.photons > 0 && format::volumeHoldsBeams(scene.bake.volume.type))
+    throw Error("--photons applies to photon volumes (grid, shells, vdb); a wavefront traces a grid of rays (bake.volume.rays)");
   BakeOptions options{c.threads, c.photons};
   options.roulette = !c.no_roulette;
   options.keep_partial = true;  // a killed or interrupted bake can be resumed
@@ -165,7 +167,7 @@ Run addBake(CLI::App& app) {
   app.add_option("-o,--output", o->output, "asset to write (.caustic); for a glTF file of several casters a folder")->required();
   app.add_option("--node", o->node, "glTF file: bake this node only (its name, or #N for node N)");
   app.add_option("--threads", o->threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
-  app.add_option("--photons", o->photons, "photons per light sample (overrides the scene)")
+  app.add_option("--photons", o->photons, "photons per light sample (overrides the scene; grid, shells and vdb: a wavefront refuses it)")
       ->check(CLI::Range(std::uint64_t(1), std::uint64_t(100000000000ull)));
   app.add_flag("--quiet", o->quiet, "no progress output");
   app.add_flag("--no-roulette", o->no_roulette, "trace negligible paths to the end (to measure what roulette saves)");
