@@ -21,7 +21,9 @@ set(CAUSTICA_RUNTIME_SOURCES
   src/wavefront_rays.cpp
   src/wavefront_lookup.cpp
   src/wavefront_blend.cpp
+  src/footprint_bands.cpp
   src/wavefront_light_map.cpp
+  src/wavefront_mesh_light_map.cpp
   src/wavefront_point_index.cpp
   src/wavefront_sheet_build.cpp
   src/wavefront_tree_bounds.cpp
@@ -84,7 +86,8 @@ set(CAUSTICA_PUBLIC_RUNTIME_HEADERS
   caustica_runtime.h caustica/runtime.h caustica/wavefront_splat.h caustica/beam_inscatter.h
   caustica/beam_footprint.h caustica/constants.h caustica/geodesic_sphere.h caustica/medium.h caustica/octahedral.h
   caustica/pinhole_camera.h caustica/ray_grid.h caustica/receiver_plane.h caustica/wavefront_lookup.h caustica/wavefront_rays.h
-  caustica/wavefront_light_map.h caustica/wavefront_point_index.h)
+  caustica/wavefront_light_map.h caustica/wavefront_point_index.h
+  caustica/footprint_bands.h caustica/wavefront_mesh_light_map.h)
 set(CAUSTICA_PUBLIC_FORMAT_HEADERS asset.h byte_io.h cell_encoding.h wavefront_layout.h)
 foreach(h ${CAUSTICA_PUBLIC_RUNTIME_HEADERS})
   get_filename_component(dir ${h} DIRECTORY)

@@ -298,6 +298,39 @@ int main(int argc, char** argv) {
       for (uint32_t b = bands; b-- > 0;) caustica_light_map_splat_band(map, b, stepped);
       caustica_light_map_splat_band(map, bands, stepped); /* out of range: ignored */
       CHECK(memcmp(image, stepped, sizeof(float) * 3 * 32 * 32) == 0);
+      /* The same square as a UV-mapped mesh of two triangles (texel (i, j) on pixel (i, j)): the
+       * plane's map within 1e-4 of its peak (the pieces cut at the diagonal round differently:
+       * measured ~1e-6), and its steps in reverse order to the bit. */
+      const float corners[12] = {-1.0f, 1.0f, -1.5f, 1.0f, 1.0f, -1.5f, 1.0f, -1.0f, -1.5f, -1.0f, -1.0f, -1.5f};
+      const float uvs[8] = {0.0f, 0.0f, 1.0f, 0.0f, 1.0f, 1.0f, 0.0f, 1.0f};
+      const uint32_t triangles[6] = {0, 3, 2, 0, 2, 1}; /* counter-clockwise seen from +z, the lit side */
+      const caustica_mesh_desc quad = {corners, uvs, 4, triangles, 2};
+      caustica_mesh_light_map* mesh_map = NULL;
+      CHECK(caustica_mesh_light_map_create(&mesh_map) == CAUSTICA_OK && mesh_map != NULL);
+      float* texture = (float*)malloc(sizeof(float) * 3 * 32 * 32);
+      CHECK(caustica_mesh_light_map_render(mesh_map, asset, &frame, &quad, 32, texture) == CAUSTICA_OK);
+      float worst = 0.0f;
+      for (int i = 0; i < 3 * 32 * 32; ++i) worst = fabsf(texture[i] - image[i]) > worst ? fabsf(texture[i] - image[i]) : worst;
+      CHECK(worst <= 1e-4f * (float)peak);
+      CHECK(caustica_mesh_light_map_begin(mesh_map, asset, &frame, &quad, 32, 0, &steps, &bands) == CAUSTICA_OK);
+      for (uint32_t k = steps; k-- > 0;) CHECK(caustica_mesh_light_map_add_sample(mesh_map, k) == CAUSTICA_OK);
+      CHECK(caustica_mesh_light_map_bin(mesh_map) == CAUSTICA_OK);
+      for (uint32_t b = bands; b-- > 0;) caustica_mesh_light_map_splat_band(mesh_map, b, stepped);
+      CHECK(memcmp(texture, stepped, sizeof(float) * 3 * 32 * 32) == 0);
+      /* Bad meshes: each refused. */
+      const uint32_t out_of_range[6] = {0, 3, 2, 0, 2, 4};
+      caustica_mesh_desc bad_mesh = quad;
+      bad_mesh.indices = out_of_range;
+      CHECK(caustica_mesh_light_map_render(mesh_map, asset, &frame, &bad_mesh, 32, texture) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+      bad_mesh = quad, bad_mesh.uvs = NULL;
+      CHECK(caustica_mesh_light_map_render(mesh_map, asset, &frame, &bad_mesh, 32, texture) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+      CHECK(caustica_mesh_light_map_render(mesh_map, asset, &frame, &quad, 0, texture) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+      CHECK(caustica_mesh_light_map_render(mesh_map, asset, &frame, NULL, 32, texture) == CAUSTICA_ERROR_INVALID_ARGUMENT);
+      CHECK(caustica_mesh_light_map_add_sample(mesh_map, 0) == CAUSTICA_ERROR_INVALID_ARGUMENT); /* no map begun */
+      caustica_mesh_light_map_splat_band(NULL, 0, texture);
+      free(texture);
+      caustica_mesh_light_map_release(mesh_map);
+      caustica_mesh_light_map_release(NULL);
     } else {
       CHECK(made == CAUSTICA_ERROR_INVALID_ARGUMENT); /* no beams in a grid */
     }

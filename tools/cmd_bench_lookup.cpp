@@ -10,6 +10,9 @@
 //                          samples splatted, lookup_options.h exactWavefrontMeans) on a 256^2
 //                          square of half-width 2 r_b facing the light 2 r_b behind the centre,
 //                          all threads: what an engine does once a frame instead of point lookups
+//   mesh_light_map_ms      the same square as a UV-mapped mesh of 512 triangles
+//                          (wavefront_mesh_light_map.h), all threads; mesh_light_map_vs_plane the
+//                          ratio, mesh_light_map_max_diff its largest texel difference over the peak
 // `rotated` fetches three samples, so its physical limit is a third of the baseline. For a
 // wavefront asset the points are random points of the volume's ball, and again points where the
 // rotated lookup is lit (lit_rotated_per_s: a receiver inside the caustic, the costly case), and
@@ -51,6 +54,7 @@
 #include "caustica/octahedral.h"
 #include "caustica/receiver_plane.h"
 #include "caustica/runtime.h"
+#include "caustica/wavefront_mesh_light_map.h"
 #include "caustica/wavefront_point_index.h"
 #include "commands.h"
 #include "lookup_options.h"
@@ -306,7 +310,41 @@ Run addBenchLookup(CLI::App& app) {
           map_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
           guard += img[img.size() / 2].x;
         }
-      if (!map_s.empty()) j["light_map_ms"] = median(map_s) * 1e3;
+      if (!map_s.empty()) {
+        j["light_map_ms"] = median(map_s) * 1e3;
+        // The same square as a UV-mapped mesh of 16 x 16 quads (texel (i, j) on pixel (i, j)):
+        // the mesh light map's cost and its largest texel difference from the plane's, over the peak.
+        const int cuts = 16;
+        std::vector<glm::vec3> positions;
+        std::vector<glm::vec2> uvs;
+        std::vector<std::uint32_t> indices;
+        for (int y = 0; y <= cuts; ++y)
+          for (int x = 0; x <= cuts; ++x) {
+            const float s = float(x) / float(cuts), t = float(y) / float(cuts);
+            positions.push_back(plane.centre + plane.extent * ((2.0f * s - 1.0f) * plane.right + (1.0f - 2.0f * t) * plane.up));
+            uvs.emplace_back(s, t);
+          }
+        for (int y = 0; y < cuts; ++y)
+          for (int x = 0; x < cuts; ++x) {
+            const std::uint32_t a = std::uint32_t(y * (cuts + 1) + x), b = a + std::uint32_t(cuts + 1);
+            indices.insert(indices.end(), {a, b, b + 1, a, b + 1, a + 1});
+          }
+        const ReceiverMesh mesh{positions.data(), uvs.data(), positions.size(), indices.data(), indices.size() / 3};
+        const std::vector<glm::vec3> flat = exactWavefrontMeans(asset, frames[0], plane);
+        std::vector<double> mesh_s;
+        double worst = 0.0, peak = 0.0;
+        for (int r = 0; r < std::max(3, o->repeats); ++r) {
+          const auto a = std::chrono::steady_clock::now();
+          const std::vector<glm::vec3> img = exactWavefrontMeshMeans(asset, frames[0], mesh, plane.res);
+          mesh_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+          for (std::size_t i = 0; i < img.size(); ++i)
+            worst = std::max(worst, double(std::fabs(img[i].x - flat[i].x))), peak = std::max(peak, double(flat[i].x));
+        }
+        j["mesh_light_map_ms"] = median(mesh_s) * 1e3;
+        j["mesh_light_map_triangles"] = indices.size() / 3;
+        j["mesh_light_map_vs_plane"] = median(mesh_s) / median(map_s);
+        j["mesh_light_map_max_diff"] = peak > 0.0 ? worst / peak : 0.0;
+      }
       if (!o->live_scene.empty() && !map_s.empty()) {
         // The live frame of the asset's scene: the same receiver, light, M, bounces and Fresnel.
         const SceneDesc scene = loadScene(o->live_scene);

@@ -12,6 +12,7 @@
 #include "caustica/baker/error.h"
 #include "caustica/beam_inscatter.h"
 #include "caustica/wavefront_light_map.h"
+#include "caustica/wavefront_mesh_light_map.h"
 #include "caustica/wavefront_splat.h"
 #include "caustica/runtime.h"
 #include "commands.h"
@@ -133,6 +134,24 @@ std::vector<glm::vec3> exactWavefrontMeans(const CausticAsset& asset, const Caus
   std::vector<glm::vec3> image(std::size_t(plane.res) * std::size_t(plane.res));
   tbb::parallel_for(0, map.bands(), [&](int b) { map.splatBand(b, image.data()); });
   if (fell_back != nullptr) *fell_back = map.crossFaded();
+  return image;
+}
+
+std::vector<glm::vec3> exactWavefrontMeshMeans(const CausticAsset& asset, const CausticFrame& frame, const ReceiverMesh& mesh, int res) {
+  WavefrontMeshLightMap map;
+  switch (map.begin(asset, frame, mesh, res)) {
+    case WavefrontMeshLightMap::Begin::Ok: break;
+    case WavefrontMeshLightMap::Begin::NotAWavefrontFrame: throw Error("not a wavefront frame of this asset");
+    case WavefrontMeshLightMap::Begin::BadMesh: throw Error("the receiver mesh has an index out of range or a position or UV that is not finite");
+    case WavefrontMeshLightMap::Begin::OutOfMemory: throw Error("out of memory making a receiver mesh's light map");
+  }
+  bool ok[CausticFrame::kMaxSamples] = {};
+  tbb::parallel_for(0, map.sampleSteps(), [&](int k) { ok[k] = map.addSample(k); });
+  for (int k = 0; k < map.sampleSteps(); ++k)
+    if (!ok[k]) throw Error("out of memory decoding a wavefront sample");
+  if (!map.bin()) throw Error("out of memory binning a wavefront frame's beams");
+  std::vector<glm::vec3> image(std::size_t(res) * std::size_t(res));
+  tbb::parallel_for(0, map.bands(), [&](int b) { map.splatBand(b, image.data()); });
   return image;
 }
 

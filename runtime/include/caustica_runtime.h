@@ -371,6 +371,40 @@ CAUSTICA_API caustica_status caustica_light_map_add_sample(caustica_light_map* m
 CAUSTICA_API caustica_status caustica_light_map_bin(caustica_light_map* map);
 CAUSTICA_API void caustica_light_map_splat_band(caustica_light_map* map, uint32_t band, float* rgb);
 
+/* ---- Light maps of UV-mapped receiver meshes (caustica/wavefront_mesh_light_map.h): texel (i, j)
+ * of a resolution^2 texture gets the mean of caustica_lookup over the part of the mesh's surface
+ * its UV square covers (each triangle flat, lit from the side its corners turn counter-clockwise
+ * around), zero where no triangle covers it or its centre maps beyond the asset's reach. UV (0, 0)
+ * is the texture's top-left corner (glTF's convention); UVs must not overlap. The mesh is copied
+ * by begin (or render). Threads and buffers as for caustica_light_map. */
+typedef struct caustica_mesh_light_map caustica_mesh_light_map;
+
+typedef struct caustica_mesh_desc {
+  const float* positions;   /* 3 floats a vertex, world space */
+  const float* uvs;         /* 2 floats a vertex */
+  uint32_t vertex_count;
+  const uint32_t* indices;  /* 3 a triangle */
+  uint32_t triangle_count;
+} caustica_mesh_desc;
+
+CAUSTICA_API caustica_status caustica_mesh_light_map_create(caustica_mesh_light_map** out);
+CAUSTICA_API void caustica_mesh_light_map_release(caustica_mesh_light_map* map);
+/* The whole texture on the calling thread: rgb (resolution^2 x 3 floats, row by row from the top).
+ * CAUSTICA_ERROR_INVALID_ARGUMENT for NULL, a resolution of 0 or over 16384, an index out of
+ * range, a position or UV that is not finite, an asset without beams or a frame not of this asset;
+ * CAUSTICA_ERROR_CORRUPTED when a sample of the frame fails its checksum (the texture is then
+ * zero); CAUSTICA_ERROR_IO when out of memory. */
+CAUSTICA_API caustica_status caustica_mesh_light_map_render(caustica_mesh_light_map* map, const caustica_asset* asset,
+                                                            const caustica_frame* frame, const caustica_mesh_desc* mesh,
+                                                            uint32_t resolution, float* rgb);
+/* The same in steps, as caustica_light_map_begin and the rest. */
+CAUSTICA_API caustica_status caustica_mesh_light_map_begin(caustica_mesh_light_map* map, const caustica_asset* asset,
+                                                           const caustica_frame* frame, const caustica_mesh_desc* mesh, uint32_t resolution,
+                                                           uint32_t bands, uint32_t* sample_steps, uint32_t* bands_out);
+CAUSTICA_API caustica_status caustica_mesh_light_map_add_sample(caustica_mesh_light_map* map, uint32_t k);
+CAUSTICA_API caustica_status caustica_mesh_light_map_bin(caustica_mesh_light_map* map);
+CAUSTICA_API void caustica_mesh_light_map_splat_band(caustica_mesh_light_map* map, uint32_t band, float* rgb);
+
 #ifdef __cplusplus
 }
 #endif

@@ -13,6 +13,7 @@
 #include "caustica/receiver_plane.h"
 #include "caustica/runtime.h"
 #include "caustica/wavefront_light_map.h"
+#include "caustica/wavefront_mesh_light_map.h"
 #include "caustica_runtime.h"
 #include "caustic_asset_access.h"
 
@@ -530,5 +531,76 @@ caustica_status caustica_light_map_render(caustica_light_map* map, const caustic
     return s;
   }
   for (uint32_t b = 0; b < bands; ++b) caustica_light_map_splat_band(map, b, rgb);
+  return CAUSTICA_OK;
+}
+
+// ---- Light maps of receiver meshes (wavefront_mesh_light_map.h).
+
+struct caustica_mesh_light_map {
+  caustica::WavefrontMeshLightMap map;
+  int res = 0;
+  const caustica::CausticAsset* asset = nullptr;
+  caustica::CausticFrame frame;
+};
+
+caustica_status caustica_mesh_light_map_create(caustica_mesh_light_map** out) {
+  if (out == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  *out = new (std::nothrow) caustica_mesh_light_map();
+  return *out != nullptr ? CAUSTICA_OK : CAUSTICA_ERROR_IO;
+}
+
+void caustica_mesh_light_map_release(caustica_mesh_light_map* map) { delete map; }
+
+caustica_status caustica_mesh_light_map_begin(caustica_mesh_light_map* map, const caustica_asset* asset, const caustica_frame* frame,
+                                              const caustica_mesh_desc* mesh, uint32_t resolution, uint32_t bands, uint32_t* sample_steps,
+                                              uint32_t* bands_out) {
+  if (map == nullptr || asset == nullptr || frame == nullptr || mesh == nullptr || resolution == 0 || resolution > 16384)
+    return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  map->asset = nullptr;
+  const caustica::ReceiverMesh m{reinterpret_cast<const glm::vec3*>(mesh->positions), reinterpret_cast<const glm::vec2*>(mesh->uvs),
+                                 mesh->vertex_count, mesh->indices, mesh->triangle_count};
+  const int band_count = bands == 0 ? 64 : int(std::min<uint32_t>(bands, 16384u));
+  switch (map->map.begin(asset->asset, *frameOf(frame), m, int(resolution), band_count)) {
+    case caustica::WavefrontMeshLightMap::Begin::Ok: break;
+    case caustica::WavefrontMeshLightMap::Begin::OutOfMemory: return CAUSTICA_ERROR_IO;
+    default: return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  }
+  map->asset = &asset->asset, map->frame = *frameOf(frame), map->res = int(resolution);
+  if (sample_steps != nullptr) *sample_steps = uint32_t(map->map.sampleSteps());
+  if (bands_out != nullptr) *bands_out = uint32_t(map->map.bands());
+  return CAUSTICA_OK;
+}
+
+caustica_status caustica_mesh_light_map_add_sample(caustica_mesh_light_map* map, uint32_t k) {
+  if (map == nullptr || map->asset == nullptr || k >= uint32_t(map->map.sampleSteps())) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  if (map->map.addSample(int(k))) return CAUSTICA_OK;
+  for (int s = 0; s < map->frame.count; ++s)
+    if (!caustica::CausticAssetAccess::sampleGood(*map->asset, map->frame.sample[s])) return CAUSTICA_ERROR_CORRUPTED;
+  return CAUSTICA_ERROR_IO;
+}
+
+caustica_status caustica_mesh_light_map_bin(caustica_mesh_light_map* map) {
+  if (map == nullptr || map->asset == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  return map->map.bin() ? CAUSTICA_OK : CAUSTICA_ERROR_IO;
+}
+
+void caustica_mesh_light_map_splat_band(caustica_mesh_light_map* map, uint32_t band, float* rgb) {
+  if (map == nullptr || map->asset == nullptr || rgb == nullptr || band >= uint32_t(map->map.bands())) return;
+  map->map.splatBand(int(band), reinterpret_cast<glm::vec3*>(rgb));
+}
+
+caustica_status caustica_mesh_light_map_render(caustica_mesh_light_map* map, const caustica_asset* asset, const caustica_frame* frame,
+                                               const caustica_mesh_desc* mesh, uint32_t resolution, float* rgb) {
+  if (rgb == nullptr) return CAUSTICA_ERROR_INVALID_ARGUMENT;
+  uint32_t steps = 0, bands = 0;
+  if (caustica_status s = caustica_mesh_light_map_begin(map, asset, frame, mesh, resolution, 0, &steps, &bands); s != CAUSTICA_OK) return s;
+  caustica_status s = CAUSTICA_OK;
+  for (uint32_t k = 0; k < steps && s == CAUSTICA_OK; ++k) s = caustica_mesh_light_map_add_sample(map, k);
+  if (s == CAUSTICA_OK) s = caustica_mesh_light_map_bin(map);
+  if (s != CAUSTICA_OK) {
+    std::fill(rgb, rgb + 3 * std::size_t(resolution) * std::size_t(resolution), 0.0f);
+    return s;
+  }
+  for (uint32_t b = 0; b < bands; ++b) caustica_mesh_light_map_splat_band(map, b, rgb);
   return CAUSTICA_OK;
 }

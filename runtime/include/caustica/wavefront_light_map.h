@@ -17,6 +17,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include "caustica/footprint_bands.h"
 #include "caustica/receiver_plane.h"
 #include "caustica/runtime.h"
 #include "caustica/wavefront_lookup.h"
@@ -41,29 +42,22 @@ class WavefrontLightMap {
   // Step 3: rows of band b (bandRows()) of `image` (res x res, row by row from the top), which it
   // overwrites: E/E0, zero where the pixel's centre lies beyond the asset's reach.
   void splatBand(int b, glm::vec3* image) noexcept;
-  [[nodiscard]] int bands() const noexcept { return bands_; }
-  void bandRows(int b, int& row_begin, int& row_end) const noexcept;
+  [[nodiscard]] int bands() const noexcept { return splat_.bands(); }
+  void bandRows(int b, int& row_begin, int& row_end) const noexcept { splat_.bandRows(b, row_begin, row_end); }
   // With WaveBlend::PerRay, the share of the flux the blend cross-faded (frameBlendedBeams).
   [[nodiscard]] double crossFaded() const noexcept { return fell_back_; }
   // The beams the last frame splatted, and the bytes the map holds.
-  [[nodiscard]] std::size_t beamCount() const noexcept { return footprints_.size(); }
+  [[nodiscard]] std::size_t beamCount() const noexcept { return splat_.count(); }
   [[nodiscard]] std::size_t bytes() const noexcept;
 
  private:
-  struct Footprint {
-    glm::vec2 p[3];
-    glm::vec3 flux;
-  };
   const CausticAsset* asset_ = nullptr;
   CausticFrame frame_;
   ReceiverPlane plane_;
-  int bands_ = 1, steps_ = 0;
+  int steps_ = 0;
   double fell_back_ = 0.0;
   std::vector<WaveBeam> beams_[CausticFrame::kMaxSamples];  // per sample step, reused
-  std::vector<Footprint> own_[CausticFrame::kMaxSamples];   // their footprints on the plane
-  std::vector<Footprint> footprints_;                       // all of them, in sample order
-  std::vector<std::uint32_t> start_, listed_, fill_;        // band b's beams: listed_[start_[b] .. start_[b + 1]); fill_ the sort's cursor
-  std::vector<glm::dvec3> coverage_;                        // coverageBufferSize(res)
+  FootprintBands splat_;                                    // their footprints on the plane, a list a step
 };
 
 }  // namespace caustica
