@@ -5,7 +5,11 @@
 // (format::parseWavefrontPayload), what an engine pays for an uncompressed sample. Medians over
 // the samples (each decoded --repeats times, its fastest kept: the machine's noise is not the
 // decode's). For other assets only the baseline.
-//   decode_ms_median, decode_ms_max   the compact decode per sample
+//   decode_ms_median, decode_ms_max   the compact decode per sample, each into a fresh output
+//                                      kept until the sample's timings are done, as the runtime
+//                                      keeps every decoded sample (reusing one output would time
+//                                      the allocator's trimming and the first touch of new pages
+//                                      instead: twice the runtime's cost on this project's VMs)
 //   streams_ms_median                  of which its streams into integers (format::parseCompactWavefront)
 //   half_first_use_ms_median          the baseline
 //   stored_bytes_mean, decoded_bytes_mean, decoded_vs_stored
@@ -69,6 +73,7 @@ Run addBenchDecode(CLI::App& app) {
     half.encoding = format::recordEncoding(h.encoding);
     const std::size_t n = std::min(o->samples, view.sampleCount());
     std::vector<double> decode, streams, first_use;
+    std::vector<std::vector<std::uint8_t>> outputs;  // each decode's own, freed after the sample's timings
     double stored = 0.0, decoded = 0.0;
     std::vector<std::uint8_t> bytes;
     for (std::size_t k = 0; k < n; ++k) {
@@ -82,8 +87,11 @@ Run addBenchDecode(CLI::App& app) {
           if (format::Status st = format::parseCompactWavefront(data, size, h, &w); !st.ok()) throw Error(st.message);
         }));
         decode.push_back(fastestMs(o->repeats, [&] {
-          if (format::Status st = decodeCompactWavefront(data, size, h, bytes); !st.ok()) throw Error(st.message);
+          outputs.emplace_back();
+          if (format::Status st = decodeCompactWavefront(data, size, h, outputs.back()); !st.ok()) throw Error(st.message);
         }));
+        bytes = std::move(outputs.back());
+        outputs.clear();
       } else {
         bytes.assign(data, data + size);
       }

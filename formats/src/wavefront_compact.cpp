@@ -354,6 +354,9 @@ Status parseCompact(const std::uint8_t* data, std::uint64_t size, const AssetHea
   // 3. Every stream decompressed (its zstd frame whole, its content size and checksum matching).
   w.sheets.resize(sheets);
   std::vector<std::uint8_t> raw[kCompactStreams];
+  // One decompression context for every stream (ZSTD_decompress would make one a stream).
+  const std::unique_ptr<ZSTD_DCtx, std::size_t (*)(ZSTD_DCtx*)> context(ZSTD_createDCtx(), ZSTD_freeDCtx);
+  if (!context) throw std::bad_alloc();
   for (std::uint32_t s = 0; s < sheets; ++s) {
     const std::uint8_t* r = data + kCompactHeaderBytes + kCompactSheetBytes * s;
     const std::uint32_t signature_count = loadU32(r), ray_count = loadU32(r + 4), ghost_count = loadU32(r + 8);
@@ -362,7 +365,7 @@ Status parseCompact(const std::uint8_t* data, std::uint64_t size, const AssetHea
       raw[k].assign(sp.raw, 0);
       if (sp.raw == 0) continue;
       if (ZSTD_getFrameContentSize(data + sp.offset, sp.stored) != sp.raw) return corrupted("stream frame size");
-      const std::size_t got = ZSTD_decompress(raw[k].data(), raw[k].size(), data + sp.offset, sp.stored);
+      const std::size_t got = ZSTD_decompressDCtx(context.get(), raw[k].data(), raw[k].size(), data + sp.offset, sp.stored);
       if (ZSTD_isError(got) || got != sp.raw) return corrupted("stream does not decompress");
     }
     CompactWaveSheet& sh = w.sheets[s];

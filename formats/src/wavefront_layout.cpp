@@ -253,6 +253,12 @@ Status parseWavefrontPayload(const std::uint8_t* data, std::uint64_t size, const
 void encodeWavefrontPayload(std::uint32_t rays, bool derivatives, float position_scale, const std::vector<WaveSheetBytes>& sheets,
                             std::size_t ray_bytes, std::vector<std::uint8_t>& out) {
   out.clear();
+  // Its size up front (each part and its alignment): one allocation, each page touched once.
+  std::size_t total = kWavefrontHeaderBytes + kSheetRecordBytes * sheets.size() + 16;
+  for (const WaveSheetBytes& sh : sheets)
+    total += 4 * sh.signatures.size() + sh.blocks.size() + sh.rays.size() + kWaveNodeBytes * sh.nodes.size() +
+             std::max(sh.ghost_blocks.size(), 2 * sh.blocks.size()) + sh.ghosts.size() + 6 * 16;
+  out.reserve(total);
   putU32(out, rays);
   putU32(out, std::uint32_t(sheets.size()));
   putU32(out, derivatives ? kWavefrontDerivatives : 0u);

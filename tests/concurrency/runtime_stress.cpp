@@ -3,8 +3,9 @@
 // wavefront), opened with PayloadVerification::OnFirstUse and shared by every thread,
 //   - three threads each prepare their own frames for a set of lights, in an order of their own,
 //     and look up points one by one and in batches (and, for a wavefront, take the frame's beams
-//     and make the frame's light map of a square behind the caster, each its own map object:
-//     wavefront_light_map.h's "one map serves one frame at a time", many maps at once);
+//     and make the frame's light map of a square behind the caster, as a plane and as a UV-mapped
+//     mesh of that square, each thread its own map objects: wavefront_light_map.h's and
+//     wavefront_mesh_light_map.h's "one map serves one frame at a time", many maps at once);
 //   - a fourth prepares frames for a light that moves on every call and looks up one point each;
 // so that the first use of every light sample, and its checksum, races between threads. Every
 // result must equal, to the bit, what one thread gets from the same asset opened alone with every
@@ -26,6 +27,7 @@
 #include "caustica/receiver_plane.h"
 #include "caustica/runtime.h"
 #include "caustica/wavefront_light_map.h"
+#include "caustica/wavefront_mesh_light_map.h"
 
 namespace {
 
@@ -68,6 +70,7 @@ struct Expected {
   std::vector<std::vector<glm::vec3>> single, batch;  // per light, per point
   std::vector<std::size_t> beams;                     // wavefront: frameBeams' count per light
   std::vector<std::vector<glm::vec3>> maps;           // wavefront: the light map per light
+  std::vector<std::vector<glm::vec3>> mesh_maps;      // wavefront: the mesh's light map per light
 };
 
 // Light k's map (32^2) of a square 2.5 units behind the posed caster, facing the light; its
@@ -77,6 +80,38 @@ std::vector<glm::vec3> lightMap(caustica::WavefrontLightMap& map, const CausticA
   caustica::ReceiverPlane plane;
   const glm::vec3 up = std::fabs(L.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
   if (!caustica::ReceiverPlane::make(centre - 2.5f * L, L, up, 1.5f, 32, plane) || !map.begin(a, f, plane)) return {};
+  for (int s = 0; s < map.sampleSteps(); ++s)
+    if (!map.addSample(s)) return {};
+  if (!map.bin()) return {};
+  std::vector<glm::vec3> image(32 * 32);
+  for (int b = 0; b < map.bands(); ++b) map.splatBand(b, image.data());
+  return image;
+}
+
+// The same square as a UV-mapped mesh of 4 x 4 quads (32 triangles, texel (i, j) on pixel (i,
+// j) of the plane's map), its light map through its steps on the calling thread.
+std::vector<glm::vec3> meshLightMap(caustica::WavefrontMeshLightMap& map, const CausticAsset& a, const CausticFrame& f, int k) {
+  const glm::vec3 L = lightDirection(k), centre(pose() * glm::vec4(0, 0, 0, 1));
+  caustica::ReceiverPlane plane;
+  const glm::vec3 up = std::fabs(L.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+  if (!caustica::ReceiverPlane::make(centre - 2.5f * L, L, up, 1.5f, 32, plane)) return {};
+  constexpr int kCuts = 4;
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec2> uvs;
+  std::vector<std::uint32_t> indices;
+  for (int y = 0; y <= kCuts; ++y)
+    for (int x = 0; x <= kCuts; ++x) {
+      const float s = float(x) / kCuts, t = float(y) / kCuts;
+      positions.push_back(plane.centre + plane.extent * ((2.0f * s - 1.0f) * plane.right + (1.0f - 2.0f * t) * plane.up));
+      uvs.emplace_back(s, t);
+    }
+  for (int y = 0; y < kCuts; ++y)
+    for (int x = 0; x < kCuts; ++x) {
+      const std::uint32_t c = std::uint32_t(y * (kCuts + 1) + x), b = c + kCuts + 1;
+      indices.insert(indices.end(), {c, b, b + 1, c, b + 1, c + 1});
+    }
+  const caustica::ReceiverMesh mesh{positions.data(), uvs.data(), positions.size(), indices.data(), indices.size() / 3};
+  if (map.begin(a, f, mesh, 32) != caustica::WavefrontMeshLightMap::Begin::Ok) return {};
   for (int s = 0; s < map.sampleSteps(); ++s)
     if (!map.addSample(s)) return {};
   if (!map.bin()) return {};
@@ -106,6 +141,9 @@ bool expectedOf(const std::string& path, Expected& e, bool& wavefront) {
     caustica::WavefrontLightMap map;
     e.maps.push_back(wavefront ? lightMap(map, a, f, k) : std::vector<glm::vec3>());
     if (wavefront && e.maps.back().empty()) return false;
+    caustica::WavefrontMeshLightMap mesh_map;
+    e.mesh_maps.push_back(wavefront ? meshLightMap(mesh_map, a, f, k) : std::vector<glm::vec3>());
+    if (wavefront && e.mesh_maps.back().empty()) return false;
   }
   return true;
 }
@@ -127,11 +165,13 @@ int main(int argc, char** argv) {
       ++failed;
       continue;
     }
-    std::size_t lit = 0, lit_texels = 0;
+    std::size_t lit = 0, lit_texels = 0, lit_mesh_texels = 0;
     for (const auto& light : e.single)
       for (const glm::vec3& v : light) lit += v.x > 0.0f;
     for (const auto& map : e.maps)
       for (const glm::vec3& v : map) lit_texels += v.x > 0.0f;
+    for (const auto& map : e.mesh_maps)
+      for (const glm::vec3& v : map) lit_mesh_texels += v.x > 0.0f;
     CausticAsset shared;
     caustica::OpenOptions lazy;
     lazy.verify = caustica::PayloadVerification::OnFirstUse;
@@ -148,6 +188,7 @@ int main(int argc, char** argv) {
         std::vector<glm::vec3> p, n, out(kPoints);
         std::vector<caustica::WaveBeam> beams;
         caustica::WavefrontLightMap map;  // this thread's, reused from light to light
+        caustica::WavefrontMeshLightMap mesh_map;
         for (int round = 0; round < kRounds; ++round)
           for (int j = 0; j < kLights; ++j) {
             const int k = (j * (2 * t + 1) + t + round) % kLights;  // each thread its own order
@@ -170,6 +211,11 @@ int main(int argc, char** argv) {
               if (image.size() != want.size()) ++mismatches;
               for (std::size_t i = 0; i < image.size() && i < want.size(); ++i)
                 if (!sameBits(image[i], want[i])) ++mismatches;
+              const std::vector<glm::vec3> mesh_image = meshLightMap(mesh_map, shared, f, k);
+              const std::vector<glm::vec3>& mesh_want = e.mesh_maps[std::size_t(k)];
+              if (mesh_image.size() != mesh_want.size()) ++mismatches;
+              for (std::size_t i = 0; i < mesh_image.size() && i < mesh_want.size(); ++i)
+                if (!sameBits(mesh_image[i], mesh_want[i])) ++mismatches;
             }
           }
       });
@@ -188,9 +234,10 @@ int main(int argc, char** argv) {
     for (int t = 0; t < kWorkers; ++t) threads[std::size_t(t)].join();
     stop = true;
     threads.back().join();
-    const bool ok = mismatches == 0 && invalid == 0 && lit > 0 && (!wavefront || lit_texels > 0);
-    std::printf("%s %s: %d threads x %d lights x %d points (%zu lit; %zu lit light-map texels), %d mismatches, %d invalid frames\n",
-                ok ? "ok" : "FAIL", path.c_str(), kWorkers + 1, kLights, kPoints, lit, lit_texels, mismatches.load(), invalid.load());
+    const bool ok = mismatches == 0 && invalid == 0 && lit > 0 && (!wavefront || (lit_texels > 0 && lit_mesh_texels > 0));
+    std::printf("%s %s: %d threads x %d lights x %d points (%zu lit; %zu lit light-map texels, %zu on the mesh), %d mismatches, %d invalid frames\n",
+                ok ? "ok" : "FAIL", path.c_str(), kWorkers + 1, kLights, kPoints, lit, lit_texels, lit_mesh_texels, mismatches.load(),
+                invalid.load());
     ok ? ++passed : ++failed;
   }
   std::printf("%d passed, %d failed\n", passed, failed);
