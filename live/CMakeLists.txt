@@ -22,8 +22,8 @@ foreach(shader ${CAUSTICA_SHADERS})
     COMMENT "glslc ${shader}.comp")
   list(APPEND spirv_includes ${out})
 endforeach()
-# The rasterised light map's graphics stages.
-foreach(stage beam_raster.vert beam_raster.frag)
+# The rasterised passes' graphics stages: the light map's and the beams in a medium.
+foreach(stage beam_raster.vert beam_raster.frag inscatter_raster.vert inscatter_raster.frag)
   set(out ${CMAKE_CURRENT_BINARY_DIR}/shaders/${stage}.spv.inc)
   add_custom_command(OUTPUT ${out}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/shaders
@@ -67,10 +67,10 @@ add_library(caustica_live STATIC
   src/curvature.cpp
   src/vulkan_live.cpp
   src/vulkan_lookup.cpp
-  src/raster_light_map.cpp)
+  src/raster_pass.cpp)
 add_dependencies(caustica_live caustica_shaders)
 target_include_directories(caustica_live PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/shaders)
 # Vulkan structs are initialised as {sType} with the rest zero, on purpose.
-set_source_files_properties(src/vulkan_live.cpp src/vulkan_lookup.cpp src/raster_light_map.cpp PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)
+set_source_files_properties(src/vulkan_live.cpp src/vulkan_lookup.cpp src/raster_pass.cpp PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)
 target_link_libraries(caustica_live PUBLIC caustica_baker caustica_runtime glm::glm TBB::tbb PRIVATE Vulkan::Vulkan)

@@ -2,6 +2,7 @@
 // ball in fog, the brute-force reference and the baked fluence channel, each against the truth.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -571,6 +572,59 @@ TEST(InscatterBeams, VulkanMatchesTheCpu) {
   EXPECT_LT(relL1(row, exact), 0.015);  // as the CPU's live frame (LiveMatchesTheClosedForm)
 }
 
+// The rasterised beam pass (inscatter_raster.vert / .frag: each beam's screen box drawn, each
+// fragment integrating that beam) against the compute pass (inscatter_beams.comp) and the CPU on
+// the same beams: the side view, a view along the shaft and one from inside it (beams whose
+// footprint is the whole screen), each integral, with absorption and anisotropy. Both GPU passes
+// run one function (inscatter_beam.glsl) per beam and pixel and sum in the beams' order (the
+// compute pass in chunks of 1024): they differ by the float rounding of the sums and by the
+// compilers' contractions (measured 8e-8 to 1.1e-7 rel. L1; held to 1e-5). Against the CPU's
+// doubles the raster must be as close as the compute pass is (within 1e-5 of its error): float
+// roundoff of the side view's quadratics is 1e-5 (VulkanMatchesTheCpu), of the end-on view's 5e-4
+// for both passes (beams seen along their length: near-parallel edges).
+TEST(InscatterBeams, RasterMatchesTheComputePass) {
+  const Caster caster(testing::glassSphereScene().caster);
+  live::VulkanLive gpu;
+  const std::string why = testing::vulkanUnavailable([&] { gpu.init(caster); });
+  if (!why.empty()) GTEST_SKIP() << "no Vulkan device: " << why;
+  live::LiveSettings settings;
+  settings.rays = 64;
+  settings.fresnel = false;
+  std::vector<WaveBeam> beams;
+  rayGridBeams(live::traceRayGridCpu(caster, kLight, settings), beams);
+  BeamInscatterSettings s;
+  s.reach = 6.0f;
+  PinholeCamera end_on, inside;
+  ASSERT_TRUE(PinholeCamera::make(glm::vec3(0.5f, 0.3f, -8.0f), glm::vec3(0.0f), 30.0f, 33, end_on));
+  ASSERT_TRUE(PinholeCamera::make(glm::vec3(0.3f, 0.2f, -2.0f), glm::vec3(0.0f, 0.0f, -4.0f), 70.0f, 17, inside));
+  const struct {
+    const char* name;
+    PinholeCamera camera;
+    BeamIntegral integral;
+  } views[3] = {{"side", sideCamera(), BeamIntegral::Integrated}, {"end-on", end_on, BeamIntegral::OneSample}, {"inside", inside, BeamIntegral::Integrated}};
+  const Medium medium = fog(0.1f, 0.2f, 0.6f);
+  for (const auto& view : views) {
+    s.integral = view.integral;
+    const PinholeCamera& camera = view.camera;
+    std::vector<glm::vec3> cpu(std::size_t(camera.res) * std::size_t(camera.res), glm::vec3(0.0f));
+    (void)inscatterBeamsImage(beams.data(), beams.size(), camera, medium, s, cpu.data(), 0, camera.res);
+    const std::vector<glm::vec3> compute = gpu.inscatterBeams(beams, camera, medium, s);
+    const std::vector<glm::vec3> raster = gpu.rasterInscatterBeams(beams, camera, medium, s);
+    ASSERT_EQ(raster.size(), cpu.size());
+    double to_compute = 0.0, to_cpu = 0.0, compute_to_cpu = 0.0, sum = 0.0;
+    for (std::size_t p = 0; p < cpu.size(); ++p)
+      for (int c = 0; c < 3; ++c) {
+        to_compute += std::fabs(raster[p][c] - compute[p][c]), to_cpu += std::fabs(raster[p][c] - cpu[p][c]);
+        compute_to_cpu += std::fabs(compute[p][c] - cpu[p][c]), sum += cpu[p][c];
+      }
+    ASSERT_GT(sum, 0.0);
+    std::printf("%s view, %s: raster against compute rel L1 %.2e; against the cpu raster %.2e, compute %.2e\n", view.name,
+                view.integral == BeamIntegral::Integrated ? "eq. 4" : "eq. 5", to_compute / sum, to_cpu / sum, compute_to_cpu / sum);
+    EXPECT_LT(to_compute / sum, 1e-5) << view.name;
+    EXPECT_LT(to_cpu / sum, compute_to_cpu / sum + 1e-5) << view.name;
+  }
+}
+
 class InscatterCli : public testing::CliFixture {};
 
 TEST_F(InscatterCli, BadRequestsAreOneLineErrors) {
@@ -678,7 +732,37 @@ TEST_F(InscatterCli, LiveSppAveragesAGridOfViewRaysInEachPixel) {
   EXPECT_NE(r.err.find("square number"), std::string::npos) << r.err;
 }
 
-// `bench inscatter` prints one JSON line per device, M and resolution, with the frame time and the
+// `live --inscatter --device vulkan` draws its beams by default and computes them with
+// --gpu-beam-pass compute: the same image to float rounding (RasterMatchesTheComputePass: 1e-7
+// measured, held to 1e-5 per pixel of the peak); the option is refused where it does nothing.
+TEST_F(InscatterCli, LiveGpuBeamPassesGiveOneImage) {
+  const std::string common = std::string(CAUSTICA_SAMPLES) + "/glass_ball_fog.json --light 0,0,1 --camera 4,1.2,-2.75,0,-0.1,-2.75,30 --rays 32 --res 16 --inscatter";
+  testing::CliResult r = run("live " + common + " --gpu-beam-pass raster -o " + path("cpu.csv"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--gpu-beam-pass chooses"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(path("cpu.csv")));
+  r = run("live " + common + " --device vulkan -o " + path("raster.csv"));
+  if (r.code != 0 && r.err.find("ulkan") != std::string::npos) GTEST_SKIP() << "no Vulkan device: " << r.err;
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(run("live " + common + " --device vulkan --gpu-beam-pass compute -o " + path("compute.csv")).code, 0);
+  auto read = [&](const std::string& name) {
+    std::vector<double> values;
+    std::ifstream in(path(name));
+    for (std::string line; std::getline(in, line);) {
+      std::stringstream ss(line);
+      for (std::string cell; std::getline(ss, cell, ',');) values.push_back(std::stod(cell));
+    }
+    return values;
+  };
+  const std::vector<double> raster = read("raster.csv"), compute = read("compute.csv");
+  ASSERT_EQ(raster.size(), 16u * 16u * 3u);
+  ASSERT_EQ(compute.size(), raster.size());
+  const double peak = *std::max_element(compute.begin(), compute.end());
+  ASSERT_GT(peak, 0.0);
+  for (std::size_t i = 0; i < raster.size(); ++i) EXPECT_NEAR(raster[i], compute[i], 1e-5 * peak) << "value " << i;
+}
+
+// `bench inscatter` prints one JSON line per device (on Vulkan per beam pass), M and resolution, with the frame time and the
 // coverage that explains it; a scene without a medium is refused.
 TEST_F(InscatterCli, BenchInscatterPrintsOneLinePerFigure) {
   const std::string fog = std::string(CAUSTICA_SAMPLES) + "/glass_ball_fog.json";
@@ -698,6 +782,19 @@ TEST_F(InscatterCli, BenchInscatterPrintsOneLinePerFigure) {
   const testing::CliResult none = run("bench inscatter " + std::string(CAUSTICA_SAMPLES) + "/glass_sphere.json --device cpu --rays 16 --res 8");
   EXPECT_EQ(none.code, 2);
   EXPECT_NE(none.err.find("medium"), std::string::npos) << none.err;
+  // On Vulkan a line per beam pass, the raster's with its time and image against the compute's.
+  const testing::CliResult v = run("bench inscatter " + fog + " --device vulkan --rays 16 --res 12 --repeats 1");
+  ASSERT_EQ(v.code, 0) << v.err;
+  if (v.out.empty()) GTEST_SKIP() << "no Vulkan device: " << v.err;
+  std::stringstream vk(v.out);
+  std::vector<nlohmann::json> passes;
+  for (std::string line; std::getline(vk, line);) passes.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(passes.size(), 2u);
+  EXPECT_EQ(passes[0]["beam_pass"], "compute");
+  EXPECT_EQ(passes[1]["beam_pass"], "raster");
+  EXPECT_GT(passes[1]["beam_pass_ms"].get<double>(), 0.0);
+  EXPECT_GT(passes[1]["raster_vs_compute"].get<double>(), 0.0);
+  EXPECT_LT(passes[1]["raster_rel_l1"].get<double>(), 1e-5);  // as RasterMatchesTheComputePass
 }
 
 TEST_F(InscatterCli, ViewRefusesWhatItCannotShow) {

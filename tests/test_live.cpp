@@ -553,7 +553,7 @@ TEST(Live, GpuRecordsMatchTheShaders) {
   };
   EXPECT_EQ(beamBytes("beam_splat.comp"), long(live::kGpuSplatBeamBytes));
   EXPECT_EQ(beamBytes("beam_raster.vert"), long(live::kGpuSplatBeamBytes));  // the rasterised light map reads the same record
-  EXPECT_EQ(beamBytes("inscatter_beams.comp"), long(live::kGpuInscatterBeamBytes));
+  EXPECT_EQ(beamBytes("inscatter_beam.glsl"), long(live::kGpuInscatterBeamBytes));  // both beam passes in a medium include it
 }
 
 }  // namespace caustica::testing

@@ -1,11 +1,14 @@
 // caustica bench inscatter SCENE [--light X,Y,Z] [--camera EX,EY,EZ,TX,TY,TZ,FOV] [--rays M ...] [--res N ...]
 //                             [--device cpu vulkan] [--repeats R] [--beam-integral integrated|one-sample] [--medium JSON]
 // The live volume-caustic frame (`live --inscatter`: trace the ray grid, integrate every beam along
-// the view rays it covers, papers 001 and 002): one JSON line per device, M and resolution, with the
-// median whole-frame time, the beams and the beam-pixel integrals (the pixels the beams cover,
-// counted once per beam), so that cost can be read against coverage. Without --camera, a side view
-// of the shaft: the target 2 r_b behind the caster's centre along the light, the eye 4 r_b from it
-// across the light, 40 degrees.
+// the view rays it covers, papers 001 and 002): one JSON line per device (and on Vulkan per beam
+// pass, --gpu-pass raster and/or compute), M and resolution, with the median whole-frame time, the
+// beams and the beam-pixel integrals (the pixels the beams cover, counted once per beam), so that
+// cost can be read against coverage. On Vulkan also the beam pass alone on the device
+// (beam_pass_ms), and on the raster line, when the compute pass ran at the same M and resolution
+// in the same run, raster_vs_compute (its beam pass over the compute's) and raster_rel_l1 (its
+// image against the compute's). Without --camera, a side view of the shaft: the target 2 r_b
+// behind the caster's centre along the light, the eye 4 r_b from it across the light, 40 degrees.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -29,6 +32,7 @@ Run addBenchInscatter(CLI::App& app) {
     std::vector<int> rays{128, 256};
     std::vector<int> res{128};
     std::vector<std::string> devices{"cpu", "vulkan"};
+    std::vector<std::string> gpu_passes{"compute", "raster"};
     int repeats = 3;
     InscatterChoice inscatter;
   };
@@ -38,6 +42,7 @@ Run addBenchInscatter(CLI::App& app) {
   app.add_option("--rays", o->rays, "M values (several allowed)")->check(CLI::Range(2, 8192));
   app.add_option("--res", o->res, "image pixels per side (several allowed)")->check(CLI::Range(1, 8192));
   app.add_option("--device", o->devices, "cpu and/or vulkan")->check(CLI::IsMember({"cpu", "vulkan"}));
+  app.add_option("--gpu-pass", o->gpu_passes, "Vulkan beam passes timed: compute and/or raster")->check(CLI::IsMember({"compute", "raster"}));
   app.add_option("--repeats", o->repeats, "frames per figure (the median is reported)")->check(CLI::Range(1, 1000));
   app.add_option("--camera", o->inscatter.camera, "EX,EY,EZ,TX,TY,TZ,FOV (default: a side view of the shaft)");
   app.add_option("--medium", o->inscatter.medium, "the medium as JSON, overriding the scene's");
@@ -79,35 +84,56 @@ Run addBenchInscatter(CLI::App& app) {
           s.rays = m;
           s.max_bounces = scene.bake.max_bounces;
           s.fresnel = scene.bake.fresnel;
-          live::BeamPassStats stats;
-          std::vector<double> t;
-          for (int r = 0; r < o->repeats; ++r) {
-            stats = live::BeamPassStats{};
-            const auto a = std::chrono::steady_clock::now();
-            if (device == "cpu") (void)live::renderBeamsCpu(caster, L, camera, medium, s, o->inscatter.beamIntegral(), reach, &stats);
-            else (void)live::renderBeamsVulkan(gpu, caster, L, camera, medium, s, o->inscatter.beamIntegral(), reach, &stats);
-            t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+          double compute_ms = -1.0;
+          std::vector<glm::vec3> compute_image;
+          for (const std::string& pass : device == "cpu" ? std::vector<std::string>{"cpu"} : o->gpu_passes) {
+            live::BeamPassStats stats;
+            std::vector<double> t, pass_ms;
+            std::vector<glm::vec3> image;
+            // On Vulkan a frame first, untimed: the pass's pipeline is made on its first use.
+            for (int r = device == "cpu" ? 0 : -1; r < o->repeats; ++r) {
+              stats = live::BeamPassStats{};
+              const auto a = std::chrono::steady_clock::now();
+              if (device == "cpu") image = live::renderBeamsCpu(caster, L, camera, medium, s, o->inscatter.beamIntegral(), reach, &stats);
+              else
+                image = live::renderBeamsVulkan(gpu, caster, L, camera, medium, s, o->inscatter.beamIntegral(), reach, &stats,
+                                                pass == "raster" ? live::GpuBeamPass::Raster : live::GpuBeamPass::Compute);
+              if (r < 0) continue;
+              t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+              pass_ms.push_back(stats.beam_pass_ms);
+            }
+            std::sort(t.begin(), t.end());
+            std::sort(pass_ms.begin(), pass_ms.end());
+            const double frame = t[t.size() / 2], beam_pass = pass_ms[pass_ms.size() / 2];
+            nlohmann::ordered_json j;
+            j["scene"] = o->scene;
+            j["device"] = device == "cpu" ? "cpu" : "vulkan:" + gpu.deviceName();
+            if (device != "cpu") j["beam_pass"] = pass;
+            j["rays"] = m;
+            j["res"] = res;
+            j["beam_integral"] = o->inscatter.integral;
+            j["frame_s"] = frame;
+            j["frames_per_s"] = 1.0 / frame;
+            if (device != "cpu") j["beam_pass_ms"] = beam_pass;
+            if (pass == "compute") compute_ms = beam_pass, compute_image = image;
+            if (pass == "raster" && compute_ms > 0.0) {
+              double diff = 0.0, sum = 0.0;
+              for (std::size_t p = 0; p < image.size() && p < compute_image.size(); ++p)
+                for (int c = 0; c < 3; ++c) diff += std::fabs(image[p][c] - compute_image[p][c]), sum += std::fabs(compute_image[p][c]);
+              j["raster_vs_compute"] = beam_pass / compute_ms;
+              j["raster_rel_l1"] = sum > 0.0 ? diff / sum : 0.0;
+            }
+            j["beams"] = stats.beams;
+            // (The Vulkan passes do not count their beam-pixel pairs: null there.)
+            const bool counted = device == "cpu";
+            j["beam_pixel_integrals"] = counted ? nlohmann::ordered_json(stats.evaluations) : nlohmann::ordered_json();
+            j["pixels_per_beam"] = counted && stats.beams > 0 ? nlohmann::ordered_json(double(stats.evaluations) / double(stats.beams))
+                                                              : nlohmann::ordered_json();
+            j["photon_points"] = stats.photon_points;
+            j["camera"] = o->inscatter.camera;
+            std::printf("%s\n", j.dump().c_str());
+            std::fflush(stdout);
           }
-          std::sort(t.begin(), t.end());
-          const double frame = t[t.size() / 2];
-          nlohmann::ordered_json j;
-          j["scene"] = o->scene;
-          j["device"] = device == "cpu" ? "cpu" : "vulkan:" + gpu.deviceName();
-          j["rays"] = m;
-          j["res"] = res;
-          j["beam_integral"] = o->inscatter.integral;
-          j["frame_s"] = frame;
-          j["frames_per_s"] = 1.0 / frame;
-          j["beams"] = stats.beams;
-          // (The Vulkan pass does not count its beam-pixel pairs: null there.)
-          const bool counted = device == "cpu";
-          j["beam_pixel_integrals"] = counted ? nlohmann::ordered_json(stats.evaluations) : nlohmann::ordered_json();
-          j["pixels_per_beam"] = counted && stats.beams > 0 ? nlohmann::ordered_json(double(stats.evaluations) / double(stats.beams))
-                                                            : nlohmann::ordered_json();
-          j["photon_points"] = stats.photon_points;
-          j["camera"] = o->inscatter.camera;
-          std::printf("%s\n", j.dump().c_str());
-          std::fflush(stdout);
         }
     }
     return 0;

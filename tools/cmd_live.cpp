@@ -36,6 +36,7 @@ Run addLive(CLI::App& app) {
     InscatterChoice inscatter;
     float reach = 0.0f;
     double time = NAN;
+    std::string gpu_beam_pass = "raster";
   };
   auto o = std::make_shared<Options>();
   app.add_option("scene", o->scene, "scene file (JSON)")->required();
@@ -46,10 +47,16 @@ Run addLive(CLI::App& app) {
   addTimeOption(app, o->time);
   app.add_option("--reach", o->reach, "--inscatter: beams followed to this distance from the caster's centre (default 6 r_b)")
       ->check(CLI::PositiveNumber);
+  CLI::Option* gpu_beam_pass = app.add_option("--gpu-beam-pass", o->gpu_beam_pass,
+                 "--inscatter --device vulkan: the beams drawn (raster, default: the cost of the pixels they cover) or computed "
+                 "(compute: every pixel over every beam, the reference); the same sums to float rounding")
+      ->check(CLI::IsMember({"raster", "compute"}));
   app.add_flag("--points", o->points,
                "arbitrary receivers instead of the plane: 'px py pz nx ny nz' lines on stdin, 'r g b' lines out (CPU)");
   o->scene_options.add(app);
-  return [o]() {
+  return [o, gpu_beam_pass]() {
+    if (gpu_beam_pass->count() > 0 && (!o->inscatter.on || o->live.device != "vulkan"))
+      throw Error("--gpu-beam-pass chooses how --inscatter integrates its beams on --device vulkan; it does nothing here");
     SceneDesc scene = o->scene_options.load(o->scene);
     applyTime(scene, o->time);
     const Caster caster(scene.caster);
@@ -84,7 +91,8 @@ Run addLive(CLI::App& app) {
         live::VulkanLive gpu;
         if (g.free_form) gpu.initCompute();  // the patch traced by Embree, its beams integrated on the GPU
         else gpu.init(caster);
-        fine = live::renderBeamsVulkan(gpu, caster, light, camera, medium, o->live.settings(scene), o->inscatter.beamIntegral(), reach, &stats);
+        fine = live::renderBeamsVulkan(gpu, caster, light, camera, medium, o->live.settings(scene), o->inscatter.beamIntegral(), reach, &stats,
+                                       o->gpu_beam_pass == "compute" ? live::GpuBeamPass::Compute : live::GpuBeamPass::Raster);
       }
       Image image;
       image.width = image.height = res;

@@ -83,7 +83,7 @@ std::vector<glm::vec3> renderBeamsCpu(const Caster& caster, const glm::vec3& lig
 
 std::vector<glm::vec3> renderBeamsVulkan(VulkanLive& gpu, const Caster& caster, const glm::vec3& light_object,
                                          const PinholeCamera& camera, const Medium& medium, const LiveSettings& settings,
-                                         BeamIntegral integral, float reach, BeamPassStats* stats) {
+                                         BeamIntegral integral, float reach, BeamPassStats* stats, GpuBeamPass pass) {
   BeamInscatterSettings s;
   s.integral = integral;
   s.centre = caster.geometry().bound_centre;
@@ -105,7 +105,10 @@ std::vector<glm::vec3> renderBeamsVulkan(VulkanLive& gpu, const Caster& caster, 
     total.beams += beams.size();
     for (const WaveBeam& b : beams) total.beam_flux += b.flux;
     total.dropped_flux += dropped;
-    std::vector<glm::vec3> one = gpu.inscatterBeams(beams, camera, medium, s);
+    double ms = 0.0;
+    std::vector<glm::vec3> one = pass == GpuBeamPass::Raster ? gpu.rasterInscatterBeams(beams, camera, medium, s, &ms)
+                                                             : gpu.inscatterBeams(beams, camera, medium, s, &ms);
+    total.beam_pass_ms += ms;
     // The triangles that are no beam, as photon segments on the CPU (as renderBeamsCpu()).
     if (photons) splatLooseRays(loose, c, glm::vec3(1.0f), *photons, one, total);
     for (std::size_t p = 0; p < image.size(); ++p) {

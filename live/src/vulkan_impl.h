@@ -12,6 +12,7 @@
 #include <memory>
 #include <string>
 #include <tuple>
+#include <chrono>
 #include <vector>
 
 #include <glm/vec4.hpp>
@@ -22,7 +23,7 @@
 #include "caustica/live/vulkan_live.h"
 #include "caustica/wavefront_lookup.h"
 #include "buffer_pass.h"
-#include "raster_light_map.h"
+#include "raster_pass.h"
 #include "vulkan_device.h"
 
 namespace caustica::live {
@@ -120,7 +121,8 @@ struct VulkanLive::Impl : VulkanDevice {
   CasterGeometry no_caster;             // initCompute(): an empty analytic caster, no BVH
   // The beam passes, each over buffers of its own (made on first use; before the device goes).
   std::unique_ptr<BufferPass> beam_splat_pass, inscatter_pass;
-  std::unique_ptr<RasterLightMap> raster_pass;  // the graphics pipeline of the rasterised light map
+  std::unique_ptr<RasterPass> raster_pass;       // the graphics pipeline of the rasterised light map
+  std::unique_ptr<RasterPass> inscatter_raster;  // and of the beams in a medium drawn
 
   ~Impl() {  // the passes' objects; the device goes after them (~VulkanDevice)
     if (device) {
@@ -322,14 +324,16 @@ std::string splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& 
 std::string rasterBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane, int supersample, std::vector<glm::vec3>& out,
                         double* device_ms) {
   if (supersample < 1 || plane.res * supersample > 16384) return "supersampling of 1 to 16384 / res";
-  if (!raster_pass) raster_pass = std::make_unique<RasterLightMap>(*this);
+  if (!raster_pass) raster_pass = std::make_unique<RasterPass>(*this, kLightMapRaster);
   void* records = nullptr;
   if (std::string e = raster_pass->beams(std::max<std::size_t>(beams.size(), 1) * sizeof(GpuSplatBeam), records); !e.empty()) return e;
   writeSplatBeams(beams, static_cast<GpuSplatBeam*>(records));
   const int fine = plane.res * supersample;
   const GpuParams p = beamPassParams(plane, fine, beams.size());
   std::vector<float> rgba;
-  if (std::string e = raster_pass->draw(beams.size(), std::uint32_t(fine), &p, sizeof p, rgba, device_ms); !e.empty()) return e;
+  // Triangles (3 vertices a beam), then the footprints under a quarter pixel as points (1 a beam).
+  const std::uint32_t n = std::uint32_t(beams.size());
+  if (std::string e = raster_pass->draw({{0, 3 * n}, {1, n}}, std::uint32_t(fine), &p, sizeof p, rgba, device_ms); !e.empty()) return e;
   const std::size_t res = std::size_t(plane.res), s = std::size_t(supersample);
   out.assign(res * res, glm::vec3(0.0f));
   for (std::size_t y = 0; y < res * s; ++y)
@@ -342,18 +346,11 @@ std::string rasterBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane&
 
 // Beams integrated along a camera's pixel rays through a medium (inscatter_beams.comp; the CPU's
 // inscatterBeamsImage()): each beam with its screen box and footprint, one invocation per pixel.
-std::string inscatterBeams(const std::vector<WaveBeam>& beams, const PinholeCamera& camera, const Medium& medium,
-                           const BeamInscatterSettings& s, std::vector<glm::vec3>& out) {
-  const std::size_t n = beams.size(), px = std::size_t(camera.res) * std::size_t(camera.res);
-  if (n >= (1u << 24)) return "more than 2^24 beams";
-  if (std::string e = beamPass(inscatter_pass, kInscatterBeamsSpv, kInscatterBeamsSpvBytes); !e.empty()) return e;
-  BufferPass& pass = *inscatter_pass;
-  for (auto [binding, size] : {std::pair{kBeamsBinding, std::max<std::size_t>(n, 1) * sizeof(GpuInscatterBeam)},
-                               std::pair{kBeamParamsBinding, sizeof(GpuInscatterParams)}, std::pair{kBeamImageBinding, px * 12}})
-    if (std::string e = pass.reserve(binding, size); !e.empty()) return e;
-  auto* b = pass.mapped<GpuInscatterBeam>(kBeamsBinding);
-  for (std::size_t k = 0; k < n; ++k) {
-    GpuInscatterBeam& beam = b[k];
+// inscatter_beam.glsl's records of `beams`: each with its screen box and footprint.
+static void writeInscatterBeams(const std::vector<WaveBeam>& beams, const PinholeCamera& camera, const BeamInscatterSettings& s,
+                                GpuInscatterBeam* out) {
+  for (std::size_t k = 0; k < beams.size(); ++k) {
+    GpuInscatterBeam& beam = out[k];
     for (int c = 0; c < 3; ++c) beam.x[c] = glm::vec4(beams[k].x[c], 1.0f), beam.w[c] = glm::vec4(beams[k].w[c], 0.0f);
     int rect[4];
     beamScreenRect(beams[k], camera, s, rect);
@@ -365,30 +362,71 @@ std::string inscatterBeams(const std::vector<WaveBeam>& beams, const PinholeCame
     for (int c = 0; c < 3; ++c)
       beam.hull[c] = glm::vec4(f.corner[2 * c].x, f.corner[2 * c].y, f.corner[2 * c + 1].x, f.corner[2 * c + 1].y);
   }
+}
+
+// inscatter_beam.glsl's parameters, for beams [first, end).
+static GpuInscatterParams inscatterParams(const PinholeCamera& camera, const Medium& medium, const BeamInscatterSettings& s,
+                                          std::size_t first, std::size_t end) {
+  GpuInscatterParams u;
+  u.eye_tan = glm::vec4(camera.eye, camera.tan_half);
+  u.forward_res = glm::vec4(camera.forward, float(camera.res));
+  u.right_end = glm::vec4(camera.right, float(end));  // (exact below 2^24)
+  u.up_integral = glm::vec4(camera.up, s.integral == BeamIntegral::Integrated ? 1.0f : 0.0f);
+  u.scattering_g = glm::vec4(medium.scattering, medium.g);
+  u.absorption_region = glm::vec4(medium.absorption, float(unsigned(medium.region.type)));
+  u.region_a = glm::vec4(medium.region.type == MediumRegion::Type::Box ? medium.region.min : medium.region.point, 0.0f);
+  u.region_b = glm::vec4(medium.region.type == MediumRegion::Type::Box ? medium.region.max : medium.region.normal, 0.0f);
+  u.centre_reach = glm::vec4(s.centre, s.reach);
+  u.pieces_first = glm::vec4(float(s.pieces), float(first), 0.0f, 0.0f);
+  return u;
+}
+
+// Beams integrated along a camera's pixel rays through a medium, computed (inscatter_beams.comp;
+// the CPU's inscatterBeamsImage()): one invocation per pixel looping over the beams.
+std::string inscatterBeams(const std::vector<WaveBeam>& beams, const PinholeCamera& camera, const Medium& medium,
+                           const BeamInscatterSettings& s, std::vector<glm::vec3>& out, double* device_ms) {
+  const std::size_t n = beams.size(), px = std::size_t(camera.res) * std::size_t(camera.res);
+  if (n >= (1u << 24)) return "more than 2^24 beams";
+  if (std::string e = beamPass(inscatter_pass, kInscatterBeamsSpv, kInscatterBeamsSpvBytes); !e.empty()) return e;
+  BufferPass& pass = *inscatter_pass;
+  for (auto [binding, size] : {std::pair{kBeamsBinding, std::max<std::size_t>(n, 1) * sizeof(GpuInscatterBeam)},
+                               std::pair{kBeamParamsBinding, sizeof(GpuInscatterParams)}, std::pair{kBeamImageBinding, px * 12}})
+    if (std::string e = pass.reserve(binding, size); !e.empty()) return e;
+  writeInscatterBeams(beams, camera, s, pass.mapped<GpuInscatterBeam>(kBeamsBinding));
   // Beams in chunks of 1024, one submission each, adding into the image: lavapipe ends an
   // invocation's loop early past some 3000 heavy iterations (the pixels then came out low).
   float* image_words = pass.mapped<float>(kBeamImageBinding);
   std::memset(image_words, 0, px * 12);
   constexpr std::size_t kChunk = 1024;
+  const auto start = std::chrono::steady_clock::now();
   for (std::size_t first = 0; first < std::max<std::size_t>(n, 1); first += kChunk) {
-    const std::size_t end = std::min(n, first + kChunk);
-    GpuInscatterParams u;
-    u.eye_tan = glm::vec4(camera.eye, camera.tan_half);
-    u.forward_res = glm::vec4(camera.forward, float(camera.res));
-    u.right_end = glm::vec4(camera.right, float(end));  // (exact below 2^24)
-    u.up_integral = glm::vec4(camera.up, s.integral == BeamIntegral::Integrated ? 1.0f : 0.0f);
-    u.scattering_g = glm::vec4(medium.scattering, medium.g);
-    u.absorption_region = glm::vec4(medium.absorption, float(unsigned(medium.region.type)));
-    u.region_a = glm::vec4(medium.region.type == MediumRegion::Type::Box ? medium.region.min : medium.region.point, 0.0f);
-    u.region_b = glm::vec4(medium.region.type == MediumRegion::Type::Box ? medium.region.max : medium.region.normal, 0.0f);
-    u.centre_reach = glm::vec4(s.centre, s.reach);
-    u.pieces_first = glm::vec4(float(s.pieces), float(first), 0.0f, 0.0f);
-    *pass.mapped<GpuInscatterParams>(kBeamParamsBinding) = u;
+    *pass.mapped<GpuInscatterParams>(kBeamParamsBinding) = inscatterParams(camera, medium, s, first, std::min(n, first + kChunk));
     const std::uint32_t groups = std::uint32_t((camera.res + 7) / 8);
     if (std::string e = pass.dispatch(groups, groups); !e.empty()) return e;
   }
+  // (Submissions waited on one by one: their wall time is the device's, the records' writing aside.)
+  if (device_ms != nullptr) *device_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   out.resize(px);
   for (std::size_t k = 0; k < px; ++k) out[k] = glm::vec3(image_words[3 * k], image_words[3 * k + 1], image_words[3 * k + 2]);
+  return {};
+}
+
+// The same drawn (raster_pass.h, kInscatterRaster): each beam's footprint four triangles, each
+// fragment that beam's share of its pixel, summed in the beams' order by additive blending.
+std::string rasterInscatterBeams(const std::vector<WaveBeam>& beams, const PinholeCamera& camera, const Medium& medium,
+                                 const BeamInscatterSettings& s, std::vector<glm::vec3>& out, double* device_ms) {
+  const std::size_t n = beams.size(), px = std::size_t(camera.res) * std::size_t(camera.res);
+  if (n >= (1u << 24)) return "more than 2^24 beams";
+  if (!inscatter_raster) inscatter_raster = std::make_unique<RasterPass>(*this, kInscatterRaster);
+  void* records = nullptr;
+  if (std::string e = inscatter_raster->beams(std::max<std::size_t>(n, 1) * sizeof(GpuInscatterBeam), records); !e.empty()) return e;
+  writeInscatterBeams(beams, camera, s, static_cast<GpuInscatterBeam*>(records));
+  const GpuInscatterParams u = inscatterParams(camera, medium, s, 0, n);
+  std::vector<float> rgba;
+  if (std::string e = inscatter_raster->draw({{0, std::uint32_t(12 * n)}}, std::uint32_t(camera.res), &u, sizeof u, rgba, device_ms); !e.empty())
+    return e;
+  out.resize(px);
+  for (std::size_t k = 0; k < px; ++k) out[k] = glm::vec3(rgba[4 * k], rgba[4 * k + 1], rgba[4 * k + 2]);
   return {};
 }
 

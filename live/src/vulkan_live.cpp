@@ -80,10 +80,19 @@ std::vector<glm::vec3> VulkanLive::curvatureImage(const glm::vec3& eye, const gl
 }
 
 std::vector<glm::vec3> VulkanLive::inscatterBeams(const std::vector<WaveBeam>& beams, const PinholeCamera& camera,
-                                                  const Medium& medium, const BeamInscatterSettings& settings) {
+                                                  const Medium& medium, const BeamInscatterSettings& settings, double* device_ms) {
   requireInit(impl_.get());
   std::vector<glm::vec3> out;
-  check(impl_->inscatterBeams(beams, camera, medium, settings, out));
+  check(impl_->inscatterBeams(beams, camera, medium, settings, out, device_ms));
+  return out;
+}
+
+std::vector<glm::vec3> VulkanLive::rasterInscatterBeams(const std::vector<WaveBeam>& beams, const PinholeCamera& camera,
+                                                        const Medium& medium, const BeamInscatterSettings& settings,
+                                                        double* device_ms) {
+  requireInit(impl_.get());
+  std::vector<glm::vec3> out;
+  check(impl_->rasterInscatterBeams(beams, camera, medium, settings, out, device_ms));
   return out;
 }
 

@@ -23,6 +23,14 @@ struct BeamPassStats {
   glm::vec3 beam_flux{0.0f};           // Phi/E0 of the beams
   glm::vec3 photon_flux{0.0f};         // Phi/E0 of those triangles' rays that went down as photon segments
   std::size_t photon_points = 0;       // their points splatted
+  double beam_pass_ms = 0.0;           // Vulkan: the beam pass alone on the device (all channels)
+};
+
+// How the Vulkan frame integrates its beams along the view rays.
+enum class GpuBeamPass {
+  Raster,   // drawn: each beam's screen box rasterised, a fragment a covered pixel (the cost of the
+            // pixels the beams cover; VulkanLive::rasterInscatterBeams)
+  Compute,  // computed: every pixel over every beam (pixels x beams; the reference, inscatterBeams)
 };
 
 // Everything in the caster's object space; `light_object` towards the light. Per channel when the
@@ -39,11 +47,12 @@ class VulkanLive;
 // The same on a Vulkan device (`gpu`, initialised with the caster; for a free-form patch with
 // initCompute()): the ray grid traced and the beams integrated there (live/shaders/trace.comp,
 // inscatter_beams.comp), the beams gathered from the grid on the CPU in between (O(M^2),
-// rayGridBeams()). A free-form patch's grid is traced on the CPU (Embree): the GPU tracer takes
-// spheres and meshes. Throws Error (Kind::Device).
+// rayGridBeams()), drawn or computed (`pass`: the same sums to float rounding). A free-form
+// patch's grid is traced on the CPU (Embree): the GPU tracer takes spheres and meshes. Throws
+// Error (Kind::Device).
 [[nodiscard]] std::vector<glm::vec3> renderBeamsVulkan(VulkanLive& gpu, const Caster& caster, const glm::vec3& light_object,
                                                        const PinholeCamera& camera, const Medium& medium,
                                                        const LiveSettings& settings, BeamIntegral integral, float reach,
-                                                       BeamPassStats* stats = nullptr);
+                                                       BeamPassStats* stats = nullptr, GpuBeamPass pass = GpuBeamPass::Raster);
 
 }  // namespace caustica::live

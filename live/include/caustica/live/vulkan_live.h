@@ -67,9 +67,20 @@ class VulkanLive {
 
   // Beams (a ray grid's, rayGridBeams(), or a wavefront frame's) integrated along the camera's
   // pixel-centre rays through the medium (live/shaders/inscatter_beams.comp): L/E0 per pixel, row
-  // by row from the top, as inscatterBeamsImage() gives on the CPU (in float here).
+  // by row from the top, as inscatterBeamsImage() gives on the CPU (in float here). One
+  // invocation a pixel loops over every beam: the cost is pixels x beams. The reference on the GPU.
+  // `device_ms`: its dispatches, waited on.
   [[nodiscard]] std::vector<glm::vec3> inscatterBeams(const std::vector<WaveBeam>& beams, const PinholeCamera& camera,
-                                                      const Medium& medium, const BeamInscatterSettings& settings);
+                                                      const Medium& medium, const BeamInscatterSettings& settings,
+                                                      double* device_ms = nullptr);
+  // The same sums drawn (live/shaders/inscatter_raster.vert, .frag; paper 001's rasterised
+  // volumes): each beam's screen box two triangles, each fragment integrating that beam along its
+  // pixel's ray with the compute pass's code (inscatter_beam.glsl), summed by additive blending in
+  // the beams' order into an RGBA32F target: the cost follows the pixels the beams cover.
+  // `device_ms`: the draw on the device (timestamps).
+  [[nodiscard]] std::vector<glm::vec3> rasterInscatterBeams(const std::vector<WaveBeam>& beams, const PinholeCamera& camera,
+                                                            const Medium& medium, const BeamInscatterSettings& settings,
+                                                            double* device_ms = nullptr);
 
   // Image-space mean and Gaussian curvature ([000] §6): per pixel (H, K, 1) from the normal
   // rays of the pixel and its right and lower neighbours, (0, 0, 0) off the mesh or at a patch

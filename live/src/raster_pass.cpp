@@ -1,5 +1,5 @@
-// The rasterised light map's pipelines and colour target (raster_light_map.h).
-#include "raster_light_map.h"
+// The rasterised passes' pipelines and colour targets (raster_pass.h).
+#include "raster_pass.h"
 
 namespace caustica::live {
 namespace {
@@ -10,13 +10,29 @@ const std::uint32_t kBeamRasterVert[] = {
 const std::uint32_t kBeamRasterFrag[] = {
 #include "beam_raster.frag.spv.inc"
 };
+const std::uint32_t kInscatterRasterVert[] = {
+#include "inscatter_raster.vert.spv.inc"
+};
+const std::uint32_t kInscatterRasterFrag[] = {
+#include "inscatter_raster.frag.spv.inc"
+};
 
 }  // namespace
 
-std::string RasterLightMap::pipeline(VkPrimitiveTopology topology, VkPipeline& out) {
+const RasterPassKind kLightMapRaster{kBeamRasterVert,    sizeof kBeamRasterVert,
+                                     kBeamRasterFrag,    sizeof kBeamRasterFrag,
+                                     VK_SAMPLE_COUNT_4_BIT, 2,
+                                     {VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, VK_PRIMITIVE_TOPOLOGY_POINT_LIST},
+                                     VK_SHADER_STAGE_VERTEX_BIT};
+const RasterPassKind kInscatterRaster{kInscatterRasterVert, sizeof kInscatterRasterVert,
+                                      kInscatterRasterFrag, sizeof kInscatterRasterFrag,
+                                      VK_SAMPLE_COUNT_1_BIT, 1,
+                                      {VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST},
+                                      VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT};
+
+std::string RasterPass::pipeline(VkPrimitiveTopology topology, VkPipeline& out) {
   VkShaderModule modules[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
-  const std::pair<const std::uint32_t*, std::size_t> code[2] = {{kBeamRasterVert, sizeof kBeamRasterVert},
-                                                                 {kBeamRasterFrag, sizeof kBeamRasterFrag}};
+  const std::pair<const std::uint32_t*, std::size_t> code[2] = {{kind_.vert, kind_.vert_bytes}, {kind_.frag, kind_.frag_bytes}};
   for (int k = 0; k < 2; ++k) {
     VkShaderModuleCreateInfo mi{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
     mi.codeSize = code[k].second, mi.pCode = code[k].first;
@@ -37,7 +53,7 @@ std::string RasterLightMap::pipeline(VkPrimitiveTopology topology, VkPipeline& o
   VkPipelineRasterizationStateCreateInfo raster{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
   raster.polygonMode = VK_POLYGON_MODE_FILL, raster.cullMode = VK_CULL_MODE_NONE, raster.lineWidth = 1.0f;
   VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
-  multisample.rasterizationSamples = kSamples;
+  multisample.rasterizationSamples = kind_.samples;
   // Additive: each fragment's density summed into the texel.
   VkPipelineColorBlendAttachmentState add{};
   add.blendEnable = VK_TRUE;
@@ -60,17 +76,18 @@ std::string RasterLightMap::pipeline(VkPrimitiveTopology topology, VkPipeline& o
   return r == VK_SUCCESS ? std::string() : resultName(r);
 }
 
-std::string RasterLightMap::target(std::uint32_t res) {
+std::string RasterPass::target(std::uint32_t res) {
   if (res == res_ && framebuffer_ != VK_NULL_HANDLE) return {};
   releaseTarget();
   VkPhysicalDeviceMemoryProperties mem;
   vkGetPhysicalDeviceMemoryProperties(dev_.physical, &mem);
-  for (int k = 0; k < 2; ++k) {  // the multisampled target, then its resolve (read back)
+  const int images = multisampled() ? 2 : 1;
+  for (int k = 0; k < images; ++k) {  // the target, then (multisampled) its resolve: the last is read back
     VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
     ii.imageType = VK_IMAGE_TYPE_2D, ii.format = kFormat, ii.extent = {res, res, 1};
     ii.mipLevels = 1, ii.arrayLayers = 1, ii.tiling = VK_IMAGE_TILING_OPTIMAL;
-    ii.samples = k == 0 ? kSamples : VK_SAMPLE_COUNT_1_BIT;
-    ii.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | (k == 0 ? 0u : std::uint32_t(VK_IMAGE_USAGE_TRANSFER_SRC_BIT));
+    ii.samples = k == 0 ? kind_.samples : VK_SAMPLE_COUNT_1_BIT;
+    ii.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | (k == resolved() ? std::uint32_t(VK_IMAGE_USAGE_TRANSFER_SRC_BIT) : 0u);
     ii.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
     if (VkResult r = vkCreateImage(dev_.device, &ii, nullptr, &images_[k]); r != VK_SUCCESS) return resultName(r);
     VkMemoryRequirements req;
@@ -78,7 +95,7 @@ std::string RasterLightMap::target(std::uint32_t res) {
     std::uint32_t type = UINT32_MAX;
     for (std::uint32_t t = 0; t < mem.memoryTypeCount && type == UINT32_MAX; ++t)
       if ((req.memoryTypeBits & (1u << t)) && (mem.memoryTypes[t].propertyFlags & VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT)) type = t;
-    if (type == UINT32_MAX) return "no device-local memory for the light map";
+    if (type == UINT32_MAX) return "no device-local memory for the colour target";
     VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
     ai.allocationSize = req.size, ai.memoryTypeIndex = type;
     if (VkResult r = vkAllocateMemory(dev_.device, &ai, nullptr, &memories_[k]); r != VK_SUCCESS) return resultName(r);
@@ -89,7 +106,7 @@ std::string RasterLightMap::target(std::uint32_t res) {
     if (VkResult r = vkCreateImageView(dev_.device, &vi, nullptr, &views_[k]); r != VK_SUCCESS) return resultName(r);
   }
   VkFramebufferCreateInfo fi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
-  fi.renderPass = pass_, fi.attachmentCount = 2, fi.pAttachments = views_;
+  fi.renderPass = pass_, fi.attachmentCount = std::uint32_t(images), fi.pAttachments = views_;
   fi.width = res, fi.height = res, fi.layers = 1;
   if (VkResult r = vkCreateFramebuffer(dev_.device, &fi, nullptr, &framebuffer_); r != VK_SUCCESS) return resultName(r);
   res_ = res;

@@ -1,11 +1,19 @@
 #pragma once
-// The rasterised light map of a wavefront frame (private to live/src): a graphics pipeline that
-// draws each beam's footprint on the receiver into a 4x multisampled float colour attachment with
-// additive blending, resolved to the map; footprints under a quarter pixel as points carrying
-// their flux (beam_raster.vert, .frag): caustic mapping as engines do it, against the exact
-// compute splat (beam_splat.comp). Each sample takes the density of the footprints over it, so a
-// footprint's edge pixels get their share in quarters where the exact splat gives it exactly:
-// the map's error, measured in tests/test_gpu_lookup.cpp (GpuLookup.RasterLightMapMatchesTheExactMap).
+// A rasterised pass over beam records (private to live/src): a graphics pipeline whose vertex
+// stage pulls its vertices from a storage buffer of beams (no vertex buffer) and whose fragments
+// add into a float colour attachment by additive blending, read back to the host. Two use it:
+//   - the rasterised light map of a wavefront frame (kLightMapRaster: beam_raster.vert / .frag):
+//     each beam's footprint on the receiver into a 4x multisampled target, resolved to the map,
+//     footprints under a quarter pixel as points carrying their flux: caustic mapping as engines
+//     do it, against the exact compute splat (beam_splat.comp). Each sample takes the density of
+//     the footprints over it, so a footprint's edge pixels get their share in quarters where the
+//     exact splat gives it exactly: the map's error, measured in tests/test_gpu_lookup.cpp
+//     (GpuLookup.RasterLightMapMatchesTheExactMap);
+//   - the beams in a medium (kInscatterRaster: inscatter_raster.vert / .frag, paper 001's way):
+//     each beam's screen box drawn, one fragment a pixel centre it covers, integrating that beam
+//     along the pixel's ray as the compute pass does (inscatter_beam.glsl): the same sums in the
+//     same order (blending keeps primitive order), at the cost of the pixels the beams cover
+//     instead of pixels x beams (tests/test_inscatter.cpp, InscatterBeams.RasterMatchesTheComputePass).
 #include <vulkan/vulkan.h>
 
 #include <cstdint>
@@ -17,12 +25,28 @@
 
 namespace caustica::live {
 
-class RasterLightMap {
+// What a pass draws with: its two stages, its samples a pixel (1, or 4 resolved to the map), its
+// pipelines' topologies (at most two; a push constant of 4 bytes tells the vertex stage which is
+// drawing), and the stages that read the beams (binding 2) and the parameters (binding 3).
+struct RasterPassKind {
+  const std::uint32_t* vert;
+  std::size_t vert_bytes;
+  const std::uint32_t* frag;
+  std::size_t frag_bytes;
+  VkSampleCountFlagBits samples;
+  std::uint32_t pipelines;
+  VkPrimitiveTopology topology[2];
+  VkShaderStageFlags buffer_stages;
+};
+extern const RasterPassKind kLightMapRaster;   // triangles, then points; 4x multisampled
+extern const RasterPassKind kInscatterRaster;  // triangles; one sample at each pixel centre
+
+class RasterPass {
  public:
-  explicit RasterLightMap(VulkanDevice& device) : dev_(device) {}
-  RasterLightMap(const RasterLightMap&) = delete;
-  RasterLightMap& operator=(const RasterLightMap&) = delete;
-  ~RasterLightMap() {
+  RasterPass(VulkanDevice& device, const RasterPassKind& kind) : dev_(device), kind_(kind) {}
+  RasterPass(const RasterPass&) = delete;
+  RasterPass& operator=(const RasterPass&) = delete;
+  ~RasterPass() {
     VkDevice d = dev_.device;
     if (d == VK_NULL_HANDLE) return;
     vkDeviceWaitIdle(d);
@@ -36,18 +60,23 @@ class RasterLightMap {
     vkDestroyRenderPass(d, pass_, nullptr);
   }
 
-  // Room for `bytes` of beam records (beam_splat.comp's `Beam`) in the host-visible buffer the
-  // vertex stage reads; *out points at it.
+  // Room for `bytes` of beam records (the pass's vertex stage's `Beam`) in the host-visible buffer
+  // the stages read; *out points at it.
   [[nodiscard]] std::string beams(std::size_t bytes, void*& out) {
     if (std::string e = dev_.ensure(beams_, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT); !e.empty()) return e;
     out = beams_.mapped;
     return {};
   }
-  // The map of the first `count` beams written through beams() on the receiver of the live
-  // parameters `params` (common.glsl's Params, `params_bytes` long: plane_centre.w its extent,
-  // plane_normal.w its resolution `res`), E/E0 as 4 floats a pixel (rgb and 0), rows from the
-  // top: an empty string, or why not. `device_ms`: the two draws on the device.
-  [[nodiscard]] std::string draw(std::size_t count, std::uint32_t res, const void* params, std::size_t params_bytes,
+  // One draw: `vertices` vertices (the vertex stage's gl_VertexIndex 0..) of pipeline `pipeline`,
+  // its push constant `pipeline` too.
+  struct Draw {
+    std::uint32_t pipeline, vertices;
+  };
+  // The draws, in order, of the beams written through beams() into a cleared res x res target,
+  // with the parameters `params` (`params_bytes` long, the stages' uniform block): 4 floats a
+  // pixel (rgb and the alpha sum), rows from the top; an empty string, or why not. `device_ms`:
+  // the draws on the device.
+  [[nodiscard]] std::string draw(const std::vector<Draw>& draws, std::uint32_t res, const void* params, std::size_t params_bytes,
                                  std::vector<float>& rgba, double* device_ms) {
     if (beams_.buffer == VK_NULL_HANDLE) return "draw() before beams()";
     if (std::string e = create(); !e.empty()) return e;
@@ -56,7 +85,7 @@ class RasterLightMap {
     if (std::string e = dev_.ensure(readback_, std::size_t(res) * res * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT); !e.empty()) return e;
     std::memcpy(params_.mapped, params, params_bytes);
     if (set_beams_ != beams_.buffer || set_params_ != params_.buffer) writeSet();  // a buffer was made or grown
-    // 1. The two draws into the cleared attachment: triangles (3 vertices a beam), then points.
+    // 1. The draws into the cleared attachment.
     dev_.beginCommandsUnbound();
     vkCmdResetQueryPool(dev_.commands, queries_, 0, 2);
     vkCmdWriteTimestamp(dev_.commands, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries_, 0);
@@ -71,18 +100,19 @@ class RasterLightMap {
     vkCmdSetViewport(dev_.commands, 0, 1, &viewport);
     vkCmdSetScissor(dev_.commands, 0, 1, &scissor);
     vkCmdBindDescriptorSets(dev_.commands, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, 1, &set_, 0, nullptr);
-    for (std::uint32_t mode = 0; mode < 2; ++mode) {
-      vkCmdBindPipeline(dev_.commands, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_[mode]);
-      vkCmdPushConstants(dev_.commands, layout_, VK_SHADER_STAGE_VERTEX_BIT, 0, 4, &mode);
-      vkCmdDraw(dev_.commands, std::uint32_t(count) * (mode == 0 ? 3u : 1u), 1, 0, 0);
+    for (const Draw& d : draws) {
+      if (d.pipeline >= kind_.pipelines) continue;
+      vkCmdBindPipeline(dev_.commands, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_[d.pipeline]);
+      vkCmdPushConstants(dev_.commands, layout_, VK_SHADER_STAGE_VERTEX_BIT, 0, 4, &d.pipeline);
+      vkCmdDraw(dev_.commands, d.vertices, 1, 0, 0);
     }
     vkCmdEndRenderPass(dev_.commands);
     vkCmdWriteTimestamp(dev_.commands, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries_, 1);
-    // 2. The resolved attachment (left in TRANSFER_SRC by the pass) copied to the host.
+    // 2. The (resolved) attachment, left in TRANSFER_SRC by the pass, copied to the host.
     VkBufferImageCopy copy{};
     copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     copy.imageExtent = {res, res, 1};
-    vkCmdCopyImageToBuffer(dev_.commands, images_[1], VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback_.buffer, 1, &copy);
+    vkCmdCopyImageToBuffer(dev_.commands, images_[resolved()], VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback_.buffer, 1, &copy);
     dev_.barrier();
     if (std::string e = dev_.submitAndWait(); !e.empty()) return e;
     std::uint64_t t[2] = {0, 0};
@@ -95,10 +125,11 @@ class RasterLightMap {
 
  private:
   static constexpr VkFormat kFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
-  static constexpr VkSampleCountFlagBits kSamples = VK_SAMPLE_COUNT_4_BIT;
-  static constexpr std::uint32_t kBeams = 2, kParams = 3;  // beam_raster.vert's bindings (beam_splat.comp's)
+  static constexpr std::uint32_t kBeams = 2, kParams = 3;  // the stages' bindings (the compute passes' own)
+  [[nodiscard]] bool multisampled() const noexcept { return kind_.samples != VK_SAMPLE_COUNT_1_BIT; }
+  [[nodiscard]] int resolved() const noexcept { return multisampled() ? 1 : 0; }  // the image read back
 
-  // The render pass, set layout and the two pipelines (made once).
+  // The render pass, set layout and pipelines (made once).
   std::string create() {
     if (pipelines_[0] != VK_NULL_HANDLE) return {};
     VkFormatProperties fp;
@@ -108,34 +139,35 @@ class RasterLightMap {
     VkPhysicalDeviceProperties props;
     vkGetPhysicalDeviceProperties(dev_.physical, &props);
     timestamp_ns_ = props.limits.timestampPeriod;
-    if (!(props.limits.framebufferColorSampleCounts & kSamples)) return "the device has no 4x multisampled colour targets";
-    // The multisampled target (kSamples coverage samples a pixel) and its resolve, the mean of
-    // the samples: an edge pixel gets a quarter, a half or three quarters of a footprint's density.
+    if (!(props.limits.framebufferColorSampleCounts & kind_.samples)) return "the device has no multisampled colour targets of that count";
+    // The target; multisampled, its resolve too, the mean of the samples: an edge pixel gets a
+    // quarter, a half or three quarters of a footprint's density.
     VkAttachmentDescription att[2]{};
     for (VkAttachmentDescription& a : att) {
       a.format = kFormat;
       a.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE, a.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
       a.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
     }
-    att[0].samples = kSamples, att[0].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR, att[0].storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-    att[0].finalLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    att[0].samples = kind_.samples, att[0].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    att[0].storeOp = multisampled() ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
+    att[0].finalLayout = multisampled() ? VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL : VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
     att[1].samples = VK_SAMPLE_COUNT_1_BIT, att[1].loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE, att[1].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
     att[1].finalLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
     const VkAttachmentReference ref{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL}, resolve{1, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
     VkSubpassDescription sub{};
     sub.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
-    sub.colorAttachmentCount = 1, sub.pColorAttachments = &ref, sub.pResolveAttachments = &resolve;
+    sub.colorAttachmentCount = 1, sub.pColorAttachments = &ref, sub.pResolveAttachments = multisampled() ? &resolve : nullptr;
     VkSubpassDependency dep{};
     dep.srcSubpass = 0, dep.dstSubpass = VK_SUBPASS_EXTERNAL;
     dep.srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, dep.dstStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT;
     dep.srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, dep.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
     VkRenderPassCreateInfo rpi{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
-    rpi.attachmentCount = 2, rpi.pAttachments = att;
+    rpi.attachmentCount = multisampled() ? 2 : 1, rpi.pAttachments = att;
     rpi.subpassCount = 1, rpi.pSubpasses = &sub;
     rpi.dependencyCount = 1, rpi.pDependencies = &dep;
     if (VkResult r = vkCreateRenderPass(dev_.device, &rpi, nullptr, &pass_); r != VK_SUCCESS) return resultName(r);
-    const VkDescriptorSetLayoutBinding b[2] = {{kBeams, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr},
-                                               {kParams, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr}};
+    const VkDescriptorSetLayoutBinding b[2] = {{kBeams, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, kind_.buffer_stages, nullptr},
+                                               {kParams, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, kind_.buffer_stages, nullptr}};
     VkDescriptorSetLayoutCreateInfo li{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     li.bindingCount = 2, li.pBindings = b;
     if (VkResult r = vkCreateDescriptorSetLayout(dev_.device, &li, nullptr, &set_layout_); r != VK_SUCCESS) return resultName(r);
@@ -154,10 +186,8 @@ class RasterLightMap {
     VkQueryPoolCreateInfo qpi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
     qpi.queryType = VK_QUERY_TYPE_TIMESTAMP, qpi.queryCount = 2;
     if (VkResult r = vkCreateQueryPool(dev_.device, &qpi, nullptr, &queries_); r != VK_SUCCESS) return resultName(r);
-    for (std::uint32_t mode = 0; mode < 2; ++mode)
-      if (std::string e = pipeline(mode == 0 ? VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST : VK_PRIMITIVE_TOPOLOGY_POINT_LIST, pipelines_[mode]);
-          !e.empty())
-        return e;
+    for (std::uint32_t k = 0; k < kind_.pipelines && k < 2; ++k)
+      if (std::string e = pipeline(kind_.topology[k], pipelines_[k]); !e.empty()) return e;
     return {};
   }
 
@@ -165,7 +195,7 @@ class RasterLightMap {
   // winding), additive blending of the colour, dynamic viewport and scissor.
   std::string pipeline(VkPrimitiveTopology topology, VkPipeline& out);
 
-  // The colour attachment and framebuffer at `res` (remade when it changes).
+  // The colour attachment(s) and framebuffer at `res` (remade when it changes).
   std::string target(std::uint32_t res);
   void releaseTarget() {
     VkDevice d = dev_.device;
@@ -193,16 +223,17 @@ class RasterLightMap {
   }
 
   VulkanDevice& dev_;
+  const RasterPassKind& kind_;
   VkRenderPass pass_ = VK_NULL_HANDLE;
   VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;
   VkPipelineLayout layout_ = VK_NULL_HANDLE;
   VkDescriptorPool pool_ = VK_NULL_HANDLE;
   VkDescriptorSet set_ = VK_NULL_HANDLE;
-  VkPipeline pipelines_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};  // triangles, points
+  VkPipeline pipelines_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};  // the kind's topologies
   VkQueryPool queries_ = VK_NULL_HANDLE;
   float timestamp_ns_ = 1.0f;
   std::uint32_t res_ = 0;
-  VkImage images_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};  // the multisampled target, its resolve
+  VkImage images_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};  // the target, its resolve (multisampled)
   VkDeviceMemory memories_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
   VkImageView views_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
   VkFramebuffer framebuffer_ = VK_NULL_HANDLE;
