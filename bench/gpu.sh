@@ -2,7 +2,8 @@
 # Builds Caustica and runs the GPU benchmarks on a machine with an NVIDIA GPU, in one go:
 #   bench/gpu.sh [SCENE.json ...]
 # Prints one JSON line per device and ray count (bench live), the live volume caustics' frames
-# (bench inscatter: fog and pool, per device, M and resolution), then the runtime's GPU lookups
+# (bench inscatter: fog and pool, per device, M and resolution; on Vulkan the beams drawn and
+# computed, raster_vs_compute and raster_rel_l1 on the raster line), then the runtime's GPU lookups
 # against the CPU's for a grid and a wavefront asset of the glass ball (bench lookup --gpu: for the
 # wavefront asset the light map by the exact compute splat and rasterised, gpu_raster_vs_splat and
 # gpu_light_map_raster_rel_l1), then the viewer's frame and lookup-pass times (the wavefront ball
@@ -25,7 +26,8 @@ scenes=("$@")
 for scene in "${scenes[@]}"; do
   "$BUILD/bin/caustica" bench live "$scene" --rays 128 256 512 1024 --device vulkan cpu --repeats 9
 done
-# Volume caustics: the live beams in the fog and the pool, Vulkan against the CPU (bench inscatter).
+# Volume caustics: the live beams in the fog and the pool, Vulkan (the raster pass and the compute
+# pass) against the CPU (bench inscatter).
 "$BUILD/bin/caustica" bench inscatter samples/glass_ball_fog.json --light 0,0,1 --rays 128 256 --res 128 256 --device vulkan cpu --repeats 3
 "$BUILD/bin/caustica" bench inscatter samples/water_surface.json --light 0,1,1.618 --rays 128 256 --res 128 256 --device vulkan cpu --repeats 3
 # The runtime's lookup on the GPU (GLSL and HLSL) against one CPU thread, the same points.

@@ -151,6 +151,37 @@ float inverseIntegral(vec3 q, float s0, float s1) {
 
 vec3 beamInscatterBody(Beam beam, vec3 o, vec3 v, float t0, float t1, float medium_start);
 
+// Whether the view ray's interval [s0, s1] between breakpoints lies inside the beam (long enough,
+// not on a caustic of a, on the inner side of all three edges at its middle); a: a there.
+bool insideInterval(float s0, float s1, const vec3 edge[3], vec3 area2, float a_exit, out float a) {
+  a = 0.0;
+  if (!(s1 - s0 > 1e-6 * (1.0 + abs(s0)))) return false;
+  const float mid = 0.5 * (s0 + s1);
+  a = qat(area2, mid);
+  if (!(abs(a) > 1e-6 * a_exit)) return false;
+  bool inside = true;
+  for (int k = 0; k < 3; ++k) inside = inside && qat(edge[k], mid) * a >= 0.0;
+  return inside;
+}
+
+// The in-scattered radiance from the inside interval [s0, s1] (a at its middle): eq. 4 in
+// `pieces` parts, each with its own attenuation, or eq. 5.
+vec3 intervalInscatter(float s0, float s1, float a, vec3 o, vec3 v, vec3 area2, vec3 mean_x, vec3 mean_w, float medium_start,
+                       vec3 flux2, vec3 scatter) {
+  vec3 sum = vec3(0.0);
+  const int parts = U.up.w > 0.5 ? max(1, int(U.misc.x)) : 1;
+  for (int p = 0; p < parts; ++p) {
+    const float u0 = s0 + (s1 - s0) * float(p) / float(parts), u1 = s0 + (s1 - s0) * float(p + 1) / float(parts);
+    const float um = 0.5 * (u0 + u1);
+    const vec3 pt = o + um * v;
+    const float back = max(0.0, dot(pt - mean_x, mean_w));
+    const vec3 T = attenuation(um - medium_start + lengthInside(pt - back * mean_w, pt));
+    const float w = U.up.w > 0.5 ? inverseIntegral(area2, u0, u1) : (u1 - u0) / abs(a);
+    sum += w * flux2 * scatter * T;
+  }
+  return sum;
+}
+
 // The pair in ascending order.
 void exchange(inout float a, inout float b) {
   const float lo = min(a, b);
@@ -219,24 +250,31 @@ vec3 beamInscatterBody(Beam beam, vec3 o, vec3 v, float t0, float t1, float medi
   const vec3 flux2 = 2.0 * beam.flux.xyz / cos_mean;
   const vec3 scatter = U.scattering.xyz * henyeyGreenstein(dot(mean_w, -v), U.scattering.w);
   const float a_exit = abs(dot(cross(beam.x[1].xyz - beam.x[0].xyz, beam.x[2].xyz - beam.x[0].xyz), d));
-  vec3 sum = vec3(0.0);
+  // The intervals inside the beam found first, by the cheap tests alone, then the integrals of
+  // the first two; a ray with more (one crossing a folded beam more than twice: rare) integrates
+  // them all again in order, so that every sum is the one the loop over the intervals gives. (In
+  // a SIMD core the lanes differ in which of the nine intervals are inside, and integrating in
+  // that loop made every lane pay for each interval any lane had: most of the raster pass's time.)
+  float in0[2] = float[2](0.0, 0.0), in1[2] = float[2](0.0, 0.0), in_a[2] = float[2](0.0, 0.0);
+  int inside_count = 0;
   for (int c = 0; c < 9; ++c) {
     const float s0 = c == 0 ? lo : r[c - 1], s1 = c == 8 ? hi : r[c];
-    if (!(s1 - s0 > 1e-6 * (1.0 + abs(s0)))) continue;
-    const float mid = 0.5 * (s0 + s1), a = qat(area2, mid);
-    if (!(abs(a) > 1e-6 * a_exit)) continue;
-    bool inside = true;
-    for (int k = 0; k < 3; ++k) inside = inside && qat(edge[k], mid) * a >= 0.0;
-    if (!inside) continue;
-    const int parts = U.up.w > 0.5 ? max(1, int(U.misc.x)) : 1;
-    for (int p = 0; p < parts; ++p) {
-      const float u0 = s0 + (s1 - s0) * float(p) / float(parts), u1 = s0 + (s1 - s0) * float(p + 1) / float(parts);
-      const float um = 0.5 * (u0 + u1);
-      const vec3 pt = o + um * v;
-      const float back = max(0.0, dot(pt - mean_x, mean_w));
-      const vec3 T = attenuation(um - medium_start + lengthInside(pt - back * mean_w, pt));
-      const float w = U.up.w > 0.5 ? inverseIntegral(area2, u0, u1) : (u1 - u0) / abs(a);
-      sum += w * flux2 * scatter * T;
+    float a;
+    if (!insideInterval(s0, s1, edge, area2, a_exit, a)) continue;
+    if (inside_count == 0) in0[0] = s0, in1[0] = s1, in_a[0] = a;
+    if (inside_count == 1) in0[1] = s0, in1[1] = s1, in_a[1] = a;
+    ++inside_count;
+  }
+  vec3 sum = vec3(0.0);
+  for (int k = 0; k < 2; ++k)
+    if (k < inside_count) sum += intervalInscatter(in0[k], in1[k], in_a[k], o, v, area2, mean_x, mean_w, medium_start, flux2, scatter);
+  if (inside_count > 2) {
+    sum = vec3(0.0);
+    for (int c = 0; c < 9; ++c) {
+      const float s0 = c == 0 ? lo : r[c - 1], s1 = c == 8 ? hi : r[c];
+      float a;
+      if (insideInterval(s0, s1, edge, area2, a_exit, a))
+        sum += intervalInscatter(s0, s1, a, o, v, area2, mean_x, mean_w, medium_start, flux2, scatter);
     }
   }
   return sum;
