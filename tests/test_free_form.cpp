@@ -177,6 +177,57 @@ TEST(FreeForm, WaterFloorCausticLiveMatchesTheReference) {
   EXPECT_GT(contrast, 1.2);  // the bumps focus light: a caustic, not a uniform floor
 }
 
+// The pool floor along its patch's edges (the lit square ends where the light enters the box's
+// side faces, which the ray grid's triangles straddle): each 4 x 4 block of live's floor against
+// the reference's, in units of the reference's own noise there (Poisson: each of N photons adds
+// A_disk / N / (16 pixel areas) to a block's mean). The triangles split between the paths that
+// meet the surface and those that meet a clip face went down as three photons each: a dotted
+// line one pixel wide at the ray spacing (README "Volume caustics", the demo's pool_view.png):
+// measured 5.8 sigma at worst, 4 of the 992 lit blocks beyond 5 sigma, all on the edge; as ghost
+// beams (NonBeams::Ghosts, what a wavefront asset stores) their light lies over the part of each
+// triangle its path covers: 1.6 sigma at worst, none beyond 5. Held: the photons must show the
+// line (a block beyond 5 sigma: the test sees the defect), the ghosts no block beyond 4 sigma
+// (the largest of ~1000 blocks of pure noise is ~3.3 sigma; this sigma, from the larger of the
+// two means, is an upper bound, hence the measured 1.6).
+TEST(FreeForm, SplitTrianglesDrawNoLineAlongThePatchEdge) {
+  const Caster caster(waterScene().caster);
+  const glm::vec3 L = glm::normalize(glm::vec3(0.2f, 1.0f, 0.1f));
+  constexpr int kRes = 128, kBlocks = kRes / 4;
+  constexpr std::uint64_t kPhotons = 2000000;
+  ReceiverPlane floor;
+  ASSERT_TRUE(ReceiverPlane::make(glm::vec3(0, -1.501f, 0), glm::vec3(0, 1, 0), glm::vec3(0, 0, -1), 2.0f, kRes, floor));
+  const ReferenceImage ref = traceReference(caster, PathSettings{false, 8}, L, floor, kPhotons, 1);
+  const float r_b = caster.geometry().bound_radius;
+  const double photon = 3.14159265358979 * double(r_b) * double(r_b) / double(kPhotons) / (16.0 * double(floor.pixelArea()));
+  auto blockMean = [&](const std::vector<glm::vec3>& img, int bx, int by) {
+    double v = 0.0;
+    for (int y = 0; y < 4; ++y)
+      for (int x = 0; x < 4; ++x) v += img[std::size_t(4 * by + y) * kRes + std::size_t(4 * bx + x)].x;
+    return v / 16.0;
+  };
+  for (NonBeams mode : {NonBeams::Photons, NonBeams::Ghosts}) {
+    live::LiveSettings settings;
+    settings.rays = 256;
+    settings.fresnel = false;
+    settings.non_beams = mode;
+    const std::vector<glm::vec3> image = live::renderLiveCpu(caster, L, floor, settings);
+    double worst = 0.0;
+    int beyond = 0, lit = 0;
+    for (int by = 0; by < kBlocks; ++by)
+      for (int bx = 0; bx < kBlocks; ++bx) {
+        const double b = blockMean(ref.pixels, bx, by), a = blockMean(image, bx, by);
+        const double sigma = std::sqrt(std::max(b, a) * photon + photon * photon);
+        const double z = std::fabs(a - b) / sigma;
+        worst = std::max(worst, z), beyond += z > 5.0, lit += b > 0.0;
+      }
+    std::printf("%s: worst 4x4 block %.1f sigma off the reference, %d of %d lit blocks beyond 5 sigma\n",
+                mode == NonBeams::Photons ? "photons" : "ghost beams", worst, beyond, lit);
+    EXPECT_GT(lit, kBlocks * kBlocks / 2);
+    if (mode == NonBeams::Photons) EXPECT_GT(beyond, 0) << "the photons' line along the edge is gone: this test no longer sees it";
+    else EXPECT_LT(worst, 4.0);
+  }
+}
+
 // Time: a bump moving with velocity v is, at time T, the bump at c + v T at time 0.
 TEST(FreeForm, TimeMovesThePerturbations) {
   SceneDesc moving = waterScene();

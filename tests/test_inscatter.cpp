@@ -533,6 +533,46 @@ TEST(InscatterBeams, FootprintCullsNoLight) {
   }
 }
 
+// The fog of the demo's view (samples/glass_ball_fog.json: light off the axis, seen from beside
+// and above the shaft) against the photon reference, 48^2 pixels, in the dim light around the
+// cone (pixels where the reference is under 5 % of its peak). The ray-grid triangles at the
+// ball's rim, whose rays leave on different paths or never leave, went down as photon segments:
+// thin radial streaks above and left of the ball (fog_view.png's beams panel), light that is
+// there in total (0.992 of the reference's) but on lines: per pixel 3.36 % off (rel. L1). As
+// ghost beams (NonBeams::Ghosts) it spreads over the part of each triangle its path covers:
+// 2.11 % per pixel, the total 1.0035 (the reference's noise there: 0.03 %). What remains is the
+// one centre ray per pixel against the reference's pixel means and M = 128's sampling, on both.
+// Held: the ghosts' per-pixel error at most 0.75 of the photons' (measured 0.63), their total
+// within 1 % of the reference's.
+TEST(InscatterBeams, RimTrianglesDrawNoStreaks) {
+  const Caster caster(testing::glassSphereScene().caster);
+  const glm::vec3 light = glm::normalize(glm::vec3(0.0f, 0.35f, 1.0f));
+  PinholeCamera camera;
+  ASSERT_TRUE(PinholeCamera::make(glm::vec3(5.0f, 1.2f, -0.5f), glm::vec3(0.0f, -0.3f, -2.2f), 45.0f, 48, camera));
+  const Medium medium = fog(0.05f, 0.01f, 0.3f);
+  const InscatterImage ref = traceInscatterReference(caster, PathSettings{false, 8}, light, camera, medium, 1000000, 11);
+  double peak = 0.0;
+  for (const glm::vec3& v : ref.pixels) peak = std::max(peak, double(v.x));
+  double error[2] = {0.0, 0.0}, total[2] = {0.0, 0.0};
+  for (int m = 0; m < 2; ++m) {
+    live::LiveSettings settings;
+    settings.rays = 128;
+    settings.fresnel = false;
+    settings.non_beams = m == 0 ? NonBeams::Photons : NonBeams::Ghosts;
+    const std::vector<glm::vec3> beams = live::renderBeamsCpu(caster, light, camera, medium, settings, BeamIntegral::Integrated, 6.0f);
+    double dim_beams = 0.0, dim_ref = 0.0, dim_diff = 0.0;
+    for (std::size_t p = 0; p < ref.pixels.size(); ++p)
+      if (ref.pixels[p].x < 0.05 * peak)
+        dim_beams += beams[p].x, dim_ref += ref.pixels[p].x, dim_diff += std::fabs(double(beams[p].x - ref.pixels[p].x));
+    ASSERT_GT(dim_ref, 0.0);
+    error[m] = dim_diff / dim_ref, total[m] = dim_beams / dim_ref;
+    std::printf("%s: the dim light around the cone %.4f of the reference's there, per pixel rel L1 %.4f\n",
+                m == 0 ? "photon segments" : "ghost beams", total[m], error[m]);
+  }
+  EXPECT_LT(error[1], 0.75 * error[0]);
+  EXPECT_NEAR(total[1], 1.0, 0.01);
+}
+
 // The Vulkan beam pass (live/shaders/inscatter_beams.comp, float) against the CPU's (double) on the
 // same beams, both integrals, with and without absorption and anisotropy; and the whole live frame
 // on the GPU (traced there too) against the closed form. Tolerance: float roundoff in the
@@ -734,13 +774,20 @@ TEST_F(InscatterCli, LiveSppAveragesAGridOfViewRaysInEachPixel) {
 
 // `live --inscatter --device vulkan` draws its beams by default and computes them with
 // --gpu-beam-pass compute: the same image to float rounding (RasterMatchesTheComputePass: 1e-7
-// measured, held to 1e-5 per pixel of the peak); the option is refused where it does nothing.
+// measured, held to 1e-5 per pixel of the peak); the option is refused where it does nothing, as
+// is --non-beams ghosts for the Vulkan receiver splat (photons only).
 TEST_F(InscatterCli, LiveGpuBeamPassesGiveOneImage) {
   const std::string common = std::string(CAUSTICA_SAMPLES) + "/glass_ball_fog.json --light 0,0,1 --camera 4,1.2,-2.75,0,-0.1,-2.75,30 --rays 32 --res 16 --inscatter";
   testing::CliResult r = run("live " + common + " --gpu-beam-pass raster -o " + path("cpu.csv"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--gpu-beam-pass chooses"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(path("cpu.csv")));
+  // (and the Vulkan receiver splat takes no ghost beams: --non-beams ghosts there is refused)
+  r = run("live " + std::string(CAUSTICA_SAMPLES) + "/glass_ball_fog.json --light 0,0,1 --plane 0,0,-3,0,0,1 --up 0,1,0 --extent 2 "
+          "--res 8 --device vulkan --non-beams ghosts -o " + path("splat.exr"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("is the CPU's splat"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(path("splat.exr")));
   r = run("live " + common + " --device vulkan -o " + path("raster.csv"));
   if (r.code != 0 && r.err.find("ulkan") != std::string::npos) GTEST_SKIP() << "no Vulkan device: " << r.err;
   ASSERT_EQ(r.code, 0) << r.err;

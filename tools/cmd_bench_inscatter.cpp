@@ -84,6 +84,7 @@ Run addBenchInscatter(CLI::App& app) {
           s.rays = m;
           s.max_bounces = scene.bake.max_bounces;
           s.fresnel = scene.bake.fresnel;
+          s.non_beams = NonBeams::Ghosts;  // as `live --inscatter` by default
           double compute_ms = -1.0;
           std::vector<glm::vec3> compute_image;
           for (const std::string& pass : device == "cpu" ? std::vector<std::string>{"cpu"} : o->gpu_passes) {

@@ -55,6 +55,12 @@ Run addLive(CLI::App& app) {
                "arbitrary receivers instead of the plane: 'px py pz nx ny nz' lines on stdin, 'r g b' lines out (CPU)");
   o->scene_options.add(app);
   return [o, gpu_beam_pass]() {
+    if (o->live.device == "vulkan" && !o->inscatter.on && !o->points) {
+      // The Vulkan receiver splat sends the triangles that are no beam down as photons (only).
+      if (o->live.non_beams_option->count() > 0 && o->live.non_beams != "photons")
+        throw Error("--non-beams " + o->live.non_beams + " is the CPU's splat: the Vulkan splat sends triangles that are no beam down as photons");
+      o->live.non_beams = "photons";
+    }
     if (gpu_beam_pass->count() > 0 && (!o->inscatter.on || o->live.device != "vulkan"))
       throw Error("--gpu-beam-pass chooses how --inscatter integrates its beams on --device vulkan; it does nothing here");
     SceneDesc scene = o->scene_options.load(o->scene);
@@ -109,7 +115,10 @@ Run addLive(CLI::App& app) {
                    "live --inscatter: %zu beams, %zu beam-pixel integrals, %.2f %% of the flux in triangles that are no beam "
                    "(%s; %zu points)\n",
                    stats.beams, stats.evaluations, all > 0.0 ? 100.0 * double(stats.dropped_flux.x) / all : 0.0,
-                   o->live.non_beams == "dropped" ? "dropped" : "their rays as photon segments", stats.photon_points);
+                   o->live.non_beams == "dropped"  ? "dropped"
+                   : o->live.non_beams == "ghosts" ? "each path a ghost beam; those without one as photon segments"
+                                                   : "their rays as photon segments",
+                   stats.photon_points);
       return 0;
     }
     if (o->points) {

@@ -48,14 +48,14 @@ std::vector<glm::vec3> renderBeamsCpu(const Caster& caster, const glm::vec3& lig
   tbb::task_arena arena(threads > 0 ? threads : tbb::info::default_concurrency());
   // The non-beam photons' splatter (its pixels' solid angles), once for every channel.
   std::optional<SegmentSplatter> photons;
-  if (settings.non_beams == NonBeams::Photons) photons.emplace(camera, medium, g.bound_centre, reach, g.bound_radius / 32.0f, depth);
+  if (settings.non_beams != NonBeams::Dropped) photons.emplace(camera, medium, g.bound_centre, reach, g.bound_radius / 32.0f, depth);
   for (int c = 0; c < (dispersive ? 3 : 1); ++c) {
     // 1. This frame's exit rays and their beams.
     const RayGrid grid = traceRayGridCpu(caster, light_object, settings, dispersive ? c : 3, threads);
     std::vector<WaveBeam> beams;
     std::vector<LooseRay> loose;
     glm::vec3 dropped(0.0f);
-    rayGridBeams(grid, beams, &dropped, settings.non_beams == NonBeams::Photons ? &loose : nullptr);
+    rayGridBeams(grid, beams, &dropped, settings.non_beams != NonBeams::Dropped ? &loose : nullptr, settings.non_beams == NonBeams::Ghosts);
     const glm::vec3 mask = dispersive ? glm::vec3(c == 0, c == 1, c == 2) : glm::vec3(1.0f);
     for (WaveBeam& b : beams) b.flux *= mask;
     total.beams += beams.size();
@@ -93,7 +93,7 @@ std::vector<glm::vec3> renderBeamsVulkan(VulkanLive& gpu, const Caster& caster, 
   const bool dispersive = caster.material().dispersive();
   const CasterGeometry& g = caster.geometry();
   std::optional<SegmentSplatter> photons;
-  if (settings.non_beams == NonBeams::Photons) photons.emplace(camera, medium, g.bound_centre, reach, g.bound_radius / 32.0f, nullptr);
+  if (settings.non_beams != NonBeams::Dropped) photons.emplace(camera, medium, g.bound_centre, reach, g.bound_radius / 32.0f, nullptr);
   for (int c = 0; c < (dispersive ? 3 : 1); ++c) {
     // A free-form patch is traced by Embree on the CPU (the GPU tracer takes spheres and meshes).
     const RayGrid grid = caster.geometry().free_form ? traceRayGridCpu(caster, light_object, settings, dispersive ? c : 3)
@@ -101,7 +101,7 @@ std::vector<glm::vec3> renderBeamsVulkan(VulkanLive& gpu, const Caster& caster, 
     std::vector<WaveBeam> beams;
     std::vector<LooseRay> loose;
     glm::vec3 dropped(0.0f);
-    rayGridBeams(grid, beams, &dropped, settings.non_beams == NonBeams::Photons ? &loose : nullptr);
+    rayGridBeams(grid, beams, &dropped, settings.non_beams != NonBeams::Dropped ? &loose : nullptr, settings.non_beams == NonBeams::Ghosts);
     total.beams += beams.size();
     for (const WaveBeam& b : beams) total.beam_flux += b.flux;
     total.dropped_flux += dropped;

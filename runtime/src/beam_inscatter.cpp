@@ -1,6 +1,8 @@
 // In-scattering of caustic beams along view rays (beam_inscatter.h states the method).
 #include "caustica/beam_inscatter.h"
 
+#include "caustica/ray_grid_ghosts.h"
+
 #include "caustica/ray_grid_walk.h"
 
 #include <algorithm>
@@ -254,29 +256,47 @@ std::size_t inscatterBeamsImage(const WaveBeam* beams, std::size_t count, const 
   return evaluated;
 }
 
-void rayGridBeams(const RayGrid& grid, std::vector<WaveBeam>& out, glm::vec3* dropped, std::vector<LooseRay>* loose) {
+void rayGridBeams(const RayGrid& grid, std::vector<WaveBeam>& out, glm::vec3* dropped, std::vector<LooseRay>* loose, bool ghosts) {
   const float tri_flux = 0.5f * grid.spacing * grid.spacing;
   glm::vec3 lost(0.0f);
-  // The grid's triangles (ray_grid_walk.h): beams kept, the others' rays as loose photons.
+  auto beamOf = [&](const ExitRay* const* r, const glm::vec3& flux, const GridTriangle& g) {
+    WaveBeam b;
+    for (int k = 0; k < 3; ++k) b.x[k] = r[k]->origin, b.w[k] = r[k]->direction;
+    b.flux = flux;
+    b.grid[0] = g.centroid[0];  // the triangle's centroid
+    b.grid[1] = g.centroid[1];
+    out.push_back(b);
+  };
+  // The grid's triangles (ray_grid_walk.h): beams kept, the others' paths as ghost beams or their
+  // rays as loose photons.
   if (grid.m >= 2)
     forEachGridTriangle(0, std::uint32_t(grid.m - 1), 0, std::uint32_t(grid.m - 1), [&](const GridTriangle& g) {
       const ExitRay* r[3];
       for (int k = 0; k < 3; ++k) r[k] = &grid.at(int(g.i[k]), int(g.j[k]));
       const glm::vec3 flux = tri_flux * (r[0]->transmittance + r[1]->transmittance + r[2]->transmittance) / 3.0f;
-      if (!isBeam(r[0]->signature, r[1]->signature, r[2]->signature)) {
-        // Not one beam (its rays left on different paths, or one never left): counted, dropped.
+      if (isBeam(r[0]->signature, r[1]->signature, r[2]->signature)) return beamOf(r, flux, g);
+      // Not one beam (its rays left on different paths, or one never left). The rays of the path
+      // through vertex `first` dropped: counted, and sent down loose.
+      auto drop = [&](int first) {
+        for (int k = 0; k < 3; ++k)
+          if (r[k]->signature != 0 && r[k]->signature == r[first]->signature) {
+            lost += r[k]->transmittance * (tri_flux / 3.0f);
+            if (loose != nullptr) loose->push_back(LooseRay{r[k]->origin, r[k]->direction, r[k]->transmittance * (tri_flux / 3.0f)});
+          }
+      };
+      if (!ghosts) {
         if (r[0]->signature != 0 || r[1]->signature != 0 || r[2]->signature != 0) lost += flux;
         if (loose != nullptr)
           for (int k = 0; k < 3; ++k)
             if (r[k]->signature != 0) loose->push_back(LooseRay{r[k]->origin, r[k]->direction, r[k]->transmittance * (tri_flux / 3.0f)});
         return;
       }
-      WaveBeam b;
-      for (int k = 0; k < 3; ++k) b.x[k] = r[k]->origin, b.w[k] = r[k]->direction;
-      b.flux = flux;
-      b.grid[0] = g.centroid[0];  // the triangle's centroid
-      b.grid[1] = g.centroid[1];
-      out.push_back(b);
+      forEachGhostBeam(
+          grid, g,
+          [&](int, const ExitRay* const* member, float share) {
+            beamOf(member, share * tri_flux * (member[0]->transmittance + member[1]->transmittance + member[2]->transmittance) / 3.0f, g);
+          },
+          [&](int first, float) { drop(first); });
     });
   if (dropped != nullptr) *dropped = lost;
 }

@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 
 #include "caustica/format/cell_encoding.h"
+#include "caustica/ray_grid_ghosts.h"
 #include "caustica/ray_grid_walk.h"
 #include "caustica/wavefront_lookup.h"
 #include "wavefront_tree_bounds.h"
@@ -39,26 +40,15 @@ struct GhostIndex {
 }  // namespace
 
 bool extrapolateGhost(const WaveGrid& g, std::uint32_t i, std::uint32_t j, std::uint32_t signature, WaveGridRay& out) {
-  static const int dirs[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {-1, -1}, {1, -1}, {-1, 1}};
-  const std::int64_t M = g.m;
-  glm::vec3 x(0.0f), w(0.0f), T(0.0f);
-  int n = 0;
-  for (const auto& d : dirs) {
-    const std::int64_t i1 = std::int64_t(i) + d[0], j1 = std::int64_t(j) + d[1], i2 = std::int64_t(i) + 2 * d[0], j2 = std::int64_t(j) + 2 * d[1];
-    if (i2 < 0 || j2 < 0 || i2 >= M || j2 >= M || i1 < 0 || j1 < 0 || i1 >= M || j1 >= M) continue;
-    const WaveGridRay &r1 = g.at(std::uint32_t(i1), std::uint32_t(j1)), &r2 = g.at(std::uint32_t(i2), std::uint32_t(j2));
-    if (r1.signature != signature || r2.signature != signature) continue;
-    x += 2.0f * r1.x - r2.x;
-    w += 2.0f * r1.w - r2.w;
-    T += r1.T;
-    ++n;
-  }
-  if (n == 0 || !(glm::length(w) > 0.0f)) return false;
-  out.x = x / float(n);
-  out.w = glm::normalize(w);
-  out.T = T / float(n);
-  out.signature = signature;
-  return true;
+  GhostSource ghost;
+  const bool made = extrapolateGhostRay(g.m, i, j, signature,
+                                        [&](std::uint32_t a, std::uint32_t b) {
+                                          const WaveGridRay& r = g.at(a, b);
+                                          return GhostSource{r.x, r.w, r.T, r.signature};
+                                        },
+                                        ghost);
+  if (made) out.x = ghost.x, out.w = ghost.w, out.T = ghost.T, out.signature = signature;
+  return made;
 }
 
 format::WaveSheetBytes buildWaveSheet(const WaveGrid& g, format::Encoding encoding, float position_scale, float r_b,

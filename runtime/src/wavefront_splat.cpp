@@ -1,6 +1,7 @@
 // The characteristic-equation evaluation of a wavefront (wavefront_splat.h).
 #include "caustica/wavefront_splat.h"
 
+#include "caustica/ray_grid_ghosts.h"
 #include "caustica/ray_grid_walk.h"
 
 #include "caustica/coverage_accumulation.h"
@@ -325,12 +326,35 @@ void splatRows(const RayGrid& grid, const ReceiverPlane& plane, Splat splat, con
         auto near = [&](const ReceiverHit* h) {
           return h->ok && h->x > -float(res) && h->x < 2.0f * float(res) && h->y > -float(res) && h->y < 2.0f * float(res);
         };
-        const bool beam = isBeam(a->signature, b->signature, c->signature) && near(ha) && near(hb) && near(hc);
+        const bool one_path = isBeam(a->signature, b->signature, c->signature);
+        const bool beam = one_path && near(ha) && near(hb) && near(hc);
         if (!beam) {
           if (non_beams == NonBeams::Dropped) return;
-          // Not one beam: each ray carries a third of the triangle's flux as a photon.
           const ExitRay* r[3] = {a, b, c};
           const ReceiverHit* h[3] = {ha, hb, hc};
+          // The rays of the path through vertex a as photons, a third of the triangle's flux each.
+          auto photons = [&](int first) {
+            for (int k = 0; k < 3; ++k)
+              if (r[k]->signature == r[first]->signature && h[k]->ok) photon(*h[k], r[k]->transmittance * (tri_flux / 3.0f));
+          };
+          if (non_beams == NonBeams::Ghosts && splat == Splat::Flux && !one_path) {
+            // Each path's share as its ghost beam, footprint clipped exactly (photons where it has none).
+            forEachGhostBeam(
+                grid, g,
+                [&](int first, const ExitRay* const* member, float share) {
+                  glm::vec2 p[3];
+                  glm::vec3 T(0.0f);
+                  for (int k = 0; k < 3; ++k) {
+                    const ReceiverHit hk = member[k] == r[k] ? *h[k] : hitReceiver(*member[k], plane);
+                    if (!near(&hk)) return photons(first);
+                    p[k] = glm::vec2(hk.x, hk.y), T += member[k]->transmittance;
+                  }
+                  splatBeamFlux(p, share * tri_flux * T / 3.0f, plane, img, 0, 1 << 30, coverage);
+                },
+                [&](int first, float) { photons(first); });
+            return;
+          }
+          // Not one beam: each ray carries a third of the triangle's flux as a photon.
           for (int k = 0; k < 3; ++k)
             if (h[k]->ok) photon(*h[k], r[k]->transmittance * (tri_flux / 3.0f));
           return;

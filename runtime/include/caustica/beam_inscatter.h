@@ -74,8 +74,12 @@ struct LooseRay {
 
 // The beams of a live ray grid (the splat's triangles, wavefront_splat.h): each triangle whose three
 // rays share a signature, flux delta^2 / 2 times their mean transmittance. Triangles that are no
-// beam: their flux is added up in `dropped` (may be null), and their rays that left the caster
-// appended to `loose` (may be null). May throw bad_alloc.
-void rayGridBeams(const RayGrid& grid, std::vector<WaveBeam>& out, glm::vec3* dropped = nullptr, std::vector<LooseRay>* loose = nullptr);
+// beam: with `ghosts`, each path among their rays is a ghost beam of its share (ray_grid_ghosts.h:
+// its vertices / 3 of the flux, the members' mean transmittance), appended to `out` too; the
+// rest (every path without `ghosts`, else the paths with a vertex where no ghost extrapolates):
+// its flux added up in `dropped` (may be null), its rays that left the caster appended to `loose`
+// (may be null). May throw bad_alloc.
+void rayGridBeams(const RayGrid& grid, std::vector<WaveBeam>& out, glm::vec3* dropped = nullptr, std::vector<LooseRay>* loose = nullptr,
+                  bool ghosts = false);
 
 }  // namespace caustica

@@ -58,8 +58,12 @@ void splatWaveBeams(const WaveBeam* beams, std::size_t count, const ReceiverPlan
 
 // What the splat does with a ray-grid triangle that is not one beam (its rays' signatures differ).
 enum class NonBeams : std::uint32_t {
-  Photons = 0,  // a third of its flux at each ray's hit (the live mode: energy is conserved)
+  Photons = 0,  // a third of its flux at each ray's hit (energy is conserved; a line of points
+                // at the ray spacing along every silhouette)
   Dropped = 1,  // nothing, as a point evaluation sees it (a wavefront asset's exact pixel means)
+  Ghosts = 2,   // each path among its rays its share as a ghost beam (ray_grid_ghosts.h), as a
+                // wavefront asset stores it; photons where a ghost does not extrapolate or a
+                // member misses the receiver (the flux splat; the vertex splat takes photons)
 };
 
 // Splats the beams of cell rows [j_begin, j_end) into `image` (res x res, row by row from the top,
