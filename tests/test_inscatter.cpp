@@ -573,6 +573,16 @@ TEST(InscatterBeams, RimTrianglesDrawNoStreaks) {
   EXPECT_NEAR(total[1], 1.0, 0.01);
 }
 
+// The glass ball's beams along kLight at M = 64, no Fresnel: what the GPU beam-pass tests integrate.
+std::vector<WaveBeam> ballBeams(const Caster& caster) {
+  live::LiveSettings settings;
+  settings.rays = 64;
+  settings.fresnel = false;
+  std::vector<WaveBeam> beams;
+  rayGridBeams(live::traceRayGridCpu(caster, kLight, settings), beams);
+  return beams;
+}
+
 // The Vulkan beam pass (live/shaders/inscatter_beams.comp, float) against the CPU's (double) on the
 // same beams, both integrals, with and without absorption and anisotropy; and the whole live frame
 // on the GPU (traced there too) against the closed form. Tolerance: float roundoff in the
@@ -584,11 +594,7 @@ TEST(InscatterBeams, VulkanMatchesTheCpu) {
   const std::string why = testing::vulkanUnavailable([&] { gpu.init(caster); });
   if (!why.empty()) GTEST_SKIP() << "no Vulkan device: " << why;
   const PinholeCamera camera = sideCamera();
-  live::LiveSettings settings;
-  settings.rays = 64;
-  settings.fresnel = false;
-  std::vector<WaveBeam> beams;
-  rayGridBeams(live::traceRayGridCpu(caster, kLight, settings), beams);
+  const std::vector<WaveBeam> beams = ballBeams(caster);
   BeamInscatterSettings s;
   s.reach = 6.0f;
   for (const Medium& medium : {fog(), fog(0.1f, 0.2f, 0.6f)})
@@ -605,6 +611,9 @@ TEST(InscatterBeams, VulkanMatchesTheCpu) {
       EXPECT_LT(diff / sum, 1e-4);
     }
   const std::vector<double> exact = closedFormRow(camera, fog());
+  live::LiveSettings settings;
+  settings.rays = 64;
+  settings.fresnel = false;
   const std::vector<glm::vec3> frame = live::renderBeamsVulkan(gpu, caster, kLight, camera, fog(), settings, BeamIntegral::Integrated, 6.0f);
   std::vector<double> row(kRes);
   for (int i = 0; i < kRes; ++i) row[std::size_t(i)] = frame[std::size_t(kRow) * kRes + std::size_t(i)].x;
@@ -627,11 +636,7 @@ TEST(InscatterBeams, RasterMatchesTheComputePass) {
   live::VulkanLive gpu;
   const std::string why = testing::vulkanUnavailable([&] { gpu.init(caster); });
   if (!why.empty()) GTEST_SKIP() << "no Vulkan device: " << why;
-  live::LiveSettings settings;
-  settings.rays = 64;
-  settings.fresnel = false;
-  std::vector<WaveBeam> beams;
-  rayGridBeams(live::traceRayGridCpu(caster, kLight, settings), beams);
+  const std::vector<WaveBeam> beams = ballBeams(caster);
   BeamInscatterSettings s;
   s.reach = 6.0f;
   PinholeCamera end_on, inside;

@@ -73,6 +73,18 @@ struct Expected {
   std::vector<std::vector<glm::vec3>> mesh_maps;      // wavefront: the mesh's light map per light
 };
 
+// A begun light map's steps on the calling thread (a plane's or a mesh's): its 32^2 image, or
+// empty when a step fails.
+template <class Map>
+std::vector<glm::vec3> mapSteps(Map& map) {
+  for (int s = 0; s < map.sampleSteps(); ++s)
+    if (!map.addSample(s)) return {};
+  if (!map.bin()) return {};
+  std::vector<glm::vec3> image(32 * 32);
+  for (int b = 0; b < map.bands(); ++b) map.splatBand(b, image.data());
+  return image;
+}
+
 // Light k's map (32^2) of a square 2.5 units behind the posed caster, facing the light; its
 // steps on the calling thread. Empty when a step fails.
 std::vector<glm::vec3> lightMap(caustica::WavefrontLightMap& map, const CausticAsset& a, const CausticFrame& f, int k) {
@@ -80,12 +92,7 @@ std::vector<glm::vec3> lightMap(caustica::WavefrontLightMap& map, const CausticA
   caustica::ReceiverPlane plane;
   const glm::vec3 up = std::fabs(L.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
   if (!caustica::ReceiverPlane::make(centre - 2.5f * L, L, up, 1.5f, 32, plane) || !map.begin(a, f, plane)) return {};
-  for (int s = 0; s < map.sampleSteps(); ++s)
-    if (!map.addSample(s)) return {};
-  if (!map.bin()) return {};
-  std::vector<glm::vec3> image(32 * 32);
-  for (int b = 0; b < map.bands(); ++b) map.splatBand(b, image.data());
-  return image;
+  return mapSteps(map);
 }
 
 // The same square as a UV-mapped mesh of 4 x 4 quads (32 triangles, texel (i, j) on pixel (i,
@@ -112,12 +119,7 @@ std::vector<glm::vec3> meshLightMap(caustica::WavefrontMeshLightMap& map, const 
     }
   const caustica::ReceiverMesh mesh{positions.data(), uvs.data(), positions.size(), indices.data(), indices.size() / 3};
   if (map.begin(a, f, mesh, 32) != caustica::WavefrontMeshLightMap::Begin::Ok) return {};
-  for (int s = 0; s < map.sampleSteps(); ++s)
-    if (!map.addSample(s)) return {};
-  if (!map.bin()) return {};
-  std::vector<glm::vec3> image(32 * 32);
-  for (int b = 0; b < map.bands(); ++b) map.splatBand(b, image.data());
-  return image;
+  return mapSteps(map);
 }
 
 bool sameBits(const glm::vec3& a, const glm::vec3& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
