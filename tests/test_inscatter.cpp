@@ -668,6 +668,10 @@ TEST(InscatterBeams, RasterMatchesTheComputePass) {
     EXPECT_LT(to_compute / sum, 1e-5) << view.name;
     EXPECT_LT(to_cpu / sum, compute_to_cpu / sum + 1e-5) << view.name;
   }
+  // No beams: a black image of the camera's size (the draw of none).
+  const std::vector<glm::vec3> none = gpu.rasterInscatterBeams({}, sideCamera(), medium, s);
+  ASSERT_EQ(none.size(), std::size_t(kRes) * kRes);
+  for (const glm::vec3& v : none) ASSERT_EQ(v, glm::vec3(0.0f));
 }
 
 class InscatterCli : public testing::CliFixture {};
