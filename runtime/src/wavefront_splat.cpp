@@ -332,7 +332,7 @@ void splatRows(const RayGrid& grid, const ReceiverPlane& plane, Splat splat, con
           if (non_beams == NonBeams::Dropped) return;
           const ExitRay* r[3] = {a, b, c};
           const ReceiverHit* h[3] = {ha, hb, hc};
-          // The rays of the path through vertex a as photons, a third of the triangle's flux each.
+          // The rays of the path through vertex `first` as photons, a third of the triangle's flux each.
           auto photons = [&](int first) {
             for (int k = 0; k < 3; ++k)
               if (r[k]->signature == r[first]->signature && h[k]->ok) photon(*h[k], r[k]->transmittance * (tri_flux / 3.0f));
