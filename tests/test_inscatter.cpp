@@ -542,8 +542,9 @@ TEST(InscatterBeams, FootprintCullsNoLight) {
 // ghost beams (NonBeams::Ghosts) it spreads over the part of each triangle its path covers:
 // 2.11 % per pixel, the total 1.0035 (the reference's noise there: 0.03 %). What remains is the
 // one centre ray per pixel against the reference's pixel means and M = 128's sampling, on both.
-// Held: the ghosts' per-pixel error at most 0.75 of the photons' (measured 0.63), their total
-// within 1 % of the reference's.
+// Held: the ghosts' per-pixel error at most 0.75 of the photons' (measured 0.63: a quarter less
+// is what removing the streaks must give at least), their total within 1 % of the reference's
+// (the centre rays' and M = 128's error on this dim light, which moved the photons' total by 0.8 %).
 TEST(InscatterBeams, RimTrianglesDrawNoStreaks) {
   const Caster caster(testing::glassSphereScene().caster);
   const glm::vec3 light = glm::normalize(glm::vec3(0.0f, 0.35f, 1.0f));
@@ -816,6 +817,24 @@ TEST_F(InscatterCli, LiveGpuBeamPassesGiveOneImage) {
   const double peak = *std::max_element(compute.begin(), compute.end());
   ASSERT_GT(peak, 0.0);
   for (std::size_t i = 0; i < raster.size(); ++i) EXPECT_NEAR(raster[i], compute[i], 1e-5 * peak) << "value " << i;
+}
+
+// The options that choose how the live mode takes its beams are refused, with one line and no
+// file, where nothing would take them: --non-beams for point evaluations and for a view without
+// the beams method, --gpu-pass for a bench without Vulkan.
+TEST_F(InscatterCli, BeamOptionsAreRefusedWhereTheyDoNothing) {
+  const std::string fog = std::string(CAUSTICA_SAMPLES) + "/glass_ball_fog.json";
+  testing::CliResult r = run("live " + fog + " --light 0,0,1 --points --non-beams ghosts < /dev/null");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--points evaluates points"), std::string::npos) << r.err;
+  r = run("view " + fog + " --method reference --photons 1000 --width 16 --non-beams photons -o " + path("v.png"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--non-beams is for --method beams"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(path("v.png")));
+  r = run("bench inscatter " + fog + " --device cpu --gpu-pass raster --rays 8 --res 8");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--device has no vulkan"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
 // `bench inscatter` prints one JSON line per device (on Vulkan per beam pass), M and resolution, with the frame time and the

@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -16,6 +15,7 @@
 #include "caustica/runtime.h"
 #include "caustica/wavefront_light_map.h"
 #include "caustica/wavefront_mesh_light_map.h"
+#include "support/light_map_steps.h"
 #include "support/bake_fixture.h"
 #include "support/sphere_assets.h"
 
@@ -62,22 +62,8 @@ std::vector<glm::vec3> planeMap(const CausticAsset& asset, const CausticFrame& f
 // The mesh's map, its steps in reverse order from threads of their own when `threads`.
 std::vector<glm::vec3> meshMap(WavefrontMeshLightMap& map, const CausticAsset& asset, const CausticFrame& frame, const Mesh& mesh,
                                int res, bool threads) {
-  std::vector<glm::vec3> image(std::size_t(res) * std::size_t(res), glm::vec3(-1.0f));  // every texel must be written
   EXPECT_EQ(map.begin(asset, frame, mesh.view(), res), WavefrontMeshLightMap::Begin::Ok);
-  std::vector<std::thread> pool;
-  for (int k = map.sampleSteps() - 1; k >= 0; --k) {
-    if (threads) pool.emplace_back([&map, k] { EXPECT_TRUE(map.addSample(k)); });
-    else EXPECT_TRUE(map.addSample(k));
-  }
-  for (std::thread& t : pool) t.join();
-  pool.clear();
-  EXPECT_TRUE(map.bin());
-  for (int b = map.bands() - 1; b >= 0; --b) {
-    if (threads) pool.emplace_back([&map, &image, b] { map.splatBand(b, image.data()); });
-    else map.splatBand(b, image.data());
-  }
-  for (std::thread& t : pool) t.join();
-  return image;
+  return testing::lightMapStepsInReverse(map, res, threads);
 }
 
 // Texel by texel within `tolerance` of the largest value, and the totals within 1e-5 relative.

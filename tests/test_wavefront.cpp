@@ -17,7 +17,6 @@
 #include <iterator>
 #include <random>
 #include <sstream>
-#include <thread>
 
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
@@ -26,6 +25,7 @@
 #include "caustica/receiver_plane.h"
 #include "caustica/runtime.h"
 #include "caustica/wavefront_light_map.h"
+#include "support/light_map_steps.h"
 #include "support/cli_fixture.h"
 
 namespace {
@@ -204,23 +204,9 @@ TEST_F(Wavefront, LightMapStepsGiveTheSameBitsInAnyOrder) {
   ASSERT_TRUE(caustica::ReceiverPlane::make(c, L, glm::vec3(0, 0, 1), extent, res, plane));
   auto make = [&](caustica::WavefrontLightMap& map, const glm::vec3& light, bool threads) {
     const caustica::CausticFrame frame = a.prepare(light, glm::mat4(1.0f));
-    std::vector<glm::vec3> image(std::size_t(res) * res, glm::vec3(-1.0f));  // every pixel must be written
     EXPECT_TRUE(map.begin(a, frame, plane));  // the bands `render` uses (the partition is part of the bits)
     EXPECT_EQ(map.sampleSteps(), 3);
-    std::vector<std::thread> pool;
-    for (int k = map.sampleSteps() - 1; k >= 0; --k) {
-      if (threads) pool.emplace_back([&map, k] { EXPECT_TRUE(map.addSample(k)); });
-      else EXPECT_TRUE(map.addSample(k));
-    }
-    for (std::thread& t : pool) t.join();
-    pool.clear();
-    EXPECT_TRUE(map.bin());
-    for (int b = map.bands() - 1; b >= 0; --b) {
-      if (threads) pool.emplace_back([&map, &image, b] { map.splatBand(b, image.data()); });
-      else map.splatBand(b, image.data());
-    }
-    for (std::thread& t : pool) t.join();
-    return image;
+    return caustica::testing::lightMapStepsInReverse(map, res, threads);  // every pixel must be written
   };
   caustica::WavefrontLightMap map;
   const std::vector<glm::vec3> first = make(map, kBetween, true);

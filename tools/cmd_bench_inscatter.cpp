@@ -42,13 +42,16 @@ Run addBenchInscatter(CLI::App& app) {
   app.add_option("--rays", o->rays, "M values (several allowed)")->check(CLI::Range(2, 8192));
   app.add_option("--res", o->res, "image pixels per side (several allowed)")->check(CLI::Range(1, 8192));
   app.add_option("--device", o->devices, "cpu and/or vulkan")->check(CLI::IsMember({"cpu", "vulkan"}));
-  app.add_option("--gpu-pass", o->gpu_passes, "Vulkan beam passes timed: compute and/or raster")->check(CLI::IsMember({"compute", "raster"}));
+  CLI::Option* gpu_pass = app.add_option("--gpu-pass", o->gpu_passes, "Vulkan beam passes timed: compute and/or raster")
+                              ->check(CLI::IsMember({"compute", "raster"}));
   app.add_option("--repeats", o->repeats, "frames per figure (the median is reported)")->check(CLI::Range(1, 1000));
   app.add_option("--camera", o->inscatter.camera, "EX,EY,EZ,TX,TY,TZ,FOV (default: a side view of the shaft)");
   app.add_option("--medium", o->inscatter.medium, "the medium as JSON, overriding the scene's");
   app.add_option("--beam-integral", o->inscatter.integral, "integrated (paper 002 eq. 4) or one-sample (eq. 5)")
       ->check(CLI::IsMember({"integrated", "one-sample"}));
-  return [o]() {
+  return [o, gpu_pass]() {
+    if (gpu_pass->count() > 0 && std::find(o->devices.begin(), o->devices.end(), "vulkan") == o->devices.end())
+      throw Error("--gpu-pass chooses the Vulkan beam passes timed; --device has no vulkan");
     const SceneDesc scene = loadScene(o->scene);
     const Medium medium = o->inscatter.resolve(&scene);
     const Caster caster(scene.caster);

@@ -55,6 +55,8 @@ Run addLive(CLI::App& app) {
                "arbitrary receivers instead of the plane: 'px py pz nx ny nz' lines on stdin, 'r g b' lines out (CPU)");
   o->scene_options.add(app);
   return [o, gpu_beam_pass]() {
+    if (o->points && o->live.non_beams_option->count() > 0)
+      throw Error("--non-beams chooses what a splat does with triangles that are no beam; --points evaluates points, which see beams alone");
     if (o->live.device == "vulkan" && !o->inscatter.on && !o->points) {
       // The Vulkan receiver splat sends the triangles that are no beam down as photons (only).
       if (o->live.non_beams_option->count() > 0 && o->live.non_beams != "photons")

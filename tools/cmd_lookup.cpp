@@ -121,18 +121,30 @@ Run addQuery(CLI::App& app) {
   };
 }
 
-std::vector<glm::vec3> exactWavefrontMeans(const CausticAsset& asset, const CausticFrame& frame, const ReceiverPlane& plane,
-                                           double* fell_back) {
-  // The runtime's light map (wavefront_light_map.h), its steps on TBB's threads.
-  WavefrontLightMap map;
-  if (!map.begin(asset, frame, plane)) throw Error("not a wavefront frame of this asset");
+namespace {
+
+// A begun light map's steps on TBB's threads (a plane's or a mesh's: the same three steps):
+// its res x res image.
+template <class Map>
+std::vector<glm::vec3> runLightMapSteps(Map& map, int res) {
   bool ok[CausticFrame::kMaxSamples] = {};
   tbb::parallel_for(0, map.sampleSteps(), [&](int k) { ok[k] = map.addSample(k); });
   for (int k = 0; k < map.sampleSteps(); ++k)
     if (!ok[k]) throw Error("out of memory decoding a wavefront sample");
   if (!map.bin()) throw Error("out of memory binning a wavefront frame's beams");
-  std::vector<glm::vec3> image(std::size_t(plane.res) * std::size_t(plane.res));
+  std::vector<glm::vec3> image(std::size_t(res) * std::size_t(res));
   tbb::parallel_for(0, map.bands(), [&](int b) { map.splatBand(b, image.data()); });
+  return image;
+}
+
+}  // namespace
+
+std::vector<glm::vec3> exactWavefrontMeans(const CausticAsset& asset, const CausticFrame& frame, const ReceiverPlane& plane,
+                                           double* fell_back) {
+  // The runtime's light map (wavefront_light_map.h).
+  WavefrontLightMap map;
+  if (!map.begin(asset, frame, plane)) throw Error("not a wavefront frame of this asset");
+  std::vector<glm::vec3> image = runLightMapSteps(map, plane.res);
   if (fell_back != nullptr) *fell_back = map.crossFaded();
   return image;
 }
@@ -145,14 +157,7 @@ std::vector<glm::vec3> exactWavefrontMeshMeans(const CausticAsset& asset, const 
     case WavefrontMeshLightMap::Begin::BadMesh: throw Error("the receiver mesh has an index out of range or a position or UV that is not finite");
     case WavefrontMeshLightMap::Begin::OutOfMemory: throw Error("out of memory making a receiver mesh's light map");
   }
-  bool ok[CausticFrame::kMaxSamples] = {};
-  tbb::parallel_for(0, map.sampleSteps(), [&](int k) { ok[k] = map.addSample(k); });
-  for (int k = 0; k < map.sampleSteps(); ++k)
-    if (!ok[k]) throw Error("out of memory decoding a wavefront sample");
-  if (!map.bin()) throw Error("out of memory binning a wavefront frame's beams");
-  std::vector<glm::vec3> image(std::size_t(res) * std::size_t(res));
-  tbb::parallel_for(0, map.bands(), [&](int b) { map.splatBand(b, image.data()); });
-  return image;
+  return runLightMapSteps(map, res);
 }
 
 Run addRender(CLI::App& app) {

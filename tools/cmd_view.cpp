@@ -109,6 +109,8 @@ Run addView(CLI::App& app) {
     const bool baked = std::find(methods.begin(), methods.end(), ViewMethod::Baked) != methods.end();
     const bool only_baked = baked && methods.size() == 1;
     if (baked && o->asset.empty()) throw Error("--method baked needs the ASSET");
+    if (o->live.non_beams_option->count() > 0 && std::find(methods.begin(), methods.end(), ViewMethod::Beams) == methods.end())
+      throw Error("--non-beams is for --method beams (the live mode's splat and beams)");
     if (o->floor_res % o->block != 0 || o->width % o->block != 0)
       throw Error("--block " + std::to_string(o->block) + " does not divide --floor-res and --width");
     if (!only_baked && !o->pose.empty()) throw Error("--method beams and reference take the scene as it is: no --pose");

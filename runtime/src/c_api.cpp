@@ -467,9 +467,9 @@ bool planeOf(const caustica_plane_desc* d, caustica::ReceiverPlane& out) {
 }
 
 // Why a step failed: a sample of the frame that fails its checksum, else memory.
-caustica_status stepFailure(const caustica_light_map& m) {
-  for (int k = 0; k < m.frame.count; ++k)
-    if (!caustica::CausticAssetAccess::sampleGood(*m.asset, m.frame.sample[k])) return CAUSTICA_ERROR_CORRUPTED;
+caustica_status stepFailure(const caustica::CausticAsset& asset, const caustica::CausticFrame& frame) {
+  for (int k = 0; k < frame.count; ++k)
+    if (!caustica::CausticAssetAccess::sampleGood(asset, frame.sample[k])) return CAUSTICA_ERROR_CORRUPTED;
   return CAUSTICA_ERROR_IO;
 }
 
@@ -505,7 +505,7 @@ caustica_status caustica_light_map_begin(caustica_light_map* map, const caustica
 
 caustica_status caustica_light_map_add_sample(caustica_light_map* map, uint32_t k) {
   if (map == nullptr || map->asset == nullptr || k >= uint32_t(map->map.sampleSteps())) return CAUSTICA_ERROR_INVALID_ARGUMENT;
-  return map->map.addSample(int(k)) ? CAUSTICA_OK : stepFailure(*map);
+  return map->map.addSample(int(k)) ? CAUSTICA_OK : stepFailure(*map->asset, map->frame);
 }
 
 caustica_status caustica_light_map_bin(caustica_light_map* map) {
@@ -538,7 +538,6 @@ caustica_status caustica_light_map_render(caustica_light_map* map, const caustic
 
 struct caustica_mesh_light_map {
   caustica::WavefrontMeshLightMap map;
-  int res = 0;
   const caustica::CausticAsset* asset = nullptr;
   caustica::CausticFrame frame;
 };
@@ -565,7 +564,7 @@ caustica_status caustica_mesh_light_map_begin(caustica_mesh_light_map* map, cons
     case caustica::WavefrontMeshLightMap::Begin::OutOfMemory: return CAUSTICA_ERROR_IO;
     default: return CAUSTICA_ERROR_INVALID_ARGUMENT;
   }
-  map->asset = &asset->asset, map->frame = *frameOf(frame), map->res = int(resolution);
+  map->asset = &asset->asset, map->frame = *frameOf(frame);
   if (sample_steps != nullptr) *sample_steps = uint32_t(map->map.sampleSteps());
   if (bands_out != nullptr) *bands_out = uint32_t(map->map.bands());
   return CAUSTICA_OK;
@@ -573,10 +572,7 @@ caustica_status caustica_mesh_light_map_begin(caustica_mesh_light_map* map, cons
 
 caustica_status caustica_mesh_light_map_add_sample(caustica_mesh_light_map* map, uint32_t k) {
   if (map == nullptr || map->asset == nullptr || k >= uint32_t(map->map.sampleSteps())) return CAUSTICA_ERROR_INVALID_ARGUMENT;
-  if (map->map.addSample(int(k))) return CAUSTICA_OK;
-  for (int s = 0; s < map->frame.count; ++s)
-    if (!caustica::CausticAssetAccess::sampleGood(*map->asset, map->frame.sample[s])) return CAUSTICA_ERROR_CORRUPTED;
-  return CAUSTICA_ERROR_IO;
+  return map->map.addSample(int(k)) ? CAUSTICA_OK : stepFailure(*map->asset, map->frame);
 }
 
 caustica_status caustica_mesh_light_map_bin(caustica_mesh_light_map* map) {

@@ -32,7 +32,7 @@ bool FootprintBands::begin(int res, int bands, int lists) noexcept {
   if (res < 1 || lists < 1 || lists > kMaxLists) return false;
   res_ = res, bands_ = std::clamp(bands, 1, res), lists_used_ = lists;
   for (std::vector<Footprint>& l : lists_) l.clear();
-  footprints_.clear();
+  count_ = 0;
   start_.clear();
   return true;
 }
@@ -40,26 +40,27 @@ bool FootprintBands::begin(int res, int bands, int lists) noexcept {
 bool FootprintBands::bin() noexcept {
   if (lists_used_ == 0) return false;
   try {
-    std::size_t total = 0;
-    for (int k = 0; k < lists_used_; ++k) total += lists_[k].size();
-    footprints_.clear();
-    footprints_.reserve(total);
-    for (int k = 0; k < lists_used_; ++k) footprints_.insert(footprints_.end(), lists_[k].begin(), lists_[k].end());
-    // Counting sort: how many footprints each band holds, where its list starts, then the lists.
+    // Counting sort, the lists taken in order (not copied: they stay as they are until begin()):
+    // how many footprints each band holds, where its list starts, then the lists.
+    count_ = 0;
     start_.assign(std::size_t(bands_) + 1, 0);
-    for (const Footprint& f : footprints_) {
-      int b0, b1;
-      if (bandRange(f.p, res_, bands_, b0, b1))
-        for (int b = b0; b <= b1; ++b) ++start_[std::size_t(b) + 1];
+    for (int k = 0; k < lists_used_; ++k) {
+      count_ += lists_[k].size();
+      for (const Footprint& f : lists_[k]) {
+        int b0, b1;
+        if (bandRange(f.p, res_, bands_, b0, b1))
+          for (int b = b0; b <= b1; ++b) ++start_[std::size_t(b) + 1];
+      }
     }
     for (int b = 0; b < bands_; ++b) start_[std::size_t(b) + 1] += start_[std::size_t(b)];
     listed_.resize(start_[std::size_t(bands_)]);
     fill_.assign(start_.begin(), start_.end() - 1);
-    for (std::size_t i = 0; i < footprints_.size(); ++i) {
-      int b0, b1;
-      if (bandRange(footprints_[i].p, res_, bands_, b0, b1))
-        for (int b = b0; b <= b1; ++b) listed_[fill_[std::size_t(b)]++] = std::uint32_t(i);
-    }
+    for (int k = 0; k < lists_used_; ++k)
+      for (const Footprint& f : lists_[k]) {
+        int b0, b1;
+        if (bandRange(f.p, res_, bands_, b0, b1))
+          for (int b = b0; b <= b1; ++b) listed_[fill_[std::size_t(b)]++] = &f;
+      }
     coverage_.resize(coverageBufferSize(res_));  // each band zeroes its own rows before it splats
   } catch (const std::bad_alloc&) {
     start_.clear();
@@ -79,7 +80,7 @@ void FootprintBands::splatBand(int b, const ReceiverPlane& grid, glm::vec3* imag
   glm::dvec3* coverage = coverage_.data();
   std::fill(coverage + std::size_t(r0) * std::size_t(res_ + 2), coverage + std::size_t(r1) * std::size_t(res_ + 2), glm::dvec3(0.0));
   for (std::uint32_t i = start_[std::size_t(b)]; i < start_[std::size_t(b) + 1]; ++i) {
-    const Footprint& f = footprints_[listed_[i]];
+    const Footprint& f = *listed_[i];
     splatBeamFlux(f.p, f.flux, grid, image, r0, r1, coverage);
   }
   // 2. The rows' prefix sums.
@@ -87,7 +88,7 @@ void FootprintBands::splatBand(int b, const ReceiverPlane& grid, glm::vec3* imag
 }
 
 std::size_t FootprintBands::bytes() const noexcept {
-  std::size_t n = footprints_.capacity() * sizeof(Footprint) + (start_.capacity() + listed_.capacity() + fill_.capacity()) * 4 +
+  std::size_t n = listed_.capacity() * sizeof(const Footprint*) + (start_.capacity() + fill_.capacity()) * 4 +
                   coverage_.capacity() * sizeof(glm::dvec3);
   for (const std::vector<Footprint>& l : lists_) n += l.capacity() * sizeof(Footprint);
   return n;

@@ -28,7 +28,8 @@ class FootprintBands {
   // Starts a use: `lists` lists (1..kMaxLists), emptied; `bands` bands of rows (clamped to
   // 1..res). False for res < 1 or a list count out of range.
   [[nodiscard]] bool begin(int res, int bands, int lists) noexcept;
-  // List k, to fill between begin() and bin() (one thread a list).
+  // List k, to fill between begin() and bin() (one thread a list); left as it is from bin() to the
+  // next begin(): the bands point into it.
   [[nodiscard]] std::vector<Footprint>& list(int k) noexcept { return lists_[k]; }
   // Each footprint listed in the bands of rows it reaches. False when out of memory.
   [[nodiscard]] bool bin() noexcept;
@@ -40,14 +41,15 @@ class FootprintBands {
   void bandRows(int b, int& row_begin, int& row_end) const noexcept {
     row_begin = res_ * b / bands_, row_end = res_ * (b + 1) / bands_;
   }
-  [[nodiscard]] std::size_t count() const noexcept { return footprints_.size(); }
+  [[nodiscard]] std::size_t count() const noexcept { return count_; }  // footprints binned
   [[nodiscard]] std::size_t bytes() const noexcept;
 
  private:
   int res_ = 1, bands_ = 1, lists_used_ = 0;
   std::vector<Footprint> lists_[kMaxLists];
-  std::vector<Footprint> footprints_;                  // all of them, in list order
-  std::vector<std::uint32_t> start_, listed_, fill_;   // band b's: listed_[start_[b] .. start_[b + 1]); fill_ the sort's cursor
+  std::size_t count_ = 0;                              // footprints in the lists at bin()
+  std::vector<std::uint32_t> start_, fill_;            // band b's: listed_[start_[b] .. start_[b + 1]); fill_ the sort's cursor
+  std::vector<const Footprint*> listed_;               // into the lists, which stay untouched until begin()
   std::vector<glm::dvec3> coverage_;                   // coverageBufferSize(res)
 };
 
