@@ -6,7 +6,7 @@
 # computed, raster_vs_compute and raster_rel_l1 on the raster line), then the runtime's GPU lookups
 # against the CPU's for a grid and a wavefront asset of the glass ball (bench lookup --gpu: for the
 # wavefront asset the light map by the exact compute splat and rasterised, gpu_raster_vs_splat and
-# gpu_light_map_raster_rel_l1), then the viewer's frame and lookup-pass times (the wavefront ball
+# gpu_light_map_raster_rel_l1 with exact coverage, _raster_sampled with 4 samples a pixel), then the viewer's frame and lookup-pass times (the wavefront ball
 # through its light maps) (headless under Xvfb where there is no display). The Vulkan path needs the Vulkan
 # loader (libvulkan1) and NVIDIA's ICD; where the machine lacks the loader, unpack Debian's
 # libvulkan1 .deb first (see the device notes) and, if no driver is found, point

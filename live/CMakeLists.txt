@@ -23,7 +23,7 @@ foreach(shader ${CAUSTICA_SHADERS})
   list(APPEND spirv_includes ${out})
 endforeach()
 # The rasterised passes' graphics stages: the light map's and the beams in a medium.
-foreach(stage beam_raster.vert beam_raster.frag inscatter_raster.vert inscatter_raster.frag)
+foreach(stage beam_raster.vert beam_raster.frag beam_cover.vert beam_cover.frag inscatter_raster.vert inscatter_raster.frag)
   set(out ${CMAKE_CURRENT_BINARY_DIR}/shaders/${stage}.spv.inc)
   add_custom_command(OUTPUT ${out}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/shaders

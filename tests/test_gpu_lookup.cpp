@@ -27,6 +27,7 @@
 #include "caustica/live/vulkan_live.h"
 #include "caustica/receiver_plane.h"
 #include "caustica/runtime.h"
+#include "caustica/wavefront_light_map.h"
 #include "caustica/wavefront_splat.h"
 #include "caustica_runtime.h"
 #include "support/bake_fixture.h"
@@ -454,6 +455,51 @@ TEST_F(GpuLookup, WavefrontLightMapMatchesTheCpuSplat) {
   EXPECT_NEAR(sum_gpu / sum_cpu, 1.0, 1e-5);
 }
 
+// The GPU's light maps given the frame's reach are the runtime's (WavefrontLightMap, what render,
+// view and the C API make): zero where a texel's centre lies beyond the asset's reach, the exact
+// splat elsewhere. A square of half-width 4 r_b, 2.6 r_b behind the posed ball, reaches past it;
+// the test fails if no texel that holds light is cut (the reach would test nothing) or if a map
+// ignores it. Bounds: the compute splat's and the drawing's float rounding, 1e-5 rel. L1 (measured
+// ~1e-7), every cut texel exactly zero.
+TEST_F(GpuLookup, LightMapsAreZeroBeyondTheReachAsTheRuntimesAre) {
+  caustica::CausticAsset asset;
+  std::vector<WaveBeam> beams;
+  wavefrontBallBeams("gpu_wavefront_reach.caustic", asset, beams);
+  if (HasFatalFailure()) return;
+  const caustica::CausticFrame frame = asset.prepare(kLight, pose());
+  const glm::vec3 O(pose() * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+  ReceiverPlane plane;
+  ASSERT_TRUE(ReceiverPlane::make(O - 2.6f * kLight, kLight, glm::vec3(0, 0, 1), 4.0f, 128, plane));
+  caustica::WavefrontLightMap map;
+  ASSERT_TRUE(map.begin(asset, frame, plane));
+  for (int k = 0; k < map.sampleSteps(); ++k) ASSERT_TRUE(map.addSample(k));
+  ASSERT_TRUE(map.bin());
+  std::vector<glm::vec3> runtime_map(std::size_t(plane.res) * std::size_t(plane.res));
+  for (int b = 0; b < map.bands(); ++b) map.splatBand(b, runtime_map.data());
+  std::vector<glm::vec3> uncut(runtime_map.size(), glm::vec3(0.0f));
+  splatWaveBeams(beams.data(), beams.size(), plane, uncut.data());
+  const live::MapReach reach = live::mapReach(asset, frame);
+  const std::vector<glm::vec3> splat = gpu.splatBeams(beams, plane, reach);
+  const std::vector<glm::vec3> drawn = gpu.rasterBeams(beams, plane, {live::RasterCoverage::Exact, 1, reach});
+  int cut = 0;
+  double sum = 0.0, diff_splat = 0.0, diff_drawn = 0.0;
+  for (std::size_t i = 0; i < runtime_map.size(); ++i) {
+    const bool beyond = glm::length(plane.pixelCentre(int(i % 128), int(i / 128)) - reach.centre) > reach.radius;
+    if (beyond) {
+      cut += uncut[i].x > 0.0f;
+      ASSERT_EQ(runtime_map[i], glm::vec3(0.0f)) << "texel " << i;
+      ASSERT_EQ(splat[i], glm::vec3(0.0f)) << "texel " << i;
+      ASSERT_EQ(drawn[i], glm::vec3(0.0f)) << "texel " << i;
+    }
+    for (int c = 0; c < 3; ++c)
+      sum += runtime_map[i][c], diff_splat += std::fabs(double(splat[i][c]) - runtime_map[i][c]), diff_drawn += std::fabs(double(drawn[i][c]) - runtime_map[i][c]);
+  }
+  std::printf("beyond the reach: %d lit texels cut; rel. L1 off the runtime's map: splat %.2e, drawn %.2e\n", cut, diff_splat / sum, diff_drawn / sum);
+  EXPECT_GT(cut, 100);
+  EXPECT_LT(diff_splat / sum, 1e-5);
+  EXPECT_LT(diff_drawn / sum, 1e-5);
+}
+
 // The rasterised light map (beam_raster.vert/.frag: caustic mapping, 4x multisampled) against the
 // exact one, on the ball's frame as above: each sample takes the density of the footprints over
 // it, so edge pixels get their share in quarters, and footprints under a quarter pixel (one
@@ -478,7 +524,7 @@ TEST_F(GpuLookup, RasterLightMapMatchesTheExactMap) {
     std::vector<glm::vec3> exact(std::size_t(plane.res) * std::size_t(plane.res), glm::vec3(0.0f));
     splatWaveBeams(beams.data(), beams.size(), plane, exact.data());
     double device_ms = 0.0;
-    const std::vector<glm::vec3> raster = gpu.rasterBeams(beams, plane, &device_ms);
+    const std::vector<glm::vec3> raster = gpu.rasterBeams(beams, plane, {live::RasterCoverage::Samples4, 1, {}}, &device_ms);
     ASSERT_EQ(raster.size(), exact.size());
     double diff = 0.0, sum = 0.0, sum_raster = 0.0;
     for (std::size_t i = 0; i < exact.size(); ++i)
@@ -488,8 +534,15 @@ TEST_F(GpuLookup, RasterLightMapMatchesTheExactMap) {
     ASSERT_GT(sum, 10.0);
     EXPECT_LT(diff / sum, res >= 256 ? 0.02 : 0.04);
     EXPECT_NEAR(sum_raster / sum, 1.0, 1e-3);
+    // Exact coverage: the exact map to float rounding (the overlaps' and the blending's order).
+    const std::vector<glm::vec3> cover = gpu.rasterBeams(beams, plane);
+    double diff_cover = 0.0;
+    for (std::size_t i = 0; i < exact.size(); ++i)
+      for (int c = 0; c < 3; ++c) diff_cover += std::fabs(double(cover[i][c]) - double(exact[i][c]));
+    std::printf("  exact coverage: rel. L1 %.2e\n", diff_cover / sum);
+    EXPECT_LT(diff_cover / sum, 1e-4);
     if (res == 32) {  // 4 x 4 supersampled: the edges' error about a quarter (measured 0.28 %; held to half)
-      const std::vector<glm::vec3> fine = gpu.rasterBeams(beams, plane, nullptr, 4);
+      const std::vector<glm::vec3> fine = gpu.rasterBeams(beams, plane, {live::RasterCoverage::Samples4, 4, {}});
       double diff4 = 0.0;
       for (std::size_t i = 0; i < exact.size(); ++i)
         for (int c = 0; c < 3; ++c) diff4 += std::fabs(double(fine[i][c]) - double(exact[i][c]));
@@ -547,6 +600,68 @@ TEST_F(GpuLookup, FluxSplatSharesAreTheExactOverlaps) {
   EXPECT_GT(first_path, 60);  // the column-cut path (step 2) is exercised, not only the row spans
   EXPECT_LT(worst, 2e-5);
   EXPECT_LT(worst_energy, 1e-5);
+}
+
+// The exact-coverage rasterised map (beam_cover.vert/.frag, RasterCoverage::Exact) is the exact
+// splat drawn: each pixel a footprint's grown region covers takes its exact overlap. The same
+// lattice triangles as FluxSplatSharesAreTheExactOverlaps, each drawn alone, against clipping in
+// double, with two more kinds that test the region drawn: slivers (3 to 14 px long, 0.02 to 0.5
+// px wide, at any angle: every pixel they cross must be drawn, though a pixel's centre may lie far
+// outside them) and footprints of 0.2 to 0.9 px, inside one pixel or across a corner. The bounds
+// are the compute splat's (2e-5 of the flux a pixel, 1e-5 in all for those inside the image): the
+// fragment clips as flux_footprint.glsl does, in float; the slivers' totals are held to 3e-5 (below).
+// Before the region's margin covered the rasteriser's snapping, a pixel holding 1.2e-5 of a
+// footprint's flux at its corner was not drawn.
+TEST_F(GpuLookup, CoverRasterSharesAreTheExactOverlaps) {
+  ReceiverPlane plane;
+  ASSERT_TRUE(ReceiverPlane::make(glm::vec3(0.0f), glm::vec3(0, 0, 1), glm::vec3(0, 1, 0), 8.0f, 16, plane));
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  double worst = 0.0, worst_energy = 0.0, worst_sliver = 0.0, worst_sliver_energy = 0.0;
+  int tested = 0;
+  for (int t = 0; t < 500; ++t) {
+    const int kind = t % 5;  // 0 small, 1 larger, 2 reaching out of the image, 3 slivers, 4 under a pixel
+    glm::vec2 q[3];
+    if (kind == 3) {
+      const float angle = 6.2831853f * u(rng), length = 3.0f + 11.0f * u(rng), width = 0.02f + 0.48f * u(rng);
+      const glm::vec2 mid(7.5f + u(rng), 7.5f + u(rng)), d(std::cos(angle), std::sin(angle));  // all of it in the image
+      q[0] = mid - 0.5f * length * d, q[1] = mid + 0.5f * length * d;
+      q[2] = q[0] + (0.2f + 0.6f * u(rng)) * length * d + width * glm::vec2(-d.y, d.x);
+    } else {
+      const float size = kind == 0 ? 0.5f + 2.0f * u(rng) : kind == 1 ? 2.0f + 8.0f * u(rng) : kind == 2 ? 4.0f + 16.0f * u(rng)
+                                                                                            : 0.2f + 0.7f * u(rng);
+      const glm::vec2 base = kind == 2 ? glm::vec2(-6.0f + 14.0f * u(rng), -6.0f + 14.0f * u(rng)) : glm::vec2(2.0f + 3.0f * u(rng), 2.0f + 3.0f * u(rng));
+      for (glm::vec2& c : q) c = base + size * glm::vec2(u(rng), u(rng));
+    }
+    WaveBeam beam;
+    glm::dvec2 tri[3];
+    for (int c = 0; c < 3; ++c) {
+      q[c] = glm::round(q[c] * 1024.0f) / 1024.0f;  // corners on a 1/1024 pixel lattice: exact in float on both sides
+      tri[c] = glm::dvec2(q[c]);
+      beam.x[c] = glm::vec3(q[c].x - 8.0f, 8.0f - q[c].y, 1.0f);  // pixel (x, y) from the top-left corner
+      beam.w[c] = glm::vec3(0.0f, 0.0f, -1.0f);
+    }
+    beam.flux = glm::vec3(1.0f);
+    const double area = 0.5 * std::fabs((tri[1].x - tri[0].x) * (tri[2].y - tri[0].y) - (tri[2].x - tri[0].x) * (tri[1].y - tri[0].y));
+    if (area < 0.01) continue;
+    const std::vector<glm::vec3> img = gpu.rasterBeams({beam}, plane);
+    ASSERT_EQ(img.size(), 256u);
+    const SplatShares shares = splatShares(img, 16, plane.pixelArea(), tri, area);
+    worst = std::max(worst, shares.worst);
+    if (kind == 3) worst_sliver = std::max(worst_sliver, shares.worst);
+    double& worst_total = kind == 3 ? worst_sliver_energy : worst_energy;
+    if (kind != 2) worst_total = std::max(worst_total, std::fabs(shares.landed - 1.0));  // all of it in the image
+    ++tested;
+  }
+  std::printf("GPU exact-coverage raster (%d triangles): worst pixel share off by %.2e (slivers %.2e), worst total by %.2e (slivers %.2e)\n",
+              tested, worst, worst_sliver, worst_energy, worst_sliver_energy);
+  EXPECT_GT(tested, 430);  // footprints under 0.01 px^2 (a few of the smallest) are skipped
+  EXPECT_LT(worst, 2e-5);
+  EXPECT_LT(worst_energy, 1e-5);
+  // A sliver's pieces are clipped at corners up to 14 px away, each cut point to ~1e-6 px in
+  // float, a few 1e-5 of a 0.02-0.5 px width; unlike the compute splat's small footprints, the
+  // draw cannot renormalise by the pieces' sum (measured 8.4e-6).
+  EXPECT_LT(worst_sliver_energy, 3e-5);
 }
 
 }  // namespace

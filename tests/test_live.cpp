@@ -553,6 +553,7 @@ TEST(Live, GpuRecordsMatchTheShaders) {
   };
   EXPECT_EQ(beamBytes("beam_splat.comp"), long(live::kGpuSplatBeamBytes));
   EXPECT_EQ(beamBytes("beam_raster.vert"), long(live::kGpuSplatBeamBytes));  // the rasterised light map reads the same record
+  EXPECT_EQ(beamBytes("beam_cover.vert"), long(live::kGpuSplatBeamBytes));   // and its exact-coverage draw
   EXPECT_EQ(beamBytes("inscatter_beam.glsl"), long(live::kGpuInscatterBeamBytes));  // both beam passes in a medium include it
 }
 

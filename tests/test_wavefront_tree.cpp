@@ -161,7 +161,8 @@ TEST_P(WavefrontTree, PointIndexEqualsTheAssetsLookup) {
       ASSERT_GE(steps, 1);
       EXPECT_EQ(index.lookup(O, L), glm::vec3(0.0f));  // not live before finish()
       std::vector<std::thread> builders;
-      bool built[CausticFrame::kMaxSamples] = {};
+      ASSERT_LE(steps, WavefrontPointIndex::kMaxSteps);
+      bool built[WavefrontPointIndex::kMaxSteps] = {};
       for (int i = 0; i < steps; ++i) builders.emplace_back([&, i] { built[i] = index.buildStep(i); });
       for (std::thread& th : builders) th.join();
       for (int i = 0; i < steps; ++i) EXPECT_TRUE(built[i]);

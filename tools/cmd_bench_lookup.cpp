@@ -30,9 +30,11 @@
 // gpu_max_abs_diff is their largest difference from the CPU's rotated lookup. For wavefront assets
 // it makes the light map on the GPU instead (gpu_light_map_beams_ms: the frame's beams on the
 // CPU; gpu_light_map_splat_ms: their exact splat on the device, compute; gpu_light_map_raster_ms:
-// the same beams rasterised, graphics pipeline, its draws alone gpu_light_map_raster_device_ms,
-// gpu_raster_vs_splat the ratio and gpu_light_map_raster_rel_l1 its error against the exact CPU
-// map, the same with _raster4 for 4 x 4 supersampling; upload and readback in the wall times).
+// the same beams rasterised with exact coverage, graphics pipeline, its draws alone
+// gpu_light_map_raster_device_ms, gpu_raster_vs_splat the ratio and gpu_light_map_raster_rel_l1
+// its error against the exact CPU map (gpu_light_map_splat_rel_l1 the compute splat's; all zero
+// beyond the asset's reach), _rel_l1_splat against the compute splat's; the same with _raster_sampled for 4 samples a pixel and
+// _raster_sampled4 for those 4 x 4 supersampled; upload and readback in the wall times).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -235,9 +237,11 @@ Run addBenchLookup(CLI::App& app) {
         const auto a = std::chrono::steady_clock::now();
         if (k % 2 == 0) {  // its steps on every thread (TBB), as an engine's job system would
           const int steps = index.begin(asset, f);
-          bool ok[CausticFrame::kMaxSamples] = {true, true, true};
+          bool ok[WavefrontPointIndex::kMaxSteps];
+          std::fill(std::begin(ok), std::end(ok), true);
           tbb::parallel_for(0, std::max(steps, 0), [&](int i) { ok[i] = index.buildStep(i); });
-          if (steps < 0 || !ok[0] || !ok[1] || !ok[2] || !index.finish()) throw Error("cannot index a wavefront frame (out of memory?)");
+          if (steps < 0 || std::find(std::begin(ok), std::end(ok), false) != std::end(ok) || !index.finish())
+            throw Error("cannot index a wavefront frame (out of memory?)");
         } else if (!index.prepare(asset, f)) {  // one thread
           throw Error("cannot index a wavefront frame (out of memory?)");
         }
@@ -369,46 +373,64 @@ Run addBenchLookup(CLI::App& app) {
         // their exact splat on the device (beam_splat.comp); both halves timed.
         live::VulkanLive device;
         device.initCompute();
-        std::vector<double> beams_s, splat_s, raster_s, raster_device_ms, raster4_s;
-        double worst = 0.0, raster_l1 = 0.0, exact_sum = 0.0, raster4_l1 = 0.0;
+        const live::MapReach reach = live::mapReach(asset, frames[0]);  // zero beyond it, as the CPU's map
+        std::vector<double> beams_s, splat_s;
+        double worst = 0.0, exact_sum = 0.0, splat_l1 = 0.0;
         const std::vector<glm::vec3> cpu_map = exactWavefrontMeans(asset, frames[0], plane);
+        for (const glm::vec3& v : cpu_map) exact_sum += double(v.x) + double(v.y) + double(v.z);
+        // The rasterised maps of the same beams: exact coverage (beam_cover.vert/.frag), then
+        // caustic mapping with 4 samples a pixel (beam_raster.vert/.frag), plain and 4 x 4
+        // supersampled; each timed (wall, with the upload and readback) and its rel. L1 off the CPU's.
+        struct RasterVariant {
+          const char* key;
+          int supersample;
+          live::RasterCoverage coverage;
+          std::vector<double> wall_s, device_ms;
+          double rel_l1 = 0.0, rel_l1_splat = 0.0;  // off the CPU's map, off the compute splat's
+        };
+        RasterVariant variants[3] = {{"raster", 1, live::RasterCoverage::Exact, {}, {}},
+                                     {"raster_sampled", 1, live::RasterCoverage::Samples4, {}, {}},
+                                     {"raster_sampled4", 4, live::RasterCoverage::Samples4, {}, {}}};
         for (int r = 0; r < std::max(3, o->repeats); ++r) {
           const auto a = std::chrono::steady_clock::now();
           std::vector<WaveBeam> beams;
           if (!asset.frameBlendedBeams(frames[0], beams)) throw Error("out of memory decoding a wavefront sample");
           const auto b = std::chrono::steady_clock::now();
-          const std::vector<glm::vec3> img = device.splatBeams(beams, plane);
+          const std::vector<glm::vec3> img = device.splatBeams(beams, plane, reach);
           const auto c = std::chrono::steady_clock::now();
           beams_s.push_back(std::chrono::duration<double>(b - a).count());
           splat_s.push_back(std::chrono::duration<double>(c - b).count());
-          for (std::size_t i = 0; i < img.size(); ++i) worst = std::max(worst, double(glm::length(img[i] - cpu_map[i])));
-          // The rasterised map of the same beams (caustic mapping: beam_raster.vert/.frag).
-          double device_ms = 0.0;
-          const auto d = std::chrono::steady_clock::now();
-          const std::vector<glm::vec3> raster = device.rasterBeams(beams, plane, &device_ms);
-          raster_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - d).count());
-          raster_device_ms.push_back(device_ms);
-          raster_l1 = 0.0, exact_sum = 0.0;
-          for (std::size_t i = 0; i < raster.size(); ++i)
-            for (int ch = 0; ch < 3; ++ch) raster_l1 += std::fabs(double(raster[i][ch]) - double(cpu_map[i][ch])), exact_sum += cpu_map[i][ch];
-          // And 4 x 4 supersampled (each texel the mean of 16 pixels: a quarter of the edge error).
-          const auto e = std::chrono::steady_clock::now();
-          const std::vector<glm::vec3> fine = device.rasterBeams(beams, plane, nullptr, 4);
-          raster4_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - e).count());
-          raster4_l1 = 0.0;
-          for (std::size_t i = 0; i < fine.size(); ++i)
-            for (int ch = 0; ch < 3; ++ch) raster4_l1 += std::fabs(double(fine[i][ch]) - double(cpu_map[i][ch]));
+          splat_l1 = 0.0;
+          for (std::size_t i = 0; i < img.size(); ++i) {
+            worst = std::max(worst, double(glm::length(img[i] - cpu_map[i])));
+            for (int ch = 0; ch < 3; ++ch) splat_l1 += std::fabs(double(img[i][ch]) - double(cpu_map[i][ch]));
+          }
+          for (RasterVariant& v : variants) {
+            double device_ms = 0.0;
+            const auto d = std::chrono::steady_clock::now();
+            const std::vector<glm::vec3> raster = device.rasterBeams(beams, plane, {v.coverage, v.supersample, reach}, &device_ms);
+            v.wall_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - d).count());
+            v.device_ms.push_back(device_ms);
+            double l1 = 0.0, l1_splat = 0.0;
+            for (std::size_t i = 0; i < raster.size(); ++i)
+              for (int ch = 0; ch < 3; ++ch)
+                l1 += std::fabs(double(raster[i][ch]) - double(cpu_map[i][ch])), l1_splat += std::fabs(double(raster[i][ch]) - double(img[i][ch]));
+            v.rel_l1 = exact_sum > 0.0 ? l1 / exact_sum : 0.0;
+            v.rel_l1_splat = exact_sum > 0.0 ? l1_splat / exact_sum : 0.0;
+          }
         }
         j["gpu_light_map_beams_ms"] = median(beams_s) * 1e3;
         j["gpu_light_map_splat_ms"] = median(splat_s) * 1e3;
         j["gpu_light_map_max_abs_diff"] = worst;
-        j["gpu_light_map_raster_ms"] = median(raster_s) * 1e3;
-        j["gpu_light_map_raster_device_ms"] = median(raster_device_ms);
-        j["gpu_raster_vs_splat"] = median(raster_s) / median(splat_s);
-        j["gpu_light_map_raster_rel_l1"] = exact_sum > 0.0 ? raster_l1 / exact_sum : 0.0;
-        j["gpu_light_map_raster4_ms"] = median(raster4_s) * 1e3;
-        j["gpu_raster4_vs_splat"] = median(raster4_s) / median(splat_s);
-        j["gpu_light_map_raster4_rel_l1"] = exact_sum > 0.0 ? raster4_l1 / exact_sum : 0.0;
+        j["gpu_light_map_splat_rel_l1"] = exact_sum > 0.0 ? splat_l1 / exact_sum : 0.0;
+        for (RasterVariant& v : variants) {
+          const std::string key = v.key;
+          j["gpu_light_map_" + key + "_ms"] = median(v.wall_s) * 1e3;
+          j["gpu_light_map_" + key + "_device_ms"] = median(v.device_ms);
+          j["gpu_" + key + "_vs_splat"] = median(v.wall_s) / median(splat_s);
+          j["gpu_light_map_" + key + "_rel_l1"] = v.rel_l1;
+          j["gpu_light_map_" + key + "_rel_l1_splat"] = v.rel_l1_splat;
+        }
         j["gpu_device"] = device.deviceName();
       }
     }

@@ -10,6 +10,12 @@ const std::uint32_t kBeamRasterVert[] = {
 const std::uint32_t kBeamRasterFrag[] = {
 #include "beam_raster.frag.spv.inc"
 };
+const std::uint32_t kBeamCoverVert[] = {
+#include "beam_cover.vert.spv.inc"
+};
+const std::uint32_t kBeamCoverFrag[] = {
+#include "beam_cover.frag.spv.inc"
+};
 const std::uint32_t kInscatterRasterVert[] = {
 #include "inscatter_raster.vert.spv.inc"
 };
@@ -24,6 +30,11 @@ const RasterPassKind kLightMapRaster{kBeamRasterVert,    sizeof kBeamRasterVert,
                                      VK_SAMPLE_COUNT_4_BIT, 2,
                                      {VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, VK_PRIMITIVE_TOPOLOGY_POINT_LIST},
                                      VK_SHADER_STAGE_VERTEX_BIT};
+const RasterPassKind kLightMapCoverRaster{kBeamCoverVert,        sizeof kBeamCoverVert,
+                                          kBeamCoverFrag,        sizeof kBeamCoverFrag,
+                                          VK_SAMPLE_COUNT_1_BIT, 1,
+                                          {VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST},
+                                          VK_SHADER_STAGE_VERTEX_BIT};
 const RasterPassKind kInscatterRaster{kInscatterRasterVert, sizeof kInscatterRasterVert,
                                       kInscatterRasterFrag, sizeof kInscatterRasterFrag,
                                       VK_SAMPLE_COUNT_1_BIT, 1,

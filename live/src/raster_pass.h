@@ -9,6 +9,10 @@
 //     the footprints over it, so a footprint's edge pixels get their share in quarters where the
 //     exact splat gives it exactly: the map's error, measured in tests/test_gpu_lookup.cpp
 //     (GpuLookup.RasterLightMapMatchesTheExactMap);
+//   - the same map with exact coverage (kLightMapCoverRaster: beam_cover.vert / .frag): each
+//     footprint drawn as the pixels it overlaps (the triangle grown by half a pixel), each pixel
+//     adding the exact overlap times the flux density, one sample a pixel: the exact splat's map
+//     to float rounding (GpuLookup.CoverRasterSharesAreTheExactOverlaps);
 //   - the beams in a medium (kInscatterRaster: inscatter_raster.vert / .frag, paper 001's way):
 //     each beam's screen box drawn, one fragment a pixel centre it covers, integrating that beam
 //     along the pixel's ray as the compute pass does (inscatter_beam.glsl): the same sums in the
@@ -38,7 +42,8 @@ struct RasterPassKind {
   VkPrimitiveTopology topology[2];
   VkShaderStageFlags buffer_stages;
 };
-extern const RasterPassKind kLightMapRaster;   // triangles, then points; 4x multisampled
+extern const RasterPassKind kLightMapRaster;       // triangles, then points; 4x multisampled
+extern const RasterPassKind kLightMapCoverRaster;  // grown footprints, fans of 7 corners; exact overlaps
 extern const RasterPassKind kInscatterRaster;  // triangles; one sample at each pixel centre
 
 class RasterPass {
@@ -52,7 +57,7 @@ class RasterPass {
     vkDeviceWaitIdle(d);
     releaseTarget();
     vkDestroyQueryPool(d, queries_, nullptr);
-    dev_.release(beams_), dev_.release(params_), dev_.release(readback_);
+    dev_.release(beams_), dev_.release(params_), dev_.release(readback_), dev_.release(fans_);
     for (VkPipeline& p : pipelines_) vkDestroyPipeline(d, p, nullptr);
     vkDestroyPipelineLayout(d, layout_, nullptr);
     vkDestroyDescriptorPool(d, pool_, nullptr);
@@ -67,10 +72,12 @@ class RasterPass {
     out = beams_.mapped;
     return {};
   }
-  // One draw: `vertices` vertices (the vertex stage's gl_VertexIndex 0..) of pipeline `pipeline`,
-  // its push constant `pipeline` too.
+  // One draw of pipeline `pipeline` (its push constant `pipeline` too): `count` vertices (the
+  // vertex stage's gl_VertexIndex 0..), or with `fan` >= 3 `count` convex polygons of `fan`
+  // corners each (gl_VertexIndex fan k + c for corner c of polygon k), drawn indexed as fans so
+  // that each corner is shaded once, not once for each triangle it is in.
   struct Draw {
-    std::uint32_t pipeline, vertices;
+    std::uint32_t pipeline, count, fan = 0;
   };
   // The draws, in order, of the beams written through beams() into a cleared res x res target,
   // with the parameters `params` (`params_bytes` long, the stages' uniform block): 4 floats a
@@ -85,6 +92,9 @@ class RasterPass {
     if (std::string e = dev_.ensure(readback_, std::size_t(res) * res * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT); !e.empty()) return e;
     std::memcpy(params_.mapped, params, params_bytes);
     if (set_beams_ != beams_.buffer || set_params_ != params_.buffer) writeSet();  // a buffer was made or grown
+    for (const Draw& d : draws)
+      if (d.fan >= 3)
+        if (std::string e = fanIndices(d.fan, d.count); !e.empty()) return e;
     // 1. The draws into the cleared attachment.
     dev_.beginCommandsUnbound();
     vkCmdResetQueryPool(dev_.commands, queries_, 0, 2);
@@ -104,7 +114,12 @@ class RasterPass {
       if (d.pipeline >= kind_.pipelines) continue;
       vkCmdBindPipeline(dev_.commands, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_[d.pipeline]);
       vkCmdPushConstants(dev_.commands, layout_, VK_SHADER_STAGE_VERTEX_BIT, 0, 4, &d.pipeline);
-      vkCmdDraw(dev_.commands, d.vertices, 1, 0, 0);
+      if (d.fan < 3) {
+        vkCmdDraw(dev_.commands, d.count, 1, 0, 0);
+        continue;
+      }
+      vkCmdBindIndexBuffer(dev_.commands, fans_.buffer, 0, VK_INDEX_TYPE_UINT32);
+      vkCmdDrawIndexed(dev_.commands, 3 * (d.fan - 2) * d.count, 1, 0, 0, 0);
     }
     vkCmdEndRenderPass(dev_.commands);
     vkCmdWriteTimestamp(dev_.commands, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries_, 1);
@@ -209,6 +224,21 @@ class RasterPass {
     framebuffer_ = VK_NULL_HANDLE, res_ = 0;
   }
 
+  // The index buffer of `count` fans of `fan` corners (kept, remade when it must hold more or
+  // another fan): polygon k's triangles (0, t + 1, t + 2), t = 0 .. fan - 3, offset by fan k.
+  std::string fanIndices(std::uint32_t fan, std::uint32_t count) {
+    if (fan == fan_ && count <= fan_count_) return {};
+    const std::size_t per = 3 * std::size_t(fan - 2);
+    if (std::string e = dev_.ensure(fans_, std::max<std::size_t>(count, 1) * per * 4, VK_BUFFER_USAGE_INDEX_BUFFER_BIT); !e.empty()) return e;
+    auto* out = static_cast<std::uint32_t*>(fans_.mapped);
+    for (std::uint32_t k = 0; k < count; ++k)
+      for (std::uint32_t t = 0; t + 2 < fan; ++t) {
+        *out++ = fan * k, *out++ = fan * k + t + 1, *out++ = fan * k + t + 2;
+      }
+    fan_ = fan, fan_count_ = count;
+    return {};
+  }
+
   void writeSet() {
     const VkDescriptorBufferInfo info[2] = {{beams_.buffer, 0, VK_WHOLE_SIZE}, {params_.buffer, 0, VK_WHOLE_SIZE}};
     VkWriteDescriptorSet w[2];
@@ -237,7 +267,8 @@ class RasterPass {
   VkDeviceMemory memories_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
   VkImageView views_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
   VkFramebuffer framebuffer_ = VK_NULL_HANDLE;
-  Buffer beams_, params_, readback_;
+  Buffer beams_, params_, readback_, fans_;
+  std::uint32_t fan_ = 0, fan_count_ = 0;  // what fans_ holds
   VkBuffer set_beams_ = VK_NULL_HANDLE, set_params_ = VK_NULL_HANDLE;  // what the set points at
 };
 

@@ -121,7 +121,8 @@ struct VulkanLive::Impl : VulkanDevice {
   CasterGeometry no_caster;             // initCompute(): an empty analytic caster, no BVH
   // The beam passes, each over buffers of its own (made on first use; before the device goes).
   std::unique_ptr<BufferPass> beam_splat_pass, inscatter_pass;
-  std::unique_ptr<RasterPass> raster_pass;       // the graphics pipeline of the rasterised light map
+  std::unique_ptr<RasterPass> raster_pass;       // the graphics pipeline of the rasterised light map (4x samples)
+  std::unique_ptr<RasterPass> cover_raster;      // the same with exact coverage
   std::unique_ptr<RasterPass> inscatter_raster;  // and of the beams in a medium drawn
 
   ~Impl() {  // the passes' objects; the device goes after them (~VulkanDevice)
@@ -319,21 +320,25 @@ std::string splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& 
   return {};
 }
 
-// A wavefront frame's beams rasterised onto the receiver (raster_light_map.h), at `supersample`
-// times its resolution a side, each texel the mean of its supersample^2 pixels.
-std::string rasterBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane, int supersample, std::vector<glm::vec3>& out,
-                        double* device_ms) {
+// A wavefront frame's beams rasterised onto the receiver (raster_pass.h), at `supersample` times
+// its resolution a side, each texel the mean of its supersample^2 pixels.
+std::string rasterBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane, int supersample, RasterCoverage coverage,
+                        std::vector<glm::vec3>& out, double* device_ms) {
   if (supersample < 1 || plane.res * supersample > 16384) return "supersampling of 1 to 16384 / res";
-  if (!raster_pass) raster_pass = std::make_unique<RasterPass>(*this, kLightMapRaster);
+  const bool exact = coverage == RasterCoverage::Exact;
+  std::unique_ptr<RasterPass>& pass = exact ? cover_raster : raster_pass;
+  if (!pass) pass = std::make_unique<RasterPass>(*this, exact ? kLightMapCoverRaster : kLightMapRaster);
   void* records = nullptr;
-  if (std::string e = raster_pass->beams(std::max<std::size_t>(beams.size(), 1) * sizeof(GpuSplatBeam), records); !e.empty()) return e;
+  if (std::string e = pass->beams(std::max<std::size_t>(beams.size(), 1) * sizeof(GpuSplatBeam), records); !e.empty()) return e;
   writeSplatBeams(beams, static_cast<GpuSplatBeam*>(records));
   const int fine = plane.res * supersample;
   const GpuParams p = beamPassParams(plane, fine, beams.size());
   std::vector<float> rgba;
-  // Triangles (3 vertices a beam), then the footprints under a quarter pixel as points (1 a beam).
+  // Exact: each beam's grown footprint (a fan of 7 corners). Sampled: triangles (3 vertices a beam), then
+  // the footprints under a quarter pixel as points (1 a beam).
   const std::uint32_t n = std::uint32_t(beams.size());
-  if (std::string e = raster_pass->draw({{0, 3 * n}, {1, n}}, std::uint32_t(fine), &p, sizeof p, rgba, device_ms); !e.empty()) return e;
+  const std::vector<RasterPass::Draw> draws = exact ? std::vector<RasterPass::Draw>{{0, n, 7}} : std::vector<RasterPass::Draw>{{0, 3 * n, 0}, {1, n, 0}};
+  if (std::string e = pass->draw(draws, std::uint32_t(fine), &p, sizeof p, rgba, device_ms); !e.empty()) return e;
   const std::size_t res = std::size_t(plane.res), s = std::size_t(supersample);
   out.assign(res * res, glm::vec3(0.0f));
   for (std::size_t y = 0; y < res * s; ++y)

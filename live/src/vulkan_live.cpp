@@ -96,18 +96,20 @@ std::vector<glm::vec3> VulkanLive::rasterInscatterBeams(const std::vector<WaveBe
   return out;
 }
 
-std::vector<glm::vec3> VulkanLive::splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane) {
+std::vector<glm::vec3> VulkanLive::splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane, const MapReach& reach) {
   requireInit(impl_.get());
   std::vector<glm::vec3> out;
   check(impl_->splatBeams(beams, plane, out));
+  if (reach.radius > 0.0f) plane.zeroBeyond(reach.centre, reach.radius, out.data(), 0, plane.res);
   return out;
 }
 
-std::vector<glm::vec3> VulkanLive::rasterBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane, double* device_ms,
-                                               int supersample) {
+std::vector<glm::vec3> VulkanLive::rasterBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane,
+                                               const RasterSettings& settings, double* device_ms) {
   requireInit(impl_.get());
   std::vector<glm::vec3> out;
-  check(impl_->rasterBeams(beams, plane, supersample, out, device_ms));
+  check(impl_->rasterBeams(beams, plane, settings.supersample, settings.coverage, out, device_ms));
+  if (settings.reach.radius > 0.0f) plane.zeroBeyond(settings.reach.centre, settings.reach.radius, out.data(), 0, plane.res);
   return out;
 }
 

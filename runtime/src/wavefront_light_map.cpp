@@ -53,11 +53,7 @@ void WavefrontLightMap::splatBand(int b, glm::vec3* image) noexcept {
   // Beyond the asset's reach lookups are zero, and so are the pixels there.
   int r0, r1;
   splat_.bandRows(b, r0, r1);
-  const int res = plane_.res;
-  const float reach = asset_->header().volume_radius * frame_.world_per_object;
-  for (int y = r0; y < r1; ++y)
-    for (int x = 0; x < res; ++x)
-      if (glm::length(plane_.pixelCentre(x, y) - frame_.centre_world) > reach) image[std::size_t(y) * std::size_t(res) + std::size_t(x)] = glm::vec3(0.0f);
+  plane_.zeroBeyond(frame_.centre_world, asset_->header().volume_radius * frame_.world_per_object, image, r0, r1);
 }
 
 std::size_t WavefrontLightMap::bytes() const noexcept {

@@ -103,11 +103,11 @@ bool mayHold(const Bound& b, const PointReceiver& at) noexcept {
 
 }  // namespace
 
-bool WavefrontPointIndex::build(Tree& t, const format::WavefrontPayload& w, float spacing, float reach) noexcept {
+bool WavefrontPointIndex::build(Sheet& t, std::uint32_t s, const glm::vec2& a, const format::WavefrontPayload& w, float spacing,
+                                float reach) noexcept {
   try {
-    t.beams.clear(), t.nodes.clear(), t.children.clear(), t.roots.clear();
+    t.beams.clear(), t.nodes.clear(), t.children.clear(), t.root = -1, t.built = false;
     const std::uint32_t B = format::waveBlocksPerSide(w.rays);
-    const glm::vec2 a(t.angle[0], t.angle[1]);
     std::vector<int> level, next;  // the node of each cell of a level of the quadtree, -1 for none
     // The node over nodes kids[0..n) (n >= 1; a lone child stands for its parent).
     auto parentOf = [&](const int* kids, int n) {
@@ -121,7 +121,7 @@ bool WavefrontPointIndex::build(Tree& t, const format::WavefrontPayload& w, floa
       t.nodes.push_back(inner);
       return int(t.nodes.size() - 1);
     };
-    for (std::uint32_t s = 0; s < std::min(w.sheets, format::kMaxSheets); ++s) {
+    if (s < std::min(w.sheets, format::kMaxSheets)) {
       // 1. Leaves: each block's beams, split by the quadrant of the block their triangle lies in
       //    (2 x 2 cells, up to 8 beams and their ghosts), each bounded by its own moved rays;
       //    the block a node over its quadrants.
@@ -172,7 +172,7 @@ bool WavefrontPointIndex::build(Tree& t, const format::WavefrontPayload& w, floa
         level.swap(next);
         side = half;
       }
-      if (!level.empty() && level[0] >= 0) t.roots.push_back(std::uint32_t(level[0]));
+      if (!level.empty()) t.root = level[0];
     }
     t.built = true;
     return true;
@@ -184,8 +184,9 @@ bool WavefrontPointIndex::build(Tree& t, const format::WavefrontPayload& w, floa
 
 int WavefrontPointIndex::begin(const CausticAsset& asset, const CausticFrame& frame) noexcept {
   const CausticAsset* before = asset_ != nullptr ? asset_ : pending_asset_;
-  asset_ = nullptr, pending_asset_ = nullptr, rebuilt_ = 0, steps_ = 0;
+  asset_ = nullptr, pending_asset_ = nullptr, rebuilt_ = 0, steps_ = 0, trees_built_ = 0;
   if (!asset.hasBeams() || !frame.valid || frame.asset != asset.id()) return -1;
+  const std::uint32_t sheets = std::clamp<std::uint32_t>(asset.header().shell_count, 1, format::kMaxSheets);
   if (before != &asset || frame_.asset != frame.asset)
     for (Tree& t : trees_) t.built = false;  // another asset: nothing to keep
   // Each slot's sample at its angle: a tree already built for it, else one to build.
@@ -205,7 +206,9 @@ int WavefrontPointIndex::begin(const CausticAsset& asset, const CausticFrame& fr
     taken[j] = true, tree_of_[k] = j;
     t.built = false;
     t.sample = frame.sample[k], t.angle[0] = frame.angle[k][0], t.angle[1] = frame.angle[k][1];
-    step_tree_[steps_++] = j;
+    for (std::uint32_t sheet = 0; sheet < sheets; ++sheet) step_tree_[steps_] = j, step_sheet_[steps_++] = int(sheet);
+    for (std::uint32_t sheet = sheets; sheet < format::kMaxSheets; ++sheet) t.sheets[sheet] = Sheet{};  // another asset's
+    ++trees_built_;
   }
   frame_ = frame;
   pending_asset_ = &asset;
@@ -219,14 +222,15 @@ bool WavefrontPointIndex::buildStep(int i) noexcept {
   if (w == nullptr) return false;
   const format::AssetHeader& h = CausticAssetAccess::view(*pending_asset_).header();
   const float spacing = 2.0f * h.bounding_radius / float(h.grid_resolution);  // the volume's delta = 2 r_b / M
-  return build(t, *w, spacing, h.volume_radius);
+  return build(t.sheets[step_sheet_[i]], std::uint32_t(step_sheet_[i]), glm::vec2(t.angle[0], t.angle[1]), *w, spacing, h.volume_radius);
 }
 
 bool WavefrontPointIndex::finish() noexcept {
   if (pending_asset_ == nullptr) return false;
   for (int i = 0; i < steps_; ++i)
-    if (!trees_[step_tree_[i]].built) return false;
-  rebuilt_ = steps_;
+    if (!trees_[step_tree_[i]].sheets[step_sheet_[i]].built) return false;
+  for (int i = 0; i < steps_; ++i) trees_[step_tree_[i]].built = true;
+  rebuilt_ = trees_built_;
   reach_ = pending_asset_->header().volume_radius;
   asset_ = pending_asset_;
   return true;
@@ -240,14 +244,15 @@ bool WavefrontPointIndex::prepare(const CausticAsset& asset, const CausticFrame&
   return finish();
 }
 
-glm::vec3 WavefrontPointIndex::treeValue(const Tree& t, const glm::vec3& rel, const glm::vec3& n) const noexcept {
+glm::vec3 WavefrontPointIndex::treeValue(const Tree& tree, const glm::vec3& rel, const glm::vec3& n) noexcept {
   PointReceiver at;
   if (!PointReceiver::make(rel, n, at)) return glm::vec3(0.0f);
   glm::vec3 sum(0.0f);
   std::uint32_t stack[128];
-  for (std::uint32_t root : t.roots) {
+  for (const Sheet& t : tree.sheets) {
+    if (t.root < 0) continue;
     int top = 0;
-    stack[top++] = root;
+    stack[top++] = std::uint32_t(t.root);
     while (top > 0) {
       const Node& node = t.nodes[stack[--top]];
       if (!mayHold(node.bound, at)) continue;
@@ -283,14 +288,15 @@ glm::vec3 WavefrontPointIndex::lookup(const glm::vec3& p, const glm::vec3& n) co
 
 std::size_t WavefrontPointIndex::beamCount() const noexcept {
   std::size_t n = 0;
-  for (const Tree& t : trees_) n += t.built ? t.beams.size() : 0;
+  for (const Tree& t : trees_)
+    for (const Sheet& sheet : t.sheets) n += t.built ? sheet.beams.size() : 0;
   return n;
 }
 
 std::size_t WavefrontPointIndex::bytes() const noexcept {
   std::size_t n = 0;
   for (const Tree& t : trees_)
-    n += t.beams.capacity() * sizeof(WaveBeam) + t.nodes.capacity() * sizeof(Node) + (t.children.capacity() + t.roots.capacity()) * 4;
+    for (const Sheet& s : t.sheets) n += s.beams.capacity() * sizeof(WaveBeam) + s.nodes.capacity() * sizeof(Node) + s.children.capacity() * 4;
   return n;
 }
 

@@ -60,6 +60,15 @@ struct ReceiverPlane {
 
   [[nodiscard]] float pixelArea() const { return (2.0f * extent / float(res)) * (2.0f * extent / float(res)); }
 
+  // Zeroes the pixels of rows [row_begin, row_end) of `image` (res x res, rows from the top) whose
+  // centre lies farther than `radius` from `c`: a wavefront asset's light map beyond its reach,
+  // where lookups are zero.
+  void zeroBeyond(const glm::vec3& c, float radius, glm::vec3* image, int row_begin, int row_end) const {
+    for (int y = std::max(row_begin, 0); y < std::min(row_end, res); ++y)
+      for (int x = 0; x < res; ++x)
+        if (glm::length(pixelCentre(x, y) - c) > radius) image[std::size_t(y) * std::size_t(res) + std::size_t(x)] = glm::vec3(0.0f);
+  }
+
   // The same plane moved by an affine map with uniform scale (e.g. world to object).
   [[nodiscard]] ReceiverPlane transformed(const glm::mat4& m) const {
     ReceiverPlane p = *this;

@@ -25,9 +25,12 @@ class WavefrontPointIndex {
   // no beams, the frame is not valid for it, a sample fails its checksum, or memory runs out
   // (then lookup() returns zero).
   [[nodiscard]] bool prepare(const CausticAsset& asset, const CausticFrame& frame) noexcept;
-  // prepare() in steps for the engine's job system: begin() says how many samples need a tree
-  // (-1: the frame cannot be indexed), buildStep(i) builds one (i < that; any thread, each once),
-  // finish() makes the index live (false when a step failed or was not run).
+  // prepare() in steps for the engine's job system: begin() says how many steps there are, one
+  // for each sheet of each sample that needs a tree (-1: the frame cannot be indexed; at most
+  // kMaxSteps), buildStep(i) builds one (i < that; any thread, each once), finish() makes the
+  // index live (false when a step failed or was not run). A step a sheet, not a sample: the three
+  // samples of a frame would keep one of two threads idle half the time.
+  static constexpr int kMaxSteps = CausticFrame::kMaxSamples * int(format::kMaxSheets);
   [[nodiscard]] int begin(const CausticAsset& asset, const CausticFrame& frame) noexcept;
   [[nodiscard]] bool buildStep(int i) noexcept;
   [[nodiscard]] bool finish() noexcept;
@@ -53,24 +56,32 @@ class WavefrontPointIndex {
   };
 
  private:
+  // One sheet's beams under their quadtree (root -1: no beams).
+  struct Sheet {
+    std::vector<WaveBeam> beams;  // in the sample's frame, moved: what wavefrontValue() tests
+    std::vector<Node> nodes;
+    std::vector<std::uint32_t> children;
+    int root = -1;
+    bool built = false;
+  };
   struct Tree {
     std::uint32_t sample = 0;
     float angle[2] = {0.0f, 0.0f};
-    bool built = false;
-    std::vector<WaveBeam> beams;         // in the sample's frame, moved: what wavefrontValue() tests
-    std::vector<Node> nodes;
-    std::vector<std::uint32_t> children, roots;  // roots: one a sheet
+    bool built = false;  // every sheet
+    Sheet sheets[format::kMaxSheets];
   };
-  [[nodiscard]] bool build(Tree& tree, const format::WavefrontPayload& w, float spacing, float reach) noexcept;
-  [[nodiscard]] glm::vec3 treeValue(const Tree& tree, const glm::vec3& rel, const glm::vec3& n) const noexcept;
+  [[nodiscard]] static bool build(Sheet& sheet, std::uint32_t s, const glm::vec2& angle, const format::WavefrontPayload& w, float spacing,
+                                  float reach) noexcept;
+  [[nodiscard]] static glm::vec3 treeValue(const Tree& tree, const glm::vec3& rel, const glm::vec3& n) noexcept;
 
   Tree trees_[CausticFrame::kMaxSamples];
   int tree_of_[CausticFrame::kMaxSamples] = {0, 1, 2};  // frame slot k -> its tree
   CausticFrame frame_;
   const CausticAsset* asset_ = nullptr;          // live: lookups read it
   const CausticAsset* pending_asset_ = nullptr;  // between begin() and finish()
-  int step_tree_[CausticFrame::kMaxSamples] = {0, 1, 2};  // buildStep(i)'s tree
-  int steps_ = 0;
+  int step_tree_[kMaxSteps] = {};   // buildStep(i)'s tree
+  int step_sheet_[kMaxSteps] = {};  // and its sheet
+  int steps_ = 0, trees_built_ = 0;
   float reach_ = 0.0f;
   int rebuilt_ = 0;
 };

@@ -12,6 +12,7 @@
 #include "caustica/format/asset_reader.h"
 #include "caustica/beam_inscatter.h"
 #include "caustica/live/live_frame.h"
+#include "caustica/runtime.h"
 #include "caustica/wavefront_lookup.h"
 #include "caustica_runtime.h"
 
@@ -22,6 +23,30 @@ namespace caustica::live {
 // shaders' `struct Beam` against them, so neither side can drift alone.
 inline constexpr std::size_t kGpuSplatBeamBytes = 7 * 16;       // beam_splat.comp
 inline constexpr std::size_t kGpuInscatterBeamBytes = 11 * 16;  // inscatter_beams.comp
+
+// How the rasterised light map covers a pixel: Exact, each pixel the footprint overlaps takes the
+// exact overlap (beam_cover.vert/.frag: the exact splat's map, drawn); Samples4, each of 4 samples
+// a pixel takes the footprints over it (beam_raster.vert/.frag: caustic mapping as engines do it
+// with multisampling, edge pixels in quarters).
+enum class RasterCoverage { Exact, Samples4 };
+
+// The sphere beyond which a wavefront frame's light map is zero, as its lookups are (and as
+// WavefrontLightMap makes it): the asset's reach about the caster's centre, in world space
+// (mapReach()). A radius of 0: the whole map.
+struct MapReach {
+  glm::vec3 centre{0.0f};
+  float radius = 0.0f;
+};
+[[nodiscard]] inline MapReach mapReach(const CausticAsset& asset, const CausticFrame& frame) {
+  return {frame.centre_world, asset.header().volume_radius * frame.world_per_object};
+}
+
+// How rasterBeams() draws a light map.
+struct RasterSettings {
+  RasterCoverage coverage = RasterCoverage::Exact;
+  int supersample = 1;  // s > 1: a target s times finer a side, each texel the mean of its s^2 pixels
+  MapReach reach;
+};
 
 // Every method throws Error: Kind::Device when Vulkan is missing or the device fails (the
 // message says why), Kind::Input when called before the matching init.
@@ -53,17 +78,20 @@ class VulkanLive {
                                                    ShaderLanguage language, double* dispatch_ms = nullptr);
   // A wavefront frame's beams (CausticAsset::frameBlendedBeams, world space) splatted exactly onto
   // the receiver (live/shaders/beam_splat.comp): E/E0 per pixel, row by row from the top, as
-  // splatWaveBeams() gives on the CPU. The GPU light map of a wavefront asset.
-  [[nodiscard]] std::vector<glm::vec3> splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane);
-  // The same beams rasterised (live/shaders/beam_raster.vert, .frag; caustic mapping): each
-  // footprint a triangle carrying its flux density, summed by additive blending into a 4x
-  // multisampled RGBA32F target, those under a quarter pixel a point carrying their flux. Edge
-  // pixels get their share in quarters (the error against splatBeams:
-  // GpuLookup.RasterLightMapMatchesTheExactMap). `device_ms`: the draws on the device. With
-  // `supersample` s > 1 the target is s times finer a side and each texel the mean of its s^2
-  // pixels (the edge error falls as 1/s: on the demo's bunny 10.8 % at 1, 3.7 % at 4).
+  // splatWaveBeams() gives on the CPU, zero beyond `reach` (with the frame's mapReach(), what
+  // WavefrontLightMap gives). The GPU light map of a wavefront asset.
+  [[nodiscard]] std::vector<glm::vec3> splatBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane, const MapReach& reach = {});
+  // The same beams rasterised (caustic mapping), summed by additive blending into an RGBA32F
+  // target. RasterCoverage::Exact (beam_cover.vert, .frag): each footprint drawn grown by half a
+  // pixel, each pixel it overlaps adding the exact overlap times its flux density, footprints
+  // inside one pixel all in it: splatBeams' map to float rounding
+  // (GpuLookup.CoverRasterSharesAreTheExactOverlaps). RasterCoverage::Samples4 (beam_raster.vert,
+  // .frag): each footprint a triangle carrying its flux density into a 4x multisampled target,
+  // those under a quarter pixel a point carrying their flux; edge pixels get their share in
+  // quarters (on the demo's bunny 10.8 % rel. L1 off splatBeams'). Supersampling (the sampled
+  // edge error falls as 1/s) and the reach as RasterSettings say. `device_ms`: the draws on the device.
   [[nodiscard]] std::vector<glm::vec3> rasterBeams(const std::vector<WaveBeam>& beams, const ReceiverPlane& plane,
-                                                   double* device_ms = nullptr, int supersample = 1);
+                                                   const RasterSettings& settings = {}, double* device_ms = nullptr);
 
   // Beams (a ray grid's, rayGridBeams(), or a wavefront frame's) integrated along the camera's
   // pixel-centre rays through the medium (live/shaders/inscatter_beams.comp): L/E0 per pixel, row
