@@ -485,7 +485,8 @@ TEST(InscatterBeams, TrianglesThatAreNoBeamGoDownAsPhotons) {
 
 // The footprint (beam_footprint.h) only culls: every beam over every pixel ray gives the same image,
 // for the side camera, for one looking up the axis into the beams (their footprints seen end-on)
-// and for one among them (corners behind the eye: every pixel).
+// and for one among them (corners behind the eye: the bound clipped to the depth the camera can
+// see it at, beam_footprint.h).
 // The footprint is a provable bound with a 1/64-pixel margin, so a culled beam's integral is an
 // exact zero and the sums are added in the same order: the images are equal to the bit. It also
 // evaluates fewer beam-pixel pairs than the box of the same points (the GPU's test).

@@ -360,9 +360,10 @@ static void writeInscatterBeams(const std::vector<WaveBeam>& beams, const Pinhol
     int rect[4];
     beamScreenRect(beams[k], camera, s, rect);
     beam.rect = glm::vec4(float(rect[0]), float(rect[1]), float(rect[2]), float(rect[3]));
-    // The footprint's polygon (an empty or everywhere one: the box alone decides).
+    // The footprint's polygon (an empty or everywhere one, or one of more than the record's six
+    // corners: the box alone decides).
     const BeamFootprint f = beamFootprint(beams[k], camera, s.centre, s.reach);
-    const int corners = f.everywhere ? 0 : f.count;
+    const int corners = f.everywhere || f.count > 6 ? 0 : f.count;
     beam.flux = glm::vec4(beams[k].flux, float(corners));
     for (int c = 0; c < 3; ++c)
       beam.hull[c] = glm::vec4(f.corner[2 * c].x, f.corner[2 * c].y, f.corner[2 * c + 1].x, f.corner[2 * c + 1].y);

@@ -13,10 +13,10 @@ float cross2(const glm::vec2& o, const glm::vec2& a, const glm::vec2& b) {
   return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
 }
 
-// Andrew's monotone chain on at most six points: the hull's corners in `out`, returns their count.
+// Andrew's monotone chain on at most kMaxCorners points: the hull's corners in `out`, returns their count.
 int convexHull(glm::vec2* p, int n, glm::vec2* out) {
   std::sort(p, p + n, [](const glm::vec2& a, const glm::vec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
-  glm::vec2 chain[12];
+  glm::vec2 chain[2 * BeamFootprint::kMaxCorners];
   int k = 0;
   for (int i = 0; i < n; ++i) {  // lower chain
     while (k >= 2 && cross2(chain[k - 2], chain[k - 1], p[i]) <= 0.0f) --k;
@@ -49,27 +49,63 @@ BeamFootprint beamFootprint(const WaveBeam& beam, const PinholeCamera& camera, c
   }
   const float lambda_max = glm::dot(centre - S, d) + reach;
   if (!(lambda_max > lambda_min)) return f;
-  // 2. The six corners, projected; one behind the eye: every pixel.
-  glm::vec2 p[6];
+  // 2. The six corners, relative to the eye, and their depths.
+  glm::vec3 q[6];
+  float z[6];
+  bool behind = false;
   for (int e = 0; e < 2; ++e)
     for (int k = 0; k < 3; ++k) {
       const float lambda = e == 0 ? lambda_min : lambda_max;
-      const glm::vec3 c = beam.x[k] + (lambda - glm::dot(beam.x[k] - S, d)) / cos_k[k] * beam.w[k];
-      const glm::vec3 q = c - camera.eye;
-      const float z = glm::dot(q, camera.forward);
-      if (!(z > 1e-6f)) {
-        f.everywhere = true;
-        return f;
-      }
-      p[3 * e + k] = glm::vec2((glm::dot(q, camera.right) / (z * camera.tan_half) + 1.0f) * 0.5f * float(camera.res),
-                               (1.0f - glm::dot(q, camera.up) / (z * camera.tan_half)) * 0.5f * float(camera.res));
-      if (!std::isfinite(p[3 * e + k].x) || !std::isfinite(p[3 * e + k].y)) {
-        f.everywhere = true;
-        return f;
-      }
+      q[3 * e + k] = beam.x[k] + (lambda - glm::dot(beam.x[k] - S, d)) / cos_k[k] * beam.w[k] - camera.eye;
+      z[3 * e + k] = glm::dot(q[3 * e + k], camera.forward);
+      behind = behind || !(z[3 * e + k] > 1e-6f);
     }
-  // 3. Their convex hull and its rows.
-  f.count = convexHull(p, 6, f.corner);
+  // 3. The points to project: the corners, or (some behind the eye) the hull clipped to the least
+  //    depth z_near at which the camera can see it (beam_footprint.h): the corners in front of
+  //    it, and where each segment from one of those to one short of it crosses it.
+  glm::vec3 keep[BeamFootprint::kMaxCorners];
+  int kept = 0;
+  if (!behind) {
+    std::copy(q, q + 6, keep), kept = 6;
+  } else {
+    // The hull's distance from the eye, bounded below along the directions towards the corners'
+    // centroid and towards ray 0's line: each the least projection of a corner on it.
+    glm::vec3 centroid(0.0f);
+    for (const glm::vec3& c : q) centroid += c / 6.0f;
+    const glm::vec3 to_line = (S - camera.eye) - glm::dot(S - camera.eye, d) * d;
+    float D = 0.0f;
+    for (const glm::vec3& dir : {centroid, to_line}) {
+      const float len = glm::length(dir);
+      if (!(len > 0.0f)) continue;
+      float m = INFINITY;
+      for (const glm::vec3& c : q) m = std::min(m, glm::dot(c, dir) / len);
+      D = std::max(D, m);
+    }
+    const float z_near = 0.999f * D / std::sqrt(1.0f + 2.0f * camera.tan_half * camera.tan_half);
+    if (!(z_near > 1e-6f)) {
+      f.everywhere = true;
+      return f;
+    }
+    for (int i = 0; i < 6; ++i) {
+      if (!(z[i] >= z_near)) continue;
+      keep[kept++] = q[i];
+      for (int j = 0; j < 6; ++j)
+        if (z[j] < z_near) keep[kept++] = q[i] + (z_near - z[i]) / (z[j] - z[i]) * (q[j] - q[i]);
+    }
+    if (kept == 0) return f;  // all of it nearer than the camera sees: nowhere
+  }
+  glm::vec2 p[BeamFootprint::kMaxCorners];
+  for (int i = 0; i < kept; ++i) {
+    const float depth = std::max(glm::dot(keep[i], camera.forward), 1e-6f);
+    p[i] = glm::vec2((glm::dot(keep[i], camera.right) / (depth * camera.tan_half) + 1.0f) * 0.5f * float(camera.res),
+                     (1.0f - glm::dot(keep[i], camera.up) / (depth * camera.tan_half)) * 0.5f * float(camera.res));
+    if (!std::isfinite(p[i].x) || !std::isfinite(p[i].y)) {
+      f.everywhere = true;
+      return f;
+    }
+  }
+  // 4. Their convex hull and its rows.
+  f.count = convexHull(p, kept, f.corner);
   f.y_min = f.corner[0].y, f.y_max = f.corner[0].y;
   for (int c = 1; c < f.count; ++c) f.y_min = std::min(f.y_min, f.corner[c].y), f.y_max = std::max(f.y_max, f.corner[c].y);
   return f;

@@ -10,6 +10,15 @@
 // hull, and (all six in front of the eye) its image lies in the convex hull of their projections.
 // That polygon is tight where the beam is long and thin on screen, where the screen rectangle
 // of the same points holds many times the pixels it meets.
+//
+// Where some of the six corners lie behind the eye (a camera inside the reach, beams passing
+// beside or behind it) their projections are no bound. Then a direction u with
+// min_i (c_i - eye) . u = D > 0 shows every point of the hull at least D from the eye, and a point
+// the camera sees (|x|, |y| <= z tan(fov / 2)) at that distance has depth z >= D / sqrt(1 + 2
+// tan^2): the hull clipped to that depth (its corners in front, and where the segments between a
+// corner in front and one behind cross it) holds every point of the beam in view, and its
+// projection bounds the beam's image. Only where no such u is found (the eye within the hull, or
+// near it) is the footprint every pixel.
 #include <glm/vec2.hpp>
 
 #include "caustica/pinhole_camera.h"
@@ -18,10 +27,11 @@
 namespace caustica {
 
 struct BeamFootprint {
-  glm::vec2 corner[6]{};   // convex polygon in pixel coordinates (x right, y down; pixel (i, j)
-                           // has its centre at (i + 1/2, j + 1/2)), counter-clockwise on screen
+  static constexpr int kMaxCorners = 15;  // six corners in front, or the clipped hull's
+  glm::vec2 corner[kMaxCorners]{};  // convex polygon in pixel coordinates (x right, y down; pixel
+                                    // (i, j) has its centre at (i + 1/2, j + 1/2)), counter-clockwise on screen
   int count = 0;           // its corners; 0: the beam is nowhere in the image
-  bool everywhere = false; // a corner lies behind the eye: every pixel
+  bool everywhere = false; // the eye within (or near) the beam's hull: every pixel
   float y_min = 0.0f, y_max = -1.0f;
 };
 
