@@ -5,7 +5,9 @@
 //     and look up points one by one and in batches (and, for a wavefront, take the frame's beams
 //     and make the frame's light map of a square behind the caster, as a plane and as a UV-mapped
 //     mesh of that square, each thread its own map objects: wavefront_light_map.h's and
-//     wavefront_mesh_light_map.h's "one map serves one frame at a time", many maps at once);
+//     wavefront_mesh_light_map.h's "one map serves one frame at a time", many maps at once; and
+//     build the frame's point index, its steps on this thread and a helper at once, and look up
+//     the points through it: wavefront_point_index.h's steps "on any thread");
 //   - a fourth prepares frames for a light that moves on every call and looks up one point each;
 // so that the first use of every light sample, and its checksum, races between threads. Every
 // result must equal, to the bit, what one thread gets from the same asset opened alone with every
@@ -28,6 +30,7 @@
 #include "caustica/runtime.h"
 #include "caustica/wavefront_light_map.h"
 #include "caustica/wavefront_mesh_light_map.h"
+#include "caustica/wavefront_point_index.h"
 
 namespace {
 
@@ -71,7 +74,28 @@ struct Expected {
   std::vector<std::size_t> beams;                     // wavefront: frameBeams' count per light
   std::vector<std::vector<glm::vec3>> maps;           // wavefront: the light map per light
   std::vector<std::vector<glm::vec3>> mesh_maps;      // wavefront: the mesh's light map per light
+  std::vector<std::vector<glm::vec3>> indexed;        // wavefront: the point index's lookups per light
 };
+
+// The frame's point index, its steps split between the calling thread (even steps) and a helper
+// (odd ones), then its lookups of the points: empty when a step fails.
+std::vector<glm::vec3> indexLookups(caustica::WavefrontPointIndex& index, const CausticAsset& a, const CausticFrame& f,
+                                    const std::vector<glm::vec3>& p, const std::vector<glm::vec3>& n) {
+  const int steps = index.begin(a, f);
+  if (steps < 0) return {};
+  std::vector<char> built(std::size_t(steps), 0);
+  std::thread helper([&] {
+    for (int i = 1; i < steps; i += 2) built[std::size_t(i)] = index.buildStep(i) ? 1 : 0;
+  });
+  for (int i = 0; i < steps; i += 2) built[std::size_t(i)] = index.buildStep(i) ? 1 : 0;
+  helper.join();
+  for (char b : built)
+    if (b == 0) return {};
+  if (!index.finish()) return {};
+  std::vector<glm::vec3> out(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) out[i] = index.lookup(p[i], n[i]);
+  return out;
+}
 
 // A begun light map's steps on the calling thread (a plane's or a mesh's): its 32^2 image, or
 // empty when a step fails.
@@ -146,6 +170,9 @@ bool expectedOf(const std::string& path, Expected& e, bool& wavefront) {
     caustica::WavefrontMeshLightMap mesh_map;
     e.mesh_maps.push_back(wavefront ? meshLightMap(mesh_map, a, f, k) : std::vector<glm::vec3>());
     if (wavefront && e.mesh_maps.back().empty()) return false;
+    caustica::WavefrontPointIndex index;
+    e.indexed.push_back(wavefront ? indexLookups(index, a, f, p, n) : std::vector<glm::vec3>());
+    if (wavefront && e.indexed.back().empty()) return false;
   }
   return true;
 }
@@ -167,7 +194,9 @@ int main(int argc, char** argv) {
       ++failed;
       continue;
     }
-    std::size_t lit = 0, lit_texels = 0, lit_mesh_texels = 0;
+    std::size_t lit = 0, lit_texels = 0, lit_mesh_texels = 0, lit_indexed = 0;
+    for (const auto& light : e.indexed)
+      for (const glm::vec3& v : light) lit_indexed += v.x > 0.0f;
     for (const auto& light : e.single)
       for (const glm::vec3& v : light) lit += v.x > 0.0f;
     for (const auto& map : e.maps)
@@ -191,6 +220,7 @@ int main(int argc, char** argv) {
         std::vector<caustica::WaveBeam> beams;
         caustica::WavefrontLightMap map;  // this thread's, reused from light to light
         caustica::WavefrontMeshLightMap mesh_map;
+        caustica::WavefrontPointIndex index;
         for (int round = 0; round < kRounds; ++round)
           for (int j = 0; j < kLights; ++j) {
             const int k = (j * (2 * t + 1) + t + round) % kLights;  // each thread its own order
@@ -218,6 +248,11 @@ int main(int argc, char** argv) {
               if (mesh_image.size() != mesh_want.size()) ++mismatches;
               for (std::size_t i = 0; i < mesh_image.size() && i < mesh_want.size(); ++i)
                 if (!sameBits(mesh_image[i], mesh_want[i])) ++mismatches;
+              const std::vector<glm::vec3> indexed = indexLookups(index, shared, f, p, n);
+              const std::vector<glm::vec3>& indexed_want = e.indexed[std::size_t(k)];
+              if (indexed.size() != indexed_want.size()) ++mismatches;
+              for (std::size_t i = 0; i < indexed.size() && i < indexed_want.size(); ++i)
+                if (!sameBits(indexed[i], indexed_want[i])) ++mismatches;
             }
           }
       });
@@ -236,9 +271,10 @@ int main(int argc, char** argv) {
     for (int t = 0; t < kWorkers; ++t) threads[std::size_t(t)].join();
     stop = true;
     threads.back().join();
-    const bool ok = mismatches == 0 && invalid == 0 && lit > 0 && (!wavefront || (lit_texels > 0 && lit_mesh_texels > 0));
-    std::printf("%s %s: %d threads x %d lights x %d points (%zu lit; %zu lit light-map texels, %zu on the mesh), %d mismatches, %d invalid frames\n",
-                ok ? "ok" : "FAIL", path.c_str(), kWorkers + 1, kLights, kPoints, lit, lit_texels, lit_mesh_texels, mismatches.load(),
+    const bool ok = mismatches == 0 && invalid == 0 && lit > 0 && (!wavefront || (lit_texels > 0 && lit_mesh_texels > 0 && lit_indexed > 0));
+    std::printf("%s %s: %d threads x %d lights x %d points (%zu lit; %zu lit light-map texels, %zu on the mesh; %zu lit through the index), "
+                "%d mismatches, %d invalid frames\n",
+                ok ? "ok" : "FAIL", path.c_str(), kWorkers + 1, kLights, kPoints, lit, lit_texels, lit_mesh_texels, lit_indexed, mismatches.load(),
                 invalid.load());
     ok ? ++passed : ++failed;
   }
