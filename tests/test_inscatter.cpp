@@ -742,6 +742,38 @@ TEST_F(InscatterCli, ViewLayersAreLiveAndReferenceAndTheFloorHidesAlike) {
   EXPECT_NEAR(beams / reference, 1.0, 0.01);
 }
 
+// The baked shafts that keep the cone: the fog ball's wavefront asset
+// (samples/glass_ball_fog_wavefront.json: one light sample by symmetry, M = 256, 1.8 MB)
+// integrates its stored beams along each view ray (eq. 4, each beam with its own direction for
+// the phase function), where the 96^3 fluence grid of samples/glass_ball_fog.json (17.7 MB)
+// averages the narrow cone over its cells and takes the phase function at a cell's mean
+// direction. Along the demo's row through the axis against the closed form (exact per ray,
+// ball_lens_inscatter.h): measured 0.26 % for the wavefront asset, 2.76 % for the grid. Held: the
+// wavefront within 1 % (live's beams at M = 128 give 0.20 %; what is left is the sampling of M and
+// the records' half floats) and under a third of the grid's.
+TEST_F(InscatterCli, BakedBeamsKeepTheConeTheGridBlurs) {
+  const std::string samples = std::string(CAUSTICA_SAMPLES);
+  const std::string medium = " --medium '{\"scattering\": 0.05, \"absorption\": 0.01, \"g\": 0.3}'";
+  const std::string row = " --light 0,0,1 --inscatter --camera 4,0,-2.75,0,0,-2.75,24 --res 65";
+  ASSERT_EQ(run("reference " + samples + "/glass_ball_fog.json" + row + " --closed-form -o " + path("closed.exr")).code, 0);
+  double error[2] = {0.0, 0.0};
+  const char* recipe[2] = {"glass_ball_fog_wavefront", "glass_ball_fog"};
+  for (int k = 0; k < 2; ++k) {
+    const std::string asset = path(std::string(recipe[k]) + ".caustic"), image = path(std::string(recipe[k]) + ".exr");
+    testing::CliResult r = run("bake " + samples + "/" + recipe[k] + ".json -o " + asset + " --quiet");
+    ASSERT_EQ(r.code, 0) << r.err;
+    r = run("render " + asset + row + medium + " -o " + image);
+    ASSERT_EQ(r.code, 0) << r.err;
+    r = run("compare " + image + " " + path("closed.exr") + " --row 32");
+    ASSERT_EQ(r.code, 0) << r.err;
+    error[k] = nlohmann::json::parse(r.out).value("rel_l1", -1.0);
+    std::printf("%s: the row through the cone %.4f rel. L1 off the closed form\n", recipe[k], error[k]);
+  }
+  EXPECT_GE(error[0], 0.0);
+  EXPECT_LT(error[0], 0.01);
+  EXPECT_LT(error[0], error[1] / 3.0);
+}
+
 // `live --inscatter --spp k^2` is the mean of a k x k grid of view rays in each pixel: the image
 // at k times the resolution averaged in k x k blocks (to 1e-6 relative: the CSV's 9 digits and
 // the order of a four-term float sum), not the one centre ray (which differs), and a count that
