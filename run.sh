@@ -183,8 +183,13 @@ case "$cmd" in
         --method baked,beams,reference --rays 128 --photons 2000000 --reach 3 --exposure 6 --block 4 -o "$out/pool_view.png"
     "$bin" view "$fog" "$out/glass_ball_fog.caustic" --light 0,0.35,1 --camera 5,1.2,-0.5,0,-0.3,-2.2,45 --width 256 \
         --method baked,beams,reference --rays 128 --photons 2000000 --exposure 20 --block 4 -o "$out/fog_view.png"
+    log "baked shafts that keep the cone: the ball baked as a wavefront (samples/glass_ball_fog_wavefront.json), baked | reference"
+    "$bin" bake samples/glass_ball_fog_wavefront.json -o "$out/glass_ball_fog_wavefront.caustic" --quiet
+    "$bin" view "$fog" "$out/glass_ball_fog_wavefront.caustic" --light 0,0.35,1 --camera 5,1.2,-0.5,0,-0.3,-2.2,45 --width 256 \
+        --method baked,reference --photons 2000000 --exposure 20 --block 4 -o "$out/fog_view_wavefront.png"
     log "pictures: $out/fog_baked_beams_reference.png (baked | beams | reference | error), $out/pool_shafts.png"
-    log "          (beams t = 0 | t = 1 | reference | error), $out/pool_floor.png, $out/pool_view.png, $out/fog_view.png"
+    log "          (beams t = 0 | t = 1 | reference | error), $out/pool_floor.png, $out/pool_view.png, $out/fog_view.png,"
+    log "          $out/fog_view_wavefront.png (the wavefront's baked shafts | reference)"
     log "pictures: $out/bunny_wavefront_volume_reference.png (wavefront | grid volume | reference | the"
     log "          wavefront's signed error), $out/bunny_render_reference_error.png (grid | reference | error),"
     log "          $out/bunny_view_wavefront.png and bunny_view.png (what a player sees: wavefront, grid),"
