@@ -459,8 +459,9 @@ TEST_F(GpuLookup, WavefrontLightMapMatchesTheCpuSplat) {
 // view and the C API make): zero where a texel's centre lies beyond the asset's reach, the exact
 // splat elsewhere. A square of half-width 4 r_b, 2.6 r_b behind the posed ball, reaches past it;
 // the test fails if no texel that holds light is cut (the reach would test nothing) or if a map
-// ignores it. Bounds: the compute splat's and the drawing's float rounding, 1e-5 rel. L1 (measured
-// ~1e-7), every cut texel exactly zero.
+// ignores it. Bounds: the compute splat's and the drawing's float rounding against the CPU's
+// splat, 1e-5 rel. L1 (measured 5e-7 here; the bunny's slivers, the worst case seen, 8e-6 in
+// `bench lookup --gpu`), every cut texel exactly zero.
 TEST_F(GpuLookup, LightMapsAreZeroBeyondTheReachAsTheRuntimesAre) {
   caustica::CausticAsset asset;
   std::vector<WaveBeam> beams;
@@ -534,7 +535,9 @@ TEST_F(GpuLookup, RasterLightMapMatchesTheExactMap) {
     ASSERT_GT(sum, 10.0);
     EXPECT_LT(diff / sum, res >= 256 ? 0.02 : 0.04);
     EXPECT_NEAR(sum_raster / sum, 1.0, 1e-3);
-    // Exact coverage: the exact map to float rounding (the overlaps' and the blending's order).
+    // Exact coverage: the exact map to float rounding (the overlaps' and the blending's order):
+    // measured 7-10e-8, held to 1e-4, the compute splat's own per-pixel bound against the CPU
+    // (WavefrontLightMapMatchesTheCpuSplat).
     const std::vector<glm::vec3> cover = gpu.rasterBeams(beams, plane);
     double diff_cover = 0.0;
     for (std::size_t i = 0; i < exact.size(); ++i)

@@ -60,7 +60,7 @@ int renderInscatter(const CausticAsset& asset, const ReceiverOptions& receiver, 
     BeamInscatterSettings s;
     s.integral = inscatter.beamIntegral();
     s.centre = frame.centre_world;
-    s.reach = asset.header().volume_radius * frame.world_per_object;
+    s.reach = asset.frameReach(frame);
     std::vector<BeamFootprint> footprints;
     beamFootprints(frame_beams.data(), frame_beams.size(), camera, s, footprints);
     tbb::parallel_for(tbb::blocked_range<int>(0, (camera.res + 3) / 4), [&](const tbb::blocked_range<int>& bands) {

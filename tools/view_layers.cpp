@@ -58,7 +58,7 @@ std::vector<glm::vec3> inscatterLayer(ViewMethod method, const ViewSources& src,
         BeamInscatterSettings s;
         s.integral = src.integral;
         s.centre = src.frame.centre_world;
-        s.reach = asset.header().volume_radius * src.frame.world_per_object;
+        s.reach = asset.frameReach(src.frame);
         std::vector<BeamFootprint> footprints;
         beamFootprints(beams.data(), beams.size(), camera, s, footprints);
         std::vector<glm::vec3> image(n, glm::vec3(0.0f));

@@ -5,7 +5,7 @@
 // may hold no sample) drawn as one point carrying their flux, so that none is lost between
 // samples. Vertices are pulled from beam_splat.comp's records (no vertex buffer): triangles, 3 a
 // beam (mode 0), or points, 1 a beam (mode 1); the receiver is the live parameters' (common.glsl,
-// hitReceiver() of receiver.glsl). The exact splat is beam_splat.comp; raster_light_map.h draws this.
+// hitReceiver() of receiver.glsl). The exact splat is beam_splat.comp; raster_pass.h draws this.
 #include "common.glsl"
 struct Beam {
   vec4 x[3];  // exit points (w unused)

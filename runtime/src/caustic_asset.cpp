@@ -415,6 +415,8 @@ float CausticAsset::fluenceStep(const CausticFrame& frame, const glm::vec3& p) c
 
 float CausticAsset::volumeReach() const noexcept { return impl_ ? impl_->volume->reach() : 0.0f; }
 
+float CausticAsset::frameReach(const CausticFrame& frame) const noexcept { return header().volume_radius * frame.world_per_object; }
+
 bool CausticAsset::lookupBatchIsSimd() noexcept { return gridLookupSimdAvailable(); }
 
 void CausticAsset::lookupBatch(const CausticFrame& frame, const glm::vec3* p, const glm::vec3* n, glm::vec3* rgb,

@@ -53,7 +53,7 @@ void WavefrontLightMap::splatBand(int b, glm::vec3* image) noexcept {
   // Beyond the asset's reach lookups are zero, and so are the pixels there.
   int r0, r1;
   splat_.bandRows(b, r0, r1);
-  plane_.zeroBeyond(frame_.centre_world, asset_->header().volume_radius * frame_.world_per_object, image, r0, r1);
+  plane_.zeroBeyond(frame_.centre_world, asset_->frameReach(frame_), image, r0, r1);
 }
 
 std::size_t WavefrontLightMap::bytes() const noexcept {

@@ -74,7 +74,7 @@ WavefrontMeshLightMap::Begin WavefrontMeshLightMap::begin(const CausticAsset& as
   res_ = res;
   steps_ = frame.options.wave_blend == WaveBlend::PerRay ? 1 : frame.count;
   centre_ = frame.centre_world;
-  reach_ = asset.header().volume_radius * frame.world_per_object;
+  reach_ = asset.frameReach(frame);
   try {
     // 1. The triangles that meet the reach's cube and have an area in the world and in the map;
     //    each its texel map q -> uv0 + (to_u, to_v) . (q - P0), by the dual basis of its edges.

@@ -227,6 +227,9 @@ class CausticAsset {
   [[nodiscard]] float fluenceStep(const CausticFrame& frame, const glm::vec3& p) const noexcept;
   // The distance from O beyond which the volume holds nothing (object units).
   [[nodiscard]] float volumeReach() const noexcept;
+  // The asset's reach (its header's volume radius) in the frame's world units, about
+  // frame.centre_world: beyond it lookups, light maps and gathered beams are zero.
+  [[nodiscard]] float frameReach(const CausticFrame& frame) const noexcept;
 
   // One light sample's value in its own frame (object space), with the receiver normal n: the
   // building block of lookup(), exposed for tests and tools.

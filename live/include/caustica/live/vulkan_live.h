@@ -38,7 +38,7 @@ struct MapReach {
   float radius = 0.0f;
 };
 [[nodiscard]] inline MapReach mapReach(const CausticAsset& asset, const CausticFrame& frame) {
-  return {frame.centre_world, asset.header().volume_radius * frame.world_per_object};
+  return {frame.centre_world, asset.frameReach(frame)};
 }
 
 // How rasterBeams() draws a light map.
