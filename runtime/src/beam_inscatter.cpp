@@ -90,97 +90,131 @@ double inverseIntegral(const Quadratic& q, double s0, double s1) {
   return std::fabs(prim(s1) - prim(s0));
 }
 
+// One beam seen from one eye: what beamInscatter() computes once per beam, not per view ray
+// (inscatterBeamsImage() integrates a beam along every pixel ray of its footprint from the same
+// eye). Each value is the one the integral would compute itself, in the same order: the images
+// keep their bits.
+class BeamFromEye {
+ public:
+  // False for a beam whose rays diverge by more than ~84 degrees: no beam.
+  bool setup(const WaveBeam& beam, const glm::vec3& o) noexcept {
+    // 1. The frame of ray 0: origin S, z along d; the plane basis (e1, e2).
+    S_ = glm::dvec3(beam.x[0]), d_ = glm::normalize(glm::dvec3(beam.w[0]));
+    orthonormalBasis(d_, e1_, e2_);
+    glm::dvec3 mean_w(0.0);
+    mean_x_ = glm::dvec3(0.0);
+    lambda_min_ = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      cos_k_[k] = glm::dot(glm::dvec3(beam.w[k]), d_);
+      if (!(cos_k_[k] > 0.1)) return false;
+      lambda_min_ = std::max(lambda_min_, glm::dot(glm::dvec3(beam.x[k]) - S_, d_));
+      mean_w += glm::dvec3(beam.w[k]);
+      mean_x_ += glm::dvec3(beam.x[k]) / 3.0;
+    }
+    mean_w_ = glm::normalize(mean_w);
+    const double cos_mean = glm::dot(mean_w_, d_);
+    // 2. What of the view ray o + t v does not depend on v: lambda(t) = l0 + l1 t, the view
+    //    point's and the corners' constant parts (corner k at mu_k = (lambda - (x_k - S) . d) / (w_k . d)).
+    od_ = glm::dvec3(o);
+    l0_ = glm::dot(od_ - S_, d_);
+    x_p_ = glm::dvec2(glm::dot(od_ - S_, e1_), glm::dot(od_ - S_, e2_));
+    for (int k = 0; k < 3; ++k) {
+      const glm::dvec3 xk = glm::dvec3(beam.x[k]) - S_;
+      w_[k] = glm::dvec3(beam.w[k]);
+      const double m0 = (l0_ - glm::dot(xk, d_)) / cos_k_[k];
+      const glm::dvec3 p = xk + m0 * w_[k];
+      corner_p_[k] = glm::dvec2(glm::dot(p, e1_), glm::dot(p, e2_));
+    }
+    flux2_ = 2.0f * beam.flux / float(cos_mean);  // Phi / (|a| / 2 cos) = flux2 / |a|
+    a_exit_ = std::fabs(glm::dot(glm::cross(glm::dvec3(beam.x[1] - beam.x[0]), glm::dvec3(beam.x[2] - beam.x[0])), d_));
+    return true;
+  }
+
+  // L / E0 along o + t v, t in [t0, t1] (beamInscatter()).
+  [[nodiscard]] glm::vec3 along(const glm::vec3& v, float t0, float t1, float medium_start, const Medium& medium,
+                                const BeamInscatterSettings& s) const noexcept {
+    if (!(t0 < t1)) return glm::vec3(0.0f);
+    // 2. Along the view ray: the view point and the corners in the plane's 2D coordinates, each
+    //    linear in t.
+    const glm::dvec3 vd(v);
+    const double l1 = glm::dot(vd, d_);
+    const Linear2 x{x_p_, glm::dvec2(glm::dot(vd, e1_), glm::dot(vd, e2_))};
+    Linear2 corner[3];
+    for (int k = 0; k < 3; ++k) {
+      // mu_k(t) = (l0 + l1 t - xk . d) / cos_k
+      const double m1 = l1 / cos_k_[k];
+      const glm::dvec3 q = m1 * w_[k];
+      corner[k] = Linear2{corner_p_[k], glm::dvec2(glm::dot(q, e1_), glm::dot(q, e2_))};
+    }
+    Quadratic edge[3];
+    for (int k = 0; k < 3; ++k) edge[k] = cross2(minus(corner[(k + 1) % 3], corner[k]), minus(x, corner[k]));
+    const Quadratic area2 = cross2(minus(corner[1], corner[0]), minus(corner[2], corner[0]));  // a(lambda(t))
+
+    // 3. The view ray past the three exit planes: lambda(t) >= lambda_min.
+    double lo = double(t0), hi = double(t1);
+    if (l1 > 0.0) lo = std::max(lo, (lambda_min_ - l0_) / l1);
+    else if (l1 < 0.0) hi = std::min(hi, (lambda_min_ - l0_) / l1);
+    else if (l0_ < lambda_min_) return glm::vec3(0.0f);
+    if (!(lo < hi)) return glm::vec3(0.0f);
+
+    // 4. The breakpoints: every root of the edge functions and of a; inside between two of them
+    //    where the three edge functions share a's sign.
+    Cuts cuts;
+    cuts.t[cuts.n++] = lo, cuts.t[cuts.n++] = hi;
+    for (const Quadratic& q : edge) rootsInside(q, lo, hi, cuts);
+    rootsInside(area2, lo, hi, cuts);
+    std::sort(cuts.t, cuts.t + cuts.n);
+
+    const float phase = henyeyGreenstein(float(glm::dot(mean_w_, -vd)), medium.g);
+    const glm::vec3 scatter = medium.scattering * phase;
+    auto transmittance = [&](double t) {
+      const glm::dvec3 p = od_ + t * vd;
+      const double back = std::max(0.0, glm::dot(p - mean_x_, mean_w_));  // the light's path since the beam left
+      const float light = medium.region.lengthInside(glm::vec3(p - back * mean_w_), glm::vec3(p));
+      return attenuation(medium, float(t - double(medium_start)) + light);
+    };
+    glm::vec3 sum(0.0f);
+    // Roundoff: roots of an edge function and of a that coincide (where the triangle degenerates)
+    // leave slivers whose signs are noise; slivers and triangles degenerate to 1e-6 of the beam's
+    // exit area are skipped (the beam's light crossed there exactly is a set of measure zero).
+    for (int c = 0; c + 1 < cuts.n; ++c) {
+      const double s0 = cuts.t[c], s1 = cuts.t[c + 1];
+      if (!(s1 - s0 > 1e-7 * (1.0 + std::fabs(s0)))) continue;
+      const double mid = 0.5 * (s0 + s1), a = area2.at(mid);
+      if (!(std::fabs(a) > 1e-6 * a_exit_)) continue;
+      bool inside = true;
+      for (const Quadratic& q : edge) inside = inside && q.at(mid) * a >= 0.0;
+      if (!inside) continue;
+      if (s.integral == BeamIntegral::OneSample) {
+        // Eq. 5: the interval's length times the integrand at its middle.
+        sum += float((s1 - s0) / std::fabs(a)) * flux2_ * scatter * transmittance(mid);
+        continue;
+      }
+      // Eq. 4: 1/|a| exactly over each part, T at the part's middle.
+      const int parts = std::max(1, s.pieces);
+      for (int p = 0; p < parts; ++p) {
+        const double u0 = s0 + (s1 - s0) * p / parts, u1 = s0 + (s1 - s0) * (p + 1) / parts;
+        sum += float(inverseIntegral(area2, u0, u1)) * flux2_ * scatter * transmittance(0.5 * (u0 + u1));
+      }
+    }
+    return sum;
+  }
+
+ private:
+  glm::dvec3 S_, d_, e1_, e2_, mean_w_, mean_x_, od_;
+  glm::dvec3 w_[3];
+  glm::dvec2 x_p_, corner_p_[3];
+  double cos_k_[3], lambda_min_, l0_, a_exit_;
+  glm::vec3 flux2_;
+};
+
 }  // namespace
 
 glm::vec3 beamInscatter(const WaveBeam& beam, const glm::vec3& o, const glm::vec3& v, float t0, float t1, float medium_start,
                         const Medium& medium, const BeamInscatterSettings& s) noexcept {
   if (!(t0 < t1)) return glm::vec3(0.0f);
-  // 1. The frame of ray 0: origin S, z along d; the plane basis (e1, e2).
-  const glm::dvec3 S(beam.x[0]), d = glm::normalize(glm::dvec3(beam.w[0]));
-  glm::dvec3 e1, e2;
-  orthonormalBasis(d, e1, e2);
-  glm::dvec3 mean_w(0.0), mean_x(0.0);
-  double lambda_min = 0.0;
-  double cos_k[3];
-  for (int k = 0; k < 3; ++k) {
-    cos_k[k] = glm::dot(glm::dvec3(beam.w[k]), d);
-    if (!(cos_k[k] > 0.1)) return glm::vec3(0.0f);  // rays that diverge by more than ~84 degrees: no beam
-    lambda_min = std::max(lambda_min, glm::dot(glm::dvec3(beam.x[k]) - S, d));
-    mean_w += glm::dvec3(beam.w[k]);
-    mean_x += glm::dvec3(beam.x[k]) / 3.0;
-  }
-  mean_w = glm::normalize(mean_w);
-  const double cos_mean = glm::dot(mean_w, d);
-
-  // 2. Along the view ray: lambda(t) = l0 + l1 t; the view point and the corners in the plane's 2D
-  //    coordinates, each linear in t (corner k at mu_k = (lambda - (x_k - S) . d) / (w_k . d)).
-  const glm::dvec3 od(o), vd(v);
-  const double l0 = glm::dot(od - S, d), l1 = glm::dot(vd, d);
-  auto planar = [&](const glm::dvec3& p, const glm::dvec3& q) {  // p + t q, projected on (e1, e2)
-    return Linear2{glm::dvec2(glm::dot(p, e1), glm::dot(p, e2)), glm::dvec2(glm::dot(q, e1), glm::dot(q, e2))};
-  };
-  const Linear2 x = planar(od - S, vd);
-  Linear2 corner[3];
-  for (int k = 0; k < 3; ++k) {
-    const glm::dvec3 xk = glm::dvec3(beam.x[k]) - S, wk(beam.w[k]);
-    // mu_k(t) = (l0 + l1 t - xk . d) / cos_k
-    const double m0 = (l0 - glm::dot(xk, d)) / cos_k[k], m1 = l1 / cos_k[k];
-    corner[k] = planar(xk + m0 * wk, m1 * wk);
-  }
-  Quadratic edge[3];
-  for (int k = 0; k < 3; ++k) edge[k] = cross2(minus(corner[(k + 1) % 3], corner[k]), minus(x, corner[k]));
-  const Quadratic area2 = cross2(minus(corner[1], corner[0]), minus(corner[2], corner[0]));  // a(lambda(t))
-
-  // 3. The view ray past the three exit planes: lambda(t) >= lambda_min.
-  double lo = double(t0), hi = double(t1);
-  if (l1 > 0.0) lo = std::max(lo, (lambda_min - l0) / l1);
-  else if (l1 < 0.0) hi = std::min(hi, (lambda_min - l0) / l1);
-  else if (l0 < lambda_min) return glm::vec3(0.0f);
-  if (!(lo < hi)) return glm::vec3(0.0f);
-
-  // 4. The breakpoints: every root of the edge functions and of a; inside between two of them
-  //    where the three edge functions share a's sign.
-  Cuts cuts;
-  cuts.t[cuts.n++] = lo, cuts.t[cuts.n++] = hi;
-  for (const Quadratic& q : edge) rootsInside(q, lo, hi, cuts);
-  rootsInside(area2, lo, hi, cuts);
-  std::sort(cuts.t, cuts.t + cuts.n);
-
-  const glm::vec3 flux2 = 2.0f * beam.flux / float(cos_mean);  // Phi / (|a| / 2 cos) = flux2 / |a|
-  const float phase = henyeyGreenstein(float(glm::dot(mean_w, -vd)), medium.g);
-  const glm::vec3 scatter = medium.scattering * phase;
-  auto transmittance = [&](double t) {
-    const glm::dvec3 p = od + t * vd;
-    const double back = std::max(0.0, glm::dot(p - mean_x, mean_w));  // the light's path since the beam left
-    const float light = medium.region.lengthInside(glm::vec3(p - back * mean_w), glm::vec3(p));
-    return attenuation(medium, float(t - double(medium_start)) + light);
-  };
-  glm::vec3 sum(0.0f);
-  // Roundoff: roots of an edge function and of a that coincide (where the triangle degenerates)
-  // leave slivers whose signs are noise; slivers and triangles degenerate to 1e-6 of the beam's
-  // exit area are skipped (the beam's light crossed there exactly is a set of measure zero).
-  const double a_exit = std::fabs(glm::dot(glm::cross(glm::dvec3(beam.x[1] - beam.x[0]), glm::dvec3(beam.x[2] - beam.x[0])), d));
-  for (int c = 0; c + 1 < cuts.n; ++c) {
-    const double s0 = cuts.t[c], s1 = cuts.t[c + 1];
-    if (!(s1 - s0 > 1e-7 * (1.0 + std::fabs(s0)))) continue;
-    const double mid = 0.5 * (s0 + s1), a = area2.at(mid);
-    if (!(std::fabs(a) > 1e-6 * a_exit)) continue;
-    bool inside = true;
-    for (const Quadratic& q : edge) inside = inside && q.at(mid) * a >= 0.0;
-    if (!inside) continue;
-    if (s.integral == BeamIntegral::OneSample) {
-      // Eq. 5: the interval's length times the integrand at its middle.
-      sum += float((s1 - s0) / std::fabs(a)) * flux2 * scatter * transmittance(mid);
-      continue;
-    }
-    // Eq. 4: 1/|a| exactly over each part, T at the part's middle.
-    const int parts = std::max(1, s.pieces);
-    for (int p = 0; p < parts; ++p) {
-      const double u0 = s0 + (s1 - s0) * p / parts, u1 = s0 + (s1 - s0) * (p + 1) / parts;
-      sum += float(inverseIntegral(area2, u0, u1)) * flux2 * scatter * transmittance(0.5 * (u0 + u1));
-    }
-  }
-  return sum;
+  BeamFromEye b;
+  return b.setup(beam, o) ? b.along(v, t0, t1, medium_start, medium, s) : glm::vec3(0.0f);
 }
 
 void beamScreenRect(const WaveBeam& beam, const PinholeCamera& camera, const BeamInscatterSettings& s, int rect[4]) noexcept {
@@ -240,6 +274,8 @@ std::size_t inscatterBeamsImage(const WaveBeam* beams, std::size_t count, const 
     const WaveBeam& beam = beams[b];
     const BeamFootprint f = footprints != nullptr ? footprints[b] : beamFootprint(beam, camera, s.centre, s.reach);
     if (f.count == 0 && !f.everywhere) continue;
+    BeamFromEye seen;  // the beam's own part of every pixel's integral, once
+    const bool integrable = seen.setup(beam, camera.eye);
     const int j0 = f.everywhere ? row_begin : std::max(row_begin, int(std::floor(f.y_min - 0.5f))),
               j1 = f.everywhere ? row_end - 1 : std::min(row_end - 1, int(std::ceil(f.y_max - 0.5f)));
     for (int j = j0; j <= j1; ++j) {
@@ -248,7 +284,7 @@ std::size_t inscatterBeamsImage(const WaveBeam* beams, std::size_t count, const 
       for (int i = i0; i <= i1; ++i) {
         const PixelRay& r = rays[std::size_t(j - row_begin) * std::size_t(res) + std::size_t(i)];
         if (!(r.a < r.b)) continue;
-        image[std::size_t(j) * std::size_t(res) + std::size_t(i)] += beamInscatter(beam, camera.eye, r.v, r.a, r.b, r.m0, medium, s);
+        if (integrable) image[std::size_t(j) * std::size_t(res) + std::size_t(i)] += seen.along(r.v, r.a, r.b, r.m0, medium, s);
         ++evaluated;
       }
     }

@@ -83,6 +83,7 @@ struct Medium {
 // exp(-c_e l) per channel.
 [[nodiscard]] inline glm::vec3 attenuation(const Medium& m, float length) noexcept {
   const glm::vec3 ce = m.extinction();
+  if (ce.x == ce.y && ce.y == ce.z) return glm::vec3(std::exp(-ce.x * length));  // grey: one exp, the same value
   return glm::vec3(std::exp(-ce.x * length), std::exp(-ce.y * length), std::exp(-ce.z * length));
 }
 
