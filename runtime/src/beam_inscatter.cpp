@@ -90,6 +90,53 @@ double inverseIntegral(const Quadratic& q, double s0, double s1) {
   return std::fabs(prim(s1) - prim(s0));
 }
 
+// inverseIntegral(q, u[p], u[p + 1]) for each part p < parts of one interval (at most
+// kMaxPieces), each the same value: the roots found once, and the antiderivative at a breakpoint
+// two parts share evaluated once where neither part's floor applies there (so both would compute
+// it alike).
+constexpr int kMaxPieces = 16;
+void inverseIntegralPieces(const Quadratic& q, const double* u, int parts, double* out) {
+  const double disc = q.c1 * q.c1 - 4.0 * q.c2 * q.c0;
+  double k = 0.0, r1 = 0.0, r2 = 0.0;
+  bool simple = false;  // two distinct real roots
+  if (disc < 0.0) {
+    k = std::sqrt(-disc);
+  } else {
+    const double h = -0.5 * (q.c1 + std::copysign(std::sqrt(disc), q.c1));
+    r1 = h / q.c2, r2 = h != 0.0 ? q.c0 / h : r1;
+    simple = !(std::fabs(r1 - r2) <= 1e-9 * (1.0 + std::fabs(r1)));
+  }
+  double floor_t[kMaxPieces];
+  bool general[kMaxPieces];  // the part takes the quadratic's branch of inverseIntegral()
+  for (int p = 0; p < parts; ++p) {
+    floor_t[p] = 1e-9 * (1.0 + std::fabs(u[p]) + std::fabs(u[p + 1]));
+    general[p] = !nearlyLinear(q, u[p + 1] - u[p], u[p]) && (disc < 0.0 || simple);
+  }
+  // The antiderivative at breakpoint b for part p (its floor).
+  auto prim = [&](int b, int p) {
+    if (disc < 0.0) return std::atan((2.0 * q.c2 * u[b] + q.c1) / k);
+    auto flog = [&](double x) { return std::log(std::max(std::fabs(x), floor_t[p])); };
+    return (flog(u[b] - r1) - flog(u[b] - r2)) / (q.c2 * (r1 - r2));
+  };
+  double shared = 0.0;  // the antiderivative at u[p], when part p - 1 left it for part p
+  bool have_shared = false;
+  for (int p = 0; p < parts; ++p) {
+    if (!general[p]) {
+      out[p] = inverseIntegral(q, u[p], u[p + 1]);
+      have_shared = false;
+      continue;
+    }
+    const double at0 = have_shared ? shared : prim(p, p);
+    const double at1 = prim(p + 1, p);
+    out[p] = disc < 0.0 ? std::fabs(2.0 / k * (at1 - at0)) : std::fabs(at1 - at0);
+    // Part p + 1 may reuse at1 where no floor touches it: for the atan form always, else where
+    // u[p + 1] is farther from both roots than either part's floor.
+    have_shared = p + 1 < parts && general[p + 1] &&
+                  (disc < 0.0 || std::min(std::fabs(u[p + 1] - r1), std::fabs(u[p + 1] - r2)) > std::max(floor_t[p], floor_t[p + 1]));
+    shared = at1;
+  }
+}
+
 // One beam seen from one eye: what beamInscatter() computes once per beam, not per view ray
 // (inscatterBeamsImage() integrates a beam along every pixel ray of its footprint from the same
 // eye). Each value is the one the integral would compute itself, in the same order: the images
@@ -192,10 +239,18 @@ class BeamFromEye {
       }
       // Eq. 4: 1/|a| exactly over each part, T at the part's middle.
       const int parts = std::max(1, s.pieces);
-      for (int p = 0; p < parts; ++p) {
-        const double u0 = s0 + (s1 - s0) * p / parts, u1 = s0 + (s1 - s0) * (p + 1) / parts;
-        sum += float(inverseIntegral(area2, u0, u1)) * flux2_ * scatter * transmittance(0.5 * (u0 + u1));
+      if (parts > kMaxPieces) {
+        for (int p = 0; p < parts; ++p) {
+          const double u0 = s0 + (s1 - s0) * p / parts, u1 = s0 + (s1 - s0) * (p + 1) / parts;
+          sum += float(inverseIntegral(area2, u0, u1)) * flux2_ * scatter * transmittance(0.5 * (u0 + u1));
+        }
+        continue;
       }
+      double u[kMaxPieces + 1], part[kMaxPieces];
+      u[0] = s0 + (s1 - s0) * 0 / parts;
+      for (int p = 0; p < parts; ++p) u[p + 1] = s0 + (s1 - s0) * (p + 1) / parts;
+      inverseIntegralPieces(area2, u, parts, part);
+      for (int p = 0; p < parts; ++p) sum += float(part[p]) * flux2_ * scatter * transmittance(0.5 * (u[p] + u[p + 1]));
     }
     return sum;
   }
