@@ -137,6 +137,22 @@ void inverseIntegralPieces(const Quadratic& q, const double* u, int parts, doubl
   }
 }
 
+// How many parts eq. 4 takes over an inside interval of length `span`: T = exp(-E), and its
+// exponent E = c_e (l1 + l2) grows along the view ray at most 2 c_e a unit (the view's path l2 at
+// rate 1, the light's l1 at most 1), so over the interval by dE <= 2 c_max span; a part each
+// kPartExponent of it, at most `most` (BeamInscatterSettings::pieces) and at least one. On a
+// part with dE <= kPartExponent the midpoint's T is within dE / 2 = 0.5 % of T anywhere on it (the
+// error of the sum far less: it is first order only where 1/|a| piles up at one end), and the
+// short intervals of beams crossed sideways take one part where they took four. (The Vulkan
+// passes keep `most` parts: their float antiderivative over a whole interval at once was 5.9e-5
+// rel. L1 from this double one where in parts it is 1.1e-5, InscatterBeams.VulkanMatchesTheCpu.)
+constexpr double kPartExponent = 0.01;
+int integralParts(double span, double c_max, int most) noexcept {
+  most = std::max(1, most);
+  const double want = std::ceil(2.0 * c_max * span / kPartExponent);
+  return want >= double(most) ? most : std::max(1, int(want));
+}
+
 // One beam seen from one eye: what beamInscatter() computes once per beam, not per view ray
 // (inscatterBeamsImage() integrates a beam along every pixel ray of its footprint from the same
 // eye). Each value is the one the integral would compute itself, in the same order: the images
@@ -212,6 +228,8 @@ class BeamFromEye {
     rootsInside(area2, lo, hi, cuts);
     std::sort(cuts.t, cuts.t + cuts.n);
 
+    const glm::vec3 ce = medium.extinction();
+    const double c_max = double(std::max({ce.x, ce.y, ce.z}));
     const float phase = henyeyGreenstein(float(glm::dot(mean_w_, -vd)), medium.g);
     const glm::vec3 scatter = medium.scattering * phase;
     auto transmittance = [&](double t) {
@@ -237,8 +255,8 @@ class BeamFromEye {
         sum += float((s1 - s0) / std::fabs(a)) * flux2_ * scatter * transmittance(mid);
         continue;
       }
-      // Eq. 4: 1/|a| exactly over each part, T at the part's middle.
-      const int parts = std::max(1, s.pieces);
+      // Eq. 4: 1/|a| exactly over each part, T at the part's middle, in as many parts as T needs.
+      const int parts = integralParts(s1 - s0, c_max, s.pieces);
       if (parts > kMaxPieces) {
         for (int p = 0; p < parts; ++p) {
           const double u0 = s0 + (s1 - s0) * p / parts, u1 = s0 + (s1 - s0) * (p + 1) / parts;

@@ -18,7 +18,9 @@
 // view ray's from its origin.
 //   Integrated (eq. 4): int F c_s f_p T dt over each inside interval, 1/|a| integrated exactly
 //     (its antiderivative: the integral stays finite and right where a view ray passes near a
-//     focus), T at the midpoint of each of `pieces` parts.
+//     focus), T at the midpoint of each of up to `pieces` parts: one for each 0.01 by which the
+//     exponent of T can change over the interval (2 c_e a unit of the view ray at most), so that
+//     a short interval, a beam crossed sideways, takes one.
 //   OneSample (eq. 5): delta_l F(t_mid) c_s f_p T(t_mid), delta_l the interval's length.
 #include <cstddef>
 #include <vector>
@@ -37,7 +39,7 @@ enum class BeamIntegral : unsigned { OneSample = 0, Integrated = 1 };
 
 struct BeamInscatterSettings {
   BeamIntegral integral = BeamIntegral::Integrated;
-  int pieces = 4;              // Integrated: parts of an inside interval, each with its own T
+  int pieces = 4;              // Integrated: the most parts of an inside interval, each with its own T
   glm::vec3 centre{0.0f};      // beams are gathered within `reach` of this point (the caster's O)
   float reach = 1e30f;
 };
