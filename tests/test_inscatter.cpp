@@ -337,34 +337,19 @@ TEST(InscatterBaked, FluenceIsAtLeastTheIrradianceAndEqualsItForRadialLight) {
   EXPECT_NEAR(sample.cells[n + axis].rgb[0] / sample.cells[axis].rgb[0], 1.0, 0.03);
 }
 
-// One beam converging towards a focus 2 units past its exit, seen along a view ray that runs
-// inside it: the integrated form (eq. 4) against a brute-force midpoint sum over 2e6 steps of
-// the fluence Phi / (|a(lambda)| / 2 cos) from the characteristic polynomial of characteristic.h
-// (an independent computation: its own two-plane frame) and a barycentric inside test of each
-// point; and the one-sample form (eq. 5), which misses the 1/a growth along the ray by far more.
-TEST(InscatterBeams, IntegratedFormIsExactAlongAConvergingBeam) {
-  WaveBeam beam;
-  const glm::vec3 focus(0.0f, 0.0f, -2.0f);
-  const glm::vec3 corner[3] = {{0.1f, 0.0f, 0.0f}, {-0.05f, 0.09f, 0.0f}, {-0.05f, -0.08f, 0.0f}};
-  for (int k = 0; k < 3; ++k) beam.x[k] = corner[k], beam.w[k] = glm::normalize(focus - corner[k]);
-  beam.flux = glm::vec3(0.01f);
-  const Medium medium = fog(0.1f, 0.05f, 0.3f);
-  BeamInscatterSettings s;
-  s.pieces = 64;  // T varies by exp(-0.15 * 1.7): the midpoint rule on 64 parts is exact to ~1e-6
-  // The view ray: from beside the beam's exit, slightly across its axis, stopping short of the focus.
-  const glm::vec3 o(0.01f, 0.005f, 0.5f), v = glm::normalize(glm::vec3(0.005f, -0.004f, -1.0f));
-  const float t1 = 2.2f;
-  const glm::vec3 integrated = beamInscatter(beam, o, v, 0.0f, t1, 0.0f, medium, s);
-  s.integral = BeamIntegral::OneSample;
-  const glm::vec3 one = beamInscatter(beam, o, v, 0.0f, t1, 0.0f, medium, s);
-  // Brute force.
+// Eq. 4 for one beam by brute force: a midpoint sum over `steps` steps of [0, t1] of the fluence
+// Phi / (|a(lambda)| / 2 cos) from the characteristic polynomial of characteristic.h (an
+// independent computation: its own two-plane frame), a barycentric inside test of each point, and
+// the medium's attenuation of both paths (channel 0; the light's path from the beam's mean exit
+// point, the view's from o; a medium everywhere).
+double bruteForceBeam(const WaveBeam& beam, const glm::vec3& o, const glm::vec3& v, float t1, const Medium& medium, int steps) {
   const glm::dvec3 S(beam.x[0]), d(beam.w[0]);
   const Characteristic<double> ch = tripletCharacteristic(S, d, glm::dvec3(beam.x[1]), glm::dvec3(beam.w[1]), glm::dvec3(beam.x[2]), glm::dvec3(beam.w[2]));
   glm::dvec3 wm(0.0), xm(0.0);
   for (int k = 0; k < 3; ++k) wm += glm::dvec3(beam.w[k]), xm += glm::dvec3(beam.x[k]) / 3.0;
   wm = glm::normalize(wm);
   const double phase = henyeyGreenstein(float(glm::dot(wm, -glm::dvec3(v))), medium.g);
-  const int steps = 2000000;
+  const double scattering = double(medium.scattering.x), extinction = double(medium.extinction().x);
   double brute = 0.0;
   for (int n = 0; n < steps; ++n) {
     const double t = (n + 0.5) * t1 / steps;
@@ -382,14 +367,66 @@ TEST(InscatterBeams, IntegratedFormIsExactAlongAConvergingBeam) {
     const double total = glm::dot(glm::cross(p[1] - p[0], p[2] - p[0]), d);
     const double b0 = glm::dot(glm::cross(p[1] - x, p[2] - x), d) / total, b1 = glm::dot(glm::cross(p[2] - x, p[0] - x), d) / total;
     if (b0 < 0.0 || b1 < 0.0 || 1.0 - b0 - b1 < 0.0) continue;
-    const double fluence = 2.0 * 0.01 / (std::fabs(ch.area2(lambda)) * glm::dot(wm, d));
+    const double fluence = 2.0 * double(beam.flux.x) / (std::fabs(ch.area2(lambda)) * glm::dot(wm, d));
     const double light = std::max(0.0, glm::dot(x - xm, wm));
-    brute += 0.1 * phase * fluence * std::exp(-0.15 * (t + light)) * t1 / steps;
+    brute += scattering * phase * fluence * std::exp(-extinction * (t + light)) * t1 / steps;
   }
+  return brute;
+}
+
+// The beam of the two tests below: converging towards a focus 2 units past its exit.
+WaveBeam convergingBeam() {
+  WaveBeam beam;
+  const glm::vec3 focus(0.0f, 0.0f, -2.0f);
+  const glm::vec3 corner[3] = {{0.1f, 0.0f, 0.0f}, {-0.05f, 0.09f, 0.0f}, {-0.05f, -0.08f, 0.0f}};
+  for (int k = 0; k < 3; ++k) beam.x[k] = corner[k], beam.w[k] = glm::normalize(focus - corner[k]);
+  beam.flux = glm::vec3(0.01f);
+  return beam;
+}
+
+// The beam seen along a view ray that runs inside it: the integrated form (eq. 4) against brute
+// force, and the one-sample form (eq. 5), which misses the 1/a growth along the ray by far more.
+TEST(InscatterBeams, IntegratedFormIsExactAlongAConvergingBeam) {
+  const WaveBeam beam = convergingBeam();
+  const Medium medium = fog(0.1f, 0.05f, 0.3f);
+  BeamInscatterSettings s;
+  s.pieces = 64;  // T varies by exp(-0.15 * 1.7): the midpoint rule on ~50 parts is exact to ~1e-6
+  // The view ray: from beside the beam's exit, slightly across its axis, stopping short of the focus.
+  const glm::vec3 o(0.01f, 0.005f, 0.5f), v = glm::normalize(glm::vec3(0.005f, -0.004f, -1.0f));
+  const float t1 = 2.2f;
+  const glm::vec3 integrated = beamInscatter(beam, o, v, 0.0f, t1, 0.0f, medium, s);
+  s.integral = BeamIntegral::OneSample;
+  const glm::vec3 one = beamInscatter(beam, o, v, 0.0f, t1, 0.0f, medium, s);
+  const double brute = bruteForceBeam(beam, o, v, t1, medium, 2000000);
   ASSERT_GT(brute, 0.0);
   std::printf("converging beam: integrated %.6g, one-sample %.6g, brute force %.6g\n", integrated.x, one.x, brute);
   EXPECT_NEAR(integrated.x / brute, 1.0, 1e-3);
   EXPECT_GT(std::fabs(one.x / brute - 1.0), 0.05);
+}
+
+// Eq. 4 takes as many parts as T needs (a part for each 0.01 of T's exponent over the interval,
+// at most `pieces`, 4): the beam crossed sideways, ~0.2 units inside it, in thin fog (c_e 0.015:
+// dE = 2 c_e 0.2 = 0.006, one part) and in a dense medium (c_e 0.9: dE 0.36, the most, four),
+// against brute force over 4e6 steps. Tolerances: a part's midpoint T errs at second order where
+// 1/|a| is nearly even over it, as across a beam away from its focus, (dE / parts)^2 / 24: 1.5e-6
+// (one part) and 3.4e-4 (four); the brute force's steps meet the beam's sides to 2.5e-6 of the
+// interval. Measured 1.8e-6 and 1.6e-5 relative; allowed 1e-5 and 1e-4.
+TEST(InscatterBeams, PartsFollowTheAttenuation) {
+  const WaveBeam beam = convergingBeam();
+  const glm::vec3 o(-1.0f, 0.01f, -0.7f), v = glm::normalize(glm::vec3(1.0f, 0.0f, -0.05f));
+  const float t1 = 2.0f;
+  const Medium media[2] = {fog(0.01f, 0.005f, 0.3f), fog(0.5f, 0.4f, 0.3f)};
+  const double allowed[2] = {1e-5, 1e-4};
+  for (int m = 0; m < 2; ++m) {
+    const Medium& medium = media[m];
+    BeamInscatterSettings s;
+    const glm::vec3 integrated = beamInscatter(beam, o, v, 0.0f, t1, 0.0f, medium, s);
+    const double brute = bruteForceBeam(beam, o, v, t1, medium, 4000000);
+    ASSERT_GT(brute, 0.0);
+    std::printf("beam crossed sideways, c_e %.3f: integrated %.8g, brute force %.8g, relative %.2e\n",
+                double(medium.extinction().x), double(integrated.x), brute, double(integrated.x) / brute - 1.0);
+    EXPECT_NEAR(double(integrated.x) / brute, 1.0, allowed[m]);
+  }
 }
 
 // The live beam pass (paper 002's beams: the ray grid's triangles) against the closed form, at
