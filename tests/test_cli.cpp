@@ -231,7 +231,7 @@ TEST_F(Cli, BenchLookupLiveIsForWavefrontAssets) {
   const Result r = run("bench lookup " + wave + " --points 1000 --repeats 1 --live " + scene);
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
-  for (const char* key : {"light_map_ms", "live_frame_ms", "light_map_vs_live", "index_rotated_per_s"})
+  for (const char* key : {"light_map_ms", "light_map_fresh_ms", "live_frame_ms", "light_map_vs_live", "index_rotated_per_s"})
     EXPECT_GT(j.value(key, 0.0), 0.0) << key << " in " << r.out;
   const Result refused = run("bench lookup " + grid + " --points 1000 --repeats 1 --live " + grid_scene);
   EXPECT_EQ(refused.code, 2) << refused.err;

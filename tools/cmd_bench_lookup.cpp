@@ -9,10 +9,12 @@
 //   light_map_ms           wavefront assets: a frame's exact light map (every beam of its three
 //                          samples splatted, lookup_options.h exactWavefrontMeans) on a 256^2
 //                          square of half-width 2 r_b facing the light 2 r_b behind the centre,
-//                          all threads: what an engine does once a frame instead of point lookups
+//                          all threads: what an engine does once a frame instead of point lookups,
+//                          its map kept from frame to frame (light_map_fresh_ms: a new map each frame)
 //   mesh_light_map_ms      the same square as a UV-mapped mesh of 512 triangles
-//                          (wavefront_mesh_light_map.h), all threads; mesh_light_map_vs_plane the
-//                          ratio, mesh_light_map_max_diff its largest texel difference over the peak
+//                          (wavefront_mesh_light_map.h), all threads, a new map each frame;
+//                          mesh_light_map_vs_plane its ratio to light_map_fresh_ms,
+//                          mesh_light_map_max_diff its largest texel difference over the peak
 // `rotated` fetches three samples, so its physical limit is a third of the baseline. For a
 // wavefront asset the points are random points of the volume's ball, and again points where the
 // rotated lookup is lit (lit_rotated_per_s: a receiver inside the caustic, the costly case), and
@@ -307,15 +309,27 @@ Run addBenchLookup(CLI::App& app) {
       const glm::vec3 L = glm::normalize(glm::vec3(l[0], l[1], l[2]));
       ReceiverPlane plane;
       const glm::vec3 up_hint = std::fabs(L.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
-      if (ReceiverPlane::make(O - 2.0f * h.bounding_radius * L, L, up_hint, 2.0f * h.bounding_radius, 256, plane))
+      std::vector<double> fresh_s;
+      if (ReceiverPlane::make(O - 2.0f * h.bounding_radius * L, L, up_hint, 2.0f * h.bounding_radius, 256, plane)) {
+        // A new map each frame (its 36 MB of buffers allocated and faulted in again), then one
+        // map kept from frame to frame as an engine keeps it (the first frame untimed: it sizes them).
         for (int r = 0; r < std::max(3, o->repeats); ++r) {
           const auto a = std::chrono::steady_clock::now();
           const std::vector<glm::vec3> img = exactWavefrontMeans(asset, frames[0], plane);
-          map_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+          fresh_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
           guard += img[img.size() / 2].x;
         }
+        WavefrontLightMap kept;
+        for (int r = -1; r < std::max(3, o->repeats); ++r) {
+          const auto a = std::chrono::steady_clock::now();
+          const std::vector<glm::vec3> img = exactWavefrontMeans(kept, asset, frames[0], plane);
+          if (r >= 0) map_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+          guard += img[img.size() / 2].x;
+        }
+      }
       if (!map_s.empty()) {
         j["light_map_ms"] = median(map_s) * 1e3;
+        j["light_map_fresh_ms"] = median(fresh_s) * 1e3;
         // The same square as a UV-mapped mesh of 16 x 16 quads (texel (i, j) on pixel (i, j)):
         // the mesh light map's cost and its largest texel difference from the plane's, over the peak.
         const int cuts = 16;
@@ -346,7 +360,7 @@ Run addBenchLookup(CLI::App& app) {
         }
         j["mesh_light_map_ms"] = median(mesh_s) * 1e3;
         j["mesh_light_map_triangles"] = indices.size() / 3;
-        j["mesh_light_map_vs_plane"] = median(mesh_s) / median(map_s);
+        j["mesh_light_map_vs_plane"] = median(mesh_s) / median(fresh_s);
         j["mesh_light_map_max_diff"] = peak > 0.0 ? worst / peak : 0.0;
       }
       if (!o->live_scene.empty() && !map_s.empty()) {

@@ -149,6 +149,12 @@ std::vector<glm::vec3> exactWavefrontMeans(const CausticAsset& asset, const Caus
   return image;
 }
 
+std::vector<glm::vec3> exactWavefrontMeans(WavefrontLightMap& map, const CausticAsset& asset, const CausticFrame& frame,
+                                           const ReceiverPlane& plane) {
+  if (!map.begin(asset, frame, plane)) throw Error("not a wavefront frame of this asset");
+  return runLightMapSteps(map, plane.res);
+}
+
 std::vector<glm::vec3> exactWavefrontMeshMeans(const CausticAsset& asset, const CausticFrame& frame, const ReceiverMesh& mesh, int res) {
   WavefrontMeshLightMap map;
   switch (map.begin(asset, frame, mesh, res)) {

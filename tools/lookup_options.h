@@ -7,6 +7,7 @@
 
 #include "caustica/receiver_plane.h"
 #include "caustica/runtime.h"
+#include "caustica/wavefront_light_map.h"
 #include "caustica/wavefront_mesh_light_map.h"
 
 namespace caustica::cli {
@@ -48,6 +49,9 @@ void checkFrame(const CausticFrame& frame);
 // `fell_back` (may be null) gets the share of the flux that was cross-faded.
 [[nodiscard]] std::vector<glm::vec3> exactWavefrontMeans(const CausticAsset& asset, const CausticFrame& frame,
                                                          const ReceiverPlane& plane, double* fell_back = nullptr);
+// The same with `map` kept from frame to frame, as an engine keeps it (its buffers reused).
+[[nodiscard]] std::vector<glm::vec3> exactWavefrontMeans(WavefrontLightMap& map, const CausticAsset& asset, const CausticFrame& frame,
+                                                         const ReceiverPlane& plane);
 // The same on a UV-mapped receiver mesh (wavefront_mesh_light_map.h): a res x res texture.
 [[nodiscard]] std::vector<glm::vec3> exactWavefrontMeshMeans(const CausticAsset& asset, const CausticFrame& frame, const ReceiverMesh& mesh,
                                                              int res);
