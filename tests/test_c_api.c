@@ -288,10 +288,10 @@ int main(int argc, char** argv) {
       CHECK(finite);
       CHECK(total <= 3.14159265 * (1.0 + 1e-4) && total > 0.85 * 3.14159265);
       CHECK(peak > 1.0); /* near the focus the light is concentrated */
-      /* The steps, in any order, give the same bits (bands 0: render's 64). */
+      /* The steps, in any order, give the same bits (bands 0: render's, one per 16 rows). */
       uint32_t steps = 0, bands = 0;
       CHECK(caustica_light_map_begin(map, asset, &frame, &plane, 0, &steps, &bands) == CAUSTICA_OK);
-      CHECK(steps == 3 && bands == 32); /* the frame's samples; 64 bands, at most one a row */
+      CHECK(steps == 3 && bands == 2); /* the frame's samples; 32 rows, one band per 16 */
       for (uint32_t k = steps; k-- > 0;) CHECK(caustica_light_map_add_sample(map, k) == CAUSTICA_OK);
       CHECK(caustica_light_map_add_sample(map, steps) == CAUSTICA_ERROR_INVALID_ARGUMENT);
       CHECK(caustica_light_map_bin(map) == CAUSTICA_OK);

@@ -359,7 +359,8 @@ CAUSTICA_API caustica_status caustica_plane_axes(const caustica_plane_desc* plan
  * zero); CAUSTICA_ERROR_IO when out of memory. */
 CAUSTICA_API caustica_status caustica_light_map_render(caustica_light_map* map, const caustica_asset* asset,
                                                        const caustica_frame* frame, const caustica_plane_desc* plane, float* rgb);
-/* The same in steps for the engine's job system (with bands 0, the default 64 that render uses,
+/* The same in steps for the engine's job system (with bands 0, the default that render uses, one
+ * band per 16 rows,
  * the same bits; the partition into bands is part of the bits, the threads and order are not):
  * begin (one thread) gives the sample steps and the bands; add_sample(k) for k < sample_steps,
  * from any threads at once; bin (one thread); splat_band(b) for b < bands, from any threads at

@@ -495,7 +495,7 @@ caustica_status caustica_light_map_begin(caustica_light_map* map, const caustica
   caustica::ReceiverPlane p;
   if (map == nullptr || asset == nullptr || frame == nullptr || !planeOf(plane, p)) return CAUSTICA_ERROR_INVALID_ARGUMENT;
   map->asset = nullptr;
-  const int band_count = bands == 0 ? 64 : int(std::min<uint32_t>(bands, 8192u));  // 0: WavefrontLightMap's default
+  const int band_count = int(std::min<uint32_t>(bands, 8192u));  // 0: WavefrontLightMap's default
   if (!map->map.begin(asset->asset, *frameOf(frame), p, band_count)) return CAUSTICA_ERROR_INVALID_ARGUMENT;
   map->asset = &asset->asset, map->frame = *frameOf(frame), map->res = p.res;
   if (sample_steps != nullptr) *sample_steps = uint32_t(map->map.sampleSteps());
@@ -558,7 +558,7 @@ caustica_status caustica_mesh_light_map_begin(caustica_mesh_light_map* map, cons
   map->asset = nullptr;
   const caustica::ReceiverMesh m{reinterpret_cast<const glm::vec3*>(mesh->positions), reinterpret_cast<const glm::vec2*>(mesh->uvs),
                                  mesh->vertex_count, mesh->indices, mesh->triangle_count};
-  const int band_count = bands == 0 ? 64 : int(std::min<uint32_t>(bands, 16384u));
+  const int band_count = int(std::min<uint32_t>(bands, 16384u));  // 0: the default
   switch (map->map.begin(asset->asset, *frameOf(frame), m, int(resolution), band_count)) {
     case caustica::WavefrontMeshLightMap::Begin::Ok: break;
     case caustica::WavefrontMeshLightMap::Begin::OutOfMemory: return CAUSTICA_ERROR_IO;

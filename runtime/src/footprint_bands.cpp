@@ -30,7 +30,7 @@ bool bandRange(const glm::vec2 p[3], int res, int bands, int& b0, int& b1) noexc
 bool FootprintBands::begin(int res, int bands, int lists) noexcept {
   lists_used_ = 0;
   if (res < 1 || lists < 1 || lists > kMaxLists) return false;
-  res_ = res, bands_ = std::clamp(bands, 1, res), lists_used_ = lists;
+  res_ = res, bands_ = std::clamp(bands > 0 ? bands : defaultBands(res), 1, res), lists_used_ = lists;
   for (std::vector<Footprint>& l : lists_) l.clear();
   count_ = 0;
   start_.clear();

@@ -27,9 +27,10 @@ namespace caustica {
 class WavefrontLightMap {
  public:
   // Starts the map of `frame` (prepared by `asset`, which must outlive the steps) on `plane` (world
-  // space), its rows in `bands` bands (at least one; at most the plane's rows). False when the asset
+  // space), its rows in `bands` bands (at most the plane's rows; 0: FootprintBands::defaultBands,
+  // one per 16 rows). False when the asset
   // holds no beams or the frame is not valid for it.
-  [[nodiscard]] bool begin(const CausticAsset& asset, const CausticFrame& frame, const ReceiverPlane& plane, int bands = 64) noexcept;
+  [[nodiscard]] bool begin(const CausticAsset& asset, const CausticFrame& frame, const ReceiverPlane& plane, int bands = 0) noexcept;
   // How many addSample() calls the frame takes: its samples, or one when it blends them per ray
   // (WaveBlend::PerRay: the blend needs them all at once).
   [[nodiscard]] int sampleSteps() const noexcept { return steps_; }

@@ -51,8 +51,9 @@ class WavefrontMeshLightMap {
     OutOfMemory = 3,
   };
   // Starts the map of `frame` (of `asset`, which must outlive the steps) on `mesh` (copied: it
-  // may go after begin() returns): its triangles within the reach, their texel coverage.
-  [[nodiscard]] Begin begin(const CausticAsset& asset, const CausticFrame& frame, const ReceiverMesh& mesh, int res, int bands = 64) noexcept;
+  // may go after begin() returns): its triangles within the reach, their texel coverage; `bands`
+  // as WavefrontLightMap's (0: one per 16 rows).
+  [[nodiscard]] Begin begin(const CausticAsset& asset, const CausticFrame& frame, const ReceiverMesh& mesh, int res, int bands = 0) noexcept;
   [[nodiscard]] int sampleSteps() const noexcept { return steps_; }
   // Step 1: the beams of sample step k and their pieces on the triangles. False when out of memory.
   [[nodiscard]] bool addSample(int k) noexcept;
