@@ -245,7 +245,7 @@ glm::vec3 wavefrontValue(const format::WavefrontPayload& w, const WavefrontQuery
 }
 
 void wavefrontBlockBeams(const format::WavefrontPayload& w, std::uint32_t sheet, std::uint32_t bx, std::uint32_t by, float spacing,
-                         const glm::vec2& a, std::vector<WaveBeam>& out) {
+                         const glm::vec2& a, std::vector<WaveBeam>& out, const WaveBeamPose* pose) {
   const bool predict = w.derivatives && (a.x != 0.0f || a.y != 0.0f);
   const float tri_flux = 0.5f * spacing * spacing;
   // Each record decoded once a patch: its moved ray and its transmittance (a ray is a vertex of up
@@ -255,7 +255,9 @@ void wavefrontBlockBeams(const format::WavefrontPayload& w, std::uint32_t sheet,
     glm::vec3 t{0.0f};
   };
   auto moved = [&](const std::uint8_t* rec, const std::uint8_t* moves_with) {
-    return Moved{moveWaveRay(w, rec, moves_with, a, predict), decodeWaveTransmittance(w, rec)};
+    Moved m{moveWaveRay(w, rec, moves_with, a, predict), decodeWaveTransmittance(w, rec)};
+    if (pose != nullptr) m.r.x = pose->world * (m.r.x - pose->offset), m.r.w = glm::normalize(pose->world * m.r.w);  // (poseWaveBeam's)
+    return m;
   };
   forEachLeafBeam<Moved>(w, sheet, bx, by, 0, moved, [&](const PatchRay<Moved>* const m[3], float share, float gx, float gy) {
     WaveBeam b;
@@ -263,17 +265,18 @@ void wavefrontBlockBeams(const format::WavefrontPayload& w, std::uint32_t sheet,
     for (int c = 0; c < 3; ++c) b.x[c] = m[c]->value.r.x, b.w[c] = m[c]->value.r.w;
     // The mean transmittance of the three, summed in the order meanTransmittance() sums them.
     b.flux = (share * tri_flux) * ((m[0]->value.t + m[1]->value.t + m[2]->value.t) / 3.0f);
+    if (pose != nullptr) b.flux *= pose->flux_scale;
     out.push_back(b);
   });
 }
 
 void wavefrontBeams(const format::WavefrontPayload& w, std::uint32_t sheet, float spacing, const glm::vec2& a,
-                    std::vector<WaveBeam>& out) {
+                    std::vector<WaveBeam>& out, const WaveBeamPose* pose) {
   const std::uint32_t B = format::waveBlocksPerSide(w.rays);
   // About two beams a stored ray, and the ghosts' (format/wavefront_layout.h).
   out.reserve(out.size() + 2 * std::size_t(w.sheet[sheet].ray_count + w.sheet[sheet].ghost_count));
   for (std::uint32_t by = 0; by < B; ++by)
-    for (std::uint32_t bx = 0; bx < B; ++bx) wavefrontBlockBeams(w, sheet, bx, by, spacing, a, out);
+    for (std::uint32_t bx = 0; bx < B; ++bx) wavefrontBlockBeams(w, sheet, bx, by, spacing, a, out, pose);
 }
 
 }  // namespace caustica

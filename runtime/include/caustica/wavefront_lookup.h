@@ -60,13 +60,21 @@ inline void poseWaveBeam(WaveBeam& beam, const glm::mat3& world, const glm::vec3
   for (int c = 0; c < 3; ++c) beam.x[c] = world * (beam.x[c] - offset), beam.w[c] = glm::normalize(world * beam.w[c]);
   beam.flux *= flux_scale;
 }
+// Where a frame puts a sample's beams: poseWaveBeam()'s arguments.
+struct WaveBeamPose {
+  glm::mat3 world{1.0f};
+  glm::vec3 offset{0.0f};
+  float flux_scale = 1.0f;
+};
 // Appends every beam of sheet `sheet` (ghost beams included), its rays moved by the angles `a`:
-// what wavefrontValue() evaluates, for splatting (CausticAsset::frameBeams). May throw bad_alloc.
+// what wavefrontValue() evaluates, for splatting (CausticAsset::frameBeams); with `pose` (may be
+// null) each beam posed as poseWaveBeam() would, each ray once (a ray is a vertex of up to six
+// beams). May throw bad_alloc.
 void wavefrontBeams(const format::WavefrontPayload& w, std::uint32_t sheet, float spacing, const glm::vec2& a,
-                    std::vector<WaveBeam>& out);
+                    std::vector<WaveBeam>& out, const WaveBeamPose* pose = nullptr);
 // The same for the cells of block (bx, by) alone (format::kWavefrontBlockEdge^2 cells, a leaf of
 // the sample's tree), in the order wavefrontBeams() gives them.
 void wavefrontBlockBeams(const format::WavefrontPayload& w, std::uint32_t sheet, std::uint32_t bx, std::uint32_t by, float spacing,
-                         const glm::vec2& a, std::vector<WaveBeam>& out);
+                         const glm::vec2& a, std::vector<WaveBeam>& out, const WaveBeamPose* pose = nullptr);
 
 }  // namespace caustica

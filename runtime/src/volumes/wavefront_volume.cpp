@@ -101,12 +101,13 @@ class WavefrontVolume final : public BlendOfSamples<WavefrontVolume> {
   [[nodiscard]] bool beams(const CausticFrame& frame, int k, std::vector<WaveBeam>& out) const override {
     const format::WavefrontPayload& w = payload(frame.sample[k]);
     // World from the sample's frame: the inverse of rel = point p + offset.
-    const glm::mat3 world = glm::inverse(frame.point[k]);
-    const float scale = std::cbrt(std::fabs(glm::determinant(world)));
-    const std::size_t first = out.size();
+    WaveBeamPose pose;
+    pose.world = glm::inverse(frame.point[k]);
+    const float scale = std::cbrt(std::fabs(glm::determinant(pose.world)));
+    pose.offset = frame.offset[k];
+    pose.flux_scale = frame.weight[k] * scale * scale * frame.falloff;
     for (std::uint32_t sheet = 0; sheet < w.sheets; ++sheet)
-      wavefrontBeams(w, sheet, ray_spacing_, glm::vec2(frame.angle[k][0], frame.angle[k][1]), out);
-    for (std::size_t b = first; b < out.size(); ++b) poseWaveBeam(out[b], world, frame.offset[k], frame.weight[k] * scale * scale * frame.falloff);
+      wavefrontBeams(w, sheet, ray_spacing_, glm::vec2(frame.angle[k][0], frame.angle[k][1]), out, &pose);  // posed ray by ray
     return true;
   }
 
