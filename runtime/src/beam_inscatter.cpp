@@ -194,8 +194,8 @@ class BeamFromEye {
   }
 
   // L / E0 along o + t v, t in [t0, t1] (beamInscatter()).
-  [[nodiscard]] glm::vec3 along(const glm::vec3& v, float t0, float t1, float medium_start, const Medium& medium,
-                                const BeamInscatterSettings& s) const noexcept {
+  [[nodiscard]] glm::vec3 integrate(const glm::vec3& v, float t0, float t1, float medium_start, const Medium& medium,
+                                    const BeamInscatterSettings& s) const noexcept {
     if (!(t0 < t1)) return glm::vec3(0.0f);
     // 2. Along the view ray: the view point and the corners in the plane's 2D coordinates, each
     //    linear in t.
@@ -287,7 +287,7 @@ glm::vec3 beamInscatter(const WaveBeam& beam, const glm::vec3& o, const glm::vec
                         const Medium& medium, const BeamInscatterSettings& s) noexcept {
   if (!(t0 < t1)) return glm::vec3(0.0f);
   BeamFromEye b;
-  return b.setup(beam, o) ? b.along(v, t0, t1, medium_start, medium, s) : glm::vec3(0.0f);
+  return b.setup(beam, o) ? b.integrate(v, t0, t1, medium_start, medium, s) : glm::vec3(0.0f);
 }
 
 void beamScreenRect(const WaveBeam& beam, const PinholeCamera& camera, const BeamInscatterSettings& s, int rect[4]) noexcept {
@@ -357,7 +357,7 @@ std::size_t inscatterBeamsImage(const WaveBeam* beams, std::size_t count, const 
       for (int i = i0; i <= i1; ++i) {
         const PixelRay& r = rays[std::size_t(j - row_begin) * std::size_t(res) + std::size_t(i)];
         if (!(r.a < r.b)) continue;
-        if (integrable) image[std::size_t(j) * std::size_t(res) + std::size_t(i)] += seen.along(r.v, r.a, r.b, r.m0, medium, s);
+        if (integrable) image[std::size_t(j) * std::size_t(res) + std::size_t(i)] += seen.integrate(r.v, r.a, r.b, r.m0, medium, s);
         ++evaluated;
       }
     }
