@@ -141,10 +141,9 @@ std::vector<glm::vec3> runLightMapSteps(Map& map, int res) {
 
 std::vector<glm::vec3> exactWavefrontMeans(const CausticAsset& asset, const CausticFrame& frame, const ReceiverPlane& plane,
                                            double* fell_back) {
-  // The runtime's light map (wavefront_light_map.h).
+  // The runtime's light map (wavefront_light_map.h), a new one.
   WavefrontLightMap map;
-  if (!map.begin(asset, frame, plane)) throw Error("not a wavefront frame of this asset");
-  std::vector<glm::vec3> image = runLightMapSteps(map, plane.res);
+  std::vector<glm::vec3> image = exactWavefrontMeans(map, asset, frame, plane);
   if (fell_back != nullptr) *fell_back = map.crossFaded();
   return image;
 }

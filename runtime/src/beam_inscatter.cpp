@@ -257,18 +257,13 @@ class BeamFromEye {
       }
       // Eq. 4: 1/|a| exactly over each part, T at the part's middle, in as many parts as T needs.
       const int parts = integralParts(s1 - s0, c_max, s.pieces);
-      if (parts > kMaxPieces) {
-        for (int p = 0; p < parts; ++p) {
-          const double u0 = s0 + (s1 - s0) * p / parts, u1 = s0 + (s1 - s0) * (p + 1) / parts;
-          sum += float(inverseIntegral(area2, u0, u1)) * flux2_ * scatter * transmittance(0.5 * (u0 + u1));
-        }
-        continue;
+      for (int first = 0; first < parts; first += kMaxPieces) {  // (kMaxPieces parts at a time)
+        const int n = std::min(kMaxPieces, parts - first);
+        double u[kMaxPieces + 1], part[kMaxPieces];
+        for (int p = 0; p <= n; ++p) u[p] = s0 + (s1 - s0) * (first + p) / parts;
+        inverseIntegralPieces(area2, u, n, part);
+        for (int p = 0; p < n; ++p) sum += float(part[p]) * flux2_ * scatter * transmittance(0.5 * (u[p] + u[p + 1]));
       }
-      double u[kMaxPieces + 1], part[kMaxPieces];
-      u[0] = s0 + (s1 - s0) * 0 / parts;
-      for (int p = 0; p < parts; ++p) u[p + 1] = s0 + (s1 - s0) * (p + 1) / parts;
-      inverseIntegralPieces(area2, u, parts, part);
-      for (int p = 0; p < parts; ++p) sum += float(part[p]) * flux2_ * scatter * transmittance(0.5 * (u[p] + u[p + 1]));
     }
     return sum;
   }

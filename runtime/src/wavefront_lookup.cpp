@@ -256,7 +256,7 @@ void wavefrontBlockBeams(const format::WavefrontPayload& w, std::uint32_t sheet,
   };
   auto moved = [&](const std::uint8_t* rec, const std::uint8_t* moves_with) {
     Moved m{moveWaveRay(w, rec, moves_with, a, predict), decodeWaveTransmittance(w, rec)};
-    if (pose != nullptr) m.r.x = pose->world * (m.r.x - pose->offset), m.r.w = glm::normalize(pose->world * m.r.w);  // (poseWaveBeam's)
+    if (pose != nullptr) poseWaveRay(m.r.x, m.r.w, pose->world, pose->offset);
     return m;
   };
   forEachLeafBeam<Moved>(w, sheet, bx, by, 0, moved, [&](const PatchRay<Moved>* const m[3], float share, float gx, float gy) {

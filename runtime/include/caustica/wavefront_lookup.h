@@ -56,8 +56,12 @@ struct WaveBeam {
 // A beam of a sample carried to the world of a frame (CausticFrame: world = point^-1): each exit
 // point to world (x - offset), each direction turned and renormalised, the flux times `flux_scale`
 // (the sample's weight times the pose's area scale).
+// One ray of it: its exit point to world (x - offset), its direction turned and renormalised.
+inline void poseWaveRay(glm::vec3& x, glm::vec3& w, const glm::mat3& world, const glm::vec3& offset) noexcept {
+  x = world * (x - offset), w = glm::normalize(world * w);
+}
 inline void poseWaveBeam(WaveBeam& beam, const glm::mat3& world, const glm::vec3& offset, float flux_scale) noexcept {
-  for (int c = 0; c < 3; ++c) beam.x[c] = world * (beam.x[c] - offset), beam.w[c] = glm::normalize(world * beam.w[c]);
+  for (int c = 0; c < 3; ++c) poseWaveRay(beam.x[c], beam.w[c], world, offset);
   beam.flux *= flux_scale;
 }
 // Where a frame puts a sample's beams: poseWaveBeam()'s arguments.
