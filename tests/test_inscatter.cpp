@@ -342,7 +342,9 @@ TEST(InscatterBaked, FluenceIsAtLeastTheIrradianceAndEqualsItForRadialLight) {
 // independent computation: its own two-plane frame), a barycentric inside test of each point, and
 // the medium's attenuation of both paths (channel 0; the light's path from the beam's mean exit
 // point, the view's from o; a medium everywhere).
-double bruteForceBeam(const WaveBeam& beam, const glm::vec3& o, const glm::vec3& v, float t1, const Medium& medium, int steps) {
+// Over [t0, t1] (the view's path still measured from o).
+double bruteForceBeam(const WaveBeam& beam, const glm::vec3& o, const glm::vec3& v, double t0, double t1, const Medium& medium,
+                      int steps) {
   const glm::dvec3 S(beam.x[0]), d(beam.w[0]);
   const Characteristic<double> ch = tripletCharacteristic(S, d, glm::dvec3(beam.x[1]), glm::dvec3(beam.w[1]), glm::dvec3(beam.x[2]), glm::dvec3(beam.w[2]));
   glm::dvec3 wm(0.0), xm(0.0);
@@ -351,8 +353,9 @@ double bruteForceBeam(const WaveBeam& beam, const glm::vec3& o, const glm::vec3&
   const double phase = henyeyGreenstein(float(glm::dot(wm, -glm::dvec3(v))), medium.g);
   const double scattering = double(medium.scattering.x), extinction = double(medium.extinction().x);
   double brute = 0.0;
+  const double dt = (t1 - t0) / steps;
   for (int n = 0; n < steps; ++n) {
-    const double t = (n + 0.5) * t1 / steps;
+    const double t = t0 + (n + 0.5) * dt;
     const glm::dvec3 x = glm::dvec3(o) + t * glm::dvec3(v);
     const double lambda = glm::dot(x - S, d);
     glm::dvec3 p[3];
@@ -369,9 +372,12 @@ double bruteForceBeam(const WaveBeam& beam, const glm::vec3& o, const glm::vec3&
     if (b0 < 0.0 || b1 < 0.0 || 1.0 - b0 - b1 < 0.0) continue;
     const double fluence = 2.0 * double(beam.flux.x) / (std::fabs(ch.area2(lambda)) * glm::dot(wm, d));
     const double light = std::max(0.0, glm::dot(x - xm, wm));
-    brute += scattering * phase * fluence * std::exp(-extinction * (t + light)) * t1 / steps;
+    brute += scattering * phase * fluence * std::exp(-extinction * (t + light)) * dt;
   }
   return brute;
+}
+double bruteForceBeam(const WaveBeam& beam, const glm::vec3& o, const glm::vec3& v, float t1, const Medium& medium, int steps) {
+  return bruteForceBeam(beam, o, v, 0.0, double(t1), medium, steps);
 }
 
 // The beam of the two tests below: converging towards a focus 2 units past its exit.
@@ -427,6 +433,31 @@ TEST(InscatterBeams, PartsFollowTheAttenuation) {
                 double(medium.extinction().x), double(integrated.x), brute, double(integrated.x) / brute - 1.0);
     EXPECT_NEAR(double(integrated.x) / brute, 1.0, allowed[m]);
   }
+}
+
+// A thin beam seen from far away, crossed sideways: the view ray is inside it for 1e-3 of a unit,
+// 8 units from the eye. Where the view ray meets the beam's sides is found in float four rays
+// at a time and then in double (beam_inscatter.cpp): a float root this far out is off by ~1e-6,
+// which alone put this integral 2.4e-3 off. Against brute force over 4e6 steps of the 0.1
+// around the beam (a step 2.5e-8, 2.5e-5 of the crossing, the midpoint sum's error at each side);
+// measured 1.2e-7, allowed 1e-4.
+TEST(InscatterBeams, AThinBeamFarAwayIsIntegratedInDouble) {
+  WaveBeam beam;
+  const glm::vec3 focus(0.0f, 0.0f, -40.0f);
+  const glm::vec3 corner[3] = {{6e-4f, 0.0f, 0.0f}, {-3e-4f, 5e-4f, 0.0f}, {-3e-4f, -5e-4f, 0.0f}};
+  for (int k = 0; k < 3; ++k) beam.x[k] = corner[k], beam.w[k] = glm::normalize(focus - corner[k]);
+  beam.flux = glm::vec3(1e-6f);
+  const Medium medium = fog(0.05f, 0.01f, 0.3f);
+  const BeamInscatterSettings s;
+  const glm::vec3 o(7.9f, 0.6f, -1.7f), target(0.0f, 1e-4f, -2.0f);
+  const glm::vec3 v = glm::normalize(target - o);
+  const double at = double(glm::length(target - o));
+  const glm::vec3 integrated = beamInscatter(beam, o, v, float(at - 0.05), float(at + 0.05), 0.0f, medium, s);
+  const double brute = bruteForceBeam(beam, o, v, at - 0.05, at + 0.05, medium, 4000000);
+  ASSERT_GT(brute, 0.0);
+  std::printf("thin beam 8 units away: integrated %.8g, brute force %.8g, relative %.2e\n", double(integrated.x), brute,
+              double(integrated.x) / brute - 1.0);
+  EXPECT_NEAR(double(integrated.x) / brute, 1.0, 1e-4);
 }
 
 // The live beam pass (paper 002's beams: the ray grid's triangles) against the closed form, at

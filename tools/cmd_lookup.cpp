@@ -63,10 +63,11 @@ int renderInscatter(const CausticAsset& asset, const ReceiverOptions& receiver, 
     s.reach = asset.frameReach(frame);
     std::vector<BeamFootprint> footprints;
     beamFootprints(frame_beams.data(), frame_beams.size(), camera, s, footprints);
-    tbb::parallel_for(tbb::blocked_range<int>(0, (camera.res + 3) / 4), [&](const tbb::blocked_range<int>& bands) {
-      for (int band = bands.begin(); band != bands.end(); ++band)
-        (void)inscatterBeamsImage(frame_beams.data(), frame_beams.size(), camera, medium, s, image.pixels.data(), 4 * band, 4 * band + 4,
-                                  footprints.data());
+    const int bands = (camera.res + kInscatterBandRows - 1) / kInscatterBandRows;
+    tbb::parallel_for(tbb::blocked_range<int>(0, bands), [&](const tbb::blocked_range<int>& range) {
+      for (int band = range.begin(); band != range.end(); ++band)
+        (void)inscatterBeamsImage(frame_beams.data(), frame_beams.size(), camera, medium, s, image.pixels.data(),
+                                  kInscatterBandRows * band, kInscatterBandRows * (band + 1), footprints.data());
     });
   } else tbb::parallel_for(tbb::blocked_range<int>(0, camera.res), [&](const tbb::blocked_range<int>& rows) {
     for (int j = rows.begin(); j != rows.end(); ++j)

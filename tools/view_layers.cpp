@@ -62,10 +62,11 @@ std::vector<glm::vec3> inscatterLayer(ViewMethod method, const ViewSources& src,
         std::vector<BeamFootprint> footprints;
         beamFootprints(beams.data(), beams.size(), camera, s, footprints);
         std::vector<glm::vec3> image(n, glm::vec3(0.0f));
-        tbb::parallel_for(tbb::blocked_range<int>(0, (camera.res + 3) / 4), [&](const tbb::blocked_range<int>& bands) {
-          for (int band = bands.begin(); band != bands.end(); ++band)
-            (void)inscatterBeamsImage(beams.data(), beams.size(), camera, medium, s, image.data(), 4 * band, 4 * band + 4,
-                                      footprints.data(), depth.data());
+        const int bands = (camera.res + kInscatterBandRows - 1) / kInscatterBandRows;
+        tbb::parallel_for(tbb::blocked_range<int>(0, bands), [&](const tbb::blocked_range<int>& range) {
+          for (int band = range.begin(); band != range.end(); ++band)
+            (void)inscatterBeamsImage(beams.data(), beams.size(), camera, medium, s, image.data(), kInscatterBandRows * band,
+                                      kInscatterBandRows * (band + 1), footprints.data(), depth.data());
         });
         return image;
       }

@@ -61,16 +61,17 @@ std::vector<glm::vec3> renderBeamsCpu(const Caster& caster, const glm::vec3& lig
     total.beams += beams.size();
     for (const WaveBeam& b : beams) total.beam_flux += b.flux;
     total.dropped_flux += mask * dropped;
-    // 2. Bands of 4 rows, each thread integrating every beam over its own rows: the same sums in
-    //    the same order for any thread count.
+    // 2. Bands of kInscatterBandRows rows, each thread integrating every beam over its own rows:
+    //    the same sums in the same order for any thread count.
     std::vector<BeamFootprint> footprints;
     beamFootprints(beams.data(), beams.size(), camera, s, footprints);
     std::atomic<std::size_t> evaluations{0};
+    const int bands = (camera.res + kInscatterBandRows - 1) / kInscatterBandRows;
     arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<int>(0, (camera.res + 3) / 4), [&](const tbb::blocked_range<int>& bands) {
-        for (int band = bands.begin(); band != bands.end(); ++band)
-          evaluations += inscatterBeamsImage(beams.data(), beams.size(), camera, medium, s, image.data(), 4 * band, 4 * band + 4,
-                                             footprints.data(), depth);
+      tbb::parallel_for(tbb::blocked_range<int>(0, bands), [&](const tbb::blocked_range<int>& range) {
+        for (int band = range.begin(); band != range.end(); ++band)
+          evaluations += inscatterBeamsImage(beams.data(), beams.size(), camera, medium, s, image.data(), kInscatterBandRows * band,
+                                             kInscatterBandRows * (band + 1), footprints.data(), depth);
       });
     });
     total.evaluations += evaluations;

@@ -18,9 +18,14 @@
 // view ray's from its origin.
 //   Integrated (eq. 4): int F c_s f_p T dt over each inside interval, 1/|a| integrated exactly
 //     (its antiderivative: the integral stays finite and right where a view ray passes near a
-//     focus), T at the midpoint of each of up to `pieces` parts: one for each 0.01 by which the
-//     exponent of T can change over the interval (2 c_e a unit of the view ray at most), so that
-//     a short interval, a beam crossed sideways, takes one.
+//     focus; where 1/a is smooth over a part, two-point Gauss-Legendre, within 1e-9 of it), T at
+//     the midpoint of each of up to `pieces` parts: one for each 0.01 by which the exponent of T
+//     can change over the interval (2 c_e a unit of the view ray at most), so that a short
+//     interval, a beam crossed sideways, takes one.
+// The roots and the inside test run in float on four view rays at once (SSE2 where the target
+// has it); each inside interval's ends are then refined in double (a Newton step on its edge
+// function), tested again in double and integrated in double, so the result is the double
+// computation's to ~1e-7 (the demo's fog and pool images: 1.5e-7 and 4e-8 rel. L1).
 //   OneSample (eq. 5): delta_l F(t_mid) c_s f_p T(t_mid), delta_l the interval's length.
 #include <cstddef>
 #include <vector>
@@ -58,6 +63,11 @@ void beamScreenRect(const WaveBeam& beam, const PinholeCamera& camera, const Bea
 // May throw bad_alloc.
 void beamFootprints(const WaveBeam* beams, std::size_t count, const PinholeCamera& camera, const BeamInscatterSettings& s,
                     std::vector<BeamFootprint>& out);
+
+// The rows of the image one inscatterBeamsImage() call should take when callers cut it in bands
+// for threads: each call sets every beam up again and walks every footprint, so bands of 4 rows
+// (the first choice) spent a tenth of the fog's frame on that; 16 rows leave 16 bands at 256^2.
+constexpr int kInscatterBandRows = 16;
 
 // Every beam's in-scattering into the pixel rows [row_begin, row_end) of `image` (res x res of
 // the camera, added to), one ray through each pixel centre: each beam only along the rays whose

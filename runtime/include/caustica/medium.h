@@ -58,7 +58,8 @@ struct MediumRegion {
   [[nodiscard]] float lengthInside(const glm::vec3& a, const glm::vec3& b) const noexcept {
     const float len = glm::length(b - a);
     if (!(len > 0.0f)) return 0.0f;
-    if (type == Type::Everywhere) return len;  // (what the clip below gives, without its divisions)
+    // (what the clip below gives, without its divisions, where the region holds both ends: it is convex)
+    if (type == Type::Everywhere || (contains(a) && contains(b))) return len;
     float t0 = 0.0f, t1 = len;
     return clip(a, (b - a) / len, t0, t1) ? t1 - t0 : 0.0f;
   }
