@@ -122,8 +122,8 @@ void footprintRow(const BeamFootprint& f, int j, int res, int& i0, int& i1) noex
   if (f.count == 0 || y < f.y_min - kMargin || y > f.y_max + kMargin) return;
   // The row's span: where it crosses the polygon's edges (a corner within the margin counts).
   float x0 = INFINITY, x1 = -INFINITY;
-  for (int c = 0; c < f.count; ++c) {
-    const glm::vec2 a = f.corner[c], b = f.corner[(c + 1) % f.count];
+  for (int c = 0, next = 1; c < f.count; ++c, next = next + 1 == f.count ? 0 : next + 1) {
+    const glm::vec2 a = f.corner[c], b = f.corner[next];
     if (std::fabs(a.y - y) <= kMargin) x0 = std::min(x0, a.x), x1 = std::max(x1, a.x);
     if ((a.y - y) * (b.y - y) < 0.0f) {
       const float x = a.x + (y - a.y) / (b.y - a.y) * (b.x - a.x);
@@ -131,9 +131,13 @@ void footprintRow(const BeamFootprint& f, int j, int res, int& i0, int& i1) noex
     }
   }
   if (!(x0 <= x1)) return;
-  // Pixel centres i + 1/2 in [x0, x1], widened by the margin.
-  i0 = std::max(0, int(std::ceil(std::max(x0 - 0.5f - kMargin, -1.0f))));
-  i1 = std::min(res - 1, int(std::floor(std::min(x1 - 0.5f + kMargin, float(res)))));
+  // Pixel centres i + 1/2 in [x0, x1], widened by the margin; the ends held to [-1, res] first,
+  // so that they convert to int (ceil and floor by truncation: no library call on x86-64's baseline).
+  const float lo = std::min(std::max(x0 - 0.5f - kMargin, -1.0f), float(res));
+  const float hi = std::max(std::min(x1 - 0.5f + kMargin, float(res)), -1.0f);
+  const int lo_t = int(lo), hi_t = int(hi);
+  i0 = std::max(0, lo_t + int(float(lo_t) < lo));
+  i1 = std::min(res - 1, hi_t - int(float(hi_t) > hi));
 }
 
 }  // namespace caustica

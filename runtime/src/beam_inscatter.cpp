@@ -114,8 +114,10 @@ bool smoothInverseIntegral(const Quadratic& q, double s0, double s1, double& out
 constexpr double kPartExponent = 0.01;
 int integralParts(double span, double c_max, int most) noexcept {
   most = std::max(1, most);
-  const double want = std::ceil(2.0 * c_max * span / kPartExponent);
-  return want >= double(most) ? most : std::max(1, int(want));
+  const double exponent_parts = c_max * span * (2.0 / kPartExponent);
+  if (!(exponent_parts > 1.0)) return 1;  // (most intervals: no ceil, a library call on x86-64's baseline)
+  const double want = std::ceil(exponent_parts);
+  return want >= double(most) ? most : int(want);
 }
 
 // A pixel's view ray o + t v from the eye (v unit): its interval [t0, t1] to integrate, clipped
@@ -401,7 +403,7 @@ class BeamFromEye {
     // antiderivative), T at the part's middle, in as many parts as T needs.
     glm::vec3 sum(0.0f);
     const int parts = integralParts(s1 - s0, c_max, s.pieces);
-    const double h = (s1 - s0) / parts;
+    const double h = parts == 1 ? s1 - s0 : (s1 - s0) / parts;
     for (int p = 0; p < parts; ++p) {
       const double u0 = p == 0 ? s0 : s0 + h * p, u1 = p + 1 == parts ? s1 : s0 + h * (p + 1);
       double part;
