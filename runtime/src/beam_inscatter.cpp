@@ -292,9 +292,12 @@ class BeamFromEye {
     const FloatLanes min_area = splat(float(1e-6 * a_exit_));
     const unsigned used = (1u << n) - 1u;
     for (int c = 0; c + 1 < LaneCuts::kCuts; ++c) {
-      const FloatLanes s0 = t[c], s1 = t[c + 1], mid = splat(0.5f) * (s0 + s1);
-      const FloatLanes a = (A2 * mid + A1) * mid + A0;
-      LaneMask in = open & (s1 - s0 > splat(1e-7f) * (splat(1.0f) + abs(s0))) & (abs(a) > min_area);
+      const FloatLanes s0 = t[c], s1 = t[c + 1];
+      const LaneMask wide = open & (s1 - s0 > splat(1e-7f) * (splat(1.0f) + abs(s0)));
+      out.inside[c] = 0;
+      if ((laneBits(wide) & used) == 0) continue;  // (the roots put at the start: empty in every lane)
+      const FloatLanes mid = splat(0.5f) * (s0 + s1), a = (A2 * mid + A1) * mid + A0;
+      LaneMask in = wide & (abs(a) > min_area);
       for (int k = 0; k < 3; ++k) in = in & (((c2[k] * mid + c1[k]) * mid + c0[k]) * a >= zero);
       out.inside[c] = laneBits(in) & used;
     }
