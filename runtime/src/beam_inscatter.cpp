@@ -23,7 +23,6 @@ namespace {
 
 using namespace float_lanes;  // (FloatLanes and its operations: float_lanes.h)
 
-
 // q(t) = c0 + c1 t + c2 t^2.
 struct Quadratic {
   double c0 = 0, c1 = 0, c2 = 0;

@@ -1,10 +1,11 @@
 #pragma once
 // Four floats computed together (beam_inscatter.cpp's view-ray geometry, four pixel rays at a
 // time): `float_lanes`, which is float_lanes_sse2 where the target has SSE2 (every x86-64
-// compiler, MSVC's included: no CPU check is needed), else float_lanes_portable, plain loops. Every operation is one IEEE operation per lane (sqrt and
-// division correctly rounded, no fused multiply-add asked for), so a lane's result does not depend
-// on its neighbours or on how many lanes are in use, and both forms give the same bits where the
-// compiler does not fuse multiply-adds on its own (x86-64's baseline has no FMA to fuse with);
+// compiler, MSVC's included: no CPU check is needed), else float_lanes_portable, plain loops.
+// Every operation is one IEEE operation per lane (sqrt and division correctly rounded, no fused
+// multiply-add asked for), so a lane's result does not depend on its neighbours or on how many
+// lanes are in use, and both forms give the same bits where the compiler does not fuse
+// multiply-adds on its own (x86-64's baseline has no FMA to fuse with);
 // tests/test_float_lanes.cpp holds the two to that.
 #include <cmath>
 #include <cstdint>
