@@ -226,9 +226,13 @@ class BeamFromEye {
       out[l] = glm::vec3(0.0f);
       if (!((any >> l) & 1u)) continue;
       const DoubleRay ray = inDouble(*rays[l], medium);
-      for (int c = 0; c + 1 < LaneCuts::kCuts; ++c)
-        if ((cuts.inside[c] >> l) & 1u)
-          out[l] += integrateInterval(ray, exact(ray, cuts, c, l), exact(ray, cuts, c + 1, l), medium, c_max, s);
+      for (int c = 0; c + 1 < LaneCuts::kCuts; ++c) {
+        if (!((cuts.inside[c] >> l) & 1u)) continue;
+        // (two roots closer than the float cut can order come back in their true order)
+        double s0 = exact(ray, cuts, c, l), s1 = exact(ray, cuts, c + 1, l);
+        if (s1 < s0) std::swap(s0, s1);
+        out[l] += integrateInterval(ray, s0, s1, medium, c_max, s);
+      }
     }
   }
 
