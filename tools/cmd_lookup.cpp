@@ -11,6 +11,7 @@
 #include "caustica/internal/asset_view.h"
 #include "caustica/baker/error.h"
 #include "caustica/beam_inscatter.h"
+#include "caustica/live/beam_pass.h"
 #include "caustica/wavefront_light_map.h"
 #include "caustica/wavefront_mesh_light_map.h"
 #include "caustica/wavefront_splat.h"
@@ -61,14 +62,7 @@ int renderInscatter(const CausticAsset& asset, const ReceiverOptions& receiver, 
     s.integral = inscatter.beamIntegral();
     s.centre = frame.centre_world;
     s.reach = asset.frameReach(frame);
-    std::vector<BeamFootprint> footprints;
-    beamFootprints(frame_beams.data(), frame_beams.size(), camera, s, footprints);
-    const int bands = (camera.res + kInscatterBandRows - 1) / kInscatterBandRows;
-    tbb::parallel_for(tbb::blocked_range<int>(0, bands), [&](const tbb::blocked_range<int>& range) {
-      for (int band = range.begin(); band != range.end(); ++band)
-        (void)inscatterBeamsImage(frame_beams.data(), frame_beams.size(), camera, medium, s, image.pixels.data(),
-                                  kInscatterBandRows * band, kInscatterBandRows * (band + 1), footprints.data());
-    });
+    (void)live::inscatterBeamsBands(frame_beams, camera, medium, s, image.pixels);
   } else tbb::parallel_for(tbb::blocked_range<int>(0, camera.res), [&](const tbb::blocked_range<int>& rows) {
     for (int j = rows.begin(); j != rows.end(); ++j)
       for (int i = 0; i < camera.res; ++i) {

@@ -59,15 +59,8 @@ std::vector<glm::vec3> inscatterLayer(ViewMethod method, const ViewSources& src,
         s.integral = src.integral;
         s.centre = src.frame.centre_world;
         s.reach = asset.frameReach(src.frame);
-        std::vector<BeamFootprint> footprints;
-        beamFootprints(beams.data(), beams.size(), camera, s, footprints);
         std::vector<glm::vec3> image(n, glm::vec3(0.0f));
-        const int bands = (camera.res + kInscatterBandRows - 1) / kInscatterBandRows;
-        tbb::parallel_for(tbb::blocked_range<int>(0, bands), [&](const tbb::blocked_range<int>& range) {
-          for (int band = range.begin(); band != range.end(); ++band)
-            (void)inscatterBeamsImage(beams.data(), beams.size(), camera, medium, s, image.data(), kInscatterBandRows * band,
-                                      kInscatterBandRows * (band + 1), footprints.data(), depth.data());
-        });
+        (void)live::inscatterBeamsBands(beams, camera, medium, s, image, depth.data());
         return image;
       }
       if (!assetView(asset).hasFluence())

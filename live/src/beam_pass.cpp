@@ -33,6 +33,20 @@ void splatLooseRays(const std::vector<LooseRay>& loose, int c, const glm::vec3& 
 
 }  // namespace
 
+std::size_t inscatterBeamsBands(const std::vector<WaveBeam>& beams, const PinholeCamera& camera, const Medium& medium,
+                                const BeamInscatterSettings& s, std::vector<glm::vec3>& image, const float* depth) {
+  std::vector<BeamFootprint> footprints;
+  beamFootprints(beams.data(), beams.size(), camera, s, footprints);
+  std::atomic<std::size_t> evaluations{0};
+  const int bands = (camera.res + kInscatterBandRows - 1) / kInscatterBandRows;
+  tbb::parallel_for(tbb::blocked_range<int>(0, bands), [&](const tbb::blocked_range<int>& range) {
+    for (int band = range.begin(); band != range.end(); ++band)
+      evaluations += inscatterBeamsImage(beams.data(), beams.size(), camera, medium, s, image.data(), kInscatterBandRows * band,
+                                         kInscatterBandRows * (band + 1), footprints.data(), depth);
+  });
+  return evaluations;
+}
+
 std::vector<glm::vec3> renderBeamsCpu(const Caster& caster, const glm::vec3& light_object, const PinholeCamera& camera,
                                       const Medium& medium, const LiveSettings& settings, BeamIntegral integral, float reach,
                                       BeamPassStats* stats, int threads, const float* depth) {
@@ -61,20 +75,8 @@ std::vector<glm::vec3> renderBeamsCpu(const Caster& caster, const glm::vec3& lig
     total.beams += beams.size();
     for (const WaveBeam& b : beams) total.beam_flux += b.flux;
     total.dropped_flux += mask * dropped;
-    // 2. Bands of kInscatterBandRows rows, each thread integrating every beam over its own rows:
-    //    the same sums in the same order for any thread count.
-    std::vector<BeamFootprint> footprints;
-    beamFootprints(beams.data(), beams.size(), camera, s, footprints);
-    std::atomic<std::size_t> evaluations{0};
-    const int bands = (camera.res + kInscatterBandRows - 1) / kInscatterBandRows;
-    arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<int>(0, bands), [&](const tbb::blocked_range<int>& range) {
-        for (int band = range.begin(); band != range.end(); ++band)
-          evaluations += inscatterBeamsImage(beams.data(), beams.size(), camera, medium, s, image.data(), kInscatterBandRows * band,
-                                             kInscatterBandRows * (band + 1), footprints.data(), depth);
-      });
-    });
-    total.evaluations += evaluations;
+    // 2. The beams integrated along the pixel rays, in bands of rows on this arena's threads.
+    arena.execute([&] { total.evaluations += inscatterBeamsBands(beams, camera, medium, s, image, depth); });
     // 3. The triangles that are no beam, as photon segments.
     if (photons) splatLooseRays(loose, c, mask, *photons, image, total);
   }

@@ -389,15 +389,11 @@ class BeamFromEye {
                                           const BeamInscatterSettings& s) const noexcept {
     const Quadratic& area2 = ray.area2;
     const glm::vec3 scatter = ray.scatter;
-    const bool everywhere = medium.region.type == MediumRegion::Type::Everywhere;
     auto transmittance = [&](double t) {
       const glm::dvec3 p = od_ + t * ray.v;
       const double back = std::max(0.0, glm::dot(p - mean_x_, mean_w_));  // the light's path since the beam left
-      // (all of that path where the medium holds both its ends, everywhere or in a convex region)
-      const glm::vec3 from(p - back * mean_w_), to(p);
-      const float light = everywhere || (medium.region.contains(from) && medium.region.contains(to))
-                              ? float(back)
-                              : medium.region.lengthInside(from, to);
+      // (the path is `back` long: w is a unit vector)
+      const float light = medium.region.lengthInside(glm::vec3(p - back * mean_w_), glm::vec3(p), float(back));
       return attenuation(medium, float(t - double(ray.ray->m0)) + light);
     };
     if (s.integral == BeamIntegral::OneSample) {

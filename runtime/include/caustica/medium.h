@@ -55,8 +55,9 @@ struct MediumRegion {
     return true;
   }
   // The length of the segment [a, b] inside the region.
-  [[nodiscard]] float lengthInside(const glm::vec3& a, const glm::vec3& b) const noexcept {
-    const float len = glm::length(b - a);
+  [[nodiscard]] float lengthInside(const glm::vec3& a, const glm::vec3& b) const noexcept { return lengthInside(a, b, glm::length(b - a)); }
+  // The same where the caller knows the segment's length `len`.
+  [[nodiscard]] float lengthInside(const glm::vec3& a, const glm::vec3& b, float len) const noexcept {
     if (!(len > 0.0f)) return 0.0f;
     // (what the clip below gives, without its divisions, where the region holds both ends: it is convex)
     if (type == Type::Everywhere || (contains(a) && contains(b))) return len;

@@ -53,13 +53,13 @@ struct WaveBeam {
   float grid[2] = {0.0f, 0.0f};  // its triangle's centroid in continuous ray-grid coordinates (ray (i, j) at (i, j))
 };
 
-// A beam of a sample carried to the world of a frame (CausticFrame: world = point^-1): each exit
-// point to world (x - offset), each direction turned and renormalised, the flux times `flux_scale`
-// (the sample's weight times the pose's area scale).
-// One ray of it: its exit point to world (x - offset), its direction turned and renormalised.
+// A ray of a sample carried to the world of a frame (CausticFrame: world = point^-1): its exit
+// point to world (x - offset), its direction turned and renormalised.
 inline void poseWaveRay(glm::vec3& x, glm::vec3& w, const glm::mat3& world, const glm::vec3& offset) noexcept {
   x = world * (x - offset), w = glm::normalize(world * w);
 }
+// A beam the same way, each of its rays, the flux times `flux_scale` (the sample's weight times the
+// pose's area scale).
 inline void poseWaveBeam(WaveBeam& beam, const glm::mat3& world, const glm::vec3& offset, float flux_scale) noexcept {
   for (int c = 0; c < 3; ++c) poseWaveRay(beam.x[c], beam.w[c], world, offset);
   beam.flux *= flux_scale;

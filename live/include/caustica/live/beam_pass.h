@@ -4,6 +4,7 @@
 // the camera's pixel rays through the medium (paper 002 eq. 4 or eq. 5). CPU (TBB over row bands)
 // or Vulkan. Triangles that are no beam (their rays left on different paths) go down as photon
 // segments (settings.non_beams, as the receiver splat; segment_splat.h), on the CPU in both.
+#include <cstddef>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -32,6 +33,13 @@ enum class GpuBeamPass {
             // pixels the beams cover; VulkanLive::rasterInscatterBeams)
   Compute,  // computed: every pixel over every beam (pixels x beams; the reference, inscatterBeams)
 };
+
+// Every beam's in-scattering added into `image` (camera.res^2), on the calling thread's TBB arena:
+// each beam's footprint, then bands of kInscatterBandRows rows, each band integrating every beam
+// over its own rows (inscatterBeamsImage()): the same sums in the same order for any thread count.
+// `depth` as inscatterBeamsImage()'s (may be null). Returns the beam-pixel pairs evaluated.
+std::size_t inscatterBeamsBands(const std::vector<WaveBeam>& beams, const PinholeCamera& camera, const Medium& medium,
+                                const BeamInscatterSettings& s, std::vector<glm::vec3>& image, const float* depth = nullptr);
 
 // Everything in the caster's object space; `light_object` towards the light. Per channel when the
 // material is dispersive. `reach` (object units from O) bounds the beams as the reference's reach does.
